@@ -1,0 +1,10 @@
+# libscm: one folder per pipeline stage, include/ mirrors src/ one to one.
+file(GLOB_RECURSE SCM_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+add_library(scm STATIC ${SCM_SOURCES})
+add_library(scm::scm ALIAS scm)
+target_include_directories(scm PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(scm PUBLIC OpenMeshCore Eigen3::Eigen PRIVATE ZLIB::ZLIB)
+target_compile_definitions(scm PUBLIC _USE_MATH_DEFINES)
+target_compile_options(scm PRIVATE -Wall -Wextra -Wpedantic)

@@ -1,0 +1,43 @@
+// Plain mesh files in and out (OBJ, PLY, OFF, STL through OpenMesh's readers
+// and writers). Nothing is welded or repaired: a file is read as it is stored,
+// because a disk such as a closed surface cut along a seam is a disk only with
+// its duplicated seam vertices kept apart.
+#pragma once
+
+#include "scm/core/mesh.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace scm {
+
+/// Reads OBJ, PLY (ASCII or binary), OFF or STL, chosen by extension
+/// (case-insensitive). Vertices keep the file's order, faces keep their order,
+/// orientation and corner count.
+/// Throws Error(Io) if the file is missing, unreadable, of an unknown
+/// extension, or the reader rejects it (truncated, malformed); the message
+/// names the file and what went wrong.
+RawMesh read_raw_mesh(const std::string& path);
+
+/// Writes a triangle mesh; the format follows the extension (.obj .ply .off
+/// .stl). The file is written to a temporary name beside `path` and renamed,
+/// so a failed write leaves nothing behind. Throws Error(Io).
+void write_mesh(const std::string& path, const TriangleMesh& mesh);
+
+/// Writes an OBJ whose `vt` lines are per-vertex texture coordinates (one per
+/// point, same order) and whose faces reference them (`f a/a b/b c/c`). Used
+/// to export a parametrization. Atomic like write_mesh. Throws Error(Io).
+void write_obj_with_uv(const std::string& path, const TriangleMesh& mesh,
+                       const std::vector<Vec2>& uv);
+
+/// Runs `write(temporary_path)` and renames the temporary file onto `path`
+/// on success; removes it on any exception and rethrows. The shared
+/// mechanism behind every writer of the project.
+void write_file_atomically(const std::string& path,
+                           const std::function<void(const std::string& temporary_path)>& write);
+
+/// Lower-case extension of a path without the dot ("" if none).
+std::string file_extension(const std::string& path);
+
+}  // namespace scm

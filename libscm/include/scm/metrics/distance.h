@@ -1,0 +1,74 @@
+// Distances between two surfaces: exact point-to-triangle distance against a
+// bounding-volume hierarchy, evaluated on area-uniform samples plus vertices.
+#pragma once
+
+#include "scm/core/mesh.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+
+namespace scm {
+
+/// Nearest-triangle queries on a fixed triangle mesh (an AABB tree).
+class TriangleDistanceIndex {
+ public:
+  explicit TriangleDistanceIndex(const TriangleMesh& mesh);
+  ~TriangleDistanceIndex();
+  TriangleDistanceIndex(TriangleDistanceIndex&&) noexcept;
+  TriangleDistanceIndex& operator=(TriangleDistanceIndex&&) noexcept;
+
+  /// Euclidean distance from p to the nearest point of the mesh; optionally
+  /// the index of the nearest triangle and the nearest point itself.
+  double distance(const Vec3& p, int* nearest_triangle = nullptr, Vec3* nearest_point = nullptr) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct DistanceOptions {
+  /// Area-uniform random samples per surface (on top of its vertices).
+  std::size_t samples = 100000;
+  /// Fixed seed: the same meshes give the same figures run after run.
+  std::uint64_t seed = 1;
+  /// Also measure at every vertex (the vertex set holds the extreme points
+  /// of piecewise-linear surfaces more often than random samples do).
+  bool include_vertices = true;
+};
+
+/// Distances measured from the samples of one surface to the other surface.
+struct OneSidedDistance {
+  double max = 0.0;   ///< one-sided Hausdorff distance
+  double mean = 0.0;
+  double rms = 0.0;
+  std::size_t n_samples = 0;
+};
+
+/// Symmetric figures; absolute, with `diagonal` (of the union bounding box
+/// of `a`) to express them relative, as the paper does.
+struct SurfaceDistance {
+  OneSidedDistance a_to_b;
+  OneSidedDistance b_to_a;
+  double hausdorff = 0.0;  ///< max of the two one-sided maxima
+  double mean = 0.0;       ///< sample-weighted mean of both directions
+  double rms = 0.0;        ///< sample-weighted RMS of both directions
+  double diagonal = 0.0;   ///< bounding-box diagonal of `a` (the reference)
+};
+
+/// One-sided distance from samples of `from` to the surface `to`.
+OneSidedDistance one_sided_distance(const TriangleMesh& from, const TriangleMesh& to,
+                                    const DistanceOptions& options = {});
+
+/// Symmetric distance between `a` (the reference, e.g. the input) and `b`.
+SurfaceDistance surface_distance(const TriangleMesh& a, const TriangleMesh& b,
+                                 const DistanceOptions& options = {});
+
+/// Largest distance from any vertex of `from` to the surface `to`, e.g. to
+/// check that every remesh vertex lies on the input surface.
+double max_vertex_distance(const TriangleMesh& from, const TriangleMesh& to);
+
+/// Bounding-box diagonal of the vertices of `mesh` (0 for an empty mesh).
+double bbox_diagonal(const TriangleMesh& mesh);
+
+}  // namespace scm

@@ -1,0 +1,34 @@
+// Triangle quality of a mesh in 3D: the figures the paper judges a remesh by
+// (Sec. 3: "uniform size and aspect ratio") and Fig. 10 compares.
+#pragma once
+
+#include "scm/core/mesh.h"
+
+#include <cstddef>
+#include <map>
+
+namespace scm {
+
+struct TriangleQuality {
+  std::size_t n_triangles = 0;
+  double min_angle_deg = 0.0;      ///< smallest angle over all triangles
+  double min_angle_p05_deg = 0.0;  ///< 5th percentile of the per-triangle smallest angle
+  double min_angle_mean_deg = 0.0; ///< mean of the per-triangle smallest angle
+  double max_angle_deg = 0.0;      ///< largest angle over all triangles
+  /// Aspect ratio = longest edge / (2 sqrt(3) inradius): 1 for equilateral.
+  double aspect_ratio_mean = 0.0;
+  double aspect_ratio_max = 0.0;
+  double area_mean = 0.0;
+  double area_std = 0.0;
+  double area_cv = 0.0;            ///< area_std / area_mean (0 = all equal)
+  /// Valence -> number of vertices, interior and boundary vertices apart.
+  std::map<int, std::size_t> interior_valence;
+  std::map<int, std::size_t> boundary_valence;
+};
+
+/// Quality figures of a triangle mesh (any topology; boundary vertices are
+/// those on an edge used by one triangle). Degenerate triangles count with
+/// angle 0 and infinite aspect ratio is clamped to 1e12.
+TriangleQuality triangle_quality(const TriangleMesh& mesh);
+
+}  // namespace scm

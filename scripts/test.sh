@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Set-up plus the test suite (Catch2 through CTest). Tests that need the
+# shared real-mesh corpus (../shared/corpus) say SKIPPED when it is absent.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+jobs=$(nproc 2>/dev/null || echo 2)
+ctest --test-dir build --output-on-failure -j "$jobs"

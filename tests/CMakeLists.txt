@@ -1,0 +1,15 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# One test binary; a test file per library module, mirroring libscm/src/.
+file(GLOB_RECURSE SCM_TEST_SOURCES CONFIGURE_DEPENDS
+     "${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp")
+add_executable(scm_tests support/main.cpp support/test_meshes.cpp ${SCM_TEST_SOURCES})
+target_include_directories(scm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(scm_tests PRIVATE scm::scm Catch2::Catch2)
+target_compile_definitions(scm_tests PRIVATE
+  SCM_SHARED_CORPUS="${SCM_SHARED_CORPUS}"
+  SCM_PROJECT_CORPUS="${PROJECT_SOURCE_DIR}/corpus"
+  SCM_TOOLS_DIR="$<TARGET_FILE_DIR:scm_tests>/../tools")
+catch_discover_tests(scm_tests)
