@@ -23,6 +23,7 @@ set(SCM_SHARED_CORPUS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/corpus" CACHE PATH
     "Directory of the shared real-mesh corpus; tests that need it skip when it is absent")
 
 add_subdirectory(libscm)
+add_subdirectory(corpus)
 if(SCM_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()
