@@ -14,15 +14,26 @@ namespace scm {
 
 /// Reads OBJ, PLY (ASCII or binary), OFF or STL, chosen by extension
 /// (case-insensitive). Vertices keep the file's order, faces keep their order,
-/// orientation and corner count.
+/// orientation and corner count (also faces with a repeated or out-of-range
+/// index: validation reports them).
+/// Precision: OBJ, OFF and ASCII STL are parsed as double, exactly; PLY goes
+/// through OpenMesh's reader, which rounds coordinates to float; binary STL
+/// is float by definition.
+/// STL stores no indices: its corners are merged where positions are exactly
+/// equal (the only welding done anywhere), in order of first appearance.
 /// Throws Error(Io) if the file is missing, unreadable, of an unknown
-/// extension, or the reader rejects it (truncated, malformed); the message
-/// names the file and what went wrong.
+/// extension, or the reader rejects it (truncated where the format can tell:
+/// a line cut short, fewer elements than the header declares, a binary size
+/// that does not match; malformed; a PLY layout OpenMesh would misread); the
+/// message names the file and, for text formats, the line.
 RawMesh read_raw_mesh(const std::string& path);
 
 /// Writes a triangle mesh; the format follows the extension (.obj .ply .off
-/// .stl). The file is written to a temporary name beside `path` and renamed,
-/// so a failed write leaves nothing behind. Throws Error(Io).
+/// .stl). OBJ and OFF get the shortest decimal that reads back as the same
+/// double, PLY is binary little-endian with double coordinates, STL binary
+/// (float). The file is written to a temporary name beside `path` and renamed,
+/// so a failed write leaves nothing behind. Throws Error(Io), or
+/// Error(InvalidArgument) for a triangle index outside the points.
 void write_mesh(const std::string& path, const TriangleMesh& mesh);
 
 /// Writes an OBJ whose `vt` lines are per-vertex texture coordinates (one per

@@ -33,10 +33,14 @@ struct TopologyReport {
   std::size_t n_nonmanifold_edges = 0;    ///< edges in three or more faces
   std::size_t n_misoriented_edges = 0;    ///< interior edges used twice in the same direction
   std::size_t n_nonmanifold_vertices = 0; ///< vertices whose faces form several fans
-  int n_boundary_loops = 0;               ///< valid only when the mesh is manifold
-  int n_components = 0;                   ///< face-connected components
+  /// Counted on the vertex fans: two loops that touch at a vertex count as
+  /// two (as after splitting that vertex). -1 when some edge is in three or
+  /// more faces (loops are not defined then).
+  int n_boundary_loops = 0;
+  int n_components = 0;                   ///< connected components (faces sharing a vertex are connected)
   long euler_characteristic = 0;          ///< V - E + F over referenced vertices
-  int genus = -1;                         ///< -1 when not manifold and oriented
+  int genus = -1;                         ///< sum over components; -1 unless manifold and orientable
+  bool orientable = true;                 ///< a consistent orientation exists (false: Moebius-like)
   double bbox_diagonal = 0.0;             ///< over referenced, finite vertices
   /// Human-readable findings, each naming an example (vertex/face indices,
   /// 0-based), e.g. "non-manifold edge between vertices 12 and 40 (3 faces)".
@@ -57,6 +61,10 @@ struct DiskCheckOptions {
 };
 
 /// Analyses a triangle soup without changing it. Never throws on bad data.
+/// Faces with an index out of range or a repeated vertex are counted and
+/// then left out of the edge/vertex/component analysis; faces with more
+/// corners take part in it (their edges are the polygon's sides). Runs in
+/// O(n log n) (sorting halfedges), fine for the 200k-triangle corpus meshes.
 TopologyReport analyze_mesh(const RawMesh& raw, const DiskCheckOptions& options = {});
 
 /// Checks that `raw` is a topological disk the remesher can take and returns

@@ -1,0 +1,353 @@
+// Mesh files in and out. Readers: see readers.h (why OBJ/OFF/STL are parsed
+// here and PLY goes through OpenMesh). Writers are all ours: OpenMesh's
+// writers go through a halfedge mesh (to_openmesh() drops faces that are not
+// manifold) and print floats with 6 significant digits by default, while the
+// pipeline checks positions to 1e-6 of the bounding-box diagonal.
+#include "scm/io/mesh_io.h"
+
+#include "readers.h"
+#include "scm/core/error.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <type_traits>
+
+#if defined(_WIN32)
+#include <process.h>
+#define SCM_GETPID _getpid
+#else
+#include <unistd.h>
+#define SCM_GETPID getpid
+#endif
+
+namespace scm {
+
+namespace io_detail {
+
+void throw_io(const std::string& path, const std::string& what) {
+  throw Error(ErrorCode::Io, path + ": " + what);
+}
+
+}  // namespace io_detail
+
+namespace {
+
+namespace fs = std::filesystem;
+using io_detail::throw_io;
+
+/// Files above this are refused before any allocation: indices are int, and
+/// no mesh the remesher can handle comes near it.
+constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t(2) << 30;  // 2 GiB
+
+std::string load_file(const std::string& path) {
+  std::error_code ec;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw_io(path, std::string("cannot open the file: ") + std::strerror(errno));
+  std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw_io(path, "cannot determine the file size: " + ec.message());
+  if (size > kMaxFileBytes)
+    throw_io(path, "the file has " + std::to_string(size) + " bytes, more than the 2 GiB limit");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (static_cast<std::uintmax_t>(in.gcount()) != size)
+    throw_io(path, "read only " + std::to_string(in.gcount()) + " of " + std::to_string(size) + " bytes");
+  if (bytes.empty()) throw_io(path, "the file is empty (0 bytes)");
+  return bytes;
+}
+
+[[noreturn]] void throw_unknown_format(const std::string& path) {
+  std::string ext = file_extension(path);
+  throw_io(path, (ext.empty() ? std::string("no file extension") : "unknown mesh format '." + ext + "'") +
+                     ": use .obj, .ply, .off or .stl");
+}
+
+// ---------------------------------------------------------------------------
+// Writing
+
+/// Buffered writes to a FILE*, every failure (open, write, close) an
+/// Error(Io) naming `shown_path` (the target the user asked for, not the
+/// temporary file actually written).
+class FileSink {
+ public:
+  FileSink(const std::string& path, const std::string& shown_path) : shown_path_(shown_path) {
+    file_ = std::fopen(path.c_str(), "wb");
+    if (!file_) throw_io(shown_path_, std::string("cannot write the file: ") + std::strerror(errno));
+    buffer_.reserve(kFlushBytes + 256);
+  }
+  FileSink(const FileSink&) = delete;
+  FileSink& operator=(const FileSink&) = delete;
+  ~FileSink() {
+    if (file_) std::fclose(file_);  // only after an exception; close() reports errors
+  }
+
+  std::string& buffer() { return buffer_; }
+  void maybe_flush() {
+    if (buffer_.size() >= kFlushBytes) flush();
+  }
+  void close() {
+    flush();
+    std::FILE* f = file_;
+    file_ = nullptr;
+    if (std::fclose(f) != 0)
+      throw_io(shown_path_, std::string("cannot finish writing the file: ") + std::strerror(errno));
+  }
+
+ private:
+  static constexpr std::size_t kFlushBytes = std::size_t(1) << 20;
+  void flush() {
+    if (!buffer_.empty() && std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
+      throw_io(shown_path_, std::string("cannot write the file: ") + std::strerror(errno));
+    buffer_.clear();
+  }
+  std::FILE* file_ = nullptr;
+  std::string shown_path_;
+  std::string buffer_;
+};
+
+/// The shortest decimal that reads back as exactly the same double (what
+/// "%.17g" guarantees, without the noise digits).
+void append_number(std::string& out, double v) {
+  char text[32];
+  auto r = std::to_chars(text, text + sizeof text, v);
+  out.append(text, r.ptr);
+}
+
+void append_number(std::string& out, long long v) {
+  char text[24];
+  auto r = std::to_chars(text, text + sizeof text, v);
+  out.append(text, r.ptr);
+}
+
+template <typename T>
+void append_le(std::string& out, T value) {
+  // Through the unsigned integer of the same size, so the bytes come out
+  // little-endian whatever the host order is.
+  using Bits = std::conditional_t<sizeof(T) == 1, std::uint8_t,
+               std::conditional_t<sizeof(T) == 2, std::uint16_t,
+               std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>>>;
+  static_assert(sizeof(Bits) == sizeof(T) && std::is_trivially_copyable_v<T>);
+  Bits bits;
+  std::memcpy(&bits, &value, sizeof bits);
+  for (std::size_t i = 0; i < sizeof bits; ++i) out.push_back(static_cast<char>((bits >> (8 * i)) & 0xffu));
+}
+
+void check_triangles(const TriangleMesh& mesh, const char* who) {
+  const long long n = static_cast<long long>(mesh.points.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (int v : mesh.triangles[t])
+      if (v < 0 || v >= n)
+        throw Error(ErrorCode::InvalidArgument, std::string(who) + ": triangle " + std::to_string(t) +
+                                                    " references vertex " + std::to_string(v) +
+                                                    ", but the mesh has " + std::to_string(n) + " vertices");
+}
+
+void write_obj(const std::string& file, const std::string& shown, const TriangleMesh& mesh,
+               const std::vector<Vec2>* uv) {
+  FileSink sink(file, shown);
+  std::string& out = sink.buffer();
+  out += "# written by libscm: ";
+  append_number(out, static_cast<long long>(mesh.points.size()));
+  out += " vertices, ";
+  append_number(out, static_cast<long long>(mesh.triangles.size()));
+  out += " triangles\n";
+  for (const Vec3& p : mesh.points) {
+    out += "v ";
+    append_number(out, p[0]);
+    out += ' ';
+    append_number(out, p[1]);
+    out += ' ';
+    append_number(out, p[2]);
+    out += '\n';
+    sink.maybe_flush();
+  }
+  if (uv) {
+    for (const Vec2& t : *uv) {
+      out += "vt ";
+      append_number(out, t[0]);
+      out += ' ';
+      append_number(out, t[1]);
+      out += '\n';
+      sink.maybe_flush();
+    }
+  }
+  for (const Triangle& t : mesh.triangles) {
+    out += 'f';
+    for (int v : t) {
+      out += ' ';
+      append_number(out, static_cast<long long>(v) + 1);
+      if (uv) {
+        out += '/';
+        append_number(out, static_cast<long long>(v) + 1);
+      }
+    }
+    out += '\n';
+    sink.maybe_flush();
+  }
+  sink.close();
+}
+
+void write_off(const std::string& file, const std::string& shown, const TriangleMesh& mesh) {
+  FileSink sink(file, shown);
+  std::string& out = sink.buffer();
+  out += "OFF\n";
+  append_number(out, static_cast<long long>(mesh.points.size()));
+  out += ' ';
+  append_number(out, static_cast<long long>(mesh.triangles.size()));
+  out += " 0\n";
+  for (const Vec3& p : mesh.points) {
+    append_number(out, p[0]);
+    out += ' ';
+    append_number(out, p[1]);
+    out += ' ';
+    append_number(out, p[2]);
+    out += '\n';
+    sink.maybe_flush();
+  }
+  for (const Triangle& t : mesh.triangles) {
+    out += '3';
+    for (int v : t) {
+      out += ' ';
+      append_number(out, static_cast<long long>(v));
+    }
+    out += '\n';
+    sink.maybe_flush();
+  }
+  sink.close();
+}
+
+/// Binary little-endian PLY with double coordinates (OpenMesh's PLY writer
+/// only writes float). Note that OpenMesh's PLY reader, which read_raw_mesh
+/// uses, converts them to float when reading back.
+void write_ply(const std::string& file, const std::string& shown, const TriangleMesh& mesh) {
+  FileSink sink(file, shown);
+  std::string& out = sink.buffer();
+  out += "ply\nformat binary_little_endian 1.0\ncomment written by libscm\nelement vertex ";
+  append_number(out, static_cast<long long>(mesh.points.size()));
+  out += "\nproperty double x\nproperty double y\nproperty double z\nelement face ";
+  append_number(out, static_cast<long long>(mesh.triangles.size()));
+  out += "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const Vec3& p : mesh.points) {
+    for (int k = 0; k < 3; ++k) append_le<double>(out, p[k]);
+    sink.maybe_flush();
+  }
+  for (const Triangle& t : mesh.triangles) {
+    append_le<std::uint8_t>(out, 3);
+    for (int v : t) append_le<std::int32_t>(out, v);
+    sink.maybe_flush();
+  }
+  sink.close();
+}
+
+/// Binary STL (float32 by definition of the format).
+void write_stl(const std::string& file, const std::string& shown, const TriangleMesh& mesh) {
+  if (mesh.triangles.size() > std::numeric_limits<std::uint32_t>::max())
+    throw Error(ErrorCode::InvalidArgument, shown + ": too many triangles for binary STL");
+  FileSink sink(file, shown);
+  std::string& out = sink.buffer();
+  // The header must not begin with "solid", or readers take it for ASCII.
+  std::string header = "binary STL written by libscm";
+  header.resize(80, ' ');
+  out += header;
+  append_le<std::uint32_t>(out, static_cast<std::uint32_t>(mesh.triangles.size()));
+  for (const Triangle& t : mesh.triangles) {
+    const Vec3 &a = mesh.points[t[0]], &b = mesh.points[t[1]], &c = mesh.points[t[2]];
+    Vec3 n = OpenMesh::cross(b - a, c - a);
+    double len = n.norm();
+    if (len > 0.0 && std::isfinite(len)) n /= len;
+    else n = Vec3(0.0, 0.0, 0.0);
+    for (int k = 0; k < 3; ++k) append_le<float>(out, static_cast<float>(n[k]));
+    for (int v : t)
+      for (int k = 0; k < 3; ++k) append_le<float>(out, static_cast<float>(mesh.points[v][k]));
+    append_le<std::uint16_t>(out, 0);
+    sink.maybe_flush();
+  }
+  sink.close();
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+
+std::string file_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  if (!ext.empty() && ext.front() == '.') ext.erase(0, 1);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+RawMesh read_raw_mesh(const std::string& path) {
+  const std::string ext = file_extension(path);
+  const bool known = ext == "obj" || ext == "off" || ext == "ply" || ext == "stl";
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) throw_io(path, "no such file");
+  if (fs::is_directory(status)) throw_io(path, "is a directory, not a mesh file");
+  if (!known) throw_unknown_format(path);
+  const std::string bytes = load_file(path);
+  if (ext == "obj") return io_detail::parse_obj(bytes, path);
+  if (ext == "off") return io_detail::parse_off(bytes, path);
+  if (ext == "stl") return io_detail::parse_stl(bytes, path);
+  return io_detail::read_ply_with_openmesh(bytes, path);
+}
+
+void write_file_atomically(const std::string& path,
+                           const std::function<void(const std::string& temporary_path)>& write) {
+  const fs::path target(path);
+  if (target.filename().empty()) throw_io(path, "not a file name");
+  // Beside the target, so the final rename stays within one file system
+  // (and is atomic there); hidden, and unique per process and call.
+  static std::atomic<unsigned long> counter{0};
+  const fs::path temporary =
+      target.parent_path() / ("." + target.filename().string() + ".tmp." + std::to_string(SCM_GETPID()) + "." +
+                              std::to_string(counter.fetch_add(1)));
+  const std::string temporary_path = temporary.string();
+  try {
+    write(temporary_path);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw;
+  }
+  std::error_code ec;
+  fs::rename(temporary, target, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw_io(path, "cannot move the written file into place: " + ec.message());
+  }
+}
+
+void write_mesh(const std::string& path, const TriangleMesh& mesh) {
+  const std::string ext = file_extension(path);
+  if (ext != "obj" && ext != "off" && ext != "ply" && ext != "stl") throw_unknown_format(path);
+  check_triangles(mesh, "write_mesh");
+  write_file_atomically(path, [&](const std::string& temporary) {
+    if (ext == "obj") write_obj(temporary, path, mesh, nullptr);
+    else if (ext == "off") write_off(temporary, path, mesh);
+    else if (ext == "ply") write_ply(temporary, path, mesh);
+    else write_stl(temporary, path, mesh);
+  });
+}
+
+void write_obj_with_uv(const std::string& path, const TriangleMesh& mesh, const std::vector<Vec2>& uv) {
+  if (file_extension(path) != "obj")
+    throw_io(path, "write_obj_with_uv writes OBJ: give the file the extension .obj");
+  if (uv.size() != mesh.points.size())
+    throw Error(ErrorCode::InvalidArgument, "write_obj_with_uv: " + std::to_string(uv.size()) +
+                                                " texture coordinates for " + std::to_string(mesh.points.size()) +
+                                                " vertices (one per vertex is needed)");
+  check_triangles(mesh, "write_obj_with_uv");
+  write_file_atomically(path, [&](const std::string& temporary) { write_obj(temporary, path, mesh, &uv); });
+}
+
+}  // namespace scm

@@ -1,0 +1,36 @@
+// Private to libscm/src/io: the format readers behind read_raw_mesh().
+//
+// Why not OpenMesh's readers for everything: probing OpenMesh 9.0 (see the
+// notes in mesh_io.cpp) showed that its OBJ and OFF readers pass every
+// coordinate through float, that the OBJ reader silently drops faces with a
+// repeated index or fewer than three corners and vertex lines with missing
+// coordinates (shifting every later index), that the OFF reader returns
+// success with uninitialised indices on a truncated file, and that the STL
+// reader drops zero-area triangles and returns an empty mesh for a truncated
+// binary file. The text formats are simple enough to parse here, exactly and
+// strictly; PLY (binary, endianness, arbitrary properties) goes through
+// OpenMesh's reader with our own importer, behind a strict header check and
+// completeness checks (see openmesh_reader.cpp for what they guard against).
+#pragma once
+
+#include "scm/core/mesh.h"
+
+#include <string>
+#include <string_view>
+
+namespace scm::io_detail {
+
+/// Each reader gets the whole file (`bytes`) and the path for messages, and
+/// throws Error(Io) naming the file (and the line, for text formats).
+RawMesh parse_obj(std::string_view bytes, const std::string& path);
+RawMesh parse_off(std::string_view bytes, const std::string& path);
+RawMesh parse_stl(std::string_view bytes, const std::string& path);
+
+/// PLY through OpenMesh's PLY reader and a recording importer (no
+/// connectivity built); the reader parses `bytes` from memory.
+RawMesh read_ply_with_openmesh(std::string_view bytes, const std::string& path);
+
+/// Error(Io) with the message "<path>: <what>".
+[[noreturn]] void throw_io(const std::string& path, const std::string& what);
+
+}  // namespace scm::io_detail

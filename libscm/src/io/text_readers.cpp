@@ -1,0 +1,457 @@
+// Strict readers for OBJ, OFF and STL (see readers.h for why these are ours
+// and not OpenMesh's). Every coordinate is parsed as a double with
+// std::from_chars (exact, locale-independent), every face is kept as written,
+// and anything that looks like a cut-off file is an Error(Io) with the line.
+#include "readers.h"
+
+#include "scm/core/error.h"
+
+#include <charconv>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <unordered_map>
+
+namespace scm::io_detail {
+namespace {
+
+// ---------------------------------------------------------------------------
+// Tokens and numbers
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+
+/// Splits the next whitespace-separated token off the front of `text`.
+bool next_token(std::string_view& text, std::string_view& token) {
+  std::size_t i = 0;
+  while (i < text.size() && is_space(text[i])) ++i;
+  if (i == text.size()) {
+    text = {};
+    return false;
+  }
+  std::size_t j = i;
+  while (j < text.size() && !is_space(text[j])) ++j;
+  token = text.substr(i, j - i);
+  text.remove_prefix(j);
+  return true;
+}
+
+bool parse_double(std::string_view t, double& value) {
+  // from_chars rejects a leading '+', which some exporters write.
+  if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+  if (t.empty()) return false;
+  auto r = std::from_chars(t.data(), t.data() + t.size(), value);
+  return r.ec == std::errc() && r.ptr == t.data() + t.size();
+}
+
+bool parse_int(std::string_view t, long long& value) {
+  if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+  if (t.empty()) return false;
+  auto r = std::from_chars(t.data(), t.data() + t.size(), value);
+  return r.ec == std::errc() && r.ptr == t.data() + t.size();
+}
+
+std::string quoted(std::string_view t) {
+  // Keep messages short when a binary file was given a text extension.
+  constexpr std::size_t kMax = 40;
+  std::string s(t.substr(0, kMax));
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
+  return "'" + s + (t.size() > kMax ? "...'" : "'");
+}
+
+/// Physical lines, without the terminator (LF or CRLF), numbered from 1.
+class Lines {
+ public:
+  explicit Lines(std::string_view text) : rest_(text) {}
+  bool next(std::string_view& line) {
+    if (rest_.empty()) return false;
+    ++number_;
+    std::size_t nl = rest_.find('\n');
+    if (nl == std::string_view::npos) {
+      line = rest_;
+      rest_ = {};
+    } else {
+      line = rest_.substr(0, nl);
+      rest_.remove_prefix(nl + 1);
+    }
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    return true;
+  }
+  std::size_t number() const { return number_; }
+
+ private:
+  std::string_view rest_;
+  std::size_t number_ = 0;
+};
+
+std::string_view strip_comment(std::string_view line) {
+  std::size_t hash = line.find('#');
+  return hash == std::string_view::npos ? line : line.substr(0, hash);
+}
+
+bool is_blank(std::string_view line) {
+  for (char c : line)
+    if (!is_space(c)) return false;
+  return true;
+}
+
+/// Reads exactly three coordinates from `rest`; extra values (OBJ's w or
+/// vertex colours, OFF's normals/colours/texture coordinates) are ignored.
+/// Returns how many coordinates were found when fewer than three.
+int parse_xyz(std::string_view rest, Vec3& p, std::string_view& bad_token) {
+  std::string_view tok;
+  for (int k = 0; k < 3; ++k) {
+    if (!next_token(rest, tok)) return k;
+    double v = 0.0;
+    if (!parse_double(tok, v)) {
+      bad_token = tok;
+      return -1;
+    }
+    p[k] = v;
+  }
+  return 3;
+}
+
+// ---------------------------------------------------------------------------
+// OBJ
+
+/// The vertex index of an OBJ face corner "v", "v/vt", "v//vn" or "v/vt/vn",
+/// 0-based. Relative (negative) indices count back from the last vertex read.
+bool obj_corner(std::string_view token, std::size_t n_points, int& index, std::string& problem) {
+  std::string_view head = token.substr(0, token.find('/'));
+  long long v = 0;
+  if (!parse_int(head, v)) {
+    problem = "cannot parse face corner " + quoted(token);
+    return false;
+  }
+  if (v == 0) {
+    problem = "face corner " + quoted(token) + " has vertex index 0 (OBJ indices start at 1)";
+    return false;
+  }
+  long long zero_based = v > 0 ? v - 1 : static_cast<long long>(n_points) + v;
+  if (zero_based < std::numeric_limits<int>::min() || zero_based > std::numeric_limits<int>::max()) {
+    problem = "face corner " + quoted(token) + " is out of the supported index range";
+    return false;
+  }
+  // Out-of-range indices are kept: validation reports them with the face.
+  index = static_cast<int>(zero_based);
+  return true;
+}
+
+}  // namespace
+
+RawMesh parse_obj(std::string_view bytes, const std::string& path) {
+  RawMesh mesh;
+  Lines lines(bytes);
+  std::string_view physical;
+  std::string joined;  // only used for lines continued with a backslash
+  while (lines.next(physical)) {
+    std::string_view line = strip_comment(physical);
+    std::size_t first_line = lines.number();
+    // A trailing backslash continues the statement on the next line.
+    while (true) {
+      std::size_t end = line.size();
+      while (end > 0 && is_space(line[end - 1])) --end;
+      if (end == 0 || line[end - 1] != '\\') break;
+      std::string statement(line.substr(0, end - 1));  // `line` may view `joined`
+      std::string_view more;
+      if (!lines.next(more)) {
+        joined = std::move(statement);
+        line = joined;
+        break;
+      }
+      statement.push_back(' ');
+      statement.append(strip_comment(more));
+      joined = std::move(statement);
+      line = joined;
+    }
+    auto where = [&]() { return "line " + std::to_string(first_line) + ": "; };
+
+    std::string_view rest = line, keyword;
+    if (!next_token(rest, keyword)) continue;
+    if (keyword == "v") {
+      Vec3 p(0.0, 0.0, 0.0);
+      std::string_view bad;
+      int found = parse_xyz(rest, p, bad);
+      if (found < 0) throw_io(path, where() + "cannot parse " + quoted(bad) + " as a coordinate");
+      if (found < 3)
+        throw_io(path, where() + "vertex " + std::to_string(mesh.points.size()) + " has only " +
+                           std::to_string(found) +
+                           " coordinates (the file is truncated or malformed)");
+      mesh.points.push_back(p);
+    } else if (keyword == "f" || keyword == "fo") {
+      std::vector<int> face;
+      std::string_view tok;
+      std::string problem;
+      while (next_token(rest, tok)) {
+        int index = 0;
+        if (!obj_corner(tok, mesh.points.size(), index, problem)) throw_io(path, where() + problem);
+        face.push_back(index);
+      }
+      if (face.size() < 3)
+        throw_io(path, where() + "face " + std::to_string(mesh.faces.size()) + " has only " +
+                           std::to_string(face.size()) +
+                           " corners (the file is truncated or malformed)");
+      mesh.faces.push_back(std::move(face));
+    }
+    // Everything else (vt, vn, vp, g, o, s, usemtl, mtllib, l, p, ...) does
+    // not change the surface and is skipped.
+  }
+  return mesh;
+}
+
+// ---------------------------------------------------------------------------
+// OFF
+
+RawMesh parse_off(std::string_view bytes, const std::string& path) {
+  Lines lines(bytes);
+  std::string_view physical;
+  auto where = [&]() { return "line " + std::to_string(lines.number()) + ": "; };
+  // The next line with content, comments removed.
+  auto next_content = [&](std::string_view& line) {
+    while (lines.next(physical)) {
+      line = strip_comment(physical);
+      if (!is_blank(line)) return true;
+    }
+    return false;
+  };
+
+  std::string_view line;
+  if (!next_content(line)) throw_io(path, "no OFF header (the file has no content)");
+  std::string_view rest = line, tok;
+  next_token(rest, tok);
+  long long dummy = 0;
+  std::string_view counts_text;
+  if (parse_int(tok, dummy)) {
+    counts_text = line;  // header keyword omitted, as some writers do
+  } else {
+    // [ST][C][N][4][n]OFF: the prefixes only add per-vertex values after
+    // x y z, which the line-based vertex parsing below ignores.
+    std::string_view k = tok;
+    if (k.substr(0, 2) == "ST") k.remove_prefix(2);
+    if (!k.empty() && k.front() == 'C') k.remove_prefix(1);
+    if (!k.empty() && k.front() == 'N') k.remove_prefix(1);
+    if (!k.empty() && (k.front() == '4' || k.front() == 'n'))
+      throw_io(path, "only 3D OFF files are supported, this one is " + quoted(tok));
+    if (k != "OFF") throw_io(path, "not an OFF file: it starts with " + quoted(tok) + " instead of 'OFF'");
+    std::string_view after = rest, word;
+    if (next_token(after, word) && word == "BINARY")
+      throw_io(path, "binary OFF is not supported: convert the file to ASCII OFF or PLY");
+    counts_text = rest;
+    if (is_blank(counts_text) && !next_content(counts_text))
+      throw_io(path, "truncated: the OFF header has no vertex and face counts");
+  }
+
+  long long counts[2] = {0, 0};
+  for (long long& c : counts) {
+    if (!next_token(counts_text, tok) || !parse_int(tok, c) || c < 0)
+      throw_io(path, where() + "expected the vertex and face counts 'V F E' after 'OFF'");
+  }
+  // The counts come from the file: reserve no more than its size can hold
+  // (each vertex line has at least 6 bytes, each face line at least 8).
+  RawMesh mesh;
+  mesh.points.reserve(static_cast<std::size_t>(std::min<long long>(counts[0], bytes.size() / 6)));
+  mesh.faces.reserve(static_cast<std::size_t>(std::min<long long>(counts[1], bytes.size() / 8)));
+  auto truncated = [&]() {
+    throw_io(path, "truncated: the header declares " + std::to_string(counts[0]) + " vertices and " +
+                       std::to_string(counts[1]) + " faces, but the file ends after " +
+                       std::to_string(mesh.points.size()) + " vertices and " +
+                       std::to_string(mesh.faces.size()) + " faces");
+  };
+
+  while (static_cast<long long>(mesh.points.size()) < counts[0]) {
+    if (!next_content(line)) truncated();
+    Vec3 p(0.0, 0.0, 0.0);
+    std::string_view bad;
+    int found = parse_xyz(line, p, bad);
+    if (found < 0) throw_io(path, where() + "cannot parse " + quoted(bad) + " as a coordinate");
+    if (found < 3)
+      throw_io(path, where() + "vertex " + std::to_string(mesh.points.size()) + " has only " +
+                         std::to_string(found) + " coordinates (the file is truncated or malformed)");
+    mesh.points.push_back(p);
+  }
+  while (static_cast<long long>(mesh.faces.size()) < counts[1]) {
+    if (!next_content(line)) truncated();
+    std::string_view r = line;
+    long long n = 0;
+    if (!next_token(r, tok) || !parse_int(tok, n))
+      throw_io(path, where() + "expected the corner count of face " + std::to_string(mesh.faces.size()));
+    if (n < 3)
+      throw_io(path, where() + "face " + std::to_string(mesh.faces.size()) + " has " + std::to_string(n) +
+                         " corners (the file is truncated or malformed)");
+    std::vector<int> face;
+    for (long long k = 0; k < n; ++k) {
+      long long index = 0;
+      if (!next_token(r, tok))
+        throw_io(path, where() + "face " + std::to_string(mesh.faces.size()) + " declares " +
+                           std::to_string(n) + " corners but lists " + std::to_string(k) +
+                           " (the file is truncated or malformed)");
+      if (!parse_int(tok, index) || index < std::numeric_limits<int>::min() ||
+          index > std::numeric_limits<int>::max())
+        throw_io(path, where() + "cannot parse " + quoted(tok) + " as a vertex index");
+      face.push_back(static_cast<int>(index));  // range checked by validation
+    }
+    // Whatever follows the indices is a face colour: ignored.
+    mesh.faces.push_back(std::move(face));
+  }
+  return mesh;
+}
+
+// ---------------------------------------------------------------------------
+// STL
+
+namespace {
+
+std::uint32_t le_u32(const char* p) {
+  const auto* u = reinterpret_cast<const unsigned char*>(p);
+  return std::uint32_t(u[0]) | (std::uint32_t(u[1]) << 8) | (std::uint32_t(u[2]) << 16) |
+         (std::uint32_t(u[3]) << 24);
+}
+
+float le_f32(const char* p) {
+  std::uint32_t bits = le_u32(p);
+  float f;
+  std::memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
+/// STL stores every triangle with its own three corners: the only way to get
+/// a surface back is to merge corners at exactly equal positions (no
+/// tolerance, so nothing that was apart in the exporter's mesh is joined).
+class ExactWelder {
+ public:
+  explicit ExactWelder(RawMesh& mesh) : mesh_(mesh) {}
+  int index_of(const Vec3& p) {
+    Key key{bits(p[0]), bits(p[1]), bits(p[2])};
+    auto [it, inserted] = map_.try_emplace(key, static_cast<int>(mesh_.points.size()));
+    if (inserted) mesh_.points.push_back(p);
+    return it->second;
+  }
+
+ private:
+  struct Key {
+    std::uint64_t x, y, z;
+    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
+  };
+  struct Hash {
+    std::size_t operator()(const Key& k) const {
+      std::uint64_t h = k.x * 0x9E3779B97F4A7C15ull;
+      h ^= k.y + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      h ^= k.z + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      return static_cast<std::size_t>(h);
+    }
+  };
+  static std::uint64_t bits(double v) {
+    if (v == 0.0) v = 0.0;  // -0 and +0 are the same position
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  }
+  RawMesh& mesh_;
+  std::unordered_map<Key, int, Hash> map_;
+};
+
+RawMesh parse_stl_binary(std::string_view bytes, std::uint32_t n_triangles) {
+  RawMesh mesh;
+  mesh.faces.reserve(n_triangles);
+  mesh.points.reserve(n_triangles / 2 + 3);
+  ExactWelder weld(mesh);
+  const char* record = bytes.data() + 84;
+  for (std::uint32_t t = 0; t < n_triangles; ++t, record += 50) {
+    std::vector<int> face(3);
+    for (int c = 0; c < 3; ++c) {
+      const char* v = record + 12 + 12 * c;  // after the facet normal
+      face[c] = weld.index_of(Vec3(le_f32(v), le_f32(v + 4), le_f32(v + 8)));
+    }
+    mesh.faces.push_back(std::move(face));
+  }
+  return mesh;
+}
+
+RawMesh parse_stl_ascii(std::string_view text, const std::string& path) {
+  RawMesh mesh;
+  ExactWelder weld(mesh);
+  std::string_view tok;
+  auto skip_line = [&]() {
+    std::size_t nl = text.find('\n');
+    text = nl == std::string_view::npos ? std::string_view() : text.substr(nl + 1);
+  };
+  auto facet_where = [&]() { return "facet " + std::to_string(mesh.faces.size()) + ": "; };
+  auto expect = [&](std::string_view word) {
+    if (!next_token(text, tok))
+      throw_io(path, facet_where() + "the file ends inside the facet (truncated)");
+    if (tok != word)
+      throw_io(path, facet_where() + "expected '" + std::string(word) + "', found " + quoted(tok));
+  };
+  auto number = [&]() {
+    double v = 0.0;
+    if (!next_token(text, tok))
+      throw_io(path, facet_where() + "the file ends inside the facet (truncated)");
+    if (!parse_double(tok, v)) throw_io(path, facet_where() + "cannot parse " + quoted(tok) + " as a number");
+    return v;
+  };
+
+  if (!next_token(text, tok) || tok != "solid")
+    throw_io(path, "not an STL file: neither a binary STL of consistent size nor ASCII STL starting with 'solid'");
+  skip_line();  // the solid's name may contain anything
+  while (true) {
+    if (!next_token(text, tok))
+      throw_io(path, "truncated: the file ends after " + std::to_string(mesh.faces.size()) +
+                         " facets without 'endsolid'");
+    if (tok == "endsolid") {
+      skip_line();
+      // Some exporters write several solids into one file.
+      if (!next_token(text, tok)) break;
+      if (tok != "solid") throw_io(path, "unexpected " + quoted(tok) + " after 'endsolid'");
+      skip_line();
+      continue;
+    }
+    if (tok != "facet")
+      throw_io(path, facet_where() + "expected 'facet' or 'endsolid', found " + quoted(tok));
+    expect("normal");
+    for (int k = 0; k < 3; ++k) number();  // the stored normal is not needed
+    expect("outer");
+    expect("loop");
+    std::vector<int> face;
+    while (true) {
+      if (!next_token(text, tok))
+        throw_io(path, facet_where() + "the file ends inside the facet (truncated)");
+      if (tok == "endloop") break;
+      if (tok != "vertex") throw_io(path, facet_where() + "expected 'vertex' or 'endloop', found " + quoted(tok));
+      double x = number(), y = number(), z = number();
+      face.push_back(weld.index_of(Vec3(x, y, z)));
+    }
+    expect("endfacet");
+    if (face.size() < 3)
+      throw_io(path, facet_where() + "has only " + std::to_string(face.size()) + " vertices (malformed)");
+    mesh.faces.push_back(std::move(face));  // more than 3 is kept for validation to report
+  }
+  return mesh;
+}
+
+bool starts_with_solid(std::string_view bytes) {
+  std::string_view tok;
+  return next_token(bytes, tok) && tok == "solid";
+}
+
+}  // namespace
+
+RawMesh parse_stl(std::string_view bytes, const std::string& path) {
+  // Binary STL: 80-byte header, uint32 count, 50 bytes per triangle. The size
+  // must match exactly; a binary header may itself begin with "solid", so the
+  // size test comes first.
+  if (bytes.size() >= 84) {
+    std::uint64_t n = le_u32(bytes.data() + 80);
+    if (84 + 50 * n == bytes.size()) return parse_stl_binary(bytes, static_cast<std::uint32_t>(n));
+    if (!starts_with_solid(bytes))
+      throw_io(path, "binary STL of the wrong size (truncated?): the header declares " + std::to_string(n) +
+                         " triangles, which need " + std::to_string(84 + 50 * n) + " bytes, but the file has " +
+                         std::to_string(bytes.size()));
+  } else if (!starts_with_solid(bytes)) {
+    throw_io(path, "too short for a binary STL (" + std::to_string(bytes.size()) +
+                       " bytes, the header alone has 84) and not ASCII STL either");
+  }
+  return parse_stl_ascii(bytes, path);
+}
+
+}  // namespace scm::io_detail

@@ -1,0 +1,681 @@
+// Mesh files: exact round trips for every format on small meshes built here,
+// every truncated prefix of a file rejected where the format can tell, the
+// OBJ cases where it cannot, missing files, unknown extensions, and atomic
+// writes that leave nothing behind.
+#include "scm/io/mesh_io.h"
+
+#include "scm/core/error.h"
+#include "scm/topology/validate.h"
+#include "support/test_meshes.h"
+
+#include <catch2/catch.hpp>
+
+#include <OpenMesh/Core/IO/IOManager.hh>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using scm::ErrorCode;
+using scm::RawMesh;
+using scm::TriangleMesh;
+using scm::Vec3;
+
+namespace {
+
+/// A fresh directory under the system temp dir, removed with everything in
+/// it when the test ends.
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device rd;
+    path_ = fs::temp_directory_path() / ("scm_io_test_" + std::to_string(rd()) + std::to_string(rd()));
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  std::vector<std::string> entries() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename().string());
+    return names;
+  }
+
+ private:
+  fs::path path_;
+};
+
+void write_bytes(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+ErrorCode read_error(const std::string& path) {
+  try {
+    scm::read_raw_mesh(path);
+  } catch (const scm::Error& e) {
+    return e.code();
+  }
+  FAIL("read_raw_mesh(" << path << ") did not throw");
+  return ErrorCode::InvalidArgument;
+}
+
+std::string read_error_message(const std::string& path) {
+  try {
+    scm::read_raw_mesh(path);
+  } catch (const scm::Error& e) {
+    CHECK(e.code() == ErrorCode::Io);
+    return e.what();
+  }
+  FAIL("read_raw_mesh(" << path << ") did not throw");
+  return {};
+}
+
+/// A grid whose coordinates need all 17 digits: a large offset, thirds,
+/// sevenths, a subnormal and a negative zero.
+TriangleMesh awkward_mesh() {
+  TriangleMesh m = scm::test::grid_mesh(4, 3, 1.0 / 3.0, 2.0 / 7.0);
+  for (std::size_t v = 0; v < m.points.size(); ++v) {
+    m.points[v][0] += 12345.678901234567;
+    m.points[v][2] = std::sin(static_cast<double>(v)) / 7.0;
+  }
+  m.points[1][2] = 4.9406564584124654e-324;  // smallest subnormal
+  m.points[2][2] = -0.0;
+  m.points[3][2] = 1e300;
+  return m;
+}
+
+/// The same faces, as corner lists.
+std::vector<std::vector<int>> as_faces(const TriangleMesh& m) {
+  std::vector<std::vector<int>> faces;
+  for (const auto& t : m.triangles) faces.push_back({t[0], t[1], t[2]});
+  return faces;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Round trips
+
+TEST_CASE("OBJ and OFF round trips keep every double bit for bit", "[io]") {
+  TempDir dir;
+  const TriangleMesh mesh = awkward_mesh();
+  for (const char* name : {"m.obj", "m.off", "UPPER.OBJ"}) {
+    INFO(name);
+    const std::string path = dir.file(name);
+    scm::write_mesh(path, mesh);
+    const RawMesh back = scm::read_raw_mesh(path);
+    REQUIRE(back.points.size() == mesh.points.size());
+    for (std::size_t v = 0; v < mesh.points.size(); ++v)
+      for (int k = 0; k < 3; ++k) CHECK(same_bits(back.points[v][k], mesh.points[v][k]));
+    CHECK(back.faces == as_faces(mesh));
+  }
+}
+
+TEST_CASE("PLY round trip keeps counts and faces; positions come back at float precision", "[io]") {
+  // write_mesh stores doubles, but OpenMesh's PLY reader converts every
+  // coordinate to float: what comes back is exactly the float rounding.
+  TempDir dir;
+  const TriangleMesh mesh = awkward_mesh();
+  const std::string path = dir.file("m.ply");
+  scm::write_mesh(path, mesh);
+  CHECK(read_bytes(path).find("property double x") != std::string::npos);
+  const RawMesh back = scm::read_raw_mesh(path);
+  REQUIRE(back.points.size() == mesh.points.size());
+  for (std::size_t v = 0; v < mesh.points.size(); ++v)
+    for (int k = 0; k < 3; ++k)
+      CHECK(back.points[v][k] == static_cast<double>(static_cast<float>(mesh.points[v][k])));
+  CHECK(back.faces == as_faces(mesh));
+}
+
+TEST_CASE("STL round trip: float32 positions, corners merged at equal positions only", "[io]") {
+  TempDir dir;
+  TriangleMesh mesh = scm::test::grid_mesh(3, 2, 2.0, 1.0);
+  for (auto& p : mesh.points) p[2] = 0.1 * p[0] * p[1];
+  const std::string path = dir.file("m.stl");
+  scm::write_mesh(path, mesh);
+  CHECK(fs::file_size(path) == 84 + 50 * mesh.triangles.size());
+  const RawMesh back = scm::read_raw_mesh(path);
+  // STL has no indices: each triangle stores its corners, equal positions are
+  // merged (all grid positions are distinct, so the counts are kept).
+  REQUIRE(back.points.size() == mesh.points.size());
+  REQUIRE(back.faces.size() == mesh.triangles.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    REQUIRE(back.faces[t].size() == 3);
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < 3; ++k)
+        CHECK(back.points[back.faces[t][c]][k] ==
+              static_cast<double>(static_cast<float>(mesh.points[mesh.triangles[t][c]][k])));
+  }
+  // ... so the topology survives: still one disk.
+  const scm::TopologyReport report = scm::analyze_mesh(back);
+  CHECK(report.is_disk());
+  CHECK(report.n_boundary_loops == 1);
+}
+
+TEST_CASE("ASCII STL is read, including several solids and a binary header starting with 'solid'", "[io]") {
+  TempDir dir;
+  const std::string ascii =
+      "solid first part\n"
+      "  facet normal 0 0 1\n    outer loop\n      vertex 0 0 0\n      vertex 1 0 0\n      vertex 0 1 0\n"
+      "    endloop\n  endfacet\n"
+      "endsolid first part\n"
+      "solid second\n"
+      "  facet normal 0 0 1\n    outer loop\n      vertex 1 0 0\n      vertex 1 1 0\n      vertex 0 1 0.3333333333333333\n"
+      "    endloop\n  endfacet\n"
+      "endsolid second\n";
+  write_bytes(dir.file("a.stl"), ascii);
+  const RawMesh a = scm::read_raw_mesh(dir.file("a.stl"));
+  CHECK(a.points.size() == 5);  // (1,0,0) is shared; (0,1,0) and (0,1,1/3) are not
+  CHECK(a.faces == std::vector<std::vector<int>>{{0, 1, 2}, {1, 3, 4}});
+  CHECK(a.points[4][2] == 0.3333333333333333);  // ASCII values are parsed as double
+
+  // A binary file whose 80-byte header happens to begin with "solid".
+  std::string binary = "solid but binary";
+  binary.resize(80, ' ');
+  const std::uint32_t n = 1;
+  binary.append(reinterpret_cast<const char*>(&n), 4);  // little-endian host assumed by this test
+  const float record[12] = {0, 0, 1, 0, 0, 0, 2, 0, 0, 0, 2, 0};
+  binary.append(reinterpret_cast<const char*>(record), sizeof record);
+  binary.append(2, '\0');
+  write_bytes(dir.file("b.stl"), binary);
+  const RawMesh b = scm::read_raw_mesh(dir.file("b.stl"));
+  CHECK(b.points.size() == 3);
+  CHECK(b.faces == std::vector<std::vector<int>>{{0, 1, 2}});
+  CHECK(b.points[1] == Vec3(2, 0, 0));
+}
+
+TEST_CASE("write_obj_with_uv writes one vt per vertex and a/a face corners", "[io]") {
+  TempDir dir;
+  const TriangleMesh mesh = scm::test::grid_mesh(2, 1);
+  std::vector<scm::Vec2> uv;
+  for (const Vec3& p : mesh.points) uv.emplace_back(p[0] / 3.0, p[1]);
+  const std::string path = dir.file("uv.obj");
+  scm::write_obj_with_uv(path, mesh, uv);
+  const std::string text = read_bytes(path);
+  std::size_t vt = 0;
+  for (std::size_t at = text.find("\nvt "); at != std::string::npos; at = text.find("\nvt ", at + 1)) ++vt;
+  CHECK(vt == mesh.points.size());
+  CHECK(text.find("\nf 1/1 2/2 5/5\n") != std::string::npos);  // grid_mesh's first triangle is (0, 1, 4)
+  CHECK(text.find("\nvt 0.16666666666666666 0\n") != std::string::npos);  // (1/2)/3 at full precision
+  const RawMesh back = scm::read_raw_mesh(path);
+  CHECK(back.points.size() == mesh.points.size());
+  CHECK(back.faces == as_faces(mesh));
+
+  uv.pop_back();
+  try {
+    scm::write_obj_with_uv(dir.file("bad.obj"), mesh, uv);
+    FAIL("no error for a uv array of the wrong size");
+  } catch (const scm::Error& e) {
+    CHECK(e.code() == ErrorCode::InvalidArgument);
+  }
+  CHECK(!fs::exists(dir.file("bad.obj")));
+}
+
+TEST_CASE("a NaN coordinate survives OBJ writing and reading so validation can name it", "[io]") {
+  TempDir dir;
+  TriangleMesh mesh = scm::test::grid_mesh(1, 1);
+  mesh.points[2][1] = std::numeric_limits<double>::quiet_NaN();
+  scm::write_mesh(dir.file("nan.obj"), mesh);
+  const RawMesh back = scm::read_raw_mesh(dir.file("nan.obj"));
+  CHECK(std::isnan(back.points[2][1]));
+  const scm::TopologyReport report = scm::analyze_mesh(back);
+  REQUIRE(!report.errors.empty());
+  CHECK(report.errors[0] == "vertex 2 has NaN coordinates: fix or remove them before remeshing");
+}
+
+// ---------------------------------------------------------------------------
+// What the OBJ reader keeps (unlike OpenMesh's OBJ reader, see readers.h)
+
+TEST_CASE("OBJ reader keeps every face as written and resolves all index forms", "[io]") {
+  TempDir dir;
+  const std::string path = dir.file("forms.obj");
+  write_bytes(path,
+              "# comment line\r\n"
+              "mtllib x.mtl\n"
+              "v 0 0 0\n"
+              "v +1 0 0 1.0\n"          // optional w, leading '+'
+              "v 0 1 0 0.5 0.5 0.5\n"   // vertex colour
+              "vt 0 0\nvn 0 0 1\n"
+              "g group\ns 1\nusemtl m\n"
+              "v 1 1 1e-3 # trailing comment\n"
+              "f 1/1/1 2//1 3/1\n"      // all corner forms
+              "f -3 -2 -1\n"            // relative indices
+              "f 1 2 2\n"               // repeated index: kept for validation
+              "f 1 2 3 \\\n 4\n"        // continued line: one quad
+              "f 1 2 9\n");             // out of range: kept for validation
+  const RawMesh raw = scm::read_raw_mesh(path);
+  REQUIRE(raw.points.size() == 4);
+  CHECK(raw.points[3] == Vec3(1, 1, 1e-3));
+  CHECK(raw.faces ==
+        std::vector<std::vector<int>>{{0, 1, 2}, {1, 2, 3}, {0, 1, 1}, {0, 1, 2, 3}, {0, 1, 8}});
+  const scm::TopologyReport report = scm::analyze_mesh(raw);
+  CHECK(report.n_repeated_index_faces == 1);
+  CHECK(report.n_bad_indices == 1);
+  CHECK(report.n_non_triangles == 1);
+}
+
+TEST_CASE("OBJ lines cut off or malformed are Error(Io) naming file and line", "[io]") {
+  TempDir dir;
+  const std::string good = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  struct Case {
+    const char* tail;
+    const char* message_part;
+  };
+  const Case cases[] = {
+      {"v 0.5 1", "line 4: vertex 3 has only 2 coordinates"},
+      {"v 0.5 1 abc", "line 4: cannot parse 'abc' as a coordinate"},
+      {"f 1 2", "line 4: face 0 has only 2 corners"},
+      {"f 1 2 ", "line 4: face 0 has only 2 corners"},
+      {"f 1 2 x", "line 4: cannot parse face corner 'x'"},
+      {"f 0 1 2", "vertex index 0 (OBJ indices start at 1)"},
+      {"f 1 2 99999999999", "out of the supported index range"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.tail);
+    const std::string path = dir.file("cut.obj");
+    write_bytes(path, good + c.tail);
+    const std::string message = read_error_message(path);
+    CHECK(message.find(path) == 0);
+    CHECK(message.find(c.message_part) != std::string::npos);
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Truncated files
+
+TEST_CASE("every truncated prefix of an OFF file is Error(Io)", "[io]") {
+  // All indices of grid_mesh(2, 2) are single digits: a prefix can only end
+  // in the middle of a value that is not the last face's last index, so
+  // every prefix but the whole file (with or without its final newline) is
+  // detectably incomplete.
+  TempDir dir;
+  const std::string full_path = dir.file("full.off");
+  scm::write_mesh(full_path, scm::test::grid_mesh(2, 2));
+  const std::string full = read_bytes(full_path);
+  REQUIRE(full.back() == '\n');
+  for (std::size_t n = 0; n + 1 < full.size(); ++n) {
+    INFO("prefix of " << n << " bytes");
+    const std::string path = dir.file("cut.off");
+    write_bytes(path, full.substr(0, n));
+    CHECK(read_error(path) == ErrorCode::Io);
+  }
+  write_bytes(dir.file("no_newline.off"), full.substr(0, full.size() - 1));
+  CHECK(scm::read_raw_mesh(dir.file("no_newline.off")).faces.size() == 8);
+}
+
+TEST_CASE("every truncated prefix of a binary PLY file is Error(Io)", "[io]") {
+  TempDir dir;
+  const std::string full_path = dir.file("full.ply");
+  scm::write_mesh(full_path, scm::test::grid_mesh(2, 2));
+  const std::string full = read_bytes(full_path);
+  for (std::size_t n = 0; n < full.size(); ++n) {
+    INFO("prefix of " << n << " bytes");
+    const std::string path = dir.file("cut.ply");
+    write_bytes(path, full.substr(0, n));
+    CHECK(read_error(path) == ErrorCode::Io);
+  }
+}
+
+TEST_CASE("every truncated prefix of an ASCII PLY file is Error(Io)", "[io]") {
+  // Written by hand: write_mesh writes binary PLY. OpenMesh's reader returns
+  // success for most of these prefixes; the header counts and the stream
+  // state catch them.
+  TempDir dir;
+  const std::string full =
+      "ply\nformat ascii 1.0\ncomment by hand\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nproperty uchar red\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0 255\n1 0 0 255\n1 1 0 255\n0 1 0 255\n3 0 1 2\n3 0 2 3\n";
+  write_bytes(dir.file("full.ply"), full);
+  const RawMesh raw = scm::read_raw_mesh(dir.file("full.ply"));
+  CHECK(raw.points.size() == 4);
+  CHECK(raw.faces == std::vector<std::vector<int>>{{0, 1, 2}, {0, 2, 3}});
+  for (std::size_t n = 0; n + 1 < full.size(); ++n) {
+    INFO("prefix of " << n << " bytes");
+    const std::string path = dir.file("cut.ply");
+    write_bytes(path, full.substr(0, n));
+    CHECK(read_error(path) == ErrorCode::Io);
+  }
+}
+
+TEST_CASE("every truncated prefix of an STL file is Error(Io)", "[io]") {
+  TempDir dir;
+  const TriangleMesh mesh = scm::test::grid_mesh(1, 1);
+  scm::write_mesh(dir.file("full.stl"), mesh);
+  const std::string binary = read_bytes(dir.file("full.stl"));
+  for (std::size_t n = 0; n < binary.size(); ++n) {
+    INFO("binary prefix of " << n << " bytes");
+    write_bytes(dir.file("cut.stl"), binary.substr(0, n));
+    CHECK(read_error(dir.file("cut.stl")) == ErrorCode::Io);
+  }
+  const std::string ascii =
+      "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n"
+      "endsolid s\n";
+  write_bytes(dir.file("full_ascii.stl"), ascii);
+  CHECK(scm::read_raw_mesh(dir.file("full_ascii.stl")).faces.size() == 1);
+  for (std::size_t n = 0; n < ascii.find("endsolid") + 3; ++n) {
+    INFO("ASCII prefix of " << n << " bytes");
+    write_bytes(dir.file("cut.stl"), ascii.substr(0, n));
+    CHECK(read_error(dir.file("cut.stl")) == ErrorCode::Io);
+  }
+}
+
+TEST_CASE("a big-endian binary PLY is read through OpenMesh", "[io]") {
+  TempDir dir;
+  std::string bytes =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  auto put_be = [&](std::uint32_t bits) {
+    for (int i = 3; i >= 0; --i) bytes.push_back(static_cast<char>((bits >> (8 * i)) & 0xff));
+  };
+  const float coords[9] = {0.5f, 0, 0, 1, 0.25f, 0, 0, 1, -2};
+  for (float c : coords) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &c, 4);
+    put_be(bits);
+  }
+  bytes.push_back(3);
+  for (std::uint32_t v : {0u, 1u, 2u}) put_be(v);
+  write_bytes(dir.file("be.ply"), bytes);
+  const RawMesh raw = scm::read_raw_mesh(dir.file("be.ply"));
+  REQUIRE(raw.points.size() == 3);
+  CHECK(raw.points[0] == Vec3(0.5, 0, 0));
+  CHECK(raw.points[1] == Vec3(1, 0.25, 0));
+  CHECK(raw.points[2] == Vec3(0, 1, -2));
+  CHECK(raw.faces == std::vector<std::vector<int>>{{0, 1, 2}});
+}
+
+namespace {
+
+/// Appends `value` as PLY scalar `type` in the given format ("ascii",
+/// "binary_little_endian", "binary_big_endian").
+void put_ply_value(std::string& out, const std::string& format, const std::string& type, double value) {
+  if (format == "ascii") {
+    std::ostringstream s;
+    s.precision(17);
+    if (type == "float" || type == "float32" || type == "double" || type == "float64") s << value;
+    else s << static_cast<long long>(value);
+    out += s.str() + " ";
+    return;
+  }
+  unsigned char bytes[8];
+  int size = 0;
+  auto store = [&](const auto& v) {
+    size = sizeof v;
+    std::memcpy(bytes, &v, sizeof v);
+  };
+  if (type == "char" || type == "int8") store(static_cast<std::int8_t>(value));
+  else if (type == "uchar" || type == "uint8") store(static_cast<std::uint8_t>(value));
+  else if (type == "short" || type == "int16") store(static_cast<std::int16_t>(value));
+  else if (type == "ushort" || type == "uint16") store(static_cast<std::uint16_t>(value));
+  else if (type == "int" || type == "int32") store(static_cast<std::int32_t>(value));
+  else if (type == "uint" || type == "uint32") store(static_cast<std::uint32_t>(value));
+  else if (type == "float" || type == "float32") store(static_cast<float>(value));
+  else store(value);
+  const bool host_little = [] {
+    const std::uint16_t one = 1;
+    unsigned char b;
+    std::memcpy(&b, &one, 1);
+    return b == 1;
+  }();
+  const bool want_little = format == "binary_little_endian";
+  for (int i = 0; i < size; ++i) out.push_back(static_cast<char>(bytes[host_little == want_little ? i : size - 1 - i]));
+}
+
+const char* const kPlyTypes[] = {"char",  "uchar", "int8",  "uint8", "short", "ushort", "int16",   "uint16",
+                                 "int",   "uint",  "int32", "uint32", "float", "float32", "double", "float64"};
+const char* const kPlyFormats[] = {"ascii", "binary_little_endian", "binary_big_endian"};
+
+/// Two triangles on four points, with `extra` scalar properties of type
+/// `extra_type` around the coordinates and after the face list, and the face
+/// list stored with the given count and index types.
+std::string ply_file(const std::string& format, const std::string& extra_type, const std::string& count_type,
+                     const std::string& index_type, const Vec3 (&points)[4]) {
+  std::string out = "ply\r\nformat " + format + " 1.0\ncomment  odd   spacing, CRLF and a trailing space \n" +
+                    "element vertex 4\nproperty " + extra_type + " quality\nproperty float x\nproperty " +
+                    extra_type + " s\nproperty double y\nproperty float z \nproperty " + extra_type +
+                    " red\nelement face 2\nproperty list " + count_type + " " + index_type +
+                    " vertex_indices\nproperty " + extra_type + " flags\nend_header\n";
+  for (const Vec3& p : points) {
+    put_ply_value(out, format, extra_type, 7);
+    put_ply_value(out, format, "float", p[0]);
+    put_ply_value(out, format, extra_type, 9);
+    put_ply_value(out, format, "double", p[1]);
+    put_ply_value(out, format, "float", p[2]);
+    put_ply_value(out, format, extra_type, 100);
+    if (format == "ascii") out += "\n";
+  }
+  for (const std::vector<int>& f : {std::vector<int>{0, 1, 2}, std::vector<int>{0, 2, 3}}) {
+    put_ply_value(out, format, count_type, 3);
+    for (int v : f) put_ply_value(out, format, index_type, v);
+    put_ply_value(out, format, extra_type, 1);
+    if (format == "ascii") out += "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("PLY layouts OpenMesh reads correctly come back exactly, in ascii and both byte orders", "[io]") {
+  // Guards the probed behaviour of OpenMesh's PLY reader behind
+  // read_raw_mesh: extra properties of every type are skipped by size, the
+  // face list takes any integer type, and the header's odd spacing does not
+  // shift the binary data.
+  TempDir dir;
+  const Vec3 points[4] = {Vec3(0.5, 0, 0), Vec3(1, 0.25, 0), Vec3(1, 1, -2), Vec3(0, 1, 4)};
+  const std::vector<std::vector<int>> faces = {{0, 1, 2}, {0, 2, 3}};
+  const std::string path = dir.file("layout.ply");
+  for (const char* format : kPlyFormats) {
+    for (const char* extra : kPlyTypes) {
+      INFO(format << ", extra properties of type " << extra);
+      write_bytes(path, ply_file(format, extra, "uchar", "int", points));
+      const RawMesh raw = scm::read_raw_mesh(path);
+      REQUIRE(raw.points.size() == 4);
+      for (int v = 0; v < 4; ++v) CHECK(raw.points[v] == points[v]);
+      CHECK(raw.faces == faces);
+    }
+    for (const char* count : {"uchar", "uint8", "char", "int8", "int", "uint", "int32", "uint32"})
+      for (const char* index : {"char", "uchar", "int8", "uint8", "short", "ushort", "int16", "uint16", "int", "uint",
+                                "int32", "uint32"}) {
+        INFO(format << ", face list " << count << " " << index);
+        write_bytes(path, ply_file(format, "uchar", count, index, points));
+        const RawMesh raw = scm::read_raw_mesh(path);
+        CHECK(raw.points.size() == 4);
+        CHECK(raw.faces == faces);
+      }
+  }
+}
+
+TEST_CASE("PLY layouts OpenMesh would misread are refused with Error(Io)", "[io]") {
+  TempDir dir;
+  const std::string start = "ply\nformat binary_little_endian 1.0\n";
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  struct Case {
+    std::string header;
+    const char* message_part;
+  };
+  const Case cases[] = {
+      // OpenMesh crashes on this one and hangs on the next.
+      {start + "property float x\nelement vertex 1\n" + xyz + "end_header\n", "a property before any element"},
+      {start + "element vertex 1\n" + xyz, "no 'end_header'"},
+      {start + "element vertex 1\nproperty short x\nproperty short y\nproperty short z\nend_header\n",
+       "coordinates of type 'short' are not supported"},
+      {start + "element vertex 1\n" + xyz + "property list uchar float texcoord\nend_header\n",
+       "list property 'texcoord'"},
+      {start + "element vertex 1\n" + xyz + "element face 1\nproperty uchar flags\n"
+                                             "property list uchar int vertex_indices\nend_header\n",
+       "must start with the list property 'vertex_indices'"},
+      {start + "element vertex 1\n" + xyz + "element face 1\nproperty list ushort int vertex_indices\nend_header\n",
+       "count type 'ushort' is not supported"},
+      {start + "element face 1\nproperty list uchar int vertex_indices\nelement vertex 1\n" + xyz + "end_header\n",
+       "comes before the 'vertex' element"},
+      {start + "element vertex 1\n" + xyz + "property float x\nend_header\n", "declares 'x' twice"},
+      {start + "element vertex 1\n" + xyz + "element vertex 1\n" + xyz + "end_header\n", "two 'vertex' elements"},
+      {start + "element vertex 1\n" + xyz + "frobnicate\nend_header\n", "unknown keyword 'frobnicate'"},
+      {start + "element vertex 1 2\n" + xyz + "end_header\n", "expected 'element <name> <count>'"},
+      {start + "element vertex 99999999999\n" + xyz + "end_header\n", "bad element count"},
+      {start + "element vertex 2\n" + xyz + "end_header\n" + std::string(12, '\0'),
+       "need at least 24 bytes, but the data has 12"},
+      {"ply\nformat binary_middle_endian 1.0\nend_header\n", "unknown PLY format"},
+      {"plyx\n", "not a PLY file"},
+      {start + "element vertex 3\n" + xyz + "element tristrips 1\nproperty list int int vertex_indices\nend_header\n",
+       "triangle strips"},
+      {start + "element vertex 3\nproperty float x\nproperty float y\nend_header\n",
+       "lacks one of the properties x, y, z"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.header);
+    write_bytes(dir.file("bad.ply"), c.header);
+    CHECK(read_error_message(dir.file("bad.ply")).find(c.message_part) != std::string::npos);
+  }
+}
+
+TEST_CASE("OFF variants: header on one line, comments, colours, CRLF; binary and 4D refused", "[io]") {
+  TempDir dir;
+  write_bytes(dir.file("c.off"),
+              "COFF 3 1 0 # counts on the header line\r\n"
+              "# a comment\r\n"
+              "0 0 0 255 0 0 255\r\n1 0 0 0 255 0 255\r\n\r\n0 1 0 0 0 255 255\r\n"
+              "3 0 1 2 0.5 0.5 0.5\r\n");
+  const RawMesh raw = scm::read_raw_mesh(dir.file("c.off"));
+  CHECK(raw.points.size() == 3);
+  CHECK(raw.points[1] == Vec3(1, 0, 0));
+  CHECK(raw.faces == std::vector<std::vector<int>>{{0, 1, 2}});
+
+  write_bytes(dir.file("b.off"), "OFF BINARY\n");
+  CHECK(read_error_message(dir.file("b.off")).find("binary OFF is not supported") != std::string::npos);
+  write_bytes(dir.file("4.off"), "4OFF\n1 0 0\n0 0 0 0\n");
+  CHECK(read_error_message(dir.file("4.off")).find("only 3D OFF") != std::string::npos);
+  write_bytes(dir.file("x.off"), "OFX\n1 0 0\n0 0 0\n");
+  CHECK(read_error_message(dir.file("x.off")).find("not an OFF file") != std::string::npos);
+  write_bytes(dir.file("f.off"), "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n");
+  CHECK(read_error_message(dir.file("f.off")).find("face 0 has 2 corners") != std::string::npos);
+}
+
+// ---------------------------------------------------------------------------
+// Files that are not there or not meshes
+
+TEST_CASE("missing files, directories, empty files and unknown extensions are Error(Io) naming the path", "[io]") {
+  TempDir dir;
+  const std::string missing = dir.file("missing.obj");
+  const std::string message = read_error_message(missing);
+  CHECK(message == missing + ": no such file");
+
+  CHECK(read_error_message(dir.file("")).find("is a directory") != std::string::npos);
+
+  write_bytes(dir.file("empty.ply"), "");
+  CHECK(read_error_message(dir.file("empty.ply")) == dir.file("empty.ply") + ": the file is empty (0 bytes)");
+
+  write_bytes(dir.file("mesh.xyz"), "v 0 0 0\n");
+  CHECK(read_error_message(dir.file("mesh.xyz")) ==
+        dir.file("mesh.xyz") + ": unknown mesh format '.xyz': use .obj, .ply, .off or .stl");
+  write_bytes(dir.file("noext"), "v 0 0 0\n");
+  CHECK(read_error_message(dir.file("noext")).find("no file extension") != std::string::npos);
+
+  try {
+    scm::write_mesh(dir.file("out.xyz"), scm::test::grid_mesh(1, 1));
+    FAIL("write_mesh accepted .xyz");
+  } catch (const scm::Error& e) {
+    CHECK(e.code() == ErrorCode::Io);
+  }
+  std::vector<std::string> names = dir.entries();
+  std::sort(names.begin(), names.end());
+  CHECK(names == std::vector<std::string>{"empty.ply", "mesh.xyz", "noext"});  // nothing for out.xyz
+}
+
+TEST_CASE("file_extension is the lower-case suffix without the dot", "[io]") {
+  CHECK(scm::file_extension("a/b/mesh.OBJ") == "obj");
+  CHECK(scm::file_extension("mesh.Ply") == "ply");
+  CHECK(scm::file_extension("archive.tar.gz") == "gz");
+  CHECK(scm::file_extension("noext") == "");
+  CHECK(scm::file_extension("dir.d/noext") == "");
+  CHECK(scm::file_extension(".hidden") == "");
+  CHECK(scm::file_extension("") == "");
+}
+
+TEST_CASE("OpenMesh's reader modules are all registered with the shared OpenMeshCore", "[io]") {
+  // Only relevant for static OpenMesh builds (IOInstances.hh / OM_STATIC_BUILD);
+  // with the shared library the modules register when it is loaded.
+  const std::string filters = OpenMesh::IO::IOManager().qt_read_filters();
+  for (const char* ext : {"*.obj", "*.off", "*.ply", "*.stl"}) CHECK(filters.find(ext) != std::string::npos);
+}
+
+// ---------------------------------------------------------------------------
+// Atomic writes
+
+TEST_CASE("a successful write leaves only the target, no temporary file", "[io]") {
+  TempDir dir;
+  for (const char* name : {"m.obj", "m.off", "m.ply", "m.stl"}) scm::write_mesh(dir.file(name), awkward_mesh());
+  std::vector<std::string> names = dir.entries();
+  std::sort(names.begin(), names.end());
+  CHECK(names == std::vector<std::string>{"m.obj", "m.off", "m.ply", "m.stl"});
+  // Overwriting replaces the old file.
+  scm::write_mesh(dir.file("m.obj"), scm::test::grid_mesh(1, 1));
+  CHECK(scm::read_raw_mesh(dir.file("m.obj")).faces.size() == 2);
+  CHECK(dir.entries().size() == 4);
+}
+
+TEST_CASE("a failed write leaves no target and no temporary file", "[io]") {
+  TempDir dir;
+  SECTION("into a directory that does not exist") {
+    const std::string target = dir.file("no/such/dir/m.obj");
+    try {
+      scm::write_mesh(target, scm::test::grid_mesh(1, 1));
+      FAIL("no error");
+    } catch (const scm::Error& e) {
+      CHECK(e.code() == ErrorCode::Io);
+      CHECK(std::string(e.what()).find(target) == 0);  // names the target, not the temporary
+    }
+    CHECK(dir.entries().empty());
+  }
+  SECTION("a writer that throws after writing part of the file") {
+    write_bytes(dir.file("keep.obj"), "old content");
+    std::string seen_temporary;
+    try {
+      scm::write_file_atomically(dir.file("keep.obj"), [&](const std::string& temporary) {
+        seen_temporary = temporary;
+        write_bytes(temporary, "half");
+        throw std::runtime_error("disk full");
+      });
+      FAIL("no error");
+    } catch (const std::runtime_error& e) {
+      CHECK(std::string(e.what()) == "disk full");  // rethrown as it was
+    }
+    CHECK(fs::path(seen_temporary).parent_path() == fs::path(dir.file("keep.obj")).parent_path());
+    CHECK(!fs::exists(seen_temporary));
+    CHECK(read_bytes(dir.file("keep.obj")) == "old content");  // the old file is untouched
+    CHECK(dir.entries() == std::vector<std::string>{"keep.obj"});
+  }
+  SECTION("a mesh with an index out of range is refused before anything is written") {
+    TriangleMesh bad = scm::test::grid_mesh(1, 1);
+    bad.triangles[1][2] = 7;
+    try {
+      scm::write_mesh(dir.file("bad.ply"), bad);
+      FAIL("no error");
+    } catch (const scm::Error& e) {
+      CHECK(e.code() == ErrorCode::InvalidArgument);
+      CHECK(std::string(e.what()) == "write_mesh: triangle 1 references vertex 7, but the mesh has 4 vertices");
+    }
+    CHECK(dir.entries().empty());
+  }
+}
