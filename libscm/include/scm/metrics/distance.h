@@ -10,7 +10,12 @@
 
 namespace scm {
 
-/// Nearest-triangle queries on a fixed triangle mesh (an AABB tree).
+/// Nearest-triangle queries on a fixed triangle mesh (an AABB tree, median
+/// split, exact point-to-triangle distance; zero-area triangles are measured
+/// as the segments they are). The mesh is copied: it may go away afterwards.
+/// Errors, here and in every function below: Error(InvalidTopology) for a
+/// triangle index outside the points, Error(InvalidGeometry) for a NaN/Inf
+/// coordinate of a vertex some triangle uses (unused points are ignored).
 class TriangleDistanceIndex {
  public:
   explicit TriangleDistanceIndex(const TriangleMesh& mesh);
@@ -19,7 +24,8 @@ class TriangleDistanceIndex {
   TriangleDistanceIndex& operator=(TriangleDistanceIndex&&) noexcept;
 
   /// Euclidean distance from p to the nearest point of the mesh; optionally
-  /// the index of the nearest triangle and the nearest point itself.
+  /// the index of the nearest triangle and the nearest point itself. An
+  /// index over no triangles answers +infinity, triangle -1.
   double distance(const Vec3& p, int* nearest_triangle = nullptr, Vec3* nearest_point = nullptr) const;
 
  private:
@@ -28,12 +34,14 @@ class TriangleDistanceIndex {
 };
 
 struct DistanceOptions {
-  /// Area-uniform random samples per surface (on top of its vertices).
+  /// Area-uniform random samples per surface (on top of its vertices); none
+  /// are drawn from a surface of zero area.
   std::size_t samples = 100000;
   /// Fixed seed: the same meshes give the same figures run after run.
   std::uint64_t seed = 1;
-  /// Also measure at every vertex (the vertex set holds the extreme points
-  /// of piecewise-linear surfaces more often than random samples do).
+  /// Also measure at every vertex some triangle uses (the vertex set holds
+  /// the extreme points of piecewise-linear surfaces more often than random
+  /// samples do).
   bool include_vertices = true;
 };
 
@@ -45,8 +53,8 @@ struct OneSidedDistance {
   std::size_t n_samples = 0;
 };
 
-/// Symmetric figures; absolute, with `diagonal` (of the union bounding box
-/// of `a`) to express them relative, as the paper does.
+/// Symmetric figures; absolute, with `diagonal` (of the bounding box of `a`,
+/// the reference) to express them relative, as the paper does.
 struct SurfaceDistance {
   OneSidedDistance a_to_b;
   OneSidedDistance b_to_a;
@@ -57,15 +65,19 @@ struct SurfaceDistance {
 };
 
 /// One-sided distance from samples of `from` to the surface `to`.
+/// Throws Error(InvalidArgument) if `to` has no triangles.
 OneSidedDistance one_sided_distance(const TriangleMesh& from, const TriangleMesh& to,
                                     const DistanceOptions& options = {});
 
 /// Symmetric distance between `a` (the reference, e.g. the input) and `b`.
+/// Throws Error(InvalidArgument) if either has no triangles.
 SurfaceDistance surface_distance(const TriangleMesh& a, const TriangleMesh& b,
                                  const DistanceOptions& options = {});
 
 /// Largest distance from any vertex of `from` to the surface `to`, e.g. to
-/// check that every remesh vertex lies on the input surface.
+/// check that every remesh vertex lies on the input surface. Only vertices
+/// some triangle uses count (0 if none). Throws Error(InvalidArgument) if
+/// `to` has no triangles.
 double max_vertex_distance(const TriangleMesh& from, const TriangleMesh& to);
 
 /// Bounding-box diagonal of the vertices of `mesh` (0 for an empty mesh).

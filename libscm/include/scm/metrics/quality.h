@@ -12,14 +12,16 @@ namespace scm {
 struct TriangleQuality {
   std::size_t n_triangles = 0;
   double min_angle_deg = 0.0;      ///< smallest angle over all triangles
-  double min_angle_p05_deg = 0.0;  ///< 5th percentile of the per-triangle smallest angle
+  /// 5th percentile of the per-triangle smallest angle (linear interpolation
+  /// between order statistics at rank 0.05 (n - 1)).
+  double min_angle_p05_deg = 0.0;
   double min_angle_mean_deg = 0.0; ///< mean of the per-triangle smallest angle
   double max_angle_deg = 0.0;      ///< largest angle over all triangles
   /// Aspect ratio = longest edge / (2 sqrt(3) inradius): 1 for equilateral.
   double aspect_ratio_mean = 0.0;
   double aspect_ratio_max = 0.0;
   double area_mean = 0.0;
-  double area_std = 0.0;
+  double area_std = 0.0;           ///< population standard deviation (over n)
   double area_cv = 0.0;            ///< area_std / area_mean (0 = all equal)
   /// Valence -> number of vertices, interior and boundary vertices apart.
   std::map<int, std::size_t> interior_valence;
@@ -27,8 +29,11 @@ struct TriangleQuality {
 };
 
 /// Quality figures of a triangle mesh (any topology; boundary vertices are
-/// those on an edge used by one triangle). Degenerate triangles count with
-/// angle 0 and infinite aspect ratio is clamped to 1e12.
+/// those on an edge used by one triangle; valence = distinct neighbours;
+/// unused points are not counted). Degenerate (zero-area) triangles count
+/// with smallest angle 0, largest 180, and their infinite aspect ratio is
+/// clamped to 1e12. All figures are 0 for a mesh without triangles.
+/// Throws Error(InvalidTopology) for a triangle index outside the points.
 TriangleQuality triangle_quality(const TriangleMesh& mesh);
 
 }  // namespace scm
