@@ -1,0 +1,73 @@
+// The base mesh S^0_Omega (paper, Sec. 5.1): boundary corners found by an
+// angle threshold, extra boundary vertices at equal 3D arc length, and a
+// triangulation of the parameter domain with Steiner points whose triangles
+// are close to equilateral *in 3D* and cover about equal input area.
+#pragma once
+
+#include "scm/core/mesh.h"
+#include "scm/lift/param_domain.h"
+
+#include <vector>
+
+namespace scm {
+
+struct BaseMeshOptions {
+  /// A boundary vertex is a corner when the 3D angle between the boundary
+  /// on either side of it is below this (180 = straight). The corpus calls
+  /// < 120 degrees sharp. Range [0, 180]; 0 = no corners.
+  double corner_angle_deg = 120.0;
+  /// The angle is measured between points this fraction of the boundary
+  /// length away on either side, not between adjacent edges: scanned
+  /// boundaries are saw-toothed at the edge scale (igea_front.ply has 103
+  /// per-edge "corners"), and only corners at the scale of the base mesh
+  /// should shape it. Of two corners closer than this, only the sharper one
+  /// counts, and boundary chords whose arc is shorter than twice this are
+  /// not split for straying (max_chord_deviation). Range [0, 0.25]; 0 = the
+  /// paper's angle between adjacent edges.
+  double corner_scale = 0.02;
+  /// Approximate number of base triangles wanted; corners and boundary
+  /// chords that must be split may force more. The paper uses 4 for a head
+  /// and 10 for its Fig. 10. Range [1, 1000].
+  int target_triangles = 8;
+  /// At most this many corners are kept: the sharpest, none closer than half
+  /// the planned boundary spacing to a sharper one; finer boundary detail is
+  /// recovered by border adaption. Range [0, 1000].
+  int max_corners = 8;
+  /// Boundary chords (straight in the parameter domain) are split at the
+  /// arc-length midpoint of their boundary arc while the arc strays from the
+  /// chord by more than this times the chord's length (0.5 = a half disk) or
+  /// the planned base edge length, whichever is shorter: border adaption
+  /// later moves chord midpoints onto the arc, which must not fold the base
+  /// triangle over. Chords that cross a part of the boundary other than
+  /// their own arc, or each other, are always split. Range [1e-3, 1e3].
+  double max_chord_deviation = 0.5;
+};
+
+struct BaseMesh {
+  std::vector<Vec2> uv;               ///< parameter positions of the base vertices
+  std::vector<Location> location;     ///< the same points located in the input
+  std::vector<Triangle> triangles;    ///< counter-clockwise in the parameter domain
+  /// Per vertex: arc length of the boundary point it sits on, or -1 for an
+  /// interior (Steiner) vertex.
+  std::vector<double> boundary_s;
+  std::vector<char> is_corner;        ///< per vertex: chosen as a corner
+  /// Corners found (after the suppression within corner_scale), before
+  /// max_corners and the spacing trimmed them.
+  int n_corners_found = 0;
+};
+
+/// Builds the base mesh on a parametrized disk.
+///
+/// Vertices: the nb boundary vertices first, in loop order (the domain on
+/// their left) with boundary_s increasing, then the ni Steiner points; the
+/// triangles satisfy F = 2 ni + nb - 2, are counter-clockwise in the parameter
+/// domain, and their boundary edges are exactly the chords between
+/// consecutive boundary vertices. See base_mesh.cpp for the steps.
+///
+/// Throws Error(InvalidArgument) for options out of range (the message names
+/// the option and its range) and Error(NumericalFailure) if no valid
+/// triangulation could be made (e.g. the parametrization's boundary overlaps
+/// itself, paper Fig. 5).
+BaseMesh build_base_mesh(const ParamDomain& domain, const BaseMeshOptions& options = {});
+
+}  // namespace scm
