@@ -1,0 +1,51 @@
+// Density-weighted umbrella smoothing in the parameter domain (paper Sec.
+// 5.3, eq. 2):
+//
+//   p_i <- (1 - w) p_i + w / (sum_j d_j) * sum_j d_j p_j,
+//
+// over the neighbours p_j of an interior vertex p_i, with the density d_j
+// of a neighbour = the 3D area of the lifted triangles around it. Pulling
+// p_i towards neighbours whose triangles are large in 3D shrinks those
+// triangles, so the iteration equalises triangle sizes on the surface, which
+// a scale-invariant parametrization such as MIPS leaves unequal. Densities
+// are recomputed after every iteration; boundary vertices do not move.
+#pragma once
+
+#include "scm/core/mesh.h"
+#include "scm/lift/param_domain.h"
+
+#include <cstddef>
+#include <vector>
+
+namespace scm {
+
+struct SmoothingOptions {
+  /// The relaxation factor w of eq. (2). 1 moves a vertex all the way to the
+  /// weighted average; smaller values damp the iteration.
+  double omega = 1.0;
+  /// Iteration cap per level. Each level starts from the smoothed coarser
+  /// level, so only short-wavelength errors are left and few sweeps suffice.
+  int max_iterations = 40;
+  /// Stop when no vertex moves by more than this fraction of the mean
+  /// parameter edge length in one iteration.
+  double tolerance = 1e-3;
+};
+
+struct SmoothingStats {
+  int iterations = 0;
+  double last_max_move = 0.0;      ///< relative to the mean parameter edge length
+  std::size_t rejected_moves = 0;  ///< moves shortened or refused to keep triangles unflipped
+  std::size_t clamped_moves = 0;   ///< moves shortened or refused because they left the domain
+};
+
+/// Smooths the interior vertices of `triangles` in place. `locations` holds
+/// one Location per vertex (the remesh vertex's point in the input, see
+/// ParamDomain); `movable[i]` says whether vertex i may move (interior).
+/// No triangle of the remesh that is counter-clockwise in the parameter
+/// domain before becomes clockwise: a move that would flip one is shortened
+/// or refused.
+SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vector<Triangle>& triangles,
+                                       std::vector<Location>& locations, const std::vector<char>& movable,
+                                       const SmoothingOptions& options = {});
+
+}  // namespace scm

@@ -1,0 +1,45 @@
+// The one entry point of the remesher: a validated disk in, a
+// subdivision-connectivity hierarchy out, following the pipeline of the
+// paper (Labsik, Hormann, Greiner): parametrize (Sec. 4) -> base mesh (5.1)
+// -> refine with border adaption and density-weighted smoothing (5.2, 5.3)
+// -> lift (5.3).
+#pragma once
+
+#include "scm/base/base_mesh.h"
+#include "scm/core/mesh.h"
+#include "scm/core/progress.h"
+#include "scm/lift/param_domain.h"
+#include "scm/param/parametrize.h"
+#include "scm/refine/uniform_refine.h"
+
+#include <memory>
+#include <vector>
+
+namespace scm {
+
+struct RemeshOptions {
+  ParametrizeOptions param;
+  BaseMeshOptions base;
+  RefineOptions refine;
+  ProgressCallback progress;  ///< forwarded to every stage
+};
+
+struct RemeshTimings {
+  double parametrize = 0.0, base_mesh = 0.0, refine = 0.0, total = 0.0;  ///< seconds
+};
+
+struct RemeshResult {
+  Parametrization param;        ///< the parametrization of the input (uv per input vertex)
+  BaseMesh base;                ///< S^0 in the parameter domain
+  RefinedRemesh remesh;         ///< the hierarchy and where each vertex lies in the input
+  std::unique_ptr<ParamDomain> domain;  ///< M_Omega, for lifting further points
+  RemeshTimings timings;
+};
+
+/// Remeshes a validated topological disk (see topology/validate.h:
+/// require_disk). Throws Error(NumericalFailure) when the parametrization is
+/// unusable (e.g. a harmonic map with flipped triangles) and
+/// Error(InvalidArgument) for options out of range.
+RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& options = {});
+
+}  // namespace scm

@@ -1,0 +1,125 @@
+#include "scm/refine/smoothing.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace scm {
+
+namespace {
+
+double cross2(const Vec2& a, const Vec2& b) { return a[0] * b[1] - a[1] * b[0]; }
+
+/// Compressed adjacency: for each vertex, its neighbours and its triangles.
+struct Adjacency {
+  std::vector<int> nbr_offset, nbr, tri_offset, tri;
+};
+
+Adjacency build_adjacency(std::size_t nv, const std::vector<Triangle>& triangles) {
+  Adjacency a;
+  a.tri_offset.assign(nv + 1, 0);
+  for (const Triangle& t : triangles)
+    for (int v : t) ++a.tri_offset[v + 1];
+  for (std::size_t v = 0; v < nv; ++v) a.tri_offset[v + 1] += a.tri_offset[v];
+  a.tri.resize(a.tri_offset.back());
+  std::vector<int> fill(a.tri_offset.begin(), a.tri_offset.end() - 1);
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    for (int v : triangles[t]) a.tri[fill[v]++] = static_cast<int>(t);
+  a.nbr_offset.assign(nv + 1, 0);
+  std::vector<int> ring;
+  for (std::size_t v = 0; v < nv; ++v) {
+    ring.clear();
+    for (int i = a.tri_offset[v]; i < a.tri_offset[v + 1]; ++i)
+      for (int w : triangles[a.tri[i]])
+        if (w != static_cast<int>(v)) ring.push_back(w);
+    std::sort(ring.begin(), ring.end());
+    ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+    a.nbr.insert(a.nbr.end(), ring.begin(), ring.end());
+    a.nbr_offset[v + 1] = static_cast<int>(a.nbr.size());
+  }
+  return a;
+}
+
+}  // namespace
+
+SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vector<Triangle>& triangles,
+                                       std::vector<Location>& locations, const std::vector<char>& movable,
+                                       const SmoothingOptions& options) {
+  SmoothingStats stats;
+  const std::size_t nv = locations.size();
+  const Adjacency adj = build_adjacency(nv, triangles);
+  std::vector<Vec2> uv(nv);
+  std::vector<Vec3> pos(nv);
+  for (std::size_t v = 0; v < nv; ++v) {
+    uv[v] = domain.uv(locations[v]);
+    pos[v] = domain.lift(locations[v]);
+  }
+  double edge_sum = 0.0;
+  for (const Triangle& t : triangles)
+    for (int k = 0; k < 3; ++k) edge_sum += (uv[t[(k + 1) % 3]] - uv[t[k]]).norm();
+  const double mean_edge = triangles.empty() ? 1.0 : edge_sum / (3.0 * triangles.size());
+  std::vector<double> density(nv, 0.0);
+
+  auto star_valid = [&](int v, const Vec2& p) {
+    for (int i = adj.tri_offset[v]; i < adj.tri_offset[v + 1]; ++i) {
+      const Triangle& t = triangles[adj.tri[i]];
+      Vec2 q[3];
+      for (int k = 0; k < 3; ++k) q[k] = t[k] == v ? p : uv[t[k]];
+      if (!(cross2(q[1] - q[0], q[2] - q[0]) > 0.0)) return false;
+    }
+    return true;
+  };
+
+  for (int it = 0; it < options.max_iterations; ++it) {
+    // Densities from the lifted triangles of the current positions.
+    std::fill(density.begin(), density.end(), 0.0);
+    for (const Triangle& t : triangles) {
+      const double area = 0.5 * cross(pos[t[1]] - pos[t[0]], pos[t[2]] - pos[t[0]]).norm();
+      for (int v : t) density[v] += area;
+    }
+
+    double max_move = 0.0;
+    for (std::size_t v = 0; v < nv; ++v) {
+      if (!movable[v]) continue;
+      Vec2 target(0, 0);
+      double wsum = 0.0;
+      for (int i = adj.nbr_offset[v]; i < adj.nbr_offset[v + 1]; ++i) {
+        const int j = adj.nbr[i];
+        target += uv[j] * density[j];
+        wsum += density[j];
+      }
+      if (!(wsum > 0.0)) continue;
+      target /= wsum;
+      Vec2 step = (target - uv[v]) * options.omega;
+      // Shorten the move until no incident triangle flips in the plane and
+      // the target stays inside the domain: an interior vertex pushed onto
+      // the boundary would make slivers there.
+      Location l;
+      bool ok = false;
+      for (int tries = 0; tries < 4 && !ok; ++tries, step *= 0.5) {
+        if (!star_valid(static_cast<int>(v), uv[v] + step)) {
+          ++stats.rejected_moves;
+          continue;
+        }
+        bool clamped = false;
+        l = domain.walk(uv[v] + step, locations[v], &clamped);
+        if (clamped) {
+          ++stats.clamped_moves;
+          continue;
+        }
+        ok = true;
+      }
+      if (!ok) continue;
+      const Vec2 p = domain.uv(l);
+      max_move = std::max(max_move, (p - uv[v]).norm());
+      uv[v] = p;
+      locations[v] = l;
+      pos[v] = domain.lift(l);
+    }
+    stats.iterations = it + 1;
+    stats.last_max_move = max_move / mean_edge;
+    if (stats.last_max_move < options.tolerance) break;
+  }
+  return stats;
+}
+
+}  // namespace scm

@@ -1,0 +1,309 @@
+// scm-remesh: a triangle-mesh disk in, a subdivision-connectivity remesh out.
+#include "cli_common.h"
+
+#include "scm/io/mesh_io.h"
+#include "scm/io/svg.h"
+#include "scm/metrics/distance.h"
+#include "scm/metrics/quality.h"
+#include "scm/remesh.h"
+#include "scm/topology/validate.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace scm;
+
+const char* kUsage = R"(usage: scm-remesh INPUT -o OUTPUT [options]
+
+Remeshes a triangle mesh that is a topological disk (one boundary loop) into a
+subdivision-connectivity mesh: a small base mesh refined by 1-to-4 splits,
+every vertex on the input surface (Labsik, Hormann, Greiner: MIPS remeshing).
+
+Input:  OBJ, PLY, OFF or STL (read as stored: vertices are never welded).
+Output: OBJ, PLY, OFF or STL by the extension of OUTPUT (.scm comes with the
+        format issue).
+
+Options:
+  -o, --output FILE        the finest level (required)
+  --levels N               1-to-4 refinement levels above the base (default 4)
+  --all-levels             also write every level k as OUTPUT_STEM_level<k>.EXT
+  --param METHOD           mips | harmonic | uniform (default mips)
+  --base-triangles N       target base mesh size (default 8; corners may add more)
+  --corner-angle DEG       boundary corner threshold in degrees (default 120)
+  --corner-scale F         corner angles are measured F * boundary length apart (default 0.02)
+  --max-corners N          keep at most N corners (default 8)
+  --mips-tolerance T       stop MIPS when a sweep gains less than T relative (default 1e-6)
+  --mips-max-sweeps N      cap on MIPS sweeps (default 20000)
+  --mips-time-limit S      stop MIPS after S seconds (default: none)
+  --smoothing-iterations N cap per level of the density-weighted umbrella (default 40)
+  --no-smoothing           skip the density-weighted smoothing (for comparison)
+  --param-obj FILE         write the input with its parametrization as OBJ (vt)
+  --param-svg FILE         draw the parameter domain with the base mesh on it
+  --base-obj FILE          write the base mesh lifted to 3D
+  --stats FILE.json        counts, timings, MIPS energy, distances, quality
+  --no-metrics             leave distances and quality out of --stats (faster)
+  --metric-samples N       surface samples per mesh for distances (default 50000)
+  -q, --quiet              no progress on stderr
+  -h, --help               this text
+
+Exit codes: 0 ok, 2 usage, 3 input unreadable, 4 input not a usable disk,
+            5 remeshing failed, 6 output not writable.
+)";
+
+struct Settings {
+  std::string input, output, param_obj, param_svg, base_obj, stats;
+  bool all_levels = false, quiet = false, metrics = true;
+  std::size_t metric_samples = 50000;
+  RemeshOptions remesh;
+};
+
+Settings parse(int argc, char** argv) {
+  Settings s;
+  auto value = [&](int& i) -> std::string {
+    if (i + 1 >= argc) throw cli::UsageError(std::string(argv[i]) + " needs a value");
+    return argv[++i];
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::cout << kUsage;
+      std::exit(cli::kOk);
+    } else if (a == "-o" || a == "--output") s.output = value(i);
+    else if (a == "--levels") s.remesh.refine.levels = static_cast<int>(cli::parse_int(a, value(i)));
+    else if (a == "--all-levels") s.all_levels = true;
+    else if (a == "--param") {
+      try {
+        s.remesh.param.method = parse_param_method(value(i));
+      } catch (const Error& e) {
+        throw cli::UsageError(e.what());
+      }
+    } else if (a == "--base-triangles") s.remesh.base.target_triangles = static_cast<int>(cli::parse_int(a, value(i)));
+    else if (a == "--corner-angle") s.remesh.base.corner_angle_deg = cli::parse_double(a, value(i));
+    else if (a == "--corner-scale") s.remesh.base.corner_scale = cli::parse_double(a, value(i));
+    else if (a == "--max-corners") s.remesh.base.max_corners = static_cast<int>(cli::parse_int(a, value(i)));
+    else if (a == "--mips-tolerance") s.remesh.param.mips.relative_tolerance = cli::parse_double(a, value(i));
+    else if (a == "--mips-max-sweeps") s.remesh.param.mips.max_sweeps = static_cast<int>(cli::parse_int(a, value(i)));
+    else if (a == "--mips-time-limit") s.remesh.param.mips.time_limit_seconds = cli::parse_double(a, value(i));
+    else if (a == "--smoothing-iterations")
+      s.remesh.refine.smoothing.max_iterations = static_cast<int>(cli::parse_int(a, value(i)));
+    else if (a == "--no-smoothing") s.remesh.refine.smooth = false;
+    else if (a == "--param-obj") s.param_obj = value(i);
+    else if (a == "--param-svg") s.param_svg = value(i);
+    else if (a == "--base-obj") s.base_obj = value(i);
+    else if (a == "--stats") s.stats = value(i);
+    else if (a == "--no-metrics") s.metrics = false;
+    else if (a == "--metric-samples") s.metric_samples = static_cast<std::size_t>(cli::parse_int(a, value(i)));
+    else if (a == "-q" || a == "--quiet") s.quiet = true;
+    else if (!a.empty() && a[0] == '-') throw cli::UsageError("unknown option " + a + " (see --help)");
+    else if (s.input.empty()) s.input = a;
+    else throw cli::UsageError("more than one input given: '" + s.input + "' and '" + a + "'");
+  }
+  if (s.input.empty()) throw cli::UsageError("no input mesh given");
+  if (s.output.empty()) throw cli::UsageError("no output given (-o FILE)");
+  if (s.remesh.refine.levels < 0 || s.remesh.refine.levels > 10)
+    throw cli::UsageError("--levels must be in [0, 10]");
+  const std::string ext = file_extension(s.output);
+  if (ext == "scm") throw cli::UsageError("writing .scm is not implemented yet: use .obj, .ply, .off or .stl");
+  if (ext != "obj" && ext != "ply" && ext != "off" && ext != "stl")
+    throw cli::UsageError("unknown output format '." + ext + "': use .obj, .ply, .off or .stl");
+  return s;
+}
+
+std::string level_path(const std::string& output, int level) {
+  const std::size_t dot = output.find_last_of('.');
+  return output.substr(0, dot) + "_level" + std::to_string(level) + output.substr(dot);
+}
+
+nlohmann::json quality_json(const TriangleQuality& q) {
+  nlohmann::json j;
+  j["min_angle_deg"] = q.min_angle_deg;
+  j["min_angle_p05_deg"] = q.min_angle_p05_deg;
+  j["min_angle_mean_deg"] = q.min_angle_mean_deg;
+  j["max_angle_deg"] = q.max_angle_deg;
+  j["aspect_ratio_mean"] = q.aspect_ratio_mean;
+  j["aspect_ratio_max"] = q.aspect_ratio_max;
+  j["area_mean"] = q.area_mean;
+  j["area_std"] = q.area_std;
+  j["area_cv"] = q.area_cv;
+  nlohmann::json hist;
+  for (const auto& [valence, count] : q.interior_valence) hist[std::to_string(valence)] = count;
+  j["interior_valence"] = hist;
+  return j;
+}
+
+void write_param_svg(const std::string& path, const RemeshResult& r, const TriangleMesh& input) {
+  const ParamDomain& d = *r.domain;
+  std::vector<SvgLayer> layers;
+  SvgLayer domain_layer;
+  domain_layer.points = d.uv();
+  domain_layer.triangles = input.triangles;
+  domain_layer.stroke = "#b0b0b0";
+  domain_layer.stroke_width = 0.3;
+  domain_layer.fill = "#f4f4f0";
+  layers.push_back(domain_layer);
+  // The remesh of level 2 (or the finest, if lower), to show how it fills the domain.
+  const int shown = std::min(2, r.remesh.hierarchy.finest_level());
+  if (shown > 0) {
+    SvgLayer level;
+    const ScmLevel& L = r.remesh.hierarchy.levels[shown];
+    for (std::size_t v = 0; v < L.n_vertices; ++v) level.points.push_back(d.uv(r.remesh.locations[v]));
+    level.triangles = L.triangles;
+    level.stroke = "#3070c0";
+    level.stroke_width = 0.8;
+    layers.push_back(level);
+  }
+  SvgLayer base;
+  base.points = r.base.uv;
+  base.triangles = r.base.triangles;
+  base.stroke = "#d03020";
+  base.stroke_width = 2.5;
+  layers.push_back(base);
+  write_svg(path, layers, 1000.0, "parameter domain (grey), base mesh (red), level " + std::to_string(shown) + " (blue)");
+}
+
+int run(const Settings& s) {
+  cli::ProgressPrinter progress("scm-remesh", !s.quiet);
+  RemeshOptions options = s.remesh;
+  options.progress = [&](const std::string& stage, double f) { progress(stage, f); };
+
+  TriangleMesh input;
+  TopologyReport report;
+  try {
+    const RawMesh raw = read_raw_mesh(s.input);
+    input = require_disk(raw, {}, &report);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "scm-remesh: %s: %s\n", s.input.c_str(), e.what());
+    return cli::exit_code_for_input(e);
+  }
+  for (const std::string& w : report.warnings) std::fprintf(stderr, "scm-remesh: warning: %s\n", w.c_str());
+  if (!s.quiet) std::fprintf(stderr, "scm-remesh: %s: %s\n", s.input.c_str(), summary(report).c_str());
+
+  RemeshResult r;
+  try {
+    r = remesh(input, options);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "scm-remesh: remeshing failed: %s\n", e.what());
+    return e.code() == ErrorCode::InvalidArgument ? cli::kUsage : cli::kProcessing;
+  }
+  const ScmHierarchy& h = r.remesh.hierarchy;
+  if (!s.quiet)
+    std::fprintf(stderr,
+                 "scm-remesh: %s parametrization: mean energy %.6f (2 = isometric), %d sweeps, %.2f s; "
+                 "base mesh %zu triangles (%zu vertices); level %d: %zu triangles\n",
+                 to_string(r.param.method), r.param.mean_energy, r.param.sweeps, r.param.seconds,
+                 r.base.triangles.size(), r.base.uv.size(), h.finest_level(), h.levels.back().triangles.size());
+
+  try {
+    write_mesh(s.output, h.level_mesh(h.finest_level()));
+    if (s.all_levels)
+      for (int l = 0; l <= h.finest_level(); ++l) write_mesh(level_path(s.output, l), h.level_mesh(l));
+    if (!s.param_obj.empty()) write_obj_with_uv(s.param_obj, input, r.param.uv);
+    if (!s.param_svg.empty()) write_param_svg(s.param_svg, r, input);
+    if (!s.base_obj.empty()) write_mesh(s.base_obj, h.level_mesh(0));
+  } catch (const Error& e) {
+    std::fprintf(stderr, "scm-remesh: %s\n", e.what());
+    return cli::kOutputWrite;
+  }
+
+  if (!s.stats.empty()) {
+    nlohmann::json j;
+    j["input"] = {{"path", s.input},
+                  {"vertices", input.points.size()},
+                  {"triangles", input.triangles.size()},
+                  {"boundary_edges", report.n_boundary_edges},
+                  {"bbox_diagonal", report.bbox_diagonal},
+                  {"warnings", report.warnings}};
+    j["parametrization"] = {{"method", to_string(r.param.method)},
+                            {"mean_energy", r.param.mean_energy},
+                            {"initial_mean_energy", r.param.initial_mean_energy},
+                            {"sweeps", r.param.sweeps},
+                            {"converged", r.param.converged},
+                            {"seconds", r.param.seconds},
+                            {"flipped_triangles", r.param.flipped_triangles},
+                            {"boundary_crossings", r.param.boundary_crossings}};
+    std::size_t corners = 0, boundary_vertices = 0;
+    for (std::size_t v = 0; v < r.base.uv.size(); ++v) {
+      corners += r.base.is_corner[v] ? 1 : 0;
+      boundary_vertices += r.base.boundary_s[v] >= 0.0 ? 1 : 0;
+    }
+    j["base_mesh"] = {{"vertices", r.base.uv.size()},
+                      {"triangles", r.base.triangles.size()},
+                      {"boundary_vertices", boundary_vertices},
+                      {"corners", corners},
+                      {"corners_found", r.base.n_corners_found}};
+    nlohmann::json levels = nlohmann::json::array();
+    const auto metrics_start = std::chrono::steady_clock::now();
+    DistanceOptions dopt;
+    dopt.samples = s.metric_samples;
+    for (int l = 0; l <= h.finest_level(); ++l) {
+      if (!s.quiet) progress("metrics", static_cast<double>(l) / (h.finest_level() + 1));
+      const RefineLevelStats& ls = r.remesh.levels[l];
+      nlohmann::json lj = {{"level", l},
+                           {"vertices", ls.n_vertices},
+                           {"triangles", ls.n_triangles},
+                           {"smoothing_iterations", ls.smoothing.iterations},
+                           {"smoothing_last_max_move", ls.smoothing.last_max_move},
+                           {"smoothing_rejected_moves", ls.smoothing.rejected_moves},
+                           {"smoothing_clamped_moves", ls.smoothing.clamped_moves},
+                           {"seconds", ls.seconds}};
+      if (s.metrics) {
+        const TriangleMesh level = h.level_mesh(l);
+        const SurfaceDistance d = surface_distance(input, level, dopt);
+        lj["distance"] = {{"hausdorff", d.hausdorff},
+                          {"mean", d.mean},
+                          {"rms", d.rms},
+                          {"input_to_remesh_max", d.a_to_b.max},
+                          {"remesh_to_input_max", d.b_to_a.max},
+                          {"hausdorff_relative", d.hausdorff / d.diagonal},
+                          {"rms_relative", d.rms / d.diagonal}};
+        lj["vertex_on_surface_max_relative"] = max_vertex_distance(level, input) / d.diagonal;
+        lj["quality"] = quality_json(triangle_quality(level));
+      }
+      levels.push_back(lj);
+    }
+    j["levels"] = levels;
+    j["timings_seconds"] = {{"parametrize", r.timings.parametrize},
+                            {"base_mesh", r.timings.base_mesh},
+                            {"refine_and_lift", r.timings.refine},
+                            {"remesh_total", r.timings.total},
+                            {"metrics", std::chrono::duration<double>(std::chrono::steady_clock::now() - metrics_start).count()}};
+    if (s.metrics) j["input_quality"] = quality_json(triangle_quality(input));
+    try {
+      write_file_atomically(s.stats, [&](const std::string& tmp) {
+        std::ofstream out(tmp);
+        out << j.dump(2) << "\n";
+        if (!out) throw Error(ErrorCode::Io, "cannot write " + tmp);
+      });
+    } catch (const Error& e) {
+      std::fprintf(stderr, "scm-remesh: %s\n", e.what());
+      return cli::kOutputWrite;
+    }
+  }
+  return cli::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Settings s;
+  try {
+    s = parse(argc, argv);
+  } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "scm-remesh: %s\n%s", e.what(), "try 'scm-remesh --help'\n");
+    return cli::kUsage;
+  }
+  try {
+    return run(s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "scm-remesh: unexpected error: %s\n", e.what());
+    return cli::kProcessing;
+  }
+}
