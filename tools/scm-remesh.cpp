@@ -40,6 +40,10 @@ Options:
   --corner-angle DEG       boundary corner threshold in degrees (default 120)
   --corner-scale F         corner angles are measured F * boundary length apart (default 0.02)
   --max-corners N          keep at most N corners (default 8)
+  --max-chord-deviation F  split a base boundary chord whose boundary arc strays
+                           more than F times its length from it (default 0.5)
+  --max-chord-outside-deviation F  the same where the chord leaves the
+                           domain, a concave stretch of boundary (default 0.15)
   --mips-tolerance T       stop MIPS when a sweep gains less than T relative (default 1e-6)
   --mips-max-sweeps N      cap on MIPS sweeps (default 20000)
   --mips-time-limit S      stop MIPS after S seconds (default: none)
@@ -88,6 +92,10 @@ Settings parse(int argc, char** argv) {
     } else if (a == "--base-triangles") s.remesh.base.target_triangles = static_cast<int>(cli::parse_int(a, value(i)));
     else if (a == "--corner-angle") s.remesh.base.corner_angle_deg = cli::parse_double(a, value(i));
     else if (a == "--corner-scale") s.remesh.base.corner_scale = cli::parse_double(a, value(i));
+    else if (a == "--max-chord-deviation")
+      s.remesh.base.max_chord_deviation = cli::parse_double(a, value(i));
+    else if (a == "--max-chord-outside-deviation")
+      s.remesh.base.max_chord_outside_deviation = cli::parse_double(a, value(i));
     else if (a == "--max-corners") s.remesh.base.max_corners = static_cast<int>(cli::parse_int(a, value(i)));
     else if (a == "--mips-tolerance") s.remesh.param.mips.relative_tolerance = cli::parse_double(a, value(i));
     else if (a == "--mips-max-sweeps") s.remesh.param.mips.max_sweeps = static_cast<int>(cli::parse_int(a, value(i)));

@@ -99,6 +99,7 @@ void check_options(const BaseMeshOptions& o) {
   check_range("target_triangles", o.target_triangles, 1, 1000, "a base mesh is coarse; refinement adds detail");
   check_range("max_corners", o.max_corners, 0, 1000, "");
   check_range("max_chord_deviation", o.max_chord_deviation, 1e-3, 1e3, "times the chord length");
+  check_range("max_chord_outside_deviation", o.max_chord_outside_deviation, 1e-3, 1e3, "times the chord length");
 }
 
 /// Arc length covered by chord i of the boundary vertices at arc lengths `s`
@@ -300,13 +301,21 @@ bool BaseMeshBuilder::chord_strays(std::size_t i) const {
   const std::size_t first = static_cast<std::size_t>(pa.segment);
   const std::size_t last = pb.t > 0.0 ? static_cast<std::size_t>(pb.segment) : (pb.segment + n - 1) % n;
   std::vector<char> in_arc(n, 0);
-  double deviation = 0.0;
+  // The domain lies left of the counter-clockwise loop, so arc points right
+  // of the chord a -> b bulge outwards (the chord is inside the domain) and
+  // arc points left of it mean the chord runs outside the domain.
+  double bulge = 0.0, outside = 0.0;
   for (std::size_t e = first, steps = 0; steps < n; e = (e + 1) % n, ++steps) {
     in_arc[e] = 1;
     if (e == last) break;
-    deviation = std::max(deviation, point_segment_distance(uv[loop[(e + 1) % n]], a, b));
+    const Vec2& p = uv[loop[(e + 1) % n]];
+    const double d = point_segment_distance(p, a, b);
+    if (orient2d(a, b, p) > 0.0) outside = std::max(outside, d);
+    else bulge = std::max(bulge, d);
   }
-  if (deviation > options_.max_chord_deviation * std::min(len, h_plan_uv_)) return true;
+  const double scale = std::min(len, h_plan_uv_);
+  if (bulge > options_.max_chord_deviation * scale) return true;
+  if (outside > options_.max_chord_outside_deviation * scale) return true;
   // The chord without its end points, against every boundary edge off the arc.
   const Vec2 a1 = a + (b - a) * 1e-6, b1 = b - (b - a) * 1e-6;
   const Vec2 lo(std::min(a[0], b[0]), std::min(a[1], b[1])), hi(std::max(a[0], b[0]), std::max(a[1], b[1]));

@@ -349,6 +349,56 @@ TEST_CASE("crossing chords of a thin curved strip are split until the polygon is
   CHECK(base.triangles.size() <= 40);
 }
 
+/// How far (in the parameter plane) the base boundary chords get outside the
+/// domain, relative to each chord's length: the worst chord.
+double worst_chord_excursion(const ParamDomain& domain, const BaseMesh& base) {
+  std::vector<int> boundary;
+  for (std::size_t v = 0; v < base.uv.size(); ++v)
+    if (base.boundary_s[v] >= 0.0) boundary.push_back(static_cast<int>(v));
+  double worst = 0.0;
+  for (std::size_t i = 0; i < boundary.size(); ++i) {
+    const int a = boundary[i], b = boundary[(i + 1) % boundary.size()];
+    const double len = (base.uv[b] - base.uv[a]).norm();
+    for (int k = 1; k < 32; ++k) {
+      const Vec2 p = base.uv[a] + (base.uv[b] - base.uv[a]) * (k / 32.0);
+      const Location l = domain.locate(p);  // the nearest domain point when p is outside
+      worst = std::max(worst, (domain.uv(l) - p).norm() / len);
+    }
+  }
+  return worst;
+}
+
+TEST_CASE("boundary chords that leave a concave domain are split", "[base]") {
+  // A planar disk with a deep round notch: a chord across the notch runs
+  // outside the domain, where no remesh vertex could be lifted.
+  TriangleMesh m = polar_mesh(10, 96, 0.0, 1.0, 0.0, 2 * kPi);
+  for (Vec3& p : m.points) {
+    const double a = std::atan2(p[1], p[0]);
+    const double d = std::remainder(a - 0.125 * kPi, 2 * kPi);
+    p *= 1.0 - 0.55 * std::exp(-d * d / 0.08);
+  }
+  const ParamDomain domain(m, planar_uv(m));
+  // No corners, so that only the chord rule decides where boundary vertices
+  // go, and a small corner scale: chords whose arc is shorter than twice it
+  // are exempt from the rule (saw-tooth boundaries).
+  BaseMeshOptions strict;
+  strict.corner_angle_deg = 0.0;
+  strict.corner_scale = 0.002;
+  BaseMeshOptions loose = strict;
+  loose.max_chord_outside_deviation = 1e3;
+  loose.max_chord_deviation = 1e3;
+  const BaseMesh crossing = build_base_mesh(domain, loose);
+  check_base_mesh(domain, crossing);
+  const BaseMesh base = build_base_mesh(domain, strict);
+  check_base_mesh(domain, base);
+
+  // Without the rule some chord cuts across the notch; with it every chord
+  // stays within the documented fraction of its length of the domain.
+  CHECK(worst_chord_excursion(domain, crossing) > 0.2);
+  CHECK(worst_chord_excursion(domain, base) <= BaseMeshOptions{}.max_chord_outside_deviation);
+  CHECK(base.triangles.size() > crossing.triangles.size());
+}
+
 TEST_CASE("options out of range are rejected with the option's name", "[base]") {
   const TriangleMesh grid = test::grid_mesh(4, 4);
   const ParamDomain domain(grid, planar_uv(grid));

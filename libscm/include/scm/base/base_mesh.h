@@ -41,6 +41,16 @@ struct BaseMeshOptions {
   /// triangle over. Chords that cross a part of the boundary other than
   /// their own arc, or each other, are always split. Range [1e-3, 1e3].
   double max_chord_deviation = 0.5;
+  /// The same bound for an arc that runs on the inner side of its chord,
+  /// i.e. where the chord leaves the domain (a concave stretch of the free
+  /// MIPS boundary). It is much tighter: the part of a base triangle outside
+  /// the domain gets remesh vertices that have no surface point to lift to,
+  /// and clamping them onto the boundary makes slivers (measured on the
+  /// planar alligator.obj, level 5: 0.5 gives a 5th-percentile min angle of
+  /// 0.0 deg and 2.4% Hausdorff error, 0.15 gives 10.1 deg and 0.66%; 0.1
+  /// is no better there and pushes camel_b.obj past 30 base triangles).
+  /// Range [1e-3, 1e3].
+  double max_chord_outside_deviation = 0.15;
 };
 
 struct BaseMesh {
