@@ -13,3 +13,7 @@ target_compile_definitions(scm_tests PRIVATE
   SCM_PROJECT_CORPUS="${PROJECT_SOURCE_DIR}/corpus"
   SCM_TOOLS_DIR="$<TARGET_FILE_DIR:scm_tests>/../tools")
 catch_discover_tests(scm_tests)
+# The CLI tests run the built tools: build them first.
+if(SCM_BUILD_TOOLS)
+  add_dependencies(scm_tests scm-remesh scm-metrics)
+endif()

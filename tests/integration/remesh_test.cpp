@@ -2,6 +2,7 @@
 // disks and on every disk of the shared corpus.
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
+#include "scm/metrics/quality.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
 #include "support/test_meshes.h"
@@ -112,5 +113,33 @@ TEST_CASE("Remeshing every disk of the shared corpus", "[remesh][corpus]") {
     SKIP_WITHOUT_SHARED_CORPUS(path, name);
     const TriangleMesh input = require_disk(read_raw_mesh(*path));
     check_remesh(name, input, 4);
+  }
+}
+
+TEST_CASE("Fig. 10: MIPS beats harmonic and harmonic beats uniform in triangle quality", "[remesh]") {
+  // On disks whose boundary is far from a circle: there the fixed circle
+  // boundary of the linear maps distorts most, and the free MIPS boundary
+  // helps most (the paper: "further improved at the boundary by MIPS").
+  for (const char* name : {"heightfield_corners.obj", "cone_patch.obj"}) {
+    INFO(name);
+    const TriangleMesh input = require_disk(read_raw_mesh(test::project_corpus_file(name)));
+    double p05[3], cv[3];
+    int i = 0;
+    for (ParamMethod m : {ParamMethod::Uniform, ParamMethod::Harmonic, ParamMethod::Mips}) {
+      RemeshOptions o;
+      o.param.method = m;
+      o.refine.levels = 4;
+      const RemeshResult r = remesh(input, o);
+      const TriangleQuality q = triangle_quality(r.remesh.hierarchy.level_mesh(4));
+      p05[i] = q.min_angle_p05_deg;
+      cv[i] = q.area_cv;
+      ++i;
+    }
+    INFO("p05 min angle " << p05[0] << " " << p05[1] << " " << p05[2] << ", area cv " << cv[0] << " " << cv[1]
+                          << " " << cv[2]);
+    CHECK(p05[2] > p05[1]);
+    CHECK(p05[1] > p05[0]);
+    CHECK(cv[2] < cv[1]);
+    CHECK(cv[1] < cv[0]);
   }
 }

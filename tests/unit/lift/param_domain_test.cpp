@@ -97,3 +97,42 @@ TEST_CASE("ParamDomain rejects a flipped parametrization", "[lift]") {
   std::swap(g.uv[5], g.uv[6]);
   CHECK_THROWS_AS(ParamDomain(g.surface, g.uv), Error);
 }
+
+TEST_CASE("Walking keeps a point on its sheet where the parameter domain overlaps itself", "[lift]") {
+  // A helicoidal band of 1.5 turns, parametrized by its projection to the
+  // plane: a valid parametrization (no triangle flips) whose domain covers
+  // a quarter of the annulus twice - the global overlap of the paper's Fig. 5.
+  const int turns_steps = 90, radial = 3;
+  const double total = 3.0 * M_PI, pitch = 0.5;
+  TriangleMesh band;
+  std::vector<Vec2> uv;
+  for (int i = 0; i <= turns_steps; ++i)
+    for (int j = 0; j <= radial; ++j) {
+      const double a = total * i / turns_steps, r = 1.0 + 0.5 * j / radial;
+      band.points.push_back(Vec3(r * std::cos(a), r * std::sin(a), pitch * a));
+      uv.push_back(Vec2(r * std::cos(a), r * std::sin(a)));
+    }
+  auto id = [&](int i, int j) { return i * (radial + 1) + j; };
+  for (int i = 0; i < turns_steps; ++i)
+    for (int j = 0; j < radial; ++j) {
+      band.triangles.push_back({id(i, j), id(i, j + 1), id(i + 1, j + 1)});
+      band.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i + 1, j)});
+    }
+  const ParamDomain d(band, uv);
+  // Move a point along the band in small steps, as smoothing moves vertices:
+  // after 1.25 turns it must be on the upper sheet, z = pitch * angle up to
+  // the piecewise-linear interpolation (sheets are 2 pi * pitch = 3.1 apart).
+  Location l = d.vertex_location(id(0, 1));
+  const double r = 1.25;
+  for (int step = 1; step <= 300; ++step) {
+    const double a = 2.5 * M_PI * step / 300;
+    l = d.walk(Vec2(r * std::cos(a), r * std::sin(a)), l);
+    CHECK(d.lift(l)[2] == Approx(pitch * a).margin(0.01));
+  }
+  // A global query at the same parameter position cannot know the sheet:
+  // both answers are points of the surface, 2 pi * pitch apart in z.
+  const double z_global = d.lift(d.locate(Vec2(0.0, r)))[2];
+  const bool on_a_sheet = std::abs(z_global - pitch * 0.5 * M_PI) < 0.01 ||
+                          std::abs(z_global - pitch * 2.5 * M_PI) < 0.01;
+  CHECK(on_a_sheet);
+}

@@ -1,10 +1,10 @@
 // The scm-metrics front end: exit codes per failing stage and a JSON report.
 // Runs the built tool; skips (with a warning) when it has not been built.
+#include "support/run_tool.h"
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -15,13 +15,9 @@
 
 namespace {
 
-const std::string kTool = std::string(SCM_TOOLS_DIR) + "/scm-metrics";
+const std::string kTool = scm::test::tool_path("scm-metrics");
 
-int run_tool(const std::string& arguments) {
-  const std::string command = "'" + kTool + "' " + arguments + " > /dev/null 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+int run_tool(const std::string& arguments) { return scm::test::run_tool(kTool, arguments); }
 
 }  // namespace
 

@@ -1,0 +1,100 @@
+// scm-remesh as a user runs it: exit codes per failing stage, nothing left
+// behind on failure, every promised output on success.
+#include "scm/io/mesh_io.h"
+#include "support/run_tool.h"
+#include "support/test_meshes.h"
+
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace scm;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kTool = test::tool_path("scm-remesh");
+
+int remesh(const std::string& arguments) { return test::run_tool(kTool, arguments); }
+
+fs::path scratch_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("scm-remesh refuses bad inputs with the input's exit code and writes nothing", "[tools]") {
+  REQUIRE(fs::exists(kTool));
+  const fs::path dir = scratch_dir("scm_remesh_cli_bad");
+  const fs::path out = dir / "out.obj";
+  // Unreadable or malformed files: 3. Read but not a usable disk: 4.
+  const std::pair<const char*, int> cases[] = {
+      {"truncated.ply", 3},        {"truncated_binary.ply", 3},  {"garbage.off", 3},
+      {"closed_octahedron.obj", 4}, {"annulus_hole.obj", 4},      {"nonmanifold_edge.obj", 4},
+      {"bowtie_vertex.obj", 4},     {"flipped_face.obj", 4},      {"two_components.obj", 4},
+      {"nan_vertex.obj", 4},        {"inf_vertex.obj", 4},        {"empty.obj", 4},
+      {"quad_face.obj", 4},         {"degenerate_face.obj", 4},   {"bad_index.obj", 4},
+      {"genus_one_with_boundary.obj", 4}};
+  for (const auto& [file, code] : cases) {
+    INFO(file);
+    CHECK(remesh("'" + test::project_corpus_file(std::string("bad/") + file) + "' -o '" + out.string() +
+                 "' -q --stats '" + (dir / "s.json").string() + "'") == code);
+    CHECK(!fs::exists(out));
+    CHECK(!fs::exists(dir / "s.json"));
+  }
+  CHECK(remesh("'" + (dir / "missing.obj").string() + "' -o '" + out.string() + "'") == 3);
+  CHECK(fs::is_empty(dir));  // no temporary files either
+}
+
+TEST_CASE("scm-remesh usage errors exit 2", "[tools]") {
+  REQUIRE(fs::exists(kTool));
+  const std::string square = test::project_corpus_file("tiny_square.obj");
+  CHECK(remesh("--help") == 0);
+  CHECK(remesh("") == 2);
+  CHECK(remesh("'" + square + "'") == 2);                          // no -o
+  CHECK(remesh("'" + square + "' -o /tmp/x.scm") == 2);            // format not yet implemented
+  CHECK(remesh("'" + square + "' -o /tmp/x.xyz") == 2);
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --levels 11") == 2);
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --levels two") == 2);
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --param lscm") == 2);
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --bogus") == 2);
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --base-triangles 0") == 2);  // out of range
+  CHECK(remesh("'" + square + "' -o /no/such/dir/x.obj -q") == 6);
+}
+
+TEST_CASE("scm-remesh writes the levels, the parametrization and the statistics", "[tools]") {
+  REQUIRE(fs::exists(kTool));
+  const fs::path dir = scratch_dir("scm_remesh_cli_ok");
+  const std::string input = test::project_corpus_file("heightfield_corners.obj");
+  const fs::path out = dir / "remesh.ply";
+  REQUIRE(remesh("'" + input + "' -o '" + out.string() + "' --levels 3 --all-levels -q --param-obj '" +
+                 (dir / "param.obj").string() + "' --param-svg '" + (dir / "param.svg").string() +
+                 "' --base-obj '" + (dir / "base.obj").string() + "' --stats '" + (dir / "stats.json").string() +
+                 "'") == 0);
+  const RawMesh base = read_raw_mesh((dir / "base.obj").string());
+  const RawMesh finest = read_raw_mesh(out.string());
+  CHECK(finest.faces.size() == base.faces.size() * 64);
+  for (int l = 0; l <= 3; ++l) {
+    const RawMesh level = read_raw_mesh((dir / ("remesh_level" + std::to_string(l) + ".ply")).string());
+    CHECK(level.faces.size() == base.faces.size() << (2 * l));
+  }
+  // The parametrization: one vt per input vertex.
+  std::ifstream param(dir / "param.obj");
+  std::string line;
+  std::size_t vt = 0;
+  while (std::getline(param, line)) vt += line.rfind("vt ", 0) == 0;
+  CHECK(vt == read_raw_mesh(input).points.size());
+  std::stringstream svg, stats;
+  svg << std::ifstream(dir / "param.svg").rdbuf();
+  stats << std::ifstream(dir / "stats.json").rdbuf();
+  CHECK(svg.str().rfind("<svg", 0) == 0);
+  for (const char* key : {"\"mean_energy\"", "\"hausdorff_relative\"", "\"min_angle_p05_deg\"", "\"parametrize\""})
+    CHECK(stats.str().find(key) != std::string::npos);
+}
