@@ -150,13 +150,23 @@ nlohmann::json quality_json(const TriangleQuality& q) {
 void write_param_svg(const std::string& path, const RemeshResult& r, const TriangleMesh& input) {
   const ParamDomain& d = *r.domain;
   std::vector<SvgLayer> layers;
-  SvgLayer domain_layer;
-  domain_layer.points = d.uv();
-  domain_layer.triangles = input.triangles;
-  domain_layer.stroke = "#b0b0b0";
-  domain_layer.stroke_width = 0.3;
-  domain_layer.fill = "#f4f4f0";
-  layers.push_back(domain_layer);
+  // The domain as a filled outline, with the input's edges when there are
+  // few enough to see (and to keep the file small).
+  SvgLayer outline;
+  outline.points = d.uv();
+  outline.loop = d.boundary_loop();
+  outline.fill = "#f4f4f0";
+  outline.stroke = "#808080";
+  outline.stroke_width = 0.8;
+  layers.push_back(outline);
+  if (input.triangles.size() <= 20000) {
+    SvgLayer edges;
+    edges.points = d.uv();
+    edges.triangles = input.triangles;
+    edges.stroke = "#b8b8b8";
+    edges.stroke_width = 0.3;
+    layers.push_back(edges);
+  }
   // The remesh of level 2 (or the finest, if lower), to show how it fills the domain.
   const int shown = std::min(2, r.remesh.hierarchy.finest_level());
   if (shown > 0) {
@@ -174,7 +184,8 @@ void write_param_svg(const std::string& path, const RemeshResult& r, const Trian
   base.stroke = "#d03020";
   base.stroke_width = 2.5;
   layers.push_back(base);
-  write_svg(path, layers, 1000.0, "parameter domain (grey), base mesh (red), level " + std::to_string(shown) + " (blue)");
+  write_svg(path, layers, 1000.0,
+            "parameter domain (grey), base mesh (red), level " + std::to_string(shown) + " (blue)");
 }
 
 int run(const Settings& s) {

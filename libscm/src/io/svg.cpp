@@ -39,7 +39,7 @@ void write_svg(const std::string& path, const std::vector<SvgLayer>& layers, dou
     auto X = [&](const Vec2& p) { return margin + (p[0] - lo[0]) * scale; };
     auto Y = [&](const Vec2& p) { return height_px - margin - (p[1] - lo[1]) * scale; };
     for (const SvgLayer& l : layers) {
-      if (l.fill != "none") {
+      if (l.fill != "none" && l.loop.empty()) {
         out << "<g fill=\"" << l.fill << "\" stroke=\"none\" opacity=\"" << l.opacity << "\">\n";
         for (const Triangle& t : l.triangles) {
           std::snprintf(buf, sizeof buf, "<path d=\"M%.2f %.2fL%.2f %.2fL%.2f %.2fZ\"/>\n", X(l.points[t[0]]),
@@ -49,6 +49,17 @@ void write_svg(const std::string& path, const std::vector<SvgLayer>& layers, dou
         }
         out << "</g>\n";
       }
+      if (!l.loop.empty()) {
+        out << "<path fill=\"" << l.fill << "\" stroke=\"" << l.stroke << "\" stroke-width=\"" << l.stroke_width
+            << "\" opacity=\"" << l.opacity << "\" d=\"";
+        for (std::size_t i = 0; i < l.loop.size(); ++i) {
+          const Vec2& p = l.points[l.loop[i]];
+          std::snprintf(buf, sizeof buf, "%c%.2f %.2f", i == 0 ? 'M' : 'L', X(p), Y(p));
+          out << buf;
+        }
+        out << "Z\"/>\n";
+      }
+      if (l.triangles.empty()) continue;
       // Each undirected edge once: one path element per layer keeps files small.
       std::set<std::pair<int, int>> edges;
       for (const Triangle& t : l.triangles)

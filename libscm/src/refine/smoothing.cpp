@@ -59,14 +59,16 @@ SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vec
   const double mean_edge = triangles.empty() ? 1.0 : edge_sum / (3.0 * triangles.size());
   std::vector<double> density(nv, 0.0);
 
-  auto star_valid = [&](int v, const Vec2& p) {
+  // Triangles around v that are not counter-clockwise with v at p.
+  auto star_inverted = [&](int v, const Vec2& p) {
+    int inverted = 0;
     for (int i = adj.tri_offset[v]; i < adj.tri_offset[v + 1]; ++i) {
       const Triangle& t = triangles[adj.tri[i]];
       Vec2 q[3];
       for (int k = 0; k < 3; ++k) q[k] = t[k] == v ? p : uv[t[k]];
-      if (!(cross2(q[1] - q[0], q[2] - q[0]) > 0.0)) return false;
+      if (!(cross2(q[1] - q[0], q[2] - q[0]) > 0.0)) ++inverted;
     }
-    return true;
+    return inverted;
   };
 
   for (int it = 0; it < options.max_iterations; ++it) {
@@ -90,13 +92,17 @@ SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vec
       if (!(wsum > 0.0)) continue;
       target /= wsum;
       Vec2 step = (target - uv[v]) * options.omega;
-      // Shorten the move until no incident triangle flips in the plane and
-      // the target stays inside the domain: an interior vertex pushed onto
-      // the boundary would make slivers there.
+      // Shorten the move until it inverts no more incident triangles than
+      // there are now (none, where the star is valid; fewer, where border
+      // adaption on a concave boundary left it tangled) and the target stays
+      // inside the domain: an interior vertex pushed onto the boundary would
+      // make slivers there.
+      const int inverted_now = star_inverted(static_cast<int>(v), uv[v]);
       Location l;
       bool ok = false;
       for (int tries = 0; tries < 4 && !ok; ++tries, step *= 0.5) {
-        if (!star_valid(static_cast<int>(v), uv[v] + step)) {
+        const int inverted = star_inverted(static_cast<int>(v), uv[v] + step);
+        if (inverted > 0 && inverted >= inverted_now) {
           ++stats.rejected_moves;
           continue;
         }
