@@ -4,6 +4,7 @@
 // diagonal) and the largest distance of a remesh vertex from the input.
 //
 //   build/bench/corpus_report [--levels N] [MESH ...]
+#include "bench_common.h"
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
 #include "scm/metrics/quality.h"
@@ -19,15 +20,7 @@
 int main(int argc, char** argv) {
   int levels = 5;
   std::vector<std::string> meshes;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--levels" && i + 1 < argc) levels = std::atoi(argv[++i]);
-    else meshes.push_back(a);
-  }
-  if (meshes.empty())
-    for (const char* m : {"hand_lowres.obj", "camel_b.obj", "inspired_mesh.obj", "alligator.obj",
-                          "demosthenes-low-res.obj", "camelhead.off", "mountain.obj", "face.obj", "igea_front.ply"})
-      meshes.push_back(std::string(SCM_SHARED_CORPUS) + "/disk/" + m);
+  scm::bench::parse_levels_and_meshes(argc, argv, levels, meshes);
   std::printf("| mesh | F in | base F | corners | MIPS energy | sweeps (finest) | flipped | param s | total s |");
   for (int l = 0; l <= levels; ++l) std::printf(" L%d Hausdorff / RMS |", l);
   std::printf(" max vertex-to-input | L%d p05 angle | L%d area cv |\n|---|---|---|---|---|---|---|---|---|", levels,

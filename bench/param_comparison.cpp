@@ -8,6 +8,7 @@
 // level-N remesh, plus its symmetric Hausdorff and RMS distance to the input
 // relative to the bounding-box diagonal. The paper's claim is the order
 // MIPS > harmonic > uniform on both quality figures.
+#include "bench_common.h"
 #include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
@@ -24,15 +25,7 @@
 int main(int argc, char** argv) {
   int levels = 5;
   std::vector<std::string> meshes;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--levels" && i + 1 < argc) levels = std::atoi(argv[++i]);
-    else meshes.push_back(a);
-  }
-  if (meshes.empty())
-    for (const char* m : {"hand_lowres.obj", "camel_b.obj", "inspired_mesh.obj", "alligator.obj",
-                          "demosthenes-low-res.obj", "camelhead.off", "mountain.obj", "face.obj", "igea_front.ply"})
-      meshes.push_back(std::string(SCM_SHARED_CORPUS) + "/disk/" + m);
+  scm::bench::parse_levels_and_meshes(argc, argv, levels, meshes);
   std::printf("| mesh | method | MIPS energy | flipped | base F | p05 min angle | area cv | Hausdorff | RMS | order holds |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& path : meshes) {

@@ -151,6 +151,15 @@ void check_triangles(const TriangleMesh& mesh, const char* who) {
                                                     ", but the mesh has " + std::to_string(n) + " vertices");
 }
 
+/// " x y z\n" (each coordinate preceded by a space), shortest round-trip decimals.
+void append_coordinates(std::string& out, const double* c, int n) {
+  for (int k = 0; k < n; ++k) {
+    out += ' ';
+    append_number(out, c[k]);
+  }
+  out += '\n';
+}
+
 void write_obj(const std::string& file, const std::string& shown, const TriangleMesh& mesh,
                const std::vector<Vec2>* uv) {
   FileSink sink(file, shown);
@@ -161,22 +170,14 @@ void write_obj(const std::string& file, const std::string& shown, const Triangle
   append_number(out, static_cast<long long>(mesh.triangles.size()));
   out += " triangles\n";
   for (const Vec3& p : mesh.points) {
-    out += "v ";
-    append_number(out, p[0]);
-    out += ' ';
-    append_number(out, p[1]);
-    out += ' ';
-    append_number(out, p[2]);
-    out += '\n';
+    out += "v";
+    append_coordinates(out, p.data(), 3);
     sink.maybe_flush();
   }
   if (uv) {
     for (const Vec2& t : *uv) {
-      out += "vt ";
-      append_number(out, t[0]);
-      out += ' ';
-      append_number(out, t[1]);
-      out += '\n';
+      out += "vt";
+      append_coordinates(out, t.data(), 2);
       sink.maybe_flush();
     }
   }
@@ -205,12 +206,7 @@ void write_off(const std::string& file, const std::string& shown, const Triangle
   append_number(out, static_cast<long long>(mesh.triangles.size()));
   out += " 0\n";
   for (const Vec3& p : mesh.points) {
-    append_number(out, p[0]);
-    out += ' ';
-    append_number(out, p[1]);
-    out += ' ';
-    append_number(out, p[2]);
-    out += '\n';
+    append_coordinates(out, p.data(), 3);
     sink.maybe_flush();
   }
   for (const Triangle& t : mesh.triangles) {
