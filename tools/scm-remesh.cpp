@@ -48,6 +48,7 @@ Options:
   --mips-max-sweeps N      cap on MIPS sweeps (default 20000)
   --mips-time-limit S      stop MIPS after S seconds (default: none)
   --smoothing-iterations N cap per level of the density-weighted umbrella (default 40)
+  --smoothing-omega W      relaxation factor w of eq. (2), in (0, 1] (default 1)
   --no-smoothing           skip the density-weighted smoothing (for comparison)
   --param-obj FILE         write the input with its parametrization as OBJ (vt)
   --param-svg FILE         draw the parameter domain with the base mesh on it
@@ -103,6 +104,7 @@ Settings parse(int argc, char** argv) {
     else if (a == "--smoothing-iterations")
       s.remesh.refine.smoothing.max_iterations = static_cast<int>(cli::parse_int(a, value(i)));
     else if (a == "--no-smoothing") s.remesh.refine.smooth = false;
+    else if (a == "--smoothing-omega") s.remesh.refine.smoothing.omega = cli::parse_double(a, value(i));
     else if (a == "--param-obj") s.param_obj = value(i);
     else if (a == "--param-svg") s.param_svg = value(i);
     else if (a == "--base-obj") s.base_obj = value(i);
