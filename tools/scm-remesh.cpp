@@ -217,9 +217,11 @@ int run(const Settings& s) {
   const ScmHierarchy& h = r.remesh.hierarchy;
   if (!s.quiet)
     std::fprintf(stderr,
-                 "scm-remesh: %s parametrization: mean energy %.6f (2 = isometric), %d sweeps, %.2f s; "
+                 "scm-remesh: %s parametrization: mean energy %.6f (2 = isometric), %d levels, %d sweeps on the finest "
+                 "(%.0f full-mesh sweeps of work), %.2f s; "
                  "base mesh %zu triangles (%zu vertices); level %d: %zu triangles\n",
-                 to_string(r.param.method), r.param.mean_energy, r.param.sweeps, r.param.seconds,
+                 to_string(r.param.method), r.param.mean_energy, r.param.levels, r.param.sweeps,
+                 r.param.full_sweep_equivalents, r.param.seconds,
                  r.base.triangles.size(), r.base.uv.size(), h.finest_level(), h.levels.back().triangles.size());
 
   try {
@@ -246,6 +248,8 @@ int run(const Settings& s) {
                             {"mean_energy", r.param.mean_energy},
                             {"initial_mean_energy", r.param.initial_mean_energy},
                             {"sweeps", r.param.sweeps},
+                            {"hierarchy_levels", r.param.levels},
+                            {"full_sweep_equivalents", r.param.full_sweep_equivalents},
                             {"converged", r.param.converged},
                             {"seconds", r.param.seconds},
                             {"flipped_triangles", r.param.flipped_triangles},

@@ -70,6 +70,9 @@ Parametrization parametrize(const TriangleMesh& disk, const ParametrizeOptions& 
         result.sweeps = mips.sweeps;
         result.levels = mips.levels;
         result.converged = mips.converged;
+        for (std::size_t k = 0; k < mips.level_sweeps.size(); ++k)
+          result.full_sweep_equivalents += static_cast<double>(mips.level_sweeps[k]) * mips.level_vertices[k] /
+                                           static_cast<double>(disk.points.size());
         break;
       }
       // Mean-value weights are positive, so the start is a valid embedding
@@ -83,6 +86,7 @@ Parametrization parametrize(const TriangleMesh& disk, const ParametrizeOptions& 
       const MipsResult mips = mips_optimize(disk, result.uv, options.mips);
       result.initial_mean_energy = mips.initial_mean_energy;
       result.sweeps = mips.sweeps;
+      result.full_sweep_equivalents = mips.sweeps;
       result.converged = mips.converged;
       break;
     }

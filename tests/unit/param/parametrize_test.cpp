@@ -62,6 +62,9 @@ TEST_CASE("MIPS reaches an isometry on developable patches and never flips", "[p
     CHECK(p.mean_energy - 2.0 < 1e-3);
     CHECK(p.mean_energy >= 2.0 - 1e-12);
     CHECK(p.boundary_crossings == 0);
+    // Multilevel: several levels, and the work counts every level's sweeps.
+    CHECK(p.levels > 1);
+    CHECK(p.full_sweep_equivalents > p.sweeps);
   }
 }
 

@@ -40,6 +40,9 @@ struct Parametrization {
   double initial_mean_energy = 0.0;///< of the start embedding (MIPS only)
   int sweeps = 0;                  ///< MIPS Gauss-Seidel sweeps (on the finest level if multilevel)
   int levels = 1;                  ///< MIPS hierarchy levels (1 = single level)
+  /// Work of all levels in sweeps of the full mesh: sum over levels of
+  /// sweeps * level vertices / input vertices (= sweeps if single level).
+  double full_sweep_equivalents = 0.0;
   bool converged = true;
   double seconds = 0.0;
   std::size_t flipped_triangles = 0;
