@@ -4,7 +4,10 @@
 
 #include "scm/core/error.h"
 
+#include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -32,17 +35,46 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline double parse_double(const std::string& flag, const std::string& text) {
+/// Shortest readable form of a range bound: 0.25, 1e-06, 1000.
+inline std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+/// A finite number in [lo, hi]; anything else is a usage error that names
+/// the flag and the range.
+inline double parse_double(const std::string& flag, const std::string& text, double lo, double hi) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0') throw UsageError(flag + " expects a number, got '" + text + "'");
+  if (text.empty() || *end != '\0' || !std::isfinite(v))
+    throw UsageError(flag + " expects a number, got '" + text + "'");
+  if (v < lo || v > hi)
+    throw UsageError(flag + " must be in [" + format_number(lo) + ", " + format_number(hi) + "], got " + text);
   return v;
 }
 
-inline long parse_int(const std::string& flag, const std::string& text) {
+/// An integer in [lo, hi] (no silent truncation of large values).
+inline long long parse_int(const std::string& flag, const std::string& text, long long lo, long long hi) {
   char* end = nullptr;
-  const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0') throw UsageError(flag + " expects an integer, got '" + text + "'");
+  errno = 0;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno == ERANGE)
+    throw UsageError(flag + " expects an integer, got '" + text + "'");
+  if (v < lo || v > hi)
+    throw UsageError(flag + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + text);
+  return v;
+}
+
+/// A non-negative integer up to `max` (for counts and seeds up to 2^64 - 1).
+inline std::uint64_t parse_count(const std::string& flag, const std::string& text,
+                                 std::uint64_t max = ~std::uint64_t{0}) {
+  if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos)
+    throw UsageError(flag + " expects a non-negative integer, got '" + text + "'");
+  errno = 0;
+  const unsigned long long v = std::strtoull(text.c_str(), nullptr, 10);
+  if (errno == ERANGE || v > max)
+    throw UsageError(flag + " must be at most " + std::to_string(max) + ", got " + text);
   return v;
 }
 

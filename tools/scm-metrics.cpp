@@ -62,11 +62,6 @@ struct Settings {
 };
 
 // Digits only: std::stoull would accept "-1" (and wrap) or "12abc".
-std::uint64_t parse_count(const std::string& flag, const std::string& text) {
-  if (text.empty() || text.size() > 19 || text.find_first_not_of("0123456789") != std::string::npos)
-    throw scm::cli::UsageError(flag + " expects a non-negative integer, got '" + text + "'");
-  return std::stoull(text);
-}
 
 Settings parse(int argc, char** argv) {
   Settings s = {};
@@ -81,12 +76,12 @@ Settings parse(int argc, char** argv) {
     if (arg == "-h" || arg == "--help") {
       s.help = true;
     } else if (arg == "--samples") {
-      const std::uint64_t n = parse_count(arg, value());
+      const std::uint64_t n = scm::cli::parse_count(arg, value());
       if (n > kMaxSamples) throw scm::cli::UsageError("--samples is limited to " + std::to_string(kMaxSamples));
       s.distance.samples = static_cast<std::size_t>(n);
       distance_flags = true;
     } else if (arg == "--seed") {
-      s.distance.seed = parse_count(arg, value());
+      s.distance.seed = scm::cli::parse_count(arg, value());
       distance_flags = true;
     } else if (arg == "--no-vertices") {
       s.distance.include_vertices = false;

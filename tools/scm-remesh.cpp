@@ -44,9 +44,11 @@ Options:
                            more than F times its length from it (default 0.5)
   --max-chord-outside-deviation F  the same where the chord leaves the
                            domain, a concave stretch of boundary (default 0.15)
-  --mips-tolerance T       stop MIPS when a sweep gains less than T relative (default 1e-6)
-  --mips-max-sweeps N      cap on MIPS sweeps (default 20000)
-  --mips-time-limit S      stop MIPS after S seconds (default: none)
+  --mips-tolerance T       stop MIPS on the finest level when a sweep gains less
+                           than T relative (default 1e-6)
+  --mips-max-sweeps N      cap on MIPS sweeps on the finest level (default 20000)
+  --mips-time-limit S      stop MIPS after S seconds, all levels together
+                           (default: none); the result stays a valid embedding
   --smoothing-iterations N cap per level of the density-weighted umbrella (default 40)
   --smoothing-omega W      relaxation factor w of eq. (2), in (0, 1] (default 1)
   --no-smoothing           skip the density-weighted smoothing (for comparison)
@@ -82,7 +84,7 @@ Settings parse(int argc, char** argv) {
       std::cout << kUsage;
       std::exit(cli::kOk);
     } else if (a == "-o" || a == "--output") s.output = value(i);
-    else if (a == "--levels") s.remesh.refine.levels = static_cast<int>(cli::parse_int(a, value(i)));
+    else if (a == "--levels") s.remesh.refine.levels = static_cast<int>(cli::parse_int(a, value(i), 0, 10));
     else if (a == "--all-levels") s.all_levels = true;
     else if (a == "--param") {
       try {
@@ -90,27 +92,29 @@ Settings parse(int argc, char** argv) {
       } catch (const Error& e) {
         throw cli::UsageError(e.what());
       }
-    } else if (a == "--base-triangles") s.remesh.base.target_triangles = static_cast<int>(cli::parse_int(a, value(i)));
-    else if (a == "--corner-angle") s.remesh.base.corner_angle_deg = cli::parse_double(a, value(i));
-    else if (a == "--corner-scale") s.remesh.base.corner_scale = cli::parse_double(a, value(i));
+    } else if (a == "--base-triangles")
+      s.remesh.base.target_triangles = static_cast<int>(cli::parse_int(a, value(i), 1, 1000));
+    else if (a == "--corner-angle") s.remesh.base.corner_angle_deg = cli::parse_double(a, value(i), 0, 180);
+    else if (a == "--corner-scale") s.remesh.base.corner_scale = cli::parse_double(a, value(i), 0, 0.25);
     else if (a == "--max-chord-deviation")
-      s.remesh.base.max_chord_deviation = cli::parse_double(a, value(i));
+      s.remesh.base.max_chord_deviation = cli::parse_double(a, value(i), 1e-3, 1e3);
     else if (a == "--max-chord-outside-deviation")
-      s.remesh.base.max_chord_outside_deviation = cli::parse_double(a, value(i));
-    else if (a == "--max-corners") s.remesh.base.max_corners = static_cast<int>(cli::parse_int(a, value(i)));
-    else if (a == "--mips-tolerance") s.remesh.param.mips.relative_tolerance = cli::parse_double(a, value(i));
-    else if (a == "--mips-max-sweeps") s.remesh.param.mips.max_sweeps = static_cast<int>(cli::parse_int(a, value(i)));
-    else if (a == "--mips-time-limit") s.remesh.param.mips.time_limit_seconds = cli::parse_double(a, value(i));
+      s.remesh.base.max_chord_outside_deviation = cli::parse_double(a, value(i), 1e-3, 1e3);
+    else if (a == "--max-corners") s.remesh.base.max_corners = static_cast<int>(cli::parse_int(a, value(i), 0, 1000));
+    else if (a == "--mips-tolerance") s.remesh.param.mips.relative_tolerance = cli::parse_double(a, value(i), 0, 1);
+    else if (a == "--mips-max-sweeps")
+      s.remesh.param.mips.max_sweeps = static_cast<int>(cli::parse_int(a, value(i), 0, 10000000));
+    else if (a == "--mips-time-limit") s.remesh.param.mips.time_limit_seconds = cli::parse_double(a, value(i), 0, 1e6);
     else if (a == "--smoothing-iterations")
-      s.remesh.refine.smoothing.max_iterations = static_cast<int>(cli::parse_int(a, value(i)));
+      s.remesh.refine.smoothing.max_iterations = static_cast<int>(cli::parse_int(a, value(i), 0, 100000));
     else if (a == "--no-smoothing") s.remesh.refine.smooth = false;
-    else if (a == "--smoothing-omega") s.remesh.refine.smoothing.omega = cli::parse_double(a, value(i));
+    else if (a == "--smoothing-omega") s.remesh.refine.smoothing.omega = cli::parse_double(a, value(i), 1e-3, 1);
     else if (a == "--param-obj") s.param_obj = value(i);
     else if (a == "--param-svg") s.param_svg = value(i);
     else if (a == "--base-obj") s.base_obj = value(i);
     else if (a == "--stats") s.stats = value(i);
     else if (a == "--no-metrics") s.metrics = false;
-    else if (a == "--metric-samples") s.metric_samples = static_cast<std::size_t>(cli::parse_int(a, value(i)));
+    else if (a == "--metric-samples") s.metric_samples = static_cast<std::size_t>(cli::parse_int(a, value(i), 1, 100000000));
     else if (a == "-q" || a == "--quiet") s.quiet = true;
     else if (!a.empty() && a[0] == '-') throw cli::UsageError("unknown option " + a + " (see --help)");
     else if (s.input.empty()) s.input = a;
@@ -118,8 +122,6 @@ Settings parse(int argc, char** argv) {
   }
   if (s.input.empty()) throw cli::UsageError("no input mesh given");
   if (s.output.empty()) throw cli::UsageError("no output given (-o FILE)");
-  if (s.remesh.refine.levels < 0 || s.remesh.refine.levels > 10)
-    throw cli::UsageError("--levels must be in [0, 10]");
   const std::string ext = file_extension(s.output);
   if (ext == "scm") throw cli::UsageError("writing .scm is not implemented yet: use .obj, .ply, .off or .stl");
   if (ext != "obj" && ext != "ply" && ext != "off" && ext != "stl")
@@ -180,9 +182,12 @@ void write_param_svg(const std::string& path, const RemeshResult& r, const Trian
     level.stroke_width = 0.8;
     layers.push_back(level);
   }
+  // Level 0 where it ended up: smoothing moves the base mesh's interior
+  // vertices too, so r.base (as built) is not what --base-obj writes.
   SvgLayer base;
-  base.points = r.base.uv;
-  base.triangles = r.base.triangles;
+  const ScmLevel& L0 = r.remesh.hierarchy.levels[0];
+  for (std::size_t v = 0; v < L0.n_vertices; ++v) base.points.push_back(d.uv(r.remesh.locations[v]));
+  base.triangles = L0.triangles;
   base.stroke = "#d03020";
   base.stroke_width = 2.5;
   layers.push_back(base);
@@ -201,7 +206,9 @@ int run(const Settings& s) {
     const RawMesh raw = read_raw_mesh(s.input);
     input = require_disk(raw, {}, &report);
   } catch (const Error& e) {
-    std::fprintf(stderr, "scm-remesh: %s: %s\n", s.input.c_str(), e.what());
+    // Reader errors name the file themselves; validation errors do not.
+    if (e.code() == ErrorCode::Io) std::fprintf(stderr, "scm-remesh: %s\n", e.what());
+    else std::fprintf(stderr, "scm-remesh: %s: %s\n", s.input.c_str(), e.what());
     return cli::exit_code_for_input(e);
   }
   for (const std::string& w : report.warnings) std::fprintf(stderr, "scm-remesh: warning: %s\n", w.c_str());
@@ -305,6 +312,7 @@ int run(const Settings& s) {
       write_file_atomically(s.stats, [&](const std::string& tmp) {
         std::ofstream out(tmp);
         out << j.dump(2) << "\n";
+        out.close();  // the last flush happens here: check after it
         if (!out) throw Error(ErrorCode::Io, "cannot write " + tmp);
       });
     } catch (const Error& e) {

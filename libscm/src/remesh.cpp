@@ -16,6 +16,9 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 
 RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  // Options first: a typo should not cost a whole parametrization.
+  check_base_mesh_options(options.base);
+  check_refine_options(options.refine);
   RemeshResult result;
 
   auto t = std::chrono::steady_clock::now();

@@ -54,7 +54,20 @@ void check_subdivision_connectivity(const ScmHierarchy& h) {
       if (v >= base_vertices && !boundary[v] && valence[v] != 6) ++bad_valence;
     }
     CHECK(bad_valence == 0);
-    CHECK(boundary_vertices == boundary_edges);  // one loop of a disk: as many vertices as edges
+    CHECK(boundary_vertices == boundary_edges);
+    // Exactly one boundary loop: following the boundary edges (a -> b with no
+    // b -> a) from any of them visits all of them.
+    std::map<int, int> next;
+    for (const auto& [a, b] : directed)
+      if (!directed.count({b, a})) next[a] = b;
+    REQUIRE(!next.empty());
+    std::size_t loop_length = 0;
+    int v = next.begin()->first;
+    do {
+      v = next.at(v);
+      ++loop_length;
+    } while (v != next.begin()->first && loop_length <= next.size());
+    CHECK(loop_length == boundary_edges);
   }
 }
 

@@ -66,6 +66,11 @@ TEST_CASE("scm-remesh usage errors exit 2", "[tools]") {
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --param lscm") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --bogus") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --base-triangles 0") == 2);  // out of range
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --levels 4294967300") == 2);  // no silent truncation
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --smoothing-omega 5") == 2);
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --mips-tolerance nan") == 2);
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --metric-samples -1") == 2);
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --corner-scale 0.5") == 2);
   CHECK(remesh("'" + square + "' -o /no/such/dir/x.obj -q") == 6);
 }
 

@@ -92,7 +92,7 @@ void check_range(const char* name, T value, T lo, T hi, const char* why) {
   }
 }
 
-void check_options(const BaseMeshOptions& o) {
+void check_options_in_range(const BaseMeshOptions& o) {
   check_range("corner_angle_deg", o.corner_angle_deg, 0.0, 180.0, "degrees; 0 disables corners");
   check_range("corner_scale", o.corner_scale, 0.0, 0.25,
               "fraction of the boundary length; 0 measures between adjacent edges");
@@ -1051,7 +1051,7 @@ void BaseMeshBuilder::verify() const {
 }
 
 BaseMesh BaseMeshBuilder::run() {
-  check_options(options_);
+  check_base_mesh_options(options_);
   L_ = domain_.boundary_length();
   A_ = domain_.surface_area();
   if (!(L_ > 0.0) || !(A_ > 0.0) || !std::isfinite(L_) || !std::isfinite(A_))
@@ -1090,5 +1090,7 @@ BaseMesh BaseMeshBuilder::run() {
 BaseMesh build_base_mesh(const ParamDomain& domain, const BaseMeshOptions& options) {
   return BaseMeshBuilder(domain, options).run();
 }
+
+void check_base_mesh_options(const BaseMeshOptions& options) { check_options_in_range(options); }
 
 }  // namespace scm

@@ -74,6 +74,7 @@ void write_svg(const std::string& path, const std::vector<SvgLayer>& layers, dou
       out << "\"/>\n";
     }
     out << "</svg>\n";
+    out.close();  // the last flush happens here: check after it
     if (!out) throw Error(ErrorCode::Io, "write failed: " + tmp);
   });
 }

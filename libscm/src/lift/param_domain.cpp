@@ -254,6 +254,7 @@ Location ParamDomain::walk(const Vec2& p, const Location& start, bool* clamped) 
   const Impl& d = *impl_;
   if (clamped) *clamped = false;
   if (!start.valid()) return locate(p);
+  if (!std::isfinite(p[0]) || !std::isfinite(p[1])) return start;  // nowhere to go
   int t = start.triangle;
   int previous = -1;
   // A visibility walk can cycle on non-Delaunay meshes; a bound on the steps
@@ -318,6 +319,7 @@ BoundaryPoint ParamDomain::boundary_point(double s) const {
   const double L = d.arclength.back();
   s = std::fmod(s, L);
   if (s < 0.0) s += L;
+  if (s >= L) s = 0.0;  // -tiny + L rounds to L
   // The segment i with arclength[i] <= s < arclength[i+1].
   auto it = std::upper_bound(d.arclength.begin(), d.arclength.end(), s);
   std::size_t i = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, (it - d.arclength.begin()) - 1));

@@ -191,9 +191,11 @@ std::size_t count_boundary_crossings(const TriangleMesh& disk, const std::vector
 MipsResult mips_optimize(const TriangleMesh& disk, std::vector<Vec2>& uv, const MipsOptions& options) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
-  if (options.relative_tolerance < 0.0 || options.max_sweeps < 0 || options.newton_steps < 1)
+  if (!(options.relative_tolerance >= 0.0) || options.max_sweeps < 0 || options.newton_steps < 1 ||
+      !(options.time_limit_seconds >= 0.0))
     throw Error(ErrorCode::InvalidArgument,
-                "MIPS options: relative_tolerance >= 0, max_sweeps >= 0 and newton_steps >= 1 are required");
+                "MIPS options: relative_tolerance >= 0, max_sweeps >= 0, newton_steps >= 1 and time_limit_seconds >= 0 "
+                "are required");
   const std::size_t nv = disk.points.size(), nt = disk.triangles.size();
   if (uv.size() != nv) throw Error(ErrorCode::InvalidArgument, "MIPS: one parameter position per vertex is required");
   const std::size_t flipped = count_flipped_triangles(disk, uv);

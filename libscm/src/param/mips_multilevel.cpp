@@ -418,6 +418,14 @@ MipsResult mips_optimize_multilevel(const TriangleMesh& disk, std::vector<Vec2>&
       o.relative_tolerance = options.level_relative_tolerance;
       o.max_sweeps = options.level_max_sweeps;
     }
+    if (options.finest.time_limit_seconds > 0.0) {
+      // One deadline for the whole hierarchy: each level gets what is left
+      // (none left: the level is only prolonged, which keeps it valid).
+      const double left = options.finest.time_limit_seconds -
+                          std::chrono::duration<double>(Clock::now() - start).count();
+      if (left <= 0.0) o.max_sweeps = 0;
+      else o.time_limit_seconds = left;
+    }
     const MipsResult r = run_mips(c.mesh, local, o);
     result.level_sweeps[k] = r.sweeps;
     if (k == 0) {

@@ -99,21 +99,23 @@ SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vec
       // make slivers there.
       const int inverted_now = star_inverted(static_cast<int>(v), uv[v]);
       Location l;
-      bool ok = false;
+      bool ok = false, shortened_for_flips = false, shortened_for_domain = false;
       for (int tries = 0; tries < 4 && !ok; ++tries, step *= 0.5) {
         const int inverted = star_inverted(static_cast<int>(v), uv[v] + step);
         if (inverted > 0 && inverted >= inverted_now) {
-          ++stats.rejected_moves;
+          shortened_for_flips = true;
           continue;
         }
         bool clamped = false;
         l = domain.walk(uv[v] + step, locations[v], &clamped);
         if (clamped) {
-          ++stats.clamped_moves;
+          shortened_for_domain = true;
           continue;
         }
         ok = true;
       }
+      stats.rejected_moves += shortened_for_flips ? 1 : 0;
+      stats.clamped_moves += shortened_for_domain ? 1 : 0;
       if (!ok) continue;
       const Vec2 p = domain.uv(l);
       max_move = std::max(max_move, (p - uv[v]).norm());

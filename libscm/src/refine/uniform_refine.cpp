@@ -3,6 +3,7 @@
 #include "scm/core/error.h"
 
 #include <chrono>
+#include <cstdint>
 
 namespace scm {
 
@@ -17,11 +18,24 @@ BoundaryPoint border_midpoint(const ParamDomain& domain, double s_from, double s
 
 }  // namespace
 
-RefinedRemesh refine_uniform(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options) {
+void check_refine_options(const RefineOptions& options, std::size_t base_triangles) {
   if (options.levels < 0 || options.levels > 12)
     throw Error(ErrorCode::InvalidArgument,
                 "levels must be in [0, 12] (level 12 has 16.7 million triangles per base triangle), got " +
                     std::to_string(options.levels));
+  // Vertex and triangle indices are int: F0 * 4^m triangles must fit.
+  if (options.levels >= 0 && (static_cast<std::uint64_t>(base_triangles) << (2 * options.levels)) > (1ull << 30))
+    throw Error(ErrorCode::InvalidArgument,
+                std::to_string(base_triangles) + " base triangles refined to level " + std::to_string(options.levels) +
+                    " exceed 2^30 triangles: use fewer levels");
+  const SmoothingOptions& s = options.smoothing;
+  if (!(s.omega > 0.0 && s.omega <= 1.0) || s.max_iterations < 0 || !(s.tolerance >= 0.0))
+    throw Error(ErrorCode::InvalidArgument,
+                "smoothing options: omega in (0, 1], max_iterations >= 0 and tolerance >= 0 are required");
+}
+
+RefinedRemesh refine_uniform(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options) {
+  check_refine_options(options, base.triangles.size());
   using Clock = std::chrono::steady_clock;
   RefinedRemesh out;
   TriangleMesh base_mesh;
@@ -42,9 +56,9 @@ RefinedRemesh refine_uniform(const ParamDomain& domain, const BaseMesh& base, co
   for (int level = 1; level <= options.levels; ++level) {
     const auto start = Clock::now();
     report(options.progress, "refine level " + std::to_string(level), 0.0);
-    const std::vector<Triangle> coarse = out.hierarchy.levels.back().triangles;
     split_finest_level(out.hierarchy);
     ScmHierarchy& h = out.hierarchy;
+    const std::vector<Triangle>& coarse = h.levels[level - 1].triangles;
     const ScmLevel& fine = h.levels.back();
     out.locations.resize(fine.n_vertices);
     out.boundary_s.resize(fine.n_vertices, -1.0);

@@ -66,6 +66,10 @@ struct BaseMesh {
   int n_corners_found = 0;
 };
 
+/// Throws Error(InvalidArgument) naming the first option outside its
+/// documented range (build_base_mesh checks this too; call it to fail early).
+void check_base_mesh_options(const BaseMeshOptions& options);
+
 /// Builds the base mesh on a parametrized disk.
 ///
 /// Vertices: the nb boundary vertices first, in loop order (the domain on

@@ -8,8 +8,9 @@
 // when a free-boundary parametrization overlaps itself globally (paper,
 // Fig. 5): two surface points may share a parameter position, but never a
 // (triangle, barycentric) pair. Locations are updated by walking across the
-// input's triangle adjacency from the previous one, so a point never jumps
-// to another "depth layer".
+// input's triangle adjacency from the previous one, so a point does not jump
+// to another "depth layer" (only a walk that exceeds its step bound falls
+// back to the global grid, which cannot tell layers apart).
 #pragma once
 
 #include "scm/core/mesh.h"
@@ -33,7 +34,7 @@ struct Location {
 struct BoundaryPoint {
   double s = 0.0;       ///< arc length from boundary_loop()[0], in [0, boundary_length())
   int segment = 0;      ///< boundary edge loop[segment] -> loop[segment+1]
-  double t = 0.0;       ///< position along that edge, in [0, 1)
+  double t = 0.0;       ///< position along that edge, in [0, 1]
   Location location;    ///< the same point as a Location (in the edge's triangle)
   Vec2 uv;
   Vec3 position;
@@ -65,7 +66,8 @@ class ParamDomain {
   /// Walks from `start` towards p across the triangle adjacency and returns
   /// the location of p in the same sheet of the domain. If the walk leaves
   /// the domain through a boundary edge, the result is the nearest point on
-  /// that boundary edge (p clamped to the domain); `clamped` tells.
+  /// that boundary edge (p clamped to the domain); `clamped` tells. A
+  /// non-finite p returns `start` unchanged.
   Location walk(const Vec2& p, const Location& start, bool* clamped = nullptr) const;
 
   Vec2 uv(const Location& l) const;        ///< parameter position

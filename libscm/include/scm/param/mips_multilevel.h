@@ -41,6 +41,7 @@ namespace scm {
 
 struct MipsMultilevelOptions {
   /// MIPS on the finest level (the input mesh): the accuracy of the result.
+  /// Its time_limit_seconds is one deadline for all levels together.
   MipsOptions finest;
   /// Intermediate levels: sweeps there are cheap, and every one saves work
   /// on the next finer level (1e-5 left 5x more sweeps on the finest level

@@ -40,8 +40,13 @@ struct RefinedRemesh {
   std::vector<RefineLevelStats> levels;  ///< per level, levels[0] = base
 };
 
+/// Throws Error(InvalidArgument) when options are out of range: levels
+/// outside [0, 12], more than 2^30 triangles on the finest level (indices
+/// are int), or smoothing omega outside (0, 1].
+void check_refine_options(const RefineOptions& options, std::size_t base_triangles = 1);
+
 /// Refines `base` uniformly to options.levels. Throws Error(InvalidArgument)
-/// for levels outside [0, 12].
+/// as check_refine_options does.
 RefinedRemesh refine_uniform(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options = {});
 
 }  // namespace scm
