@@ -16,6 +16,7 @@
 //     triangles close to equilateral and of about equal input area;
 //  6. a final check of every invariant the header promises.
 #include "scm/base/base_mesh.h"
+#include "scm/core/geometry.h"
 
 #include "scm/base/corners.h"
 #include "scm/base/polygon.h"
@@ -75,11 +76,6 @@ double incircle(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
   const double det = u[0] * (v[1] * ww - vv * w[1]) - u[1] * (v[0] * ww - vv * w[0]) + uu * (v[0] * w[1] - v[1] * w[0]);
   const double scale = std::max({uu, vv, ww});
   return det > 1e-12 * scale * scale ? det : 0.0;
-}
-
-std::uint64_t undirected_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
 }
 
 template <typename T>
@@ -626,7 +622,7 @@ int BaseMeshBuilder::flip_edges(bool in_plane) {
     std::unordered_map<std::uint64_t, std::pair<int, int>> edge_tris;  // -> (t1, t2)
     for (std::size_t t = 0; t < tris_.size(); ++t)
       for (int k = 0; k < 3; ++k) {
-        auto [it, fresh] = edge_tris.try_emplace(undirected_key(tris_[t][k], tris_[t][(k + 1) % 3]),
+        auto [it, fresh] = edge_tris.try_emplace(undirected_edge_key(tris_[t][k], tris_[t][(k + 1) % 3]),
                                                  static_cast<int>(t), -1);
         if (!fresh) it->second.second = static_cast<int>(t);
       }
@@ -857,7 +853,7 @@ void BaseMeshBuilder::optimize() {
     std::unordered_map<std::uint64_t, std::pair<int, int>> edge_tris;
     for (std::size_t t = 0; t < tris_.size(); ++t)
       for (int k = 0; k < 3; ++k) {
-        auto [it, fresh] = edge_tris.try_emplace(undirected_key(tris_[t][k], tris_[t][(k + 1) % 3]),
+        auto [it, fresh] = edge_tris.try_emplace(undirected_edge_key(tris_[t][k], tris_[t][(k + 1) % 3]),
                                                  static_cast<int>(t), -1);
         if (!fresh) it->second.second = static_cast<int>(t);
       }

@@ -1,4 +1,6 @@
 #include "scm/lift/param_domain.h"
+#include "scm/core/geometry.h"
+#include "scm/topology/boundary.h"
 
 #include "scm/core/error.h"
 
@@ -11,16 +13,6 @@
 namespace scm {
 
 namespace {
-
-double cross2(const Vec2& a, const Vec2& b) { return a[0] * b[1] - a[1] * b[0]; }
-
-/// Twice the signed area of the parameter triangle (a, b, c).
-double signed_area2(const Vec2& a, const Vec2& b, const Vec2& c) { return cross2(b - a, c - a); }
-
-std::uint64_t edge_key(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
 
 /// Closest point to p on segment [a, b], as the parameter t in [0, 1].
 double closest_on_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
@@ -173,40 +165,28 @@ ParamDomain::ParamDomain(const TriangleMesh& surface, std::vector<Vec2> uv) : im
   for (std::size_t t = 0; t < nt; ++t)
     for (int k = 0; k < 3; ++k) {
       const Triangle& tri = d.surface.triangles[t];
-      directed[edge_key(tri[k], tri[(k + 1) % 3])] = {static_cast<int>(t), k};
+      directed[directed_edge_key(tri[k], tri[(k + 1) % 3])] = {static_cast<int>(t), k};
     }
   d.neighbors.assign(nt, {-1, -1, -1});
   d.vertex_corner.assign(nv, {-1, -1});
-  std::unordered_map<int, std::pair<int, int>> boundary_next;  // a -> (triangle, corner) of boundary edge a->b
   for (std::size_t t = 0; t < nt; ++t) {
     const Triangle& tri = d.surface.triangles[t];
     for (int k = 0; k < 3; ++k) {
       const int a = tri[k], b = tri[(k + 1) % 3];
       if (d.vertex_corner[a].first < 0) d.vertex_corner[a] = {static_cast<int>(t), k};
-      auto it = directed.find(edge_key(b, a));
+      auto it = directed.find(directed_edge_key(b, a));
       // The edge a->b is opposite corner k+2.
       if (it != directed.end()) d.neighbors[t][(k + 2) % 3] = it->second.first;
-      else boundary_next[a] = {static_cast<int>(t), k};
     }
   }
-  if (boundary_next.empty())
-    throw Error(ErrorCode::InvalidTopology, "ParamDomain: the surface has no boundary");
-  // Start the loop at the smallest boundary vertex index: deterministic.
-  int start = std::numeric_limits<int>::max();
-  for (const auto& kv : boundary_next) start = std::min(start, kv.first);
-  int v = start;
-  do {
-    auto it = boundary_next.find(v);
-    if (it == boundary_next.end() || d.loop.size() > boundary_next.size())
-      throw Error(ErrorCode::InvalidTopology, "ParamDomain: the boundary is not a single simple loop");
-    d.loop.push_back(v);
-    d.loop_triangle.push_back(it->second.first);
-    d.loop_corner.push_back(it->second.second);
-    const Triangle& tri = d.surface.triangles[it->second.first];
-    v = tri[(it->second.second + 1) % 3];
-  } while (v != start);
-  if (d.loop.size() != boundary_next.size())
-    throw Error(ErrorCode::InvalidTopology, "ParamDomain: the surface has more than one boundary loop");
+  // The one loop order of the library (topology/boundary.h), with the
+  // triangle and corner of each boundary edge loop[i] -> loop[i+1].
+  d.loop = scm::boundary_loop(d.surface);
+  for (std::size_t i = 0; i < d.loop.size(); ++i) {
+    const auto& [t, k] = directed.at(directed_edge_key(d.loop[i], d.loop[(i + 1) % d.loop.size()]));
+    d.loop_triangle.push_back(t);
+    d.loop_corner.push_back(k);
+  }
   d.arclength.assign(d.loop.size() + 1, 0.0);
   for (std::size_t i = 0; i < d.loop.size(); ++i) {
     const Vec3& a = d.surface.points[d.loop[i]];

@@ -1,4 +1,5 @@
 #include "scm/param/mips.h"
+#include "scm/core/geometry.h"
 
 #include "scm/core/error.h"
 #include "scm/param/fixed_boundary.h"
@@ -14,8 +15,6 @@
 namespace scm {
 
 namespace {
-
-double cross2(const Vec2& a, const Vec2& b) { return a[0] * b[1] - a[1] * b[0]; }
 
 /// Cotangents of the three 3D angles of every triangle: the constants of eq. (1).
 std::vector<std::array<double, 3>> triangle_cotangents(const TriangleMesh& disk) {

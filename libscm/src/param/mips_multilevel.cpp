@@ -1,4 +1,5 @@
 #include "scm/param/mips_multilevel.h"
+#include "scm/core/geometry.h"
 
 #include "scm/core/error.h"
 #include "scm/param/fixed_boundary.h"
@@ -13,8 +14,6 @@
 namespace scm {
 
 namespace {
-
-double cross2(const Vec2& a, const Vec2& b) { return a[0] * b[1] - a[1] * b[0]; }
 
 /// Sine of the smallest angle of a 3D triangle: the smallest angle faces the
 /// shortest edge, so it is 2 area / (product of the two longer edges).

@@ -1,18 +1,10 @@
 #include "scm/refine/hierarchy.h"
+#include "scm/core/geometry.h"
 
 #include <cassert>
 #include <unordered_map>
 
 namespace scm {
-
-namespace {
-
-std::uint64_t undirected_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
-}
-
-}  // namespace
 
 TriangleMesh ScmHierarchy::level_mesh(int level) const {
   assert(level >= 0 && level <= finest_level());
@@ -47,15 +39,15 @@ void split_finest_level(ScmHierarchy& h) {
   std::unordered_map<std::uint64_t, int> uses;
   uses.reserve(coarse.triangles.size() * 2);
   for (const Triangle& t : coarse.triangles)
-    for (int k = 0; k < 3; ++k) ++uses[undirected_key(t[k], t[(k + 1) % 3])];
+    for (int k = 0; k < 3; ++k) ++uses[undirected_edge_key(t[k], t[(k + 1) % 3])];
 
   int next = static_cast<int>(coarse.n_vertices);
   auto vertex_on = [&](int a, int b) {
-    auto [it, inserted] = midpoint.emplace(undirected_key(a, b), next);
+    auto [it, inserted] = midpoint.emplace(undirected_edge_key(a, b), next);
     if (inserted) {
       fine.parent_edge.push_back({std::min(a, b), std::max(a, b)});
       h.positions.push_back((h.positions[a] + h.positions[b]) * 0.5);
-      h.on_boundary.push_back(uses[undirected_key(a, b)] == 1 ? 1 : 0);
+      h.on_boundary.push_back(uses[undirected_edge_key(a, b)] == 1 ? 1 : 0);
       ++next;
     }
     return it->second;

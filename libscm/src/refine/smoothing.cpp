@@ -1,4 +1,5 @@
 #include "scm/refine/smoothing.h"
+#include "scm/core/geometry.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +7,6 @@
 namespace scm {
 
 namespace {
-
-double cross2(const Vec2& a, const Vec2& b) { return a[0] * b[1] - a[1] * b[0]; }
 
 /// Compressed adjacency: for each vertex, its neighbours and its triangles.
 struct Adjacency {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "scm/core/mesh.h"
+#include "scm/topology/boundary.h"
 
 #include <vector>
 
@@ -22,9 +23,5 @@ enum class EmbeddingWeights {
 /// first vertex), interior from the linear system of the chosen weights.
 /// Throws Error(NumericalFailure) if the sparse solve fails.
 std::vector<Vec2> fixed_boundary_embedding(const TriangleMesh& disk, EmbeddingWeights weights);
-
-/// The boundary loop of a validated disk, oriented so the surface lies to
-/// its left (counter-clockwise in a valid parametrization).
-std::vector<int> boundary_loop(const TriangleMesh& disk);
 
 }  // namespace scm
