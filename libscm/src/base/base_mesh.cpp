@@ -132,6 +132,12 @@ class BaseMeshBuilder {
   std::vector<std::pair<Vec2, Location>> place_steiner_points() const;
   void triangulate(const std::vector<std::pair<Vec2, Location>>& steiner);
   bool insert_point(const Vec2& p, const Location& loc);
+  /// Two triangles t1 = (a, b, c), t2 = (b, a, d) sharing the interior edge
+  /// a-b whose flip to (a, d, c), (d, b, c) keeps both counter-clockwise.
+  struct FlippableEdge {
+    int t1, t2, a, b, c, d;
+  };
+  std::vector<FlippableEdge> flippable_edges() const;
   int flip_edges(bool in_plane);
   void optimize();
   void refine_bad_triangles();
@@ -603,7 +609,41 @@ void BaseMeshBuilder::triangulate(const std::vector<std::pair<Vec2, Location>>& 
                 std::string("base mesh: could not triangulate the boundary polygon of ") +
                     std::to_string(poly_.size()) + " vertices: " + e.what());
   }
+  // A point that cannot be inserted (on an edge, or outside every triangle
+  // after round-off) is skipped: the base mesh has one Steiner point fewer,
+  // and the final Euler check counts the points actually inserted.
   for (const auto& [p, l] : steiner) insert_point(p, l);
+}
+
+std::vector<BaseMeshBuilder::FlippableEdge> BaseMeshBuilder::flippable_edges() const {
+  std::unordered_map<std::uint64_t, std::pair<int, int>> edge_tris;  // edge -> (t1, t2)
+  for (std::size_t t = 0; t < tris_.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      auto [it, fresh] = edge_tris.try_emplace(undirected_edge_key(tris_[t][k], tris_[t][(k + 1) % 3]),
+                                               static_cast<int>(t), -1);
+      if (!fresh) it->second.second = static_cast<int>(t);
+    }
+  std::vector<FlippableEdge> out;
+  for (const auto& [key, pair] : edge_tris) {
+    const auto [t1, t2] = pair;
+    if (t2 < 0) continue;
+    const int ea = static_cast<int>(key >> 32), eb = static_cast<int>(key & 0xffffffffu);
+    // Orient: t1 = (a, b, c) with a -> b, t2 = (b, a, d).
+    int a = -1, b = -1, c = -1, d = -1;
+    for (int k = 0; k < 3; ++k) {
+      const int x = tris_[t1][k], y = tris_[t1][(k + 1) % 3];
+      if ((x == ea && y == eb) || (x == eb && y == ea)) {
+        a = x;
+        b = y;
+        c = tris_[t1][(k + 2) % 3];
+      }
+    }
+    for (int k = 0; k < 3; ++k)
+      if (tris_[t2][k] != a && tris_[t2][k] != b) d = tris_[t2][k];
+    if (c == d || !(tri_area2(a, d, c) > area_tol2_) || !(tri_area2(d, b, c) > area_tol2_)) continue;  // not convex
+    out.push_back({t1, t2, a, b, c, d});
+  }
+  return out;
 }
 
 // Lawson edge flips. With `in_plane` the criterion is the empty
@@ -619,33 +659,10 @@ void BaseMeshBuilder::triangulate(const std::vector<std::pair<Vec2, Location>>& 
 int BaseMeshBuilder::flip_edges(bool in_plane) {
   int total = 0;
   for (int pass = 0; pass < 500; ++pass) {
-    std::unordered_map<std::uint64_t, std::pair<int, int>> edge_tris;  // -> (t1, t2)
-    for (std::size_t t = 0; t < tris_.size(); ++t)
-      for (int k = 0; k < 3; ++k) {
-        auto [it, fresh] = edge_tris.try_emplace(undirected_edge_key(tris_[t][k], tris_[t][(k + 1) % 3]),
-                                                 static_cast<int>(t), -1);
-        if (!fresh) it->second.second = static_cast<int>(t);
-      }
     std::vector<char> touched(tris_.size(), 0);
     int flips = 0;
-    for (const auto& [key, pair] : edge_tris) {
-      const auto [t1, t2] = pair;
-      if (t2 < 0 || touched[t1] || touched[t2]) continue;
-      const int ea = static_cast<int>(key >> 32), eb = static_cast<int>(key & 0xffffffffu);
-      // Orient: t1 = (a, b, c) with a -> b, t2 = (b, a, d).
-      int a = -1, b = -1, c = -1, d = -1;
-      for (int k = 0; k < 3; ++k) {
-        const int x = tris_[t1][k], y = tris_[t1][(k + 1) % 3];
-        if ((x == ea && y == eb) || (x == eb && y == ea)) {
-          a = x;
-          b = y;
-          c = tris_[t1][(k + 2) % 3];
-        }
-      }
-      for (int k = 0; k < 3; ++k)
-        if (tris_[t2][k] != a && tris_[t2][k] != b) d = tris_[t2][k];
-      if (c == d) continue;
-      if (!(tri_area2(a, d, c) > area_tol2_) || !(tri_area2(d, b, c) > area_tol2_)) continue;  // not convex
+    for (const auto& [t1, t2, a, b, c, d] : flippable_edges()) {
+      if (touched[t1] || touched[t2]) continue;
       if (in_plane) {
         if (!(incircle(uv_[a], uv_[b], uv_[c], uv_[d]) > 0.0)) continue;
       } else {
@@ -850,30 +867,9 @@ void BaseMeshBuilder::optimize() {
     }
 
     // Energy-decreasing flips of interior edges.
-    std::unordered_map<std::uint64_t, std::pair<int, int>> edge_tris;
-    for (std::size_t t = 0; t < tris_.size(); ++t)
-      for (int k = 0; k < 3; ++k) {
-        auto [it, fresh] = edge_tris.try_emplace(undirected_edge_key(tris_[t][k], tris_[t][(k + 1) % 3]),
-                                                 static_cast<int>(t), -1);
-        if (!fresh) it->second.second = static_cast<int>(t);
-      }
     std::vector<char> touched(tris_.size(), 0);
-    for (const auto& [key, pair] : edge_tris) {
-      const auto [t1, t2] = pair;
-      if (t2 < 0 || touched[t1] || touched[t2]) continue;
-      const int ea = static_cast<int>(key >> 32), eb = static_cast<int>(key & 0xffffffffu);
-      int a = -1, b = -1, c = -1, d = -1;
-      for (int k = 0; k < 3; ++k) {
-        const int x = tris_[t1][k], y = tris_[t1][(k + 1) % 3];
-        if ((x == ea && y == eb) || (x == eb && y == ea)) {
-          a = x;
-          b = y;
-          c = tris_[t1][(k + 2) % 3];
-        }
-      }
-      for (int k = 0; k < 3; ++k)
-        if (tris_[t2][k] != a && tris_[t2][k] != b) d = tris_[t2][k];
-      if (c == d || !(tri_area2(a, d, c) > area_tol2_) || !(tri_area2(d, b, c) > area_tol2_)) continue;
+    for (const auto& [t1, t2, a, b, c, d] : flippable_edges()) {
+      if (touched[t1] || touched[t2]) continue;
       const double old_uv = std::min(min_angle_2d(uv_[a], uv_[b], uv_[c]), min_angle_2d(uv_[b], uv_[a], uv_[d]));
       const double new_uv = std::min(min_angle_2d(uv_[a], uv_[d], uv_[c]), min_angle_2d(uv_[d], uv_[b], uv_[c]));
       if (new_uv < std::min(old_uv, 1.0 * kDegree)) continue;

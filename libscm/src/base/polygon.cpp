@@ -132,7 +132,6 @@ std::vector<Triangle> ear_clip(const std::vector<Vec2>& poly,
   if (n < 3)
     throw Error(ErrorCode::NumericalFailure, "ear_clip: a polygon needs at least 3 vertices, got " + std::to_string(n));
   std::vector<int> prev(n), next(n);
-  std::vector<char> alive(n, 1);
   for (int i = 0; i < n; ++i) {
     prev[i] = (i + n - 1) % n;
     next[i] = (i + 1) % n;
@@ -186,7 +185,6 @@ std::vector<Triangle> ear_clip(const std::vector<Vec2>& poly,
                       " vertices: the polygon is not simple or is numerically degenerate");
     const int a = prev[best], c = next[best];
     out.push_back({a, best, c});
-    alive[best] = 0;
     next[a] = c;
     prev[c] = a;
     --remaining;

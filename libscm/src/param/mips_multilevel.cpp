@@ -292,10 +292,6 @@ bool place_vertex(const TriangleMesh& disk, int v, int u, const std::vector<Tria
   return false;
 }
 
-MipsResult run_mips(const TriangleMesh& mesh, std::vector<Vec2>& uv, const MipsOptions& options) {
-  return mips_optimize(mesh, uv, options);
-}
-
 }  // namespace
 
 MipsHierarchy build_mips_hierarchy(const TriangleMesh& disk, const MipsMultilevelOptions& options) {
@@ -425,7 +421,7 @@ MipsResult mips_optimize_multilevel(const TriangleMesh& disk, std::vector<Vec2>&
       if (left <= 0.0) o.max_sweeps = 0;
       else o.time_limit_seconds = left;
     }
-    const MipsResult r = run_mips(c.mesh, local, o);
+    const MipsResult r = mips_optimize(c.mesh, local, o);
     result.level_sweeps[k] = r.sweeps;
     if (k == 0) {
       result.initial_mean_energy = r.initial_mean_energy;
