@@ -4,6 +4,8 @@
 
 #include "scm/core/error.h"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -76,6 +78,16 @@ inline std::uint64_t parse_count(const std::string& flag, const std::string& tex
   if (errno == ERANGE || v > max)
     throw UsageError(flag + " must be at most " + std::to_string(max) + ", got " + text);
   return v;
+}
+
+/// Empty when `path` can be written (its folder exists and is writable),
+/// else the reason. Lets a tool fail before long work, not after it.
+inline std::string why_not_writable(const std::string& path) {
+  std::string dir = path.substr(0, path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/'));
+  if (dir.empty()) dir = path.find('/') == 0 ? "/" : ".";
+  if (::access(dir.c_str(), F_OK) != 0) return "cannot write " + path + ": folder " + dir + " does not exist";
+  if (::access(dir.c_str(), W_OK) != 0) return "cannot write " + path + ": folder " + dir + " is not writable";
+  return "";
 }
 
 /// Prints "tool: stage 42%" on stderr at most a few times a second.

@@ -196,6 +196,16 @@ void write_param_svg(const std::string& path, const RemeshResult& r, const Trian
 }
 
 int run(const Settings& s) {
+  // Every output is checked before the work, so a typo in a path does not
+  // cost a remesh (and leave the outputs written before it behind).
+  for (const std::string* path : {&s.output, &s.param_obj, &s.param_svg, &s.base_obj, &s.stats}) {
+    if (path->empty()) continue;
+    const std::string why = cli::why_not_writable(*path);
+    if (!why.empty()) {
+      std::fprintf(stderr, "scm-remesh: %s\n", why.c_str());
+      return cli::kOutputWrite;
+    }
+  }
   cli::ProgressPrinter progress("scm-remesh", !s.quiet);
   RemeshOptions options = s.remesh;
   options.progress = [&](const std::string& stage, double f) { progress(stage, f); };

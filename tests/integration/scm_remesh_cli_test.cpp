@@ -72,6 +72,10 @@ TEST_CASE("scm-remesh usage errors exit 2", "[tools]") {
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --metric-samples -1") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --corner-scale 0.5") == 2);
   CHECK(remesh("'" + square + "' -o /no/such/dir/x.obj -q") == 6);
+  // An unwritable optional output is found before any work: no main output either.
+  const fs::path out = fs::temp_directory_path() / ("scm_cli_early_" + std::to_string(::getpid()) + ".obj");
+  CHECK(remesh("'" + square + "' -o '" + out.string() + "' --stats /no/such/dir/s.json -q") == 6);
+  CHECK(!fs::exists(out));
 }
 
 TEST_CASE("scm-remesh writes the levels, the parametrization and the statistics", "[tools]") {
