@@ -38,7 +38,7 @@ Options:
   --param METHOD           mips | harmonic | uniform (default mips)
   --base-triangles N       target base mesh size (default 8; corners may add more)
   --corner-angle DEG       boundary corner threshold in degrees (default 120)
-  --corner-scale F         corner angles are measured F * boundary length apart (default 0.02)
+  --corner-scale F         corner angles are measured F * boundary length apart (default 0.01)
   --max-corners N          keep at most N corners (default 8)
   --max-chord-deviation F  split a base boundary chord whose boundary arc strays
                            more than F times its length from it (default 0.5)

@@ -23,8 +23,12 @@ struct BaseMeshOptions {
   /// should shape it. Of two corners closer than this, only the sharper one
   /// counts, and boundary chords whose arc is shorter than twice this are
   /// not split for straying (max_chord_deviation). Range [0, 0.25]; 0 = the
-  /// paper's angle between adjacent edges.
-  double corner_scale = 0.02;
+  /// paper's angle between adjacent edges. 0.01 rather than 0.02 lets the
+  /// chords follow the claws and legs of very non-convex MIPS domains
+  /// (level 5 Hausdorff: alligator.obj 0.66% -> 0.26%, camel_b.obj 4.3% ->
+  /// 1.3%, at 17 and 39 base triangles) and changes nothing on the other
+  /// corpus disks but mountain.obj, which improves slightly.
+  double corner_scale = 0.01;
   /// Approximate number of base triangles wanted; corners and boundary
   /// chords that must be split may force more. The paper uses 4 for a head
   /// and 10 for its Fig. 10. Range [1, 1000].
