@@ -107,7 +107,8 @@ SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vec
         }
         bool clamped = false;
         l = domain.walk(uv[v] + step, locations[v], &clamped);
-        if (clamped) {
+        // A tangled star may slide along the boundary if that untangles it.
+        if (clamped && !(inverted_now > 0 && star_inverted(static_cast<int>(v), domain.uv(l)) < inverted_now)) {
           shortened_for_domain = true;
           continue;
         }
