@@ -4,5 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+if [ ! -d ../shared/corpus ]; then
+  echo "test: ../shared/corpus not found: the tests on real meshes are SKIPPED (they pass without checking)"
+fi
 jobs=$(nproc 2>/dev/null || echo 2)
 ctest --test-dir build --output-on-failure -j "$jobs"
