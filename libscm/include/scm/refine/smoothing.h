@@ -41,9 +41,12 @@ struct SmoothingStats {
 /// Smooths the interior vertices of `triangles` in place. `locations` holds
 /// one Location per vertex (the remesh vertex's point in the input, see
 /// ParamDomain); `movable[i]` says whether vertex i may move (interior).
-/// No triangle of the remesh that is counter-clockwise in the parameter
-/// domain before becomes clockwise: a move that would flip one is shortened
-/// or refused.
+/// Where a vertex's star is valid (all its triangles counter-clockwise in
+/// the parameter domain), no move inverts one of them: such a move is
+/// shortened or refused. Where the star is already tangled (border adaption
+/// on a concave boundary can do that), a move is taken only if it leaves
+/// fewer inverted triangles, and then it may also slide the vertex along the
+/// domain boundary. Moves that would leave the domain are otherwise refused.
 SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vector<Triangle>& triangles,
                                        std::vector<Location>& locations, const std::vector<char>& movable,
                                        const SmoothingOptions& options = {});
