@@ -45,11 +45,12 @@ int main(int argc, char** argv) {
     double worst_vertex = 0.0;
     scm::DistanceOptions dopt;
     dopt.samples = 50000;
+    const scm::DistanceReference reference(input, dopt);
     for (int l = 0; l <= levels; ++l) {
       const scm::TriangleMesh m = r.remesh.hierarchy.level_mesh(l);
-      const scm::SurfaceDistance d = scm::surface_distance(input, m, dopt);
+      const scm::SurfaceDistance d = reference.compare(m);
       std::printf(" %.4f / %.5f |", d.hausdorff / d.diagonal, d.rms / d.diagonal);
-      worst_vertex = std::max(worst_vertex, scm::max_vertex_distance(m, input) / d.diagonal);
+      worst_vertex = std::max(worst_vertex, reference.max_vertex_distance(m) / d.diagonal);
     }
     const scm::TriangleQuality q = scm::triangle_quality(r.remesh.hierarchy.level_mesh(levels));
     std::printf(" %.1e | %.1f | %.3f |\n", worst_vertex, q.min_angle_p05_deg, q.area_cv);

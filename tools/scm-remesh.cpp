@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -285,6 +286,9 @@ int run(const Settings& s) {
     const auto metrics_start = std::chrono::steady_clock::now();
     DistanceOptions dopt;
     dopt.samples = s.metric_samples;
+    // The input's tree and samples once, not once per level.
+    std::unique_ptr<DistanceReference> reference;
+    if (s.metrics) reference = std::make_unique<DistanceReference>(input, dopt);
     for (int l = 0; l <= h.finest_level(); ++l) {
       if (!s.quiet) progress("metrics", static_cast<double>(l) / (h.finest_level() + 1));
       const RefineLevelStats& ls = r.remesh.levels[l];
@@ -298,7 +302,7 @@ int run(const Settings& s) {
                            {"seconds", ls.seconds}};
       if (s.metrics) {
         const TriangleMesh level = h.level_mesh(l);
-        const SurfaceDistance d = surface_distance(input, level, dopt);
+        const SurfaceDistance d = reference->compare(level);
         lj["distance"] = {{"hausdorff", d.hausdorff},
                           {"mean", d.mean},
                           {"rms", d.rms},
@@ -306,7 +310,7 @@ int run(const Settings& s) {
                           {"remesh_to_input_max", d.b_to_a.max},
                           {"hausdorff_relative", d.hausdorff / d.diagonal},
                           {"rms_relative", d.rms / d.diagonal}};
-        lj["vertex_on_surface_max_relative"] = max_vertex_distance(level, input) / d.diagonal;
+        lj["vertex_on_surface_max_relative"] = reference->max_vertex_distance(level) / d.diagonal;
         lj["quality"] = quality_json(triangle_quality(level));
       }
       levels.push_back(lj);

@@ -80,10 +80,11 @@ std::vector<LevelDistance> level_distances(const TriangleMesh& input, const ScmH
   DistanceOptions o;
   o.samples = 20000;
   const double diag = bbox_diagonal(input);
+  const DistanceReference reference(input, o);
   for (int l = 0; l <= h.finest_level(); ++l) {
     const TriangleMesh m = h.level_mesh(l);
-    const SurfaceDistance d = surface_distance(input, m, o);
-    out.push_back({d.hausdorff / diag, d.rms / diag, max_vertex_distance(m, input) / diag});
+    const SurfaceDistance d = reference.compare(m);
+    out.push_back({d.hausdorff / diag, d.rms / diag, reference.max_vertex_distance(m) / diag});
   }
   return out;
 }

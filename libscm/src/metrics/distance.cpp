@@ -410,7 +410,10 @@ OneSidedDistance finish(const Accumulator& acc) {
   return out;
 }
 
-Accumulator measure(const TriangleMesh& from, const TriangleDistanceIndex& to, const DistanceOptions& options) {
+/// The points one direction measures from: area-uniform samples of `from`,
+/// plus its vertices, in Morton order (queries of nearby points then walk the
+/// same tree nodes, about 30% faster than random order).
+std::vector<Vec3> sample_points(const TriangleMesh& from, const DistanceOptions& options) {
   const std::vector<int> vertices = checked_vertices(from, "distance source mesh");
   std::vector<Vec3> points = sample_surface(from, options.samples, options.seed);
   if (options.include_vertices)
@@ -422,10 +425,41 @@ Accumulator measure(const TriangleMesh& from, const TriangleDistanceIndex& to, c
   for (std::size_t i = 0; i < points.size(); ++i)
     keyed[i] = {morton_key(points[i], box), static_cast<std::uint32_t>(i)};
   std::sort(keyed.begin(), keyed.end());
+  std::vector<Vec3> sorted;
+  sorted.reserve(points.size());
+  for (const auto& [key, i] : keyed) sorted.push_back(points[i]);
+  return sorted;
+}
 
+Accumulator measure(const std::vector<Vec3>& points, const TriangleDistanceIndex& to) {
   Accumulator acc;
-  for (const auto& [key, i] : keyed) acc.add(to.distance(points[i]));
+  for (const Vec3& p : points) acc.add(to.distance(p));
   return acc;
+}
+
+Accumulator measure(const TriangleMesh& from, const TriangleDistanceIndex& to, const DistanceOptions& options) {
+  return measure(sample_points(from, options), to);
+}
+
+SurfaceDistance combine(const Accumulator& ab, const Accumulator& ba, double diagonal) {
+  SurfaceDistance out;
+  out.a_to_b = finish(ab);
+  out.b_to_a = finish(ba);
+  out.hausdorff = std::max(out.a_to_b.max, out.b_to_a.max);
+  const std::size_t n = ab.n + ba.n;
+  if (n > 0) {
+    out.mean = (ab.sum.value() + ba.sum.value()) / static_cast<double>(n);
+    out.rms = std::sqrt((ab.sum2.value() + ba.sum2.value()) / static_cast<double>(n));
+  }
+  out.diagonal = diagonal;
+  return out;
+}
+
+double max_vertex_distance_to(const TriangleMesh& from, const TriangleDistanceIndex& to) {
+  const std::vector<int> vertices = checked_vertices(from, "max_vertex_distance: source mesh");
+  double worst = 0.0;
+  for (int v : vertices) worst = std::max(worst, to.distance(from.points[v]));
+  return worst;
 }
 
 void require_triangles(const TriangleMesh& mesh, const char* what) {
@@ -448,28 +482,44 @@ SurfaceDistance surface_distance(const TriangleMesh& a, const TriangleMesh& b, c
   const TriangleDistanceIndex index_a(a), index_b(b);
   const Accumulator ab = measure(a, index_b, options);
   const Accumulator ba = measure(b, index_a, options);
-
-  SurfaceDistance out;
-  out.a_to_b = finish(ab);
-  out.b_to_a = finish(ba);
-  out.hausdorff = std::max(out.a_to_b.max, out.b_to_a.max);
-  const std::size_t n = ab.n + ba.n;
-  if (n > 0) {
-    out.mean = (ab.sum.value() + ba.sum.value()) / static_cast<double>(n);
-    out.rms = std::sqrt((ab.sum2.value() + ba.sum2.value()) / static_cast<double>(n));
-  }
-  out.diagonal = bbox_diagonal(a);
-  return out;
+  return combine(ab, ba, bbox_diagonal(a));
 }
 
 double max_vertex_distance(const TriangleMesh& from, const TriangleMesh& to) {
   require_triangles(to, "max_vertex_distance: target mesh");
-  const std::vector<int> vertices = checked_vertices(from, "max_vertex_distance: source mesh");
-  const TriangleDistanceIndex index(to);
-  double worst = 0.0;
-  for (int v : vertices) worst = std::max(worst, index.distance(from.points[v]));
-  return worst;
+  return max_vertex_distance_to(from, TriangleDistanceIndex(to));
 }
+
+struct DistanceReference::Impl {
+  TriangleDistanceIndex index;
+  std::vector<Vec3> points;  // the reference's samples, Morton-ordered
+  DistanceOptions options;
+  double diagonal;
+  Impl(const TriangleMesh& reference, const DistanceOptions& o)
+      : index(reference), points(sample_points(reference, o)), options(o), diagonal(bbox_diagonal(reference)) {}
+};
+
+DistanceReference::DistanceReference(const TriangleMesh& reference, const DistanceOptions& options) {
+  require_triangles(reference, "DistanceReference: reference mesh");
+  impl_ = std::make_unique<Impl>(reference, options);
+}
+DistanceReference::~DistanceReference() = default;
+DistanceReference::DistanceReference(DistanceReference&&) noexcept = default;
+DistanceReference& DistanceReference::operator=(DistanceReference&&) noexcept = default;
+
+SurfaceDistance DistanceReference::compare(const TriangleMesh& other) const {
+  require_triangles(other, "DistanceReference::compare: mesh");
+  const TriangleDistanceIndex index_other(other);
+  const Accumulator ab = measure(impl_->points, index_other);
+  const Accumulator ba = measure(other, impl_->index, impl_->options);
+  return combine(ab, ba, impl_->diagonal);
+}
+
+double DistanceReference::max_vertex_distance(const TriangleMesh& from) const {
+  return max_vertex_distance_to(from, impl_->index);
+}
+
+double DistanceReference::diagonal() const { return impl_->diagonal; }
 
 double bbox_diagonal(const TriangleMesh& mesh) {
   if (mesh.points.empty()) return 0.0;

@@ -205,6 +205,28 @@ TEST_CASE("one lifted vertex shows in one direction only", "[metrics]") {
   CHECK(both.a_to_b.max == down.max);
 }
 
+TEST_CASE("a DistanceReference gives exactly what surface_distance gives, comparison after comparison", "[metrics]") {
+  const TriangleMesh flat = scm::test::grid_mesh(8, 8);
+  scm::DistanceOptions options;
+  options.samples = 3000;
+  const scm::DistanceReference reference(flat, options);
+  CHECK(reference.diagonal() == scm::bbox_diagonal(flat));
+  for (double lift : {0.3, 0.05, 0.0}) {
+    TriangleMesh tent = flat;
+    tent.points[4 * 9 + 4][2] += lift;
+    const scm::SurfaceDistance once = scm::surface_distance(flat, tent, options);
+    const scm::SurfaceDistance reused = reference.compare(tent);
+    CHECK(reused.hausdorff == once.hausdorff);
+    CHECK(reused.mean == once.mean);
+    CHECK(reused.rms == once.rms);
+    CHECK(reused.a_to_b.max == once.a_to_b.max);
+    CHECK(reused.b_to_a.n_samples == once.b_to_a.n_samples);
+    CHECK(reference.max_vertex_distance(tent) == scm::max_vertex_distance(tent, flat));
+    CHECK(reference.max_vertex_distance(tent) == lift);
+  }
+  CHECK_THROWS_AS(scm::DistanceReference(TriangleMesh{}), scm::Error);
+}
+
 TEST_CASE("sample counts are as requested", "[metrics]") {
   const TriangleMesh a = scm::test::grid_mesh(5, 3);  // 24 vertices
   const TriangleMesh b = translated(a, Vec3(0, 0, 1));

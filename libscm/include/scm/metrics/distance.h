@@ -80,6 +80,29 @@ SurfaceDistance surface_distance(const TriangleMesh& a, const TriangleMesh& b,
 /// `to` has no triangles.
 double max_vertex_distance(const TriangleMesh& from, const TriangleMesh& to);
 
+/// The reference side of repeated comparisons, e.g. the input against every
+/// level of a remesh: its AABB tree and its samples are made once instead of
+/// once per comparison. compare(b) equals surface_distance(reference, b) with
+/// the same options, exactly. Throws Error(InvalidArgument) if the reference
+/// has no triangles.
+class DistanceReference {
+ public:
+  explicit DistanceReference(const TriangleMesh& reference, const DistanceOptions& options = {});
+  ~DistanceReference();
+  DistanceReference(DistanceReference&&) noexcept;
+  DistanceReference& operator=(DistanceReference&&) noexcept;
+
+  /// Symmetric distance between the reference and `other`.
+  SurfaceDistance compare(const TriangleMesh& other) const;
+  /// max_vertex_distance(from, reference).
+  double max_vertex_distance(const TriangleMesh& from) const;
+  double diagonal() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// Bounding-box diagonal of the vertices of `mesh` (0 for an empty mesh).
 double bbox_diagonal(const TriangleMesh& mesh);
 
