@@ -112,6 +112,19 @@ int parse_xyz(std::string_view rest, Vec3& p, std::string_view& bad_token) {
   return 3;
 }
 
+/// The next vertex position of `mesh` from `rest`, or an Error(Io) that says
+/// where and why (`where` is the "line N: " prefix).
+Vec3 read_vertex(std::string_view rest, const RawMesh& mesh, const std::string& path, const std::string& where) {
+  Vec3 p(0.0, 0.0, 0.0);
+  std::string_view bad;
+  const int found = parse_xyz(rest, p, bad);
+  if (found < 0) throw_io(path, where + "cannot parse " + quoted(bad) + " as a coordinate");
+  if (found < 3)
+    throw_io(path, where + "vertex " + std::to_string(mesh.points.size()) + " has only " + std::to_string(found) +
+                       " coordinates (the file is truncated or malformed)");
+  return p;
+}
+
 // ---------------------------------------------------------------------------
 // OBJ
 
@@ -170,15 +183,7 @@ RawMesh parse_obj(std::string_view bytes, const std::string& path) {
     std::string_view rest = line, keyword;
     if (!next_token(rest, keyword)) continue;
     if (keyword == "v") {
-      Vec3 p(0.0, 0.0, 0.0);
-      std::string_view bad;
-      int found = parse_xyz(rest, p, bad);
-      if (found < 0) throw_io(path, where() + "cannot parse " + quoted(bad) + " as a coordinate");
-      if (found < 3)
-        throw_io(path, where() + "vertex " + std::to_string(mesh.points.size()) + " has only " +
-                           std::to_string(found) +
-                           " coordinates (the file is truncated or malformed)");
-      mesh.points.push_back(p);
+      mesh.points.push_back(read_vertex(rest, mesh, path, where()));
     } else if (keyword == "f" || keyword == "fo") {
       std::vector<int> face;
       std::string_view tok;
@@ -261,14 +266,7 @@ RawMesh parse_off(std::string_view bytes, const std::string& path) {
 
   while (static_cast<long long>(mesh.points.size()) < counts[0]) {
     if (!next_content(line)) truncated();
-    Vec3 p(0.0, 0.0, 0.0);
-    std::string_view bad;
-    int found = parse_xyz(line, p, bad);
-    if (found < 0) throw_io(path, where() + "cannot parse " + quoted(bad) + " as a coordinate");
-    if (found < 3)
-      throw_io(path, where() + "vertex " + std::to_string(mesh.points.size()) + " has only " +
-                         std::to_string(found) + " coordinates (the file is truncated or malformed)");
-    mesh.points.push_back(p);
+    mesh.points.push_back(read_vertex(line, mesh, path, where()));
   }
   while (static_cast<long long>(mesh.faces.size()) < counts[1]) {
     if (!next_content(line)) truncated();

@@ -26,15 +26,20 @@ struct CurvedPatch {
   }
 };
 
+/// The patch's base mesh refined to `levels`.
+RefinedRemesh refine_patch(const ParamDomain& d, int levels, bool smooth) {
+  RefineOptions o;
+  o.levels = levels;
+  o.smooth = smooth;
+  return refine_uniform(d, build_base_mesh(d), o);
+}
+
 }  // namespace
 
 TEST_CASE("Border adaption puts new boundary vertices at the 3D arc-length midpoint", "[refine]") {
   CurvedPatch c;
   const ParamDomain d(c.surface, c.uv);
-  const BaseMesh base = build_base_mesh(d);
-  RefineOptions o;
-  o.levels = 3;
-  const RefinedRemesh r = refine_uniform(d, base, o);
+  const RefinedRemesh r = refine_patch(d, 3, true);
   const ScmHierarchy& h = r.hierarchy;
   std::size_t checked = 0;
   for (int l = 1; l <= 3; ++l) {
@@ -63,11 +68,7 @@ TEST_CASE("Border adaption puts new boundary vertices at the 3D arc-length midpo
 TEST_CASE("Without smoothing an interior vertex is its parent edge's parameter midpoint", "[refine]") {
   CurvedPatch c;
   const ParamDomain d(c.surface, c.uv);
-  const BaseMesh base = build_base_mesh(d);
-  RefineOptions o;
-  o.levels = 2;
-  o.smooth = false;
-  const RefinedRemesh r = refine_uniform(d, base, o);
+  const RefinedRemesh r = refine_patch(d, 2, false);
   const ScmLevel& L = r.hierarchy.levels[2];
   for (std::size_t v = L.first_new_vertex; v < L.n_vertices; ++v) {
     if (r.hierarchy.on_boundary[v]) continue;
