@@ -53,6 +53,17 @@ bool is_degenerate(const Vec3& a, const Vec3& b, const Vec3& c) {
   return !(n2 > eps * eps * l2 * l2);
 }
 
+StoredTriangle stored_triangle(const Vec3& a, const Vec3& b, const Vec3& c, int index) {
+  StoredTriangle s;
+  s.a = a;
+  s.b = b;
+  s.c = c;
+  s.index = index;
+  s.degenerate = is_degenerate(a, b, c);
+  if (!s.degenerate) s.unit_normal = OpenMesh::cross(b - a, c - a).normalized();
+  return s;
+}
+
 // Clamps to [0, 1], mapping NaN to 0.
 double unit(double t) { return t > 0.0 ? (t < 1.0 ? t : 1.0) : 0.0; }
 
@@ -243,13 +254,7 @@ TriangleDistanceIndex::TriangleDistanceIndex(const TriangleMesh& mesh) : impl_(s
   impl_->triangles.resize(n);
   for (int i = 0; i < n; ++i) {
     const Triangle& t = mesh.triangles[order[i]];
-    StoredTriangle& s = impl_->triangles[i];
-    s.a = mesh.points[t[0]];
-    s.b = mesh.points[t[1]];
-    s.c = mesh.points[t[2]];
-    s.index = order[i];
-    s.degenerate = is_degenerate(s.a, s.b, s.c);
-    if (!s.degenerate) s.unit_normal = OpenMesh::cross(s.b - s.a, s.c - s.a).normalized();
+    impl_->triangles[i] = stored_triangle(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], order[i]);
   }
 }
 
@@ -353,34 +358,11 @@ struct Accumulator {
   }
 };
 
-// `samples` area-uniform points of `mesh` (none if its area is zero): a
-// triangle with probability proportional to its area, then a uniform point
-// in it by the square-root warp of two uniforms.
 std::vector<Vec3> sample_surface(const TriangleMesh& mesh, std::size_t samples, std::uint64_t seed) {
-  std::vector<double> cumulative(mesh.triangles.size());
-  double total = 0.0;
-  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-    const Triangle& t = mesh.triangles[f];
-    const Vec3& a = mesh.points[t[0]];
-    total += 0.5 * OpenMesh::cross(mesh.points[t[1]] - a, mesh.points[t[2]] - a).norm();
-    cumulative[f] = total;
-  }
   std::vector<Vec3> out;
-  if (!(total > 0.0)) return out;
-  out.reserve(samples);
-  std::mt19937_64 rng(seed);
-  for (std::size_t s = 0; s < samples; ++s) {
-    const double r = uniform01(rng) * total;
-    // upper_bound never picks a zero-area triangle (its cumulative value
-    // equals its predecessor's); clamp against r rounding up to `total`.
-    std::size_t f = std::upper_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin();
-    f = std::min(f, cumulative.size() - 1);
-    const Triangle& t = mesh.triangles[f];
-    const double s1 = std::sqrt(uniform01(rng));
-    const double r2 = uniform01(rng);
-    out.push_back(mesh.points[t[0]] * (1.0 - s1) + mesh.points[t[1]] * (s1 * (1.0 - r2)) +
-                  mesh.points[t[2]] * (s1 * r2));
-  }
+  const std::vector<SurfaceSample> at = sample_surface_locations(mesh, samples, seed);
+  out.reserve(at.size());
+  for (const SurfaceSample& s : at) out.push_back(surface_sample_point(mesh, s));
   return out;
 }
 
@@ -526,6 +508,45 @@ double bbox_diagonal(const TriangleMesh& mesh) {
   Box box;
   for (const Vec3& p : mesh.points) box.extend(p);
   return (box.hi - box.lo).norm();
+}
+
+// `samples` area-uniform points of `mesh` (none if its area is zero): a
+// triangle with probability proportional to its area, then a uniform point
+// in it by the square-root warp of two uniforms.
+std::vector<SurfaceSample> sample_surface_locations(const TriangleMesh& mesh, std::size_t samples,
+                                                    std::uint64_t seed) {
+  std::vector<double> cumulative(mesh.triangles.size());
+  double total = 0.0;
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    const Vec3& a = mesh.points[t[0]];
+    total += 0.5 * OpenMesh::cross(mesh.points[t[1]] - a, mesh.points[t[2]] - a).norm();
+    cumulative[f] = total;
+  }
+  std::vector<SurfaceSample> out;
+  if (!(total > 0.0)) return out;
+  out.reserve(samples);
+  std::mt19937_64 rng(seed);
+  for (std::size_t s = 0; s < samples; ++s) {
+    const double r = uniform01(rng) * total;
+    // upper_bound never picks a zero-area triangle (its cumulative value
+    // equals its predecessor's); clamp against r rounding up to `total`.
+    std::size_t f = std::upper_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin();
+    f = std::min(f, cumulative.size() - 1);
+    const double s1 = std::sqrt(uniform01(rng));
+    const double r2 = uniform01(rng);
+    out.push_back({static_cast<int>(f), {1.0 - s1, s1 * (1.0 - r2), s1 * r2}});
+  }
+  return out;
+}
+
+Vec3 surface_sample_point(const TriangleMesh& mesh, const SurfaceSample& s) {
+  const Triangle& t = mesh.triangles[s.triangle];
+  return mesh.points[t[0]] * s.weight[0] + mesh.points[t[1]] * s.weight[1] + mesh.points[t[2]] * s.weight[2];
+}
+
+double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  return std::sqrt(closest_on_triangle(p, stored_triangle(a, b, c, -1)).sqr_distance);
 }
 
 }  // namespace scm

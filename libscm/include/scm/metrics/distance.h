@@ -6,7 +6,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <array>
 #include <memory>
+#include <vector>
 
 namespace scm {
 
@@ -105,5 +107,24 @@ class DistanceReference {
 
 /// Bounding-box diagonal of the vertices of `mesh` (0 for an empty mesh).
 double bbox_diagonal(const TriangleMesh& mesh);
+
+/// Exact distance from p to the triangle (a, b, c), computed exactly as
+/// TriangleDistanceIndex measures each triangle (so a bound checked with it
+/// holds, to the last bit, for the index's figure too).
+double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+/// A point of a mesh by triangle and barycentric weights of its corners.
+struct SurfaceSample {
+  int triangle = -1;
+  std::array<double, 3> weight{};
+};
+
+/// The area-uniform samples the distances above draw from `mesh` with
+/// options.samples and options.seed, as triangle + weights (vertices not
+/// included). surface_sample_point turns one into the very point the
+/// distances measure from.
+std::vector<SurfaceSample> sample_surface_locations(const TriangleMesh& mesh, std::size_t samples,
+                                                    std::uint64_t seed);
+Vec3 surface_sample_point(const TriangleMesh& mesh, const SurfaceSample& s);
 
 }  // namespace scm
