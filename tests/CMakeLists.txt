@@ -5,7 +5,7 @@ include(Catch)
 file(GLOB_RECURSE SCM_TEST_SOURCES CONFIGURE_DEPENDS
      "${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp")
-add_executable(scm_tests support/main.cpp support/test_meshes.cpp ${SCM_TEST_SOURCES})
+add_executable(scm_tests support/main.cpp support/test_meshes.cpp support/scm_checks.cpp ${SCM_TEST_SOURCES})
 target_include_directories(scm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scm_tests PRIVATE scm::scm Catch2::Catch2)
 target_compile_definitions(scm_tests PRIVATE

@@ -1,17 +1,188 @@
 #include "scm/refine/hierarchy.h"
+
+#include "scm/core/error.h"
 #include "scm/core/geometry.h"
 
+#include <algorithm>
 #include <cassert>
+#include <string>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace scm {
 
+namespace {
+
+// Bit j of a triangle's boundary bits: its edge (t[j], t[j+1]) lies on the
+// boundary of the surface.
+using EdgeBits = unsigned char;
+
+// A child's edges that lie on its parent's edges, by child slot (see
+// kChildrenPerTriangle): child 0 keeps the parts of edges 0 and 2, child 1 of
+// edges 0 and 1, child 2 of edges 1 and 2, and the middle child none.
+constexpr EdgeBits kChildEdgeMask[kChildrenPerTriangle] = {0b101, 0b011, 0b110, 0b000};
+
+// The midpoint vertex of every split edge over all levels. One map serves
+// all levels because a vertex pair is an edge of exactly one level: every
+// edge of a level-l triangle, l >= 1, has an endpoint that is new on level
+// l, and base edges join base vertices.
+using MidpointMap = std::unordered_map<std::uint64_t, int>;
+
+MidpointMap midpoints_up_to(const ScmHierarchy& h, int level) {
+  MidpointMap m;
+  for (int l = 1; l <= level; ++l) {
+    const ScmLevel& L = h.levels[l];
+    for (std::size_t i = 0; i < L.parent_edge.size(); ++i)
+      m.emplace(undirected_edge_key(L.parent_edge[i][0], L.parent_edge[i][1]),
+                static_cast<int>(L.first_new_vertex + i));
+  }
+  return m;
+}
+
+std::string where(int level, std::size_t t) {
+  return "level " + std::to_string(level) + " triangle " + std::to_string(t);
+}
+
+// Boundary bits of the base triangles: an edge is on the boundary when no
+// triangle has its reverse.
+std::vector<EdgeBits> base_boundary_bits(const std::vector<Triangle>& triangles) {
+  std::unordered_set<std::uint64_t> directed;
+  directed.reserve(triangles.size() * 3);
+  for (const Triangle& t : triangles)
+    for (int k = 0; k < 3; ++k) directed.insert(directed_edge_key(t[k], t[(k + 1) % 3]));
+  std::vector<EdgeBits> bits(triangles.size(), 0);
+  for (std::size_t f = 0; f < triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (!directed.count(directed_edge_key(triangles[f][(k + 1) % 3], triangles[f][k]))) bits[f] |= 1u << k;
+  return bits;
+}
+
+// Appends the level made by red-splitting the triangles of the finest level
+// whose `refined` flag is set; `bits` are the boundary bits of the finest
+// level and become those of the new one.
+void append_level(ScmHierarchy& h, std::vector<EdgeBits>& bits) {
+  const ScmLevel& coarse = h.levels.back();
+  ScmLevel fine;
+  fine.first_new_vertex = coarse.n_vertices;
+  std::vector<EdgeBits> fine_bits;
+  MidpointMap midpoint;
+  int next = static_cast<int>(coarse.n_vertices);
+  auto vertex_on = [&](int a, int b, bool boundary) {
+    auto [it, inserted] = midpoint.emplace(undirected_edge_key(a, b), next);
+    if (inserted) {
+      fine.parent_edge.push_back({std::min(a, b), std::max(a, b)});
+      h.positions.push_back((h.positions[a] + h.positions[b]) * 0.5);
+      h.on_boundary.push_back(boundary ? 1 : 0);
+      ++next;
+    }
+    return it->second;
+  };
+  for (std::size_t t = 0; t < coarse.triangles.size(); ++t) {
+    if (!coarse.refined[t]) continue;
+    const auto [a, b, c] = coarse.triangles[t];
+    const int ab = vertex_on(a, b, bits[t] & 1), bc = vertex_on(b, c, bits[t] & 2), ca = vertex_on(c, a, bits[t] & 4);
+    const Triangle children[kChildrenPerTriangle] = {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};
+    for (int k = 0; k < kChildrenPerTriangle; ++k) {
+      fine.triangles.push_back(children[k]);
+      fine.parent_triangle.push_back(static_cast<int>(t));
+      fine.child_index.push_back(static_cast<unsigned char>(k));
+      fine_bits.push_back(bits[t] & kChildEdgeMask[k]);
+    }
+  }
+  fine.n_vertices = static_cast<std::size_t>(next);
+  fine.refined.assign(fine.triangles.size(), 0);
+  h.levels.push_back(std::move(fine));
+  bits = std::move(fine_bits);
+}
+
+// Boundary bits of the finest level, propagated from the base.
+std::vector<EdgeBits> finest_boundary_bits(const ScmHierarchy& h) {
+  std::vector<EdgeBits> bits = base_boundary_bits(h.levels[0].triangles);
+  for (int l = 1; l <= h.finest_level(); ++l) {
+    const ScmLevel& L = h.levels[l];
+    std::vector<EdgeBits> next(L.triangles.size());
+    for (std::size_t t = 0; t < L.triangles.size(); ++t)
+      next[t] = bits[L.parent_triangle[t]] & kChildEdgeMask[L.child_index[t]];
+    bits = std::move(next);
+  }
+  return bits;
+}
+
+void check_base(const TriangleMesh& base) {
+  const std::size_t nv = base.points.size();
+  std::unordered_map<std::uint64_t, std::size_t> directed;
+  directed.reserve(base.triangles.size() * 3);
+  for (std::size_t f = 0; f < base.triangles.size(); ++f) {
+    const Triangle& t = base.triangles[f];
+    for (int k = 0; k < 3; ++k)
+      if (t[k] < 0 || static_cast<std::size_t>(t[k]) >= nv)
+        throw Error(ErrorCode::InvalidTopology, "base triangle " + std::to_string(f) + " names vertex " +
+                                                    std::to_string(t[k]) + ", but there are " +
+                                                    std::to_string(nv) + " base vertices");
+    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0])
+      throw Error(ErrorCode::InvalidTopology, "base triangle " + std::to_string(f) + " repeats a vertex");
+    for (int k = 0; k < 3; ++k) {
+      const auto [it, inserted] = directed.emplace(directed_edge_key(t[k], t[(k + 1) % 3]), f);
+      if (!inserted)
+        throw Error(ErrorCode::InvalidTopology,
+                    "base triangles " + std::to_string(it->second) + " and " + std::to_string(f) + " both use edge " +
+                        std::to_string(t[k]) + "->" + std::to_string(t[(k + 1) % 3]) +
+                        " in the same direction: the base mesh is non-manifold or inconsistently oriented");
+    }
+  }
+}
+
+}  // namespace
+
+bool ScmHierarchy::is_uniform() const {
+  for (int l = 0; l < finest_level(); ++l)
+    if (std::find(levels[l].refined.begin(), levels[l].refined.end(), 0) != levels[l].refined.end()) return false;
+  return true;
+}
+
+std::vector<LeafTriangle> ScmHierarchy::leaf_triangles(int level) const {
+  assert(level >= 0 && level <= finest_level());
+  const MidpointMap mid = midpoints_up_to(*this, level);
+  std::vector<LeafTriangle> out;
+  for (int k = 0; k <= level; ++k) {
+    const ScmLevel& L = levels[k];
+    for (std::size_t t = 0; t < L.triangles.size(); ++t) {
+      if (k < level && L.refined[t]) continue;
+      const Triangle& v = L.triangles[t];
+      int split_edge = -1, m = -1;
+      if (k < level)
+        for (int j = 0; j < 3; ++j) {
+          const auto it = mid.find(undirected_edge_key(v[j], v[(j + 1) % 3]));
+          if (it == mid.end()) continue;
+          if (split_edge >= 0)
+            throw Error(ErrorCode::InvalidTopology,
+                        where(k, t) + " is not refined but two of its edges are split (closure rule)");
+          split_edge = j;
+          m = it->second;
+        }
+      if (split_edge < 0) {
+        out.push_back({v, k, static_cast<int>(t), -1});
+      } else {
+        const int a = v[split_edge], b = v[(split_edge + 1) % 3], c = v[(split_edge + 2) % 3];
+        out.push_back({{a, m, c}, k, static_cast<int>(t), 0});
+        out.push_back({{m, b, c}, k, static_cast<int>(t), 1});
+      }
+    }
+  }
+  return out;
+}
+
 TriangleMesh ScmHierarchy::level_mesh(int level) const {
   assert(level >= 0 && level <= finest_level());
-  const ScmLevel& L = levels[level];
   TriangleMesh m;
-  m.points.assign(positions.begin(), positions.begin() + static_cast<std::ptrdiff_t>(L.n_vertices));
-  m.triangles = L.triangles;
+  m.points.assign(positions.begin(), positions.begin() + static_cast<std::ptrdiff_t>(levels[level].n_vertices));
+  if (level == 0 || is_uniform()) {
+    m.triangles = levels[level].triangles;
+    return m;
+  }
+  const std::vector<LeafTriangle> leaves = leaf_triangles(level);
+  m.triangles.reserve(leaves.size());
+  for (const LeafTriangle& t : leaves) m.triangles.push_back(t.vertices);
   return m;
 }
 
@@ -23,6 +194,7 @@ ScmHierarchy make_hierarchy(const TriangleMesh& base, const std::vector<char>& o
   L.n_vertices = base.points.size();
   L.first_new_vertex = 0;
   L.triangles = base.triangles;
+  L.refined.assign(base.triangles.size(), 0);
   L.parent_triangle.assign(base.triangles.size(), -1);
   L.child_index.assign(base.triangles.size(), 0);
   h.levels.push_back(std::move(L));
@@ -30,41 +202,84 @@ ScmHierarchy make_hierarchy(const TriangleMesh& base, const std::vector<char>& o
 }
 
 void split_finest_level(ScmHierarchy& h) {
-  const ScmLevel& coarse = h.levels.back();
-  ScmLevel fine;
-  fine.first_new_vertex = coarse.n_vertices;
-  std::unordered_map<std::uint64_t, int> midpoint;
-  midpoint.reserve(coarse.triangles.size() * 2);
-  // Edge -> number of triangles using it, to tell boundary edges.
-  std::unordered_map<std::uint64_t, int> uses;
-  uses.reserve(coarse.triangles.size() * 2);
-  for (const Triangle& t : coarse.triangles)
-    for (int k = 0; k < 3; ++k) ++uses[undirected_edge_key(t[k], t[(k + 1) % 3])];
+  std::vector<EdgeBits> bits = finest_boundary_bits(h);
+  std::fill(h.levels.back().refined.begin(), h.levels.back().refined.end(), 1);
+  append_level(h, bits);
+}
 
-  int next = static_cast<int>(coarse.n_vertices);
-  auto vertex_on = [&](int a, int b) {
-    auto [it, inserted] = midpoint.emplace(undirected_edge_key(a, b), next);
-    if (inserted) {
-      fine.parent_edge.push_back({std::min(a, b), std::max(a, b)});
-      h.positions.push_back((h.positions[a] + h.positions[b]) * 0.5);
-      h.on_boundary.push_back(uses[undirected_edge_key(a, b)] == 1 ? 1 : 0);
-      ++next;
+ScmHierarchy hierarchy_from_masks(const TriangleMesh& base, const std::vector<std::vector<unsigned char>>& masks) {
+  check_base(base);
+  std::vector<EdgeBits> bits = base_boundary_bits(base.triangles);
+  std::vector<char> on_boundary(base.points.size(), 0);
+  for (std::size_t f = 0; f < base.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (bits[f] & (1u << k)) on_boundary[base.triangles[f][k]] = on_boundary[base.triangles[f][(k + 1) % 3]] = 1;
+  ScmHierarchy h = make_hierarchy(base, on_boundary);
+  for (std::size_t l = 0; l < masks.size(); ++l) {
+    ScmLevel& L = h.levels.back();
+    const std::vector<unsigned char>& mask = masks[l];
+    if (mask.size() != L.triangles.size())
+      throw Error(ErrorCode::InvalidTopology, "adaptivity mask of level " + std::to_string(l) + " has " +
+                                                  std::to_string(mask.size()) + " entries for " +
+                                                  std::to_string(L.triangles.size()) + " triangles");
+    std::size_t n_refined = 0;
+    for (std::size_t t = 0; t < mask.size(); ++t) {
+      if (mask[t] > 1)
+        throw Error(ErrorCode::InvalidTopology, "adaptivity mask of " + where(static_cast<int>(l), t) +
+                                                    " is " + std::to_string(mask[t]) + ", not 0 or 1");
+      n_refined += mask[t];
     }
-    return it->second;
+    if (n_refined == 0)
+      throw Error(ErrorCode::InvalidTopology,
+                  "adaptivity mask of level " + std::to_string(l) + " refines no triangle: level " +
+                      std::to_string(l + 1) + " would be empty");
+    L.refined = mask;
+    append_level(h, bits);
+  }
+  check_balanced(h);
+  return h;
+}
+
+std::vector<std::vector<unsigned char>> adaptivity_masks(const ScmHierarchy& h) {
+  std::vector<std::vector<unsigned char>> masks;
+  for (int l = 0; l < h.finest_level(); ++l) masks.push_back(h.levels[l].refined);
+  return masks;
+}
+
+void check_balanced(const ScmHierarchy& h) {
+  const int finest = h.finest_level();
+  if (finest < 0) return;
+  const MidpointMap mid = midpoints_up_to(h, finest);
+  auto split = [&](int a, int b) {
+    const auto it = mid.find(undirected_edge_key(a, b));
+    return it == mid.end() ? -1 : it->second;
   };
-  fine.triangles.reserve(coarse.triangles.size() * 4);
-  for (std::size_t t = 0; t < coarse.triangles.size(); ++t) {
-    const auto [a, b, c] = coarse.triangles[t];
-    const int ab = vertex_on(a, b), bc = vertex_on(b, c), ca = vertex_on(c, a);
-    const Triangle children[4] = {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};
-    for (int k = 0; k < 4; ++k) {
-      fine.triangles.push_back(children[k]);
-      fine.parent_triangle.push_back(static_cast<int>(t));
-      fine.child_index.push_back(static_cast<unsigned char>(k));
+  for (int k = 0; k <= finest; ++k) {
+    const ScmLevel& L = h.levels[k];
+    for (std::size_t t = 0; t < L.triangles.size(); ++t) {
+      if (L.refined[t] && k == finest)
+        throw Error(ErrorCode::InvalidTopology, where(k, t) + " is marked refined on the finest level");
+      if (L.refined[t]) continue;
+      // A leaf: at most one split edge, and that one split only once.
+      const Triangle& v = L.triangles[t];
+      int n_split = 0;
+      for (int j = 0; j < 3; ++j) {
+        const int a = v[j], b = v[(j + 1) % 3];
+        const int m = split(a, b);
+        if (m < 0) continue;
+        ++n_split;
+        if (split(a, m) >= 0 || split(m, b) >= 0)
+          throw Error(ErrorCode::InvalidTopology,
+                      where(k, t) + ": its edge " + std::to_string(a) + "-" + std::to_string(b) +
+                          " is split twice, by triangles two levels finer (unbalanced: neighbouring "
+                          "triangles may differ by one level only)");
+      }
+      if (n_split > 1)
+        throw Error(ErrorCode::InvalidTopology,
+                    where(k, t) + " is not refined but " + std::to_string(n_split) +
+                        " of its edges are split: the closure rule needs it refined");
     }
   }
-  fine.n_vertices = static_cast<std::size_t>(next);
-  h.levels.push_back(std::move(fine));
 }
 
 }  // namespace scm

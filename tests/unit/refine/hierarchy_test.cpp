@@ -1,9 +1,12 @@
 #include "scm/refine/hierarchy.h"
+#include "support/scm_checks.h"
 #include "support/test_meshes.h"
+#include "scm/core/error.h"
 
 #include <catch2/catch.hpp>
 
 #include <map>
+#include <string>
 #include <set>
 
 using namespace scm;
@@ -77,4 +80,130 @@ TEST_CASE("Every interior vertex not from the base mesh has valence 6", "[refine
     for (const Triangle& t : m.triangles)
       for (int v : t) CHECK(v < static_cast<int>(m.points.size()));
   }
+}
+
+// ---------------------------------------------------------------------------
+// Adaptive hierarchies: masks, red-green closure, balance.
+
+namespace {
+
+// The base triangles that share an edge with base triangle t.
+std::vector<int> edge_neighbours(const TriangleMesh& base, int t) {
+  std::vector<int> out;
+  const Triangle& a = base.triangles[t];
+  for (int u = 0; u < static_cast<int>(base.triangles.size()); ++u) {
+    if (u == t) continue;
+    int shared = 0;
+    for (int x : a)
+      for (int y : base.triangles[u]) shared += x == y ? 1 : 0;
+    if (shared == 2) out.push_back(u);
+  }
+  return out;
+}
+
+double total_area(const TriangleMesh& m) {
+  double a = 0.0;
+  for (const Triangle& t : m.triangles)
+    a += 0.5 * cross(m.points[t[1]] - m.points[t[0]], m.points[t[2]] - m.points[t[0]]).norm();
+  return a;
+}
+
+// A base triangle with three edge neighbours (none of its edges on the boundary).
+int interior_triangle(const TriangleMesh& base) {
+  for (int t = 0; t < static_cast<int>(base.triangles.size()); ++t)
+    if (edge_neighbours(base, t).size() == 3) return t;
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("A uniform hierarchy rebuilds from its masks exactly", "[refine]") {
+  const TriangleMesh base = test::grid_mesh(3, 2);
+  ScmHierarchy h = hierarchy_from_masks(base, {});
+  for (int l = 1; l <= 3; ++l) split_finest_level(h);
+  CHECK(h.is_uniform());
+  for (int l = 0; l <= h.finest_level(); ++l) {
+    CHECK(h.level_mesh(l).triangles == h.levels[l].triangles);
+    test::check_crack_free(h, l);
+  }
+  test::check_rebuilds_from_masks(h);
+}
+
+TEST_CASE("One red split is closed by green halves in its neighbours", "[refine]") {
+  const TriangleMesh base = test::grid_mesh(3, 3);  // 18 triangles
+  const int t = interior_triangle(base);
+  REQUIRE(t >= 0);
+  std::vector<unsigned char> mask(base.triangles.size(), 0);
+  mask[t] = 1;
+  const ScmHierarchy h = hierarchy_from_masks(base, {mask});
+  CHECK_FALSE(h.is_uniform());
+  REQUIRE(h.finest_level() == 1);
+  CHECK(h.levels[1].triangles.size() == 4u);
+  CHECK(h.levels[1].n_vertices == base.points.size() + 3);
+  // 4 children, 3 neighbours in two green halves each, the other 14 as they are.
+  const std::vector<LeafTriangle> leaves = h.leaf_triangles(1);
+  CHECK(leaves.size() == 4u + 3 * 2 + (base.triangles.size() - 4));
+  std::size_t green = 0;
+  for (const LeafTriangle& l : leaves) green += l.green_half >= 0 ? 1 : 0;
+  CHECK(green == 6u);
+  test::check_crack_free(h, 0);
+  test::check_crack_free(h, 1);
+  // The level mesh covers the base exactly (planar, midpoints on the edges).
+  CHECK(total_area(h.level_mesh(1)) == Approx(total_area(base)).epsilon(1e-12));
+  test::check_rebuilds_from_masks(h);
+}
+
+TEST_CASE("Masks that are not balanced and closed are refused with the reason", "[refine]") {
+  const TriangleMesh base = test::grid_mesh(3, 3);
+  const std::size_t n = base.triangles.size();
+  const int t = interior_triangle(base);
+  REQUIRE(t >= 0);
+  auto refused_because = [&](const std::vector<std::vector<unsigned char>>& masks, const std::string& why) {
+    try {
+      hierarchy_from_masks(base, masks);
+      FAIL("accepted masks that should be refused (" << why << ")");
+    } catch (const Error& e) {
+      CHECK(e.code() == ErrorCode::InvalidTopology);
+      CHECK_THAT(e.what(), Catch::Contains(why));
+    }
+  };
+  std::vector<unsigned char> one(n, 0);
+  one[t] = 1;
+  refused_because({std::vector<unsigned char>(n - 1, 1)}, "entries");           // wrong length
+  refused_because({std::vector<unsigned char>(n, 0)}, "refines no triangle");     // an empty level
+  std::vector<unsigned char> two = one;
+  two[t] = 2;
+  refused_because({two}, "not 0 or 1");
+  // Two neighbours of t refined, t not: t would need two green splits.
+  const std::vector<int> nb = edge_neighbours(base, t);
+  std::vector<unsigned char> pair(n, 0);
+  pair[nb[0]] = pair[nb[1]] = 1;
+  refused_because({pair}, "closure rule needs it refined");
+  // A child of t refined on level 1 next to an unrefined neighbour of t:
+  // that neighbour's edge would be split twice.
+  refused_because({one, {1, 0, 0, 0}}, "split twice");
+  // A base mesh that is not manifold.
+  TriangleMesh bad = base;
+  bad.triangles.push_back(bad.triangles[0]);
+  CHECK_THROWS_AS(hierarchy_from_masks(bad, {}), Error);
+}
+
+TEST_CASE("Closing a mask by hand gives a balanced two-level hierarchy", "[refine]") {
+  // Refine t and all its neighbours on level 0, then the middle child of t
+  // on level 1: balanced, since all its neighbours (t's other children) are
+  // on level 1; each of them is closed by a green split.
+  const TriangleMesh base = test::grid_mesh(3, 3);
+  const int t = interior_triangle(base);
+  std::vector<unsigned char> level0(base.triangles.size(), 0);
+  level0[t] = 1;
+  for (int u : edge_neighbours(base, t)) level0[u] = 1;
+  ScmHierarchy probe = hierarchy_from_masks(base, {level0});
+  std::vector<unsigned char> level1(probe.levels[1].triangles.size(), 0);
+  for (std::size_t c = 0; c < level1.size(); ++c)
+    if (probe.levels[1].parent_triangle[c] == t && probe.levels[1].child_index[c] == 3) level1[c] = 1;
+  const ScmHierarchy h = hierarchy_from_masks(base, {level0, level1});
+  REQUIRE(h.finest_level() == 2);
+  for (int l = 0; l <= 2; ++l) test::check_crack_free(h, l);
+  CHECK(total_area(h.level_mesh(2)) == Approx(total_area(base)).epsilon(1e-12));
+  test::check_rebuilds_from_masks(h);
 }

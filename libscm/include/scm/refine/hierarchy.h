@@ -1,16 +1,46 @@
-// The subdivision-connectivity hierarchy S^0, ..., S^m (paper Sec. 3) as a
-// first-class data structure: the base mesh plus, per level, the vertices it
-// adds (each with its parent edge) and its triangles (each with its parent
-// triangle), so that any level can be extracted and serialized.
+// The subdivision-connectivity hierarchy S^0, ..., S^m (paper Sec. 3, 5.4)
+// as a first-class data structure: the base mesh plus, per level, the
+// triangles that level refines, the vertices it adds (each with its parent
+// edge) and its triangles (each with its parent triangle), so that any
+// level can be extracted and serialized.
+//
+// Naming (the finite-element one, used everywhere in this project and in
+// format-spec/; the paper uses the opposite colours):
+//   * a RED split is the regular 1-to-4 split of a triangle at its three
+//     edge midpoints; red splits are recorded, per level, in the
+//     adaptivity mask `ScmLevel::refined`;
+//   * a GREEN split is the temporary bisection of an unrefined triangle from
+//     the midpoint of one edge to the opposite corner. It closes the
+//     T-junction a red-split neighbour leaves. Green splits are never
+//     stored: they follow from the masks by the closure rule below, and a
+//     green-split triangle that is refined later is red-split as a whole.
+//
+// Levels. The red triangles of level 0 are the base mesh; those of level
+// l+1 are the four children of every refined red triangle of level l, in
+// the order of their parents, each parent's children in the order of
+// kChildrenPerTriangle. A uniform hierarchy refines every triangle.
 //
 // Vertex numbering is interpolatory and nested: level l uses the vertices
-// [0, n_vertices(l)), level l+1 appends one vertex per edge of level l.
-// Every vertex has one 3D position, its final one, so each coarser level is
-// the finest mesh restricted to the coarser vertices (vertices on the input
-// surface at every level).
+// [0, n_vertices(l)); level l+1 appends one vertex per edge of a refined
+// triangle of level l, numbered in order of first appearance when the
+// refined triangles are scanned in order and each one's edges as (a,b),
+// (b,c), (c,a). Every vertex has one 3D position, its final one.
 //
-// Nothing here assumes a disk: the base mesh may be any manifold triangle
-// mesh with or without boundary.
+// The mesh of level l (level_mesh) is the crack-free mesh made of the red
+// triangles of levels <= l that are leaves there (not refined, or of level
+// l), with the closure rule applied to each leaf t of a level k < l:
+//   * no edge of t has a midpoint vertex of level k+1: t as it is;
+//   * exactly one edge (t[j], t[j+1]) has one, m: the two green halves
+//     (t[j], m, t[j+2]) and (m, t[j+1], t[j+2]), in this order;
+//   * two or three edges have one: not allowed (the masks are inconsistent;
+//     such a triangle must be refined itself).
+// Leaves are listed level by level, each level in triangle order.
+//
+// Balance: two leaves that share (part of) an edge differ by at most one
+// level, so no edge of a leaf carries more than one midpoint vertex.
+//
+// Nothing here assumes a disk: the base mesh may be any manifold, oriented
+// triangle mesh with or without boundary.
 #pragma once
 
 #include "scm/core/mesh.h"
@@ -29,14 +59,27 @@ constexpr int kChildrenPerTriangle = 4;
 struct ScmLevel {
   std::size_t n_vertices = 0;                ///< vertices [0, n_vertices) exist on this level
   std::size_t first_new_vertex = 0;          ///< vertices [first_new_vertex, n_vertices) are new here
+  /// The red triangles of this level (the base mesh on level 0).
   std::vector<Triangle> triangles;
+  /// The adaptivity mask: per triangle, 1 if it is red-split into four
+  /// triangles of the next level. All zero on the finest level.
+  std::vector<unsigned char> refined;
   /// Per new vertex (index - first_new_vertex): the endpoints of the coarser
   /// edge it splits, smaller index first. Empty on the base level.
   std::vector<std::array<int, 2>> parent_edge;
-  /// Per triangle: the triangle of the coarser level it lies in (-1 on the
-  /// base level), and which child it is (0..3, see kChildrenPerTriangle).
+  /// Per triangle: the refined triangle of the coarser level it lies in (-1
+  /// on the base level), and which child it is (0..3, see
+  /// kChildrenPerTriangle).
   std::vector<int> parent_triangle;
   std::vector<unsigned char> child_index;
+};
+
+/// A triangle of a level mesh and where it comes from.
+struct LeafTriangle {
+  Triangle vertices;
+  int level = 0;        ///< the red triangle's level
+  int red = 0;          ///< its index in levels[level].triangles
+  int green_half = -1;  ///< -1: the red triangle itself; 0 or 1: that green half of it
 };
 
 struct ScmHierarchy {
@@ -45,17 +88,44 @@ struct ScmHierarchy {
   std::vector<char> on_boundary;             ///< per vertex: on the boundary of the surface
 
   int finest_level() const { return static_cast<int>(levels.size()) - 1; }
-  /// Level l as an indexed triangle mesh (vertices [0, n_vertices(l))).
+  /// True when every triangle of every level but the finest is refined.
+  bool is_uniform() const;
+  /// The crack-free mesh of level l (see the closure rule above), with
+  /// vertices [0, n_vertices(l)).
   TriangleMesh level_mesh(int level) const;
+  /// The triangles of level_mesh(level), with their red triangle.
+  std::vector<LeafTriangle> leaf_triangles(int level) const;
 };
 
-/// Appends level l+1 = the 1-to-4 split of the finest level of `h`: one new
-/// vertex per edge, numbered in order of first appearance when the
-/// triangles are scanned in order and each triangle's edges as (a,b), (b,c),
-/// (c,a). New positions are the edge midpoints (the caller moves them).
+/// Appends level l+1 = the 1-to-4 split of every triangle of the finest
+/// level of `h` (marks them all refined). New positions are the edge
+/// midpoints (the caller moves them).
 void split_finest_level(ScmHierarchy& h);
 
 /// A hierarchy with only the base level.
 ScmHierarchy make_hierarchy(const TriangleMesh& base, const std::vector<char>& on_boundary);
+
+/// Rebuilds the hierarchy of a base mesh and its adaptivity masks: masks[l]
+/// has one entry per red triangle of level l (1 = refined), for the levels
+/// 0..masks.size()-1; the finest level, masks.size(), refines nothing. The
+/// numbering is the one described above, so this reproduces a hierarchy
+/// from its masks exactly. Positions are the base positions followed by edge
+/// midpoints. A vertex is on the boundary if it is a base vertex on a
+/// boundary edge of the base mesh or the midpoint of a boundary edge.
+///
+/// Throws Error(InvalidTopology) naming the first offence when the base
+/// mesh is not a manifold oriented triangle mesh over its vertices, when a
+/// mask has the wrong length, when the last mask refines nothing at all
+/// (an empty level), or when the masks are not balanced and closed: an
+/// unrefined triangle with two or three split edges, or an edge of a leaf
+/// that carries a midpoint of a midpoint.
+ScmHierarchy hierarchy_from_masks(const TriangleMesh& base, const std::vector<std::vector<unsigned char>>& masks);
+
+/// The masks of `h`, levels 0..finest-1 (the input of hierarchy_from_masks).
+std::vector<std::vector<unsigned char>> adaptivity_masks(const ScmHierarchy& h);
+
+/// Checks the invariants hierarchy_from_masks relies on (balance and the
+/// closure rule) on an existing hierarchy; throws like hierarchy_from_masks.
+void check_balanced(const ScmHierarchy& h);
 
 }  // namespace scm
