@@ -43,7 +43,7 @@ RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& options) {
   t = std::chrono::steady_clock::now();
   RefineOptions refine_options = options.refine;
   if (!refine_options.progress) refine_options.progress = options.progress;
-  result.remesh = refine_uniform(*result.domain, result.base, refine_options);
+  result.remesh = refine(*result.domain, result.base, refine_options);
   result.timings.refine = seconds_since(t);
   result.timings.total = seconds_since(start);
   return result;

@@ -1,7 +1,8 @@
 // The one entry point of the remesher: a validated disk in, a
 // subdivision-connectivity hierarchy out, following the pipeline of the
 // paper (Labsik, Hormann, Greiner): parametrize (Sec. 4) -> base mesh (5.1)
-// -> refine with border adaption and density-weighted smoothing (5.2, 5.3)
+// -> refine, uniformly or adaptively to an error bound, with border
+// adaption and density-weighted smoothing (5.2-5.4)
 // -> lift (5.3).
 #pragma once
 
@@ -10,7 +11,7 @@
 #include "scm/core/progress.h"
 #include "scm/lift/param_domain.h"
 #include "scm/param/parametrize.h"
-#include "scm/refine/uniform_refine.h"
+#include "scm/refine/refine.h"
 
 #include <memory>
 #include <vector>

@@ -42,7 +42,8 @@ Adjacency build_adjacency(std::size_t nv, const std::vector<Triangle>& triangles
 
 SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vector<Triangle>& triangles,
                                        std::vector<Location>& locations, const std::vector<char>& movable,
-                                       const SmoothingOptions& options) {
+                                       const SmoothingOptions& options,
+                                       const std::vector<double>& density_scale) {
   SmoothingStats stats;
   const std::size_t nv = locations.size();
   const Adjacency adj = build_adjacency(nv, triangles);
@@ -73,8 +74,10 @@ SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vec
   for (int it = 0; it < options.max_iterations; ++it) {
     // Densities from the lifted triangles of the current positions.
     std::fill(density.begin(), density.end(), 0.0);
-    for (const Triangle& t : triangles) {
-      const double area = 0.5 * cross(pos[t[1]] - pos[t[0]], pos[t[2]] - pos[t[0]]).norm();
+    for (std::size_t f = 0; f < triangles.size(); ++f) {
+      const Triangle& t = triangles[f];
+      double area = 0.5 * cross(pos[t[1]] - pos[t[0]], pos[t[2]] - pos[t[0]]).norm();
+      if (!density_scale.empty()) area *= density_scale[f];
       for (int v : t) density[v] += area;
     }
 

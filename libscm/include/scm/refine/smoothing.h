@@ -47,8 +47,15 @@ struct SmoothingStats {
 /// on a concave boundary can do that), a move is taken only if it leaves
 /// fewer inverted triangles, and then it may also slide the vertex along the
 /// domain boundary. Moves that would leave the domain are otherwise refused.
+///
+/// `density_scale`, if not empty, has one factor per triangle that its 3D
+/// area is multiplied by before it counts towards the densities of its
+/// corners. Adaptive refinement (Sec. 5.4) uses it to measure densities on a
+/// common level: a triangle k levels coarser than the finest covers 4^k
+/// finest ones, so its area is divided by 4^k.
 SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vector<Triangle>& triangles,
                                        std::vector<Location>& locations, const std::vector<char>& movable,
-                                       const SmoothingOptions& options = {});
+                                       const SmoothingOptions& options = {},
+                                       const std::vector<double>& density_scale = {});
 
 }  // namespace scm

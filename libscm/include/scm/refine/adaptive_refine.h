@@ -1,0 +1,43 @@
+// Adaptive red-green refinement with an error bound (paper Sec. 5.4).
+//
+// Level by level, every leaf triangle of the remesh is checked against the
+// input: each input vertex (eq. 3) and each area-uniform sample of the
+// input is assigned to the remesh triangle its parameter position lies in
+// (found by descending the hierarchy, then walking across the level mesh),
+// and a leaf is red-split when one of its points is farther than the bound
+// from its lifted triangle. A point in no triangle (near the boundary,
+// where the remesh polygon does not cover the domain, or in a fold) goes
+// with the triangle nearest to it in 3D among those around its parameter
+// position. The distance to one triangle is
+// at least the distance to the whole remesh, so when no leaf fails, the
+// one-sided Hausdorff distance input -> remesh over those points is within
+// the bound. What the paper leaves out and this adds:
+//   * the check runs on the final geometry of every leaf, green halves
+//     included, and again after every change, not once per triangle;
+//   * samples of the input's area, not only its vertices: a coarse remesh
+//     triangle can contain no input vertex and still cut a corner.
+//
+// Balance and closure (hierarchy.h): splitting a triangle whose neighbour
+// is a level coarser first splits that neighbour; an unrefined triangle
+// with two split edges is split itself; one split edge makes it green.
+//
+// Smoothing (eq. 2 as adapted in Sec. 5.4): after level l+1 is made, the
+// vertices whose whole star consists of red triangles of level l+1 are
+// smoothed, with densities measured on a common level (density_scale in
+// smoothing.h). Every other vertex keeps where it was made: in particular a
+// vertex where a green split meets a red one stays at its edge midpoint.
+// Because smoothing never moves a vertex of a coarser leaf, a leaf that
+// passed the check keeps passing.
+#pragma once
+
+#include "scm/refine/refine.h"
+
+namespace scm {
+
+/// Refines `base` adaptively to options.max_error, at most to
+/// options.max_level. Throws Error(InvalidArgument) as check_refine_options
+/// does, and when more than options.max_triangles red triangles would be
+/// needed.
+RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options = {});
+
+}  // namespace scm

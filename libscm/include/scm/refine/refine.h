@@ -1,0 +1,100 @@
+// Refinement of the base mesh in the parameter domain (paper Sec. 5.2-5.4):
+// the options and the result shared by uniform refinement (every triangle
+// 1-to-4 split, level by level) and adaptive refinement (only where the
+// remesh is farther from the input than a bound, red-green closed and
+// balanced), and the one call that picks between them.
+#pragma once
+
+#include "scm/base/base_mesh.h"
+#include "scm/core/progress.h"
+#include "scm/lift/param_domain.h"
+#include "scm/refine/hierarchy.h"
+#include "scm/refine/smoothing.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace scm {
+
+struct RefineOptions {
+  /// Uniform refinement: the number of 1-to-4 levels above the base mesh;
+  /// level m has F0 * 4^m triangles.
+  int levels = 4;
+
+  /// Adaptive refinement (Sec. 5.4) instead of uniform: refine until every
+  /// point of the input is within max_error of the remesh, or max_level.
+  bool adaptive = false;
+  /// The bound, absolute (in the input's units). 0 refines every triangle
+  /// that any sample of the input is off.
+  double max_error = 0.0;
+  /// Adaptive: no triangle is refined beyond this level.
+  int max_level = 10;
+  /// Adaptive: the criterion is checked at every input vertex (eq. 3) and
+  /// at this many area-uniform samples of the input, drawn exactly as the
+  /// metrics module draws them with this seed (metrics/distance.h), so that
+  /// its one-sided input-to-remesh Hausdorff distance with up to this many
+  /// samples and the same seed is within the bound by construction.
+  std::size_t error_samples = 100000;
+  std::uint64_t error_seed = 1;
+  /// Adaptive: refuse to build more red triangles than this (memory guard,
+  /// about 120 bytes each).
+  std::size_t max_triangles = std::size_t{1} << 23;
+
+  /// Smoothing after every split (and of the base mesh's interior vertices).
+  SmoothingOptions smoothing;
+  bool smooth = true;
+  ProgressCallback progress;
+};
+
+struct RefineLevelStats {
+  std::size_t n_vertices = 0;
+  std::size_t n_triangles = 0;  ///< triangles of the level mesh (leaves plus green halves)
+  std::size_t n_red = 0;        ///< red triangles of this level (hierarchy.h)
+  std::size_t n_refined = 0;    ///< of those, red-split into the next level
+  std::size_t n_green = 0;      ///< leaves of the level mesh that are green-split
+  SmoothingStats smoothing;
+  double seconds = 0.0;
+};
+
+/// The remesh in the parameter domain and on the surface.
+struct RefinedRemesh {
+  ScmHierarchy hierarchy;            ///< positions = lifted 3D points of the finest level
+  std::vector<Location> locations;   ///< per vertex: where it lies in the input
+  std::vector<double> boundary_s;    ///< per vertex: arc length on the input boundary, or -1
+  std::vector<RefineLevelStats> levels;  ///< per level, levels[0] = base
+
+  // Adaptive refinement only (error_samples == 0 for uniform):
+  /// The largest distance of any checked input point (vertex or sample) to
+  /// the remesh triangle it lies in: an upper bound of the one-sided
+  /// Hausdorff distance input -> remesh over those points.
+  double error_bound = 0.0;
+  std::size_t error_samples = 0;      ///< points checked (input vertices + samples)
+  /// Red triangles left above the bound because they reached max_level.
+  std::size_t over_bound_at_max_level = 0;
+};
+
+/// Throws Error(InvalidArgument) when options are out of range: uniform
+/// levels outside [0, 12] or more than 2^30 triangles on the finest level
+/// (indices are int); adaptive max_level outside [0, 16], a negative or
+/// non-finite max_error, or max_triangles above 2^30; smoothing omega
+/// outside (0, 1].
+void check_refine_options(const RefineOptions& options, std::size_t base_triangles = 1);
+
+/// Uniform or adaptive refinement of `base` (refine_uniform.h,
+/// refine_adaptive.h), as options.adaptive says.
+RefinedRemesh refine(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options = {});
+
+/// Where the vertex that splits the edge a -> b goes before smoothing
+/// (Sec. 5.2): on a boundary edge, the point of the input boundary halfway
+/// between them by 3D arc length (border adaption, which keeps boundary
+/// vertices equidistant level after level; a -> b must run along the loop,
+/// as the edges of counter-clockwise triangles do); inside, the parameter
+/// midpoint, found by walking from a so it stays on a's sheet (or from b,
+/// where a concave boundary is in the way). A midpoint outside the domain
+/// (the edge spans a notch of the boundary) goes to the nearest point of
+/// the domain.
+BoundaryPoint border_midpoint(const ParamDomain& domain, double s_from, double s_to);
+Location interior_midpoint(const ParamDomain& domain, const Location& a, const Location& b);
+
+}  // namespace scm

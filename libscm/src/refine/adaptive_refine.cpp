@@ -1,0 +1,517 @@
+#include "scm/refine/adaptive_refine.h"
+
+#include "scm/core/error.h"
+#include "scm/core/geometry.h"
+#include "scm/core/triangle_grid.h"
+#include "scm/metrics/distance.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <unordered_map>
+
+namespace scm {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A child's edges that lie on its parent's edges, by child slot (see
+// kChildrenPerTriangle): as in hierarchy.cpp.
+constexpr unsigned char kChildEdgeMask[kChildrenPerTriangle] = {0b101, 0b011, 0b110, 0b000};
+
+// The red triangles built so far, as a forest over the base triangles, with
+// the vertices they use. Vertex and triangle ids are creation order; the
+// result is renumbered into the hierarchy's canonical order at the end.
+struct Forest {
+  struct Red {
+    Triangle v;
+    int level = 0;
+    int parent = -1;
+    int first_child = -1;          // its four children are consecutive; -1: a leaf
+    unsigned char boundary = 0;    // bit k: edge (v[k], v[k+1]) on the surface boundary
+  };
+  std::vector<Red> red;
+  std::unordered_map<std::uint64_t, int> owner;     // directed edge -> the red triangle that has it
+  std::unordered_map<std::uint64_t, int> midpoint;  // undirected edge -> its midpoint vertex
+  std::vector<Location> location;
+  std::vector<double> boundary_s;
+  std::vector<char> on_boundary;
+
+  // Per red triangle: split, or given a new split edge, since the error
+  // check last looked (its points need to be placed again).
+  std::vector<char> changed;
+
+  const ParamDomain* domain = nullptr;
+  std::size_t max_triangles = 0;
+
+  bool leaf(int t) const { return red[t].first_child < 0; }
+
+  int add_red(const Triangle& v, int level, int parent, unsigned char boundary) {
+    const int id = static_cast<int>(red.size());
+    red.push_back({v, level, parent, -1, boundary});
+    changed.push_back(1);
+    for (int k = 0; k < 3; ++k) owner[directed_edge_key(v[k], v[(k + 1) % 3])] = id;
+    return id;
+  }
+
+  int find_midpoint(int a, int b) const {
+    const auto it = midpoint.find(undirected_edge_key(a, b));
+    return it == midpoint.end() ? -1 : it->second;
+  }
+
+  int n_split_edges(int t) const {
+    int n = 0;
+    for (int k = 0; k < 3; ++k) n += find_midpoint(red[t].v[k], red[t].v[(k + 1) % 3]) >= 0 ? 1 : 0;
+    return n;
+  }
+
+  // The leaf a level coarser across edge k of t, whose edge contains t's
+  // edge k as one half (t's edge has no neighbour on t's own level).
+  int coarser_neighbour(int t, int k) const {
+    const int a = red[t].v[k], b = red[t].v[(k + 1) % 3];
+    const Red& p = red[red[t].parent];
+    for (int j = 0; j < 3; ++j) {
+      const int pa = p.v[j], pb = p.v[(j + 1) % 3];
+      const int m = find_midpoint(pa, pb);
+      if ((a == pa && b == m) || (a == m && b == pb)) return owner.at(directed_edge_key(pb, pa));
+    }
+    throw Error(ErrorCode::NumericalFailure, "adaptive refinement: edge without a parent edge (internal error)");
+  }
+
+  int make_midpoint(int t, int k) {
+    const int a = red[t].v[k], b = red[t].v[(k + 1) % 3];
+    const int existing = find_midpoint(a, b);
+    if (existing >= 0) return existing;
+    const int m = static_cast<int>(location.size());
+    if (red[t].boundary & (1u << k)) {
+      const BoundaryPoint bp = border_midpoint(*domain, boundary_s[a], boundary_s[b]);
+      location.push_back(bp.location);
+      boundary_s.push_back(bp.s);
+      on_boundary.push_back(1);
+    } else {
+      location.push_back(interior_midpoint(*domain, location[a], location[b]));
+      boundary_s.push_back(-1.0);
+      on_boundary.push_back(0);
+    }
+    midpoint.emplace(undirected_edge_key(a, b), m);
+    // The neighbour across the edge, if any, is now green-split.
+    const auto across = owner.find(directed_edge_key(b, a));
+    if (across != owner.end()) changed[across->second] = 1;
+    return m;
+  }
+
+  // The red split of leaf t, its neighbours on t's level must exist.
+  void split_now(int t) {
+    if (red.size() + kChildrenPerTriangle > max_triangles)
+      throw Error(ErrorCode::InvalidArgument,
+                  "adaptive refinement needs more than " + std::to_string(max_triangles) +
+                      " triangles: raise the error bound or lower the maximum level");
+    const int ab = make_midpoint(t, 0), bc = make_midpoint(t, 1), ca = make_midpoint(t, 2);
+    const auto [a, b, c] = red[t].v;
+    const Triangle children[kChildrenPerTriangle] = {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};
+    const int level = red[t].level + 1;
+    const unsigned char bits = red[t].boundary;
+    const int first = static_cast<int>(red.size());
+    for (int k = 0; k < kChildrenPerTriangle; ++k) add_red(children[k], level, t, bits & kChildEdgeMask[k]);
+    red[t].first_child = first;
+    changed[t] = 1;
+  }
+
+  // Red-splits t and whatever balance and closure then require: first every
+  // coarser neighbour (a level-l triangle may only be split where its
+  // neighbours are on level l too), then every neighbour left with two
+  // split edges. A work stack, not recursion: closure can run a long way.
+  void refine(int t0) {
+    std::vector<int> stack{t0};
+    while (!stack.empty()) {
+      const int t = stack.back();
+      if (!leaf(t)) {
+        stack.pop_back();
+        continue;
+      }
+      bool ready = true;
+      for (int k = 0; k < 3; ++k) {
+        if (red[t].boundary & (1u << k)) continue;
+        if (owner.count(directed_edge_key(red[t].v[(k + 1) % 3], red[t].v[k]))) continue;
+        stack.push_back(coarser_neighbour(t, k));
+        ready = false;
+      }
+      if (!ready) continue;
+      stack.pop_back();
+      split_now(t);
+      for (int k = 0; k < 3; ++k) {
+        const auto it = owner.find(directed_edge_key(red[t].v[(k + 1) % 3], red[t].v[k]));
+        if (it != owner.end() && leaf(it->second) && n_split_edges(it->second) >= 2) stack.push_back(it->second);
+      }
+    }
+  }
+};
+
+// A triangle of the current crack-free mesh: a leaf, or one green half of one.
+struct Piece {
+  Triangle v;
+  int red = 0;
+  bool green = false;
+};
+
+std::vector<Piece> leaf_pieces(const Forest& f) {
+  std::vector<Piece> out;
+  for (int t = 0; t < static_cast<int>(f.red.size()); ++t) {
+    if (!f.leaf(t)) continue;
+    const Triangle& v = f.red[t].v;
+    int split_edge = -1, m = -1;
+    for (int j = 0; j < 3; ++j) {
+      const int mj = f.find_midpoint(v[j], v[(j + 1) % 3]);
+      if (mj >= 0) split_edge = j, m = mj;
+    }
+    if (split_edge < 0) {
+      out.push_back({v, t, false});
+    } else {
+      const int a = v[split_edge], b = v[(split_edge + 1) % 3], c = v[(split_edge + 2) % 3];
+      out.push_back({{a, m, c}, t, true});
+      out.push_back({{m, b, c}, t, true});
+    }
+  }
+  return out;
+}
+
+// The input points the bound is checked at: where they are in the
+// parameter domain and on the surface.
+struct CheckPoints {
+  std::vector<Vec2> uv;
+  std::vector<Vec3> position;
+};
+
+CheckPoints check_points(const ParamDomain& domain, std::size_t samples, std::uint64_t seed) {
+  const TriangleMesh& input = domain.surface();
+  const std::vector<Vec2>& uv = domain.uv();
+  CheckPoints c;
+  // The order does not matter for the bound; the metrics module measures
+  // samples first, then vertices, from the same generator.
+  for (const SurfaceSample& s : sample_surface_locations(input, samples, seed)) {
+    const Triangle& t = input.triangles[s.triangle];
+    c.uv.push_back(uv[t[0]] * s.weight[0] + uv[t[1]] * s.weight[1] + uv[t[2]] * s.weight[2]);
+    c.position.push_back(surface_sample_point(input, s));
+  }
+  for (std::size_t v = 0; v < input.points.size(); ++v) {
+    c.uv.push_back(uv[v]);
+    c.position.push_back(input.points[v]);
+  }
+  return c;
+}
+
+// The check points and where each one is: the red leaf whose piece it was
+// assigned to, and its distance to that piece.
+class ErrorCheck {
+ public:
+  ErrorCheck(const ParamDomain& domain, std::size_t samples, std::uint64_t seed)
+      : points_(check_points(domain, samples, seed)),
+        red_(points_.uv.size(), -1),
+        distance_(points_.uv.size(), 0.0),
+        outside_(points_.uv.size(), 1) {}
+
+  std::size_t size() const { return points_.uv.size(); }
+
+  /// Places the points again and measures them: all of them (after
+  /// smoothing moved vertices), or those whose leaf changed since the last
+  /// update and those outside every piece. Afterwards red_error[t] is the
+  /// largest distance of a point of leaf t (0: none) and max_error the
+  /// largest of all.
+  void update(Forest& f, bool all);
+
+  std::vector<double> red_error;
+  double max_error = 0.0;
+
+ private:
+  CheckPoints points_;
+  std::vector<int> red_;
+  std::vector<double> distance_;
+  std::vector<char> outside_;
+};
+
+void ErrorCheck::update(Forest& f, bool all) {
+  const std::size_t nv = f.location.size();
+  std::vector<Vec2> uv(nv);
+  std::vector<Vec3> pos(nv);
+  for (std::size_t v = 0; v < nv; ++v) {
+    uv[v] = f.domain->uv(f.location[v]);
+    pos[v] = f.domain->lift(f.location[v]);
+  }
+  // How far inside triangle t the point q is: its smallest barycentric
+  // coordinate (>= 0 inside; the same test holds for a triangle inverted by
+  // a fold), -inf for a degenerate triangle.
+  auto inside = [&](const Triangle& t, const Vec2& q) {
+    const Vec2 &a = uv[t[0]], &b = uv[t[1]], &c = uv[t[2]];
+    const double area = signed_area2(a, b, c);
+    if (area == 0.0 || !std::isfinite(area)) return -kInf;
+    const double w0 = signed_area2(q, b, c) / area, w1 = signed_area2(a, q, c) / area;
+    return std::min({w0, w1, 1.0 - w0 - w1});
+  };
+  auto distance_to = [&](const Triangle& t, const Vec3& x) {
+    return point_triangle_distance(x, pos[t[0]], pos[t[1]], pos[t[2]]);
+  };
+  constexpr double kTolerance = -1e-12;  // barycentric round-off on shared edges
+  const int n_base = static_cast<int>(std::count_if(f.red.begin(), f.red.end(), [](const Forest::Red& r) {
+    return r.level == 0;
+  }));
+  // The pieces, where each leaf's pieces start, and who is across each edge.
+  const std::vector<Piece> pieces = leaf_pieces(f);
+  std::vector<int> first_piece(f.red.size(), -1);
+  std::unordered_map<std::uint64_t, int> piece_with_edge;
+  piece_with_edge.reserve(3 * pieces.size());
+  for (int p = static_cast<int>(pieces.size()) - 1; p >= 0; --p) {
+    first_piece[pieces[p].red] = p;
+    const Triangle& v = pieces[p].v;
+    for (int k = 0; k < 3; ++k) piece_with_edge[directed_edge_key(v[k], v[(k + 1) % 3])] = p;
+  }
+  // A leaf's piece that contains q best: itself, or one of its green halves.
+  auto piece_of_leaf = [&](int t, const Vec2& q) {
+    const int p = first_piece[t];
+    if (!pieces[p].green) return p;
+    return inside(pieces[p].v, q) >= inside(pieces[p + 1].v, q) ? p : p + 1;
+  };
+  // A visibility walk over the pieces from p towards q: a few steps where
+  // smoothing or border adaption moved the point across a leaf's edge.
+  // Returns the containing piece, or -1 when the walk leaves the mesh or
+  // runs long.
+  auto walk = [&](int p, const Vec2& q) {
+    for (int step = 0; step < 64; ++step) {
+      const Triangle& v = pieces[p].v;
+      const Vec2 &a = uv[v[0]], &b = uv[v[1]], &c = uv[v[2]];
+      const double area = signed_area2(a, b, c);
+      if (!(area > 0.0)) return -1;  // inverted or degenerate: no direction to go
+      const double w[3] = {signed_area2(q, b, c) / area, signed_area2(a, q, c) / area, signed_area2(a, b, q) / area};
+      int exit = 0;
+      for (int k = 1; k < 3; ++k)
+        if (w[k] < w[exit]) exit = k;
+      if (w[exit] >= kTolerance) return p;
+      // Out through the edge opposite corner `exit`.
+      const auto it = piece_with_edge.find(directed_edge_key(v[(exit + 2) % 3], v[(exit + 1) % 3]));
+      if (it == piece_with_edge.end()) return -1;
+      p = it->second;
+    }
+    return -1;
+  };
+  // The grid over all pieces, made when the first point needs it.
+  std::unique_ptr<TriangleGrid2D> grid;
+
+  for (std::size_t i = 0; i < points_.uv.size(); ++i) {
+    const bool moved = red_[i] >= 0 && f.changed[red_[i]];
+    if (!all && !outside_[i] && !moved) continue;
+    const Vec2& q = points_.uv[i];
+    const Vec3& x = points_.position[i];
+    // First guess: the point's leaf if it still is one (after smoothing),
+    // else down the forest from the base triangle (or from the point's
+    // split leaf), each time into the child the point is farthest inside of.
+    int t = red_[i];
+    if (t < 0 || (outside_[i] && !moved)) {
+      double depth = -kInf;
+      for (int b = 0; b < n_base; ++b) {
+        const double d = inside(f.red[b].v, q);
+        if (t < 0 || d > depth) t = b, depth = d;
+      }
+    }
+    while (!f.leaf(t)) {
+      const int first = f.red[t].first_child;
+      int best = first;
+      double depth = -kInf;
+      for (int k = 0; k < kChildrenPerTriangle; ++k) {
+        const double d = inside(f.red[first + k].v, q);
+        if (d > depth) best = first + k, depth = d;
+      }
+      t = best;
+    }
+    const int found = walk(piece_of_leaf(t, q), q);
+    outside_[i] = found < 0 ? 1 : 0;
+    int piece = found;
+    double d = found >= 0 ? distance_to(pieces[found].v, x) : kInf;
+    if (found < 0) {
+      // Outside the remesh polygon (between a chord and the curved input
+      // boundary) or in a gap of a fold: the piece nearest in 3D among those
+      // around q in the domain, in the cells of the first ring of the grid
+      // that has any and the ring after it (any piece's distance bounds the
+      // distance to the remesh).
+      if (!grid) {
+        std::vector<Triangle> tris(pieces.size());
+        for (std::size_t p = 0; p < pieces.size(); ++p) tris[p] = pieces[p].v;
+        grid = std::make_unique<TriangleGrid2D>(uv, tris);
+      }
+      int nearest = -1;
+      double nearest_d = kInf;
+      for (int r = 0, last = -1; last < 0 || r <= last; ++r) {
+        bool any = false;
+        if (!grid->for_each_in_ring(q, r, [&](int p) {
+              any = true;
+              const double dp = distance_to(pieces[p].v, x);
+              if (dp < nearest_d) nearest_d = dp, nearest = p;
+            }))
+          break;
+        if (any && last < 0) last = r + 1;
+      }
+      piece = nearest;
+      d = nearest_d;
+    }
+    if (piece < 0) continue;  // no pieces at all
+    red_[i] = pieces[piece].red;
+    distance_[i] = d;
+  }
+  std::fill(f.changed.begin(), f.changed.end(), 0);
+
+  red_error.assign(f.red.size(), 0.0);
+  max_error = 0.0;
+  for (std::size_t i = 0; i < points_.uv.size(); ++i) {
+    if (red_[i] < 0) continue;
+    red_error[red_[i]] = std::max(red_error[red_[i]], distance_[i]);
+    max_error = std::max(max_error, distance_[i]);
+  }
+}
+
+// Smooths the vertices whose whole star is red triangles of level `fine`.
+SmoothingStats smooth_fine_level(Forest& f, int fine, const SmoothingOptions& options) {
+  const std::vector<Piece> pieces = leaf_pieces(f);
+  std::vector<Triangle> tris(pieces.size());
+  std::vector<double> scale(pieces.size());
+  std::vector<char> movable(f.location.size());
+  for (std::size_t v = 0; v < movable.size(); ++v) movable[v] = f.on_boundary[v] ? 0 : 1;
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    tris[p] = pieces[p].v;
+    const int level = f.red[pieces[p].red].level;
+    // Area in units of a level-`fine` triangle: 4^(level - fine) of the red
+    // triangle's, twice that for one green half of it.
+    scale[p] = std::ldexp(pieces[p].green ? 2.0 : 1.0, 2 * (level - fine));
+    if (pieces[p].green || level != fine)
+      for (int v : tris[p]) movable[v] = 0;
+  }
+  return smooth_density_weighted(*f.domain, tris, f.location, movable, options, scale);
+}
+
+}  // namespace
+
+RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options) {
+  RefineOptions checked = options;
+  checked.adaptive = true;
+  check_refine_options(checked, base.triangles.size());
+  using Clock = std::chrono::steady_clock;
+
+  Forest f;
+  f.domain = &domain;
+  f.max_triangles = std::max(options.max_triangles, base.triangles.size());
+  f.location = base.location;
+  f.boundary_s = base.boundary_s;
+  for (double s : base.boundary_s) f.on_boundary.push_back(s >= 0.0 ? 1 : 0);
+  {
+    // Boundary edges of the base: no triangle has their reverse.
+    std::unordered_map<std::uint64_t, int> directed;
+    for (const Triangle& t : base.triangles)
+      for (int k = 0; k < 3; ++k) directed.emplace(directed_edge_key(t[k], t[(k + 1) % 3]), 1);
+    for (const Triangle& t : base.triangles) {
+      unsigned char bits = 0;
+      for (int k = 0; k < 3; ++k)
+        if (!directed.count(directed_edge_key(t[(k + 1) % 3], t[k]))) bits |= 1u << k;
+      f.add_red(t, 0, -1, bits);
+    }
+  }
+
+  report(options.progress, "adaptive refinement: sampling the input", 0.0);
+  ErrorCheck check(domain, options.error_samples, options.error_seed);
+  std::vector<SmoothingStats> smoothing(options.max_level + 1);
+  std::vector<double> level_seconds(options.max_level + 1, 0.0);
+
+  RefinedRemesh out;
+  std::size_t over_bound = 0;
+  for (int level = 0;; ++level) {
+    const auto level_start = Clock::now();
+    report(options.progress, "adaptive refinement: level " + std::to_string(level), 0.0);
+    bool split_any = false;
+    // After smoothing every point is placed again; after splits, only the
+    // points of the leaves that changed.
+    for (bool all = true;; all = false) {
+      check.update(f, all);
+      std::vector<int> failing;
+      over_bound = 0;
+      for (int t = 0; t < static_cast<int>(f.red.size()); ++t) {
+        if (!f.leaf(t) || !(check.red_error[t] > options.max_error)) continue;
+        if (f.red[t].level >= options.max_level) ++over_bound;
+        else if (f.red[t].level <= level) failing.push_back(t);
+      }
+      if (failing.empty()) break;
+      for (int t : failing) f.refine(t);
+      split_any = true;
+    }
+    if (!split_any || level >= options.max_level) break;
+    if (options.smooth) smoothing[level + 1] = smooth_fine_level(f, level + 1, options.smoothing);
+    level_seconds[level + 1] = std::chrono::duration<double>(Clock::now() - level_start).count();
+    report(options.progress, "adaptive refinement: level " + std::to_string(level), 1.0);
+  }
+
+  // The canonical hierarchy (hierarchy.h): the masks, level by level, from
+  // the forest, then the numbering they imply.
+  std::vector<std::vector<int>> level_red{{}};
+  for (std::size_t t = 0; t < base.triangles.size(); ++t) level_red[0].push_back(static_cast<int>(t));
+  std::vector<std::vector<unsigned char>> masks;
+  for (;;) {
+    std::vector<unsigned char> mask;
+    std::vector<int> next;
+    for (int t : level_red.back()) {
+      mask.push_back(f.leaf(t) ? 0 : 1);
+      if (!f.leaf(t))
+        for (int k = 0; k < kChildrenPerTriangle; ++k) next.push_back(f.red[t].first_child + k);
+    }
+    if (next.empty()) break;
+    masks.push_back(std::move(mask));
+    level_red.push_back(std::move(next));
+  }
+  TriangleMesh base_mesh;
+  base_mesh.triangles = base.triangles;
+  for (const Location& l : base.location) base_mesh.points.push_back(domain.lift(l));
+  out.hierarchy = hierarchy_from_masks(base_mesh, masks);
+  ScmHierarchy& h = out.hierarchy;
+
+  // Canonical vertex -> forest vertex: base vertices are the same; a new
+  // vertex is the forest's midpoint of its parent edge.
+  const std::size_t nv = h.positions.size();
+  std::vector<int> forest_vertex(nv);
+  for (std::size_t v = 0; v < base.uv.size(); ++v) forest_vertex[v] = static_cast<int>(v);
+  for (int l = 1; l <= h.finest_level(); ++l) {
+    const ScmLevel& L = h.levels[l];
+    for (std::size_t i = 0; i < L.parent_edge.size(); ++i)
+      forest_vertex[L.first_new_vertex + i] =
+          f.find_midpoint(forest_vertex[L.parent_edge[i][0]], forest_vertex[L.parent_edge[i][1]]);
+  }
+  out.locations.resize(nv);
+  out.boundary_s.resize(nv);
+  for (std::size_t v = 0; v < nv; ++v) {
+    const int fv = forest_vertex[v];
+    out.locations[v] = f.location[fv];
+    out.boundary_s[v] = f.boundary_s[fv];
+    // Lifting (Sec. 5.3): every vertex on its input triangle.
+    h.positions[v] = domain.lift(f.location[fv]);
+  }
+
+  for (int l = 0; l <= h.finest_level(); ++l) {
+    RefineLevelStats s;
+    const ScmLevel& L = h.levels[l];
+    s.n_vertices = L.n_vertices;
+    s.n_red = L.triangles.size();
+    s.n_refined = static_cast<std::size_t>(std::count(L.refined.begin(), L.refined.end(), 1));
+    for (const LeafTriangle& t : h.leaf_triangles(l)) {
+      ++s.n_triangles;
+      s.n_green += t.green_half == 0 ? 1 : 0;
+    }
+    if (l < static_cast<int>(smoothing.size())) {
+      s.smoothing = smoothing[l];
+      s.seconds = level_seconds[l];
+    }
+    out.levels.push_back(s);
+  }
+  out.error_bound = check.max_error;
+  out.error_samples = check.size();
+  out.over_bound_at_max_level = over_bound;
+  return out;
+}
+
+}  // namespace scm

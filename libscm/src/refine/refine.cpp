@@ -1,0 +1,62 @@
+#include "scm/refine/refine.h"
+
+#include "scm/core/error.h"
+#include "scm/refine/adaptive_refine.h"
+#include "scm/refine/uniform_refine.h"
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+namespace scm {
+
+void check_refine_options(const RefineOptions& options, std::size_t base_triangles) {
+  if (options.adaptive) {
+    if (options.max_level < 0 || options.max_level > 16)
+      throw Error(ErrorCode::InvalidArgument,
+                  "max level must be in [0, 16], got " + std::to_string(options.max_level));
+    if (!(options.max_error >= 0.0) || !std::isfinite(options.max_error))
+      throw Error(ErrorCode::InvalidArgument, "max error must be a finite distance >= 0");
+    if (options.max_triangles > (std::size_t{1} << 30))
+      throw Error(ErrorCode::InvalidArgument, "max triangles must be at most 2^30 (indices are int)");
+  } else {
+    if (options.levels < 0 || options.levels > 12)
+      throw Error(ErrorCode::InvalidArgument,
+                  "levels must be in [0, 12] (level 12 has 16.7 million triangles per base triangle), got " +
+                      std::to_string(options.levels));
+    // Vertex and triangle indices are int: F0 * 4^m triangles must fit.
+    if ((static_cast<std::uint64_t>(base_triangles) << (2 * options.levels)) > (1ull << 30))
+      throw Error(ErrorCode::InvalidArgument,
+                  std::to_string(base_triangles) + " base triangles refined to level " +
+                      std::to_string(options.levels) + " exceed 2^30 triangles: use fewer levels");
+  }
+  const SmoothingOptions& s = options.smoothing;
+  if (!(s.omega > 0.0 && s.omega <= 1.0) || s.max_iterations < 0 || !(s.tolerance >= 0.0))
+    throw Error(ErrorCode::InvalidArgument,
+                "smoothing options: omega in (0, 1], max_iterations >= 0 and tolerance >= 0 are required");
+}
+
+RefinedRemesh refine(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options) {
+  return options.adaptive ? refine_adaptive(domain, base, options) : refine_uniform(domain, base, options);
+}
+
+BoundaryPoint border_midpoint(const ParamDomain& domain, double s_from, double s_to) {
+  return domain.boundary_point(s_from + 0.5 * domain.boundary_forward_distance(s_from, s_to));
+}
+
+Location interior_midpoint(const ParamDomain& domain, const Location& a, const Location& b) {
+  const Vec2 target = (domain.uv(a) + domain.uv(b)) * 0.5;
+  bool clamped = false;
+  const Location from_a = domain.walk(target, a, &clamped);
+  if (!clamped) return from_a;
+  // Near a concave stretch of the boundary the straight way from a can leave
+  // the domain although the midpoint is inside: try from b. If the midpoint
+  // is outside (the edge spans a notch), take the nearest point of the
+  // domain to it: clamping where the walk from a left would put it next to
+  // a, and repeated splits then pile vertices onto a.
+  const Location from_b = domain.walk(target, b, &clamped);
+  if (!clamped) return from_b;
+  return domain.locate(target);
+}
+
+}  // namespace scm
