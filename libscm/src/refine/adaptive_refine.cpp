@@ -206,9 +206,9 @@ CheckPoints check_points(const ParamDomain& domain, std::size_t samples, std::ui
 
 // The check points and where each one is: the red leaf whose piece it was
 // assigned to, and its distance to that piece.
-class ErrorCheck {
+class BoundCheck {
  public:
-  ErrorCheck(const ParamDomain& domain, std::size_t samples, std::uint64_t seed)
+  BoundCheck(const ParamDomain& domain, std::size_t samples, std::uint64_t seed)
       : points_(check_points(domain, samples, seed)),
         red_(points_.uv.size(), -1),
         distance_(points_.uv.size(), 0.0),
@@ -221,10 +221,11 @@ class ErrorCheck {
   /// update and those outside every piece. Afterwards red_error[t] is the
   /// largest distance of a point of leaf t (0: none) and max_error the
   /// largest of all.
-  void update(Forest& f, bool all);
+  void update(Forest& f, bool all, bool with_crossings, double bound);
 
   std::vector<double> red_error;
   double max_error = 0.0;
+  std::size_t crossings = 0;  ///< input-edge / piece-edge crossings checked in the last update
 
  private:
   CheckPoints points_;
@@ -233,7 +234,7 @@ class ErrorCheck {
   std::vector<char> outside_;
 };
 
-void ErrorCheck::update(Forest& f, bool all) {
+void BoundCheck::update(Forest& f, bool all, bool with_crossings, double bound) {
   const std::size_t nv = f.location.size();
   std::vector<Vec2> uv(nv);
   std::vector<Vec3> pos(nv);
@@ -298,6 +299,41 @@ void ErrorCheck::update(Forest& f, bool all) {
   };
   // The grid over all pieces, made when the first point needs it.
   std::unique_ptr<TriangleGrid2D> grid;
+  // The pieces around each vertex, made when the first point needs them.
+  std::vector<int> star_start, star;
+  // The distance of x from piece p, or, if that is over the bound but x is
+  // within the bound of p's plane, from the nearest piece that shares a
+  // vertex with p. Parametrizations are not isometric, so a lifted triangle
+  // does not lie exactly over its part of the input: even on a plane, a
+  // point near an edge of its own piece can be off that piece sideways, but
+  // on its neighbour. The distance to the remesh is what the bound is
+  // about; looking one ring further measures it, where the own piece alone
+  // would ask to refine a flat region. A point off its piece's plane is not
+  // helped: there the own piece's distance stands, which keeps the
+  // crossings' guarantee (refine.h) wherever the surface is curved.
+  auto near_distance = [&](int p, const Vec3& x) {
+    const Triangle& t = pieces[p].v;
+    double d = distance_to(t, x);
+    if (d <= bound) return d;
+    // Only a sideways miss: the point must be within the bound of the
+    // piece's plane.
+    const Vec3 n = cross(pos[t[1]] - pos[t[0]], pos[t[2]] - pos[t[0]]);
+    const double n_len = n.norm();
+    if (!(n_len > 0.0) || std::abs(dot(x - pos[t[0]], n)) / n_len > bound) return d;
+    if (star_start.empty()) {
+      star_start.assign(nv + 1, 0);
+      for (const Piece& q : pieces)
+        for (int w : q.v) ++star_start[w + 1];
+      for (std::size_t w = 0; w < nv; ++w) star_start[w + 1] += star_start[w];
+      star.resize(star_start.back());
+      std::vector<int> fill(star_start.begin(), star_start.end() - 1);
+      for (std::size_t q = 0; q < pieces.size(); ++q)
+        for (int w : pieces[q].v) star[fill[w]++] = static_cast<int>(q);
+    }
+    for (int w : pieces[p].v)
+      for (int k = star_start[w]; k < star_start[w + 1]; ++k) d = std::min(d, distance_to(pieces[star[k]].v, x));
+    return d;
+  };
 
   for (std::size_t i = 0; i < points_.uv.size(); ++i) {
     const bool moved = red_[i] >= 0 && f.changed[red_[i]];
@@ -328,7 +364,7 @@ void ErrorCheck::update(Forest& f, bool all) {
     const int found = walk(piece_of_leaf(t, q), q);
     outside_[i] = found < 0 ? 1 : 0;
     int piece = found;
-    double d = found >= 0 ? distance_to(pieces[found].v, x) : kInf;
+    double d = found >= 0 ? near_distance(found, x) : kInf;
     if (found < 0) {
       // Outside the remesh polygon (between a chord and the curved input
       // boundary) or in a gap of a fold: the piece nearest in 3D among those
@@ -363,10 +399,78 @@ void ErrorCheck::update(Forest& f, bool all) {
 
   red_error.assign(f.red.size(), 0.0);
   max_error = 0.0;
-  for (std::size_t i = 0; i < points_.uv.size(); ++i) {
-    if (red_[i] < 0) continue;
-    red_error[red_[i]] = std::max(red_error[red_[i]], distance_[i]);
-    max_error = std::max(max_error, distance_[i]);
+  auto blame = [&](int red, double d) {
+    red_error[red] = std::max(red_error[red], d);
+    max_error = std::max(max_error, d);
+  };
+  for (std::size_t i = 0; i < points_.uv.size(); ++i)
+    if (red_[i] >= 0) blame(red_[i], distance_[i]);
+
+  // Where the input's edges cross the pieces' edges in the domain. Over the
+  // part of an input triangle inside one piece, the input is an affine
+  // image of a convex polygon and the distance to the piece's flat triangle
+  // a convex function, so its largest value is at a corner of the polygon:
+  // an input vertex (a check point), a corner of the piece (distance 0, it
+  // lies on the input) or such a crossing. With the crossings measured
+  // against the pieces on both sides, the bound holds everywhere the pieces
+  // cover the domain, not just at samples.
+  crossings = 0;
+  if (!with_crossings) return;
+  const ParamDomain& domain = *f.domain;
+  const TriangleMesh& input = domain.surface();
+  const std::vector<Vec2>& input_uv = domain.uv();
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    const Triangle& v = pieces[p].v;
+    for (int k = 0; k < 3; ++k) {
+      const int a = v[k], b = v[(k + 1) % 3];
+      const auto twin = piece_with_edge.find(directed_edge_key(b, a));
+      if (twin != piece_with_edge.end() && a > b) continue;  // each shared edge once
+      const int other = twin == piece_with_edge.end() ? -1 : twin->second;
+      const Vec2 p0 = uv[a], p1 = uv[b];
+      // Walk the input triangles along p0 -> p1 from a's triangle.
+      int t = f.location[a].triangle;
+      int entered_through = -1;  // corner opposite the edge we came in by
+      double lambda = 0.0;
+      for (int step = 0; step < 4096 && t >= 0; ++step) {
+        const Triangle& tri = input.triangles[t];
+        const Vec2 &A = input_uv[tri[0]], &B = input_uv[tri[1]], &C = input_uv[tri[2]];
+        const double area = signed_area2(A, B, C);
+        const double w0[3] = {signed_area2(p0, B, C) / area, signed_area2(A, p0, C) / area,
+                              signed_area2(A, B, p0) / area};
+        const double w1[3] = {signed_area2(p1, B, C) / area, signed_area2(A, p1, C) / area,
+                              signed_area2(A, B, p1) / area};
+        // Leave through the edge whose barycentric coordinate reaches 0
+        // first beyond the current position.
+        int exit = -1;
+        double exit_lambda = 1.0;
+        for (int j = 0; j < 3; ++j) {
+          if (j == entered_through || !(w1[j] < w0[j]) || w1[j] >= 0.0) continue;
+          const double l = w0[j] / (w0[j] - w1[j]);
+          if (l >= lambda - 1e-12 && l < exit_lambda) exit = j, exit_lambda = l;
+        }
+        if (exit < 0) break;  // p1 is in this triangle
+        lambda = exit_lambda;
+        // The crossing, on the input edge opposite corner `exit`.
+        double w[3];
+        double sum = 0.0;
+        for (int j = 0; j < 3; ++j) {
+          w[j] = j == exit ? 0.0 : std::max(0.0, w0[j] + lambda * (w1[j] - w0[j]));
+          sum += w[j];
+        }
+        if (sum > 0.0) {
+          const Vec3 x = (input.points[tri[0]] * w[0] + input.points[tri[1]] * w[1] + input.points[tri[2]] * w[2]) / sum;
+          ++crossings;
+          blame(pieces[p].red, near_distance(static_cast<int>(p), x));
+          if (other >= 0) blame(pieces[other].red, near_distance(other, x));
+        }
+        const int next = domain.neighbor(t, exit);
+        if (next < 0) break;  // the piece's edge leaves the domain
+        entered_through = -1;
+        for (int j = 0; j < 3; ++j)
+          if (domain.neighbor(next, j) == t) entered_through = j;
+        t = next;
+      }
+    }
   }
 }
 
@@ -417,7 +521,8 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
   }
 
   report(options.progress, "adaptive refinement: sampling the input", 0.0);
-  ErrorCheck check(domain, options.error_samples, options.error_seed);
+  BoundCheck check(domain, options.error_check == ErrorCheck::Vertices ? 0 : options.error_samples,
+                   options.error_seed);
   std::vector<SmoothingStats> smoothing(options.max_level + 1);
   std::vector<double> level_seconds(options.max_level + 1, 0.0);
 
@@ -430,7 +535,7 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
     // After smoothing every point is placed again; after splits, only the
     // points of the leaves that changed.
     for (bool all = true;; all = false) {
-      check.update(f, all);
+      check.update(f, all, options.error_check == ErrorCheck::Crossings, options.max_error);
       std::vector<int> failing;
       over_bound = 0;
       for (int t = 0; t < static_cast<int>(f.red.size()); ++t) {
@@ -510,6 +615,7 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
   }
   out.error_bound = check.max_error;
   out.error_samples = check.size();
+  out.error_crossings = check.crossings;
   out.over_bound_at_max_level = over_bound;
   return out;
 }

@@ -10,11 +10,26 @@
 
 namespace scm {
 
+const char* to_string(ErrorCheck c) {
+  switch (c) {
+    case ErrorCheck::Vertices: return "vertices";
+    case ErrorCheck::Samples: return "samples";
+    case ErrorCheck::Crossings: return "crossings";
+  }
+  return "?";
+}
+
+ErrorCheck parse_error_check(const std::string& name) {
+  for (ErrorCheck c : {ErrorCheck::Vertices, ErrorCheck::Samples, ErrorCheck::Crossings})
+    if (name == to_string(c)) return c;
+  throw Error(ErrorCode::InvalidArgument, "unknown error check '" + name + "': use vertices, samples or crossings");
+}
+
 void check_refine_options(const RefineOptions& options, std::size_t base_triangles) {
   if (options.adaptive) {
-    if (options.max_level < 0 || options.max_level > 16)
+    if (options.max_level < 0 || options.max_level > 20)
       throw Error(ErrorCode::InvalidArgument,
-                  "max level must be in [0, 16], got " + std::to_string(options.max_level));
+                  "max level must be in [0, 20], got " + std::to_string(options.max_level));
     if (!(options.max_error >= 0.0) || !std::isfinite(options.max_error))
       throw Error(ErrorCode::InvalidArgument, "max error must be a finite distance >= 0");
     if (options.max_triangles > (std::size_t{1} << 30))

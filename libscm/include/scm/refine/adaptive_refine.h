@@ -1,21 +1,25 @@
 // Adaptive red-green refinement with an error bound (paper Sec. 5.4).
 //
 // Level by level, every leaf triangle of the remesh is checked against the
-// input: each input vertex (eq. 3) and each area-uniform sample of the
-// input is assigned to the remesh triangle its parameter position lies in
-// (found by descending the hierarchy, then walking across the level mesh),
-// and a leaf is red-split when one of its points is farther than the bound
-// from its lifted triangle. A point in no triangle (near the boundary,
-// where the remesh polygon does not cover the domain, or in a fold) goes
-// with the triangle nearest to it in 3D among those around its parameter
-// position. The distance to one triangle is
-// at least the distance to the whole remesh, so when no leaf fails, the
-// one-sided Hausdorff distance input -> remesh over those points is within
-// the bound. What the paper leaves out and this adds:
+// input: each input vertex (eq. 3), each area-uniform sample of the input
+// and, with ErrorCheck::Crossings, each point where an input edge crosses a
+// remesh edge in the domain, is assigned to the remesh triangle its
+// parameter position lies in (found by descending the hierarchy, then
+// walking across the level mesh), and a leaf is red-split when one of its
+// points is farther than the bound from its lifted triangle. A point in no
+// triangle (near the boundary, where the remesh polygon does not cover the
+// domain, or in a fold) goes with the triangle nearest to it in 3D among
+// those around its parameter position; so does a point that misses its own
+// triangle only sideways (within the bound of its plane). The distance to
+// some triangles is at least the distance to the whole remesh, so when no
+// leaf fails, the one-sided Hausdorff distance input -> remesh is within
+// the bound at every checked point, and with the crossings nearly
+// everywhere in between (refine.h, ErrorCheck). What the paper leaves out
+// and this adds:
 //   * the check runs on the final geometry of every leaf, green halves
 //     included, and again after every change, not once per triangle;
-//   * samples of the input's area, not only its vertices: a coarse remesh
-//     triangle can contain no input vertex and still cut a corner.
+//   * points between the input vertices: a remesh triangle can cut a
+//     corner of the input without any input vertex being far from it.
 //
 // Balance and closure (hierarchy.h): splitting a triangle whose neighbour
 // is a level coarser first splits that neighbour; an unrefined triangle

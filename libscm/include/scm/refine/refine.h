@@ -13,9 +13,37 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace scm {
+
+/// Where adaptive refinement checks its bound. Each input point is measured
+/// against the remesh triangle its parameter position lies in.
+enum class ErrorCheck {
+  /// At the input vertices only: eq. (3) of the paper. A remesh triangle
+  /// can still cut a corner between them.
+  Vertices,
+  /// At the input vertices and at area-uniform samples of the input.
+  Samples,
+  /// Also where the input's edges cross the remesh's edges in the domain.
+  /// The distance to a triangle is convex, so over the part of an input
+  /// triangle that lies in one remesh triangle it peaks at a corner of that
+  /// part: an input vertex, a remesh vertex (on the input) or such a
+  /// crossing. With them the bound holds at every point of the input that
+  /// is within it of its own remesh triangle's lifted triangle, not only at
+  /// samples. Samples remain the only check in two places: the thin margin
+  /// between the remesh's boundary chords and the input boundary, and where
+  /// a point misses its own triangle only sideways (a parametrization that
+  /// is not an isometry shifts a lifted triangle sideways against the input
+  /// under it, even on a plane) and is measured against the triangles
+  /// around instead.
+  Crossings,
+};
+
+const char* to_string(ErrorCheck c);
+/// "vertices", "samples" or "crossings"; throws Error(InvalidArgument) otherwise.
+ErrorCheck parse_error_check(const std::string& name);
 
 struct RefineOptions {
   /// Uniform refinement: the number of 1-to-4 levels above the base mesh;
@@ -29,12 +57,14 @@ struct RefineOptions {
   /// that any sample of the input is off.
   double max_error = 0.0;
   /// Adaptive: no triangle is refined beyond this level.
-  int max_level = 10;
-  /// Adaptive: the criterion is checked at every input vertex (eq. 3) and
-  /// at this many area-uniform samples of the input, drawn exactly as the
-  /// metrics module draws them with this seed (metrics/distance.h), so that
-  /// its one-sided input-to-remesh Hausdorff distance with up to this many
-  /// samples and the same seed is within the bound by construction.
+  int max_level = 16;
+  /// Adaptive: where the bound is checked (see ErrorCheck).
+  ErrorCheck error_check = ErrorCheck::Crossings;
+  /// Adaptive, Samples and Crossings: this many area-uniform samples of the
+  /// input, drawn exactly as the metrics module draws them with this seed
+  /// (metrics/distance.h), so that its one-sided input-to-remesh Hausdorff
+  /// distance with up to this many samples and the same seed is within the
+  /// bound by construction.
   std::size_t error_samples = 100000;
   std::uint64_t error_seed = 1;
   /// Adaptive: refuse to build more red triangles than this (memory guard,
@@ -70,13 +100,14 @@ struct RefinedRemesh {
   /// Hausdorff distance input -> remesh over those points.
   double error_bound = 0.0;
   std::size_t error_samples = 0;      ///< points checked (input vertices + samples)
+  std::size_t error_crossings = 0;    ///< edge crossings checked (ErrorCheck::Crossings) on the final mesh
   /// Red triangles left above the bound because they reached max_level.
   std::size_t over_bound_at_max_level = 0;
 };
 
 /// Throws Error(InvalidArgument) when options are out of range: uniform
 /// levels outside [0, 12] or more than 2^30 triangles on the finest level
-/// (indices are int); adaptive max_level outside [0, 16], a negative or
+/// (indices are int); adaptive max_level outside [0, 20], a negative or
 /// non-finite max_error, or max_triangles above 2^30; smoothing omega
 /// outside (0, 1].
 void check_refine_options(const RefineOptions& options, std::size_t base_triangles = 1);
