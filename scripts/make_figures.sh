@@ -43,6 +43,16 @@ if [ -d "$shared" ]; then
   # The free MIPS boundary unfolding a planar outline with claws.
   "$remesh" "$shared/alligator.obj" -o "$tmp/alligator.obj" --levels 4 -q --param-svg "$tmp/alligator.svg"
   rsvg-convert -w 640 "$tmp/alligator.svg" -o "$out/alligator_domain.png"
+  # Adaptive refinement (Sec. 5.4) of a head scan at three bounds, and where
+  # it refined in the parameter domain.
+  view=(--resolution=360,420 --camera-view-angle=17)
+  render "$shared/demosthenes-low-res.obj" "$out/demosthenes_input.png" "${view[@]}"
+  for e in 0.01 0.005 0.001; do
+    "$remesh" "$shared/demosthenes-low-res.obj" -o "$tmp/demosthenes_$e.obj" --max-error "$e" -q \
+      --param-svg "$tmp/demosthenes_$e.svg"
+    render "$tmp/demosthenes_$e.obj" "$out/demosthenes_adaptive_$e.png" "${view[@]}"
+  done
+  rsvg-convert -w 420 "$tmp/demosthenes_0.005.svg" -o "$out/demosthenes_adaptive_domain.png"
 else
   echo "make_figures: $shared not found: the shared-corpus figures are skipped"
 fi

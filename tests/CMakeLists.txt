@@ -1,4 +1,5 @@
 find_package(Catch2 2 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # to read the tools' --stats
 include(Catch)
 
 # One test binary; a test file per library module, mirroring libscm/src/.
@@ -7,7 +8,7 @@ file(GLOB_RECURSE SCM_TEST_SOURCES CONFIGURE_DEPENDS
      "${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp")
 add_executable(scm_tests support/main.cpp support/test_meshes.cpp support/scm_checks.cpp ${SCM_TEST_SOURCES})
 target_include_directories(scm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(scm_tests PRIVATE scm::scm Catch2::Catch2)
+target_link_libraries(scm_tests PRIVATE scm::scm Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(scm_tests PRIVATE
   SCM_SHARED_CORPUS="${SCM_SHARED_CORPUS}"
   SCM_PROJECT_CORPUS="${PROJECT_SOURCE_DIR}/corpus"

@@ -5,6 +5,7 @@
 #include "scm/io/svg.h"
 #include "scm/metrics/distance.h"
 #include "scm/metrics/quality.h"
+#include "scm/refine/uniform_equivalent.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
 
@@ -27,6 +28,9 @@ const char* kUsage = R"(usage: scm-remesh INPUT -o OUTPUT [options]
 Remeshes a triangle mesh that is a topological disk (one boundary loop) into a
 subdivision-connectivity mesh: a small base mesh refined by 1-to-4 splits,
 every vertex on the input surface (Labsik, Hormann, Greiner: MIPS remeshing).
+Refinement is uniform (--levels) or adaptive to an error bound (--max-error):
+then only triangles farther than the bound from the input are split, and the
+mesh stays crack-free (red-green closure) and balanced.
 
 Input:  OBJ, PLY, OFF or STL (read as stored: vertices are never welded).
 Output: OBJ, PLY, OFF or STL by the extension of OUTPUT (.scm comes with the
@@ -34,7 +38,22 @@ Output: OBJ, PLY, OFF or STL by the extension of OUTPUT (.scm comes with the
 
 Options:
   -o, --output FILE        the finest level (required)
-  --levels N               1-to-4 refinement levels above the base (default 4)
+  --levels N               uniform: 1-to-4 levels above the base (default 4)
+  --max-error E            adaptive: every input vertex and surface sample within
+                           E times the bounding-box diagonal of the remesh
+                           (0.001 = 0.1%)
+  --max-error-abs D        adaptive, the bound as a distance in input units
+  --max-level L            adaptive: refine no triangle beyond level L (default 16);
+                           where that is not enough, a warning says so
+  --error-check WHERE      adaptive: where the bound is checked: vertices (the
+                           input's, eq. 3 of the paper), samples (also area
+                           samples) or crossings (also where input and remesh
+                           edges cross, which bounds the distance between the
+                           points too; the default)
+  --error-samples N        adaptive: surface samples the bound is checked at, on
+                           top of the input vertices (default 100000; the same
+                           generator and seed as the metrics, so --stats
+                           distances with as many or fewer samples are bounded)
   --all-levels             also write every level k as OUTPUT_STEM_level<k>.EXT
   --param METHOD           mips | harmonic | uniform (default mips)
   --base-triangles N       target base mesh size (default 8; corners may add more)
@@ -54,11 +73,14 @@ Options:
   --smoothing-omega W      relaxation factor w of eq. (2), in (0, 1] (default 1)
   --no-smoothing           skip the density-weighted smoothing (for comparison)
   --param-obj FILE         write the input with its parametrization as OBJ (vt)
-  --param-svg FILE         draw the parameter domain with the base mesh on it
+  --param-svg FILE         draw the parameter domain with the base mesh and
+                           level 2 on it (an adaptive remesh: its finest level)
   --base-obj FILE          write the base mesh lifted to 3D
   --stats FILE.json        counts, timings, MIPS energy, distances, quality
   --no-metrics             leave distances and quality out of --stats (faster)
   --metric-samples N       surface samples per mesh for distances (default 50000)
+  --no-uniform-comparison  adaptive --stats: skip finding the uniform level that
+                           reaches the same error (it costs a uniform remesh)
   -q, --quiet              no progress on stderr
   -h, --help               this text
 
@@ -68,7 +90,10 @@ Exit codes: 0 ok, 2 usage, 3 input unreadable, 4 input not a usable disk,
 
 struct Settings {
   std::string input, output, param_obj, param_svg, base_obj, stats;
-  bool all_levels = false, quiet = false, metrics = true;
+  bool all_levels = false, quiet = false, metrics = true, uniform_comparison = true;
+  bool levels_given = false;
+  double max_error_relative = -1.0, max_error_absolute = -1.0;
+  int max_level = -1;
   std::size_t metric_samples = 50000;
   RemeshOptions remesh;
 };
@@ -85,7 +110,22 @@ Settings parse(int argc, char** argv) {
       std::cout << kUsage;
       std::exit(cli::kOk);
     } else if (a == "-o" || a == "--output") s.output = value(i);
-    else if (a == "--levels") s.remesh.refine.levels = static_cast<int>(cli::parse_int(a, value(i), 0, 10));
+    else if (a == "--levels") {
+      s.remesh.refine.levels = static_cast<int>(cli::parse_int(a, value(i), 0, 10));
+      s.levels_given = true;
+    } else if (a == "--max-error") s.max_error_relative = cli::parse_double(a, value(i), 0, 1);
+    else if (a == "--max-error-abs") s.max_error_absolute = cli::parse_double(a, value(i), 0, 1e300);
+    else if (a == "--max-level") s.max_level = static_cast<int>(cli::parse_int(a, value(i), 0, 20));
+    else if (a == "--error-samples")
+      s.remesh.refine.error_samples = static_cast<std::size_t>(cli::parse_int(a, value(i), 0, 100000000));
+    else if (a == "--no-uniform-comparison") s.uniform_comparison = false;
+    else if (a == "--error-check") {
+      try {
+        s.remesh.refine.error_check = parse_error_check(value(i));
+      } catch (const Error& e) {
+        throw cli::UsageError(e.what());
+      }
+    }
     else if (a == "--all-levels") s.all_levels = true;
     else if (a == "--param") {
       try {
@@ -122,6 +162,14 @@ Settings parse(int argc, char** argv) {
     else throw cli::UsageError("more than one input given: '" + s.input + "' and '" + a + "'");
   }
   if (s.input.empty()) throw cli::UsageError("no input mesh given");
+  if (s.max_error_relative >= 0.0 && s.max_error_absolute >= 0.0)
+    throw cli::UsageError("give the bound once: --max-error (relative) or --max-error-abs (absolute)");
+  s.remesh.refine.adaptive = s.max_error_relative >= 0.0 || s.max_error_absolute >= 0.0;
+  if (s.remesh.refine.adaptive && s.levels_given)
+    throw cli::UsageError("--levels is for uniform refinement; with --max-error cap the depth with --max-level");
+  if (!s.remesh.refine.adaptive && s.max_level >= 0)
+    throw cli::UsageError("--max-level caps adaptive refinement: give --max-error too (or use --levels)");
+  if (s.max_level >= 0) s.remesh.refine.max_level = s.max_level;
   if (s.output.empty()) throw cli::UsageError("no output given (-o FILE)");
   const std::string ext = file_extension(s.output);
   if (ext == "scm") throw cli::UsageError("writing .scm is not implemented yet: use .obj, .ply, .off or .stl");
@@ -172,15 +220,17 @@ void write_param_svg(const std::string& path, const RemeshResult& r, const Trian
     edges.stroke_width = 0.3;
     layers.push_back(edges);
   }
-  // The remesh of level 2 (or the finest, if lower), to show how it fills the domain.
-  const int shown = std::min(2, r.remesh.hierarchy.finest_level());
+  // The remesh of level 2 (or the finest, if lower), to show how it fills
+  // the domain; an adaptive remesh in full, to show where it refined.
+  const bool adaptive = !r.remesh.hierarchy.is_uniform();
+  const int shown = adaptive ? r.remesh.hierarchy.finest_level() : std::min(2, r.remesh.hierarchy.finest_level());
   if (shown > 0) {
     SvgLayer level;
     const ScmLevel& L = r.remesh.hierarchy.levels[shown];
     for (std::size_t v = 0; v < L.n_vertices; ++v) level.points.push_back(d.uv(r.remesh.locations[v]));
-    level.triangles = L.triangles;
+    level.triangles = r.remesh.hierarchy.level_mesh(shown).triangles;
     level.stroke = "#3070c0";
-    level.stroke_width = 0.8;
+    level.stroke_width = adaptive ? 0.3 : 0.8;
     layers.push_back(level);
   }
   // Level 0 where it ended up: smoothing moves the base mesh's interior
@@ -225,6 +275,11 @@ int run(const Settings& s) {
   for (const std::string& w : report.warnings) std::fprintf(stderr, "scm-remesh: warning: %s\n", w.c_str());
   if (!s.quiet) std::fprintf(stderr, "scm-remesh: %s: %s\n", s.input.c_str(), summary(report).c_str());
 
+  if (options.refine.adaptive)
+    options.refine.max_error =
+        s.max_error_absolute >= 0.0 ? s.max_error_absolute : s.max_error_relative * report.bbox_diagonal;
+  const double diagonal = report.bbox_diagonal > 0.0 ? report.bbox_diagonal : 1.0;
+
   RemeshResult r;
   try {
     r = remesh(input, options);
@@ -240,7 +295,22 @@ int run(const Settings& s) {
                  "base mesh %zu triangles (%zu vertices); level %d: %zu triangles\n",
                  to_string(r.param.method), r.param.mean_energy, r.param.levels, r.param.sweeps,
                  r.param.full_sweep_equivalents, r.param.seconds,
-                 r.base.triangles.size(), r.base.uv.size(), h.finest_level(), h.levels.back().triangles.size());
+                 r.base.triangles.size(), r.base.uv.size(), h.finest_level(), r.remesh.levels.back().n_triangles);
+  const RefineOptions& ro = options.refine;
+  if (ro.adaptive) {
+    if (!s.quiet)
+      std::fprintf(stderr,
+                   "scm-remesh: adaptive: bound %.6g (%.4g%% of the diagonal), reached %.6g (%.4g%%) over %zu input "
+                   "points; %zu triangles, finest level %d\n",
+                   ro.max_error, 100.0 * ro.max_error / diagonal, r.remesh.error_bound,
+                   100.0 * r.remesh.error_bound / diagonal, r.remesh.error_samples, r.remesh.levels.back().n_triangles,
+                   h.finest_level());
+    if (r.remesh.over_bound_at_max_level > 0)
+      std::fprintf(stderr,
+                   "scm-remesh: warning: the bound is not met: %zu triangle(s) of level %d (--max-level) are still "
+                   "%.4g%% of the diagonal from the input; raise --max-level or --max-error\n",
+                   r.remesh.over_bound_at_max_level, ro.max_level, 100.0 * r.remesh.error_bound / diagonal);
+  }
 
   try {
     write_mesh(s.output, h.level_mesh(h.finest_level()));
@@ -286,6 +356,46 @@ int run(const Settings& s) {
     const auto metrics_start = std::chrono::steady_clock::now();
     DistanceOptions dopt;
     dopt.samples = s.metric_samples;
+    const std::size_t final_triangles = r.remesh.levels.back().n_triangles;
+    nlohmann::json refinement = {{"mode", ro.adaptive ? "adaptive" : "uniform"},
+                                 {"finest_level", h.finest_level()},
+                                 {"triangles", final_triangles},
+                                 {"triangles_per_input_triangle",
+                                  static_cast<double>(final_triangles) / static_cast<double>(input.triangles.size())}};
+    if (ro.adaptive) {
+      refinement["max_error"] = ro.max_error;
+      refinement["max_error_relative"] = ro.max_error / diagonal;
+      refinement["max_level"] = ro.max_level;
+      refinement["error_bound"] = r.remesh.error_bound;
+      refinement["error_bound_relative"] = r.remesh.error_bound / diagonal;
+      refinement["error_check"] = to_string(ro.error_check);
+      refinement["checked_points"] = r.remesh.error_samples;
+      refinement["checked_crossings"] = r.remesh.error_crossings;
+      refinement["over_bound_at_max_level"] = r.remesh.over_bound_at_max_level;
+      refinement["bound_met"] = r.remesh.over_bound_at_max_level == 0;
+      if (s.metrics) {
+        // The metrics module's own figure, independent of the refinement's
+        // bookkeeping: nearest point of the whole remesh, not of one triangle.
+        const double measured = one_sided_distance(input, h.level_mesh(h.finest_level()), dopt).max;
+        refinement["input_to_remesh_hausdorff"] = measured;
+        refinement["input_to_remesh_hausdorff_relative"] = measured / diagonal;
+        if (s.uniform_comparison) {
+          if (!s.quiet) progress("uniform comparison", 0.0);
+          const UniformEquivalent u =
+              uniform_equivalent(*r.domain, r.base, ro, measured, dopt, std::max(ro.max_level, h.finest_level()));
+          nlohmann::json uj = {{"reached", u.level >= 0},
+                               {"level", u.level},
+                               {"last_level_tried", u.last_level_tried},
+                               {"triangles", u.triangles},
+                               {"input_to_remesh_hausdorff_relative", u.input_to_remesh / diagonal}};
+          if (u.level >= 0)
+            uj["adaptive_to_uniform_triangle_ratio"] =
+                static_cast<double>(final_triangles) / static_cast<double>(u.triangles);
+          refinement["uniform_equivalent"] = uj;
+        }
+      }
+    }
+    j["refinement"] = refinement;
     // The input's tree and samples once, not once per level.
     std::unique_ptr<DistanceReference> reference;
     if (s.metrics) reference = std::make_unique<DistanceReference>(input, dopt);
@@ -295,6 +405,9 @@ int run(const Settings& s) {
       nlohmann::json lj = {{"level", l},
                            {"vertices", ls.n_vertices},
                            {"triangles", ls.n_triangles},
+                           {"red_triangles", ls.n_red},
+                           {"refined", ls.n_refined},
+                           {"green_split", ls.n_green},
                            {"smoothing_iterations", ls.smoothing.iterations},
                            {"smoothing_last_max_move", ls.smoothing.last_max_move},
                            {"smoothing_rejected_moves", ls.smoothing.rejected_moves},

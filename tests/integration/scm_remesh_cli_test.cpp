@@ -1,10 +1,13 @@
 // scm-remesh as a user runs it: exit codes per failing stage, nothing left
 // behind on failure, every promised output on success.
 #include "scm/io/mesh_io.h"
+#include "scm/metrics/distance.h"
+#include "scm/topology/validate.h"
 #include "support/run_tool.h"
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <unistd.h>
 
@@ -71,6 +74,12 @@ TEST_CASE("scm-remesh usage errors exit 2", "[tools]") {
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --mips-tolerance nan") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --metric-samples -1") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --corner-scale 0.5") == 2);
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0.01 --levels 3") == 2);  // adaptive or uniform
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-level 5") == 2);               // needs --max-error
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0.01 --max-error-abs 1") == 2);
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error -0.1") == 2);
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0.01 --max-level 21") == 2);
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0.01 --error-check everywhere") == 2);
   CHECK(remesh("'" + square + "' -o /no/such/dir/x.obj -q") == 6);
   // An unwritable optional output is found before any work: no main output either.
   const fs::path out = fs::temp_directory_path() / ("scm_cli_early_" + std::to_string(::getpid()) + ".obj");
@@ -106,4 +115,59 @@ TEST_CASE("scm-remesh writes the levels, the parametrization and the statistics"
   CHECK(svg.str().rfind("<svg", 0) == 0);
   for (const char* key : {"\"mean_energy\"", "\"hausdorff_relative\"", "\"min_angle_p05_deg\"", "\"parametrize\""})
     CHECK(stats.str().find(key) != std::string::npos);
+}
+
+TEST_CASE("scm-remesh --max-error refines adaptively and reports the bound it reached", "[tools][adaptive]") {
+  REQUIRE(fs::exists(kTool));
+  const fs::path dir = scratch_dir("scm_remesh_cli_adaptive");
+  const std::string input = test::project_corpus_file("heightfield_corners.obj");
+  const fs::path out = dir / "remesh.obj", stats = dir / "stats.json";
+  REQUIRE(remesh("'" + input + "' -o '" + out.string() + "' --max-error 0.005 --all-levels -q --stats '" +
+                 stats.string() + "'") == 0);
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(stats));
+  const nlohmann::json& r = j.at("refinement");
+  CHECK(r.at("mode") == "adaptive");
+  CHECK(r.at("error_check") == "crossings");
+  CHECK(r.at("bound_met") == true);
+  CHECK(r.at("max_error_relative").get<double>() == Approx(0.005));
+  CHECK(r.at("input_to_remesh_hausdorff_relative").get<double>() <= 0.005);
+  CHECK(r.at("error_bound_relative").get<double>() <= 0.005);
+  const int finest = r.at("finest_level");
+  CHECK(finest >= 2);
+  // The uniform remesh of the same error, and the saving.
+  const nlohmann::json& u = r.at("uniform_equivalent");
+  REQUIRE(u.at("reached") == true);
+  CHECK(r.at("triangles").get<std::size_t>() < u.at("triangles").get<std::size_t>());
+  CHECK(u.at("input_to_remesh_hausdorff_relative").get<double>() <= r.at("input_to_remesh_hausdorff_relative").get<double>());
+  // Triangles per level, as written: the finest level is the output.
+  const nlohmann::json& levels = j.at("levels");
+  REQUIRE(levels.size() == static_cast<std::size_t>(finest + 1));
+  for (int l = 0; l <= finest; ++l) {
+    const RawMesh level = read_raw_mesh((dir / ("remesh_level" + std::to_string(l) + ".obj")).string());
+    CHECK(level.faces.size() == levels[l].at("triangles").get<std::size_t>());
+  }
+  const TriangleMesh written = require_disk(read_raw_mesh(out.string()));
+  CHECK(written.triangles.size() == r.at("triangles").get<std::size_t>());
+  // Measured again from the files: the written mesh is within the bound.
+  const TriangleMesh in = require_disk(read_raw_mesh(input));
+  CHECK(one_sided_distance(in, written).max <= 0.005 * bbox_diagonal(in) * (1 + 1e-9));
+}
+
+TEST_CASE("scm-remesh warns when --max-level is too low for --max-error", "[tools][adaptive]") {
+  REQUIRE(fs::exists(kTool));
+  const fs::path dir = scratch_dir("scm_remesh_cli_cap");
+  const std::string input = test::project_corpus_file("heightfield_corners.obj");
+  const fs::path stats = dir / "stats.json";
+  REQUIRE(test::run_tool(kTool,
+                         "'" + input + "' -o '" + (dir / "out.obj").string() +
+                             "' --max-error 0.0001 --max-level 1 -q --no-uniform-comparison --stats '" +
+                             stats.string() + "'",
+                         (dir / "err.txt").string()) == 0);
+  std::stringstream err;
+  err << std::ifstream(dir / "err.txt").rdbuf();
+  CHECK(err.str().find("the bound is not met") != std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(stats));
+  CHECK(j.at("refinement").at("bound_met") == false);
+  CHECK(j.at("refinement").at("over_bound_at_max_level").get<std::size_t>() > 0);
+  CHECK(!j.at("refinement").contains("uniform_equivalent"));
 }
