@@ -113,8 +113,13 @@ Settings parse(int argc, char** argv) {
     else if (a == "--levels") {
       s.remesh.refine.levels = static_cast<int>(cli::parse_int(a, value(i), 0, 10));
       s.levels_given = true;
-    } else if (a == "--max-error") s.max_error_relative = cli::parse_double(a, value(i), 0, 1);
-    else if (a == "--max-error-abs") s.max_error_absolute = cli::parse_double(a, value(i), 0, 1e300);
+    } else if (a == "--max-error" || a == "--max-error-abs") {
+      // 0 would ask for the input itself: refinement until no triangle
+      // holds an input point, millions of triangles later.
+      const double e = cli::parse_double(a, value(i), 0, a == "--max-error" ? 1.0 : 1e300);
+      if (!(e > 0.0)) throw cli::UsageError(a + " must be > 0");
+      (a == "--max-error" ? s.max_error_relative : s.max_error_absolute) = e;
+    }
     else if (a == "--max-level") s.max_level = static_cast<int>(cli::parse_int(a, value(i), 0, 20));
     else if (a == "--error-samples")
       s.remesh.refine.error_samples = static_cast<std::size_t>(cli::parse_int(a, value(i), 0, 100000000));

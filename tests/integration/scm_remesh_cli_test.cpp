@@ -78,6 +78,7 @@ TEST_CASE("scm-remesh usage errors exit 2", "[tools]") {
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-level 5") == 2);               // needs --max-error
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0.01 --max-error-abs 1") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error -0.1") == 2);
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0.01 --max-level 21") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0.01 --error-check everywhere") == 2);
   CHECK(remesh("'" + square + "' -o /no/such/dir/x.obj -q") == 6);

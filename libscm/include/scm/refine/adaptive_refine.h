@@ -27,11 +27,15 @@
 //
 // Smoothing (eq. 2 as adapted in Sec. 5.4): after level l+1 is made, the
 // vertices whose whole star consists of red triangles of level l+1 are
-// smoothed, with densities measured on a common level (density_scale in
-// smoothing.h). Every other vertex keeps where it was made: in particular a
-// vertex where a green split meets a red one stays at its edge midpoint.
-// Because smoothing never moves a vertex of a coarser leaf, a leaf that
-// passed the check keeps passing.
+// smoothed. The paper measures densities "on the lowest level of all
+// adjacent triangles" so that neighbours of different levels compare; here
+// every triangle's area counts in units of a level-(l+1) triangle (a level-k
+// triangle covers 4^(l+1-k) of them, a green half half that), which puts all
+// densities on one level without coarsening the finer ones (density_scale
+// in smoothing.h). Every other vertex keeps where it was made: in
+// particular a vertex where a green split meets a red one stays at its edge
+// midpoint. Because smoothing never moves a vertex of a coarser leaf, a leaf
+// that passed the check keeps passing.
 #pragma once
 
 #include "scm/refine/refine.h"
