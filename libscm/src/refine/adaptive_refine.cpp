@@ -204,6 +204,51 @@ CheckPoints check_points(const ParamDomain& domain, std::size_t samples, std::ui
   return c;
 }
 
+// Calls f(x) for every point x of the input where the straight parameter
+// segment from `from` to p1 crosses an edge of the input, walking the input
+// triangles along it from from's triangle (so it stays on that sheet). The
+// walk ends at p1 or where the segment leaves the domain.
+template <class F>
+void for_each_input_edge_crossing(const ParamDomain& domain, const Location& from, const Vec2& p1, F&& f) {
+  const TriangleMesh& input = domain.surface();
+  const std::vector<Vec2>& uv = domain.uv();
+  const Vec2 p0 = domain.uv(from);
+  int t = from.triangle;
+  int entered_through = -1;  // corner opposite the edge the walk came in by
+  double lambda = 0.0;       // how far along the segment the walk is
+  for (int step = 0; step < 4096 && t >= 0; ++step) {
+    const Triangle& tri = input.triangles[t];
+    const Vec2 &A = uv[tri[0]], &B = uv[tri[1]], &C = uv[tri[2]];
+    const double area = signed_area2(A, B, C);
+    // Barycentric coordinates of both ends: affine along the segment.
+    const double w0[3] = {signed_area2(p0, B, C) / area, signed_area2(A, p0, C) / area, signed_area2(A, B, p0) / area};
+    const double w1[3] = {signed_area2(p1, B, C) / area, signed_area2(A, p1, C) / area, signed_area2(A, B, p1) / area};
+    // Leave through the edge whose coordinate reaches 0 first beyond here.
+    int exit = -1;
+    double exit_lambda = 1.0;
+    for (int j = 0; j < 3; ++j) {
+      if (j == entered_through || !(w1[j] < w0[j]) || w1[j] >= 0.0) continue;
+      const double l = w0[j] / (w0[j] - w1[j]);
+      if (l >= lambda - 1e-12 && l < exit_lambda) exit = j, exit_lambda = l;
+    }
+    if (exit < 0) return;  // p1 is in this triangle
+    lambda = exit_lambda;
+    double w[3], sum = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      w[j] = j == exit ? 0.0 : std::max(0.0, w0[j] + lambda * (w1[j] - w0[j]));
+      sum += w[j];
+    }
+    if (sum > 0.0)
+      f((input.points[tri[0]] * w[0] + input.points[tri[1]] * w[1] + input.points[tri[2]] * w[2]) / sum);
+    const int next = domain.neighbor(t, exit);
+    if (next < 0) return;  // the segment leaves the domain
+    entered_through = -1;
+    for (int j = 0; j < 3; ++j)
+      if (domain.neighbor(next, j) == t) entered_through = j;
+    t = next;
+  }
+}
+
 // The check points and where each one is: the red leaf whose piece it was
 // assigned to, and its distance to that piece.
 class BoundCheck {
@@ -417,8 +462,6 @@ void BoundCheck::update(Forest& f, bool all, bool with_crossings, double bound) 
   crossings = 0;
   if (!with_crossings) return;
   const ParamDomain& domain = *f.domain;
-  const TriangleMesh& input = domain.surface();
-  const std::vector<Vec2>& input_uv = domain.uv();
   for (std::size_t p = 0; p < pieces.size(); ++p) {
     const Triangle& v = pieces[p].v;
     for (int k = 0; k < 3; ++k) {
@@ -426,50 +469,11 @@ void BoundCheck::update(Forest& f, bool all, bool with_crossings, double bound) 
       const auto twin = piece_with_edge.find(directed_edge_key(b, a));
       if (twin != piece_with_edge.end() && a > b) continue;  // each shared edge once
       const int other = twin == piece_with_edge.end() ? -1 : twin->second;
-      const Vec2 p0 = uv[a], p1 = uv[b];
-      // Walk the input triangles along p0 -> p1 from a's triangle.
-      int t = f.location[a].triangle;
-      int entered_through = -1;  // corner opposite the edge we came in by
-      double lambda = 0.0;
-      for (int step = 0; step < 4096 && t >= 0; ++step) {
-        const Triangle& tri = input.triangles[t];
-        const Vec2 &A = input_uv[tri[0]], &B = input_uv[tri[1]], &C = input_uv[tri[2]];
-        const double area = signed_area2(A, B, C);
-        const double w0[3] = {signed_area2(p0, B, C) / area, signed_area2(A, p0, C) / area,
-                              signed_area2(A, B, p0) / area};
-        const double w1[3] = {signed_area2(p1, B, C) / area, signed_area2(A, p1, C) / area,
-                              signed_area2(A, B, p1) / area};
-        // Leave through the edge whose barycentric coordinate reaches 0
-        // first beyond the current position.
-        int exit = -1;
-        double exit_lambda = 1.0;
-        for (int j = 0; j < 3; ++j) {
-          if (j == entered_through || !(w1[j] < w0[j]) || w1[j] >= 0.0) continue;
-          const double l = w0[j] / (w0[j] - w1[j]);
-          if (l >= lambda - 1e-12 && l < exit_lambda) exit = j, exit_lambda = l;
-        }
-        if (exit < 0) break;  // p1 is in this triangle
-        lambda = exit_lambda;
-        // The crossing, on the input edge opposite corner `exit`.
-        double w[3];
-        double sum = 0.0;
-        for (int j = 0; j < 3; ++j) {
-          w[j] = j == exit ? 0.0 : std::max(0.0, w0[j] + lambda * (w1[j] - w0[j]));
-          sum += w[j];
-        }
-        if (sum > 0.0) {
-          const Vec3 x = (input.points[tri[0]] * w[0] + input.points[tri[1]] * w[1] + input.points[tri[2]] * w[2]) / sum;
-          ++crossings;
-          blame(pieces[p].red, near_distance(static_cast<int>(p), x));
-          if (other >= 0) blame(pieces[other].red, near_distance(other, x));
-        }
-        const int next = domain.neighbor(t, exit);
-        if (next < 0) break;  // the piece's edge leaves the domain
-        entered_through = -1;
-        for (int j = 0; j < 3; ++j)
-          if (domain.neighbor(next, j) == t) entered_through = j;
-        t = next;
-      }
+      for_each_input_edge_crossing(domain, f.location[a], uv[b], [&](const Vec3& x) {
+        ++crossings;
+        blame(pieces[p].red, near_distance(static_cast<int>(p), x));
+        if (other >= 0) blame(pieces[other].red, near_distance(other, x));
+      });
     }
   }
 }
