@@ -8,13 +8,14 @@ file(GLOB_RECURSE SCM_TEST_SOURCES CONFIGURE_DEPENDS
      "${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp")
 add_executable(scm_tests support/main.cpp support/test_meshes.cpp support/scm_checks.cpp ${SCM_TEST_SOURCES})
 target_include_directories(scm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(scm_tests PRIVATE scm::scm Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_link_libraries(scm_tests PRIVATE scm::scm Catch2::Catch2 nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_definitions(scm_tests PRIVATE
   SCM_SHARED_CORPUS="${SCM_SHARED_CORPUS}"
   SCM_PROJECT_CORPUS="${PROJECT_SOURCE_DIR}/corpus"
+  SCM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SCM_TOOLS_DIR="$<TARGET_FILE_DIR:scm_tests>/../tools")
 catch_discover_tests(scm_tests)
 # The CLI tests run the built tools: build them first.
 if(SCM_BUILD_TOOLS)
-  add_dependencies(scm_tests scm-remesh scm-metrics)
+  add_dependencies(scm_tests scm-remesh scm-metrics scm-info scm-extract-lod)
 endif()

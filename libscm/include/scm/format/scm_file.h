@@ -1,0 +1,136 @@
+// The .scm file: a subdivision-connectivity hierarchy (refine/hierarchy.h)
+// as a sequence of checksummed chunks, one per level, that can be read
+// progressively: any prefix of a file that ends on a level chunk is a
+// valid coarser hierarchy. The byte layout is specified in
+// format-spec/README.md; this is its reference implementation.
+//
+// Version 1.0 codes positions losslessly: every new vertex as the XOR of
+// the bits of its position and of its prediction, the midpoint of its
+// parent edge, so decoded positions are bit-identical to the encoder's.
+#pragma once
+
+#include "scm/core/mesh.h"
+#include "scm/refine/hierarchy.h"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace scm {
+
+constexpr std::uint16_t kScmVersionMajor = 1;
+constexpr std::uint16_t kScmVersionMinor = 0;
+
+/// Limits every reader enforces before it allocates (format-spec/README.md).
+struct ScmLimits {
+  std::uint32_t max_levels = 21;                  ///< levels including the base
+  std::uint32_t max_base_vertices = 1u << 24;
+  std::uint32_t max_base_triangles = 1u << 25;
+  std::uint64_t max_triangles_per_level = 1u << 28;
+  std::uint64_t max_chunk_bytes = 1ull << 32;     ///< raw (inflated) size of one chunk
+};
+
+/// The HEAD chunk.
+struct ScmHeader {
+  std::uint16_t version_major = kScmVersionMajor;
+  std::uint16_t version_minor = kScmVersionMinor;
+  std::uint32_t level_count = 0;      ///< levels in the complete file, base included
+  std::uint32_t base_vertices = 0;
+  std::uint32_t base_triangles = 0;
+  std::array<double, 3> bbox_min{}, bbox_max{};  ///< of the finest level's vertices
+  std::uint8_t units = 0;             ///< 0 unknown, 1 metre, 2 centimetre, 3 millimetre, 4 inch
+  double diagonal() const;
+};
+
+struct ScmEncodeOptions {
+  /// zlib level of every compressed chunk (0-9).
+  int zlib_level = 9;
+  /// Per level (base first): the largest distance of the input from that
+  /// level's mesh, absolute; NaN or missing entries are written as unknown.
+  std::vector<double> level_error;
+  std::uint8_t units = 0;
+};
+
+/// The complete file for `h`. Throws Error(InvalidArgument) for a hierarchy
+/// beyond the limits of ScmLimits{} or with non-finite positions.
+std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptions& options = {});
+
+/// encode_scm, written atomically (temporary file, then rename).
+void write_scm(const std::string& path, const ScmHierarchy& h, const ScmEncodeOptions& options = {});
+
+/// What a file has told so far.
+struct ScmChunkInfo {
+  std::string tag;
+  std::size_t offset = 0;       ///< of the chunk's first byte in the file
+  std::size_t file_bytes = 0;   ///< header + payload + CRC
+  std::size_t raw_bytes = 0;    ///< payload after inflating
+  int level = -1;               ///< the level it completes, -1 for none
+};
+
+/// A streaming decoder: feed it bytes as they arrive; after each call the
+/// levels decoded so far are available, and a level is never shown before
+/// its chunk has been checked. Once an error is found the decoder stops and
+/// keeps what it had.
+class ScmDecoder {
+ public:
+  enum class Status {
+    NeedMore,  ///< a valid prefix: more bytes will complete more levels
+    Complete,  ///< the END chunk was read: every level is there
+    Failed,    ///< the bytes are not a valid .scm file (see error())
+  };
+
+  explicit ScmDecoder(ScmLimits limits = {});
+
+  /// Appends bytes and decodes every chunk they complete.
+  Status feed(const std::uint8_t* data, std::size_t size);
+  Status feed(const std::vector<std::uint8_t>& bytes) { return feed(bytes.data(), bytes.size()); }
+
+  Status status() const { return status_; }
+  const std::string& error() const { return error_; }
+  bool has_header() const { return has_header_; }
+  const ScmHeader& header() const { return header_; }
+  /// The finest level decoded so far (-1: not even the base).
+  int levels_decoded() const { return hierarchy_.finest_level(); }
+  /// The hierarchy of the levels decoded so far, with final positions.
+  const ScmHierarchy& hierarchy() const { return hierarchy_; }
+  /// Per decoded level, its error as the file states it (NaN: unknown).
+  const std::vector<double>& level_error() const { return level_error_; }
+  const std::vector<ScmChunkInfo>& chunks() const { return chunks_; }
+
+ private:
+  bool parse_chunk();  // one complete chunk from buffer_, false if incomplete
+  void decode_header(const std::vector<std::uint8_t>& raw);
+  void decode_base(const std::vector<std::uint8_t>& raw);
+  void decode_level(const std::vector<std::uint8_t>& raw);
+  void fail(const std::string& why);
+
+  ScmLimits limits_;
+  Status status_ = Status::NeedMore;
+  std::string error_;
+  std::vector<std::uint8_t> buffer_;  // bytes fed but not yet consumed
+  std::size_t consumed_ = 0;          // bytes of the file consumed before buffer_
+  bool has_magic_ = false, has_header_ = false;
+  ScmHeader header_;
+  ScmHierarchy hierarchy_;
+  std::vector<std::vector<unsigned char>> masks_;
+  std::vector<double> level_error_;
+  std::vector<ScmChunkInfo> chunks_;
+};
+
+/// Reads a whole file. The result's status says whether it was complete;
+/// a truncated file gives its complete levels and Status::NeedMore. Throws
+/// Error(Io) when the file cannot be read.
+struct ScmFile {
+  ScmDecoder::Status status = ScmDecoder::Status::NeedMore;
+  std::string error;  ///< for Failed and, for NeedMore, what was missing
+  ScmHeader header;
+  ScmHierarchy hierarchy;
+  std::vector<double> level_error;
+  std::vector<ScmChunkInfo> chunks;
+  std::size_t file_bytes = 0;
+};
+ScmFile read_scm(const std::string& path, const ScmLimits& limits = {});
+
+}  // namespace scm

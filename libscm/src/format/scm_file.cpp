@@ -1,0 +1,489 @@
+// The .scm reader and writer; the layout is format-spec/README.md.
+#include "scm/format/scm_file.h"
+
+#include "scm/core/error.h"
+#include "scm/io/mesh_io.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <limits>
+
+namespace scm {
+
+namespace {
+
+constexpr std::uint8_t kMagic[8] = {0x89, 'S', 'C', 'M', '\r', '\n', 0x1a, '\n'};
+constexpr std::size_t kChunkHeaderBytes = 16;  // tag, codec, 3 reserved, stored size, raw size
+constexpr std::size_t kCrcBytes = 4;
+constexpr std::size_t kHeadBytes = 72;         // the HEAD payload of version 1.0
+constexpr std::uint8_t kCodecStored = 0, kCodecZlib = 1;
+constexpr std::uint8_t kPositionsLosslessMidpointXor = 0;
+constexpr double kUnknownError = std::numeric_limits<double>::quiet_NaN();
+
+// ---- little-endian bytes ----
+
+struct Writer {
+  std::vector<std::uint8_t> bytes;
+  void u8(std::uint8_t v) { bytes.push_back(v); }
+  void u16(std::uint16_t v) { for (int i = 0; i < 2; ++i) bytes.push_back(static_cast<std::uint8_t>(v >> (8 * i))); }
+  void u32(std::uint32_t v) { for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<std::uint8_t>(v >> (8 * i))); }
+  void u64(std::uint64_t v) { for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<std::uint8_t>(v >> (8 * i))); }
+  void f64(double d) {
+    std::uint64_t v;
+    std::memcpy(&v, &d, 8);
+    u64(v);
+  }
+};
+
+struct Reader {
+  const std::uint8_t* p;
+  std::size_t size, at = 0;
+  std::uint64_t get(int n) {
+    std::uint64_t v = 0;
+    for (int i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(p[at + i]) << (8 * i);
+    at += n;
+    return v;
+  }
+  std::uint8_t u8() { return static_cast<std::uint8_t>(get(1)); }
+  std::uint16_t u16() { return static_cast<std::uint16_t>(get(2)); }
+  std::uint32_t u32() { return static_cast<std::uint32_t>(get(4)); }
+  std::uint64_t u64() { return get(8); }
+  double f64() {
+    const std::uint64_t v = u64();
+    double d;
+    std::memcpy(&d, &v, 8);
+    return d;
+  }
+};
+
+std::uint64_t bits_of(double d) {
+  std::uint64_t v;
+  std::memcpy(&v, &d, 8);
+  return v;
+}
+
+double double_of(std::uint64_t v) {
+  double d;
+  std::memcpy(&d, &v, 8);
+  return d;
+}
+
+std::uint32_t crc_of(const std::uint8_t* data, std::size_t n) {
+  return static_cast<std::uint32_t>(crc32(0L, data, static_cast<uInt>(n)));
+}
+
+// The prediction of a new vertex: the midpoint of its parent edge.
+Vec3 predict(const std::vector<Vec3>& positions, const std::array<int, 2>& parent) {
+  return (positions[parent[0]] + positions[parent[1]]) * 0.5;
+}
+
+void append_chunk(std::vector<std::uint8_t>& file, const char tag[4], const std::vector<std::uint8_t>& raw,
+                  int zlib_level) {
+  std::vector<std::uint8_t> stored;
+  std::uint8_t codec = kCodecStored;
+  if (zlib_level > 0 && !raw.empty()) {
+    uLongf n = compressBound(static_cast<uLong>(raw.size()));
+    stored.resize(n);
+    if (compress2(stored.data(), &n, raw.data(), static_cast<uLong>(raw.size()), zlib_level) != Z_OK)
+      throw Error(ErrorCode::NumericalFailure, "zlib could not compress a chunk");
+    stored.resize(n);
+    codec = kCodecZlib;
+    if (stored.size() >= raw.size()) stored = raw, codec = kCodecStored;  // incompressible: keep it plain
+  } else {
+    stored = raw;
+  }
+  if (stored.size() > std::numeric_limits<std::uint32_t>::max() ||
+      raw.size() > std::numeric_limits<std::uint32_t>::max())
+    throw Error(ErrorCode::InvalidArgument, std::string("chunk ") + std::string(tag, 4) + " exceeds 4 GiB");
+  Writer w;
+  for (int i = 0; i < 4; ++i) w.u8(static_cast<std::uint8_t>(tag[i]));
+  w.u8(codec);
+  w.u8(0), w.u8(0), w.u8(0);
+  w.u32(static_cast<std::uint32_t>(stored.size()));
+  w.u32(static_cast<std::uint32_t>(raw.size()));
+  w.bytes.insert(w.bytes.end(), stored.begin(), stored.end());
+  w.u32(crc_of(w.bytes.data(), w.bytes.size()));
+  file.insert(file.end(), w.bytes.begin(), w.bytes.end());
+}
+
+double level_error(const ScmEncodeOptions& o, int l) {
+  return l < static_cast<int>(o.level_error.size()) ? o.level_error[l] : kUnknownError;
+}
+
+std::string hex(std::size_t v) {
+  static const char* digits = "0123456789abcdef";
+  std::string s;
+  do s.insert(s.begin(), digits[v & 15]), v >>= 4;
+  while (v);
+  return "0x" + s;
+}
+
+}  // namespace
+
+double ScmHeader::diagonal() const {
+  double d2 = 0.0;
+  for (int k = 0; k < 3; ++k) d2 += (bbox_max[k] - bbox_min[k]) * (bbox_max[k] - bbox_min[k]);
+  return std::sqrt(d2);
+}
+
+std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptions& options) {
+  const ScmLimits limits;
+  if (h.levels.empty() || h.levels.size() > limits.max_levels)
+    throw Error(ErrorCode::InvalidArgument, "a .scm file holds 1 to " + std::to_string(limits.max_levels) +
+                                                " levels, the hierarchy has " + std::to_string(h.levels.size()));
+  const ScmLevel& base = h.levels[0];
+  if (base.n_vertices > limits.max_base_vertices || base.triangles.size() > limits.max_base_triangles)
+    throw Error(ErrorCode::InvalidArgument, "the base mesh exceeds the .scm limits");
+  for (const Vec3& p : h.positions)
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      throw Error(ErrorCode::InvalidArgument, "a vertex position is not finite: it cannot be written");
+  // The decoder rebuilds the numbering from the masks: it must be the one
+  // the hierarchy has.
+  const ScmHierarchy canonical = hierarchy_from_masks(h.level_mesh(0), adaptivity_masks(h));
+  for (int l = 1; l <= h.finest_level(); ++l)
+    if (canonical.levels[l].parent_edge != h.levels[l].parent_edge)
+      throw Error(ErrorCode::InvalidArgument, "the hierarchy is not in the canonical numbering of its masks");
+
+  std::vector<std::uint8_t> file(std::begin(kMagic), std::end(kMagic));
+  const int zl = std::clamp(options.zlib_level, 0, 9);
+
+  Writer head;
+  head.u16(kScmVersionMajor);
+  head.u16(kScmVersionMinor);
+  head.u32(0);  // flags
+  head.u32(static_cast<std::uint32_t>(h.levels.size()));
+  head.u32(static_cast<std::uint32_t>(base.n_vertices));
+  head.u32(static_cast<std::uint32_t>(base.triangles.size()));
+  Vec3 lo = h.positions.empty() ? Vec3(0, 0, 0) : h.positions[0], hi = lo;
+  for (const Vec3& p : h.positions) lo.minimize(p), hi.maximize(p);
+  for (int k = 0; k < 3; ++k) head.f64(lo[k]);
+  for (int k = 0; k < 3; ++k) head.f64(hi[k]);
+  head.u8(options.units);
+  head.u8(kPositionsLosslessMidpointXor);
+  head.u16(0);
+  append_chunk(file, "HEAD", head.bytes, 0);
+
+  Writer b;
+  b.f64(level_error(options, 0));
+  for (std::size_t v = 0; v < base.n_vertices; ++v)
+    for (int k = 0; k < 3; ++k) b.f64(h.positions[v][k]);
+  for (const Triangle& t : base.triangles)
+    for (int k = 0; k < 3; ++k) b.u32(static_cast<std::uint32_t>(t[k]));
+  append_chunk(file, "BASE", b.bytes, zl);
+
+  for (int l = 1; l <= h.finest_level(); ++l) {
+    const ScmLevel& coarse = h.levels[l - 1];
+    const ScmLevel& L = h.levels[l];
+    Writer w;
+    w.u32(static_cast<std::uint32_t>(l));
+    w.f64(level_error(options, l));
+    std::vector<std::uint8_t> mask((coarse.refined.size() + 7) / 8, 0);
+    for (std::size_t t = 0; t < coarse.refined.size(); ++t)
+      if (coarse.refined[t]) mask[t / 8] |= static_cast<std::uint8_t>(1u << (t % 8));
+    w.bytes.insert(w.bytes.end(), mask.begin(), mask.end());
+    // Coefficients in 24 byte planes (coordinate, then byte of the XOR):
+    // the high bytes of a good prediction are mostly zero, and deflate finds
+    // long runs of them when they are stored together.
+    const std::size_t n_new = L.n_vertices - L.first_new_vertex;
+    std::vector<std::uint64_t> x(3 * n_new);
+    for (std::size_t i = 0; i < n_new; ++i) {
+      const Vec3 pred = predict(h.positions, L.parent_edge[i]);
+      for (int k = 0; k < 3; ++k) x[3 * i + k] = bits_of(h.positions[L.first_new_vertex + i][k]) ^ bits_of(pred[k]);
+    }
+    for (int k = 0; k < 3; ++k)
+      for (int byte = 0; byte < 8; ++byte)
+        for (std::size_t i = 0; i < n_new; ++i) w.u8(static_cast<std::uint8_t>(x[3 * i + k] >> (8 * byte)));
+    append_chunk(file, "LEVL", w.bytes, zl);
+  }
+  append_chunk(file, "END ", {}, 0);
+  return file;
+}
+
+void write_scm(const std::string& path, const ScmHierarchy& h, const ScmEncodeOptions& options) {
+  const std::vector<std::uint8_t> bytes = encode_scm(h, options);
+  write_file_atomically(path, [&](const std::string& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) throw Error(ErrorCode::Io, "cannot write " + tmp);
+  });
+}
+
+// ---------------------------------------------------------------------------
+// Decoding
+
+ScmDecoder::ScmDecoder(ScmLimits limits) : limits_(limits) {}
+
+void ScmDecoder::fail(const std::string& why) {
+  status_ = Status::Failed;
+  error_ = why;
+}
+
+ScmDecoder::Status ScmDecoder::feed(const std::uint8_t* data, std::size_t size) {
+  if (status_ != Status::NeedMore) {
+    if (status_ == Status::Complete && size > 0)
+      fail("bytes after the END chunk at offset " + std::to_string(consumed_));
+    return status_;
+  }
+  buffer_.insert(buffer_.end(), data, data + size);
+  if (!has_magic_) {
+    const std::size_t n = std::min(buffer_.size(), sizeof(kMagic));
+    if (std::memcmp(buffer_.data(), kMagic, n) != 0) {
+      fail("not a .scm file: bad magic (the first 8 bytes must be 89 53 43 4d 0d 0a 1a 0a)");
+      return status_;
+    }
+    if (buffer_.size() < sizeof(kMagic)) return status_;
+    buffer_.erase(buffer_.begin(), buffer_.begin() + sizeof(kMagic));
+    consumed_ += sizeof(kMagic);
+    has_magic_ = true;
+  }
+  try {
+    while (status_ == Status::NeedMore && parse_chunk()) {
+    }
+  } catch (const Error& e) {
+    fail(e.what());
+  }
+  if (status_ == Status::Complete && !buffer_.empty())
+    fail("bytes after the END chunk at offset " + std::to_string(consumed_));
+  return status_;
+}
+
+bool ScmDecoder::parse_chunk() {
+  if (buffer_.size() < kChunkHeaderBytes) return false;
+  Reader r{buffer_.data(), buffer_.size()};
+  const std::string tag(reinterpret_cast<const char*>(buffer_.data()), 4);
+  r.at = 4;
+  const std::uint8_t codec = r.u8();
+  const std::uint8_t reserved[3] = {r.u8(), r.u8(), r.u8()};
+  const std::uint32_t stored_size = r.u32(), raw_size = r.u32();
+  const std::string where = "chunk '" + tag + "' at offset " + std::to_string(consumed_);
+  for (char c : tag)
+    if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == ' '))
+      throw Error(ErrorCode::InvalidGeometry, where + ": not a chunk tag (file corrupt or not .scm)");
+  if (codec > kCodecZlib) throw Error(ErrorCode::InvalidGeometry, where + ": unknown codec " + std::to_string(codec));
+  if (reserved[0] || reserved[1] || reserved[2])
+    throw Error(ErrorCode::InvalidGeometry, where + ": reserved header bytes are not zero");
+  if (codec == kCodecStored && stored_size != raw_size)
+    throw Error(ErrorCode::InvalidGeometry, where + ": stored chunk with different stored and raw sizes");
+
+  // Every size is checked against what the chunk can hold before anything
+  // is allocated or inflated (no decompression bombs).
+  const bool critical = tag[0] >= 'A' && tag[0] <= 'Z';
+  std::uint64_t max_raw = limits_.max_chunk_bytes;
+  if (!has_header_ && tag != "HEAD") throw Error(ErrorCode::InvalidGeometry, where + ": the first chunk must be HEAD");
+  if (tag == "HEAD") {
+    if (has_header_) throw Error(ErrorCode::InvalidGeometry, where + ": a second HEAD");
+    if (codec != kCodecStored) throw Error(ErrorCode::InvalidGeometry, where + ": HEAD must be stored (codec 0)");
+    if (raw_size < kHeadBytes || raw_size > 4096)
+      throw Error(ErrorCode::InvalidGeometry, where + ": HEAD of " + std::to_string(raw_size) + " bytes");
+    max_raw = raw_size;
+  } else if (tag == "BASE") {
+    if (levels_decoded() >= 0) throw Error(ErrorCode::InvalidGeometry, where + ": a second BASE");
+    const std::uint64_t expect = 8 + 24ull * header_.base_vertices + 12ull * header_.base_triangles;
+    if (raw_size != expect)
+      throw Error(ErrorCode::InvalidGeometry, where + ": " + std::to_string(raw_size) + " bytes, the header's " +
+                                                   "counts need " + std::to_string(expect));
+  } else if (tag == "LEVL") {
+    if (levels_decoded() < 0) throw Error(ErrorCode::InvalidGeometry, where + ": a level before BASE");
+    const std::uint64_t n_red = hierarchy_.levels.back().triangles.size();
+    // Level number, error, mask, and at most three new vertices per refined triangle.
+    max_raw = 12 + (n_red + 7) / 8 + 72 * n_red;
+    if (raw_size > max_raw || raw_size < 12 + (n_red + 7) / 8)
+      throw Error(ErrorCode::InvalidGeometry, where + ": " + std::to_string(raw_size) + " bytes cannot be level " +
+                                                   std::to_string(levels_decoded() + 1) + " of " +
+                                                   std::to_string(n_red) + " parent triangles");
+  } else if (tag == "END ") {
+    if (raw_size != 0) throw Error(ErrorCode::InvalidGeometry, where + ": END must be empty");
+  } else if (critical) {
+    throw Error(ErrorCode::InvalidGeometry,
+                where + ": unknown critical chunk (a reader of version 1.0 cannot skip chunks whose tag starts "
+                        "with a capital letter)");
+  }
+  if (raw_size > max_raw || stored_size > max_raw + max_raw / 16 + 1024)
+    throw Error(ErrorCode::InvalidGeometry, where + ": sizes beyond the limits");
+
+  const std::size_t total = kChunkHeaderBytes + stored_size + kCrcBytes;
+  if (buffer_.size() < total) return false;  // the rest has not arrived yet
+  r.at = kChunkHeaderBytes + stored_size;
+  const std::uint32_t crc = r.u32();
+  if (crc != crc_of(buffer_.data(), kChunkHeaderBytes + stored_size))
+    throw Error(ErrorCode::InvalidGeometry, where + ": CRC-32 mismatch (the file is corrupt)");
+
+  std::vector<std::uint8_t> raw(raw_size);
+  if (codec == kCodecStored) {
+    std::copy(buffer_.begin() + kChunkHeaderBytes, buffer_.begin() + kChunkHeaderBytes + stored_size, raw.begin());
+  } else {
+    uLongf n = raw_size;
+    const int z = uncompress(raw.data(), &n, buffer_.data() + kChunkHeaderBytes, stored_size);
+    if (z != Z_OK || n != raw_size)
+      throw Error(ErrorCode::InvalidGeometry, where + ": the zlib data does not inflate to its stated size");
+  }
+
+  ScmChunkInfo info{tag, consumed_, total, raw_size, -1};
+  if (tag == "HEAD") decode_header(raw);
+  else if (tag == "BASE") decode_base(raw), info.level = 0;
+  else if (tag == "LEVL") decode_level(raw), info.level = levels_decoded();
+  else if (tag == "END ") {
+    if (levels_decoded() + 1 != static_cast<int>(header_.level_count))
+      throw Error(ErrorCode::InvalidGeometry, where + ": END after " + std::to_string(levels_decoded() + 1) +
+                                                   " levels, the header announces " +
+                                                   std::to_string(header_.level_count));
+    status_ = Status::Complete;
+  }
+  chunks_.push_back(info);
+  buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(total));
+  consumed_ += total;
+  return true;
+}
+
+void ScmDecoder::decode_header(const std::vector<std::uint8_t>& raw) {
+  Reader r{raw.data(), raw.size()};
+  ScmHeader h;
+  h.version_major = r.u16();
+  h.version_minor = r.u16();
+  if (h.version_major != kScmVersionMajor)
+    throw Error(ErrorCode::InvalidGeometry, "format version " + std::to_string(h.version_major) + "." +
+                                                std::to_string(h.version_minor) + ": this reader reads version " +
+                                                std::to_string(kScmVersionMajor) + ".x only");
+  const std::uint32_t flags = r.u32();
+  if (flags != 0) throw Error(ErrorCode::InvalidGeometry, "HEAD: unknown flags " + hex(flags));
+  h.level_count = r.u32();
+  h.base_vertices = r.u32();
+  h.base_triangles = r.u32();
+  for (int k = 0; k < 3; ++k) h.bbox_min[k] = r.f64();
+  for (int k = 0; k < 3; ++k) h.bbox_max[k] = r.f64();
+  h.units = r.u8();
+  const std::uint8_t coding = r.u8();
+  if (coding != kPositionsLosslessMidpointXor)
+    throw Error(ErrorCode::InvalidGeometry, "HEAD: unknown position coding " + std::to_string(coding));
+  if (h.level_count < 1 || h.level_count > limits_.max_levels)
+    throw Error(ErrorCode::InvalidGeometry, "HEAD: " + std::to_string(h.level_count) + " levels (1 to " +
+                                                std::to_string(limits_.max_levels) + " allowed)");
+  if (h.base_vertices < 3 || h.base_vertices > limits_.max_base_vertices || h.base_triangles < 1 ||
+      h.base_triangles > limits_.max_base_triangles)
+    throw Error(ErrorCode::InvalidGeometry, "HEAD: a base mesh of " + std::to_string(h.base_vertices) +
+                                                " vertices and " + std::to_string(h.base_triangles) +
+                                                " triangles is beyond the limits");
+  header_ = h;
+  has_header_ = true;
+}
+
+void ScmDecoder::decode_base(const std::vector<std::uint8_t>& raw) {
+  Reader r{raw.data(), raw.size()};
+  level_error_.push_back(r.f64());
+  TriangleMesh base;
+  base.points.resize(header_.base_vertices);
+  for (Vec3& p : base.points)
+    for (int k = 0; k < 3; ++k) {
+      p[k] = r.f64();
+      if (!std::isfinite(p[k])) throw Error(ErrorCode::InvalidGeometry, "BASE: a vertex position is not finite");
+    }
+  base.triangles.resize(header_.base_triangles);
+  for (Triangle& t : base.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = r.u32();
+      if (v >= header_.base_vertices)
+        throw Error(ErrorCode::InvalidTopology, "BASE: a triangle names vertex " + std::to_string(v) + " of " +
+                                                    std::to_string(header_.base_vertices));
+      t[k] = static_cast<int>(v);
+    }
+  hierarchy_ = hierarchy_from_masks(base, {});  // checks it is manifold and oriented
+}
+
+void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
+  Reader r{raw.data(), raw.size()};
+  const int l = static_cast<int>(r.u32());
+  if (l != levels_decoded() + 1)
+    throw Error(ErrorCode::InvalidGeometry, "LEVL: level " + std::to_string(l) + " where level " +
+                                                std::to_string(levels_decoded() + 1) + " comes next");
+  if (l >= static_cast<int>(header_.level_count))
+    throw Error(ErrorCode::InvalidGeometry, "LEVL: level " + std::to_string(l) + " beyond the header's " +
+                                                std::to_string(header_.level_count) + " levels");
+  const double error = r.f64();
+  const std::size_t n_red = hierarchy_.levels.back().triangles.size();
+  std::vector<unsigned char> mask(n_red);
+  std::size_t n_refined = 0;
+  for (std::size_t t = 0; t < n_red; ++t) {
+    mask[t] = (raw[r.at + t / 8] >> (t % 8)) & 1u;
+    n_refined += mask[t];
+  }
+  for (std::size_t t = n_red; t < 8 * ((n_red + 7) / 8); ++t)
+    if ((raw[r.at + t / 8] >> (t % 8)) & 1u)
+      throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": padding bits of the mask are set");
+  r.at += (n_red + 7) / 8;
+  if (4 * n_refined > limits_.max_triangles_per_level)
+    throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": beyond the triangle limit");
+
+  std::vector<Vec3> positions = hierarchy_.positions;
+  masks_.push_back(mask);
+  TriangleMesh base = hierarchy_.level_mesh(0);
+  ScmHierarchy next;
+  try {
+    next = hierarchy_from_masks(base, masks_);
+  } catch (const Error& e) {
+    masks_.pop_back();
+    throw Error(ErrorCode::InvalidTopology, "LEVL " + std::to_string(l) + ": inconsistent adaptivity mask: " + e.what());
+  }
+  const ScmLevel& L = next.levels.back();
+  const std::size_t n_new = L.n_vertices - L.first_new_vertex;
+  if (raw.size() != r.at + 24 * n_new) {
+    masks_.pop_back();
+    throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": " + std::to_string(raw.size()) +
+                                                " bytes, its mask needs " + std::to_string(r.at + 24 * n_new));
+  }
+  positions.resize(L.n_vertices);
+  for (std::size_t i = 0; i < n_new; ++i) {
+    const Vec3 pred = predict(positions, L.parent_edge[i]);
+    for (int k = 0; k < 3; ++k) {
+      std::uint64_t x = 0;
+      for (int byte = 0; byte < 8; ++byte)
+        x |= static_cast<std::uint64_t>(raw[r.at + (8 * k + byte) * n_new + i]) << (8 * byte);
+      const double p = double_of(bits_of(pred[k]) ^ x);
+      if (!std::isfinite(p)) {
+        masks_.pop_back();
+        throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": a vertex position is not finite");
+      }
+      positions[L.first_new_vertex + i][k] = p;
+    }
+  }
+  next.positions = std::move(positions);
+  hierarchy_ = std::move(next);
+  level_error_.push_back(error);
+}
+
+ScmFile read_scm(const std::string& path, const ScmLimits& limits) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(ErrorCode::Io, "cannot open " + path);
+  ScmDecoder d(limits);
+  ScmFile out;
+  std::vector<std::uint8_t> block(1 << 16);
+  while (in && d.status() == ScmDecoder::Status::NeedMore) {
+    in.read(reinterpret_cast<char*>(block.data()), static_cast<std::streamsize>(block.size()));
+    const std::size_t n = static_cast<std::size_t>(in.gcount());
+    out.file_bytes += n;
+    d.feed(block.data(), n);
+  }
+  if (in.bad()) throw Error(ErrorCode::Io, "cannot read " + path);
+  // Bytes after END are reported by feed; read them to know.
+  if (d.status() == ScmDecoder::Status::Complete && in.peek() != std::char_traits<char>::eof()) {
+    const std::uint8_t extra = 0;
+    d.feed(&extra, 1);
+  }
+  out.status = d.status();
+  out.error = d.error();
+  if (out.status == ScmDecoder::Status::NeedMore)
+    out.error = "truncated: the file ends after level " + std::to_string(d.levels_decoded()) +
+                (d.has_header() ? " of " + std::to_string(d.header().level_count - 1) : std::string(" (no header)"));
+  out.header = d.header();
+  out.hierarchy = d.hierarchy();
+  out.level_error = d.level_error();
+  out.chunks = d.chunks();
+  return out;
+}
+
+}  // namespace scm

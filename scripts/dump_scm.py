@@ -1,0 +1,55 @@
+#!/usr/bin/env python3
+"""Dumps a .scm file field by field, written from format-spec/README.md alone
+(standard library only): an independent reader of the chunk layout, the HEAD,
+BASE and LEVL payloads, and the CRC-32s. Usage: dump_scm.py FILE.scm"""
+import struct
+import sys
+import zlib
+
+MAGIC = b"\x89SCM\r\n\x1a\n"
+
+
+def main(path):
+    data = open(path, "rb").read()
+    assert data[:8] == MAGIC, "bad magic"
+    print(f"0x0000  magic  {data[:8].hex(' ')}")
+    at, n_red = 8, None
+    while at < len(data):
+        tag, codec, r0, r1, r2, stored, raw = struct.unpack_from("<4sBBBBII", data, at)
+        payload = data[at + 16: at + 16 + stored]
+        (crc,) = struct.unpack_from("<I", data, at + 16 + stored)
+        ok = zlib.crc32(data[at: at + 16 + stored]) == crc
+        print(f"0x{at:04x}  chunk {tag.decode()!r} codec {codec} stored {stored} raw {raw} "
+              f"crc 0x{crc:08x} ({'ok' if ok else 'MISMATCH'})")
+        body = zlib.decompress(payload) if codec == 1 else payload
+        assert len(body) == raw
+        if tag == b"HEAD":
+            (major, minor, flags, levels, nv, nf) = struct.unpack_from("<HHIIII", body, 0)
+            bbox = struct.unpack_from("<6d", body, 20)
+            units, coding = struct.unpack_from("<BB", body, 68)
+            print(f"        version {major}.{minor} flags {flags} levels {levels} base vertices {nv} "
+                  f"base triangles {nf}")
+            print(f"        bbox min {bbox[:3]} max {bbox[3:]} units {units} position coding {coding}")
+        elif tag == b"BASE":
+            (err,) = struct.unpack_from("<d", body, 0)
+            pts = [struct.unpack_from("<3d", body, 8 + 24 * i) for i in range(nv)]
+            tris = [struct.unpack_from("<3I", body, 8 + 24 * nv + 12 * i) for i in range(nf)]
+            print(f"        error {err!r}")
+            print(f"        vertex 0 {pts[0]}, vertex {nv - 1} {pts[-1]}")
+            print(f"        triangles {tris}")
+            n_red = nf
+        elif tag == b"LEVL":
+            level, err = struct.unpack_from("<Id", body, 0)
+            mask_bytes = (n_red + 7) // 8
+            mask = [(body[12 + t // 8] >> (t % 8)) & 1 for t in range(n_red)]
+            n_new = (len(body) - 12 - mask_bytes) // 24
+            print(f"        level {level} error {err!r}")
+            print(f"        mask of {n_red} parent triangles: {''.join(map(str, mask))} "
+                  f"({sum(mask)} refined)")
+            print(f"        {n_new} new vertices, 24 byte planes of {n_new} bytes")
+            n_red = 4 * sum(mask)
+        at += 16 + stored + 4
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])

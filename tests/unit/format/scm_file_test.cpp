@@ -1,0 +1,254 @@
+// The .scm format: lossless round trips, progressive prefixes, corruption
+// and hostile files. The chunk builder below is written from
+// format-spec/README.md, independently of the encoder.
+#include "scm/core/error.h"
+#include "scm/format/scm_file.h"
+#include "scm/io/mesh_io.h"
+#include "scm/metrics/distance.h"
+#include "scm/remesh.h"
+#include "scm/topology/validate.h"
+#include "support/test_meshes.h"
+
+#include <catch2/catch.hpp>
+#include <zlib.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+using namespace scm;
+
+namespace {
+
+using Bytes = std::vector<std::uint8_t>;
+
+ScmHierarchy remesh_of(const char* name, bool adaptive) {
+  const TriangleMesh input = require_disk(read_raw_mesh(test::project_corpus_file(name)));
+  RemeshOptions o;
+  o.refine.levels = 3;
+  o.refine.adaptive = adaptive;
+  o.refine.max_error = 0.005 * bbox_diagonal(input);
+  return remesh(input, o).remesh.hierarchy;
+}
+
+ScmDecoder::Status decode(const Bytes& bytes, ScmDecoder& d) { return d.feed(bytes.data(), bytes.size()); }
+
+// Levels 0..upto of two hierarchies are the same meshes, bit for bit.
+void check_same_levels(const ScmHierarchy& a, const ScmHierarchy& b, int upto) {
+  REQUIRE(a.finest_level() >= upto);
+  REQUIRE(b.finest_level() >= upto);
+  for (int l = 0; l <= upto; ++l) {
+    INFO("level " << l);
+    const TriangleMesh x = a.level_mesh(l), y = b.level_mesh(l);
+    CHECK(x.triangles == y.triangles);
+    CHECK(x.points == y.points);
+  }
+}
+
+// The end offsets of the chunks: after the magic, after each chunk.
+std::vector<std::size_t> chunk_ends(const Bytes& file) {
+  std::vector<std::size_t> ends;
+  std::size_t at = 8;
+  while (at + 16 <= file.size()) {
+    std::uint32_t stored;
+    std::memcpy(&stored, &file[at + 8], 4);
+    at += 16 + stored + 4;
+    ends.push_back(at);
+  }
+  return ends;
+}
+
+// A chunk built from the specification: tag, codec, 3 zero bytes, stored
+// size, raw size, payload, CRC-32 of all of that.
+Bytes make_chunk(const std::string& tag, const Bytes& raw, std::uint32_t claimed_raw_size, std::uint8_t codec = 0) {
+  Bytes c(tag.begin(), tag.end());
+  c.push_back(codec);
+  c.insert(c.end(), 3, 0);
+  auto u32 = [&](std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) c.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  };
+  u32(static_cast<std::uint32_t>(raw.size()));
+  u32(claimed_raw_size);
+  c.insert(c.end(), raw.begin(), raw.end());
+  u32(static_cast<std::uint32_t>(crc32(0L, c.data(), static_cast<uInt>(c.size()))));
+  return c;
+}
+
+Bytes splice(const Bytes& file, std::size_t at, const Bytes& insert) {
+  Bytes out(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(at));
+  out.insert(out.end(), insert.begin(), insert.end());
+  out.insert(out.end(), file.begin() + static_cast<std::ptrdiff_t>(at), file.end());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("A .scm file reproduces every level exactly, uniform and adaptive", "[format]") {
+  for (const char* name : {"heightfield_corners.obj", "hemisphere_cap.obj", "cone_patch.obj"})
+    for (bool adaptive : {false, true}) {
+      INFO(name << (adaptive ? " adaptive" : " uniform"));
+      const ScmHierarchy h = remesh_of(name, adaptive);
+      ScmEncodeOptions o;
+      for (int l = 0; l <= h.finest_level(); ++l) o.level_error.push_back(1.0 / (l + 1));
+      const Bytes file = encode_scm(h, o);
+      ScmDecoder d;
+      REQUIRE(decode(file, d) == ScmDecoder::Status::Complete);
+      CHECK(d.header().level_count == static_cast<std::uint32_t>(h.finest_level() + 1));
+      check_same_levels(h, d.hierarchy(), h.finest_level());
+      CHECK(d.hierarchy().on_boundary == h.on_boundary);
+      CHECK(adaptivity_masks(d.hierarchy()) == adaptivity_masks(h));
+      CHECK(d.level_error() == o.level_error);
+    }
+}
+
+TEST_CASE("Fed byte by byte, the decoder shows each level as soon as its chunk is in", "[format]") {
+  const ScmHierarchy h = remesh_of("heightfield_corners.obj", true);
+  const Bytes file = encode_scm(h);
+  const std::vector<std::size_t> ends = chunk_ends(file);
+  REQUIRE(ends.size() == static_cast<std::size_t>(h.finest_level()) + 3);  // HEAD, BASE, levels, END
+  ScmDecoder d;
+  std::size_t next_end = 0;
+  int expected_level = -1;
+  for (std::size_t n = 0; n < file.size(); ++n) {
+    const ScmDecoder::Status s = d.feed(&file[n], 1);
+    if (next_end < ends.size() && n + 1 == ends[next_end]) {
+      // HEAD completes no level; BASE level 0; LEVL k level k.
+      if (next_end >= 1 && next_end + 1 < ends.size()) ++expected_level;
+      ++next_end;
+    }
+    REQUIRE(s != ScmDecoder::Status::Failed);
+    REQUIRE(d.levels_decoded() == expected_level);
+  }
+  CHECK(d.status() == ScmDecoder::Status::Complete);
+  check_same_levels(h, d.hierarchy(), h.finest_level());
+}
+
+TEST_CASE("Every prefix of a file decodes to its last complete level and says it is truncated", "[format]") {
+  const ScmHierarchy h = remesh_of("hemisphere_cap.obj", true);
+  const Bytes file = encode_scm(h);
+  const std::vector<std::size_t> ends = chunk_ends(file);
+  for (std::size_t n = 0; n < file.size(); ++n) {
+    ScmDecoder d;
+    const ScmDecoder::Status s = d.feed(file.data(), n);
+    INFO("prefix of " << n << " bytes");
+    REQUIRE(s == ScmDecoder::Status::NeedMore);
+    int complete = -1;  // chunks wholly inside the prefix: HEAD, BASE (level 0), LEVL...
+    for (std::size_t c = 0; c < ends.size(); ++c)
+      if (ends[c] <= n && c >= 1) complete = static_cast<int>(c) - 1;
+    REQUIRE(d.levels_decoded() == std::min(complete, h.finest_level()));
+    if (complete >= 0) check_same_levels(h, d.hierarchy(), complete);
+  }
+}
+
+TEST_CASE("Every single flipped bit of a file is detected", "[format]") {
+  const ScmHierarchy h = remesh_of("cone_patch.obj", true);
+  const Bytes file = encode_scm(h);
+  REQUIRE(file.size() < 40000);
+  std::size_t failed = 0, truncated = 0;
+  for (std::size_t i = 0; i < file.size(); ++i)
+    for (int bit = 0; bit < 8; ++bit) {
+      Bytes bad = file;
+      bad[i] ^= static_cast<std::uint8_t>(1u << bit);
+      ScmDecoder d;
+      const ScmDecoder::Status s = decode(bad, d);
+      // Never accepted as complete; a flip that makes a chunk look longer
+      // leaves the decoder waiting for bytes that never come (truncated).
+      REQUIRE(s != ScmDecoder::Status::Complete);
+      (s == ScmDecoder::Status::Failed ? failed : truncated) += 1;
+      // What it did decode is the true levels, never garbage.
+      if (d.levels_decoded() >= 0) check_same_levels(h, d.hierarchy(), d.levels_decoded());
+    }
+  WARN(file.size() * 8 << " flips: " << failed << " failed with an error, " << truncated << " truncated");
+  CHECK(failed > truncated);
+}
+
+TEST_CASE("Hostile files are refused before anything large is allocated", "[format]") {
+  const ScmHierarchy h = remesh_of("heightfield_corners.obj", false);
+  const Bytes file = encode_scm(h);
+  const std::vector<std::size_t> ends = chunk_ends(file);
+  auto refused = [](const Bytes& bytes, const std::string& why) {
+    ScmDecoder d;
+    INFO("expected: " << why);
+    CHECK(d.feed(bytes.data(), bytes.size()) == ScmDecoder::Status::Failed);
+    CHECK_THAT(d.error(), Catch::Contains(why));
+  };
+  refused(Bytes{'P', 'L', 'Y', '\n'}, "bad magic");
+  // A HEAD announcing a huge base mesh.
+  Bytes head(file.begin() + 8 + 16, file.begin() + static_cast<std::ptrdiff_t>(ends[0]) - 4);
+  Bytes huge = head;
+  huge[12] = huge[13] = huge[14] = huge[15] = 0x7f;  // 2.1e9 base vertices
+  Bytes magic(file.begin(), file.begin() + 8);
+  Bytes f1 = magic;
+  const Bytes c1 = make_chunk("HEAD", huge, static_cast<std::uint32_t>(huge.size()));
+  f1.insert(f1.end(), c1.begin(), c1.end());
+  refused(f1, "beyond the limits");
+  // Version 2.0.
+  Bytes v2 = head;
+  v2[0] = 2;
+  Bytes f2 = magic;
+  const Bytes c2 = make_chunk("HEAD", v2, static_cast<std::uint32_t>(v2.size()));
+  f2.insert(f2.end(), c2.begin(), c2.end());
+  refused(f2, "version 2.0");
+  // A decompression bomb: a LEVL claiming 4 GB of raw data.
+  Bytes bomb(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[1]));
+  const Bytes c3 = make_chunk("LEVL", Bytes(100, 0), 0xffffffffu, 1);
+  bomb.insert(bomb.end(), c3.begin(), c3.end());
+  refused(bomb, "cannot be level 1");
+  // A CRC mismatch.
+  Bytes crc = file;
+  crc[ends[1] - 1] ^= 0x40;
+  refused(crc, "CRC-32 mismatch");
+  // An unknown critical chunk; an unknown ancillary one is skipped.
+  refused(splice(file, ends[1], make_chunk("XTRA", Bytes(5, 1), 5)), "unknown critical chunk");
+  {
+    ScmDecoder d;
+    const Bytes with_note = splice(file, ends[1], make_chunk("note", Bytes(5, 1), 5));
+    CHECK(d.feed(with_note.data(), with_note.size()) == ScmDecoder::Status::Complete);
+    check_same_levels(h, d.hierarchy(), h.finest_level());
+  }
+  // Bytes after END.
+  Bytes tail = file;
+  tail.push_back(0);
+  refused(tail, "after the END chunk");
+  // An inconsistent mask: level 1 of a base mesh with one refined triangle
+  // is fine, but refining two neighbours of an unrefined one is not. Level
+  // 1 refines base triangles 0 and 1 of heightfield_corners only when the
+  // closure allows; build a level-1 chunk that refines every other triangle.
+  const std::size_t n_base = h.levels[0].triangles.size();
+  Bytes levl;
+  auto u32 = [&](std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) levl.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  };
+  u32(1);
+  levl.insert(levl.end(), 8, 0);  // error 0
+  std::vector<std::uint8_t> mask((n_base + 7) / 8, 0);
+  for (std::size_t t = 0; t < n_base; t += 2) mask[t / 8] |= static_cast<std::uint8_t>(1u << (t % 8));
+  levl.insert(levl.end(), mask.begin(), mask.end());
+  Bytes f4(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[1]));
+  const Bytes c4 = make_chunk("LEVL", levl, static_cast<std::uint32_t>(levl.size()));
+  f4.insert(f4.end(), c4.begin(), c4.end());
+  ScmDecoder d;
+  CHECK(d.feed(f4.data(), f4.size()) == ScmDecoder::Status::Failed);
+  // Either the mask breaks the closure rule, or it is fine and the chunk
+  // lacks its coefficients: both are named.
+  const bool named = d.error().find("inconsistent adaptivity mask") != std::string::npos ||
+                     d.error().find("its mask needs") != std::string::npos;
+  CHECK(named);
+  CHECK(d.levels_decoded() == 0);  // the base is still there
+}
+
+TEST_CASE("The reference file in tests/data decodes to its expected meshes", "[format]") {
+  const std::string dir = std::string(SCM_TEST_DATA) + "/scm/";
+  const ScmFile f = read_scm(dir + "heightfield_corners_2pct.scm");
+  REQUIRE(f.status == ScmDecoder::Status::Complete);
+  for (int l = 0; l <= f.hierarchy.finest_level(); ++l) {
+    INFO("level " << l);
+    const RawMesh expected = read_raw_mesh(dir + "heightfield_corners_2pct_level" + std::to_string(l) + ".obj");
+    const TriangleMesh got = f.hierarchy.level_mesh(l);
+    REQUIRE(got.points.size() == expected.points.size());
+    for (std::size_t v = 0; v < got.points.size(); ++v) CHECK(got.points[v] == expected.points[v]);
+    REQUIRE(got.triangles.size() == expected.faces.size());
+    for (std::size_t t = 0; t < got.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k) CHECK(got.triangles[t][k] == expected.faces[t][k]);
+  }
+}
