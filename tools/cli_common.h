@@ -110,4 +110,10 @@ class ProgressPrinter {
   std::chrono::steady_clock::time_point last_{};
 };
 
+/// OUTPUT_STEM_level<k>.EXT: where --all-levels / --all put level k.
+inline std::string level_path(const std::string& output, int level) {
+  const std::size_t dot = output.find_last_of('.');
+  return output.substr(0, dot) + "_level" + std::to_string(level) + output.substr(dot);
+}
+
 }  // namespace scm::cli

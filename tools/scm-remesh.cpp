@@ -1,6 +1,7 @@
 // scm-remesh: a triangle-mesh disk in, a subdivision-connectivity remesh out.
 #include "cli_common.h"
 
+#include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
 #include "scm/io/svg.h"
 #include "scm/metrics/distance.h"
@@ -33,11 +34,12 @@ then only triangles farther than the bound from the input are split, and the
 mesh stays crack-free (red-green closure) and balanced.
 
 Input:  OBJ, PLY, OFF or STL (read as stored: vertices are never welded).
-Output: OBJ, PLY, OFF or STL by the extension of OUTPUT (.scm comes with the
-        format issue).
+Output: by the extension of OUTPUT: .scm (the whole hierarchy, every level
+        with its error bound, losslessly: see scm-info and scm-extract-lod),
+        or the finest level as OBJ, PLY, OFF or STL.
 
 Options:
-  -o, --output FILE        the finest level (required)
+  -o, --output FILE        the hierarchy (.scm) or the finest level (required)
   --levels N               uniform: 1-to-4 levels above the base (default 4)
   --max-error E            adaptive: every input vertex and surface sample within
                            E times the bounding-box diagonal of the remesh
@@ -177,15 +179,11 @@ Settings parse(int argc, char** argv) {
   if (s.max_level >= 0) s.remesh.refine.max_level = s.max_level;
   if (s.output.empty()) throw cli::UsageError("no output given (-o FILE)");
   const std::string ext = file_extension(s.output);
-  if (ext == "scm") throw cli::UsageError("writing .scm is not implemented yet: use .obj, .ply, .off or .stl");
-  if (ext != "obj" && ext != "ply" && ext != "off" && ext != "stl")
-    throw cli::UsageError("unknown output format '." + ext + "': use .obj, .ply, .off or .stl");
+  if (ext != "scm" && ext != "obj" && ext != "ply" && ext != "off" && ext != "stl")
+    throw cli::UsageError("unknown output format '." + ext + "': use .scm, .obj, .ply, .off or .stl");
+  if (ext == "scm" && s.all_levels)
+    throw cli::UsageError("--all-levels writes meshes; a .scm file holds every level already");
   return s;
-}
-
-std::string level_path(const std::string& output, int level) {
-  const std::size_t dot = output.find_last_of('.');
-  return output.substr(0, dot) + "_level" + std::to_string(level) + output.substr(dot);
 }
 
 nlohmann::json quality_json(const TriangleQuality& q) {
@@ -318,9 +316,21 @@ int run(const Settings& s) {
   }
 
   try {
-    write_mesh(s.output, h.level_mesh(h.finest_level()));
+    if (file_extension(s.output) == "scm") {
+      // Every level's error, as the metrics module measures it (input to
+      // level, on the refinement's samples), so that a reader can stop at
+      // the level that is accurate enough.
+      ScmEncodeOptions so;
+      for (int l = 0; l <= h.finest_level(); ++l) {
+        if (!s.quiet) progress("level errors", static_cast<double>(l) / (h.finest_level() + 1));
+        so.level_error.push_back(one_sided_distance(input, h.level_mesh(l)).max);
+      }
+      write_scm(s.output, h, so);
+    } else {
+      write_mesh(s.output, h.level_mesh(h.finest_level()));
+    }
     if (s.all_levels)
-      for (int l = 0; l <= h.finest_level(); ++l) write_mesh(level_path(s.output, l), h.level_mesh(l));
+      for (int l = 0; l <= h.finest_level(); ++l) write_mesh(cli::level_path(s.output, l), h.level_mesh(l));
     if (!s.param_obj.empty()) write_obj_with_uv(s.param_obj, input, r.param.uv);
     if (!s.param_svg.empty()) write_param_svg(s.param_svg, r, input);
     if (!s.base_obj.empty()) write_mesh(s.base_obj, h.level_mesh(0));

@@ -62,7 +62,7 @@ TEST_CASE("scm-remesh usage errors exit 2", "[tools]") {
   CHECK(remesh("--help") == 0);
   CHECK(remesh("") == 2);
   CHECK(remesh("'" + square + "'") == 2);                          // no -o
-  CHECK(remesh("'" + square + "' -o /tmp/x.scm") == 2);            // format not yet implemented
+  CHECK(remesh("'" + square + "' -o /tmp/x.scm --all-levels") == 2);  // a .scm has every level
   CHECK(remesh("'" + square + "' -o /tmp/x.xyz") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --levels 11") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --levels two") == 2);

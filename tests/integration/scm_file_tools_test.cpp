@@ -1,0 +1,101 @@
+// scm-remesh -o FILE.scm, scm-info and scm-extract-lod as a user runs them.
+#include "scm/format/scm_file.h"
+#include "scm/io/mesh_io.h"
+#include "scm/metrics/distance.h"
+#include "scm/topology/validate.h"
+#include "support/run_tool.h"
+#include "support/test_meshes.h"
+
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <vector>
+
+using namespace scm;
+namespace fs = std::filesystem;
+
+namespace {
+
+int run(const char* tool, const std::string& arguments) { return test::run_tool(test::tool_path(tool), arguments); }
+
+fs::path scratch_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<char> bytes_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+void write_bytes(const fs::path& p, const std::vector<char>& b) {
+  std::ofstream(p, std::ios::binary).write(b.data(), static_cast<std::streamsize>(b.size()));
+}
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+}  // namespace
+
+TEST_CASE("scm-remesh writes a .scm that scm-info validates and scm-extract-lod unpacks", "[tools][format]") {
+  const fs::path dir = scratch_dir("scm_file_tools");
+  const std::string input = test::project_corpus_file("heightfield_corners.obj");
+  const fs::path scm = dir / "hf.scm";
+  REQUIRE(run("scm-remesh", "'" + input + "' -o " + q(scm) + " --max-error 0.005 -q") == 0);
+  CHECK(run("scm-info", q(scm)) == 0);
+  const ScmFile f = read_scm(scm.string());
+  REQUIRE(f.status == ScmDecoder::Status::Complete);
+  const ScmHierarchy& h = f.hierarchy;
+  const TriangleMesh in = require_disk(read_raw_mesh(input));
+  // The stated error of the finest level is the metrics module's figure, within the bound.
+  CHECK(f.level_error.back() <= 0.005 * bbox_diagonal(in));
+  for (std::size_t l = 1; l < f.level_error.size(); ++l) CHECK(f.level_error[l] < f.level_error[0]);
+
+  // --all: every level as a mesh, identical to the decoded one.
+  REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(dir / "lod.obj") + " --all -q") == 0);
+  for (int l = 0; l <= h.finest_level(); ++l) {
+    const RawMesh m = read_raw_mesh((dir / ("lod_level" + std::to_string(l) + ".obj")).string());
+    CHECK(m.points == h.level_mesh(l).points);
+    CHECK(m.faces.size() == h.level_mesh(l).triangles.size());
+  }
+  // --max-error: the coarsest level within the bound.
+  const double diag = f.header.diagonal();
+  const double wanted = f.level_error[1] / diag * 1.0001;
+  REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(dir / "e.obj") + " --max-error " + std::to_string(wanted) +
+                                     " -q") == 0);
+  CHECK(read_raw_mesh((dir / "e.obj").string()).faces.size() == h.level_mesh(1).triangles.size());
+  CHECK(run("scm-extract-lod", q(scm) + " -o " + q(dir / "x.obj") + " --max-error 0.000001 -q") == 5);
+  // --triangles: the level closest in count; --level.
+  REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(dir / "t.obj") + " --triangles 30 -q") == 0);
+  CHECK(read_raw_mesh((dir / "t.obj").string()).faces.size() == 32u);  // level 1 of an 8-triangle base
+  REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(dir / "l0.ply") + " --level 0 -q") == 0);
+  CHECK(read_raw_mesh((dir / "l0.ply").string()).faces.size() == h.levels[0].triangles.size());
+  CHECK(run("scm-extract-lod", q(scm) + " -o " + q(dir / "x.obj") + " --level 20 -q") == 4);
+
+  // A truncated copy: scm-info says so (4); scm-extract-lod still gives the
+  // last complete level, with a warning.
+  std::vector<char> b = bytes_of(scm);
+  const std::size_t cut = f.chunks[2].offset + f.chunks[2].file_bytes + 10;  // inside level 2's chunk
+  write_bytes(dir / "cut.scm", std::vector<char>(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(cut)));
+  CHECK(run("scm-info", q(dir / "cut.scm") + " -q") == 4);
+  REQUIRE(run("scm-extract-lod", q(dir / "cut.scm") + " -o " + q(dir / "cut.obj") + " -q") == 0);
+  CHECK(read_raw_mesh((dir / "cut.obj").string()).faces.size() == h.level_mesh(1).triangles.size());
+  // A flipped bit: both refuse it.
+  b[b.size() / 2] ^= 4;
+  write_bytes(dir / "bad.scm", b);
+  CHECK(run("scm-info", q(dir / "bad.scm") + " -q") == 4);
+  CHECK(run("scm-extract-lod", q(dir / "bad.scm") + " -o " + q(dir / "bad.obj") + " -q") == 4);
+  CHECK(!fs::exists(dir / "bad.obj"));
+  // Not a .scm at all; missing; usage.
+  CHECK(run("scm-info", "'" + input + "' -q") == 4);
+  CHECK(run("scm-info", q(dir / "missing.scm")) == 3);
+  CHECK(run("scm-info", "") == 2);
+  CHECK(run("scm-extract-lod", q(scm) + " -o " + q(dir / "x.obj") + " --level 1 --all") == 2);
+  CHECK(run("scm-extract-lod", q(scm) + " -o " + q(dir / "x.xyz")) == 2);
+  CHECK(run("scm-extract-lod", q(scm) + " -o /no/such/dir/x.obj") == 6);
+}

@@ -1,0 +1,175 @@
+// scm-extract-lod: one level, or the whole chain, of a .scm file as meshes.
+#include "cli_common.h"
+
+#include "scm/format/scm_file.h"
+#include "scm/io/mesh_io.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+namespace {
+
+using namespace scm;
+
+const char* kUsage = R"(usage: scm-extract-lod IN.scm -o OUT [which] [-q]
+
+Writes levels of a subdivision-connectivity hierarchy (made by scm-remesh -o
+FILE.scm) as meshes: OBJ, PLY, OFF or STL by the extension of OUT. Every
+level is crack-free.
+
+Which level (one of; default: the finest in the file):
+  --level N          level N (0 = the base mesh)
+  --max-error E      the coarsest level whose error bound, as the file states
+                     it, is at most E times the bounding-box diagonal
+  --max-error-abs D  the same with D in the mesh's units
+  --triangles N      the level whose triangle count is closest to N (the
+                     coarser one on a tie)
+  --all              every level, as OUT_STEM_level<k>.EXT
+
+  -q, --quiet        no report on stderr
+  -h, --help         this text
+
+A truncated file gives its complete levels: the finest of them by default,
+with a warning. Exit codes: 0 ok, 2 usage, 3 unreadable, 4 not a valid .scm
+file (or it lacks the level asked for), 5 no level meets the bound asked for,
+6 output not writable.
+)";
+
+struct Settings {
+  std::string input, output;
+  int level = -1;
+  double max_error_rel = -1.0, max_error_abs = -1.0;
+  long long triangles = -1;
+  bool all = false, quiet = false;
+};
+
+Settings parse(int argc, char** argv) {
+  Settings s;
+  int which = 0;
+  auto value = [&](int& i) -> std::string {
+    if (i + 1 >= argc) throw cli::UsageError(std::string(argv[i]) + " needs a value");
+    return argv[++i];
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::cout << kUsage;
+      std::exit(cli::kOk);
+    } else if (a == "-o" || a == "--output") s.output = value(i);
+    else if (a == "--level") s.level = static_cast<int>(cli::parse_int(a, value(i), 0, 64)), ++which;
+    else if (a == "--max-error") s.max_error_rel = cli::parse_double(a, value(i), 0, 1), ++which;
+    else if (a == "--max-error-abs") s.max_error_abs = cli::parse_double(a, value(i), 0, 1e300), ++which;
+    else if (a == "--triangles") s.triangles = cli::parse_int(a, value(i), 1, 1ll << 40), ++which;
+    else if (a == "--all") s.all = true, ++which;
+    else if (a == "-q" || a == "--quiet") s.quiet = true;
+    else if (!a.empty() && a[0] == '-') throw cli::UsageError("unknown option " + a + " (see --help)");
+    else if (s.input.empty()) s.input = a;
+    else throw cli::UsageError("more than one input given");
+  }
+  if (s.input.empty()) throw cli::UsageError("no input .scm given");
+  if (s.output.empty()) throw cli::UsageError("no output given (-o FILE)");
+  if (which > 1) throw cli::UsageError("choose one of --level, --max-error, --max-error-abs, --triangles, --all");
+  const std::string ext = file_extension(s.output);
+  if (ext != "obj" && ext != "ply" && ext != "off" && ext != "stl")
+    throw cli::UsageError("unknown output format '." + ext + "': use .obj, .ply, .off or .stl");
+  return s;
+}
+
+int run(const Settings& s) {
+  const std::string why = cli::why_not_writable(s.output);
+  if (!why.empty()) {
+    std::fprintf(stderr, "scm-extract-lod: %s\n", why.c_str());
+    return cli::kOutputWrite;
+  }
+  ScmFile f;
+  try {
+    f = read_scm(s.input);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "scm-extract-lod: %s\n", e.what());
+    return cli::kInputRead;
+  }
+  const ScmHierarchy& h = f.hierarchy;
+  if (f.status == ScmDecoder::Status::Failed && h.finest_level() < 0) {
+    std::fprintf(stderr, "scm-extract-lod: %s: %s\n", s.input.c_str(), f.error.c_str());
+    return cli::kInputInvalid;
+  }
+  if (f.status != ScmDecoder::Status::Complete) {
+    if (f.status == ScmDecoder::Status::Failed) {
+      std::fprintf(stderr, "scm-extract-lod: %s: invalid: %s\n", s.input.c_str(), f.error.c_str());
+      return cli::kInputInvalid;
+    }
+    if (h.finest_level() < 0) {
+      std::fprintf(stderr, "scm-extract-lod: %s: %s: no complete level\n", s.input.c_str(), f.error.c_str());
+      return cli::kInputInvalid;
+    }
+    std::fprintf(stderr, "scm-extract-lod: warning: %s: %s; using the levels 0-%d it has\n", s.input.c_str(),
+                 f.error.c_str(), h.finest_level());
+  }
+
+  int level = h.finest_level();
+  if (s.level >= 0) {
+    if (s.level > h.finest_level()) {
+      std::fprintf(stderr, "scm-extract-lod: %s has levels 0-%d, not %d\n", s.input.c_str(), h.finest_level(),
+                   s.level);
+      return cli::kInputInvalid;
+    }
+    level = s.level;
+  } else if (s.max_error_rel >= 0.0 || s.max_error_abs >= 0.0) {
+    const double bound = s.max_error_abs >= 0.0 ? s.max_error_abs : s.max_error_rel * f.header.diagonal();
+    level = -1;
+    for (int l = 0; l <= h.finest_level() && level < 0; ++l)
+      if (f.level_error[l] <= bound) level = l;  // NaN (unknown) never qualifies
+    if (level < 0) {
+      std::fprintf(stderr, "scm-extract-lod: no level of %s is within %g (the finest, %d, is at %g)\n",
+                   s.input.c_str(), bound, h.finest_level(), f.level_error[h.finest_level()]);
+      return cli::kProcessing;
+    }
+  } else if (s.triangles > 0) {
+    long long best = -1;
+    for (int l = 0; l <= h.finest_level(); ++l) {
+      const long long n = static_cast<long long>(h.leaf_triangles(l).size());
+      const long long d = std::llabs(n - s.triangles);
+      if (best < 0 || d < best) best = d, level = l;
+    }
+  }
+
+  try {
+    if (s.all) {
+      for (int l = 0; l <= h.finest_level(); ++l) write_mesh(cli::level_path(s.output, l), h.level_mesh(l));
+    } else {
+      write_mesh(s.output, h.level_mesh(level));
+    }
+  } catch (const Error& e) {
+    std::fprintf(stderr, "scm-extract-lod: %s\n", e.what());
+    return cli::kOutputWrite;
+  }
+  if (!s.quiet) {
+    if (s.all)
+      std::fprintf(stderr, "scm-extract-lod: wrote levels 0-%d\n", h.finest_level());
+    else
+      std::fprintf(stderr, "scm-extract-lod: level %d: %zu triangles, error bound %g\n", level,
+                   h.leaf_triangles(level).size(), f.level_error[level]);
+  }
+  return cli::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Settings s;
+  try {
+    s = parse(argc, argv);
+  } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "scm-extract-lod: %s\ntry 'scm-extract-lod --help'\n", e.what());
+    return cli::kUsage;
+  }
+  try {
+    return run(s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "scm-extract-lod: unexpected error: %s\n", e.what());
+    return cli::kProcessing;
+  }
+}

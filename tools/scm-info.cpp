@@ -1,0 +1,114 @@
+// scm-info: what a .scm file holds, level by level, and whether it is valid.
+#include "cli_common.h"
+
+#include "scm/format/scm_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+namespace {
+
+using namespace scm;
+
+const char* kUsage = R"(usage: scm-info FILE.scm [-q]
+
+Validates a .scm file (magic, version, every chunk's CRC-32 and sizes, the
+adaptivity masks) and prints its header and, per level: triangles of the
+level mesh, vertices, red triangles refined into the next level, the bytes of
+the level's chunk and of the file up to it (a reader that stops there has a
+complete mesh of that level), and the level's error bound as the file states
+it (the largest distance of the input from the level, absolute and relative
+to the bounding-box diagonal).
+
+  -q, --quiet   print nothing; only the exit code tells
+  -h, --help    this text
+
+Exit codes: 0 a valid, complete file; 2 usage; 3 unreadable; 4 not a valid
+.scm file, or truncated (the complete levels are still listed).
+)";
+
+std::string error_text(double e, double diagonal) {
+  if (std::isnan(e)) return "unknown";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g (%.4g%%)", e, diagonal > 0.0 ? 100.0 * e / diagonal : 0.0);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string path;
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") {
+      std::cout << kUsage;
+      return cli::kOk;
+    } else if (a == "-q" || a == "--quiet") {
+      quiet = true;
+    } else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "scm-info: unknown option %s\ntry 'scm-info --help'\n", a.c_str());
+      return cli::kUsage;
+    } else if (path.empty()) {
+      path = a;
+    } else {
+      std::fprintf(stderr, "scm-info: one file at a time\n");
+      return cli::kUsage;
+    }
+  }
+  if (path.empty()) {
+    std::fprintf(stderr, "scm-info: no file given\ntry 'scm-info --help'\n");
+    return cli::kUsage;
+  }
+  ScmFile f;
+  try {
+    f = read_scm(path);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "scm-info: %s\n", e.what());
+    return cli::kInputRead;
+  }
+  const ScmHierarchy& h = f.hierarchy;
+  if (!quiet) {
+    std::printf("%s: %zu bytes\n", path.c_str(), f.file_bytes);
+    if (!f.chunks.empty()) {
+      const ScmHeader& hd = f.header;
+      std::printf("version %u.%u, %u levels (base + %u), base mesh %u vertices / %u triangles, units %u\n",
+                  hd.version_major, hd.version_minor, hd.level_count, hd.level_count - 1, hd.base_vertices,
+                  hd.base_triangles, hd.units);
+      std::printf("bounding box (%g, %g, %g) - (%g, %g, %g), diagonal %g\n", hd.bbox_min[0], hd.bbox_min[1],
+                  hd.bbox_min[2], hd.bbox_max[0], hd.bbox_max[1], hd.bbox_max[2], hd.diagonal());
+      std::printf("%5s %10s %10s %10s %10s %12s  %s\n", "level", "triangles", "vertices", "refined", "bytes",
+                  "bytes so far", "error bound");
+      std::size_t so_far = 8;  // the magic
+      for (const ScmChunkInfo& c : f.chunks) {
+        so_far += c.file_bytes;
+        if (c.level < 0) continue;
+        const int l = c.level;
+        const std::size_t triangles = h.leaf_triangles(l).size();
+        // The mask of the last decoded level comes with the next level's
+        // chunk: unknown in a truncated file.
+        std::string refined = "-";
+        if (l < h.finest_level() || f.status == ScmDecoder::Status::Complete)
+          refined = std::to_string(std::count(h.levels[l].refined.begin(), h.levels[l].refined.end(), 1));
+        std::printf("%5d %10zu %10zu %10s %10zu %12zu  %s\n", l, triangles, h.levels[l].n_vertices, refined.c_str(),
+                    c.file_bytes, so_far, error_text(f.level_error[l], hd.diagonal()).c_str());
+      }
+    }
+  }
+  switch (f.status) {
+    case ScmDecoder::Status::Complete:
+      if (!quiet) std::printf("valid, complete\n");
+      return cli::kOk;
+    case ScmDecoder::Status::NeedMore:
+      std::fprintf(stderr, "scm-info: %s: %s\n", path.c_str(), f.error.c_str());
+      return cli::kInputInvalid;
+    case ScmDecoder::Status::Failed:
+    default:
+      std::fprintf(stderr, "scm-info: %s: invalid: %s (levels 0-%d before it are intact)\n", path.c_str(),
+                   f.error.c_str(), h.finest_level());
+      return cli::kInputInvalid;
+  }
+}
