@@ -32,21 +32,32 @@ def main(path):
             print(f"        bbox min {bbox[:3]} max {bbox[3:]} units {units} position coding {coding}")
         elif tag == b"BASE":
             (err,) = struct.unpack_from("<d", body, 0)
-            pts = [struct.unpack_from("<3d", body, 8 + 24 * i) for i in range(nv)]
-            tris = [struct.unpack_from("<3I", body, 8 + 24 * nv + 12 * i) for i in range(nf)]
+            if coding == 0:
+                pts = [struct.unpack_from("<3d", body, 8 + 24 * i) for i in range(nv)]
+                off = 8 + 24 * nv
+            else:
+                (step,) = struct.unpack_from("<d", body, 8)
+                grid = [struct.unpack_from("<3i", body, 16 + 12 * i) for i in range(nv)]
+                pts = [tuple(bbox[k] + g[k] * step for k in range(3)) for g in grid]
+                off = 16 + 12 * nv
+                print(f"        step {step!r}")
+            tris = [struct.unpack_from("<3I", body, off + 12 * i) for i in range(nf)]
             print(f"        error {err!r}")
             print(f"        vertex 0 {pts[0]}, vertex {nv - 1} {pts[-1]}")
             print(f"        triangles {tris}")
             n_red = nf
         elif tag == b"LEVL":
             level, err = struct.unpack_from("<Id", body, 0)
+            fixed = 12 if coding == 0 else 20
             mask_bytes = (n_red + 7) // 8
-            mask = [(body[12 + t // 8] >> (t % 8)) & 1 for t in range(n_red)]
-            n_new = (len(body) - 12 - mask_bytes) // 24
-            print(f"        level {level} error {err!r}")
+            mask = [(body[fixed + t // 8] >> (t % 8)) & 1 for t in range(n_red)]
+            per_vertex = 24 if coding == 0 else 12
+            n_new = (len(body) - fixed - mask_bytes) // per_vertex
+            print(f"        level {level} error {err!r}" +
+                  ("" if coding == 0 else f" step {struct.unpack_from('<d', body, 12)[0]!r}"))
             print(f"        mask of {n_red} parent triangles: {''.join(map(str, mask))} "
                   f"({sum(mask)} refined)")
-            print(f"        {n_new} new vertices, 24 byte planes of {n_new} bytes")
+            print(f"        {n_new} new vertices, {per_vertex} byte planes of {n_new} bytes")
             n_red = 4 * sum(mask)
         at += 16 + stored + 4
 

@@ -80,6 +80,11 @@ int main(int argc, char** argv) {
                   hd.base_triangles, hd.units);
       std::printf("bounding box (%g, %g, %g) - (%g, %g, %g), diagonal %g\n", hd.bbox_min[0], hd.bbox_min[1],
                   hd.bbox_min[2], hd.bbox_max[0], hd.bbox_max[1], hd.bbox_max[2], hd.diagonal());
+      if (hd.position_coding == 1 && !f.level_step.empty())
+        std::printf("positions quantized: step %g (each coordinate within %g)\n", f.level_step[0],
+                    0.5 * f.level_step[0]);
+      else
+        std::printf("positions lossless\n");
       std::printf("%5s %10s %10s %10s %10s %12s  %s\n", "level", "triangles", "vertices", "refined", "bytes",
                   "bytes so far", "error bound");
       std::size_t so_far = 8;  // the magic

@@ -57,6 +57,8 @@ Options:
                            generator and seed as the metrics, so --stats
                            distances with as many or fewer samples are bounded)
   --all-levels             also write every level k as OUTPUT_STEM_level<k>.EXT
+  --quantization-bits N    .scm: positions on a grid of 2^N - 1 steps over the
+                           largest extent (as Draco's -qp), 1-30; default lossless
   --param METHOD           mips | harmonic | uniform (default mips)
   --base-triangles N       target base mesh size (default 8; corners may add more)
   --corner-angle DEG       boundary corner threshold in degrees (default 120)
@@ -94,6 +96,7 @@ struct Settings {
   std::string input, output, param_obj, param_svg, base_obj, stats;
   bool all_levels = false, quiet = false, metrics = true, uniform_comparison = true;
   bool levels_given = false;
+  int quantization_bits = 0;
   double max_error_relative = -1.0, max_error_absolute = -1.0;
   int max_level = -1;
   std::size_t metric_samples = 50000;
@@ -134,6 +137,7 @@ Settings parse(int argc, char** argv) {
       }
     }
     else if (a == "--all-levels") s.all_levels = true;
+    else if (a == "--quantization-bits") s.quantization_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
     else if (a == "--param") {
       try {
         s.remesh.param.method = parse_param_method(value(i));
@@ -183,6 +187,8 @@ Settings parse(int argc, char** argv) {
     throw cli::UsageError("unknown output format '." + ext + "': use .scm, .obj, .ply, .off or .stl");
   if (ext == "scm" && s.all_levels)
     throw cli::UsageError("--all-levels writes meshes; a .scm file holds every level already");
+  if (ext != "scm" && s.quantization_bits > 0)
+    throw cli::UsageError("--quantization-bits is for .scm output");
   return s;
 }
 
@@ -321,9 +327,18 @@ int run(const Settings& s) {
       // level, on the refinement's samples), so that a reader can stop at
       // the level that is accurate enough.
       ScmEncodeOptions so;
+      so.quantization_bits = s.quantization_bits;
+      // Quantized, the errors are those of the decoded levels.
+      ScmHierarchy decoded;
+      if (so.quantization_bits > 0) {
+        ScmDecoder d;
+        d.feed(encode_scm(h, so));
+        decoded = d.hierarchy();
+      }
+      const ScmHierarchy& measured = so.quantization_bits > 0 ? decoded : h;
       for (int l = 0; l <= h.finest_level(); ++l) {
         if (!s.quiet) progress("level errors", static_cast<double>(l) / (h.finest_level() + 1));
-        so.level_error.push_back(one_sided_distance(input, h.level_mesh(l)).max);
+        so.level_error.push_back(one_sided_distance(input, measured.level_mesh(l)).max);
       }
       write_scm(s.output, h, so);
     } else {

@@ -10,6 +10,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -98,4 +100,25 @@ TEST_CASE("scm-remesh writes a .scm that scm-info validates and scm-extract-lod 
   CHECK(run("scm-extract-lod", q(scm) + " -o " + q(dir / "x.obj") + " --level 1 --all") == 2);
   CHECK(run("scm-extract-lod", q(scm) + " -o " + q(dir / "x.xyz")) == 2);
   CHECK(run("scm-extract-lod", q(scm) + " -o /no/such/dir/x.obj") == 6);
+  CHECK(run("scm-remesh", "'" + input + "' -o " + q(dir / "x.obj") + " --quantization-bits 12") == 2);  // .scm only
+}
+
+TEST_CASE("scm-remesh --quantization-bits writes a smaller .scm within half a step", "[tools][format]") {
+  const fs::path dir = scratch_dir("scm_file_tools_q");
+  const std::string input = test::project_corpus_file("hemisphere_cap.obj");
+  REQUIRE(run("scm-remesh", "'" + input + "' -o " + q(dir / "l.scm") + " --levels 3 -q") == 0);
+  REQUIRE(run("scm-remesh", "'" + input + "' -o " + q(dir / "q.scm") + " --levels 3 -q --quantization-bits 12") == 0);
+  CHECK(run("scm-info", q(dir / "q.scm") + " -q") == 0);
+  const ScmFile l = read_scm((dir / "l.scm").string()), qf = read_scm((dir / "q.scm").string());
+  REQUIRE(qf.status == ScmDecoder::Status::Complete);
+  CHECK(fs::file_size(dir / "q.scm") < fs::file_size(dir / "l.scm"));
+  CHECK(qf.header.position_coding == 1);
+  double worst = 0.0;
+  for (std::size_t v = 0; v < l.hierarchy.positions.size(); ++v)
+    for (int k = 0; k < 3; ++k)
+      worst = std::max(worst, std::abs(qf.hierarchy.positions[v][k] - l.hierarchy.positions[v][k]));
+  CHECK(worst <= 0.5 * qf.level_step[0] * (1 + 1e-9));
+  // The stated errors are those of the quantized levels: close to the lossless ones.
+  for (std::size_t k = 0; k < l.level_error.size(); ++k)
+    CHECK(std::abs(qf.level_error[k] - l.level_error[k]) <= 2 * qf.level_step[0]);
 }

@@ -23,6 +23,12 @@ constexpr std::size_t kCrcBytes = 4;
 constexpr std::size_t kHeadBytes = 72;         // the HEAD payload of version 1.0
 constexpr std::uint8_t kCodecStored = 0, kCodecZlib = 1;
 constexpr std::uint8_t kPositionsLosslessMidpointXor = 0;
+constexpr std::uint8_t kPositionsQuantizedMidpoint = 1;
+
+// Signed residuals as unsigned with small magnitudes small (0, -1, 1, -2 ->
+// 0, 1, 2, 3): their high bytes are then zero either side of 0.
+std::uint32_t zigzag(std::int32_t v) { return (static_cast<std::uint32_t>(v) << 1) ^ static_cast<std::uint32_t>(v >> 31); }
+std::int32_t unzigzag(std::uint32_t u) { return static_cast<std::int32_t>(u >> 1) ^ -static_cast<std::int32_t>(u & 1); }
 constexpr double kUnknownError = std::numeric_limits<double>::quiet_NaN();
 
 // ---- little-endian bytes ----
@@ -163,15 +169,43 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   for (const Vec3& p : h.positions) lo.minimize(p), hi.maximize(p);
   for (int k = 0; k < 3; ++k) head.f64(lo[k]);
   for (int k = 0; k < 3; ++k) head.f64(hi[k]);
+  const bool quantized = options.quantization_bits > 0;
+  if (options.quantization_bits < 0 || options.quantization_bits > 30)
+    throw Error(ErrorCode::InvalidArgument, "quantization bits must be in [0, 30]");
   head.u8(options.units);
-  head.u8(kPositionsLosslessMidpointXor);
+  head.u8(quantized ? kPositionsQuantizedMidpoint : kPositionsLosslessMidpointXor);
   head.u16(0);
   append_chunk(file, "HEAD", head.bytes, 0);
 
+  // Quantized: one grid over the bounding box, origin at its minimum. The
+  // encoder predicts from the positions the decoder will have, so errors do
+  // not add up level over level.
+  double step = 0.0;
+  if (quantized) {
+    const Vec3 ext = hi - lo;
+    const double largest = std::max({ext[0], ext[1], ext[2]});
+    step = largest > 0.0 ? largest / static_cast<double>((1ll << options.quantization_bits) - 1) : 1.0;
+  }
+  std::vector<Vec3> decoded = h.positions;
+  auto quantize = [&](double value, double origin) {
+    const double q = std::nearbyint((value - origin) / step);
+    if (!(std::abs(q) < 2147483647.0)) throw Error(ErrorCode::InvalidArgument, "a residual overflows 32 bits");
+    return static_cast<std::int32_t>(q);
+  };
+
   Writer b;
   b.f64(level_error(options, 0));
+  if (quantized) b.f64(step);
   for (std::size_t v = 0; v < base.n_vertices; ++v)
-    for (int k = 0; k < 3; ++k) b.f64(h.positions[v][k]);
+    for (int k = 0; k < 3; ++k) {
+      if (!quantized) {
+        b.f64(h.positions[v][k]);
+        continue;
+      }
+      const std::int32_t q = quantize(h.positions[v][k], lo[k]);
+      b.u32(static_cast<std::uint32_t>(q));
+      decoded[v][k] = lo[k] + static_cast<double>(q) * step;
+    }
   for (const Triangle& t : base.triangles)
     for (int k = 0; k < 3; ++k) b.u32(static_cast<std::uint32_t>(t[k]));
   append_chunk(file, "BASE", b.bytes, zl);
@@ -182,21 +216,32 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     Writer w;
     w.u32(static_cast<std::uint32_t>(l));
     w.f64(level_error(options, l));
+    if (quantized) w.f64(step);
     std::vector<std::uint8_t> mask((coarse.refined.size() + 7) / 8, 0);
     for (std::size_t t = 0; t < coarse.refined.size(); ++t)
       if (coarse.refined[t]) mask[t / 8] |= static_cast<std::uint8_t>(1u << (t % 8));
     w.bytes.insert(w.bytes.end(), mask.begin(), mask.end());
-    // Coefficients in 24 byte planes (coordinate, then byte of the XOR):
-    // the high bytes of a good prediction are mostly zero, and deflate finds
-    // long runs of them when they are stored together.
+    // Coefficients in byte planes (coordinate, then byte): the high bytes
+    // of small residuals, or of the XOR of close doubles, are mostly zero,
+    // and deflate finds long runs of them when they are stored together.
     const std::size_t n_new = L.n_vertices - L.first_new_vertex;
+    const int bytes_per = quantized ? 4 : 8;
     std::vector<std::uint64_t> x(3 * n_new);
     for (std::size_t i = 0; i < n_new; ++i) {
-      const Vec3 pred = predict(h.positions, L.parent_edge[i]);
-      for (int k = 0; k < 3; ++k) x[3 * i + k] = bits_of(h.positions[L.first_new_vertex + i][k]) ^ bits_of(pred[k]);
+      const Vec3 pred = predict(decoded, L.parent_edge[i]);
+      const std::size_t v = L.first_new_vertex + i;
+      for (int k = 0; k < 3; ++k) {
+        if (quantized) {
+          const std::int32_t q = quantize(h.positions[v][k], pred[k]);
+          x[3 * i + k] = zigzag(q);
+          decoded[v][k] = pred[k] + static_cast<double>(q) * step;
+        } else {
+          x[3 * i + k] = bits_of(h.positions[v][k]) ^ bits_of(pred[k]);
+        }
+      }
     }
     for (int k = 0; k < 3; ++k)
-      for (int byte = 0; byte < 8; ++byte)
+      for (int byte = 0; byte < bytes_per; ++byte)
         for (std::size_t i = 0; i < n_new; ++i) w.u8(static_cast<std::uint8_t>(x[3 * i + k] >> (8 * byte)));
     append_chunk(file, "LEVL", w.bytes, zl);
   }
@@ -284,7 +329,9 @@ bool ScmDecoder::parse_chunk() {
     max_raw = raw_size;
   } else if (tag == "BASE") {
     if (levels_decoded() >= 0) throw Error(ErrorCode::InvalidGeometry, where + ": a second BASE");
-    const std::uint64_t expect = 8 + 24ull * header_.base_vertices + 12ull * header_.base_triangles;
+    const bool quantized = header_.position_coding == kPositionsQuantizedMidpoint;
+    const std::uint64_t expect = (quantized ? 16 + 12ull * header_.base_vertices : 8 + 24ull * header_.base_vertices) +
+                                 12ull * header_.base_triangles;
     if (raw_size != expect)
       throw Error(ErrorCode::InvalidGeometry, where + ": " + std::to_string(raw_size) + " bytes, the header's " +
                                                    "counts need " + std::to_string(expect));
@@ -292,8 +339,9 @@ bool ScmDecoder::parse_chunk() {
     if (levels_decoded() < 0) throw Error(ErrorCode::InvalidGeometry, where + ": a level before BASE");
     const std::uint64_t n_red = hierarchy_.levels.back().triangles.size();
     // Level number, error, mask, and at most three new vertices per refined triangle.
-    max_raw = 12 + (n_red + 7) / 8 + 72 * n_red;
-    if (raw_size > max_raw || raw_size < 12 + (n_red + 7) / 8)
+    const std::uint64_t fixed = header_.position_coding == kPositionsQuantizedMidpoint ? 20 : 12;
+    max_raw = fixed + (n_red + 7) / 8 + 72 * n_red;
+    if (raw_size > max_raw || raw_size < fixed + (n_red + 7) / 8)
       throw Error(ErrorCode::InvalidGeometry, where + ": " + std::to_string(raw_size) + " bytes cannot be level " +
                                                    std::to_string(levels_decoded() + 1) + " of " +
                                                    std::to_string(n_red) + " parent triangles");
@@ -359,8 +407,9 @@ void ScmDecoder::decode_header(const std::vector<std::uint8_t>& raw) {
   for (int k = 0; k < 3; ++k) h.bbox_max[k] = r.f64();
   h.units = r.u8();
   const std::uint8_t coding = r.u8();
-  if (coding != kPositionsLosslessMidpointXor)
+  if (coding != kPositionsLosslessMidpointXor && coding != kPositionsQuantizedMidpoint)
     throw Error(ErrorCode::InvalidGeometry, "HEAD: unknown position coding " + std::to_string(coding));
+  h.position_coding = coding;
   if (h.level_count < 1 || h.level_count > limits_.max_levels)
     throw Error(ErrorCode::InvalidGeometry, "HEAD: " + std::to_string(h.level_count) + " levels (1 to " +
                                                 std::to_string(limits_.max_levels) + " allowed)");
@@ -375,12 +424,16 @@ void ScmDecoder::decode_header(const std::vector<std::uint8_t>& raw) {
 
 void ScmDecoder::decode_base(const std::vector<std::uint8_t>& raw) {
   Reader r{raw.data(), raw.size()};
-  level_error_.push_back(r.f64());
+  const double error = r.f64();
+  const bool quantized = header_.position_coding == kPositionsQuantizedMidpoint;
+  const double step = quantized ? r.f64() : 0.0;
+  if (quantized && !(step > 0.0 && std::isfinite(step)))
+    throw Error(ErrorCode::InvalidGeometry, "BASE: the quantization step is not a positive number");
   TriangleMesh base;
   base.points.resize(header_.base_vertices);
   for (Vec3& p : base.points)
     for (int k = 0; k < 3; ++k) {
-      p[k] = r.f64();
+      p[k] = quantized ? header_.bbox_min[k] + static_cast<double>(static_cast<std::int32_t>(r.u32())) * step : r.f64();
       if (!std::isfinite(p[k])) throw Error(ErrorCode::InvalidGeometry, "BASE: a vertex position is not finite");
     }
   base.triangles.resize(header_.base_triangles);
@@ -393,6 +446,8 @@ void ScmDecoder::decode_base(const std::vector<std::uint8_t>& raw) {
       t[k] = static_cast<int>(v);
     }
   hierarchy_ = hierarchy_from_masks(base, {});  // checks it is manifold and oriented
+  level_error_.push_back(error);
+  level_step_.push_back(step);
 }
 
 void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
@@ -405,6 +460,10 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
     throw Error(ErrorCode::InvalidGeometry, "LEVL: level " + std::to_string(l) + " beyond the header's " +
                                                 std::to_string(header_.level_count) + " levels");
   const double error = r.f64();
+  const bool quantized = header_.position_coding == kPositionsQuantizedMidpoint;
+  const double step = quantized ? r.f64() : 0.0;
+  if (quantized && !(step > 0.0 && std::isfinite(step)))
+    throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": the quantization step is not positive");
   const std::size_t n_red = hierarchy_.levels.back().triangles.size();
   std::vector<unsigned char> mask(n_red);
   std::size_t n_refined = 0;
@@ -431,19 +490,21 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
   }
   const ScmLevel& L = next.levels.back();
   const std::size_t n_new = L.n_vertices - L.first_new_vertex;
-  if (raw.size() != r.at + 24 * n_new) {
+  const int bytes_per = quantized ? 4 : 8;
+  if (raw.size() != r.at + 3 * bytes_per * n_new) {
     masks_.pop_back();
     throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": " + std::to_string(raw.size()) +
-                                                " bytes, its mask needs " + std::to_string(r.at + 24 * n_new));
+                                                " bytes, its mask needs " + std::to_string(r.at + 3 * bytes_per * n_new));
   }
   positions.resize(L.n_vertices);
   for (std::size_t i = 0; i < n_new; ++i) {
     const Vec3 pred = predict(positions, L.parent_edge[i]);
     for (int k = 0; k < 3; ++k) {
       std::uint64_t x = 0;
-      for (int byte = 0; byte < 8; ++byte)
-        x |= static_cast<std::uint64_t>(raw[r.at + (8 * k + byte) * n_new + i]) << (8 * byte);
-      const double p = double_of(bits_of(pred[k]) ^ x);
+      for (int byte = 0; byte < bytes_per; ++byte)
+        x |= static_cast<std::uint64_t>(raw[r.at + (bytes_per * k + byte) * n_new + i]) << (8 * byte);
+      const double p = quantized ? pred[k] + static_cast<double>(unzigzag(static_cast<std::uint32_t>(x))) * step
+                                 : double_of(bits_of(pred[k]) ^ x);
       if (!std::isfinite(p)) {
         masks_.pop_back();
         throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": a vertex position is not finite");
@@ -454,6 +515,7 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
   next.positions = std::move(positions);
   hierarchy_ = std::move(next);
   level_error_.push_back(error);
+  level_step_.push_back(step);
 }
 
 ScmFile read_scm(const std::string& path, const ScmLimits& limits) {
@@ -482,6 +544,7 @@ ScmFile read_scm(const std::string& path, const ScmLimits& limits) {
   out.header = d.header();
   out.hierarchy = d.hierarchy();
   out.level_error = d.level_error();
+  out.level_step = d.level_step();
   out.chunks = d.chunks();
   return out;
 }

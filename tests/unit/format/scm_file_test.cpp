@@ -12,6 +12,8 @@
 #include <catch2/catch.hpp>
 #include <zlib.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -250,5 +252,67 @@ TEST_CASE("The reference file in tests/data decodes to its expected meshes", "[f
     REQUIRE(got.triangles.size() == expected.faces.size());
     for (std::size_t t = 0; t < got.triangles.size(); ++t)
       for (int k = 0; k < 3; ++k) CHECK(got.triangles[t][k] == expected.faces[t][k]);
+  }
+}
+
+TEST_CASE("A quantized .scm file keeps every coordinate within half a step", "[format]") {
+  for (bool adaptive : {false, true})
+    for (int bits : {8, 12, 16}) {
+      INFO((adaptive ? "adaptive" : "uniform") << ", " << bits << " bits");
+      const ScmHierarchy h = remesh_of("heightfield_corners.obj", adaptive);
+      ScmEncodeOptions o;
+      o.quantization_bits = bits;
+      const Bytes file = encode_scm(h, o);
+      ScmDecoder d;
+      REQUIRE(decode(file, d) == ScmDecoder::Status::Complete);
+      const ScmHierarchy& q = d.hierarchy();
+      REQUIRE(q.finest_level() == h.finest_level());
+      CHECK(adaptivity_masks(q) == adaptivity_masks(h));
+      for (int l = 0; l <= h.finest_level(); ++l) CHECK(q.level_mesh(l).triangles == h.level_mesh(l).triangles);
+      // The step: the largest extent over 2^bits - 1, the same on every level.
+      const double step = d.level_step()[0];
+      double largest = 0.0;
+      for (int k = 0; k < 3; ++k) largest = std::max(largest, d.header().bbox_max[k] - d.header().bbox_min[k]);
+      CHECK(step == Approx(largest / ((1 << bits) - 1)));
+      double worst = 0.0;
+      for (std::size_t v = 0; v < h.positions.size(); ++v)
+        for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(q.positions[v][k] - h.positions[v][k]));
+      CHECK(worst <= 0.5 * step * (1 + 1e-9));
+      CHECK(worst > 0.0);
+      // Fewer bits, fewer bytes than lossless.
+      CHECK(file.size() < encode_scm(h).size());
+    }
+}
+
+TEST_CASE("Every disk of the shared corpus round-trips through .scm, uniform and adaptive", "[format][corpus]") {
+  for (const std::string& name : test::shared_disk_meshes()) {
+    const auto path = test::shared_corpus_file(name);
+    SKIP_WITHOUT_SHARED_CORPUS(path, name);
+    const TriangleMesh input = require_disk(read_raw_mesh(*path));
+    for (bool adaptive : {false, true}) {
+      INFO(name << (adaptive ? " adaptive at 0.5%" : " uniform level 4"));
+      RemeshOptions o;
+      o.refine.levels = 4;
+      o.refine.adaptive = adaptive;
+      o.refine.max_error = 0.005 * bbox_diagonal(input);
+      const ScmHierarchy h = remesh(input, o).remesh.hierarchy;
+      ScmDecoder lossless;
+      const Bytes file = encode_scm(h);
+      REQUIRE(decode(file, lossless) == ScmDecoder::Status::Complete);
+      check_same_levels(h, lossless.hierarchy(), h.finest_level());
+      ScmEncodeOptions q;
+      q.quantization_bits = 14;
+      ScmDecoder quantized;
+      const Bytes qfile = encode_scm(h, q);
+      REQUIRE(decode(qfile, quantized) == ScmDecoder::Status::Complete);
+      const double step = quantized.level_step()[0];
+      double worst = 0.0;
+      for (std::size_t v = 0; v < h.positions.size(); ++v)
+        for (int k = 0; k < 3; ++k)
+          worst = std::max(worst, std::abs(quantized.hierarchy().positions[v][k] - h.positions[v][k]));
+      CHECK(worst <= 0.5 * step * (1 + 1e-9));
+      WARN(name << (adaptive ? " adaptive" : " uniform") << ": " << h.positions.size() << " vertices, "
+                << file.size() << " bytes lossless, " << qfile.size() << " bytes at 14 bits");
+    }
   }
 }

@@ -4,9 +4,11 @@
 // valid coarser hierarchy. The byte layout is specified in
 // format-spec/README.md; this is its reference implementation.
 //
-// Version 1.0 codes positions losslessly: every new vertex as the XOR of
-// the bits of its position and of its prediction, the midpoint of its
-// parent edge, so decoded positions are bit-identical to the encoder's.
+// Positions are predicted by the midpoint of the parent edge and coded
+// either losslessly (the XOR of the bits of position and prediction:
+// decoded positions are bit-identical to the encoder's) or quantized (the
+// residual rounded to a grid step stored per level, predicted from the
+// decoded coarser positions, so every coordinate is within half a step).
 #pragma once
 
 #include "scm/core/mesh.h"
@@ -41,6 +43,7 @@ struct ScmHeader {
   std::uint32_t base_triangles = 0;
   std::array<double, 3> bbox_min{}, bbox_max{};  ///< of the finest level's vertices
   std::uint8_t units = 0;             ///< 0 unknown, 1 metre, 2 centimetre, 3 millimetre, 4 inch
+  std::uint8_t position_coding = 0;   ///< 0 lossless, 1 quantized
   double diagonal() const;
 };
 
@@ -51,6 +54,10 @@ struct ScmEncodeOptions {
   /// level's mesh, absolute; NaN or missing entries are written as unknown.
   std::vector<double> level_error;
   std::uint8_t units = 0;
+  /// 0: lossless. 1-30: quantized on a grid of 2^bits - 1 steps over the
+  /// largest extent of the bounding box (what Draco's -qp means), the same
+  /// step on every level; each coordinate is then within half a step.
+  int quantization_bits = 0;
 };
 
 /// The complete file for `h`. Throws Error(InvalidArgument) for a hierarchy
@@ -97,6 +104,8 @@ class ScmDecoder {
   const ScmHierarchy& hierarchy() const { return hierarchy_; }
   /// Per decoded level, its error as the file states it (NaN: unknown).
   const std::vector<double>& level_error() const { return level_error_; }
+  /// Per decoded level, its quantization step (0: lossless).
+  const std::vector<double>& level_step() const { return level_step_; }
   const std::vector<ScmChunkInfo>& chunks() const { return chunks_; }
 
  private:
@@ -116,6 +125,7 @@ class ScmDecoder {
   ScmHierarchy hierarchy_;
   std::vector<std::vector<unsigned char>> masks_;
   std::vector<double> level_error_;
+  std::vector<double> level_step_;
   std::vector<ScmChunkInfo> chunks_;
 };
 
@@ -128,6 +138,7 @@ struct ScmFile {
   ScmHeader header;
   ScmHierarchy hierarchy;
   std::vector<double> level_error;
+  std::vector<double> level_step;
   std::vector<ScmChunkInfo> chunks;
   std::size_t file_bytes = 0;
 };
