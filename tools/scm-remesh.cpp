@@ -59,6 +59,9 @@ Options:
   --all-levels             also write every level k as OUTPUT_STEM_level<k>.EXT
   --quantization-bits N    .scm: positions on a grid of 2^N - 1 steps over the
                            largest extent (as Draco's -qp), 1-30; default lossless
+  --coefficient-frame F    .scm, quantized: local (residuals along the parent
+                           edge, across it and along the normal; the default,
+                           up to 11% smaller on the corpus) or xyz
   --param METHOD           mips | harmonic | uniform (default mips)
   --base-triangles N       target base mesh size (default 8; corners may add more)
   --corner-angle DEG       boundary corner threshold in degrees (default 120)
@@ -97,6 +100,7 @@ struct Settings {
   bool all_levels = false, quiet = false, metrics = true, uniform_comparison = true;
   bool levels_given = false;
   int quantization_bits = 0;
+  bool local_frame = true;
   double max_error_relative = -1.0, max_error_absolute = -1.0;
   int max_level = -1;
   std::size_t metric_samples = 50000;
@@ -138,6 +142,11 @@ Settings parse(int argc, char** argv) {
     }
     else if (a == "--all-levels") s.all_levels = true;
     else if (a == "--quantization-bits") s.quantization_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
+    else if (a == "--coefficient-frame") {
+      const std::string f = value(i);
+      if (f != "local" && f != "xyz") throw cli::UsageError("--coefficient-frame is local or xyz, not '" + f + "'");
+      s.local_frame = f == "local";
+    }
     else if (a == "--param") {
       try {
         s.remesh.param.method = parse_param_method(value(i));
@@ -328,6 +337,7 @@ int run(const Settings& s) {
       // the level that is accurate enough.
       ScmEncodeOptions so;
       so.quantization_bits = s.quantization_bits;
+      so.local_frame = s.local_frame;
       // Quantized, the errors are those of the decoded levels.
       ScmHierarchy decoded;
       if (so.quantization_bits > 0) {

@@ -103,7 +103,7 @@ TEST_CASE("scm-remesh writes a .scm that scm-info validates and scm-extract-lod 
   CHECK(run("scm-remesh", "'" + input + "' -o " + q(dir / "x.obj") + " --quantization-bits 12") == 2);  // .scm only
 }
 
-TEST_CASE("scm-remesh --quantization-bits writes a smaller .scm within half a step", "[tools][format]") {
+TEST_CASE("scm-remesh --quantization-bits writes a smaller .scm within the quantization error", "[tools][format]") {
   const fs::path dir = scratch_dir("scm_file_tools_q");
   const std::string input = test::project_corpus_file("hemisphere_cap.obj");
   REQUIRE(run("scm-remesh", "'" + input + "' -o " + q(dir / "l.scm") + " --levels 3 -q") == 0);
@@ -112,12 +112,15 @@ TEST_CASE("scm-remesh --quantization-bits writes a smaller .scm within half a st
   const ScmFile l = read_scm((dir / "l.scm").string()), qf = read_scm((dir / "q.scm").string());
   REQUIRE(qf.status == ScmDecoder::Status::Complete);
   CHECK(fs::file_size(dir / "q.scm") < fs::file_size(dir / "l.scm"));
-  CHECK(qf.header.position_coding == 1);
+  CHECK(qf.header.position_coding == 2);  // local frames by default
   double worst = 0.0;
   for (std::size_t v = 0; v < l.hierarchy.positions.size(); ++v)
-    for (int k = 0; k < 3; ++k)
-      worst = std::max(worst, std::abs(qf.hierarchy.positions[v][k] - l.hierarchy.positions[v][k]));
-  CHECK(worst <= 0.5 * qf.level_step[0] * (1 + 1e-9));
+    worst = std::max(worst, (qf.hierarchy.positions[v] - l.hierarchy.positions[v]).norm());
+  CHECK(worst <= std::sqrt(0.75) * qf.level_step[0] * (1 + 1e-9));
+  REQUIRE(run("scm-remesh", "'" + input + "' -o " + q(dir / "x.scm") +
+                                " --levels 3 -q --quantization-bits 12 --coefficient-frame xyz") == 0);
+  CHECK(read_scm((dir / "x.scm").string()).header.position_coding == 1);
+  CHECK(run("scm-remesh", "'" + input + "' -o " + q(dir / "x.scm") + " --coefficient-frame polar") == 2);
   // The stated errors are those of the quantized levels: close to the lossless ones.
   for (std::size_t k = 0; k < l.level_error.size(); ++k)
     CHECK(std::abs(qf.level_error[k] - l.level_error[k]) <= 2 * qf.level_step[0]);

@@ -2,6 +2,7 @@
 #include "scm/format/scm_file.h"
 
 #include "scm/core/error.h"
+#include "scm/core/geometry.h"
 #include "scm/io/mesh_io.h"
 
 #include <zlib.h>
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <unordered_map>
 
 namespace scm {
 
@@ -24,6 +26,7 @@ constexpr std::size_t kHeadBytes = 72;         // the HEAD payload of version 1.
 constexpr std::uint8_t kCodecStored = 0, kCodecZlib = 1;
 constexpr std::uint8_t kPositionsLosslessMidpointXor = 0;
 constexpr std::uint8_t kPositionsQuantizedMidpoint = 1;
+constexpr std::uint8_t kPositionsQuantizedMidpointLocalFrame = 2;
 
 // Signed residuals as unsigned with small magnitudes small (0, -1, 1, -2 ->
 // 0, 1, 2, 3): their high bytes are then zero either side of 0.
@@ -86,6 +89,53 @@ std::uint32_t crc_of(const std::uint8_t* data, std::size_t n) {
 // The prediction of a new vertex: the midpoint of its parent edge.
 Vec3 predict(const std::vector<Vec3>& positions, const std::array<int, 2>& parent) {
   return (positions[parent[0]] + positions[parent[1]]) * 0.5;
+}
+
+using Frame = std::array<Vec3, 3>;
+
+// The red triangles of one level by directed edge: who is on each side of
+// a parent edge.
+std::unordered_map<std::uint64_t, int> triangles_by_edge(const std::vector<Triangle>& triangles) {
+  std::unordered_map<std::uint64_t, int> m;
+  m.reserve(3 * triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) m.emplace(directed_edge_key(triangles[t][k], triangles[t][(k + 1) % 3]), static_cast<int>(t));
+  return m;
+}
+
+// The local frame of a new vertex (position coding 2): t1 along its parent
+// edge (a, b), n the normal of the coarser triangles on both sides of it
+// (the sum of their cross products), t2 = n x t1; the global axes where
+// that is degenerate. format-spec/README.md gives the same steps.
+Frame coefficient_frame(const std::vector<Vec3>& p, const std::vector<Triangle>& coarse,
+                        const std::unordered_map<std::uint64_t, int>& by_edge, const std::array<int, 2>& edge) {
+  const Frame global{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  const int a = edge[0], b = edge[1];
+  Vec3 n(0, 0, 0);
+  for (const std::uint64_t key : {directed_edge_key(a, b), directed_edge_key(b, a)}) {
+    const auto it = by_edge.find(key);
+    if (it == by_edge.end()) continue;
+    const Triangle& t = coarse[it->second];
+    n += OpenMesh::cross(p[t[1]] - p[t[0]], p[t[2]] - p[t[0]]);
+  }
+  const double n_len = n.norm();
+  if (!(n_len > 0.0)) return global;
+  n /= n_len;
+  Vec3 t1 = p[b] - p[a];
+  t1 -= n * OpenMesh::dot(t1, n);
+  const double t_len = t1.norm();
+  if (!(t_len > 0.0)) return global;
+  t1 /= t_len;
+  return {t1, OpenMesh::cross(n, t1), n};
+}
+
+// pred + step * (q0 f0 + q1 f1 + q2 f2), in this order, per coordinate.
+Vec3 from_frame(const Vec3& pred, const Frame& f, const std::int32_t q[3], double step) {
+  Vec3 out;
+  for (int k = 0; k < 3; ++k)
+    out[k] = pred[k] + step * (static_cast<double>(q[0]) * f[0][k] + static_cast<double>(q[1]) * f[1][k] +
+                               static_cast<double>(q[2]) * f[2][k]);
+  return out;
 }
 
 void append_chunk(std::vector<std::uint8_t>& file, const char tag[4], const std::vector<std::uint8_t>& raw,
@@ -170,10 +220,12 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   for (int k = 0; k < 3; ++k) head.f64(lo[k]);
   for (int k = 0; k < 3; ++k) head.f64(hi[k]);
   const bool quantized = options.quantization_bits > 0;
+  const bool local_frame = quantized && options.local_frame;
   if (options.quantization_bits < 0 || options.quantization_bits > 30)
     throw Error(ErrorCode::InvalidArgument, "quantization bits must be in [0, 30]");
   head.u8(options.units);
-  head.u8(quantized ? kPositionsQuantizedMidpoint : kPositionsLosslessMidpointXor);
+  head.u8(local_frame ? kPositionsQuantizedMidpointLocalFrame
+                      : quantized ? kPositionsQuantizedMidpoint : kPositionsLosslessMidpointXor);
   head.u16(0);
   append_chunk(file, "HEAD", head.bytes, 0);
 
@@ -227,9 +279,21 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     const std::size_t n_new = L.n_vertices - L.first_new_vertex;
     const int bytes_per = quantized ? 4 : 8;
     std::vector<std::uint64_t> x(3 * n_new);
+    const auto by_edge = local_frame ? triangles_by_edge(coarse.triangles) : std::unordered_map<std::uint64_t, int>{};
     for (std::size_t i = 0; i < n_new; ++i) {
       const Vec3 pred = predict(decoded, L.parent_edge[i]);
       const std::size_t v = L.first_new_vertex + i;
+      if (local_frame) {
+        const Frame f = coefficient_frame(decoded, coarse.triangles, by_edge, L.parent_edge[i]);
+        const Vec3 d = h.positions[v] - pred;
+        std::int32_t q[3];
+        for (int j = 0; j < 3; ++j) {
+          q[j] = quantize(OpenMesh::dot(d, f[j]), 0.0);
+          x[3 * i + j] = zigzag(q[j]);
+        }
+        decoded[v] = from_frame(pred, f, q, step);
+        continue;
+      }
       for (int k = 0; k < 3; ++k) {
         if (quantized) {
           const std::int32_t q = quantize(h.positions[v][k], pred[k]);
@@ -329,7 +393,7 @@ bool ScmDecoder::parse_chunk() {
     max_raw = raw_size;
   } else if (tag == "BASE") {
     if (levels_decoded() >= 0) throw Error(ErrorCode::InvalidGeometry, where + ": a second BASE");
-    const bool quantized = header_.position_coding == kPositionsQuantizedMidpoint;
+    const bool quantized = header_.position_coding != kPositionsLosslessMidpointXor;
     const std::uint64_t expect = (quantized ? 16 + 12ull * header_.base_vertices : 8 + 24ull * header_.base_vertices) +
                                  12ull * header_.base_triangles;
     if (raw_size != expect)
@@ -339,7 +403,7 @@ bool ScmDecoder::parse_chunk() {
     if (levels_decoded() < 0) throw Error(ErrorCode::InvalidGeometry, where + ": a level before BASE");
     const std::uint64_t n_red = hierarchy_.levels.back().triangles.size();
     // Level number, error, mask, and at most three new vertices per refined triangle.
-    const std::uint64_t fixed = header_.position_coding == kPositionsQuantizedMidpoint ? 20 : 12;
+    const std::uint64_t fixed = header_.position_coding != kPositionsLosslessMidpointXor ? 20 : 12;
     max_raw = fixed + (n_red + 7) / 8 + 72 * n_red;
     if (raw_size > max_raw || raw_size < fixed + (n_red + 7) / 8)
       throw Error(ErrorCode::InvalidGeometry, where + ": " + std::to_string(raw_size) + " bytes cannot be level " +
@@ -407,7 +471,8 @@ void ScmDecoder::decode_header(const std::vector<std::uint8_t>& raw) {
   for (int k = 0; k < 3; ++k) h.bbox_max[k] = r.f64();
   h.units = r.u8();
   const std::uint8_t coding = r.u8();
-  if (coding != kPositionsLosslessMidpointXor && coding != kPositionsQuantizedMidpoint)
+  if (coding != kPositionsLosslessMidpointXor && coding != kPositionsQuantizedMidpoint &&
+      coding != kPositionsQuantizedMidpointLocalFrame)
     throw Error(ErrorCode::InvalidGeometry, "HEAD: unknown position coding " + std::to_string(coding));
   h.position_coding = coding;
   if (h.level_count < 1 || h.level_count > limits_.max_levels)
@@ -425,7 +490,7 @@ void ScmDecoder::decode_header(const std::vector<std::uint8_t>& raw) {
 void ScmDecoder::decode_base(const std::vector<std::uint8_t>& raw) {
   Reader r{raw.data(), raw.size()};
   const double error = r.f64();
-  const bool quantized = header_.position_coding == kPositionsQuantizedMidpoint;
+  const bool quantized = header_.position_coding != kPositionsLosslessMidpointXor;
   const double step = quantized ? r.f64() : 0.0;
   if (quantized && !(step > 0.0 && std::isfinite(step)))
     throw Error(ErrorCode::InvalidGeometry, "BASE: the quantization step is not a positive number");
@@ -460,7 +525,8 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
     throw Error(ErrorCode::InvalidGeometry, "LEVL: level " + std::to_string(l) + " beyond the header's " +
                                                 std::to_string(header_.level_count) + " levels");
   const double error = r.f64();
-  const bool quantized = header_.position_coding == kPositionsQuantizedMidpoint;
+  const bool quantized = header_.position_coding != kPositionsLosslessMidpointXor;
+  const bool local_frame = header_.position_coding == kPositionsQuantizedMidpointLocalFrame;
   const double step = quantized ? r.f64() : 0.0;
   if (quantized && !(step > 0.0 && std::isfinite(step)))
     throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": the quantization step is not positive");
@@ -497,12 +563,30 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
                                                 " bytes, its mask needs " + std::to_string(r.at + 3 * bytes_per * n_new));
   }
   positions.resize(L.n_vertices);
+  const std::vector<Triangle>& coarse = next.levels[l - 1].triangles;
+  const auto by_edge = local_frame ? triangles_by_edge(coarse) : std::unordered_map<std::uint64_t, int>{};
+  auto coefficient = [&](std::size_t i, int k) {
+    std::uint64_t x = 0;
+    for (int byte = 0; byte < bytes_per; ++byte)
+      x |= static_cast<std::uint64_t>(raw[r.at + (bytes_per * k + byte) * n_new + i]) << (8 * byte);
+    return x;
+  };
   for (std::size_t i = 0; i < n_new; ++i) {
     const Vec3 pred = predict(positions, L.parent_edge[i]);
+    if (local_frame) {
+      const Frame f = coefficient_frame(positions, coarse, by_edge, L.parent_edge[i]);
+      std::int32_t q[3];
+      for (int j = 0; j < 3; ++j) q[j] = unzigzag(static_cast<std::uint32_t>(coefficient(i, j)));
+      const Vec3 p = from_frame(pred, f, q, step);
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+        masks_.pop_back();
+        throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": a vertex position is not finite");
+      }
+      positions[L.first_new_vertex + i] = p;
+      continue;
+    }
     for (int k = 0; k < 3; ++k) {
-      std::uint64_t x = 0;
-      for (int byte = 0; byte < bytes_per; ++byte)
-        x |= static_cast<std::uint64_t>(raw[r.at + (bytes_per * k + byte) * n_new + i]) << (8 * byte);
+      const std::uint64_t x = coefficient(i, k);
       const double p = quantized ? pred[k] + static_cast<double>(unzigzag(static_cast<std::uint32_t>(x))) * step
                                  : double_of(bits_of(pred[k]) ^ x);
       if (!std::isfinite(p)) {

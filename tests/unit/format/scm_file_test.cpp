@@ -257,11 +257,13 @@ TEST_CASE("The reference file in tests/data decodes to its expected meshes", "[f
 
 TEST_CASE("A quantized .scm file keeps every coordinate within half a step", "[format]") {
   for (bool adaptive : {false, true})
+    for (bool local_frame : {false, true})
     for (int bits : {8, 12, 16}) {
-      INFO((adaptive ? "adaptive" : "uniform") << ", " << bits << " bits");
+      INFO((adaptive ? "adaptive" : "uniform") << ", " << bits << " bits" << (local_frame ? ", local frame" : ""));
       const ScmHierarchy h = remesh_of("heightfield_corners.obj", adaptive);
       ScmEncodeOptions o;
       o.quantization_bits = bits;
+      o.local_frame = local_frame;
       const Bytes file = encode_scm(h, o);
       ScmDecoder d;
       REQUIRE(decode(file, d) == ScmDecoder::Status::Complete);
@@ -274,11 +276,17 @@ TEST_CASE("A quantized .scm file keeps every coordinate within half a step", "[f
       double largest = 0.0;
       for (int k = 0; k < 3; ++k) largest = std::max(largest, d.header().bbox_max[k] - d.header().bbox_min[k]);
       CHECK(step == Approx(largest / ((1 << bits) - 1)));
-      double worst = 0.0;
-      for (std::size_t v = 0; v < h.positions.size(); ++v)
+      // Half a step per coordinate of the frame: in x, y, z directly; in a
+      // local frame, sqrt(3)/2 steps in length.
+      double worst = 0.0, worst_length = 0.0;
+      for (std::size_t v = 0; v < h.positions.size(); ++v) {
+        worst_length = std::max(worst_length, (q.positions[v] - h.positions[v]).norm());
         for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(q.positions[v][k] - h.positions[v][k]));
-      CHECK(worst <= 0.5 * step * (1 + 1e-9));
+      }
+      if (local_frame) CHECK(worst_length <= std::sqrt(0.75) * step * (1 + 1e-9));
+      else CHECK(worst <= 0.5 * step * (1 + 1e-9));
       CHECK(worst > 0.0);
+      CHECK(d.header().position_coding == (local_frame ? 2 : 1));
       // Fewer bits, fewer bytes than lossless.
       CHECK(file.size() < encode_scm(h).size());
     }

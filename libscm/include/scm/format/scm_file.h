@@ -43,7 +43,7 @@ struct ScmHeader {
   std::uint32_t base_triangles = 0;
   std::array<double, 3> bbox_min{}, bbox_max{};  ///< of the finest level's vertices
   std::uint8_t units = 0;             ///< 0 unknown, 1 metre, 2 centimetre, 3 millimetre, 4 inch
-  std::uint8_t position_coding = 0;   ///< 0 lossless, 1 quantized
+  std::uint8_t position_coding = 0;   ///< 0 lossless, 1 quantized, 2 quantized in local frames
   double diagonal() const;
 };
 
@@ -58,6 +58,11 @@ struct ScmEncodeOptions {
   /// largest extent of the bounding box (what Draco's -qp means), the same
   /// step on every level; each coordinate is then within half a step.
   int quantization_bits = 0;
+  /// Quantized only: code each residual in the local frame of its parent
+  /// edge (along it, across it, along the coarser normal) instead of x, y,
+  /// z (position coding 2). Each frame coordinate is then within half a
+  /// step, so each position within sqrt(3)/2 steps.
+  bool local_frame = false;
 };
 
 /// The complete file for `h`. Throws Error(InvalidArgument) for a hierarchy
