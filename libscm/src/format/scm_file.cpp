@@ -510,7 +510,8 @@ void ScmDecoder::decode_base(const std::vector<std::uint8_t>& raw) {
                                                     std::to_string(header_.base_vertices));
       t[k] = static_cast<int>(v);
     }
-  hierarchy_ = hierarchy_from_masks(base, {});  // checks it is manifold and oriented
+  builder_ = std::make_unique<HierarchyBuilder>(base);  // checks it is manifold and oriented
+  hierarchy_ = builder_->hierarchy();
   level_error_.push_back(error);
   level_step_.push_back(step);
 }
@@ -545,20 +546,16 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
     throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": beyond the triangle limit");
 
   std::vector<Vec3> positions = hierarchy_.positions;
-  masks_.push_back(mask);
-  TriangleMesh base = hierarchy_.level_mesh(0);
-  ScmHierarchy next;
   try {
-    next = hierarchy_from_masks(base, masks_);
+    builder_->add_level(mask);  // refuses before it changes anything
   } catch (const Error& e) {
-    masks_.pop_back();
     throw Error(ErrorCode::InvalidTopology, "LEVL " + std::to_string(l) + ": inconsistent adaptivity mask: " + e.what());
   }
+  ScmHierarchy& next = builder_->hierarchy();
   const ScmLevel& L = next.levels.back();
   const std::size_t n_new = L.n_vertices - L.first_new_vertex;
   const int bytes_per = quantized ? 4 : 8;
   if (raw.size() != r.at + 3 * bytes_per * n_new) {
-    masks_.pop_back();
     throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": " + std::to_string(raw.size()) +
                                                 " bytes, its mask needs " + std::to_string(r.at + 3 * bytes_per * n_new));
   }
@@ -579,7 +576,6 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
       for (int j = 0; j < 3; ++j) q[j] = unzigzag(static_cast<std::uint32_t>(coefficient(i, j)));
       const Vec3 p = from_frame(pred, f, q, step);
       if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
-        masks_.pop_back();
         throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": a vertex position is not finite");
       }
       positions[L.first_new_vertex + i] = p;
@@ -590,14 +586,15 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
       const double p = quantized ? pred[k] + static_cast<double>(unzigzag(static_cast<std::uint32_t>(x))) * step
                                  : double_of(bits_of(pred[k]) ^ x);
       if (!std::isfinite(p)) {
-        masks_.pop_back();
         throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": a vertex position is not finite");
       }
       positions[L.first_new_vertex + i][k] = p;
     }
   }
+  // Shown only now that the whole level has passed (after a failure above
+  // the builder is ahead, but the decoder has stopped for good).
   next.positions = std::move(positions);
-  hierarchy_ = std::move(next);
+  hierarchy_ = next;
   level_error_.push_back(error);
   level_step_.push_back(step);
 }

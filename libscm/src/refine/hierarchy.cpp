@@ -207,36 +207,99 @@ void split_finest_level(ScmHierarchy& h) {
   append_level(h, bits);
 }
 
-ScmHierarchy hierarchy_from_masks(const TriangleMesh& base, const std::vector<std::vector<unsigned char>>& masks) {
+HierarchyBuilder::HierarchyBuilder(const TriangleMesh& base) {
   check_base(base);
-  std::vector<EdgeBits> bits = base_boundary_bits(base.triangles);
+  bits_ = base_boundary_bits(base.triangles);
   std::vector<char> on_boundary(base.points.size(), 0);
   for (std::size_t f = 0; f < base.triangles.size(); ++f)
     for (int k = 0; k < 3; ++k)
-      if (bits[f] & (1u << k)) on_boundary[base.triangles[f][k]] = on_boundary[base.triangles[f][(k + 1) % 3]] = 1;
-  ScmHierarchy h = make_hierarchy(base, on_boundary);
-  for (std::size_t l = 0; l < masks.size(); ++l) {
-    ScmLevel& L = h.levels.back();
-    const std::vector<unsigned char>& mask = masks[l];
-    if (mask.size() != L.triangles.size())
-      throw Error(ErrorCode::InvalidTopology, "adaptivity mask of level " + std::to_string(l) + " has " +
-                                                  std::to_string(mask.size()) + " entries for " +
-                                                  std::to_string(L.triangles.size()) + " triangles");
-    std::size_t n_refined = 0;
-    for (std::size_t t = 0; t < mask.size(); ++t) {
-      if (mask[t] > 1)
-        throw Error(ErrorCode::InvalidTopology, "adaptivity mask of " + where(static_cast<int>(l), t) +
-                                                    " is " + std::to_string(mask[t]) + ", not 0 or 1");
-      n_refined += mask[t];
-    }
-    if (n_refined == 0)
+      if (bits_[f] & (1u << k)) on_boundary[base.triangles[f][k]] = on_boundary[base.triangles[f][(k + 1) % 3]] = 1;
+  h_ = make_hierarchy(base, on_boundary);
+}
+
+void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
+  const int l = h_.finest_level();
+  const ScmLevel& L = h_.levels[l];
+  if (mask.size() != L.triangles.size())
+    throw Error(ErrorCode::InvalidTopology, "adaptivity mask of level " + std::to_string(l) + " has " +
+                                                std::to_string(mask.size()) + " entries for " +
+                                                std::to_string(L.triangles.size()) + " triangles");
+  std::size_t n_refined = 0;
+  for (std::size_t t = 0; t < mask.size(); ++t) {
+    if (mask[t] > 1)
       throw Error(ErrorCode::InvalidTopology,
-                  "adaptivity mask of level " + std::to_string(l) + " refines no triangle: level " +
-                      std::to_string(l + 1) + " would be empty");
-    L.refined = mask;
-    append_level(h, bits);
+                  "adaptivity mask of " + where(l, t) + " is " + std::to_string(mask[t]) + ", not 0 or 1");
+    n_refined += mask[t];
   }
-  check_balanced(h);
+  if (n_refined == 0)
+    throw Error(ErrorCode::InvalidTopology, "adaptivity mask of level " + std::to_string(l) +
+                                                " refines no triangle: level " + std::to_string(l + 1) +
+                                                " would be empty");
+
+  // Balance and closure, checked for what this level changes before the
+  // hierarchy is touched (check_balanced's two rules, restricted to the new
+  // midpoints: they split edges of level l only).
+  std::unordered_map<std::uint64_t, int> by_edge;  // directed edge of level l -> its triangle
+  by_edge.reserve(3 * L.triangles.size());
+  for (std::size_t t = 0; t < L.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      by_edge.emplace(directed_edge_key(L.triangles[t][k], L.triangles[t][(k + 1) % 3]), static_cast<int>(t));
+  auto across = [&](int a, int b) {
+    const auto it = by_edge.find(directed_edge_key(b, a));
+    return it == by_edge.end() ? -1 : it->second;
+  };
+  std::unordered_map<std::uint64_t, int> coarse_by_edge;  // the same for level l-1
+  if (l > 0) {
+    const ScmLevel& C = h_.levels[l - 1];
+    for (std::size_t t = 0; t < C.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k)
+        coarse_by_edge.emplace(directed_edge_key(C.triangles[t][k], C.triangles[t][(k + 1) % 3]), static_cast<int>(t));
+  }
+  for (std::size_t t = 0; t < L.triangles.size(); ++t) {
+    const Triangle& v = L.triangles[t];
+    if (!mask[t]) {
+      // An unrefined triangle may have one refined neighbour (green), not two.
+      int n_split = 0;
+      for (int k = 0; k < 3; ++k) {
+        const int n = across(v[k], v[(k + 1) % 3]);
+        n_split += n >= 0 && mask[n] ? 1 : 0;
+      }
+      if (n_split > 1)
+        throw Error(ErrorCode::InvalidTopology, where(l, t) + " is not refined but " + std::to_string(n_split) +
+                                                    " of its edges are split: the closure rule needs it refined");
+      continue;
+    }
+    if (l == 0) continue;
+    // A refined triangle's edge that is half of a coarser edge (p, q) must
+    // not face an unrefined triangle of level l-1 across (p, q): that edge
+    // would be split twice.
+    for (int k = 0; k < 3; ++k) {
+      const int a = v[k], b = v[(k + 1) % 3];
+      for (const int m : {a, b}) {
+        if (static_cast<std::size_t>(m) < L.first_new_vertex) continue;
+        const std::array<int, 2>& pq = L.parent_edge[m - L.first_new_vertex];
+        const int other = m == a ? b : a;
+        if (other != pq[0] && other != pq[1]) continue;
+        for (const std::uint64_t key : {directed_edge_key(pq[0], pq[1]), directed_edge_key(pq[1], pq[0])}) {
+          const auto it = coarse_by_edge.find(key);
+          if (it != coarse_by_edge.end() && !h_.levels[l - 1].refined[it->second])
+            throw Error(ErrorCode::InvalidTopology,
+                        where(l - 1, it->second) + ": its edge " + std::to_string(pq[0]) + "-" +
+                            std::to_string(pq[1]) + " is split twice, by triangles two levels finer (unbalanced: " +
+                            "neighbouring triangles may differ by one level only)");
+        }
+      }
+    }
+  }
+  h_.levels.back().refined = mask;
+  append_level(h_, bits_);
+}
+
+ScmHierarchy hierarchy_from_masks(const TriangleMesh& base, const std::vector<std::vector<unsigned char>>& masks) {
+  HierarchyBuilder builder(base);
+  for (const std::vector<unsigned char>& mask : masks) builder.add_level(mask);
+  ScmHierarchy h = builder.take();
+  check_balanced(h);  // the level-by-level checks, once more as a whole
   return h;
 }
 

@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <map>
 #include <string>
 #include <set>
@@ -206,4 +207,33 @@ TEST_CASE("Closing a mask by hand gives a balanced two-level hierarchy", "[refin
   for (int l = 0; l <= 2; ++l) test::check_crack_free(h, l);
   CHECK(total_area(h.level_mesh(2)) == Approx(total_area(base)).epsilon(1e-12));
   test::check_rebuilds_from_masks(h);
+}
+
+TEST_CASE("Whatever masks the level-by-level builder accepts are balanced and closed", "[refine]") {
+  // Random masks, three levels deep: the builder checks each level only for
+  // what it changes; check_balanced then looks at the whole hierarchy.
+  const TriangleMesh base = test::grid_mesh(4, 4);
+  std::uint32_t state = 12345;
+  auto next = [&]() { return state = state * 1664525u + 1013904223u; };
+  int accepted = 0, refused = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    HierarchyBuilder b(base);
+    const unsigned threshold = 1 + next() % 9;  // refine with probability threshold/10
+    for (int l = 0; l < 3; ++l) {
+      std::vector<unsigned char> mask(b.hierarchy().levels.back().triangles.size());
+      for (auto& m : mask) m = (next() >> 8) % 10 < threshold ? 1 : 0;
+      if (std::count(mask.begin(), mask.end(), 1) == 0) mask[0] = 1;
+      try {
+        b.add_level(mask);
+        ++accepted;
+      } catch (const Error&) {
+        ++refused;
+        break;  // the hierarchy stays the one before the refused level
+      }
+    }
+    CHECK_NOTHROW(check_balanced(b.hierarchy()));
+    for (int l = 0; l <= b.hierarchy().finest_level(); ++l) test::check_crack_free(b.hierarchy(), l);
+  }
+  CHECK(accepted > 20);
+  CHECK(refused > 50);
 }

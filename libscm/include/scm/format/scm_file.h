@@ -17,6 +17,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -127,8 +128,8 @@ class ScmDecoder {
   std::size_t consumed_ = 0;          // bytes of the file consumed before buffer_
   bool has_magic_ = false, has_header_ = false;
   ScmHeader header_;
-  ScmHierarchy hierarchy_;
-  std::vector<std::vector<unsigned char>> masks_;
+  ScmHierarchy hierarchy_;                     // the levels shown
+  std::unique_ptr<HierarchyBuilder> builder_;  // the numbering of the next level
   std::vector<double> level_error_;
   std::vector<double> level_step_;
   std::vector<ScmChunkInfo> chunks_;

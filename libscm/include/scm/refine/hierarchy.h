@@ -121,6 +121,26 @@ ScmHierarchy make_hierarchy(const TriangleMesh& base, const std::vector<char>& o
 /// that carries a midpoint of a midpoint.
 ScmHierarchy hierarchy_from_masks(const TriangleMesh& base, const std::vector<std::vector<unsigned char>>& masks);
 
+/// hierarchy_from_masks one level at a time, as a streaming decoder needs
+/// it: each add_level checks the mask and what it changes (balance, the
+/// closure rule) before it appends the level, so after a refused mask the
+/// hierarchy is still the valid one of the levels before.
+class HierarchyBuilder {
+ public:
+  /// Throws like hierarchy_from_masks for a base mesh it refuses.
+  explicit HierarchyBuilder(const TriangleMesh& base);
+  /// Appends the level that `mask` (one entry per red triangle of the
+  /// finest level) makes; throws Error(InvalidTopology) naming the offence.
+  void add_level(const std::vector<unsigned char>& mask);
+  const ScmHierarchy& hierarchy() const { return h_; }
+  ScmHierarchy& hierarchy() { return h_; }
+  ScmHierarchy take() { return std::move(h_); }
+
+ private:
+  ScmHierarchy h_;
+  std::vector<unsigned char> bits_;  // boundary edges of the finest level's triangles
+};
+
 /// The masks of `h`, levels 0..finest-1 (the input of hierarchy_from_masks).
 std::vector<std::vector<unsigned char>> adaptivity_masks(const ScmHierarchy& h);
 
