@@ -5,3 +5,13 @@ foreach(src ${SCM_BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE scm::scm)
   target_compile_definitions(${name} PRIVATE SCM_SHARED_CORPUS="${SCM_SHARED_CORPUS}")
 endforeach()
+
+# scm_vs_draco decodes Draco files in-process when the Draco library is
+# there (Debian: libdraco-dev); without it, it still runs Draco's CLI.
+if(TARGET scm_vs_draco)
+  find_package(draco CONFIG QUIET)
+  if(TARGET draco::draco)
+    target_link_libraries(scm_vs_draco PRIVATE draco::draco)
+    target_compile_definitions(scm_vs_draco PRIVATE SCM_DRACO_LIB=1)
+  endif()
+endif()

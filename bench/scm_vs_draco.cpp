@@ -1,0 +1,559 @@
+// The .scm file against Draco (issue 4), per disk of the shared corpus and
+// per quantization bit count N, on the same remesh:
+//
+//   1. size: the .scm with quantization_bits = N, in each quantized
+//      position coding (x, y, z: coding 1; the local frame of the parent
+//      edge: coding 2, scm-remesh's default), bytes per level (the
+//      level's chunk; the base level also carries the magic and HEAD) and
+//      the cumulative prefix, against draco_encoder -qp N (default settings
+//      otherwise) on the finest level exported as an OBJ; and, for coding
+//      1, the finest level's residuals (mean size, order-0 entropy), which
+//      say how far any coder of them could get;
+//   2. speed: decoding every level of the .scm in memory (ScmDecoder fed the
+//      whole file, then level_mesh(l) for every l) against decoding the
+//      .drc, both in this process with the Draco library (when the build
+//      found it) and with the draco_decoder CLI (process start and writing
+//      a PLY included), median of --repeat runs each, side by side.
+//
+//   build/bench/scm_vs_draco [--bits 11,14] [--coding xyz,frame] [--levels 5] [--max-error E] [--repeat 5]
+//                            [MESH ...]
+//
+// Without meshes, every disk of the shared corpus. --max-error E remeshes
+// adaptively to E times the bounding-box diagonal instead of uniformly to
+// --levels. The tables go to stdout as Markdown, progress to stderr; every
+// file goes to one temporary directory, removed at the end.
+#include "bench_common.h"
+#include "scm/core/error.h"
+#include "scm/format/scm_file.h"
+#include "scm/io/mesh_io.h"
+#include "scm/metrics/distance.h"
+#include "scm/remesh.h"
+#include "scm/topology/validate.h"
+
+#if defined(SCM_DRACO_LIB)
+#include "draco/compression/decode.h"
+#include "draco/core/decoder_buffer.h"
+#include "draco/mesh/mesh.h"
+#endif
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+/// The targets of issue 4.
+constexpr double kSizeTarget = 0.5;   // scm finest prefix / draco bytes, at most
+constexpr double kSpeedTarget = 3.0;  // draco ns per triangle / scm ns per triangle, at least
+
+/// A quantized position coding of the .scm format.
+struct Coding {
+  const char* name;
+  bool local_frame;
+};
+constexpr Coding kCodings[] = {{"xyz", false}, {"frame", true}};
+
+struct Args {
+  std::vector<int> bits{11, 14};
+  std::vector<Coding> codings{std::begin(kCodings), std::end(kCodings)};
+  int levels = 5;
+  double max_error = 0.0;  ///< relative to the diagonal; 0: uniform
+  int repeat = 5;
+  std::vector<std::string> meshes;
+};
+
+[[noreturn]] void usage(const std::string& why) {
+  std::fprintf(stderr,
+               "scm_vs_draco: %s\nusage: scm_vs_draco [--bits N1,N2,...] [--coding xyz,frame] [--levels L] "
+               "[--max-error E] [--repeat K] [MESH ...]\n",
+               why.c_str());
+  std::exit(2);
+}
+
+std::vector<int> parse_bits(const std::string& list) {
+  std::vector<int> bits;
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const long n = std::strtol(item.c_str(), &end, 10);
+    // 30 is the most both sides take (ScmEncodeOptions and draco's -qp).
+    if (item.empty() || *end != '\0' || n < 1 || n > 30) usage("bad bit count '" + item + "' (1-30)");
+    bits.push_back(static_cast<int>(n));
+  }
+  if (bits.empty()) usage("--bits needs at least one value");
+  return bits;
+}
+
+std::vector<Coding> parse_codings(const std::string& list) {
+  std::vector<Coding> codings;
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const auto it = std::find_if(std::begin(kCodings), std::end(kCodings),
+                                 [&](const Coding& c) { return item == c.name; });
+    if (it == std::end(kCodings)) usage("bad coding '" + item + "' (xyz or frame)");
+    codings.push_back(*it);
+  }
+  if (codings.empty()) usage("--coding needs at least one value");
+  return codings;
+}
+
+Args parse_args(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage(s + " needs a value");
+      return argv[++i];
+    };
+    if (s == "--bits") a.bits = parse_bits(value());
+    else if (s == "--coding") a.codings = parse_codings(value());
+    else if (s == "--levels") a.levels = std::atoi(value().c_str());
+    else if (s == "--max-error") a.max_error = std::atof(value().c_str());
+    else if (s == "--repeat") a.repeat = std::max(1, std::atoi(value().c_str()));
+    else if (s == "--help" || s == "-h") usage("compares .scm with Draco in size and decoding speed");
+    else if (!s.empty() && s[0] == '-') usage("unknown option " + s);
+    else a.meshes.push_back(s);
+  }
+  if (a.levels < 1) usage("--levels must be at least 1");
+  if (!(a.max_error >= 0.0) || !std::isfinite(a.max_error)) usage("--max-error must be a finite number >= 0");
+  if (a.meshes.empty()) a.meshes = scm::bench::shared_disks();
+  return a;
+}
+
+std::string file_name(const std::string& path) { return fs::path(path).filename().string(); }
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+std::vector<std::uint8_t> read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// Runs a command with its output discarded; true on exit status 0.
+bool run_quiet(const std::string& command) { return std::system((command + " >/dev/null 2>&1").c_str()) == 0; }
+
+std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
+/// What the .scm file of one hierarchy and bit count holds, per level.
+struct ScmSize {
+  std::vector<std::uint8_t> bytes;
+  std::vector<std::size_t> level_bytes;   ///< per level: its chunk (level 0: + magic + HEAD)
+  std::vector<std::size_t> prefix_bytes;  ///< per level: the file up to the end of its chunk
+  std::vector<std::size_t> level_triangles;
+  double max_error_steps = 0.0;  ///< largest decoded coordinate error, in grid steps (<= 0.5)
+  /// The finest level's grid residuals (what its chunk codes): mean |r| and
+  /// their order-0 entropy as bytes, the least an entropy coder that looks
+  /// at one residual at a time would need for them.
+  double finest_mean_abs_residual = 0.0;
+  double finest_entropy_bytes = 0.0;
+};
+
+/// Residuals of the finest level's new vertices against the midpoint of
+/// their parent edge, in grid steps, recomputed from the decoded positions
+/// exactly as the format predicts them (format-spec, LEVL).
+void residual_stats(const scm::ScmHierarchy& decoded, double step, ScmSize& s) {
+  const scm::ScmLevel& finest = decoded.levels.back();
+  std::map<long long, std::size_t> histogram;
+  double sum_abs = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < finest.parent_edge.size(); ++i) {
+    const scm::Vec3& p = decoded.positions[finest.first_new_vertex + i];
+    const scm::Vec3& a = decoded.positions[finest.parent_edge[i][0]];
+    const scm::Vec3& b = decoded.positions[finest.parent_edge[i][1]];
+    for (int c = 0; c < 3; ++c) {
+      const long long r = std::llround((p[c] - (a[c] + b[c]) * 0.5) / step);
+      ++histogram[r];
+      sum_abs += std::abs(static_cast<double>(r));
+      ++n;
+    }
+  }
+  if (n == 0) return;
+  double bits = 0.0;
+  for (const auto& [r, count] : histogram) {
+    const double q = static_cast<double>(count) / static_cast<double>(n);
+    bits -= static_cast<double>(count) * std::log2(q);
+  }
+  s.finest_mean_abs_residual = sum_abs / static_cast<double>(n);
+  s.finest_entropy_bytes = bits / 8.0;
+}
+
+/// Encodes `h` with N bits and reads the chunk list back: the chunk that
+/// completes a level ends that level's prefix; what lies between the
+/// previous prefix and it (magic and HEAD, for the base) is the level's.
+ScmSize measure_scm(const scm::ScmHierarchy& h, int bits, const Coding& coding) {
+  ScmSize s;
+  scm::ScmEncodeOptions o;
+  o.quantization_bits = bits;
+  o.local_frame = coding.local_frame;
+  s.bytes = scm::encode_scm(h, o);
+  scm::ScmDecoder d;
+  if (d.feed(s.bytes) != scm::ScmDecoder::Status::Complete) throw scm::Error(scm::ErrorCode::Io, d.error());
+  std::size_t previous_end = 0;
+  for (const scm::ScmChunkInfo& c : d.chunks()) {
+    if (c.level < 0) continue;
+    const std::size_t end = c.offset + c.file_bytes;
+    s.level_bytes.push_back(end - previous_end);
+    s.prefix_bytes.push_back(end);
+    previous_end = end;
+  }
+  const scm::ScmHierarchy& got = d.hierarchy();
+  for (int l = 0; l <= got.finest_level(); ++l) s.level_triangles.push_back(got.level_mesh(l).triangles.size());
+  // The quantization both sides are given is the same only if the step is
+  // what -qp means; the error in steps shows the grid was honoured.
+  const double step = d.level_step().back();
+  for (std::size_t v = 0; v < h.positions.size(); ++v)
+    for (int c = 0; c < 3; ++c)
+      s.max_error_steps = std::max(s.max_error_steps, std::abs(got.positions[v][c] - h.positions[v][c]) / step);
+  // The x, y, z residuals are what coding 1 stores; coding 2 stores them
+  // in a frame this benchmark does not rebuild.
+  if (!coding.local_frame) residual_stats(got, step, s);
+  return s;
+}
+
+/// One timed decode of all levels, split where the time goes.
+struct ScmDecodeTime {
+  double feed = 0.0, meshes = 0.0;  ///< seconds: ScmDecoder::feed, then level_mesh of every level
+};
+
+/// Decoding all levels, as a client of the format does it: the whole file
+/// from memory, then every level's mesh. `triangles` gets the sum over the
+/// levels (and keeps the work from being optimized away).
+ScmDecodeTime time_scm_decode(const std::vector<std::uint8_t>& bytes, std::size_t& triangles) {
+  ScmDecodeTime t;
+  const auto t0 = Clock::now();
+  scm::ScmDecoder d;
+  if (d.feed(bytes) != scm::ScmDecoder::Status::Complete) throw scm::Error(scm::ErrorCode::Io, d.error());
+  t.feed = seconds_since(t0);
+  const auto t1 = Clock::now();
+  const scm::ScmHierarchy& h = d.hierarchy();
+  triangles = 0;
+  for (int l = 0; l <= h.finest_level(); ++l) triangles += h.level_mesh(l).triangles.size();
+  t.meshes = seconds_since(t1);
+  return t;
+}
+
+#if defined(SCM_DRACO_LIB)
+/// Draco's own decoder on the bytes in memory: seconds; `faces` gets the
+/// decoded face count, 0 if decoding failed.
+double time_draco_library(const std::vector<std::uint8_t>& drc, std::size_t& faces) {
+  const auto t0 = Clock::now();
+  draco::DecoderBuffer buffer;
+  buffer.Init(reinterpret_cast<const char*>(drc.data()), drc.size());
+  draco::Decoder decoder;
+  auto mesh = decoder.DecodeMeshFromBuffer(&buffer);
+  const double s = seconds_since(t0);
+  faces = mesh.ok() ? mesh.value()->num_faces() : 0;
+  return s;
+}
+#endif
+
+/// draco_decoder as a user runs it: wall time of the process, which starts
+/// up, decodes and writes a PLY. Negative if it failed.
+double time_draco_cli(const fs::path& drc, const fs::path& out) {
+  const auto t0 = Clock::now();
+  const bool ok = run_quiet("draco_decoder -i " + quoted(drc) + " -o " + quoted(out));
+  return ok ? seconds_since(t0) : -1.0;
+}
+
+/// Everything one (mesh, bit count) row of the tables needs.
+struct Row {
+  std::string mesh;
+  int bits = 0;
+  Coding coding{};
+  std::size_t f_in = 0;
+  ScmSize scm;
+  std::size_t draco_bytes = 0;  ///< 0: draco_encoder failed
+  std::size_t finest_triangles = 0, all_triangles = 0;
+  double scm_s = 0.0, draco_lib_s = -1.0, draco_cli_s = -1.0;  ///< medians; < 0: not measured
+  double scm_feed_s = 0.0, scm_meshes_s = 0.0;                  ///< medians of the two parts of scm_s
+  std::size_t draco_faces = 0;
+  std::size_t new_vertices_finest = 0;
+};
+
+/// The finest level as a mesh file, encoded by draco_encoder with default
+/// settings but -qp N. Returns the .drc's bytes (empty on failure).
+std::vector<std::uint8_t> draco_encode(const fs::path& obj, const fs::path& drc, int bits) {
+  if (!run_quiet("draco_encoder -i " + quoted(obj) + " -o " + quoted(drc) + " -qp " + std::to_string(bits))) return {};
+  return read_bytes(drc);
+}
+
+/// The three decoders, interleaved within each repetition so that any drift
+/// of the machine (frequency, other load) hits them alike.
+void measure_speed(Row& r, const std::vector<std::uint8_t>& drc_bytes, const fs::path& drc, const fs::path& out,
+                   int repeat) {
+  std::vector<double> scm_s, feed_s, meshes_s, lib_s, cli_s;
+  for (int i = 0; i < repeat; ++i) {
+    const ScmDecodeTime t = time_scm_decode(r.scm.bytes, r.all_triangles);
+    scm_s.push_back(t.feed + t.meshes);
+    feed_s.push_back(t.feed);
+    meshes_s.push_back(t.meshes);
+    if (drc_bytes.empty()) continue;
+#if defined(SCM_DRACO_LIB)
+    lib_s.push_back(time_draco_library(drc_bytes, r.draco_faces));
+#endif
+    const double c = time_draco_cli(drc, out);
+    if (c >= 0.0) cli_s.push_back(c);
+  }
+  r.scm_s = median(scm_s);
+  r.scm_feed_s = median(feed_s);
+  r.scm_meshes_s = median(meshes_s);
+  if (!lib_s.empty()) r.draco_lib_s = median(lib_s);
+  if (!cli_s.empty()) r.draco_cli_s = median(cli_s);
+}
+
+std::string ratio_cell(double num, double den) {
+  if (num < 0.0 || den <= 0.0) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", num / den);
+  return buf;
+}
+
+std::string ns_cell(double seconds, std::size_t triangles) {
+  if (seconds < 0.0 || triangles == 0) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", seconds * 1e9 / static_cast<double>(triangles));
+  return buf;
+}
+
+std::string ms_cell(double seconds) {
+  if (seconds < 0.0) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", seconds * 1e3);
+  return buf;
+}
+
+/// Remeshes one disk as the command line says; throws scm::Error.
+scm::RemeshResult remesh_disk(const scm::TriangleMesh& input, const Args& args) {
+  scm::RemeshOptions o;
+  if (args.max_error > 0.0) {
+    o.refine.adaptive = true;
+    o.refine.max_error = args.max_error * scm::bbox_diagonal(input);
+  } else {
+    o.refine.levels = args.levels;
+  }
+  return scm::remesh(input, o);
+}
+
+/// All rows of one mesh (one per bit count); none if it is missing or fails.
+std::vector<Row> measure_mesh(const std::string& path, const Args& args, const fs::path& dir) {
+  const std::string name = file_name(path);
+  if (!fs::exists(path)) {
+    std::printf("SKIPPED: %s not found (the shared corpus is absent)\n\n", path.c_str());
+    return {};
+  }
+  scm::TriangleMesh input;
+  scm::RemeshResult result;
+  try {
+    input = scm::require_disk(scm::read_raw_mesh(path));
+    result = remesh_disk(input, args);
+  } catch (const scm::Error& e) {
+    std::printf("SKIPPED: %s: %s\n\n", path.c_str(), e.what());
+    return {};
+  }
+  const scm::ScmHierarchy& h = result.remesh.hierarchy;
+  const scm::TriangleMesh finest = h.level_mesh(h.finest_level());
+  std::fprintf(stderr, "scm_vs_draco: %s: %zu -> %zu triangles, levels 0-%d, remesh %.2f s\n", name.c_str(),
+               input.triangles.size(), finest.triangles.size(), h.finest_level(), result.timings.total);
+  // OBJ: shortest round-trip decimals, which Draco's OBJ reader takes as
+  // positions only (no normals or texture coordinates to encode).
+  const fs::path obj = dir / (name + ".finest.obj");
+  scm::write_mesh(obj.string(), finest);
+  std::vector<Row> rows;
+  for (int bits : args.bits) {
+    const fs::path drc = dir / (name + "." + std::to_string(bits) + ".drc");
+    const std::vector<std::uint8_t> drc_bytes = draco_encode(obj, drc, bits);
+    if (drc_bytes.empty()) std::fprintf(stderr, "scm_vs_draco: %s: draco_encoder failed\n", name.c_str());
+    for (const Coding& coding : args.codings) {
+      Row r;
+      r.mesh = name;
+      r.bits = bits;
+      r.coding = coding;
+      r.f_in = input.triangles.size();
+      r.scm = measure_scm(h, bits, coding);
+      r.finest_triangles = finest.triangles.size();
+      r.new_vertices_finest = h.levels.back().parent_edge.size();
+      r.draco_bytes = drc_bytes.size();
+      // Draco is timed again beside each coding: side by side, not from memory.
+      measure_speed(r, drc_bytes, drc, dir / (name + ".decoded.ply"), args.repeat);
+      std::fprintf(stderr,
+                   "scm_vs_draco: %s -qp %d %s: scm %zu B, draco %zu B; decode scm %.3f ms, draco lib %.3f ms, "
+                   "draco CLI %.3f ms\n",
+                   name.c_str(), bits, coding.name, r.scm.bytes.size(), r.draco_bytes, r.scm_s * 1e3,
+                   r.draco_lib_s * 1e3, r.draco_cli_s * 1e3);
+      rows.push_back(std::move(r));
+    }
+  }
+  fs::remove(obj);
+  return rows;
+}
+
+void table_size(const std::vector<Row>& rows) {
+  std::printf("## Size: .scm against draco_encoder -qp N on the finest level\n\n");
+  std::printf("Both on the same remesh and the same grid (2^N - 1 steps over the largest bbox extent). "
+              "*finest chunk* is the finest level's LEVL chunk alone (not decodable without the coarser ones); "
+              "*finest prefix* is the file up to the end of that chunk, i.e. the whole chain of levels 0..L that "
+              "a reader needs for the finest mesh; *total* adds the END chunk. Draco stores the single finest "
+              "level. Target: finest prefix / draco <= %.1f. Coding *xyz* (1) rounds each coordinate to Draco's "
+              "grid; *frame* (2) rounds along/across the parent edge and along the normal with the same step, so "
+              "a coordinate may be off by up to sqrt(3)/2 steps, not 1/2 as Draco's. *max err* is the largest "
+              "decoded .scm coordinate error in grid steps.\n\n",
+              kSizeTarget);
+  std::printf("| mesh | N | coding | F finest | scm finest chunk B | scm finest prefix B | scm total B | draco B | "
+              "scm B/F | draco B/F | finest chunk / draco | finest prefix / draco | total / draco | target met | "
+              "scm max err (steps) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Row& r : rows) {
+    const double prefix = static_cast<double>(r.scm.prefix_bytes.back());
+    const double draco = static_cast<double>(r.draco_bytes);
+    const double f = static_cast<double>(r.finest_triangles);
+    const std::string met = r.draco_bytes == 0 ? "-" : prefix / draco <= kSizeTarget ? "yes" : "NO";
+    std::printf("| %s | %d | %s | %zu | %zu | %zu | %zu | %zu | %.3f | %s | %s | %s | %s | %s | %.3f |\n",
+                r.mesh.c_str(), r.bits, r.coding.name, r.finest_triangles, r.scm.level_bytes.back(), r.scm.prefix_bytes.back(),
+                r.scm.bytes.size(), r.draco_bytes, prefix / f, ratio_cell(draco, f).c_str(),
+                ratio_cell(static_cast<double>(r.scm.level_bytes.back()), draco).c_str(),
+                ratio_cell(prefix, draco).c_str(), ratio_cell(static_cast<double>(r.scm.bytes.size()), draco).c_str(),
+                met.c_str(), r.scm.max_error_steps);
+  }
+  std::printf("\n");
+}
+
+/// Why the finest chunk is the size it is: how large its residuals are and
+/// what an ideal order-0 coder of them would take, beside Draco's whole file.
+void table_residuals(const std::vector<Row>& rows) {
+  if (std::all_of(rows.begin(), rows.end(), [](const Row& r) { return r.coding.local_frame; })) return;
+  std::printf("## The finest level's residuals\n\n");
+  std::printf("Per new vertex of the finest level, the grid residual against the midpoint of its parent edge "
+              "(3 per vertex). *order-0 entropy B*: the empirical entropy of those residuals, i.e. what an "
+              "entropy coder taking one residual at a time would need at best (the chunk also holds the mask and "
+              "a 20-byte header + 4-byte CRC). Coding xyz only: those are the residuals it stores.\n\n");
+  std::printf("| mesh | N | new vertices | mean abs residual (steps) | order-0 entropy B | finest chunk B | "
+              "chunk / entropy | draco B |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  for (const Row& r : rows) {
+    if (r.coding.local_frame) continue;
+    const std::size_t new_vertices = r.new_vertices_finest;
+    std::printf("| %s | %d | %zu | %.2f | %.0f | %zu | %s | %zu |\n", r.mesh.c_str(), r.bits, new_vertices,
+                r.scm.finest_mean_abs_residual, r.scm.finest_entropy_bytes, r.scm.level_bytes.back(),
+                ratio_cell(static_cast<double>(r.scm.level_bytes.back()), r.scm.finest_entropy_bytes).c_str(),
+                r.draco_bytes);
+  }
+  std::printf("\n");
+}
+
+void table_levels(const std::vector<Row>& rows) {
+  std::printf("## Size per level of the .scm\n\n");
+  std::printf("Level bytes: that level's chunk (level 0: magic + HEAD + BASE). Prefix: the file up to and "
+              "including it, what a progressive reader has downloaded to show that level.\n\n");
+  std::printf("| mesh | N | coding | level | F of level mesh | level B | prefix B | level B / new F | prefix / draco |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  for (const Row& r : rows)
+    for (std::size_t l = 0; l < r.scm.level_bytes.size(); ++l) {
+      const std::size_t f_prev = l == 0 ? 0 : r.scm.level_triangles[l - 1];
+      const double new_f = static_cast<double>(r.scm.level_triangles[l]) - static_cast<double>(f_prev);
+      std::printf("| %s | %d | %s | %zu | %zu | %zu | %zu | %s | %s |\n", r.mesh.c_str(), r.bits, r.coding.name, l,
+                  r.scm.level_triangles[l], r.scm.level_bytes[l], r.scm.prefix_bytes[l],
+                  ratio_cell(static_cast<double>(r.scm.level_bytes[l]), new_f).c_str(),
+                  ratio_cell(static_cast<double>(r.scm.prefix_bytes[l]), static_cast<double>(r.draco_bytes)).c_str());
+    }
+  std::printf("\n");
+}
+
+void table_speed(const std::vector<Row>& rows, int repeat) {
+  std::printf("## Decoding speed: all .scm levels against Draco's finest level\n\n");
+  std::printf("Medians of %d runs, interleaved in one process. *scm* = ScmDecoder fed the whole file from memory "
+              "+ level_mesh(l) for every level. ns/F *all* divides by the triangles of all level meshes, *finest* "
+              "by the finest level's only (the same time). *draco lib* = draco::Decoder::DecodeMeshFromBuffer in "
+              "memory, per finest triangle%s. *draco CLI* = wall time of `draco_decoder -i F.drc -o OUT.ply`, "
+              "which includes process start-up and writing the PLY: not a decoder figure. Speed-up = draco ns/F "
+              "over scm ns/F; target >= %.0f.\n\n",
+              repeat,
+#if defined(SCM_DRACO_LIB)
+              "",
+#else
+              " (not measured: the build did not find the Draco library)",
+#endif
+              kSpeedTarget);
+  std::printf("| mesh | N | coding | F finest | F all levels | scm ms | scm feed ms | scm level meshes ms | scm ns/F all | scm ns/F finest | draco lib ms | "
+              "draco lib ns/F | draco CLI ms | draco CLI ns/F | speed-up lib / scm all | speed-up lib / scm finest | "
+              "target met (lib / scm all) | speed-up CLI / scm all |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Row& r : rows) {
+    const double scm_all = r.scm_s * 1e9 / static_cast<double>(r.all_triangles);
+    const double scm_finest = r.scm_s * 1e9 / static_cast<double>(r.finest_triangles);
+    const double lib = r.draco_lib_s < 0.0 ? -1.0 : r.draco_lib_s * 1e9 / static_cast<double>(r.finest_triangles);
+    const double cli = r.draco_cli_s < 0.0 ? -1.0 : r.draco_cli_s * 1e9 / static_cast<double>(r.finest_triangles);
+    const std::string met = lib < 0.0 ? "-" : lib / scm_all >= kSpeedTarget ? "yes" : "NO";
+    std::printf("| %s | %d | %s | %zu | %zu | %s | %s | %s | %.1f | %.1f | %s | %s | %s | %s | %s | %s | %s | %s |\n",
+                r.mesh.c_str(), r.bits, r.coding.name, r.finest_triangles, r.all_triangles, ms_cell(r.scm_s).c_str(),
+                ms_cell(r.scm_feed_s).c_str(), ms_cell(r.scm_meshes_s).c_str(), scm_all,
+                scm_finest, ms_cell(r.draco_lib_s).c_str(), ns_cell(r.draco_lib_s, r.finest_triangles).c_str(),
+                ms_cell(r.draco_cli_s).c_str(), ns_cell(r.draco_cli_s, r.finest_triangles).c_str(),
+                ratio_cell(lib, scm_all).c_str(), ratio_cell(lib, scm_finest).c_str(), met.c_str(),
+                ratio_cell(cli, scm_all).c_str());
+  }
+  std::printf("\n");
+}
+
+/// Sanity of the comparison: Draco must decode as many faces as the
+/// finest level has, or its figures are of another mesh.
+void check_face_counts(const std::vector<Row>& rows) {
+  for (const Row& r : rows)
+    if (r.draco_bytes > 0 && r.draco_lib_s >= 0.0 && r.draco_faces != r.finest_triangles)
+      std::printf("WARNING: %s -qp %d: Draco decoded %zu faces, the finest level has %zu\n", r.mesh.c_str(),
+                  r.bits, r.draco_faces, r.finest_triangles);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = parse_args(argc, argv);
+  if (!run_quiet("command -v draco_encoder") || !run_quiet("command -v draco_decoder"))
+    std::printf("WARNING: draco_encoder/draco_decoder not on PATH: no Draco figures\n\n");
+  const fs::path dir = fs::temp_directory_path() / ("scm_vs_draco." + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  if (args.max_error > 0.0)
+    std::printf("# .scm against Draco (adaptive remesh, E = %g x diagonal)\n\n", args.max_error);
+  else
+    std::printf("# .scm against Draco (uniform remesh, %d levels)\n\n", args.levels);
+  std::fflush(stdout);
+  std::vector<Row> rows;
+  for (const std::string& path : args.meshes) {
+    try {
+      std::vector<Row> r = measure_mesh(path, args, dir);
+      rows.insert(rows.end(), std::make_move_iterator(r.begin()), std::make_move_iterator(r.end()));
+    } catch (const std::exception& e) {  // one bad mesh must not lose the others' figures
+      std::printf("SKIPPED: %s: %s\n\n", path.c_str(), e.what());
+    }
+    std::fflush(stdout);
+  }
+  fs::remove_all(dir);
+  if (rows.empty()) return 0;
+  table_size(rows);
+  table_residuals(rows);
+  table_levels(rows);
+  table_speed(rows, args.repeat);
+  check_face_counts(rows);
+  return 0;
+}
