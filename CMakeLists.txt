@@ -12,6 +12,7 @@ endif()
 option(SCM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SCM_BUILD_TOOLS "Build the command-line tools" ON)
 option(SCM_BUILD_BENCH "Build the benchmarks" ON)
+option(SCM_BUILD_FUZZ "Build the libFuzzer target (needs clang)" OFF)
 
 # Every dependency comes from a Debian package (see README: scripts/setup.sh).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -33,4 +34,7 @@ if(SCM_BUILD_TESTS)
 endif()
 if(SCM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SCM_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)  # scripts/fuzz.sh: clang, libFuzzer, ASan, UBSan
 endif()

@@ -9,3 +9,6 @@ if [ ! -d ../shared/corpus ]; then
 fi
 jobs=$(nproc 2>/dev/null || echo 2)
 ctest --test-dir build --output-on-failure -j "$jobs"
+# A short fuzz run of the .scm decoder (libFuzzer, ASan, UBSan): a crash,
+# leak or sanitizer report fails the test command.
+bash scripts/fuzz.sh 60

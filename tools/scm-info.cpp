@@ -112,8 +112,11 @@ int main(int argc, char** argv) {
       return cli::kInputInvalid;
     case ScmDecoder::Status::Failed:
     default:
-      std::fprintf(stderr, "scm-info: %s: invalid: %s (levels 0-%d before it are intact)\n", path.c_str(),
-                   f.error.c_str(), h.finest_level());
+      if (h.finest_level() >= 0)
+        std::fprintf(stderr, "scm-info: %s: invalid: %s (levels 0-%d before it are intact)\n", path.c_str(),
+                     f.error.c_str(), h.finest_level());
+      else
+        std::fprintf(stderr, "scm-info: %s: invalid: %s\n", path.c_str(), f.error.c_str());
       return cli::kInputInvalid;
   }
 }

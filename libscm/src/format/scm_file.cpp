@@ -342,7 +342,7 @@ ScmDecoder::Status ScmDecoder::feed(const std::uint8_t* data, std::size_t size) 
   buffer_.insert(buffer_.end(), data, data + size);
   if (!has_magic_) {
     const std::size_t n = std::min(buffer_.size(), sizeof(kMagic));
-    if (std::memcmp(buffer_.data(), kMagic, n) != 0) {
+    if (n > 0 && std::memcmp(buffer_.data(), kMagic, n) != 0) {
       fail("not a .scm file: bad magic (the first 8 bytes must be 89 53 43 4d 0d 0a 1a 0a)");
       return status_;
     }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <map>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -112,6 +113,7 @@ void check_base(const TriangleMesh& base) {
   const std::size_t nv = base.points.size();
   std::unordered_map<std::uint64_t, std::size_t> directed;
   directed.reserve(base.triangles.size() * 3);
+  std::map<std::array<int, 3>, std::size_t> by_vertices;
   for (std::size_t f = 0; f < base.triangles.size(); ++f) {
     const Triangle& t = base.triangles[f];
     for (int k = 0; k < 3; ++k)
@@ -121,6 +123,15 @@ void check_base(const TriangleMesh& base) {
                                                     std::to_string(nv) + " base vertices");
     if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0])
       throw Error(ErrorCode::InvalidTopology, "base triangle " + std::to_string(f) + " repeats a vertex");
+    // Two triangles on the same three vertices (a two-triangle "pillow")
+    // pass the directed-edge test below but share all their edges: their
+    // children would overlap.
+    std::array<int, 3> sorted = t;
+    std::sort(sorted.begin(), sorted.end());
+    const auto [same, fresh] = by_vertices.emplace(sorted, f);
+    if (!fresh)
+      throw Error(ErrorCode::InvalidTopology, "base triangles " + std::to_string(same->second) + " and " +
+                                                  std::to_string(f) + " have the same three vertices");
     for (int k = 0; k < 3; ++k) {
       const auto [it, inserted] = directed.emplace(directed_edge_key(t[k], t[(k + 1) % 3]), f);
       if (!inserted)

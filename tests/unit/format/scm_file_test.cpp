@@ -208,6 +208,20 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
     CHECK(d.feed(with_note.data(), with_note.size()) == ScmDecoder::Status::Complete);
     check_same_levels(h, d.hierarchy(), h.finest_level());
   }
+  // Found by the fuzzer: an empty first feed, and a base of two triangles
+  // on the same three vertices (each directed edge once, yet refining both
+  // would overlap their children).
+  {
+    ScmDecoder d;
+    CHECK(d.feed(nullptr, 0) == ScmDecoder::Status::NeedMore);
+    CHECK(d.feed(file) == ScmDecoder::Status::Complete);
+  }
+  {
+    TriangleMesh pillow;
+    pillow.points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+    pillow.triangles = {{0, 1, 2}, {2, 1, 0}};
+    CHECK_THROWS_WITH(hierarchy_from_masks(pillow, {}), Catch::Contains("the same three vertices"));
+  }
   // Bytes after END.
   Bytes tail = file;
   tail.push_back(0);
