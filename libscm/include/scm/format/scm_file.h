@@ -31,7 +31,7 @@ struct ScmLimits {
   std::uint32_t max_levels = 21;                  ///< levels including the base
   std::uint32_t max_base_vertices = 1u << 24;
   std::uint32_t max_base_triangles = 1u << 25;
-  std::uint64_t max_triangles_per_level = 1u << 28;
+  std::uint64_t max_triangles_per_level = 1u << 24;  // 16.7M: above what scm-remesh makes (8.4M)
   std::uint64_t max_chunk_bytes = 1ull << 32;     ///< raw (inflated) size of one chunk
 };
 
