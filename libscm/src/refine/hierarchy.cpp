@@ -67,6 +67,15 @@ void append_level(ScmHierarchy& h, std::vector<EdgeBits>& bits) {
   fine.first_new_vertex = coarse.n_vertices;
   std::vector<EdgeBits> fine_bits;
   MidpointMap midpoint;
+  const std::size_t n_refined =
+      static_cast<std::size_t>(std::count(coarse.refined.begin(), coarse.refined.end(), 1));
+  midpoint.reserve(3 * n_refined);  // at most three new vertices per refined triangle
+  h.positions.reserve(h.positions.size() + 3 * n_refined);
+  h.on_boundary.reserve(h.on_boundary.size() + 3 * n_refined);
+  fine.triangles.reserve(kChildrenPerTriangle * n_refined);
+  fine.parent_triangle.reserve(kChildrenPerTriangle * n_refined);
+  fine.child_index.reserve(kChildrenPerTriangle * n_refined);
+  fine_bits.reserve(kChildrenPerTriangle * n_refined);
   int next = static_cast<int>(coarse.n_vertices);
   auto vertex_on = [&](int a, int b, bool boundary) {
     auto [it, inserted] = midpoint.emplace(undirected_edge_key(a, b), next);
@@ -262,6 +271,7 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
   std::unordered_map<std::uint64_t, int> coarse_by_edge;  // the same for level l-1
   if (l > 0) {
     const ScmLevel& C = h_.levels[l - 1];
+    coarse_by_edge.reserve(3 * C.triangles.size());
     for (std::size_t t = 0; t < C.triangles.size(); ++t)
       for (int k = 0; k < 3; ++k)
         coarse_by_edge.emplace(directed_edge_key(C.triangles[t][k], C.triangles[t][(k + 1) % 3]), static_cast<int>(t));
