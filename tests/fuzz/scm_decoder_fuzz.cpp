@@ -36,7 +36,7 @@ using scm::ScmHierarchy;
 using Status = scm::ScmDecoder::Status;
 
 // Far below the format's own limits (ScmLimits{} lets a base mesh have 2^25
-// triangles and a level 2^28): a server that decodes untrusted uploads would
+// triangles and a level 2^24): a server that decodes untrusted uploads would
 // lower them like this, and so must the fuzzer, or a few KB of deflated
 // zeros could make one execution legitimately allocate gigabytes, which
 // -rss_limit_mb reports as a failure and which would hide real bugs. A
