@@ -107,15 +107,17 @@ std::unordered_map<std::uint64_t, int> triangles_by_edge(const std::vector<Trian
 // edge (a, b), n the normal of the coarser triangles on both sides of it
 // (the sum of their cross products), t2 = n x t1; the global axes where
 // that is degenerate. format-spec/README.md gives the same steps.
+// `sides` are the (up to two) coarser triangles on either side of the
+// edge; the sum of two vectors does not depend on their order, so neither
+// does the frame.
 Frame coefficient_frame(const std::vector<Vec3>& p, const std::vector<Triangle>& coarse,
-                        const std::unordered_map<std::uint64_t, int>& by_edge, const std::array<int, 2>& edge) {
+                        const std::array<int, 2>& sides, const std::array<int, 2>& edge) {
   const Frame global{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
   const int a = edge[0], b = edge[1];
   Vec3 n(0, 0, 0);
-  for (const std::uint64_t key : {directed_edge_key(a, b), directed_edge_key(b, a)}) {
-    const auto it = by_edge.find(key);
-    if (it == by_edge.end()) continue;
-    const Triangle& t = coarse[it->second];
+  for (const int side : sides) {
+    if (side < 0) continue;
+    const Triangle& t = coarse[side];
     n += OpenMesh::cross(p[t[1]] - p[t[0]], p[t[2]] - p[t[0]]);
   }
   const double n_len = n.norm();
@@ -284,7 +286,14 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
       const Vec3 pred = predict(decoded, L.parent_edge[i]);
       const std::size_t v = L.first_new_vertex + i;
       if (local_frame) {
-        const Frame f = coefficient_frame(decoded, coarse.triangles, by_edge, L.parent_edge[i]);
+        const std::array<int, 2>& e = L.parent_edge[i];
+        std::array<int, 2> sides{-1, -1};
+        int n_sides = 0;
+        for (const std::uint64_t key : {directed_edge_key(e[0], e[1]), directed_edge_key(e[1], e[0])}) {
+          const auto it = by_edge.find(key);
+          if (it != by_edge.end()) sides[n_sides++] = it->second;
+        }
+        const Frame f = coefficient_frame(decoded, coarse.triangles, sides, e);
         const Vec3 d = h.positions[v] - pred;
         std::int32_t q[3];
         for (int j = 0; j < 3; ++j) {
@@ -561,7 +570,7 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
   }
   positions.resize(L.n_vertices);
   const std::vector<Triangle>& coarse = next.levels[l - 1].triangles;
-  const auto by_edge = local_frame ? triangles_by_edge(coarse) : std::unordered_map<std::uint64_t, int>{};
+  const std::vector<std::array<int, 2>>& sides = builder_->new_vertex_sides();
   auto coefficient = [&](std::size_t i, int k) {
     std::uint64_t x = 0;
     for (int byte = 0; byte < bytes_per; ++byte)
@@ -571,7 +580,7 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
   for (std::size_t i = 0; i < n_new; ++i) {
     const Vec3 pred = predict(positions, L.parent_edge[i]);
     if (local_frame) {
-      const Frame f = coefficient_frame(positions, coarse, by_edge, L.parent_edge[i]);
+      const Frame f = coefficient_frame(positions, coarse, sides[i], L.parent_edge[i]);
       std::int32_t q[3];
       for (int j = 0; j < 3; ++j) q[j] = unzigzag(static_cast<std::uint32_t>(coefficient(i, j)));
       const Vec3 p = from_frame(pred, f, q, step);

@@ -235,17 +235,31 @@ HierarchyBuilder::HierarchyBuilder(const TriangleMesh& base) {
     for (int k = 0; k < 3; ++k)
       if (bits_[f] & (1u << k)) on_boundary[base.triangles[f][k]] = on_boundary[base.triangles[f][(k + 1) % 3]] = 1;
   h_ = make_hierarchy(base, on_boundary);
+  // The only hashing: who is across each base edge. Every finer level's
+  // neighbours follow from its parents' (add_level).
+  std::unordered_map<std::uint64_t, int> by_edge;
+  by_edge.reserve(3 * base.triangles.size());
+  for (std::size_t t = 0; t < base.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      by_edge.emplace(directed_edge_key(base.triangles[t][k], base.triangles[t][(k + 1) % 3]), static_cast<int>(t));
+  twin_.assign(base.triangles.size(), {-1, -1, -1});
+  for (std::size_t t = 0; t < base.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const auto it = by_edge.find(directed_edge_key(base.triangles[t][(k + 1) % 3], base.triangles[t][k]));
+      if (it != by_edge.end()) twin_[t][k] = it->second;
+    }
 }
 
 void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
   const int l = h_.finest_level();
   const ScmLevel& L = h_.levels[l];
-  if (mask.size() != L.triangles.size())
+  const std::size_t n = L.triangles.size();
+  if (mask.size() != n)
     throw Error(ErrorCode::InvalidTopology, "adaptivity mask of level " + std::to_string(l) + " has " +
-                                                std::to_string(mask.size()) + " entries for " +
-                                                std::to_string(L.triangles.size()) + " triangles");
+                                                std::to_string(mask.size()) + " entries for " + std::to_string(n) +
+                                                " triangles");
   std::size_t n_refined = 0;
-  for (std::size_t t = 0; t < mask.size(); ++t) {
+  for (std::size_t t = 0; t < n; ++t) {
     if (mask[t] > 1)
       throw Error(ErrorCode::InvalidTopology,
                   "adaptivity mask of " + where(l, t) + " is " + std::to_string(mask[t]) + ", not 0 or 1");
@@ -256,64 +270,111 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
                                                 " refines no triangle: level " + std::to_string(l + 1) +
                                                 " would be empty");
 
-  // Balance and closure, checked for what this level changes before the
-  // hierarchy is touched (check_balanced's two rules, restricted to the new
-  // midpoints: they split edges of level l only).
-  std::unordered_map<std::uint64_t, int> by_edge;  // directed edge of level l -> its triangle
-  by_edge.reserve(3 * L.triangles.size());
-  for (std::size_t t = 0; t < L.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k)
-      by_edge.emplace(directed_edge_key(L.triangles[t][k], L.triangles[t][(k + 1) % 3]), static_cast<int>(t));
-  auto across = [&](int a, int b) {
-    const auto it = by_edge.find(directed_edge_key(b, a));
-    return it == by_edge.end() ? -1 : it->second;
-  };
-  std::unordered_map<std::uint64_t, int> coarse_by_edge;  // the same for level l-1
-  if (l > 0) {
-    const ScmLevel& C = h_.levels[l - 1];
-    coarse_by_edge.reserve(3 * C.triangles.size());
-    for (std::size_t t = 0; t < C.triangles.size(); ++t)
-      for (int k = 0; k < 3; ++k)
-        coarse_by_edge.emplace(directed_edge_key(C.triangles[t][k], C.triangles[t][(k + 1) % 3]), static_cast<int>(t));
-  }
-  for (std::size_t t = 0; t < L.triangles.size(); ++t) {
+  // Balance and closure, checked before the hierarchy is touched
+  // (check_balanced's two rules, for what this level changes): an
+  // unrefined triangle with two refined neighbours; a refined triangle with
+  // an edge that is neither on the boundary nor shared with a triangle of
+  // its own level, i.e. that faces a coarser, unrefined one, whose edge it
+  // would split a second time.
+  for (std::size_t t = 0; t < n; ++t) {
     const Triangle& v = L.triangles[t];
     if (!mask[t]) {
-      // An unrefined triangle may have one refined neighbour (green), not two.
       int n_split = 0;
-      for (int k = 0; k < 3; ++k) {
-        const int n = across(v[k], v[(k + 1) % 3]);
-        n_split += n >= 0 && mask[n] ? 1 : 0;
-      }
+      for (int k = 0; k < 3; ++k) n_split += twin_[t][k] >= 0 && mask[twin_[t][k]] ? 1 : 0;
       if (n_split > 1)
         throw Error(ErrorCode::InvalidTopology, where(l, t) + " is not refined but " + std::to_string(n_split) +
                                                     " of its edges are split: the closure rule needs it refined");
       continue;
     }
-    if (l == 0) continue;
-    // A refined triangle's edge that is half of a coarser edge (p, q) must
-    // not face an unrefined triangle of level l-1 across (p, q): that edge
-    // would be split twice.
+    for (int k = 0; k < 3; ++k)
+      if (twin_[t][k] < 0 && !(bits_[t] & (1u << k)))
+        throw Error(ErrorCode::InvalidTopology,
+                    where(l, t) + " is refined, but across its edge " + std::to_string(v[k]) + "-" +
+                        std::to_string(v[(k + 1) % 3]) + " lies an unrefined triangle a level coarser, whose edge " +
+                        "would be split twice (unbalanced: neighbouring triangles may differ by one level only)");
+  }
+
+  // The edge of triangle q that is edge k of t, reversed.
+  auto twin_edge = [&](int t, int k, int q) {
+    const Triangle &a = L.triangles[t], &b = L.triangles[q];
+    for (int j = 0; j < 3; ++j)
+      if (twin_[q][j] == t && b[j] == a[(k + 1) % 3] && b[(j + 1) % 3] == a[k]) return j;
+    throw Error(ErrorCode::InvalidTopology, "inconsistent neighbours (internal error)");
+  };
+
+  // The new vertices, numbered as append_level does (hierarchy.h): by
+  // first appearance over the refined triangles in order, edges (a,b),
+  // (b,c), (c,a); an edge shared with an earlier refined triangle has its
+  // vertex already.
+  ScmLevel fine;
+  fine.first_new_vertex = L.n_vertices;
+  int next = static_cast<int>(L.n_vertices);
+  std::vector<std::array<int, 3>> mid(n, {-1, -1, -1});
+  std::vector<int> first_child(n, -1);
+  h_.positions.reserve(h_.positions.size() + 3 * n_refined);
+  h_.on_boundary.reserve(h_.on_boundary.size() + 3 * n_refined);
+  fine.triangles.reserve(kChildrenPerTriangle * n_refined);
+  fine.parent_triangle.reserve(kChildrenPerTriangle * n_refined);
+  fine.child_index.reserve(kChildrenPerTriangle * n_refined);
+  std::vector<EdgeBits> fine_bits;
+  fine_bits.reserve(kChildrenPerTriangle * n_refined);
+  std::vector<std::array<int, 3>> fine_twin;
+  fine_twin.reserve(kChildrenPerTriangle * n_refined);
+  std::vector<std::array<int, 2>> sides;
+  sides.reserve(3 * n_refined);
+  for (std::size_t t = 0; t < n; ++t) {
+    if (!mask[t]) continue;
+    const Triangle& v = L.triangles[t];
     for (int k = 0; k < 3; ++k) {
-      const int a = v[k], b = v[(k + 1) % 3];
-      for (const int m : {a, b}) {
-        if (static_cast<std::size_t>(m) < L.first_new_vertex) continue;
-        const std::array<int, 2>& pq = L.parent_edge[m - L.first_new_vertex];
-        const int other = m == a ? b : a;
-        if (other != pq[0] && other != pq[1]) continue;
-        for (const std::uint64_t key : {directed_edge_key(pq[0], pq[1]), directed_edge_key(pq[1], pq[0])}) {
-          const auto it = coarse_by_edge.find(key);
-          if (it != coarse_by_edge.end() && !h_.levels[l - 1].refined[it->second])
-            throw Error(ErrorCode::InvalidTopology,
-                        where(l - 1, it->second) + ": its edge " + std::to_string(pq[0]) + "-" +
-                            std::to_string(pq[1]) + " is split twice, by triangles two levels finer (unbalanced: " +
-                            "neighbouring triangles may differ by one level only)");
-        }
+      const int q = twin_[t][k];
+      if (q >= 0 && mask[q] && static_cast<std::size_t>(q) < t) {
+        mid[t][k] = mid[q][twin_edge(static_cast<int>(t), k, q)];
+        continue;
       }
+      const int a = v[k], b = v[(k + 1) % 3];
+      mid[t][k] = next++;
+      sides.push_back({static_cast<int>(t), q});
+      fine.parent_edge.push_back({std::min(a, b), std::max(a, b)});
+      h_.positions.push_back((h_.positions[a] + h_.positions[b]) * 0.5);
+      h_.on_boundary.push_back((bits_[t] >> k) & 1u ? 1 : 0);
+    }
+    const auto [a, b, c] = v;
+    const int ab = mid[t][0], bc = mid[t][1], ca = mid[t][2];
+    const Triangle children[kChildrenPerTriangle] = {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};
+    const int first = static_cast<int>(fine.triangles.size());
+    first_child[t] = first;
+    for (int k = 0; k < kChildrenPerTriangle; ++k) {
+      fine.triangles.push_back(children[k]);
+      fine.parent_triangle.push_back(static_cast<int>(t));
+      fine.child_index.push_back(static_cast<unsigned char>(k));
+      fine_bits.push_back(bits_[t] & kChildEdgeMask[k]);
+    }
+    // Siblings: the middle child's edges 2, 0, 1 face children 0, 1, 2.
+    fine_twin.push_back({-1, first + 3, -1});
+    fine_twin.push_back({-1, -1, first + 3});
+    fine_twin.push_back({first + 3, -1, -1});
+    fine_twin.push_back({first + 1, first + 2, first});
+  }
+  // Across the parents' edges: the first half of edge j (child j, its edge
+  // j) faces the second half of the neighbour's edge (child j'+1, edge j'),
+  // and the second half (child j+1, edge j) the first (child j', edge j').
+  for (std::size_t t = 0; t < n; ++t) {
+    if (!mask[t]) continue;
+    for (int j = 0; j < 3; ++j) {
+      const int q = twin_[t][j];
+      if (q < 0 || !mask[q]) continue;
+      const int jq = twin_edge(static_cast<int>(t), j, q);
+      fine_twin[first_child[t] + j][j] = first_child[q] + (jq + 1) % 3;
+      fine_twin[first_child[t] + (j + 1) % 3][j] = first_child[q] + jq;
     }
   }
+  fine.n_vertices = static_cast<std::size_t>(next);
+  fine.refined.assign(fine.triangles.size(), 0);
   h_.levels.back().refined = mask;
-  append_level(h_, bits_);
+  h_.levels.push_back(std::move(fine));
+  bits_ = std::move(fine_bits);
+  twin_ = std::move(fine_twin);
+  sides_ = std::move(sides);
 }
 
 ScmHierarchy hierarchy_from_masks(const TriangleMesh& base, const std::vector<std::vector<unsigned char>>& masks) {

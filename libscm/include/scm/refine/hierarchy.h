@@ -135,10 +135,19 @@ class HierarchyBuilder {
   const ScmHierarchy& hierarchy() const { return h_; }
   ScmHierarchy& hierarchy() { return h_; }
   ScmHierarchy take() { return std::move(h_); }
+  /// Per new vertex of the finest level: the red triangles of the level
+  /// below on both sides of its parent edge, refined or not (the second is
+  /// -1 on the boundary).
+  const std::vector<std::array<int, 2>>& new_vertex_sides() const { return sides_; }
 
  private:
   ScmHierarchy h_;
-  std::vector<unsigned char> bits_;  // boundary edges of the finest level's triangles
+  // Per red triangle of the finest level: which of its edges are on the
+  // boundary (bit k: edge (v[k], v[k+1])), and the triangle of the same
+  // level across each edge (-1: boundary, or a coarser triangle).
+  std::vector<unsigned char> bits_;
+  std::vector<std::array<int, 3>> twin_;
+  std::vector<std::array<int, 2>> sides_;
 };
 
 /// The masks of `h`, levels 0..finest-1 (the input of hierarchy_from_masks).
