@@ -2,7 +2,6 @@
 #include "scm/format/scm_file.h"
 
 #include "scm/core/error.h"
-#include "scm/core/geometry.h"
 #include "scm/io/mesh_io.h"
 
 #include <zlib.h>
@@ -13,7 +12,6 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
-#include <unordered_map>
 
 namespace scm {
 
@@ -92,16 +90,6 @@ Vec3 predict(const std::vector<Vec3>& positions, const std::array<int, 2>& paren
 }
 
 using Frame = std::array<Vec3, 3>;
-
-// The red triangles of one level by directed edge: who is on each side of
-// a parent edge.
-std::unordered_map<std::uint64_t, int> triangles_by_edge(const std::vector<Triangle>& triangles) {
-  std::unordered_map<std::uint64_t, int> m;
-  m.reserve(3 * triangles.size());
-  for (std::size_t t = 0; t < triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k) m.emplace(directed_edge_key(triangles[t][k], triangles[t][(k + 1) % 3]), static_cast<int>(t));
-  return m;
-}
 
 // The local frame of a new vertex (position coding 2): t1 along its parent
 // edge (a, b), n the normal of the coarser triangles on both sides of it
@@ -200,12 +188,9 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   for (const Vec3& p : h.positions)
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
       throw Error(ErrorCode::InvalidArgument, "a vertex position is not finite: it cannot be written");
-  // The decoder rebuilds the numbering from the masks: it must be the one
-  // the hierarchy has.
-  const ScmHierarchy canonical = hierarchy_from_masks(h.level_mesh(0), adaptivity_masks(h));
-  for (int l = 1; l <= h.finest_level(); ++l)
-    if (canonical.levels[l].parent_edge != h.levels[l].parent_edge)
-      throw Error(ErrorCode::InvalidArgument, "the hierarchy is not in the canonical numbering of its masks");
+  // The decoder rebuilds the numbering from the masks, level by level, as
+  // this builder does below: it must be the one the hierarchy has.
+  HierarchyBuilder canonical(h.level_mesh(0));
 
   std::vector<std::uint8_t> file(std::begin(kMagic), std::end(kMagic));
   const int zl = std::clamp(options.zlib_level, 0, 9);
@@ -281,19 +266,15 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     const std::size_t n_new = L.n_vertices - L.first_new_vertex;
     const int bytes_per = quantized ? 4 : 8;
     std::vector<std::uint64_t> x(3 * n_new);
-    const auto by_edge = local_frame ? triangles_by_edge(coarse.triangles) : std::unordered_map<std::uint64_t, int>{};
+    canonical.add_level(coarse.refined);
+    if (canonical.hierarchy().levels[l].parent_edge != L.parent_edge)
+      throw Error(ErrorCode::InvalidArgument, "the hierarchy is not in the canonical numbering of its masks");
+    const std::vector<std::array<int, 2>>& sides = canonical.new_vertex_sides();
     for (std::size_t i = 0; i < n_new; ++i) {
       const Vec3 pred = predict(decoded, L.parent_edge[i]);
       const std::size_t v = L.first_new_vertex + i;
       if (local_frame) {
-        const std::array<int, 2>& e = L.parent_edge[i];
-        std::array<int, 2> sides{-1, -1};
-        int n_sides = 0;
-        for (const std::uint64_t key : {directed_edge_key(e[0], e[1]), directed_edge_key(e[1], e[0])}) {
-          const auto it = by_edge.find(key);
-          if (it != by_edge.end()) sides[n_sides++] = it->second;
-        }
-        const Frame f = coefficient_frame(decoded, coarse.triangles, sides, e);
+        const Frame f = coefficient_frame(decoded, coarse.triangles, sides[i], L.parent_edge[i]);
         const Vec3 d = h.positions[v] - pred;
         std::int32_t q[3];
         for (int j = 0; j < 3; ++j) {
