@@ -19,9 +19,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A child's edges that lie on its parent's edges, by child slot (see
-// kChildrenPerTriangle): as in hierarchy.cpp.
-constexpr unsigned char kChildEdgeMask[kChildrenPerTriangle] = {0b101, 0b011, 0b110, 0b000};
 
 // The red triangles built so far, as a forest over the base triangles, with
 // the vertices they use. Vertex and triangle ids are creation order; the
@@ -47,6 +44,7 @@ struct Forest {
 
   const ParamDomain* domain = nullptr;
   std::size_t max_triangles = 0;
+  int n_base = 0;  // the base triangles are red triangles 0 .. n_base-1
 
   bool leaf(int t) const { return red[t].first_child < 0; }
 
@@ -116,7 +114,7 @@ struct Forest {
     const int level = red[t].level + 1;
     const unsigned char bits = red[t].boundary;
     const int first = static_cast<int>(red.size());
-    for (int k = 0; k < kChildrenPerTriangle; ++k) add_red(children[k], level, t, bits & kChildEdgeMask[k]);
+    for (int k = 0; k < kChildrenPerTriangle; ++k) add_red(children[k], level, t, child_boundary_edges(bits, k));
     red[t].first_child = first;
     changed[t] = 1;
   }
@@ -301,9 +299,6 @@ void BoundCheck::update(Forest& f, bool all, bool with_crossings, double bound) 
     return point_triangle_distance(x, pos[t[0]], pos[t[1]], pos[t[2]]);
   };
   constexpr double kTolerance = -1e-12;  // barycentric round-off on shared edges
-  const int n_base = static_cast<int>(std::count_if(f.red.begin(), f.red.end(), [](const Forest::Red& r) {
-    return r.level == 0;
-  }));
   // The pieces, where each leaf's pieces start, and who is across each edge.
   const std::vector<Piece> pieces = leaf_pieces(f);
   std::vector<int> first_piece(f.red.size(), -1);
@@ -391,7 +386,7 @@ void BoundCheck::update(Forest& f, bool all, bool with_crossings, double bound) 
     int t = red_[i];
     if (t < 0 || (outside_[i] && !moved)) {
       double depth = -kInf;
-      for (int b = 0; b < n_base; ++b) {
+      for (int b = 0; b < f.n_base; ++b) {
         const double d = inside(f.red[b].v, q);
         if (t < 0 || d > depth) t = b, depth = d;
       }
@@ -511,18 +506,9 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
   f.location = base.location;
   f.boundary_s = base.boundary_s;
   for (double s : base.boundary_s) f.on_boundary.push_back(s >= 0.0 ? 1 : 0);
-  {
-    // Boundary edges of the base: no triangle has their reverse.
-    std::unordered_map<std::uint64_t, int> directed;
-    for (const Triangle& t : base.triangles)
-      for (int k = 0; k < 3; ++k) directed.emplace(directed_edge_key(t[k], t[(k + 1) % 3]), 1);
-    for (const Triangle& t : base.triangles) {
-      unsigned char bits = 0;
-      for (int k = 0; k < 3; ++k)
-        if (!directed.count(directed_edge_key(t[(k + 1) % 3], t[k]))) bits |= 1u << k;
-      f.add_red(t, 0, -1, bits);
-    }
-  }
+  const std::vector<unsigned char> base_bits = boundary_edges(base.triangles);
+  for (std::size_t t = 0; t < base.triangles.size(); ++t) f.add_red(base.triangles[t], 0, -1, base_bits[t]);
+  f.n_base = static_cast<int>(base.triangles.size());
 
   report(options.progress, "adaptive refinement: sampling the input", 0.0);
   BoundCheck check(domain, options.error_check == ErrorCheck::Vertices ? 0 : options.error_samples,

@@ -18,10 +18,6 @@ namespace {
 // boundary of the surface.
 using EdgeBits = unsigned char;
 
-// A child's edges that lie on its parent's edges, by child slot (see
-// kChildrenPerTriangle): child 0 keeps the parts of edges 0 and 2, child 1 of
-// edges 0 and 1, child 2 of edges 1 and 2, and the middle child none.
-constexpr EdgeBits kChildEdgeMask[kChildrenPerTriangle] = {0b101, 0b011, 0b110, 0b000};
 
 // The midpoint vertex of every split edge over all levels. One map serves
 // all levels because a vertex pair is an edge of exactly one level: every
@@ -42,20 +38,6 @@ MidpointMap midpoints_up_to(const ScmHierarchy& h, int level) {
 
 std::string where(int level, std::size_t t) {
   return "level " + std::to_string(level) + " triangle " + std::to_string(t);
-}
-
-// Boundary bits of the base triangles: an edge is on the boundary when no
-// triangle has its reverse.
-std::vector<EdgeBits> base_boundary_bits(const std::vector<Triangle>& triangles) {
-  std::unordered_set<std::uint64_t> directed;
-  directed.reserve(triangles.size() * 3);
-  for (const Triangle& t : triangles)
-    for (int k = 0; k < 3; ++k) directed.insert(directed_edge_key(t[k], t[(k + 1) % 3]));
-  std::vector<EdgeBits> bits(triangles.size(), 0);
-  for (std::size_t f = 0; f < triangles.size(); ++f)
-    for (int k = 0; k < 3; ++k)
-      if (!directed.count(directed_edge_key(triangles[f][(k + 1) % 3], triangles[f][k]))) bits[f] |= 1u << k;
-  return bits;
 }
 
 // Appends the level made by red-splitting the triangles of the finest level
@@ -96,7 +78,7 @@ void append_level(ScmHierarchy& h, std::vector<EdgeBits>& bits) {
       fine.triangles.push_back(children[k]);
       fine.parent_triangle.push_back(static_cast<int>(t));
       fine.child_index.push_back(static_cast<unsigned char>(k));
-      fine_bits.push_back(bits[t] & kChildEdgeMask[k]);
+      fine_bits.push_back(child_boundary_edges(bits[t], k));
     }
   }
   fine.n_vertices = static_cast<std::size_t>(next);
@@ -107,12 +89,12 @@ void append_level(ScmHierarchy& h, std::vector<EdgeBits>& bits) {
 
 // Boundary bits of the finest level, propagated from the base.
 std::vector<EdgeBits> finest_boundary_bits(const ScmHierarchy& h) {
-  std::vector<EdgeBits> bits = base_boundary_bits(h.levels[0].triangles);
+  std::vector<EdgeBits> bits = boundary_edges(h.levels[0].triangles);
   for (int l = 1; l <= h.finest_level(); ++l) {
     const ScmLevel& L = h.levels[l];
     std::vector<EdgeBits> next(L.triangles.size());
     for (std::size_t t = 0; t < L.triangles.size(); ++t)
-      next[t] = bits[L.parent_triangle[t]] & kChildEdgeMask[L.child_index[t]];
+      next[t] = child_boundary_edges(bits[L.parent_triangle[t]], L.child_index[t]);
     bits = std::move(next);
   }
   return bits;
@@ -153,6 +135,25 @@ void check_base(const TriangleMesh& base) {
 }
 
 }  // namespace
+
+std::vector<unsigned char> boundary_edges(const std::vector<Triangle>& triangles) {
+  std::unordered_set<std::uint64_t> directed;
+  directed.reserve(triangles.size() * 3);
+  for (const Triangle& t : triangles)
+    for (int k = 0; k < 3; ++k) directed.insert(directed_edge_key(t[k], t[(k + 1) % 3]));
+  std::vector<unsigned char> bits(triangles.size(), 0);
+  for (std::size_t f = 0; f < triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (!directed.count(directed_edge_key(triangles[f][(k + 1) % 3], triangles[f][k]))) bits[f] |= 1u << k;
+  return bits;
+}
+
+unsigned char child_boundary_edges(unsigned char parent, int child) {
+  // Child 0 keeps parts of edges 0 and 2, child 1 of edges 0 and 1, child 2
+  // of edges 1 and 2, the middle child none (kChildrenPerTriangle).
+  static constexpr unsigned char kKept[kChildrenPerTriangle] = {0b101, 0b011, 0b110, 0b000};
+  return parent & kKept[child];
+}
 
 bool ScmHierarchy::is_uniform() const {
   for (int l = 0; l < finest_level(); ++l)
@@ -229,7 +230,7 @@ void split_finest_level(ScmHierarchy& h) {
 
 HierarchyBuilder::HierarchyBuilder(const TriangleMesh& base) {
   check_base(base);
-  bits_ = base_boundary_bits(base.triangles);
+  bits_ = boundary_edges(base.triangles);
   std::vector<char> on_boundary(base.points.size(), 0);
   for (std::size_t f = 0; f < base.triangles.size(); ++f)
     for (int k = 0; k < 3; ++k)
@@ -347,7 +348,7 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
       fine.triangles.push_back(children[k]);
       fine.parent_triangle.push_back(static_cast<int>(t));
       fine.child_index.push_back(static_cast<unsigned char>(k));
-      fine_bits.push_back(bits_[t] & kChildEdgeMask[k]);
+      fine_bits.push_back(child_boundary_edges(bits_[t], k));
     }
     // Siblings: the middle child's edges 2, 0, 1 face children 0, 1, 2.
     fine_twin.push_back({-1, first + 3, -1});
@@ -380,9 +381,7 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
 ScmHierarchy hierarchy_from_masks(const TriangleMesh& base, const std::vector<std::vector<unsigned char>>& masks) {
   HierarchyBuilder builder(base);
   for (const std::vector<unsigned char>& mask : masks) builder.add_level(mask);
-  ScmHierarchy h = builder.take();
-  check_balanced(h);  // the level-by-level checks, once more as a whole
-  return h;
+  return builder.take();  // add_level checked balance and closure level by level
 }
 
 std::vector<std::vector<unsigned char>> adaptivity_masks(const ScmHierarchy& h) {

@@ -102,6 +102,14 @@ struct ScmHierarchy {
 /// midpoints (the caller moves them).
 void split_finest_level(ScmHierarchy& h);
 
+/// Per triangle, bit k set when its edge (t[k], t[k+1]) lies on the
+/// boundary: no triangle has the reverse edge.
+std::vector<unsigned char> boundary_edges(const std::vector<Triangle>& triangles);
+
+/// The boundary bits of child `child` (0..3) of a red-split triangle whose
+/// bits are `parent`: the parts of the parent's boundary edges it keeps.
+unsigned char child_boundary_edges(unsigned char parent, int child);
+
 /// A hierarchy with only the base level.
 ScmHierarchy make_hierarchy(const TriangleMesh& base, const std::vector<char>& on_boundary);
 
