@@ -3,19 +3,20 @@
 //
 //   1. size: the .scm with quantization_bits = N, in each quantized
 //      position coding (x, y, z: coding 1; the local frame of the parent
-//      edge: coding 2, scm-remesh's default), bytes per level (the
+//      edge: coding 2) and predictor (edge midpoint or butterfly; the
+//      default of scm-remesh is butterfly-frame), bytes per level (the
 //      level's chunk; the base level also carries the magic and HEAD) and
 //      the cumulative prefix, against draco_encoder -qp N (default settings
-//      otherwise) on the finest level exported as an OBJ; and, for coding
-//      1, the finest level's residuals (mean size, order-0 entropy), which
-//      say how far any coder of them could get;
+//      otherwise) on the finest level exported as an OBJ; and the finest
+//      level's stored coefficients (mean size, order-0 entropy), which say
+//      how far any coder of them could get;
 //   2. speed: decoding every level of the .scm in memory (ScmDecoder fed the
 //      whole file, then level_mesh(l) for every l) against decoding the
 //      .drc, both in this process with the Draco library (when the build
 //      found it) and with the draco_decoder CLI (process start and writing
 //      a PLY included), median of --repeat runs each, side by side.
 //
-//   build/bench/scm_vs_draco [--bits 11,14] [--coding xyz,frame] [--levels 5] [--max-error E] [--repeat 5]
+//   build/bench/scm_vs_draco [--bits 11,14] [--coding midpoint-xyz,butterfly-frame,...] [--levels 5] [--max-error E] [--repeat 5]
 //                            [MESH ...]
 //
 // Without meshes, every disk of the shared corpus. --max-error E remeshes
@@ -37,6 +38,7 @@
 #endif
 
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <chrono>
@@ -61,12 +63,16 @@ using Clock = std::chrono::steady_clock;
 constexpr double kSizeTarget = 0.5;   // scm finest prefix / draco bytes, at most
 constexpr double kSpeedTarget = 3.0;  // draco ns per triangle / scm ns per triangle, at least
 
-/// A quantized position coding of the .scm format.
+/// A quantized position coding of the .scm format: predictor and frame.
 struct Coding {
   const char* name;
   bool local_frame;
+  scm::ScmPredictor predictor;
 };
-constexpr Coding kCodings[] = {{"xyz", false}, {"frame", true}};
+constexpr Coding kCodings[] = {{"midpoint-xyz", false, scm::ScmPredictor::Midpoint},
+                               {"midpoint-frame", true, scm::ScmPredictor::Midpoint},
+                               {"butterfly-xyz", false, scm::ScmPredictor::Butterfly},
+                               {"butterfly-frame", true, scm::ScmPredictor::Butterfly}};
 
 struct Args {
   std::vector<int> bits{11, 14};
@@ -79,7 +85,7 @@ struct Args {
 
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
-               "scm_vs_draco: %s\nusage: scm_vs_draco [--bits N1,N2,...] [--coding xyz,frame] [--levels L] "
+               "scm_vs_draco: %s\nusage: scm_vs_draco [--bits N1,N2,...] [--coding midpoint-xyz,butterfly-frame,...] [--levels L] "
                "[--max-error E] [--repeat K] [MESH ...]\n",
                why.c_str());
   std::exit(2);
@@ -107,7 +113,7 @@ std::vector<Coding> parse_codings(const std::string& list) {
   while (std::getline(in, item, ',')) {
     const auto it = std::find_if(std::begin(kCodings), std::end(kCodings),
                                  [&](const Coding& c) { return item == c.name; });
-    if (it == std::end(kCodings)) usage("bad coding '" + item + "' (xyz or frame)");
+    if (it == std::end(kCodings)) usage("bad coding '" + item + "' (midpoint-xyz, midpoint-frame, butterfly-xyz or butterfly-frame)");
     codings.push_back(*it);
   }
   if (codings.empty()) usage("--coding needs at least one value");
@@ -170,32 +176,38 @@ struct ScmSize {
   double finest_entropy_bytes = 0.0;
 };
 
-/// Residuals of the finest level's new vertices against the midpoint of
-/// their parent edge, in grid steps, recomputed from the decoded positions
-/// exactly as the format predicts them (format-spec, LEVL).
-void residual_stats(const scm::ScmHierarchy& decoded, double step, ScmSize& s) {
-  const scm::ScmLevel& finest = decoded.levels.back();
+/// The finest level's coefficients as the file stores them, whatever the
+/// predictor and frame: its LEVL chunk inflated, the 32-bit values rebuilt
+/// from their byte planes (format-spec/README.md, LEVL), unzigzagged.
+void coefficient_stats(const std::vector<std::uint8_t>& file, const scm::ScmChunkInfo& chunk,
+                       std::size_t n_parents, std::size_t n_new, ScmSize& s) {
+  constexpr std::size_t kChunkHeader = 16;
+  const std::uint8_t* stored = file.data() + chunk.offset + kChunkHeader;
+  const std::size_t stored_size = chunk.file_bytes - kChunkHeader - 4;
+  std::vector<std::uint8_t> raw(chunk.raw_bytes);
+  if (file[chunk.offset + 4] == 1) {
+    uLongf n = static_cast<uLongf>(raw.size());
+    if (uncompress(raw.data(), &n, stored, static_cast<uLong>(stored_size)) != Z_OK) return;
+  } else {
+    std::copy(stored, stored + stored_size, raw.begin());
+  }
+  const std::size_t planes = 4 + 8 + 8 + (n_parents + 7) / 8;  // level, error, step, mask
+  if (raw.size() != planes + 12 * n_new || n_new == 0) return;
   std::map<long long, std::size_t> histogram;
   double sum_abs = 0.0;
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < finest.parent_edge.size(); ++i) {
-    const scm::Vec3& p = decoded.positions[finest.first_new_vertex + i];
-    const scm::Vec3& a = decoded.positions[finest.parent_edge[i][0]];
-    const scm::Vec3& b = decoded.positions[finest.parent_edge[i][1]];
-    for (int c = 0; c < 3; ++c) {
-      const long long r = std::llround((p[c] - (a[c] + b[c]) * 0.5) / step);
+  for (int c = 0; c < 3; ++c)
+    for (std::size_t i = 0; i < n_new; ++i) {
+      std::uint32_t u = 0;
+      for (int byte = 0; byte < 4; ++byte)
+        u |= static_cast<std::uint32_t>(raw[planes + (3 * byte + c) * n_new + i]) << (8 * byte);
+      const long long r = static_cast<long long>(u >> 1) ^ -static_cast<long long>(u & 1);
       ++histogram[r];
       sum_abs += std::abs(static_cast<double>(r));
-      ++n;
     }
-  }
-  if (n == 0) return;
+  const double n = 3.0 * static_cast<double>(n_new);
   double bits = 0.0;
-  for (const auto& [r, count] : histogram) {
-    const double q = static_cast<double>(count) / static_cast<double>(n);
-    bits -= static_cast<double>(count) * std::log2(q);
-  }
-  s.finest_mean_abs_residual = sum_abs / static_cast<double>(n);
+  for (const auto& [r, count] : histogram) bits -= static_cast<double>(count) * std::log2(count / n);
+  s.finest_mean_abs_residual = sum_abs / n;
   s.finest_entropy_bytes = bits / 8.0;
 }
 
@@ -207,6 +219,7 @@ ScmSize measure_scm(const scm::ScmHierarchy& h, int bits, const Coding& coding) 
   scm::ScmEncodeOptions o;
   o.quantization_bits = bits;
   o.local_frame = coding.local_frame;
+  o.predictor = coding.predictor;
   s.bytes = scm::encode_scm(h, o);
   scm::ScmDecoder d;
   if (d.feed(s.bytes) != scm::ScmDecoder::Status::Complete) throw scm::Error(scm::ErrorCode::Io, d.error());
@@ -226,9 +239,10 @@ ScmSize measure_scm(const scm::ScmHierarchy& h, int bits, const Coding& coding) 
   for (std::size_t v = 0; v < h.positions.size(); ++v)
     for (int c = 0; c < 3; ++c)
       s.max_error_steps = std::max(s.max_error_steps, std::abs(got.positions[v][c] - h.positions[v][c]) / step);
-  // The x, y, z residuals are what coding 1 stores; coding 2 stores them
-  // in a frame this benchmark does not rebuild.
-  if (!coding.local_frame) residual_stats(got, step, s);
+  const int finest = got.finest_level();
+  if (finest > 0)
+    coefficient_stats(s.bytes, d.chunks()[d.chunks().size() - 2], got.levels[finest - 1].triangles.size(),
+                      got.levels[finest].n_vertices - got.levels[finest].first_new_vertex, s);
   return s;
 }
 
@@ -442,19 +456,18 @@ void table_size(const std::vector<Row>& rows) {
 /// Why the finest chunk is the size it is: how large its residuals are and
 /// what an ideal order-0 coder of them would take, beside Draco's whole file.
 void table_residuals(const std::vector<Row>& rows) {
-  if (std::all_of(rows.begin(), rows.end(), [](const Row& r) { return r.coding.local_frame; })) return;
   std::printf("## The finest level's residuals\n\n");
-  std::printf("Per new vertex of the finest level, the grid residual against the midpoint of its parent edge "
-              "(3 per vertex). *order-0 entropy B*: the empirical entropy of those residuals, i.e. what an "
-              "entropy coder taking one residual at a time would need at best (the chunk also holds the mask and "
-              "a 20-byte header + 4-byte CRC). Coding xyz only: those are the residuals it stores.\n\n");
-  std::printf("| mesh | N | new vertices | mean abs residual (steps) | order-0 entropy B | finest chunk B | "
+  std::printf("Per new vertex of the finest level, its three stored coefficients (grid residuals against the "
+              "prediction, in x, y, z or in the local frame), read back from the file. *order-0 entropy B*: "
+              "their empirical entropy, i.e. what an entropy coder taking one coefficient at a time would need "
+              "at best (the chunk also holds the mask and a 20-byte header + 4-byte CRC).\n\n");
+  std::printf("| mesh | N | coding | new vertices | mean abs coefficient (steps) | order-0 entropy B | finest chunk B | "
               "chunk / entropy | draco B |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
-    if (r.coding.local_frame) continue;
     const std::size_t new_vertices = r.new_vertices_finest;
-    std::printf("| %s | %d | %zu | %.2f | %.0f | %zu | %s | %zu |\n", r.mesh.c_str(), r.bits, new_vertices,
+    std::printf("| %s | %d | %s | %zu | %.2f | %.0f | %zu | %s | %zu |\n", r.mesh.c_str(), r.bits, r.coding.name,
+                new_vertices,
                 r.scm.finest_mean_abs_residual, r.scm.finest_entropy_bytes, r.scm.level_bytes.back(),
                 ratio_cell(static_cast<double>(r.scm.level_bytes.back()), r.scm.finest_entropy_bytes).c_str(),
                 r.draco_bytes);

@@ -26,10 +26,11 @@ def main(path):
         if tag == b"HEAD":
             (major, minor, flags, levels, nv, nf) = struct.unpack_from("<HHIIII", body, 0)
             bbox = struct.unpack_from("<6d", body, 20)
-            units, coding = struct.unpack_from("<BB", body, 68)
+            units, coding, predictor, reserved = struct.unpack_from("<BBBB", body, 68)
             print(f"        version {major}.{minor} flags {flags} levels {levels} base vertices {nv} "
                   f"base triangles {nf}")
-            print(f"        bbox min {bbox[:3]} max {bbox[3:]} units {units} position coding {coding}")
+            print(f"        bbox min {bbox[:3]} max {bbox[3:]} units {units} position coding {coding} "
+                  f"predictor {predictor} ({'butterfly' if predictor == 1 else 'edge midpoint'})")
         elif tag == b"BASE":
             (err,) = struct.unpack_from("<d", body, 0)
             if coding == 0:
@@ -57,7 +58,8 @@ def main(path):
                   ("" if coding == 0 else f" step {struct.unpack_from('<d', body, 12)[0]!r}"))
             print(f"        mask of {n_red} parent triangles: {''.join(map(str, mask))} "
                   f"({sum(mask)} refined)")
-            print(f"        {n_new} new vertices, {per_vertex} byte planes of {n_new} bytes")
+            print(f"        {n_new} new vertices, {per_vertex} byte planes of {n_new} bytes "
+                  f"(low bytes of x, y, z first)")
             n_red = 4 * sum(mask)
         at += 16 + stored + 4
 

@@ -80,11 +80,15 @@ int main(int argc, char** argv) {
                   hd.base_triangles, hd.units);
       std::printf("bounding box (%g, %g, %g) - (%g, %g, %g), diagonal %g\n", hd.bbox_min[0], hd.bbox_min[1],
                   hd.bbox_min[2], hd.bbox_max[0], hd.bbox_max[1], hd.bbox_max[2], hd.diagonal());
+      const char* predictor = hd.predictor == 1 ? "butterfly" : "edge midpoint";
       if (hd.position_coding == 1 && !f.level_step.empty())
-        std::printf("positions quantized: step %g (each coordinate within %g)\n", f.level_step[0],
-                    0.5 * f.level_step[0]);
+        std::printf("positions quantized in x, y, z, predicted by %s: step %g (each coordinate within %g)\n",
+                    predictor, f.level_step[0], 0.5 * f.level_step[0]);
+      else if (hd.position_coding == 2 && !f.level_step.empty())
+        std::printf("positions quantized in local frames, predicted by %s: step %g (each position within %g)\n",
+                    predictor, f.level_step[0], 0.5 * std::sqrt(3.0) * f.level_step[0]);
       else
-        std::printf("positions lossless\n");
+        std::printf("positions lossless, predicted by %s\n", predictor);
       std::printf("%5s %10s %10s %10s %10s %12s  %s\n", "level", "triangles", "vertices", "refined", "bytes",
                   "bytes so far", "error bound");
       std::size_t so_far = 8;  // the magic

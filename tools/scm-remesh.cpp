@@ -62,6 +62,9 @@ Options:
   --coefficient-frame F    .scm, quantized: local (residuals along the parent
                            edge, across it and along the normal; the default,
                            up to 11% smaller on the corpus) or xyz
+  --predictor P            .scm: butterfly (new vertices predicted by the
+                           butterfly stencil where it is complete; the
+                           default) or midpoint (by their parent edge's midpoint)
   --param METHOD           mips | harmonic | uniform (default mips)
   --base-triangles N       target base mesh size (default 8; corners may add more)
   --corner-angle DEG       boundary corner threshold in degrees (default 120)
@@ -101,6 +104,7 @@ struct Settings {
   bool levels_given = false;
   int quantization_bits = 0;
   bool local_frame = true;
+  ScmPredictor predictor = ScmPredictor::Butterfly;
   double max_error_relative = -1.0, max_error_absolute = -1.0;
   int max_level = -1;
   std::size_t metric_samples = 50000;
@@ -146,6 +150,11 @@ Settings parse(int argc, char** argv) {
       const std::string f = value(i);
       if (f != "local" && f != "xyz") throw cli::UsageError("--coefficient-frame is local or xyz, not '" + f + "'");
       s.local_frame = f == "local";
+    }
+    else if (a == "--predictor") {
+      const std::string f = value(i);
+      if (f != "butterfly" && f != "midpoint") throw cli::UsageError("--predictor is butterfly or midpoint, not '" + f + "'");
+      s.predictor = f == "butterfly" ? ScmPredictor::Butterfly : ScmPredictor::Midpoint;
     }
     else if (a == "--param") {
       try {
@@ -338,6 +347,7 @@ int run(const Settings& s) {
       ScmEncodeOptions so;
       so.quantization_bits = s.quantization_bits;
       so.local_frame = s.local_frame;
+      so.predictor = s.predictor;
       // Quantized, the errors are those of the decoded levels.
       ScmHierarchy decoded;
       if (so.quantization_bits > 0) {

@@ -2,6 +2,7 @@
 #include "scm/format/scm_file.h"
 
 #include "scm/core/error.h"
+#include "scm/format/prediction.h"
 #include "scm/io/mesh_io.h"
 
 #include <zlib.h>
@@ -20,11 +21,12 @@ namespace {
 constexpr std::uint8_t kMagic[8] = {0x89, 'S', 'C', 'M', '\r', '\n', 0x1a, '\n'};
 constexpr std::size_t kChunkHeaderBytes = 16;  // tag, codec, 3 reserved, stored size, raw size
 constexpr std::size_t kCrcBytes = 4;
-constexpr std::size_t kHeadBytes = 72;         // the HEAD payload of version 1.0
+constexpr std::size_t kHeadBytes = 72;         // the HEAD payload of version 2.0
 constexpr std::uint8_t kCodecStored = 0, kCodecZlib = 1;
-constexpr std::uint8_t kPositionsLosslessMidpointXor = 0;
-constexpr std::uint8_t kPositionsQuantizedMidpoint = 1;
-constexpr std::uint8_t kPositionsQuantizedMidpointLocalFrame = 2;
+constexpr std::uint8_t kPositionsLosslessXor = 0;
+constexpr std::uint8_t kPositionsQuantizedXyz = 1;
+constexpr std::uint8_t kPositionsQuantizedLocalFrame = 2;
+constexpr std::uint8_t kPredictorMidpoint = 0, kPredictorButterfly = 1;
 
 // Signed residuals as unsigned with small magnitudes small (0, -1, 1, -2 ->
 // 0, 1, 2, 3): their high bytes are then zero either side of 0.
@@ -84,60 +86,55 @@ std::uint32_t crc_of(const std::uint8_t* data, std::size_t n) {
   return static_cast<std::uint32_t>(crc32(0L, data, static_cast<uInt>(n)));
 }
 
-// The prediction of a new vertex: the midpoint of its parent edge.
-Vec3 predict(const std::vector<Vec3>& positions, const std::array<int, 2>& parent) {
-  return (positions[parent[0]] + positions[parent[1]]) * 0.5;
-}
-
-using Frame = std::array<Vec3, 3>;
-
-// The local frame of a new vertex (position coding 2): t1 along its parent
-// edge (a, b), n the normal of the coarser triangles on both sides of it
-// (the sum of their cross products), t2 = n x t1; the global axes where
-// that is degenerate. format-spec/README.md gives the same steps.
-// `sides` are the (up to two) coarser triangles on either side of the
-// edge; the sum of two vectors does not depend on their order, so neither
-// does the frame.
-Frame coefficient_frame(const std::vector<Vec3>& p, const std::vector<Triangle>& coarse,
-                        const std::array<int, 2>& sides, const std::array<int, 2>& edge) {
-  const Frame global{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
-  const int a = edge[0], b = edge[1];
-  Vec3 n(0, 0, 0);
-  for (const int side : sides) {
-    if (side < 0) continue;
-    const Triangle& t = coarse[side];
-    n += OpenMesh::cross(p[t[1]] - p[t[0]], p[t[2]] - p[t[0]]);
-  }
-  const double n_len = n.norm();
-  if (!(n_len > 0.0)) return global;
-  n /= n_len;
-  Vec3 t1 = p[b] - p[a];
-  t1 -= n * OpenMesh::dot(t1, n);
-  const double t_len = t1.norm();
-  if (!(t_len > 0.0)) return global;
-  t1 /= t_len;
-  return {t1, OpenMesh::cross(n, t1), n};
-}
-
-// pred + step * (q0 f0 + q1 f1 + q2 f2), in this order, per coordinate.
-Vec3 from_frame(const Vec3& pred, const Frame& f, const std::int32_t q[3], double step) {
-  Vec3 out;
-  for (int k = 0; k < 3; ++k)
-    out[k] = pred[k] + step * (static_cast<double>(q[0]) * f[0][k] + static_cast<double>(q[1]) * f[1][k] +
-                               static_cast<double>(q[2]) * f[2][k]);
-  return out;
+// The smallest zlib stream of `raw` over deflate's strategies, and over
+// ending a deflate block at each of `block_starts` or not. The coefficient
+// planes are nearly memoryless: on them the run-length and plain Huffman
+// strategies beat the default's string matching, which spends bits on short
+// chance repeats; and each plane coded in a block of its own gets a Huffman
+// table fitted to it (the normal component is spread wider than the
+// tangential ones) for some 60 bytes of table. Every variant inflates with
+// the same call: the choice is the encoder's alone.
+std::vector<std::uint8_t> smallest_deflate(const std::vector<std::uint8_t>& raw, int zlib_level,
+                                           const std::vector<std::size_t>& block_starts) {
+  std::vector<std::uint8_t> best;
+  for (const int strategy : {Z_DEFAULT_STRATEGY, Z_FILTERED, Z_HUFFMAN_ONLY, Z_RLE})
+    for (const bool split : {false, true}) {
+      if (split && block_starts.empty()) continue;
+      z_stream z{};
+      if (deflateInit2(&z, zlib_level, Z_DEFLATED, 15, 9, strategy) != Z_OK)
+        throw Error(ErrorCode::NumericalFailure, "zlib could not start compressing a chunk");
+      std::vector<std::uint8_t> out(deflateBound(&z, static_cast<uLong>(raw.size())) + 16 * block_starts.size());
+      z.next_out = out.data();
+      z.avail_out = static_cast<uInt>(out.size());
+      std::size_t at = 0;
+      int done = Z_OK;
+      std::vector<std::size_t> ends;
+      if (split)
+        for (const std::size_t b : block_starts)
+          if (b > 0 && b < raw.size()) ends.push_back(b);
+      ends.push_back(raw.size());
+      for (std::size_t i = 0; i < ends.size(); ++i) {
+        if (ends[i] <= at && i + 1 < ends.size()) continue;
+        z.next_in = const_cast<Bytef*>(raw.data() + at);
+        z.avail_in = static_cast<uInt>(ends[i] - at);
+        done = deflate(&z, i + 1 < ends.size() ? Z_BLOCK : Z_FINISH);
+        at = ends[i];
+        if (done == Z_STREAM_ERROR || (i + 1 < ends.size() && z.avail_in != 0)) break;
+      }
+      out.resize(z.total_out);
+      deflateEnd(&z);
+      if (done != Z_STREAM_END) throw Error(ErrorCode::NumericalFailure, "zlib could not compress a chunk");
+      if (best.empty() || out.size() < best.size()) best = std::move(out);
+    }
+  return best;
 }
 
 void append_chunk(std::vector<std::uint8_t>& file, const char tag[4], const std::vector<std::uint8_t>& raw,
-                  int zlib_level) {
+                  int zlib_level, const std::vector<std::size_t>& block_starts = {}) {
   std::vector<std::uint8_t> stored;
   std::uint8_t codec = kCodecStored;
   if (zlib_level > 0 && !raw.empty()) {
-    uLongf n = compressBound(static_cast<uLong>(raw.size()));
-    stored.resize(n);
-    if (compress2(stored.data(), &n, raw.data(), static_cast<uLong>(raw.size()), zlib_level) != Z_OK)
-      throw Error(ErrorCode::NumericalFailure, "zlib could not compress a chunk");
-    stored.resize(n);
+    stored = smallest_deflate(raw, zlib_level, block_starts);
     codec = kCodecZlib;
     if (stored.size() >= raw.size()) stored = raw, codec = kCodecStored;  // incompressible: keep it plain
   } else {
@@ -211,9 +208,10 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   if (options.quantization_bits < 0 || options.quantization_bits > 30)
     throw Error(ErrorCode::InvalidArgument, "quantization bits must be in [0, 30]");
   head.u8(options.units);
-  head.u8(local_frame ? kPositionsQuantizedMidpointLocalFrame
-                      : quantized ? kPositionsQuantizedMidpoint : kPositionsLosslessMidpointXor);
-  head.u16(0);
+  head.u8(local_frame ? kPositionsQuantizedLocalFrame
+                      : quantized ? kPositionsQuantizedXyz : kPositionsLosslessXor);
+  head.u8(options.predictor == ScmPredictor::Butterfly ? kPredictorButterfly : kPredictorMidpoint);
+  head.u8(0);
   append_chunk(file, "HEAD", head.bytes, 0);
 
   // Quantized: one grid over the bounding box, origin at its minimum. The
@@ -260,9 +258,6 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     for (std::size_t t = 0; t < coarse.refined.size(); ++t)
       if (coarse.refined[t]) mask[t / 8] |= static_cast<std::uint8_t>(1u << (t % 8));
     w.bytes.insert(w.bytes.end(), mask.begin(), mask.end());
-    // Coefficients in byte planes (coordinate, then byte): the high bytes
-    // of small residuals, or of the XOR of close doubles, are mostly zero,
-    // and deflate finds long runs of them when they are stored together.
     const std::size_t n_new = L.n_vertices - L.first_new_vertex;
     const int bytes_per = quantized ? 4 : 8;
     std::vector<std::uint64_t> x(3 * n_new);
@@ -270,11 +265,12 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     if (canonical.hierarchy().levels[l].parent_edge != L.parent_edge)
       throw Error(ErrorCode::InvalidArgument, "the hierarchy is not in the canonical numbering of its masks");
     const std::vector<std::array<int, 2>>& sides = canonical.new_vertex_sides();
+    const std::vector<std::array<int, 6>>& stencils = canonical.new_vertex_stencils();
     for (std::size_t i = 0; i < n_new; ++i) {
-      const Vec3 pred = predict(decoded, L.parent_edge[i]);
+      const Vec3 pred = predict_new_vertex(decoded, L.parent_edge[i], stencils[i], options.predictor);
       const std::size_t v = L.first_new_vertex + i;
       if (local_frame) {
-        const Frame f = coefficient_frame(decoded, coarse.triangles, sides[i], L.parent_edge[i]);
+        const CoefficientFrame f = coefficient_frame(decoded, coarse.triangles, sides[i], L.parent_edge[i]);
         const Vec3 d = h.positions[v] - pred;
         std::int32_t q[3];
         for (int j = 0; j < 3; ++j) {
@@ -294,10 +290,19 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
         }
       }
     }
-    for (int k = 0; k < 3; ++k)
-      for (int byte = 0; byte < bytes_per; ++byte)
+    // Byte planes, low bytes first (byte, then coordinate): the low byte
+    // planes carry nearly all the information; the higher ones are mostly
+    // zero and deflate codes them as long runs.
+    std::vector<std::size_t> planes;
+    for (int byte = 0; byte < bytes_per; ++byte)
+      for (int k = 0; k < 3; ++k) {
+        planes.push_back(w.bytes.size());
         for (std::size_t i = 0; i < n_new; ++i) w.u8(static_cast<std::uint8_t>(x[3 * i + k] >> (8 * byte)));
-    append_chunk(file, "LEVL", w.bytes, zl);
+      }
+    // Blocks worth their own Huffman table: each low byte plane, and the
+    // rest (every plane, lossless: the bytes of an XOR differ plane by plane).
+    if (quantized) planes.resize(4);
+    append_chunk(file, "LEVL", w.bytes, zl, planes);
   }
   append_chunk(file, "END ", {}, 0);
   return file;
@@ -383,7 +388,7 @@ bool ScmDecoder::parse_chunk() {
     max_raw = raw_size;
   } else if (tag == "BASE") {
     if (levels_decoded() >= 0) throw Error(ErrorCode::InvalidGeometry, where + ": a second BASE");
-    const bool quantized = header_.position_coding != kPositionsLosslessMidpointXor;
+    const bool quantized = header_.position_coding != kPositionsLosslessXor;
     const std::uint64_t expect = (quantized ? 16 + 12ull * header_.base_vertices : 8 + 24ull * header_.base_vertices) +
                                  12ull * header_.base_triangles;
     if (raw_size != expect)
@@ -393,7 +398,7 @@ bool ScmDecoder::parse_chunk() {
     if (levels_decoded() < 0) throw Error(ErrorCode::InvalidGeometry, where + ": a level before BASE");
     const std::uint64_t n_red = hierarchy_.levels.back().triangles.size();
     // Level number, error, mask, and at most three new vertices per refined triangle.
-    const std::uint64_t fixed = header_.position_coding != kPositionsLosslessMidpointXor ? 20 : 12;
+    const std::uint64_t fixed = header_.position_coding != kPositionsLosslessXor ? 20 : 12;
     max_raw = fixed + (n_red + 7) / 8 + 72 * n_red;
     if (raw_size > max_raw || raw_size < fixed + (n_red + 7) / 8)
       throw Error(ErrorCode::InvalidGeometry, where + ": " + std::to_string(raw_size) + " bytes cannot be level " +
@@ -403,7 +408,7 @@ bool ScmDecoder::parse_chunk() {
     if (raw_size != 0) throw Error(ErrorCode::InvalidGeometry, where + ": END must be empty");
   } else if (critical) {
     throw Error(ErrorCode::InvalidGeometry,
-                where + ": unknown critical chunk (a reader of version 1.0 cannot skip chunks whose tag starts "
+                where + ": unknown critical chunk (a reader of version 2.0 cannot skip chunks whose tag starts "
                         "with a capital letter)");
   }
   if (raw_size > max_raw || stored_size > max_raw + max_raw / 16 + 1024)
@@ -461,10 +466,14 @@ void ScmDecoder::decode_header(const std::vector<std::uint8_t>& raw) {
   for (int k = 0; k < 3; ++k) h.bbox_max[k] = r.f64();
   h.units = r.u8();
   const std::uint8_t coding = r.u8();
-  if (coding != kPositionsLosslessMidpointXor && coding != kPositionsQuantizedMidpoint &&
-      coding != kPositionsQuantizedMidpointLocalFrame)
+  if (coding != kPositionsLosslessXor && coding != kPositionsQuantizedXyz &&
+      coding != kPositionsQuantizedLocalFrame)
     throw Error(ErrorCode::InvalidGeometry, "HEAD: unknown position coding " + std::to_string(coding));
   h.position_coding = coding;
+  h.predictor = r.u8();
+  if (h.predictor != kPredictorMidpoint && h.predictor != kPredictorButterfly)
+    throw Error(ErrorCode::InvalidGeometry, "HEAD: unknown predictor " + std::to_string(h.predictor));
+  if (r.u8() != 0) throw Error(ErrorCode::InvalidGeometry, "HEAD: the reserved byte 71 is not zero");
   if (h.level_count < 1 || h.level_count > limits_.max_levels)
     throw Error(ErrorCode::InvalidGeometry, "HEAD: " + std::to_string(h.level_count) + " levels (1 to " +
                                                 std::to_string(limits_.max_levels) + " allowed)");
@@ -480,7 +489,7 @@ void ScmDecoder::decode_header(const std::vector<std::uint8_t>& raw) {
 void ScmDecoder::decode_base(const std::vector<std::uint8_t>& raw) {
   Reader r{raw.data(), raw.size()};
   const double error = r.f64();
-  const bool quantized = header_.position_coding != kPositionsLosslessMidpointXor;
+  const bool quantized = header_.position_coding != kPositionsLosslessXor;
   const double step = quantized ? r.f64() : 0.0;
   if (quantized && !(step > 0.0 && std::isfinite(step)))
     throw Error(ErrorCode::InvalidGeometry, "BASE: the quantization step is not a positive number");
@@ -516,8 +525,10 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
     throw Error(ErrorCode::InvalidGeometry, "LEVL: level " + std::to_string(l) + " beyond the header's " +
                                                 std::to_string(header_.level_count) + " levels");
   const double error = r.f64();
-  const bool quantized = header_.position_coding != kPositionsLosslessMidpointXor;
-  const bool local_frame = header_.position_coding == kPositionsQuantizedMidpointLocalFrame;
+  const bool quantized = header_.position_coding != kPositionsLosslessXor;
+  const bool local_frame = header_.position_coding == kPositionsQuantizedLocalFrame;
+  const ScmPredictor predictor =
+      header_.predictor == kPredictorButterfly ? ScmPredictor::Butterfly : ScmPredictor::Midpoint;
   const double step = quantized ? r.f64() : 0.0;
   if (quantized && !(step > 0.0 && std::isfinite(step)))
     throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": the quantization step is not positive");
@@ -552,16 +563,17 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
   positions.resize(L.n_vertices);
   const std::vector<Triangle>& coarse = next.levels[l - 1].triangles;
   const std::vector<std::array<int, 2>>& sides = builder_->new_vertex_sides();
+  const std::vector<std::array<int, 6>>& stencils = builder_->new_vertex_stencils();
   auto coefficient = [&](std::size_t i, int k) {
     std::uint64_t x = 0;
     for (int byte = 0; byte < bytes_per; ++byte)
-      x |= static_cast<std::uint64_t>(raw[r.at + (bytes_per * k + byte) * n_new + i]) << (8 * byte);
+      x |= static_cast<std::uint64_t>(raw[r.at + (3 * byte + k) * n_new + i]) << (8 * byte);
     return x;
   };
   for (std::size_t i = 0; i < n_new; ++i) {
-    const Vec3 pred = predict(positions, L.parent_edge[i]);
+    const Vec3 pred = predict_new_vertex(positions, L.parent_edge[i], stencils[i], predictor);
     if (local_frame) {
-      const Frame f = coefficient_frame(positions, coarse, sides[i], L.parent_edge[i]);
+      const CoefficientFrame f = coefficient_frame(positions, coarse, sides[i], L.parent_edge[i]);
       std::int32_t q[3];
       for (int j = 0; j < 3; ++j) q[j] = unzigzag(static_cast<std::uint32_t>(coefficient(i, j)));
       const Vec3 p = from_frame(pred, f, q, step);

@@ -323,6 +323,14 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
   fine_twin.reserve(kChildrenPerTriangle * n_refined);
   std::vector<std::array<int, 2>> sides;
   sides.reserve(3 * n_refined);
+  std::vector<std::array<int, 6>> stencils;
+  stencils.reserve(3 * n_refined);
+  // The corner of the triangle across edge k of t (same level) that is not
+  // on that edge; -1 if no triangle of this level is there.
+  auto across = [&](int t, int k) {
+    const int q = twin_[t][k];
+    return q < 0 ? -1 : L.triangles[q][(twin_edge(t, k, q) + 2) % 3];
+  };
   for (std::size_t t = 0; t < n; ++t) {
     if (!mask[t]) continue;
     const Triangle& v = L.triangles[t];
@@ -335,6 +343,15 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
       const int a = v[k], b = v[(k + 1) % 3];
       mid[t][k] = next++;
       sides.push_back({static_cast<int>(t), q});
+      const int ti = static_cast<int>(t);
+      std::array<int, 6> st{v[(k + 2) % 3], -1, across(ti, (k + 1) % 3), across(ti, (k + 2) % 3), -1, -1};
+      if (q >= 0) {
+        const int kq = twin_edge(ti, k, q);
+        st[1] = L.triangles[q][(kq + 2) % 3];
+        st[4] = across(q, (kq + 1) % 3);
+        st[5] = across(q, (kq + 2) % 3);
+      }
+      stencils.push_back(st);
       fine.parent_edge.push_back({std::min(a, b), std::max(a, b)});
       h_.positions.push_back((h_.positions[a] + h_.positions[b]) * 0.5);
       h_.on_boundary.push_back((bits_[t] >> k) & 1u ? 1 : 0);
@@ -376,6 +393,7 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
   bits_ = std::move(fine_bits);
   twin_ = std::move(fine_twin);
   sides_ = std::move(sides);
+  stencils_ = std::move(stencils);
 }
 
 ScmHierarchy hierarchy_from_masks(const TriangleMesh& base, const std::vector<std::vector<unsigned char>>& masks) {

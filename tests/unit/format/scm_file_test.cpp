@@ -87,10 +87,13 @@ Bytes splice(const Bytes& file, std::size_t at, const Bytes& insert) {
 
 TEST_CASE("A .scm file reproduces every level exactly, uniform and adaptive", "[format]") {
   for (const char* name : {"heightfield_corners.obj", "hemisphere_cap.obj", "cone_patch.obj"})
-    for (bool adaptive : {false, true}) {
-      INFO(name << (adaptive ? " adaptive" : " uniform"));
+    for (bool adaptive : {false, true})
+    for (ScmPredictor predictor : {ScmPredictor::Butterfly, ScmPredictor::Midpoint}) {
+      INFO(name << (adaptive ? " adaptive" : " uniform")
+                << (predictor == ScmPredictor::Butterfly ? ", butterfly" : ", midpoint"));
       const ScmHierarchy h = remesh_of(name, adaptive);
       ScmEncodeOptions o;
+      o.predictor = predictor;
       for (int l = 0; l <= h.finest_level(); ++l) o.level_error.push_back(1.0 / (l + 1));
       const Bytes file = encode_scm(h, o);
       ScmDecoder d;
@@ -100,6 +103,7 @@ TEST_CASE("A .scm file reproduces every level exactly, uniform and adaptive", "[
       CHECK(d.hierarchy().on_boundary == h.on_boundary);
       CHECK(adaptivity_masks(d.hierarchy()) == adaptivity_masks(h));
       CHECK(d.level_error() == o.level_error);
+      CHECK(d.header().predictor == (predictor == ScmPredictor::Butterfly ? 1 : 0));
     }
 }
 
@@ -184,13 +188,13 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   const Bytes c1 = make_chunk("HEAD", huge, static_cast<std::uint32_t>(huge.size()));
   f1.insert(f1.end(), c1.begin(), c1.end());
   refused(f1, "beyond the limits");
-  // Version 2.0.
+  // Version 3.0: an unknown major version.
   Bytes v2 = head;
-  v2[0] = 2;
+  v2[0] = 3;
   Bytes f2 = magic;
   const Bytes c2 = make_chunk("HEAD", v2, static_cast<std::uint32_t>(v2.size()));
   f2.insert(f2.end(), c2.begin(), c2.end());
-  refused(f2, "version 2.0");
+  refused(f2, "version 3.0");
   // A decompression bomb: a LEVL claiming 4 GB of raw data.
   Bytes bomb(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[1]));
   const Bytes c3 = make_chunk("LEVL", Bytes(100, 0), 0xffffffffu, 1);
@@ -272,12 +276,15 @@ TEST_CASE("The reference file in tests/data decodes to its expected meshes", "[f
 TEST_CASE("A quantized .scm file keeps every coordinate within half a step", "[format]") {
   for (bool adaptive : {false, true})
     for (bool local_frame : {false, true})
+    for (ScmPredictor predictor : {ScmPredictor::Butterfly, ScmPredictor::Midpoint})
     for (int bits : {8, 12, 16}) {
-      INFO((adaptive ? "adaptive" : "uniform") << ", " << bits << " bits" << (local_frame ? ", local frame" : ""));
+      INFO((adaptive ? "adaptive" : "uniform") << ", " << bits << " bits" << (local_frame ? ", local frame" : "")
+                                               << (predictor == ScmPredictor::Butterfly ? ", butterfly" : ", midpoint"));
       const ScmHierarchy h = remesh_of("heightfield_corners.obj", adaptive);
       ScmEncodeOptions o;
       o.quantization_bits = bits;
       o.local_frame = local_frame;
+      o.predictor = predictor;
       const Bytes file = encode_scm(h, o);
       ScmDecoder d;
       REQUIRE(decode(file, d) == ScmDecoder::Status::Complete);

@@ -4,14 +4,16 @@
 // valid coarser hierarchy. The byte layout is specified in
 // format-spec/README.md; this is its reference implementation.
 //
-// Positions are predicted by the midpoint of the parent edge and coded
-// either losslessly (the XOR of the bits of position and prediction:
+// Positions are predicted from the coarser levels (the midpoint of the
+// parent edge, or the butterfly stencil around it) and coded either
+// losslessly (the XOR of the bits of position and prediction:
 // decoded positions are bit-identical to the encoder's) or quantized (the
 // residual rounded to a grid step stored per level, predicted from the
 // decoded coarser positions, so every coordinate is within half a step).
 #pragma once
 
 #include "scm/core/mesh.h"
+#include "scm/format/prediction.h"
 #include "scm/refine/hierarchy.h"
 
 #include <array>
@@ -23,7 +25,7 @@
 
 namespace scm {
 
-constexpr std::uint16_t kScmVersionMajor = 1;
+constexpr std::uint16_t kScmVersionMajor = 2;
 constexpr std::uint16_t kScmVersionMinor = 0;
 
 /// Limits every reader enforces before it allocates (format-spec/README.md).
@@ -45,6 +47,7 @@ struct ScmHeader {
   std::array<double, 3> bbox_min{}, bbox_max{};  ///< of the finest level's vertices
   std::uint8_t units = 0;             ///< 0 unknown, 1 metre, 2 centimetre, 3 millimetre, 4 inch
   std::uint8_t position_coding = 0;   ///< 0 lossless, 1 quantized, 2 quantized in local frames
+  std::uint8_t predictor = 0;         ///< 0 edge midpoint, 1 butterfly
   double diagonal() const;
 };
 
@@ -64,6 +67,8 @@ struct ScmEncodeOptions {
   /// z (position coding 2). Each frame coordinate is then within half a
   /// step, so each position within sqrt(3)/2 steps.
   bool local_frame = false;
+  /// Butterfly: 10-48% smaller than the midpoint on the corpus (README).
+  ScmPredictor predictor = ScmPredictor::Butterfly;
 };
 
 /// The complete file for `h`. Throws Error(InvalidArgument) for a hierarchy

@@ -147,6 +147,14 @@ class HierarchyBuilder {
   /// below on both sides of its parent edge, refined or not (the second is
   /// -1 on the boundary).
   const std::vector<std::array<int, 2>>& new_vertex_sides() const { return sides_; }
+  /// Per new vertex of the finest level, on parent edge (a, b) of red
+  /// triangle (a, b, c) of the level below (the first refined one that has
+  /// it) and its neighbour (b, a, d) of the same level: {c, d, e1, e2, e3,
+  /// e4}, where e1, e2 are the far corners of the triangles of that level
+  /// across (b, c) and (c, a), and e3, e4 those across the other two edges
+  /// of (b, a, d): the butterfly stencil. -1 where no triangle of that
+  /// level is (the boundary, or a coarser leaf).
+  const std::vector<std::array<int, 6>>& new_vertex_stencils() const { return stencils_; }
 
  private:
   ScmHierarchy h_;
@@ -156,6 +164,7 @@ class HierarchyBuilder {
   std::vector<unsigned char> bits_;
   std::vector<std::array<int, 3>> twin_;
   std::vector<std::array<int, 2>> sides_;
+  std::vector<std::array<int, 6>> stencils_;
 };
 
 /// The masks of `h`, levels 0..finest-1 (the input of hierarchy_from_masks).

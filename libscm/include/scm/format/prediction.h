@@ -1,0 +1,49 @@
+// How the .scm file predicts a new vertex from the coarser levels, and the
+// local frame its residual may be coded in (format-spec/README.md, "Predicting
+// new vertices"). The encoder and the decoder call the same functions on the
+// same decoded positions, so a lossless file round-trips bit for bit: the
+// order of every floating-point operation below is part of the format.
+#pragma once
+
+#include "scm/core/mesh.h"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace scm {
+
+/// How a new vertex is predicted (its coefficient is the difference).
+enum class ScmPredictor {
+  /// The midpoint of its parent edge (a, b): exact for planes.
+  Midpoint,
+  /// The interpolating butterfly of Dyn, Levin and Gregory (w = 1/16),
+  ///   (a + b)/2 + (c + d)/8 - (e1 + e2 + e3 + e4)/16,
+  /// where its whole stencil (HierarchyBuilder::new_vertex_stencils) is at
+  /// the coarser level, the midpoint elsewhere: exact for cubic surfaces
+  /// over a regular grid, so on smooth surfaces the residuals shrink by
+  /// about 8 per level instead of 4.
+  Butterfly,
+};
+
+/// The prediction of the new vertex on `parent_edge` with butterfly stencil
+/// `stencil` ({c, d, e1, e2, e3, e4}, -1 where absent), from `positions`
+/// (which hold every vertex of the coarser levels).
+Vec3 predict_new_vertex(const std::vector<Vec3>& positions, const std::array<int, 2>& parent_edge,
+                        const std::array<int, 6>& stencil, ScmPredictor predictor);
+
+/// Three orthonormal axes: along the parent edge, across it, along the normal.
+using CoefficientFrame = std::array<Vec3, 3>;
+
+/// The local frame of a new vertex (position coding 2): t1 along its parent
+/// edge (a, b), n the normal of the coarser triangles on both sides of it
+/// (the sum of their cross products, in either order), t2 = n x t1; the
+/// global axes where that is degenerate. `sides` are those (up to two)
+/// triangles of `coarse`, -1 for none.
+CoefficientFrame coefficient_frame(const std::vector<Vec3>& positions, const std::vector<Triangle>& coarse,
+                                   const std::array<int, 2>& sides, const std::array<int, 2>& parent_edge);
+
+/// prediction + step * (q0 f0 + q1 f1 + q2 f2), in this order, per coordinate.
+Vec3 from_frame(const Vec3& prediction, const CoefficientFrame& f, const std::int32_t q[3], double step);
+
+}  // namespace scm
