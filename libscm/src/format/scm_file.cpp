@@ -158,6 +158,18 @@ double level_error(const ScmEncodeOptions& o, int l) {
   return l < static_cast<int>(o.level_error.size()) ? o.level_error[l] : kUnknownError;
 }
 
+// Takes the finest level back off a hierarchy that HierarchyBuilder has
+// just extended (its builder cannot go on after this).
+void drop_finest_level(ScmHierarchy& h) {
+  h.levels.pop_back();
+  ScmLevel& L = h.levels.back();
+  std::fill(L.refined.begin(), L.refined.end(), 0);
+  h.positions.resize(L.n_vertices);
+  h.on_boundary.resize(L.n_vertices);
+}
+
+const ScmHierarchy kNoLevels;
+
 std::string hex(std::size_t v) {
   static const char* digits = "0123456789abcdef";
   std::string s;
@@ -264,13 +276,11 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     canonical.add_level(coarse.refined);
     if (canonical.hierarchy().levels[l].parent_edge != L.parent_edge)
       throw Error(ErrorCode::InvalidArgument, "the hierarchy is not in the canonical numbering of its masks");
-    const std::vector<std::array<int, 2>>& sides = canonical.new_vertex_sides();
-    const std::vector<std::array<int, 6>>& stencils = canonical.new_vertex_stencils();
     for (std::size_t i = 0; i < n_new; ++i) {
-      const Vec3 pred = predict_new_vertex(decoded, L.parent_edge[i], stencils[i], options.predictor);
+      const Vec3 pred = predict_new_vertex(decoded, L.parent_edge[i], canonical.new_vertex_stencil(i), options.predictor);
       const std::size_t v = L.first_new_vertex + i;
       if (local_frame) {
-        const CoefficientFrame f = coefficient_frame(decoded, coarse.triangles, sides[i], L.parent_edge[i]);
+        const CoefficientFrame f = coefficient_frame(decoded, coarse.triangles, canonical.new_vertex_sides(i), L.parent_edge[i]);
         const Vec3 d = h.positions[v] - pred;
         std::int32_t q[3];
         for (int j = 0; j < 3; ++j) {
@@ -322,6 +332,8 @@ void write_scm(const std::string& path, const ScmHierarchy& h, const ScmEncodeOp
 // Decoding
 
 ScmDecoder::ScmDecoder(ScmLimits limits) : limits_(limits) {}
+
+const ScmHierarchy& ScmDecoder::hierarchy() const { return builder_ ? builder_->hierarchy() : kNoLevels; }
 
 void ScmDecoder::fail(const std::string& why) {
   status_ = Status::Failed;
@@ -396,7 +408,7 @@ bool ScmDecoder::parse_chunk() {
                                                    "counts need " + std::to_string(expect));
   } else if (tag == "LEVL") {
     if (levels_decoded() < 0) throw Error(ErrorCode::InvalidGeometry, where + ": a level before BASE");
-    const std::uint64_t n_red = hierarchy_.levels.back().triangles.size();
+    const std::uint64_t n_red = hierarchy().levels.back().triangles.size();
     // Level number, error, mask, and at most three new vertices per refined triangle.
     const std::uint64_t fixed = header_.position_coding != kPositionsLosslessXor ? 20 : 12;
     max_raw = fixed + (n_red + 7) / 8 + 72 * n_red;
@@ -510,7 +522,6 @@ void ScmDecoder::decode_base(const std::vector<std::uint8_t>& raw) {
       t[k] = static_cast<int>(v);
     }
   builder_ = std::make_unique<HierarchyBuilder>(base);  // checks it is manifold and oriented
-  hierarchy_ = builder_->hierarchy();
   level_error_.push_back(error);
   level_step_.push_back(step);
 }
@@ -526,13 +537,10 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
                                                 std::to_string(header_.level_count) + " levels");
   const double error = r.f64();
   const bool quantized = header_.position_coding != kPositionsLosslessXor;
-  const bool local_frame = header_.position_coding == kPositionsQuantizedLocalFrame;
-  const ScmPredictor predictor =
-      header_.predictor == kPredictorButterfly ? ScmPredictor::Butterfly : ScmPredictor::Midpoint;
   const double step = quantized ? r.f64() : 0.0;
   if (quantized && !(step > 0.0 && std::isfinite(step)))
     throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": the quantization step is not positive");
-  const std::size_t n_red = hierarchy_.levels.back().triangles.size();
+  const std::size_t n_red = hierarchy().levels.back().triangles.size();
   std::vector<unsigned char> mask(n_red);
   std::size_t n_refined = 0;
   for (std::size_t t = 0; t < n_red; ++t) {
@@ -546,24 +554,43 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
   if (4 * n_refined > limits_.max_triangles_per_level)
     throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": beyond the triangle limit");
 
-  std::vector<Vec3> positions = hierarchy_.positions;
   try {
     builder_->add_level(mask);  // refuses before it changes anything
   } catch (const Error& e) {
     throw Error(ErrorCode::InvalidTopology, "LEVL " + std::to_string(l) + ": inconsistent adaptivity mask: " + e.what());
   }
+  // The builder now holds level l, its new vertices at their parents'
+  // midpoints; they are decoded in place (predictions only read coarser
+  // vertices), and until all of them have passed, a failure takes the
+  // level back off: a level is never shown before it is whole.
   ScmHierarchy& next = builder_->hierarchy();
+  try {
+    decode_positions(raw, r.at, step);
+  } catch (const Error&) {
+    drop_finest_level(next);
+    throw;
+  }
+  level_error_.push_back(error);
+  level_step_.push_back(step);
+}
+
+void ScmDecoder::decode_positions(const std::vector<std::uint8_t>& raw, std::size_t at, double step) {
+  ScmHierarchy& next = builder_->hierarchy();
+  const int l = next.finest_level();
+  const bool quantized = header_.position_coding != kPositionsLosslessXor;
+  const bool local_frame = header_.position_coding == kPositionsQuantizedLocalFrame;
+  const ScmPredictor predictor =
+      header_.predictor == kPredictorButterfly ? ScmPredictor::Butterfly : ScmPredictor::Midpoint;
   const ScmLevel& L = next.levels.back();
   const std::size_t n_new = L.n_vertices - L.first_new_vertex;
   const int bytes_per = quantized ? 4 : 8;
+  Reader r{raw.data(), raw.size(), at};
   if (raw.size() != r.at + 3 * bytes_per * n_new) {
     throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": " + std::to_string(raw.size()) +
                                                 " bytes, its mask needs " + std::to_string(r.at + 3 * bytes_per * n_new));
   }
-  positions.resize(L.n_vertices);
+  std::vector<Vec3>& positions = next.positions;
   const std::vector<Triangle>& coarse = next.levels[l - 1].triangles;
-  const std::vector<std::array<int, 2>>& sides = builder_->new_vertex_sides();
-  const std::vector<std::array<int, 6>>& stencils = builder_->new_vertex_stencils();
   auto coefficient = [&](std::size_t i, int k) {
     std::uint64_t x = 0;
     for (int byte = 0; byte < bytes_per; ++byte)
@@ -571,9 +598,9 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
     return x;
   };
   for (std::size_t i = 0; i < n_new; ++i) {
-    const Vec3 pred = predict_new_vertex(positions, L.parent_edge[i], stencils[i], predictor);
+    const Vec3 pred = predict_new_vertex(positions, L.parent_edge[i], builder_->new_vertex_stencil(i), predictor);
     if (local_frame) {
-      const CoefficientFrame f = coefficient_frame(positions, coarse, sides[i], L.parent_edge[i]);
+      const CoefficientFrame f = coefficient_frame(positions, coarse, builder_->new_vertex_sides(i), L.parent_edge[i]);
       std::int32_t q[3];
       for (int j = 0; j < 3; ++j) q[j] = unzigzag(static_cast<std::uint32_t>(coefficient(i, j)));
       const Vec3 p = from_frame(pred, f, q, step);
@@ -593,12 +620,6 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
       positions[L.first_new_vertex + i][k] = p;
     }
   }
-  // Shown only now that the whole level has passed (after a failure above
-  // the builder is ahead, but the decoder has stopped for good).
-  next.positions = std::move(positions);
-  hierarchy_ = next;
-  level_error_.push_back(error);
-  level_step_.push_back(step);
 }
 
 ScmFile read_scm(const std::string& path, const ScmLimits& limits) {

@@ -242,17 +242,22 @@ HierarchyBuilder::HierarchyBuilder(const TriangleMesh& base) {
   by_edge.reserve(3 * base.triangles.size());
   for (std::size_t t = 0; t < base.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k)
-      by_edge.emplace(directed_edge_key(base.triangles[t][k], base.triangles[t][(k + 1) % 3]), static_cast<int>(t));
+      by_edge.emplace(directed_edge_key(base.triangles[t][k], base.triangles[t][(k + 1) % 3]),
+                      static_cast<int>(3 * t + k));
   twin_.assign(base.triangles.size(), {-1, -1, -1});
+  twin_edge_.assign(base.triangles.size(), {-1, -1, -1});
   for (std::size_t t = 0; t < base.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) {
       const auto it = by_edge.find(directed_edge_key(base.triangles[t][(k + 1) % 3], base.triangles[t][k]));
-      if (it != by_edge.end()) twin_[t][k] = it->second;
+      if (it == by_edge.end()) continue;
+      twin_[t][k] = it->second / 3;
+      twin_edge_[t][k] = static_cast<signed char>(it->second % 3);
     }
 }
 
 void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
   const int l = h_.finest_level();
+  if (neighbours_level_ < l) derive_finest_neighbours();
   const ScmLevel& L = h_.levels[l];
   const std::size_t n = L.triangles.size();
   if (mask.size() != n)
@@ -295,13 +300,8 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
                         "would be split twice (unbalanced: neighbouring triangles may differ by one level only)");
   }
 
-  // The edge of triangle q that is edge k of t, reversed.
-  auto twin_edge = [&](int t, int k, int q) {
-    const Triangle &a = L.triangles[t], &b = L.triangles[q];
-    for (int j = 0; j < 3; ++j)
-      if (twin_[q][j] == t && b[j] == a[(k + 1) % 3] && b[(j + 1) % 3] == a[k]) return j;
-    throw Error(ErrorCode::InvalidTopology, "inconsistent neighbours (internal error)");
-  };
+  // The edge of the neighbour across edge k of t that is that edge reversed.
+  auto twin_edge = [&](int t, int k) { return static_cast<int>(twin_edge_[t][k]); };
 
   // The new vertices, numbered as append_level does (hierarchy.h): by
   // first appearance over the refined triangles in order, edges (a,b),
@@ -317,41 +317,23 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
   fine.triangles.reserve(kChildrenPerTriangle * n_refined);
   fine.parent_triangle.reserve(kChildrenPerTriangle * n_refined);
   fine.child_index.reserve(kChildrenPerTriangle * n_refined);
-  std::vector<EdgeBits> fine_bits;
-  fine_bits.reserve(kChildrenPerTriangle * n_refined);
-  std::vector<std::array<int, 3>> fine_twin;
-  fine_twin.reserve(kChildrenPerTriangle * n_refined);
-  std::vector<std::array<int, 2>> sides;
-  sides.reserve(3 * n_refined);
-  std::vector<std::array<int, 6>> stencils;
-  stencils.reserve(3 * n_refined);
-  // The corner of the triangle across edge k of t (same level) that is not
-  // on that edge; -1 if no triangle of this level is there.
-  auto across = [&](int t, int k) {
-    const int q = twin_[t][k];
-    return q < 0 ? -1 : L.triangles[q][(twin_edge(t, k, q) + 2) % 3];
-  };
+  std::vector<int> side;
+  side.reserve(3 * n_refined);
+  std::vector<unsigned char> side_edge;
+  side_edge.reserve(3 * n_refined);
   for (std::size_t t = 0; t < n; ++t) {
     if (!mask[t]) continue;
     const Triangle& v = L.triangles[t];
     for (int k = 0; k < 3; ++k) {
       const int q = twin_[t][k];
       if (q >= 0 && mask[q] && static_cast<std::size_t>(q) < t) {
-        mid[t][k] = mid[q][twin_edge(static_cast<int>(t), k, q)];
+        mid[t][k] = mid[q][twin_edge(static_cast<int>(t), k)];
         continue;
       }
       const int a = v[k], b = v[(k + 1) % 3];
       mid[t][k] = next++;
-      sides.push_back({static_cast<int>(t), q});
-      const int ti = static_cast<int>(t);
-      std::array<int, 6> st{v[(k + 2) % 3], -1, across(ti, (k + 1) % 3), across(ti, (k + 2) % 3), -1, -1};
-      if (q >= 0) {
-        const int kq = twin_edge(ti, k, q);
-        st[1] = L.triangles[q][(kq + 2) % 3];
-        st[4] = across(q, (kq + 1) % 3);
-        st[5] = across(q, (kq + 2) % 3);
-      }
-      stencils.push_back(st);
+      side.push_back(static_cast<int>(t));
+      side_edge.push_back(static_cast<unsigned char>(k));
       fine.parent_edge.push_back({std::min(a, b), std::max(a, b)});
       h_.positions.push_back((h_.positions[a] + h_.positions[b]) * 0.5);
       h_.on_boundary.push_back((bits_[t] >> k) & 1u ? 1 : 0);
@@ -359,41 +341,86 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
     const auto [a, b, c] = v;
     const int ab = mid[t][0], bc = mid[t][1], ca = mid[t][2];
     const Triangle children[kChildrenPerTriangle] = {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};
-    const int first = static_cast<int>(fine.triangles.size());
-    first_child[t] = first;
+    first_child[t] = static_cast<int>(fine.triangles.size());
     for (int k = 0; k < kChildrenPerTriangle; ++k) {
       fine.triangles.push_back(children[k]);
       fine.parent_triangle.push_back(static_cast<int>(t));
       fine.child_index.push_back(static_cast<unsigned char>(k));
-      fine_bits.push_back(child_boundary_edges(bits_[t], k));
-    }
-    // Siblings: the middle child's edges 2, 0, 1 face children 0, 1, 2.
-    fine_twin.push_back({-1, first + 3, -1});
-    fine_twin.push_back({-1, -1, first + 3});
-    fine_twin.push_back({first + 3, -1, -1});
-    fine_twin.push_back({first + 1, first + 2, first});
-  }
-  // Across the parents' edges: the first half of edge j (child j, its edge
-  // j) faces the second half of the neighbour's edge (child j'+1, edge j'),
-  // and the second half (child j+1, edge j) the first (child j', edge j').
-  for (std::size_t t = 0; t < n; ++t) {
-    if (!mask[t]) continue;
-    for (int j = 0; j < 3; ++j) {
-      const int q = twin_[t][j];
-      if (q < 0 || !mask[q]) continue;
-      const int jq = twin_edge(static_cast<int>(t), j, q);
-      fine_twin[first_child[t] + j][j] = first_child[q] + (jq + 1) % 3;
-      fine_twin[first_child[t] + (j + 1) % 3][j] = first_child[q] + jq;
     }
   }
   fine.n_vertices = static_cast<std::size_t>(next);
   fine.refined.assign(fine.triangles.size(), 0);
   h_.levels.back().refined = mask;
   h_.levels.push_back(std::move(fine));
+  // The neighbours stay those of this level, for the stencils of the new
+  // vertices; the new level's follow from them if a finer one is added.
+  first_child_ = std::move(first_child);
+  side_ = std::move(side);
+  side_edge_ = std::move(side_edge);
+}
+
+void HierarchyBuilder::derive_finest_neighbours() {
+  const int l = h_.finest_level();
+  const std::vector<unsigned char>& mask = h_.levels[l - 1].refined;
+  const std::size_t n = mask.size(), n_fine = h_.levels[l].triangles.size();
+  std::vector<EdgeBits> fine_bits(n_fine);
+  std::vector<std::array<int, 3>> fine_twin(n_fine);
+  std::vector<std::array<signed char, 3>> fine_twin_edge(n_fine);
+  for (std::size_t t = 0; t < n; ++t) {
+    if (!mask[t]) continue;
+    const int first = first_child_[t];
+    for (int k = 0; k < kChildrenPerTriangle; ++k) fine_bits[first + k] = child_boundary_edges(bits_[t], k);
+    // Siblings: the middle child's edges 2, 0, 1 face children 0, 1, 2.
+    fine_twin[first] = {-1, first + 3, -1};
+    fine_twin[first + 1] = {-1, -1, first + 3};
+    fine_twin[first + 2] = {first + 3, -1, -1};
+    fine_twin[first + 3] = {first + 1, first + 2, first};
+    fine_twin_edge[first] = {-1, 2, -1};
+    fine_twin_edge[first + 1] = {-1, -1, 0};
+    fine_twin_edge[first + 2] = {1, -1, -1};
+    fine_twin_edge[first + 3] = {2, 0, 1};
+    // Across the parents' edges: the first half of edge j (child j, its
+    // edge j) faces the second half of the neighbour's edge (child j'+1,
+    // edge j'), and the second half (child j+1, edge j) the first (child
+    // j', edge j').
+    for (int j = 0; j < 3; ++j) {
+      const int q = twin_[t][j];
+      if (q < 0 || !mask[q]) continue;
+      const int jq = twin_edge_[t][j];
+      fine_twin[first + j][j] = first_child_[q] + (jq + 1) % 3;
+      fine_twin[first + (j + 1) % 3][j] = first_child_[q] + jq;
+      fine_twin_edge[first + j][j] = fine_twin_edge[first + (j + 1) % 3][j] = static_cast<signed char>(jq);
+    }
+  }
   bits_ = std::move(fine_bits);
   twin_ = std::move(fine_twin);
-  sides_ = std::move(sides);
-  stencils_ = std::move(stencils);
+  twin_edge_ = std::move(fine_twin_edge);
+  neighbours_level_ = l;
+}
+
+std::array<int, 2> HierarchyBuilder::new_vertex_sides(std::size_t i) const {
+  const int t = side_[i];
+  return {t, twin_[t][side_edge_[i]]};
+}
+
+std::array<int, 6> HierarchyBuilder::new_vertex_stencil(std::size_t i) const {
+  const std::vector<Triangle>& coarse = h_.levels[h_.levels.size() - 2].triangles;
+  // The corner of the triangle across edge k of t (same level) that is not
+  // on that edge; -1 if no triangle of that level is there.
+  auto across = [&](int t, int k) {
+    const int q = twin_[t][k];
+    return q < 0 ? -1 : coarse[q][(twin_edge_[t][k] + 2) % 3];
+  };
+  const int t = side_[i], k = side_edge_[i];
+  const int q = twin_[t][k];
+  std::array<int, 6> st{coarse[t][(k + 2) % 3], -1, across(t, (k + 1) % 3), across(t, (k + 2) % 3), -1, -1};
+  if (q >= 0) {
+    const int kq = twin_edge_[t][k];
+    st[1] = coarse[q][(kq + 2) % 3];
+    st[4] = across(q, (kq + 1) % 3);
+    st[5] = across(q, (kq + 2) % 3);
+  }
+  return st;
 }
 
 ScmHierarchy hierarchy_from_masks(const TriangleMesh& base, const std::vector<std::vector<unsigned char>>& masks) {

@@ -44,7 +44,7 @@ std::vector<LevelErrors> refine_cubic(int levels) {
       h.positions[L.first_new_vertex + i] = Vec3(m[0], m[1], cubic(m[0], m[1]));
     }
     for (std::size_t i = 0; i < L.parent_edge.size(); ++i) {
-      const std::array<int, 6>& st = builder.new_vertex_stencils()[i];
+      const std::array<int, 6> st = builder.new_vertex_stencil(i);
       const Vec3& truth = h.positions[L.first_new_vertex + i];
       const Vec3 bf = predict_new_vertex(h.positions, L.parent_edge[i], st, ScmPredictor::Butterfly);
       const Vec3 mid = predict_new_vertex(h.positions, L.parent_edge[i], st, ScmPredictor::Midpoint);
@@ -97,8 +97,8 @@ TEST_CASE("Butterfly stencils stop at coarser leaves of an adaptive level", "[fo
   const ScmLevel& finest = builder.hierarchy().levels.back();
   REQUIRE(finest.parent_edge.size() == 3);
   std::size_t missing = 0;
-  for (const std::array<int, 6>& st : builder.new_vertex_stencils())
-    for (const int v : st) {
+  for (std::size_t i = 0; i < finest.parent_edge.size(); ++i)
+    for (const int v : builder.new_vertex_stencil(i)) {
       CHECK(v < static_cast<int>(finest.first_new_vertex));
       missing += v < 0 ? 1 : 0;
     }

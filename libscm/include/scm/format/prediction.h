@@ -19,7 +19,7 @@ enum class ScmPredictor {
   Midpoint,
   /// The interpolating butterfly of Dyn, Levin and Gregory (w = 1/16),
   ///   (a + b)/2 + (c + d)/8 - (e1 + e2 + e3 + e4)/16,
-  /// where its whole stencil (HierarchyBuilder::new_vertex_stencils) is at
+  /// where its whole stencil (HierarchyBuilder::new_vertex_stencil) is at
   /// the coarser level, the midpoint elsewhere: exact for cubic surfaces
   /// over a regular grid, so on smooth surfaces the residuals shrink by
   /// about 8 per level instead of 4.

@@ -67,7 +67,7 @@ struct ScmEncodeOptions {
   /// z (position coding 2). Each frame coordinate is then within half a
   /// step, so each position within sqrt(3)/2 steps.
   bool local_frame = false;
-  /// Butterfly: 10-48% smaller than the midpoint on the corpus (README).
+  /// Butterfly: 3-30% smaller than the midpoint on the corpus (format-spec).
   ScmPredictor predictor = ScmPredictor::Butterfly;
 };
 
@@ -110,9 +110,9 @@ class ScmDecoder {
   bool has_header() const { return has_header_; }
   const ScmHeader& header() const { return header_; }
   /// The finest level decoded so far (-1: not even the base).
-  int levels_decoded() const { return hierarchy_.finest_level(); }
+  int levels_decoded() const { return hierarchy().finest_level(); }
   /// The hierarchy of the levels decoded so far, with final positions.
-  const ScmHierarchy& hierarchy() const { return hierarchy_; }
+  const ScmHierarchy& hierarchy() const;
   /// Per decoded level, its error as the file states it (NaN: unknown).
   const std::vector<double>& level_error() const { return level_error_; }
   /// Per decoded level, its quantization step (0: lossless).
@@ -124,6 +124,7 @@ class ScmDecoder {
   void decode_header(const std::vector<std::uint8_t>& raw);
   void decode_base(const std::vector<std::uint8_t>& raw);
   void decode_level(const std::vector<std::uint8_t>& raw);
+  void decode_positions(const std::vector<std::uint8_t>& raw, std::size_t at, double step);
   void fail(const std::string& why);
 
   ScmLimits limits_;
@@ -133,8 +134,9 @@ class ScmDecoder {
   std::size_t consumed_ = 0;          // bytes of the file consumed before buffer_
   bool has_magic_ = false, has_header_ = false;
   ScmHeader header_;
-  ScmHierarchy hierarchy_;                     // the levels shown
-  std::unique_ptr<HierarchyBuilder> builder_;  // the numbering of the next level
+  // The levels shown, numbered and positioned; it holds a level only once
+  // its chunk has been checked and decoded whole.
+  std::unique_ptr<HierarchyBuilder> builder_;
   std::vector<double> level_error_;
   std::vector<double> level_step_;
   std::vector<ScmChunkInfo> chunks_;

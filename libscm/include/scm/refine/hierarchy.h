@@ -143,28 +143,39 @@ class HierarchyBuilder {
   const ScmHierarchy& hierarchy() const { return h_; }
   ScmHierarchy& hierarchy() { return h_; }
   ScmHierarchy take() { return std::move(h_); }
-  /// Per new vertex of the finest level: the red triangles of the level
+  /// For new vertex i of the finest level: the red triangles of the level
   /// below on both sides of its parent edge, refined or not (the second is
-  /// -1 on the boundary).
-  const std::vector<std::array<int, 2>>& new_vertex_sides() const { return sides_; }
-  /// Per new vertex of the finest level, on parent edge (a, b) of red
+  /// -1 on the boundary or where that side is a coarser leaf).
+  std::array<int, 2> new_vertex_sides(std::size_t i) const;
+  /// For new vertex i of the finest level, on parent edge (a, b) of red
   /// triangle (a, b, c) of the level below (the first refined one that has
   /// it) and its neighbour (b, a, d) of the same level: {c, d, e1, e2, e3,
   /// e4}, where e1, e2 are the far corners of the triangles of that level
   /// across (b, c) and (c, a), and e3, e4 those across the other two edges
   /// of (b, a, d): the butterfly stencil. -1 where no triangle of that
   /// level is (the boundary, or a coarser leaf).
-  const std::vector<std::array<int, 6>>& new_vertex_stencils() const { return stencils_; }
+  std::array<int, 6> new_vertex_stencil(std::size_t i) const;
 
  private:
+  void derive_finest_neighbours();
+
   ScmHierarchy h_;
-  // Per red triangle of the finest level: which of its edges are on the
-  // boundary (bit k: edge (v[k], v[k+1])), and the triangle of the same
-  // level across each edge (-1: boundary, or a coarser triangle).
+  // Per red triangle of level neighbours_level_ (the finest one, or the one
+  // below it right after add_level: a decoder that stops at the finest
+  // level never pays for its neighbours): which of its edges are on the
+  // boundary (bit k: edge (v[k], v[k+1])), the triangle of the same level
+  // across each edge (-1: boundary, or a coarser triangle), and which edge
+  // of that triangle it is.
+  int neighbours_level_ = 0;
   std::vector<unsigned char> bits_;
   std::vector<std::array<int, 3>> twin_;
-  std::vector<std::array<int, 2>> sides_;
-  std::vector<std::array<int, 6>> stencils_;
+  std::vector<std::array<signed char, 3>> twin_edge_;
+  // Per red triangle of the level below the finest, its first child (-1:
+  // not refined); per new vertex of the finest level, the red triangle of
+  // the level below and edge it was made on.
+  std::vector<int> first_child_;
+  std::vector<int> side_;
+  std::vector<unsigned char> side_edge_;
 };
 
 /// The masks of `h`, levels 0..finest-1 (the input of hierarchy_from_masks).
