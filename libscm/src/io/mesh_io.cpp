@@ -151,6 +151,14 @@ void check_triangles(const TriangleMesh& mesh, const char* who) {
                                                     ", but the mesh has " + std::to_string(n) + " vertices");
 }
 
+/// An attribute is either absent or one value per point.
+void check_attribute_count(std::size_t n_values, std::size_t n_points, const char* what, const char* who) {
+  if (n_values != 0 && n_values != n_points)
+    throw Error(ErrorCode::InvalidArgument, std::string(who) + ": " + std::to_string(n_values) + " " + what +
+                                                " for " + std::to_string(n_points) +
+                                                " vertices (give one per vertex, or none)");
+}
+
 /// " x y z\n" (each coordinate preceded by a space), shortest round-trip decimals.
 void append_coordinates(std::string& out, const double* c, int n) {
   for (int k = 0; k < n; ++k) {
@@ -160,8 +168,10 @@ void append_coordinates(std::string& out, const double* c, int n) {
   out += '\n';
 }
 
+/// `uv` and `normals` are null or hold one value per point; a face corner
+/// then references the vt / vn of the same number as its vertex.
 void write_obj(const std::string& file, const std::string& shown, const TriangleMesh& mesh,
-               const std::vector<Vec2>* uv) {
+               const std::vector<Vec2>* uv, const std::vector<Vec3>* normals) {
   FileSink sink(file, shown);
   std::string& out = sink.buffer();
   out += "# written by libscm: ";
@@ -181,12 +191,22 @@ void write_obj(const std::string& file, const std::string& shown, const Triangle
       sink.maybe_flush();
     }
   }
+  if (normals) {
+    for (const Vec3& n : *normals) {
+      out += "vn";
+      append_coordinates(out, n.data(), 3);
+      sink.maybe_flush();
+    }
+  }
   for (const Triangle& t : mesh.triangles) {
     out += 'f';
     for (int v : t) {
+      // "a", "a/a", "a//a" or "a/a/a"
       out += ' ';
       append_number(out, static_cast<long long>(v) + 1);
-      if (uv) {
+      if (uv || normals) out += '/';
+      if (uv) append_number(out, static_cast<long long>(v) + 1);
+      if (normals) {
         out += '/';
         append_number(out, static_cast<long long>(v) + 1);
       }
@@ -222,18 +242,28 @@ void write_off(const std::string& file, const std::string& shown, const Triangle
 }
 
 /// Binary little-endian PLY with double coordinates (OpenMesh's PLY writer
-/// only writes float). Note that OpenMesh's PLY reader, which read_raw_mesh
-/// uses, converts them to float when reading back.
-void write_ply(const std::string& file, const std::string& shown, const TriangleMesh& mesh) {
+/// only writes float), and double normals (nx ny nz) and texture
+/// coordinates (s t) when given. Note that OpenMesh's PLY reader, which
+/// read_raw_mesh uses, converts them all to float when reading back.
+void write_ply(const std::string& file, const std::string& shown, const TriangleMesh& mesh,
+               const VertexAttributes& attributes) {
+  const bool has_normals = !attributes.normals.empty(), has_texcoords = !attributes.texcoords.empty();
   FileSink sink(file, shown);
   std::string& out = sink.buffer();
   out += "ply\nformat binary_little_endian 1.0\ncomment written by libscm\nelement vertex ";
   append_number(out, static_cast<long long>(mesh.points.size()));
-  out += "\nproperty double x\nproperty double y\nproperty double z\nelement face ";
+  out += "\nproperty double x\nproperty double y\nproperty double z\n";
+  if (has_normals) out += "property double nx\nproperty double ny\nproperty double nz\n";
+  if (has_texcoords) out += "property double s\nproperty double t\n";
+  out += "element face ";
   append_number(out, static_cast<long long>(mesh.triangles.size()));
   out += "\nproperty list uchar int vertex_indices\nend_header\n";
-  for (const Vec3& p : mesh.points) {
-    for (int k = 0; k < 3; ++k) append_le<double>(out, p[k]);
+  for (std::size_t v = 0; v < mesh.points.size(); ++v) {
+    for (int k = 0; k < 3; ++k) append_le<double>(out, mesh.points[v][k]);
+    if (has_normals)
+      for (int k = 0; k < 3; ++k) append_le<double>(out, attributes.normals[v][k]);
+    if (has_texcoords)
+      for (int k = 0; k < 2; ++k) append_le<double>(out, attributes.texcoords[v][k]);
     sink.maybe_flush();
   }
   for (const Triangle& t : mesh.triangles) {
@@ -323,14 +353,20 @@ void write_file_atomically(const std::string& path,
   }
 }
 
-void write_mesh(const std::string& path, const TriangleMesh& mesh) {
+void write_mesh(const std::string& path, const TriangleMesh& mesh) { write_mesh(path, mesh, VertexAttributes{}); }
+
+void write_mesh(const std::string& path, const TriangleMesh& mesh, const VertexAttributes& attributes) {
   const std::string ext = file_extension(path);
   if (ext != "obj" && ext != "off" && ext != "ply" && ext != "stl") throw_unknown_format(path);
   check_triangles(mesh, "write_mesh");
+  check_attribute_count(attributes.texcoords.size(), mesh.points.size(), "texture coordinates", "write_mesh");
+  check_attribute_count(attributes.normals.size(), mesh.points.size(), "normals", "write_mesh");
+  const std::vector<Vec2>* uv = attributes.texcoords.empty() ? nullptr : &attributes.texcoords;
+  const std::vector<Vec3>* normals = attributes.normals.empty() ? nullptr : &attributes.normals;
   write_file_atomically(path, [&](const std::string& temporary) {
-    if (ext == "obj") write_obj(temporary, path, mesh, nullptr);
-    else if (ext == "off") write_off(temporary, path, mesh);
-    else if (ext == "ply") write_ply(temporary, path, mesh);
+    if (ext == "obj") write_obj(temporary, path, mesh, uv, normals);
+    else if (ext == "off") write_off(temporary, path, mesh);  // OFF and STL: geometry only
+    else if (ext == "ply") write_ply(temporary, path, mesh, attributes);
     else write_stl(temporary, path, mesh);
   });
 }
@@ -343,7 +379,7 @@ void write_obj_with_uv(const std::string& path, const TriangleMesh& mesh, const 
                                                 " texture coordinates for " + std::to_string(mesh.points.size()) +
                                                 " vertices (one per vertex is needed)");
   check_triangles(mesh, "write_obj_with_uv");
-  write_file_atomically(path, [&](const std::string& temporary) { write_obj(temporary, path, mesh, &uv); });
+  write_file_atomically(path, [&](const std::string& temporary) { write_obj(temporary, path, mesh, &uv, nullptr); });
 }
 
 }  // namespace scm

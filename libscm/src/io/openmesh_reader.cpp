@@ -11,7 +11,10 @@
 //    "end_header" (a trailing space on the line before shifts all data);
 //  * body: integer coordinates come back as zeros, list properties other
 //    than the face's vertex list are not skipped correctly, every coordinate
-//    is rounded to float;
+//    is rounded to float (so are vertex normals and texture coordinates,
+//    which it hands over only when requested, recognising nx/ny/nz and u/v
+//    or s/t; integer-typed ones in a binary file come back as zeros and
+//    their bytes are not consumed, which shifts everything after them);
 //  * truncation: a binary file cut anywhere and an ASCII file cut in the
 //    vertex list make read() fail, but an ASCII file cut in the face list
 //    "succeeds" with fewer faces, or with the last face completed from stale
@@ -30,17 +33,22 @@
 
 #include <charconv>
 #include <cstdint>
+#include <initializer_list>
 #include <istream>
 #include <mutex>
 #include <streambuf>
+#include <string>
+#include <vector>
 
 namespace scm::io_detail {
 namespace {
 
 using namespace OpenMesh;  // the importer interface is written in its types
 
-/// Records points (as double) and faces (as indices) and nothing else: no
-/// connectivity, no normals, colours or texture coordinates.
+/// Records points (as double), faces (as indices) and per-vertex normals and
+/// texture coordinates (the reader hands these over only when they are
+/// requested and the header declares them), nothing else: no connectivity,
+/// no colours, no face attributes.
 class RawImporter final : public IO::BaseImporter {
  public:
   RawImporter(RawMesh& mesh, std::size_t file_size) : mesh_(mesh), file_size_(file_size) {}
@@ -77,14 +85,14 @@ class RawImporter final : public IO::BaseImporter {
   void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<Vec3f>&) override {}
   void set_face_texindex(FaceHandle, int) override {}
   void set_halfedge(VertexHandle, HalfedgeHandle) override {}
-  void set_normal(VertexHandle, const Vec3f&) override {}
-  void set_normal(VertexHandle, const Vec3d&) override {}
+  void set_normal(VertexHandle v, const Vec3f& n) override { record(mesh_.normals, v, Vec3(n[0], n[1], n[2])); }
+  void set_normal(VertexHandle v, const Vec3d& n) override { record(mesh_.normals, v, Vec3(n[0], n[1], n[2])); }
   void set_color(VertexHandle, const Vec3uc&) override {}
   void set_color(VertexHandle, const Vec4uc&) override {}
   void set_color(VertexHandle, const Vec3f&) override {}
   void set_color(VertexHandle, const Vec4f&) override {}
-  void set_texcoord(VertexHandle, const Vec2f&) override {}
-  void set_texcoord(VertexHandle, const Vec3f&) override {}
+  void set_texcoord(VertexHandle v, const Vec2f& t) override { record(mesh_.texcoords, v, Vec2(t[0], t[1])); }
+  void set_texcoord(VertexHandle, const Vec3f&) override {}  // 3D texture coordinates: not read
   void set_status(VertexHandle, const Attributes::StatusInfo&) override {}
   void set_next(HalfedgeHandle, HalfedgeHandle) override {}
   void set_face(HalfedgeHandle, FaceHandle) override {}
@@ -112,6 +120,14 @@ class RawImporter final : public IO::BaseImporter {
   VertexHandle push(const Vec3& p) {
     mesh_.points.push_back(p);
     return VertexHandle(static_cast<int>(mesh_.points.size()) - 1);
+  }
+  /// The reader sets a vertex's attributes right after adding it: grow the
+  /// attribute with the points, so it stays aligned with them.
+  template <typename V>
+  void record(std::vector<V>& values, VertexHandle v, const V& value) {
+    if (!v.is_valid() || static_cast<std::size_t>(v.idx()) >= mesh_.points.size()) return;
+    if (values.size() < mesh_.points.size()) values.resize(mesh_.points.size(), V(0.0));
+    values[v.idx()] = value;
   }
   RawMesh& mesh_;
   std::size_t file_size_;
@@ -171,6 +187,9 @@ struct PlyHeader {
   std::size_t body_offset = 0;  // first byte after the end_header line
   long long n_vertices = -1;    // -1: no vertex element
   long long n_faces = 0;
+  bool has_normals = false;     // nx ny nz handed to OpenMesh
+  bool has_texcoords = false;   // a texture coordinate pair handed to OpenMesh (as u v)
+  std::vector<std::string> warnings;  // vertex attributes left out, and why
 };
 
 /// Parses the header strictly, line by line, as the PLY format defines it.
@@ -254,12 +273,74 @@ PlyHeader parse_ply_header(std::string_view bytes, const std::string& path) {
   throw_io(path, "the PLY header has no 'end_header' line (truncated or not a PLY file)");
 }
 
+/// The per-vertex attributes of the vertex element that OpenMesh should
+/// read: per property, the name it gets in the canonical header ("nx", "ny",
+/// "nz", "u", "v"), or "" to skip it. OpenMesh recognises nx/ny/nz and u/v
+/// or s/t, and reads them as float (binary integer types would come back as
+/// zeros and misalign the rest of the data, so they are left out, in ASCII
+/// files too for one rule); texture_u/texture_v and texture_s/texture_t are
+/// common too, and renamed. Only complete sets are read: the first complete
+/// texture pair in the order below; what is left out is said in a warning.
+std::vector<std::string> vertex_attribute_names(const PlyElement& vertex, PlyHeader& header) {
+  std::vector<std::string> names(vertex.properties.size());
+  auto find = [&](const char* name) {
+    for (std::size_t k = 0; k < vertex.properties.size(); ++k)
+      if (vertex.properties[k].index_type.empty() && vertex.properties[k].name == name) return static_cast<int>(k);
+    return -1;
+  };
+  auto all_float = [&](std::initializer_list<int> at) {
+    for (int k : at)
+      if (!is_float_type(vertex.properties[k].type)) return false;
+    return true;
+  };
+
+  const int n[3] = {find("nx"), find("ny"), find("nz")};
+  const int n_found = (n[0] >= 0) + (n[1] >= 0) + (n[2] >= 0);
+  if (n_found == 3 && all_float({n[0], n[1], n[2]})) {
+    names[n[0]] = "nx", names[n[1]] = "ny", names[n[2]] = "nz";
+    header.has_normals = true;
+  } else if (n_found == 3) {
+    const int bad = !is_float_type(vertex.properties[n[0]].type) ? n[0]
+                    : !is_float_type(vertex.properties[n[1]].type) ? n[1] : n[2];
+    header.warnings.push_back("normals dropped: PLY normals of type '" + vertex.properties[bad].type +
+                              "' are not read, only float or double; the remesh has none");
+  } else if (n_found > 0) {
+    header.warnings.push_back("normals dropped: the PLY vertex element lacks one of nx, ny, nz; the remesh has none");
+  }
+
+  static const char* const kPairs[][2] = {{"u", "v"}, {"s", "t"}, {"texture_u", "texture_v"}, {"texture_s", "texture_t"}};
+  std::string problem;
+  for (const auto& pair : kPairs) {
+    const int a = find(pair[0]), b = find(pair[1]);
+    if (a < 0 && b < 0) continue;
+    const std::string pair_name = std::string("'") + pair[0] + "', '" + pair[1] + "'";
+    if (a < 0 || b < 0) {
+      if (problem.empty()) problem = "the PLY vertex element has only one of " + pair_name;
+      continue;
+    }
+    if (!all_float({a, b})) {
+      const int bad = is_float_type(vertex.properties[a].type) ? b : a;
+      if (problem.empty())
+        problem = "PLY texture coordinates " + pair_name + " of type '" + vertex.properties[bad].type +
+                  "' are not read, only float or double";
+      continue;
+    }
+    names[a] = "u", names[b] = "v";
+    header.has_texcoords = true;
+    break;
+  }
+  if (!header.has_texcoords && !problem.empty())
+    header.warnings.push_back("texture coordinates dropped: " + problem + "; the remesh has none");
+  return names;
+}
+
 /// Checks that the file stays within what OpenMesh 9.0's PLY reader reads
 /// correctly (probed; outside it, it returns zeros or misreads the rest of
 /// the file without an error) and writes the header OpenMesh gets instead:
 /// single spaces, "\n" line ends, no comments, the vertex and face elements
-/// and whatever comes before them, every property other than x, y, z and
-/// the face's vertex list renamed so that OpenMesh skips it by size.
+/// and whatever comes before them, every property other than x, y, z, the
+/// vertex attributes read (see vertex_attribute_names) and the face's vertex
+/// list renamed so that OpenMesh skips it by size.
 std::string canonical_ply_header(PlyHeader& header, const std::string& path) {
   auto refuse = [&](const std::string& what) { throw_io(path, what); };
   int vertex_at = -1, face_at = -1;
@@ -288,6 +369,8 @@ std::string canonical_ply_header(PlyHeader& header, const std::string& path) {
     out += "element " + e.name + " " + std::to_string(e.count) + "\n";
     const bool is_vertex = static_cast<int>(i) == vertex_at, is_face = static_cast<int>(i) == face_at;
     int xyz[3] = {0, 0, 0};
+    const std::vector<std::string> attribute_names =
+        is_vertex ? vertex_attribute_names(e, header) : std::vector<std::string>(e.properties.size());
     for (std::size_t k = 0; k < e.properties.size(); ++k) {
       const PlyProperty& p = e.properties[k];
       if (is_face && k == 0) {
@@ -310,6 +393,10 @@ std::string canonical_ply_header(PlyHeader& header, const std::string& path) {
         if (!is_float_type(p.type))
           refuse("PLY vertex coordinates of type '" + p.type + "' are not supported: use float or double");
         out += "property " + p.type + " " + p.name + "\n";
+        continue;
+      }
+      if (!attribute_names[k].empty()) {
+        out += "property " + p.type + " " + attribute_names[k] + "\n";
         continue;
       }
       out += "property " + p.type + " scm_skipped_" + std::to_string(skipped++) + "\n";
@@ -354,7 +441,9 @@ RawMesh read_ply_with_openmesh(std::string_view bytes, const std::string& path) 
   RawImporter importer(mesh, bytes.size());
   MemoryBuffer buffer(canonical);
   std::istream in(&buffer);
-  IO::Options options;  // nothing beyond positions and faces
+  IO::Options options;  // positions and faces, and the vertex attributes the header has
+  if (header.has_normals) options += IO::Options::VertexNormal;
+  if (header.has_texcoords) options += IO::Options::VertexTexCoord;
   bool ok = false;
   {
     // The reader is a process-wide singleton with mutable parse state, and
@@ -386,6 +475,11 @@ RawMesh read_ply_with_openmesh(std::string_view bytes, const std::string& path) 
   if (static_cast<long long>(mesh.points.size()) != header.n_vertices ||
       static_cast<long long>(mesh.faces.size()) != header.n_faces)
     throw_io(path, "inconsistent: " + counts());
+  // The reader sets each requested attribute for every vertex it reads.
+  if ((header.has_normals && mesh.normals.size() != mesh.points.size()) ||
+      (header.has_texcoords && mesh.texcoords.size() != mesh.points.size()))
+    throw_io(path, "OpenMesh's PLY reader did not return the normals or texture coordinates the header declares");
+  mesh.warnings = std::move(header.warnings);
   return mesh;
 }
 

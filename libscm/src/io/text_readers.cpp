@@ -2,6 +2,8 @@
 // and not OpenMesh's). Every coordinate is parsed as a double with
 // std::from_chars (exact, locale-independent), every face is kept as written,
 // and anything that looks like a cut-off file is an Error(Io) with the line.
+// OBJ texture coordinates and normals are kept when they are per-vertex
+// (see per_vertex_values); a seam drops them with a warning, never the file.
 #include "readers.h"
 
 #include "scm/core/error.h"
@@ -10,7 +12,9 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <string>
 #include <unordered_map>
+#include <vector>
 
 namespace scm::io_detail {
 namespace {
@@ -128,10 +132,32 @@ Vec3 read_vertex(std::string_view rest, const RawMesh& mesh, const std::string& 
 // ---------------------------------------------------------------------------
 // OBJ
 
-/// The vertex index of an OBJ face corner "v", "v/vt", "v//vn" or "v/vt/vn",
-/// 0-based. Relative (negative) indices count back from the last vertex read.
-bool obj_corner(std::string_view token, std::size_t n_points, int& index, std::string& problem) {
-  std::string_view head = token.substr(0, token.find('/'));
+/// One face corner "v", "v/vt", "v//vn" or "v/vt/vn", 0-based; -1 for an
+/// attribute the corner does not give.
+struct ObjCorner {
+  int vertex = 0;
+  int texcoord = -1;
+  int normal = -1;
+};
+
+/// The 0-based index of an OBJ reference `text` ("7", or "-2", which counts
+/// back from the last of the `n_read` elements read so far); false if `text`
+/// is not a non-zero integer. The range is the caller's to check.
+bool obj_index(std::string_view text, long long n_read, long long& zero_based) {
+  long long v = 0;
+  if (!parse_int(text, v) || v == 0) return false;
+  zero_based = v > 0 ? v - 1 : n_read + v;
+  return true;
+}
+
+/// Parses a face corner. Vertex indices out of range are kept (validation
+/// reports them with the face); texture coordinate and normal indices must
+/// name a `vt` / `vn` line read before this one, since nothing downstream
+/// could report them.
+bool obj_corner(std::string_view token, std::size_t n_points, std::size_t n_texcoords, std::size_t n_normals,
+                ObjCorner& corner, std::string& problem) {
+  const std::size_t slash1 = token.find('/');
+  std::string_view head = token.substr(0, slash1);
   long long v = 0;
   if (!parse_int(head, v)) {
     problem = "cannot parse face corner " + quoted(token);
@@ -146,15 +172,128 @@ bool obj_corner(std::string_view token, std::size_t n_points, int& index, std::s
     problem = "face corner " + quoted(token) + " is out of the supported index range";
     return false;
   }
-  // Out-of-range indices are kept: validation reports them with the face.
-  index = static_cast<int>(zero_based);
+  corner = ObjCorner{};
+  corner.vertex = static_cast<int>(zero_based);
+  if (slash1 == std::string_view::npos) return true;
+
+  std::string_view tail = token.substr(slash1 + 1);
+  const std::size_t slash2 = tail.find('/');
+  const std::string_view vt_text = tail.substr(0, slash2);
+  const std::string_view vn_text = slash2 == std::string_view::npos ? std::string_view() : tail.substr(slash2 + 1);
+  if (slash2 != std::string_view::npos && vn_text.empty()) {
+    problem = "cannot parse face corner " + quoted(token) + " (a '/' with no normal index after it)";
+    return false;
+  }
+  // One attribute reference: parsed, then checked against the lines read so far.
+  auto reference = [&](std::string_view text, std::size_t n_read, const char* what, const char* keyword,
+                       int& out) {
+    long long i = 0;
+    if (!obj_index(text, static_cast<long long>(n_read), i)) {
+      problem = "cannot parse the " + std::string(what) + " index of face corner " + quoted(token) +
+                " (OBJ indices start at 1)";
+      return false;
+    }
+    if (i < 0 || i >= static_cast<long long>(n_read)) {
+      problem = "face corner " + quoted(token) + " references " + what + " " + std::string(text) + ", but " +
+                std::to_string(n_read) + " '" + keyword + "' lines come before this line";
+      return false;
+    }
+    out = static_cast<int>(i);
+    return true;
+  };
+  if (!vt_text.empty() && !reference(vt_text, n_texcoords, "texture coordinate", "vt", corner.texcoord))
+    return false;
+  if (!vn_text.empty() && !reference(vn_text, n_normals, "normal", "vn", corner.normal)) return false;
   return true;
+}
+
+bool same_value(double a, double b) {
+  return a == b || std::memcmp(&a, &b, sizeof a) == 0;  // the second: the same NaN
+}
+template <typename V>
+bool same_value(const V& a, const V& b) {
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (!same_value(a[k], b[k])) return false;
+  return true;
+}
+
+/// Turns OBJ's per-corner attribute references into one value per vertex,
+/// or nothing with a warning when the file's values are not per-vertex.
+/// `refs` holds, per corner of `mesh.faces` (flattened), the attribute index
+/// or -1. Values are compared, not indices: exporters often write one `vt`
+/// per corner with equal values. Vertices no face uses get zeros
+/// (require_disk drops them).
+template <typename V>
+std::vector<V> per_vertex_values(const RawMesh& mesh, const std::vector<int>& refs, const std::vector<V>& values,
+                                 const std::string& noun, const char* keyword, const char* split_reason,
+                                 std::vector<std::string>& warnings) {
+  const std::size_t n_points = mesh.points.size();
+  auto in_range = [&](int v) { return v >= 0 && static_cast<std::size_t>(v) < n_points; };
+  std::size_t given = 0, missing_face = 0, missing_corner = 0;
+  bool missing = false;
+  {
+    std::size_t c = 0;
+    for (std::size_t f = 0; f < mesh.faces.size(); ++f)
+      for (std::size_t k = 0; k < mesh.faces[f].size(); ++k, ++c) {
+        if (!in_range(mesh.faces[f][k])) continue;
+        if (refs[c] >= 0) {
+          ++given;
+        } else if (!missing) {
+          missing = true;
+          missing_face = f;
+          missing_corner = k;
+        }
+      }
+  }
+  if (given == 0) {
+    if (!values.empty())
+      warnings.push_back(std::to_string(values.size()) + " '" + keyword + "' lines are not used by any face: " +
+                         noun + " ignored; the remesh has none");
+    return {};
+  }
+  if (missing) {
+    warnings.push_back(noun + " dropped: face " + std::to_string(missing_face) + " gives none at its corner " +
+                       std::to_string(missing_corner) + " while other corners do; the remesh has none");
+    return {};
+  }
+  std::vector<V> out(n_points, V(0.0));
+  std::vector<char> assigned(n_points, 0);
+  std::size_t c = 0;
+  for (const std::vector<int>& face : mesh.faces)
+    for (int v : face) {
+      const int r = refs[c++];
+      if (!in_range(v)) continue;
+      if (!assigned[v]) {
+        out[v] = values[r];
+        assigned[v] = 1;
+      } else if (!same_value(out[v], values[r])) {
+        // Count the distinct values of this vertex, for the message.
+        std::vector<V> distinct;
+        std::size_t d = 0;
+        for (const std::vector<int>& g : mesh.faces)
+          for (int u : g) {
+            const int s = refs[d++];
+            if (u != v) continue;
+            bool seen = false;
+            for (const V& x : distinct) seen = seen || same_value(x, values[s]);
+            if (!seen) distinct.push_back(values[s]);
+          }
+        warnings.push_back(noun + " dropped: vertex " + std::to_string(v) + " has " +
+                           std::to_string(distinct.size()) + " different ones (" + split_reason +
+                           "); the remesh has none");
+        return {};
+      }
+    }
+  return out;
 }
 
 }  // namespace
 
 RawMesh parse_obj(std::string_view bytes, const std::string& path) {
   RawMesh mesh;
+  std::vector<Vec2> vt;
+  std::vector<Vec3> vn;
+  std::vector<int> corner_vt, corner_vn;  // per face corner, flattened: the vt / vn index or -1
   Lines lines(bytes);
   std::string_view physical;
   std::string joined;  // only used for lines continued with a backslash
@@ -184,14 +323,38 @@ RawMesh parse_obj(std::string_view bytes, const std::string& path) {
     if (!next_token(rest, keyword)) continue;
     if (keyword == "v") {
       mesh.points.push_back(read_vertex(rest, mesh, path, where()));
+    } else if (keyword == "vt") {
+      // "vt u [v [w]]": v defaults to 0 as the format says; w is ignored.
+      Vec2 t(0.0, 0.0);
+      std::string_view tok;
+      int found = 0;
+      for (; found < 2 && next_token(rest, tok); ++found)
+        if (!parse_double(tok, t[found]))
+          throw_io(path, where() + "cannot parse " + quoted(tok) + " as a texture coordinate");
+      if (found == 0)
+        throw_io(path, where() + "texture coordinate " + std::to_string(vt.size()) +
+                           " has no values (the file is truncated or malformed)");
+      vt.push_back(t);
+    } else if (keyword == "vn") {
+      Vec3 n(0.0, 0.0, 0.0);
+      std::string_view bad;
+      const int found = parse_xyz(rest, n, bad);
+      if (found < 0) throw_io(path, where() + "cannot parse " + quoted(bad) + " as a normal coordinate");
+      if (found < 3)
+        throw_io(path, where() + "normal " + std::to_string(vn.size()) + " has only " + std::to_string(found) +
+                           " coordinates (the file is truncated or malformed)");
+      vn.push_back(n);
     } else if (keyword == "f" || keyword == "fo") {
       std::vector<int> face;
       std::string_view tok;
       std::string problem;
       while (next_token(rest, tok)) {
-        int index = 0;
-        if (!obj_corner(tok, mesh.points.size(), index, problem)) throw_io(path, where() + problem);
-        face.push_back(index);
+        ObjCorner corner;
+        if (!obj_corner(tok, mesh.points.size(), vt.size(), vn.size(), corner, problem))
+          throw_io(path, where() + problem);
+        face.push_back(corner.vertex);
+        corner_vt.push_back(corner.texcoord);
+        corner_vn.push_back(corner.normal);
       }
       if (face.size() < 3)
         throw_io(path, where() + "face " + std::to_string(mesh.faces.size()) + " has only " +
@@ -199,9 +362,12 @@ RawMesh parse_obj(std::string_view bytes, const std::string& path) {
                            " corners (the file is truncated or malformed)");
       mesh.faces.push_back(std::move(face));
     }
-    // Everything else (vt, vn, vp, g, o, s, usemtl, mtllib, l, p, ...) does
-    // not change the surface and is skipped.
+    // Everything else (vp, g, o, s, usemtl, mtllib, l, p, ...) does not
+    // change the surface and is skipped.
   }
+  mesh.texcoords = per_vertex_values(mesh, corner_vt, vt, "texture coordinates", "vt", "a UV seam", mesh.warnings);
+  mesh.normals = per_vertex_values(mesh, corner_vn, vn, "normals", "vn", "split normals, e.g. at a hard edge",
+                                   mesh.warnings);
   return mesh;
 }
 

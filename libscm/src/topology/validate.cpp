@@ -632,6 +632,31 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
   return a;
 }
 
+/// The index of every raw vertex in require_disk's mesh: referenced vertices
+/// numbered in their file order, unreferenced ones -1. The one rule that
+/// both require_disk and disk_attributes follow.
+std::vector<int> kept_vertex_index(const RawMesh& raw) {
+  const long long n = static_cast<long long>(raw.points.size());
+  std::vector<int> new_index(raw.points.size(), -1);
+  for (const std::vector<int>& face : raw.faces)
+    for (int v : face)
+      if (v >= 0 && v < n) new_index[v] = 0;
+  int next = 0;
+  for (int& i : new_index)
+    if (i == 0) i = next++;
+  return new_index;
+}
+
+template <typename V>
+std::vector<V> keep_referenced(const std::vector<V>& values, const std::vector<int>& new_index) {
+  if (values.empty()) return {};
+  std::vector<V> out;
+  out.reserve(values.size());
+  for (std::size_t v = 0; v < values.size(); ++v)
+    if (new_index[v] >= 0) out.push_back(values[v]);
+  return out;
+}
+
 }  // namespace
 
 TopologyReport analyze_mesh(const RawMesh& raw, const DiskCheckOptions& options) {
@@ -644,20 +669,29 @@ TriangleMesh require_disk(const RawMesh& raw, const DiskCheckOptions& options, T
   if (!a.report.errors.empty()) throw Error(a.codes.front(), a.report.errors.front());
 
   // A valid disk: every face is a triangle with indices in range.
+  const std::vector<int> new_index = kept_vertex_index(raw);
   TriangleMesh mesh;
-  std::vector<int> new_index(raw.points.size(), -1);
-  for (const std::vector<int>& face : raw.faces)
-    for (int v : face) new_index[v] = 0;
-  mesh.points.reserve(raw.points.size() - a.report.n_unreferenced_points);
-  for (std::size_t v = 0; v < raw.points.size(); ++v)
-    if (new_index[v] == 0) {
-      new_index[v] = static_cast<int>(mesh.points.size());
-      mesh.points.push_back(raw.points[v]);
-    }
+  mesh.points = keep_referenced(raw.points, new_index);
   mesh.triangles.reserve(raw.faces.size());
   for (const std::vector<int>& face : raw.faces)
     mesh.triangles.push_back({new_index[face[0]], new_index[face[1]], new_index[face[2]]});
   return mesh;
+}
+
+VertexAttributes disk_attributes(const RawMesh& raw) {
+  auto check = [&](std::size_t n, const char* what) {
+    if (n != 0 && n != raw.points.size())
+      throw Error(ErrorCode::InvalidArgument, "disk_attributes: the mesh has " + std::to_string(n) + " " + what +
+                                                  " for " + std::to_string(raw.points.size()) +
+                                                  " vertices (give one per vertex, or none)");
+  };
+  check(raw.texcoords.size(), "texture coordinates");
+  check(raw.normals.size(), "normals");
+  const std::vector<int> new_index = kept_vertex_index(raw);
+  VertexAttributes out;
+  out.texcoords = keep_referenced(raw.texcoords, new_index);
+  out.normals = keep_referenced(raw.normals, new_index);
+  return out;
 }
 
 std::string summary(const TopologyReport& r) {

@@ -436,6 +436,47 @@ TEST_CASE("unreferenced vertices are dropped with the order of the others kept",
   CHECK(scm::summary(r) == "6 vertices, 4 faces, 1 boundary loop, chi 1, genus 0");
 }
 
+TEST_CASE("disk_attributes drops the attributes of unreferenced vertices like require_disk drops them",
+          "[topology]") {
+  // The same soup as above: unreferenced vertices at 0 and 4.
+  const TriangleMesh grid = scm::test::grid_mesh(2, 1);
+  RawMesh m;
+  m.points = {Vec3(9, 9, 9)};
+  for (std::size_t v = 0; v < grid.points.size(); ++v) {
+    m.points.push_back(grid.points[v]);
+    if (v == 2) m.points.push_back(Vec3(8, 8, 8));
+  }
+  for (const auto& t : grid.triangles) {
+    std::vector<int> f;
+    for (int v : t) f.push_back(v + 1 + (v > 2 ? 1 : 0));
+    m.faces.push_back(f);
+  }
+  // Attributes that encode each raw point, so alignment is visible.
+  for (const Vec3& p : m.points) {
+    m.texcoords.emplace_back(p[0], p[1]);
+    m.normals.push_back(p + Vec3(0, 0, 1));
+  }
+  const TriangleMesh disk = scm::require_disk(m);
+  const scm::VertexAttributes a = scm::disk_attributes(m);
+  REQUIRE(a.texcoords.size() == disk.points.size());
+  REQUIRE(a.normals.size() == disk.points.size());
+  for (std::size_t v = 0; v < disk.points.size(); ++v) {
+    CHECK(a.texcoords[v] == scm::Vec2(disk.points[v][0], disk.points[v][1]));
+    CHECK(a.normals[v] == disk.points[v] + Vec3(0, 0, 1));
+  }
+
+  m.normals.clear();  // an absent attribute stays absent
+  CHECK(scm::disk_attributes(m).normals.empty());
+  CHECK(scm::disk_attributes(m).texcoords.size() == disk.points.size());
+  m.texcoords.pop_back();  // misaligned: not one per point
+  try {
+    scm::disk_attributes(m);
+    FAIL("no error for texture coordinates that are not one per point");
+  } catch (const scm::Error& e) {
+    CHECK(e.code() == ErrorCode::InvalidArgument);
+  }
+}
+
 TEST_CASE("errors come in order of how fundamental they are", "[topology]") {
   // A non-manifold edge, a second component and a closed part at once.
   RawMesh m = tetrahedron();

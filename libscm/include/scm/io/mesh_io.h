@@ -21,6 +21,20 @@ namespace scm {
 /// is float by definition.
 /// STL stores no indices: its corners are merged where positions are exactly
 /// equal (the only welding done anywhere), in order of first appearance.
+/// Per-vertex attributes (RawMesh::texcoords, normals; empty when absent):
+///  * OBJ: `vt` and `vn` lines referenced by face corners (v/vt, v//vn,
+///    v/vt/vn), exact doubles. An attribute is kept only when it is
+///    per-vertex: every corner of a vertex has the same value (values are
+///    compared, not indices) and every corner gives one. Otherwise (a UV
+///    seam, a crease in the normals, corners without) it is dropped and
+///    RawMesh::warnings says why; the read still succeeds. Vertices no face
+///    uses get zeros. A vt / vn index that names no earlier vt / vn line is
+///    an Error(Io) with the line.
+///  * PLY: vertex properties nx ny nz, and texture coordinates as u v, s t,
+///    texture_u texture_v or texture_s texture_t (the first complete pair),
+///    float or double in the file, read at float precision like positions;
+///    integer-typed or incomplete ones are dropped with a warning.
+///  * OFF, STL: none are read.
 /// Throws Error(Io) if the file is missing, unreadable, of an unknown
 /// extension, or the reader rejects it (truncated where the format can tell:
 /// a line cut short, fewer elements than the header declares, a binary size
@@ -35,6 +49,16 @@ RawMesh read_raw_mesh(const std::string& path);
 /// so a failed write leaves nothing behind. Throws Error(Io), or
 /// Error(InvalidArgument) for a triangle index outside the points.
 void write_mesh(const std::string& path, const TriangleMesh& mesh);
+
+/// write_mesh with per-vertex attributes (each empty, or one per point):
+/// OBJ gets `vt` and `vn` lines (shortest round-trip decimals, numbered like
+/// the vertices) and faces `f a/a/a`, `a/a` or `a//a`; PLY gets double
+/// vertex properties nx ny nz and s t. OFF and STL cannot represent them
+/// here: geometry only, silently. read_raw_mesh gives back the same values
+/// at every vertex a triangle uses (exactly for OBJ, at float precision for
+/// PLY). Throws as write_mesh, and Error(InvalidArgument) when an
+/// attribute has neither 0 nor one value per point.
+void write_mesh(const std::string& path, const TriangleMesh& mesh, const VertexAttributes& attributes);
 
 /// Writes an OBJ whose `vt` lines are per-vertex texture coordinates (one per
 /// point, same order) and whose faces reference them (`f a/a b/b c/c`). Used

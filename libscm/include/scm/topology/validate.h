@@ -78,6 +78,16 @@ TopologyReport analyze_mesh(const RawMesh& raw, const DiskCheckOptions& options 
 TriangleMesh require_disk(const RawMesh& raw, const DiskCheckOptions& options = {},
                           TopologyReport* report = nullptr);
 
+/// The per-vertex attributes of `raw` aligned with the points of
+/// require_disk(raw): require_disk drops unreferenced vertices (and keeps
+/// the order of the others), so the attributes of those vertices are
+/// dropped the same way. This is what lift_attributes (lift/attributes.h)
+/// needs with the mesh given to remesh(). Empty attributes stay empty.
+/// Precondition: `raw` passed require_disk (indices outside the points are
+/// ignored here). Throws Error(InvalidArgument) when an attribute of `raw`
+/// has neither 0 nor raw.points.size() values.
+VertexAttributes disk_attributes(const RawMesh& raw);
+
 /// One-line summary, e.g. "2032 vertices, 3576 faces, 1 boundary loop, chi 1, genus 0".
 std::string summary(const TopologyReport& report);
 

@@ -1,0 +1,41 @@
+// Per-vertex attributes of the input (texture coordinates, normals) carried
+// onto the remesh. Every remesh vertex has a Location on the input (an input
+// triangle and barycentric coordinates, lift/param_domain.h): its attributes
+// are the barycentric interpolation of that triangle's corner values, the
+// same linear map F that lifts its position (paper, Sec. 5.3). So an
+// attribute that is a linear function of the input positions comes out as
+// the same linear function of the remesh positions.
+#pragma once
+
+#include "scm/core/mesh.h"
+#include "scm/lift/param_domain.h"
+
+#include <cstddef>
+#include <vector>
+
+namespace scm {
+
+/// The attributes of the remesh vertices at `locations` (usually
+/// RemeshResult::remesh.locations, one per vertex of the finest level).
+/// `input` holds the attributes of `input_mesh` (the mesh given to
+/// remesh(); from a RawMesh use disk_attributes() of topology/validate.h,
+/// which keeps them aligned with require_disk's points). Each attribute that
+/// `input` has is interpolated, the others stay empty:
+///  * texture coordinates: w0 t0 + w1 t1 + w2 t2;
+///  * normals: the same, then normalized; where the interpolated normal is
+///    (nearly) zero (opposite corner normals) it falls back to the input
+///    triangle's geometric normal (counter-clockwise corners).
+/// Throws Error(InvalidArgument) when an attribute of `input` has neither 0
+/// nor input_mesh.points.size() values, or a location is invalid (triangle
+/// outside input_mesh, a corner index outside its points, or barycentric
+/// coordinates that are not finite); the message names the remesh vertex.
+VertexAttributes lift_attributes(const VertexAttributes& input, const TriangleMesh& input_mesh,
+                                 const std::vector<Location>& locations);
+
+/// The attributes of the first `n` vertices: those of a coarser level
+/// (ScmHierarchy::level_mesh(l) uses vertices [0, n_vertices(l)) of the
+/// finest level), ready for write_mesh. Throws Error(InvalidArgument) when
+/// a non-empty attribute has fewer than `n` values.
+VertexAttributes first_vertices(const VertexAttributes& attributes, std::size_t n);
+
+}  // namespace scm
