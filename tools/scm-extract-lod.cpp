@@ -3,6 +3,7 @@
 
 #include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
+#include "scm/lift/attributes.h"
 
 #include <cmath>
 #include <cstdio>
@@ -136,11 +137,15 @@ int run(const Settings& s) {
     }
   }
 
+  // The file's texture coordinates and normals, if any, go with every
+  // level to formats that hold them (OBJ, PLY).
+  auto attributes_of = [&](int l) { return first_vertices(f.attributes, h.levels[l].n_vertices); };
   try {
     if (s.all) {
-      for (int l = 0; l <= h.finest_level(); ++l) write_mesh(cli::level_path(s.output, l), h.level_mesh(l));
+      for (int l = 0; l <= h.finest_level(); ++l)
+        write_mesh(cli::level_path(s.output, l), h.level_mesh(l), attributes_of(l));
     } else {
-      write_mesh(s.output, h.level_mesh(level));
+      write_mesh(s.output, h.level_mesh(level), attributes_of(level));
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "scm-extract-lod: %s\n", e.what());

@@ -4,6 +4,7 @@
 #include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
 #include "scm/io/svg.h"
+#include "scm/lift/attributes.h"
 #include "scm/metrics/distance.h"
 #include "scm/metrics/quality.h"
 #include "scm/refine/uniform_equivalent.h"
@@ -62,6 +63,13 @@ Options:
   --coefficient-frame F    .scm, quantized: local (residuals along the parent
                            edge, across it and along the normal; the default,
                            up to 11% smaller on the corpus) or xyz
+  --texcoord-bits N        .scm, quantized: texture coordinates on 2^N - 1 steps
+                           over their largest extent (default 12)
+  --normal-bits N          .scm, quantized: normal components on 2^N - 1 steps
+                           over [-1, 1] (default 10)
+  --no-attributes          drop the input's texture coordinates and normals
+                           (by default they are interpolated onto the remesh
+                           and written to .scm, OBJ and PLY outputs)
   --predictor P            .scm: butterfly (new vertices predicted by the
                            butterfly stencil where it is complete; the
                            default) or midpoint (by their parent edge's midpoint)
@@ -105,6 +113,8 @@ struct Settings {
   int quantization_bits = 0;
   bool local_frame = true;
   ScmPredictor predictor = ScmPredictor::Butterfly;
+  int texcoord_bits = 12, normal_bits = 10;
+  bool no_attributes = false;
   double max_error_relative = -1.0, max_error_absolute = -1.0;
   int max_level = -1;
   std::size_t metric_samples = 50000;
@@ -151,6 +161,9 @@ Settings parse(int argc, char** argv) {
       if (f != "local" && f != "xyz") throw cli::UsageError("--coefficient-frame is local or xyz, not '" + f + "'");
       s.local_frame = f == "local";
     }
+    else if (a == "--texcoord-bits") s.texcoord_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
+    else if (a == "--normal-bits") s.normal_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
+    else if (a == "--no-attributes") s.no_attributes = true;
     else if (a == "--predictor") {
       const std::string f = value(i);
       if (f != "butterfly" && f != "midpoint") throw cli::UsageError("--predictor is butterfly or midpoint, not '" + f + "'");
@@ -290,9 +303,12 @@ int run(const Settings& s) {
 
   TriangleMesh input;
   TopologyReport report;
+  VertexAttributes input_attributes;
   try {
     const RawMesh raw = read_raw_mesh(s.input);
     input = require_disk(raw, {}, &report);
+    for (const std::string& w : raw.warnings) std::fprintf(stderr, "scm-remesh: warning: %s\n", w.c_str());
+    if (!s.no_attributes) input_attributes = disk_attributes(raw);
   } catch (const Error& e) {
     // Reader errors name the file themselves; validation errors do not.
     if (e.code() == ErrorCode::Io) std::fprintf(stderr, "scm-remesh: %s\n", e.what());
@@ -315,6 +331,21 @@ int run(const Settings& s) {
     return e.code() == ErrorCode::InvalidArgument ? cli::kUsage : cli::kProcessing;
   }
   const ScmHierarchy& h = r.remesh.hierarchy;
+  // The input's texture coordinates and normals, interpolated where each
+  // remesh vertex lies on it (empty when the input has none).
+  VertexAttributes attributes;
+  try {
+    attributes = lift_attributes(input_attributes, input, r.remesh.locations);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "scm-remesh: attributes: %s\n", e.what());
+    return cli::kProcessing;
+  }
+  if (!s.quiet && !attributes.empty())
+    std::fprintf(stderr, "scm-remesh: carrying %s%s%s onto the remesh\n",
+                 attributes.texcoords.empty() ? "" : "texture coordinates",
+                 !attributes.texcoords.empty() && !attributes.normals.empty() ? " and " : "",
+                 attributes.normals.empty() ? "" : "normals");
+  auto level_attributes = [&](int l) { return first_vertices(attributes, h.levels[l].n_vertices); };
   if (!s.quiet)
     std::fprintf(stderr,
                  "scm-remesh: %s parametrization: mean energy %.6f (2 = isometric), %d levels, %d sweeps on the finest "
@@ -348,6 +379,8 @@ int run(const Settings& s) {
       so.quantization_bits = s.quantization_bits;
       so.local_frame = s.local_frame;
       so.predictor = s.predictor;
+      so.texcoord_bits = s.texcoord_bits;
+      so.normal_bits = s.normal_bits;
       // Quantized, the errors are those of the decoded levels.
       ScmHierarchy decoded;
       if (so.quantization_bits > 0) {
@@ -360,12 +393,13 @@ int run(const Settings& s) {
         if (!s.quiet) progress("level errors", static_cast<double>(l) / (h.finest_level() + 1));
         so.level_error.push_back(one_sided_distance(input, measured.level_mesh(l)).max);
       }
-      write_scm(s.output, h, so);
+      write_scm(s.output, h, so, attributes);
     } else {
-      write_mesh(s.output, h.level_mesh(h.finest_level()));
+      write_mesh(s.output, h.level_mesh(h.finest_level()), attributes);
     }
     if (s.all_levels)
-      for (int l = 0; l <= h.finest_level(); ++l) write_mesh(cli::level_path(s.output, l), h.level_mesh(l));
+      for (int l = 0; l <= h.finest_level(); ++l)
+        write_mesh(cli::level_path(s.output, l), h.level_mesh(l), level_attributes(l));
     if (!s.param_obj.empty()) write_obj_with_uv(s.param_obj, input, r.param.uv);
     if (!s.param_svg.empty()) write_param_svg(s.param_svg, r, input);
     if (!s.base_obj.empty()) write_mesh(s.base_obj, h.level_mesh(0));

@@ -125,3 +125,46 @@ TEST_CASE("scm-remesh --quantization-bits writes a smaller .scm within the quant
   for (std::size_t k = 0; k < l.level_error.size(); ++k)
     CHECK(std::abs(qf.level_error[k] - l.level_error[k]) <= 2 * qf.level_step[0]);
 }
+
+TEST_CASE("Texture coordinates of the input go through scm-remesh, the .scm and scm-extract-lod", "[tools][format]") {
+  const fs::path dir = scratch_dir("scm_attribute_tools");
+  // A bumpy grid whose texture coordinates are its x and y: interpolated at
+  // any point of the surface they stay the point's x and y.
+  TriangleMesh grid = test::grid_mesh(12, 9, 2.0, 1.5);
+  VertexAttributes uv;
+  for (Vec3& p : grid.points) {
+    p[2] = 0.1 * std::sin(3.0 * p[0]) * std::cos(2.0 * p[1]);
+    uv.texcoords.push_back(Vec2(p[0], p[1]));
+  }
+  const fs::path input = dir / "grid_uv.obj", scm = dir / "grid_uv.scm", level = dir / "level.obj";
+  write_mesh(input.string(), grid, uv);
+  REQUIRE(run("scm-remesh", q(input) + " -o " + q(scm) + " --levels 3 -q") == 0);
+  const ScmFile f = read_scm(scm.string());
+  REQUIRE(f.status == ScmDecoder::Status::Complete);
+  CHECK(f.header.has_texcoords());
+  CHECK_FALSE(f.header.has_normals());
+  REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(level) + " --level 2 -q") == 0);
+  const RawMesh got = read_raw_mesh(level.string());
+  REQUIRE(got.texcoords.size() == got.points.size());
+  CHECK(got.points.size() == f.hierarchy.levels[2].n_vertices);
+  double worst = 0.0;
+  for (std::size_t v = 0; v < got.points.size(); ++v)
+    worst = std::max({worst, std::abs(got.texcoords[v][0] - got.points[v][0]),
+                      std::abs(got.texcoords[v][1] - got.points[v][1])});
+  CHECK(worst < 1e-9);
+  // Dropped on request, and quantized on a grid of their own.
+  const fs::path bare = dir / "bare.scm", small = dir / "small.scm";
+  REQUIRE(run("scm-remesh", q(input) + " -o " + q(bare) + " --levels 3 --no-attributes -q") == 0);
+  CHECK_FALSE(read_scm(bare.string()).header.has_texcoords());
+  REQUIRE(run("scm-remesh", q(input) + " -o " + q(small) + " --levels 3 --quantization-bits 12 --texcoord-bits 8 -q") ==
+          0);
+  const ScmFile s = read_scm(small.string());
+  REQUIRE(s.attributes.texcoords.size() == s.hierarchy.positions.size());
+  double uv_worst = 0.0;
+  for (std::size_t v = 0; v < s.hierarchy.positions.size(); ++v)
+    for (int c = 0; c < 2; ++c)
+      uv_worst = std::max(uv_worst, std::abs(s.attributes.texcoords[v][c] - f.attributes.texcoords[v][c]));
+  CHECK(uv_worst <= 0.5 * 2.0 / 255.0 * (1 + 1e-9));  // extent 2 over 2^8 - 1 steps
+  CHECK(uv_worst > 0.0);
+  fs::remove_all(dir);
+}

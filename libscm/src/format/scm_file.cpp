@@ -158,6 +158,120 @@ double level_error(const ScmEncodeOptions& o, int l) {
   return l < static_cast<int>(o.level_error.size()) ? o.level_error[l] : kUnknownError;
 }
 
+// ---- per-vertex attributes (texture coordinates, normals) ----
+
+constexpr std::uint32_t kFlagTexcoords = 1, kFlagNormals = 2;
+
+// The attribute sections of BASE and LEVL, in this order, for the
+// attributes HEAD's flags announce.
+template <class V>
+std::size_t attribute_base_bytes(bool present, bool quantized, std::size_t n) {
+  constexpr std::size_t dim = V::size_;
+  return !present ? 0 : quantized ? 8 + 4 * dim * n : 8 * dim * n;
+}
+template <class V>
+std::size_t attribute_level_bytes(bool present, bool quantized, std::size_t n_new) {
+  constexpr std::size_t dim = V::size_;
+  return !present ? 0 : quantized ? 8 + 4 * dim * n_new : 8 * dim * n_new;
+}
+
+// Writes one attribute of the base vertices, keeping what the decoder will
+// have in `decoded`: the values (lossless) or, quantized, the step and the
+// grid coordinates round(value / step).
+template <class V>
+void write_attribute_base(Writer& w, const std::vector<V>& values, std::vector<V>& decoded, std::size_t n,
+                          double step) {
+  constexpr int dim = V::size_;
+  if (step > 0.0) w.f64(step);
+  for (std::size_t v = 0; v < n; ++v)
+    for (int c = 0; c < dim; ++c) {
+      if (!(step > 0.0)) {
+        w.f64(values[v][c]);
+        continue;
+      }
+      const double q = std::nearbyint(values[v][c] / step);
+      if (!(std::abs(q) < 2147483647.0)) throw Error(ErrorCode::InvalidArgument, "an attribute overflows its grid");
+      w.u32(static_cast<std::uint32_t>(static_cast<std::int32_t>(q)));
+      decoded[v][c] = q * step;
+    }
+}
+
+// Writes one attribute of the new vertices of `L`: residuals against the
+// midpoint of the parent edge's decoded values, in byte planes as the
+// positions; `block_starts` gets where its planes begin.
+template <class V>
+void write_attribute_level(Writer& w, const std::vector<V>& values, std::vector<V>& decoded, const ScmLevel& L,
+                           double step, std::vector<std::size_t>& block_starts) {
+  constexpr int dim = V::size_;
+  const bool quantized = step > 0.0;
+  const std::size_t n_new = L.n_vertices - L.first_new_vertex;
+  std::vector<std::uint64_t> x(dim * n_new);
+  if (quantized) w.f64(step);
+  for (std::size_t i = 0; i < n_new; ++i) {
+    const std::size_t v = L.first_new_vertex + i;
+    const auto [a, b] = L.parent_edge[i];
+    for (int c = 0; c < dim; ++c) {
+      const double pred = 0.5 * (decoded[a][c] + decoded[b][c]);
+      if (!quantized) {
+        x[dim * i + c] = bits_of(values[v][c]) ^ bits_of(pred);
+        continue;
+      }
+      const double q = std::nearbyint((values[v][c] - pred) / step);
+      if (!(std::abs(q) < 2147483647.0)) throw Error(ErrorCode::InvalidArgument, "an attribute overflows its grid");
+      x[dim * i + c] = zigzag(static_cast<std::int32_t>(q));
+      decoded[v][c] = pred + q * step;
+    }
+  }
+  const int bytes_per = quantized ? 4 : 8;
+  for (int byte = 0; byte < bytes_per; ++byte)
+    for (int c = 0; c < dim; ++c) {
+      if (!quantized || byte == 0) block_starts.push_back(w.bytes.size());
+      for (std::size_t i = 0; i < n_new; ++i) w.u8(static_cast<std::uint8_t>(x[dim * i + c] >> (8 * byte)));
+    }
+  if (quantized) block_starts.push_back(w.bytes.size() - 3 * dim * n_new);
+}
+
+template <class V>
+void read_attribute_base(Reader& r, std::vector<V>& out, std::size_t n, bool quantized, const char* what) {
+  constexpr int dim = V::size_;
+  const double step = quantized ? r.f64() : 0.0;
+  if (quantized && !(step > 0.0 && std::isfinite(step)))
+    throw Error(ErrorCode::InvalidGeometry, std::string("BASE: the ") + what + " step is not a positive number");
+  out.resize(n);
+  for (V& value : out)
+    for (int c = 0; c < dim; ++c) {
+      value[c] = quantized ? static_cast<double>(static_cast<std::int32_t>(r.u32())) * step : r.f64();
+      if (!std::isfinite(value[c]))
+        throw Error(ErrorCode::InvalidGeometry, std::string("BASE: a vertex's ") + what + " is not finite");
+    }
+}
+
+template <class V>
+void read_attribute_level(Reader& r, std::vector<V>& out, const ScmLevel& L, bool quantized, const char* what) {
+  constexpr int dim = V::size_;
+  const std::size_t n_new = L.n_vertices - L.first_new_vertex;
+  const double step = quantized ? r.f64() : 0.0;
+  if (quantized && !(step > 0.0 && std::isfinite(step)))
+    throw Error(ErrorCode::InvalidGeometry, std::string("LEVL: the ") + what + " step is not a positive number");
+  const int bytes_per = quantized ? 4 : 8;
+  out.resize(L.n_vertices);
+  for (std::size_t i = 0; i < n_new; ++i) {
+    const auto [a, b] = L.parent_edge[i];
+    V& value = out[L.first_new_vertex + i];
+    for (int c = 0; c < dim; ++c) {
+      std::uint64_t x = 0;
+      for (int byte = 0; byte < bytes_per; ++byte)
+        x |= static_cast<std::uint64_t>(r.p[r.at + (dim * byte + c) * n_new + i]) << (8 * byte);
+      const double pred = 0.5 * (out[a][c] + out[b][c]);
+      value[c] = quantized ? pred + static_cast<double>(unzigzag(static_cast<std::uint32_t>(x))) * step
+                           : double_of(bits_of(pred) ^ x);
+      if (!std::isfinite(value[c]))
+        throw Error(ErrorCode::InvalidGeometry, std::string("LEVL: a vertex's ") + what + " is not finite");
+    }
+  }
+  r.at += static_cast<std::size_t>(dim * bytes_per) * n_new;
+}
+
 // Takes the finest level back off a hierarchy that HierarchyBuilder has
 // just extended (its builder cannot go on after this).
 void drop_finest_level(ScmHierarchy& h) {
@@ -186,7 +300,8 @@ double ScmHeader::diagonal() const {
   return std::sqrt(d2);
 }
 
-std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptions& options) {
+std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptions& options,
+                                     const VertexAttributes& attributes) {
   const ScmLimits limits;
   if (h.levels.empty() || h.levels.size() > limits.max_levels)
     throw Error(ErrorCode::InvalidArgument, "a .scm file holds 1 to " + std::to_string(limits.max_levels) +
@@ -197,6 +312,16 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   for (const Vec3& p : h.positions)
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
       throw Error(ErrorCode::InvalidArgument, "a vertex position is not finite: it cannot be written");
+  const bool has_texcoords = !attributes.texcoords.empty(), has_normals = !attributes.normals.empty();
+  if ((has_texcoords && attributes.texcoords.size() != h.positions.size()) ||
+      (has_normals && attributes.normals.size() != h.positions.size()))
+    throw Error(ErrorCode::InvalidArgument, "per-vertex attributes need one value per vertex of the hierarchy");
+  for (const Vec2& t : attributes.texcoords)
+    if (!std::isfinite(t[0]) || !std::isfinite(t[1]))
+      throw Error(ErrorCode::InvalidArgument, "a texture coordinate is not finite: it cannot be written");
+  for (const Vec3& n : attributes.normals)
+    if (!std::isfinite(n[0]) || !std::isfinite(n[1]) || !std::isfinite(n[2]))
+      throw Error(ErrorCode::InvalidArgument, "a normal is not finite: it cannot be written");
   // The decoder rebuilds the numbering from the masks, level by level, as
   // this builder does below: it must be the one the hierarchy has.
   HierarchyBuilder canonical(h.level_mesh(0));
@@ -207,7 +332,7 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   Writer head;
   head.u16(kScmVersionMajor);
   head.u16(kScmVersionMinor);
-  head.u32(0);  // flags
+  head.u32((has_texcoords ? kFlagTexcoords : 0) | (has_normals ? kFlagNormals : 0));
   head.u32(static_cast<std::uint32_t>(h.levels.size()));
   head.u32(static_cast<std::uint32_t>(base.n_vertices));
   head.u32(static_cast<std::uint32_t>(base.triangles.size()));
@@ -257,6 +382,23 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     }
   for (const Triangle& t : base.triangles)
     for (int k = 0; k < 3; ++k) b.u32(static_cast<std::uint32_t>(t[k]));
+  // Attributes on grids of their own: texture coordinates 2^bits - 1 steps
+  // over their largest extent, unit normals' components over [-1, 1].
+  if (options.quantization_bits > 0 && (options.texcoord_bits < 1 || options.texcoord_bits > 30 ||
+                                        options.normal_bits < 1 || options.normal_bits > 30))
+    throw Error(ErrorCode::InvalidArgument, "texture coordinate and normal bits must be in [1, 30]");
+  double uv_step = 0.0, normal_step = 0.0;
+  if (quantized && has_texcoords) {
+    Vec2 uv_lo = attributes.texcoords[0], uv_hi = uv_lo;
+    for (const Vec2& t : attributes.texcoords) uv_lo.minimize(t), uv_hi.maximize(t);
+    const double extent = std::max(uv_hi[0] - uv_lo[0], uv_hi[1] - uv_lo[1]);
+    uv_step = extent > 0.0 ? extent / static_cast<double>((1ll << options.texcoord_bits) - 1) : 1.0;
+  }
+  if (quantized && has_normals) normal_step = 2.0 / static_cast<double>((1ll << options.normal_bits) - 1);
+  VertexAttributes decoded_attributes = attributes;
+  if (has_texcoords)
+    write_attribute_base(b, attributes.texcoords, decoded_attributes.texcoords, base.n_vertices, uv_step);
+  if (has_normals) write_attribute_base(b, attributes.normals, decoded_attributes.normals, base.n_vertices, normal_step);
   append_chunk(file, "BASE", b.bytes, zl);
 
   for (int l = 1; l <= h.finest_level(); ++l) {
@@ -312,14 +454,18 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     // Blocks worth their own Huffman table: each low byte plane, and the
     // rest (every plane, lossless: the bytes of an XOR differ plane by plane).
     if (quantized) planes.resize(4);
+    if (has_texcoords)
+      write_attribute_level(w, attributes.texcoords, decoded_attributes.texcoords, L, uv_step, planes);
+    if (has_normals) write_attribute_level(w, attributes.normals, decoded_attributes.normals, L, normal_step, planes);
     append_chunk(file, "LEVL", w.bytes, zl, planes);
   }
   append_chunk(file, "END ", {}, 0);
   return file;
 }
 
-void write_scm(const std::string& path, const ScmHierarchy& h, const ScmEncodeOptions& options) {
-  const std::vector<std::uint8_t> bytes = encode_scm(h, options);
+void write_scm(const std::string& path, const ScmHierarchy& h, const ScmEncodeOptions& options,
+               const VertexAttributes& attributes) {
+  const std::vector<std::uint8_t> bytes = encode_scm(h, options, attributes);
   write_file_atomically(path, [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary);
     out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
@@ -401,8 +547,11 @@ bool ScmDecoder::parse_chunk() {
   } else if (tag == "BASE") {
     if (levels_decoded() >= 0) throw Error(ErrorCode::InvalidGeometry, where + ": a second BASE");
     const bool quantized = header_.position_coding != kPositionsLosslessXor;
-    const std::uint64_t expect = (quantized ? 16 + 12ull * header_.base_vertices : 8 + 24ull * header_.base_vertices) +
-                                 12ull * header_.base_triangles;
+    const std::uint64_t expect =
+        (quantized ? 16 + 12ull * header_.base_vertices : 8 + 24ull * header_.base_vertices) +
+        12ull * header_.base_triangles +
+        attribute_base_bytes<Vec2>(header_.has_texcoords(), quantized, header_.base_vertices) +
+        attribute_base_bytes<Vec3>(header_.has_normals(), quantized, header_.base_vertices);
     if (raw_size != expect)
       throw Error(ErrorCode::InvalidGeometry, where + ": " + std::to_string(raw_size) + " bytes, the header's " +
                                                    "counts need " + std::to_string(expect));
@@ -411,7 +560,10 @@ bool ScmDecoder::parse_chunk() {
     const std::uint64_t n_red = hierarchy().levels.back().triangles.size();
     // Level number, error, mask, and at most three new vertices per refined triangle.
     const std::uint64_t fixed = header_.position_coding != kPositionsLosslessXor ? 20 : 12;
-    max_raw = fixed + (n_red + 7) / 8 + 72 * n_red;
+    const bool quantized = header_.position_coding != kPositionsLosslessXor;
+    max_raw = fixed + (n_red + 7) / 8 + 72 * n_red +
+              attribute_level_bytes<Vec2>(header_.has_texcoords(), quantized, 3 * n_red) +
+              attribute_level_bytes<Vec3>(header_.has_normals(), quantized, 3 * n_red);
     if (raw_size > max_raw || raw_size < fixed + (n_red + 7) / 8)
       throw Error(ErrorCode::InvalidGeometry, where + ": " + std::to_string(raw_size) + " bytes cannot be level " +
                                                    std::to_string(levels_decoded() + 1) + " of " +
@@ -469,8 +621,9 @@ void ScmDecoder::decode_header(const std::vector<std::uint8_t>& raw) {
     throw Error(ErrorCode::InvalidGeometry, "format version " + std::to_string(h.version_major) + "." +
                                                 std::to_string(h.version_minor) + ": this reader reads version " +
                                                 std::to_string(kScmVersionMajor) + ".x only");
-  const std::uint32_t flags = r.u32();
-  if (flags != 0) throw Error(ErrorCode::InvalidGeometry, "HEAD: unknown flags " + hex(flags));
+  h.flags = r.u32();
+  if (h.flags & ~(kFlagTexcoords | kFlagNormals))
+    throw Error(ErrorCode::InvalidGeometry, "HEAD: unknown flags " + hex(h.flags));
   h.level_count = r.u32();
   h.base_vertices = r.u32();
   h.base_triangles = r.u32();
@@ -521,6 +674,8 @@ void ScmDecoder::decode_base(const std::vector<std::uint8_t>& raw) {
                                                     std::to_string(header_.base_vertices));
       t[k] = static_cast<int>(v);
     }
+  if (header_.has_texcoords()) read_attribute_base(r, attributes_.texcoords, base.points.size(), quantized, "texture coordinate");
+  if (header_.has_normals()) read_attribute_base(r, attributes_.normals, base.points.size(), quantized, "normal");
   builder_ = std::make_unique<HierarchyBuilder>(base);  // checks it is manifold and oriented
   level_error_.push_back(error);
   level_step_.push_back(step);
@@ -568,6 +723,8 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
     decode_positions(raw, r.at, step);
   } catch (const Error&) {
     drop_finest_level(next);
+    if (header_.has_texcoords()) attributes_.texcoords.resize(next.positions.size());
+    if (header_.has_normals()) attributes_.normals.resize(next.positions.size());
     throw;
   }
   level_error_.push_back(error);
@@ -585,9 +742,12 @@ void ScmDecoder::decode_positions(const std::vector<std::uint8_t>& raw, std::siz
   const std::size_t n_new = L.n_vertices - L.first_new_vertex;
   const int bytes_per = quantized ? 4 : 8;
   Reader r{raw.data(), raw.size(), at};
-  if (raw.size() != r.at + 3 * bytes_per * n_new) {
+  const std::size_t expect = r.at + 3 * bytes_per * n_new +
+                             attribute_level_bytes<Vec2>(header_.has_texcoords(), quantized, n_new) +
+                             attribute_level_bytes<Vec3>(header_.has_normals(), quantized, n_new);
+  if (raw.size() != expect) {
     throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": " + std::to_string(raw.size()) +
-                                                " bytes, its mask needs " + std::to_string(r.at + 3 * bytes_per * n_new));
+                                                " bytes, its mask needs " + std::to_string(expect));
   }
   std::vector<Vec3>& positions = next.positions;
   const std::vector<Triangle>& coarse = next.levels[l - 1].triangles;
@@ -620,6 +780,9 @@ void ScmDecoder::decode_positions(const std::vector<std::uint8_t>& raw, std::siz
       positions[L.first_new_vertex + i][k] = p;
     }
   }
+  r.at += 3 * bytes_per * n_new;
+  if (header_.has_texcoords()) read_attribute_level(r, attributes_.texcoords, L, quantized, "texture coordinate");
+  if (header_.has_normals()) read_attribute_level(r, attributes_.normals, L, quantized, "normal");
 }
 
 ScmFile read_scm(const std::string& path, const ScmLimits& limits) {
@@ -649,6 +812,7 @@ ScmFile read_scm(const std::string& path, const ScmLimits& limits) {
   out.hierarchy = d.hierarchy();
   out.level_error = d.level_error();
   out.level_step = d.level_step();
+  out.attributes = d.attributes();
   out.chunks = d.chunks();
   return out;
 }

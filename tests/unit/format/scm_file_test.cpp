@@ -345,3 +345,99 @@ TEST_CASE("Every disk of the shared corpus round-trips through .scm, uniform and
     }
   }
 }
+
+namespace {
+
+// Attributes that are smooth functions of position, so midpoint prediction
+// has something to predict; normals of unit length.
+VertexAttributes attributes_of(const ScmHierarchy& h) {
+  VertexAttributes a;
+  for (const Vec3& p : h.positions) {
+    a.texcoords.push_back(Vec2(0.01 * p[0] + 0.3, 0.02 * p[1] - 0.001 * p[2]));
+    a.normals.push_back(Vec3(std::sin(0.05 * p[0]), std::cos(0.05 * p[0]), 0.2).normalized());
+  }
+  return a;
+}
+
+}  // namespace
+
+TEST_CASE("Per-vertex attributes come back with their levels, exact or within half a step", "[format]") {
+  for (bool adaptive : {false, true}) {
+    const ScmHierarchy h = remesh_of("heightfield_corners.obj", adaptive);
+    const VertexAttributes a = attributes_of(h);
+    INFO((adaptive ? "adaptive" : "uniform"));
+    // Lossless: bit for bit.
+    ScmDecoder lossless;
+    const Bytes file = encode_scm(h, {}, a);
+    REQUIRE(decode(file, lossless) == ScmDecoder::Status::Complete);
+    CHECK(lossless.header().has_texcoords());
+    CHECK(lossless.header().has_normals());
+    check_same_levels(h, lossless.hierarchy(), h.finest_level());
+    CHECK(lossless.attributes().texcoords == a.texcoords);
+    CHECK(lossless.attributes().normals == a.normals);
+    // Quantized: within half of each attribute's step, per component.
+    ScmEncodeOptions o;
+    o.quantization_bits = 12;
+    o.texcoord_bits = 10;
+    o.normal_bits = 8;
+    ScmDecoder quantized;
+    const Bytes qfile = encode_scm(h, o, a);
+    REQUIRE(decode(qfile, quantized) == ScmDecoder::Status::Complete);
+    double uv_lo[2] = {1e300, 1e300}, uv_hi[2] = {-1e300, -1e300};
+    for (const Vec2& t : a.texcoords)
+      for (int c = 0; c < 2; ++c) uv_lo[c] = std::min(uv_lo[c], t[c]), uv_hi[c] = std::max(uv_hi[c], t[c]);
+    const double uv_step = std::max(uv_hi[0] - uv_lo[0], uv_hi[1] - uv_lo[1]) / 1023.0;
+    const double normal_step = 2.0 / 255.0;
+    double uv_worst = 0.0, normal_worst = 0.0;
+    REQUIRE(quantized.attributes().texcoords.size() == h.positions.size());
+    for (std::size_t v = 0; v < h.positions.size(); ++v) {
+      for (int c = 0; c < 2; ++c)
+        uv_worst = std::max(uv_worst, std::abs(quantized.attributes().texcoords[v][c] - a.texcoords[v][c]));
+      for (int c = 0; c < 3; ++c)
+        normal_worst = std::max(normal_worst, std::abs(quantized.attributes().normals[v][c] - a.normals[v][c]));
+    }
+    CHECK(uv_worst <= 0.5 * uv_step * (1 + 1e-9));
+    CHECK(uv_worst > 0.0);
+    CHECK(normal_worst <= 0.5 * normal_step * (1 + 1e-9));
+    // Attributes cost bytes, and fewer when quantized.
+    CHECK(file.size() > encode_scm(h).size());
+    CHECK(qfile.size() < file.size());
+    // A prefix: the attributes of exactly the levels it holds.
+    const std::vector<std::size_t> ends = chunk_ends(qfile);
+    for (std::size_t cut = 2; cut < ends.size(); ++cut) {
+      ScmDecoder d;
+      d.feed(qfile.data(), ends[cut - 1]);
+      const std::size_t n = d.hierarchy().positions.size();
+      CHECK(d.attributes().texcoords.size() == n);
+      CHECK(d.attributes().normals.size() == n);
+      for (std::size_t v = 0; v < n; ++v) CHECK(d.attributes().texcoords[v] == quantized.attributes().texcoords[v]);
+    }
+  }
+}
+
+TEST_CASE("Attributes that do not fit the hierarchy are refused before anything is written", "[format]") {
+  const ScmHierarchy h = remesh_of("heightfield_corners.obj", false);
+  VertexAttributes a = attributes_of(h);
+  a.texcoords.pop_back();
+  CHECK_THROWS_WITH(encode_scm(h, {}, a), Catch::Contains("one value per vertex"));
+  a = attributes_of(h);
+  a.normals[3][1] = std::nan("");
+  CHECK_THROWS_WITH(encode_scm(h, {}, a), Catch::Contains("normal is not finite"));
+}
+
+TEST_CASE("Every single flipped bit of a file with attributes is detected", "[format]") {
+  const ScmHierarchy h = remesh_of("tiny_square.obj", false);
+  ScmEncodeOptions o;
+  o.quantization_bits = 10;
+  const Bytes file = encode_scm(h, o, attributes_of(h));
+  ScmDecoder whole;
+  REQUIRE(decode(file, whole) == ScmDecoder::Status::Complete);
+  std::size_t complete = 0;
+  for (std::size_t bit = 0; bit < 8 * file.size(); ++bit) {
+    Bytes flipped = file;
+    flipped[bit / 8] ^= static_cast<std::uint8_t>(1u << (bit % 8));
+    ScmDecoder d;
+    if (decode(flipped, d) == ScmDecoder::Status::Complete) ++complete;
+  }
+  CHECK(complete == 0);
+}

@@ -41,6 +41,9 @@ struct ScmLimits {
 struct ScmHeader {
   std::uint16_t version_major = kScmVersionMajor;
   std::uint16_t version_minor = kScmVersionMinor;
+  std::uint32_t flags = 0;            ///< bit 0: texture coordinates, bit 1: normals
+  bool has_texcoords() const { return (flags & 1u) != 0; }
+  bool has_normals() const { return (flags & 2u) != 0; }
   std::uint32_t level_count = 0;      ///< levels in the complete file, base included
   std::uint32_t base_vertices = 0;
   std::uint32_t base_triangles = 0;
@@ -67,16 +70,27 @@ struct ScmEncodeOptions {
   /// z (position coding 2). Each frame coordinate is then within half a
   /// step, so each position within sqrt(3)/2 steps.
   bool local_frame = false;
+  /// Quantized only: texture coordinates on a grid of 2^bits - 1 steps over
+  /// their largest extent, normals' components on one of 2^bits - 1 steps
+  /// over [-1, 1] (Draco's defaults are 10 and 8; ours err on the fine side).
+  int texcoord_bits = 12;
+  int normal_bits = 10;
   /// Butterfly: 3-30% smaller than the midpoint on the corpus (format-spec).
   ScmPredictor predictor = ScmPredictor::Butterfly;
 };
 
 /// The complete file for `h`. Throws Error(InvalidArgument) for a hierarchy
 /// beyond the limits of ScmLimits{} or with non-finite positions.
-std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptions& options = {});
+/// `attributes`, when not empty, are per vertex of `h` (finest numbering) and
+/// are stored level by level beside the positions, predicted by the midpoint
+/// of the parent edge and coded as the positions are (lossless, or quantized
+/// with their own steps).
+std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptions& options = {},
+                                     const VertexAttributes& attributes = {});
 
 /// encode_scm, written atomically (temporary file, then rename).
-void write_scm(const std::string& path, const ScmHierarchy& h, const ScmEncodeOptions& options = {});
+void write_scm(const std::string& path, const ScmHierarchy& h, const ScmEncodeOptions& options = {},
+               const VertexAttributes& attributes = {});
 
 /// What a file has told so far.
 struct ScmChunkInfo {
@@ -117,6 +131,9 @@ class ScmDecoder {
   const std::vector<double>& level_error() const { return level_error_; }
   /// Per decoded level, its quantization step (0: lossless).
   const std::vector<double>& level_step() const { return level_step_; }
+  /// The per-vertex attributes the header announces, for every vertex of
+  /// the levels decoded so far (each empty when absent).
+  const VertexAttributes& attributes() const { return attributes_; }
   const std::vector<ScmChunkInfo>& chunks() const { return chunks_; }
 
  private:
@@ -139,6 +156,7 @@ class ScmDecoder {
   std::unique_ptr<HierarchyBuilder> builder_;
   std::vector<double> level_error_;
   std::vector<double> level_step_;
+  VertexAttributes attributes_;
   std::vector<ScmChunkInfo> chunks_;
 };
 
@@ -152,6 +170,7 @@ struct ScmFile {
   ScmHierarchy hierarchy;
   std::vector<double> level_error;
   std::vector<double> level_step;
+  VertexAttributes attributes;
   std::vector<ScmChunkInfo> chunks;
   std::size_t file_bytes = 0;
 };
