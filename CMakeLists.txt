@@ -18,6 +18,7 @@ option(SCM_BUILD_FUZZ "Build the libFuzzer target (needs clang)" OFF)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(draco CONFIG REQUIRED)  # libdraco-dev: the optional Draco coding of the base mesh
 
 # Where the shared, externally sourced corpus lives (never copied into the tree).
 set(SCM_SHARED_CORPUS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/corpus" CACHE PATH
