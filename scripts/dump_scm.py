@@ -33,6 +33,14 @@ def main(path):
                   f"predictor {predictor} ({'butterfly' if predictor == 1 else 'edge midpoint'})")
         elif tag == b"BASE":
             (err,) = struct.unpack_from("<d", body, 0)
+            if flags & 4:  # a Draco stream of the grid and the triangles
+                (step,) = struct.unpack_from("<d", body, 8)
+                (n,) = struct.unpack_from("<I", body, 16)
+                print(f"        error {err!r} step {step!r}")
+                print(f"        Draco stream of {n} bytes: {body[20:28]!r}...")
+                n_red = nf
+                at += 16 + stored + 4
+                continue
             if coding == 0:
                 pts = [struct.unpack_from("<3d", body, 8 + 24 * i) for i in range(nv)]
                 off = 8 + 24 * nv
@@ -53,7 +61,12 @@ def main(path):
             mask_bytes = (n_red + 7) // 8
             mask = [(body[fixed + t // 8] >> (t % 8)) & 1 for t in range(n_red)]
             per_vertex = 24 if coding == 0 else 12
-            n_new = (len(body) - fixed - mask_bytes) // per_vertex
+            attr = 0  # bytes per new vertex and fixed bytes of the attribute sections
+            for present, d in ((flags & 1, 2), (flags & 2, 3)):
+                if present:
+                    per_vertex += 8 * d if coding == 0 else 4 * d
+                    attr += 0 if coding == 0 else 8
+            n_new = (len(body) - fixed - mask_bytes - attr) // per_vertex
             print(f"        level {level} error {err!r}" +
                   ("" if coding == 0 else f" step {struct.unpack_from('<d', body, 12)[0]!r}"))
             print(f"        mask of {n_red} parent triangles: {''.join(map(str, mask))} "

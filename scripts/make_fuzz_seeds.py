@@ -3,9 +3,11 @@
 listed in its README) with build/tools/scm-remesh, and derives the stored,
 cut and ancillary variants by rewriting chunks (CRC-32 recomputed). Run it
 when the format changes: python3 scripts/make_fuzz_seeds.py"""
+import math
 import os
 import struct
 import subprocess
+import tempfile
 import zlib
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -14,8 +16,22 @@ REMESH = os.path.join(ROOT, "build", "tools", "scm-remesh")
 
 
 def remesh(mesh, out, *flags):
-    subprocess.run([REMESH, os.path.join(ROOT, "corpus", mesh), "-o", os.path.join(SEEDS, out), "-q", *flags],
-                   check=True)
+    path = mesh if os.path.isabs(mesh) else os.path.join(ROOT, "corpus", mesh)
+    subprocess.run([REMESH, path, "-o", os.path.join(SEEDS, out), "-q", *flags], check=True)
+
+
+def uv_grid(path, n=6):
+    """A bumpy n x n grid with per-vertex texture coordinates and normals."""
+    with open(path, "w") as f:
+        for j in range(n + 1):
+            for i in range(n + 1):
+                x, y = i / n, j / n
+                f.write(f"v {x} {y} {0.1 * math.sin(3 * x) * math.cos(2 * y)}\nvt {x} {y}\nvn 0 0 1\n")
+        for j in range(n):
+            for i in range(n):
+                a = j * (n + 1) + i + 1
+                for t in ((a, a + 1, a + n + 2), (a, a + n + 2, a + n + 1)):
+                    f.write("f " + " ".join(f"{v}/{v}/{v}" for v in t) + "\n")
 
 
 def chunks(data):
@@ -65,6 +81,13 @@ def main():
            "--quantization-bits", "10", "--coefficient-frame", "xyz")
     remesh("heightfield_corners.obj", "heightfield_corners_5pct_q10_midpoint.scm", "--max-error", "0.05",
            "--quantization-bits", "10", "--predictor", "midpoint")
+    remesh("cylinder_patch.obj", "cylinder_patch_5pct_q12_draco_base.scm", "--max-error", "0.05",
+           "--quantization-bits", "12", "--base-coding", "draco")
+    with tempfile.TemporaryDirectory() as tmp:
+        grid = os.path.join(tmp, "uv_grid.obj")
+        uv_grid(grid)
+        remesh(grid, "uv_grid_attributes_levels2.scm", "--levels", "2")
+        remesh(grid, "uv_grid_attributes_q10_levels2.scm", "--levels", "2", "--quantization-bits", "10")
 
 
 if __name__ == "__main__":

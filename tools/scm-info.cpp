@@ -78,9 +78,10 @@ int main(int argc, char** argv) {
       std::printf("version %u.%u, %u levels (base + %u), base mesh %u vertices / %u triangles, units %u\n",
                   hd.version_major, hd.version_minor, hd.level_count, hd.level_count - 1, hd.base_vertices,
                   hd.base_triangles, hd.units);
-      if (hd.flags != 0)
+      if (hd.has_texcoords() || hd.has_normals())
         std::printf("per-vertex attributes: %s%s%s\n", hd.has_texcoords() ? "texture coordinates" : "",
                     hd.has_texcoords() && hd.has_normals() ? ", " : "", hd.has_normals() ? "normals" : "");
+      if (hd.draco_base()) std::printf("base mesh Draco-coded\n");
       std::printf("bounding box (%g, %g, %g) - (%g, %g, %g), diagonal %g\n", hd.bbox_min[0], hd.bbox_min[1],
                   hd.bbox_min[2], hd.bbox_max[0], hd.bbox_max[1], hd.bbox_max[2], hd.diagonal());
       const char* predictor = hd.predictor == 1 ? "butterfly" : "edge midpoint";

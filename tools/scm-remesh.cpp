@@ -70,6 +70,8 @@ Options:
   --no-attributes          drop the input's texture coordinates and normals
                            (by default they are interpolated onto the remesh
                            and written to .scm, OBJ and PLY outputs)
+  --base-coding C          .scm, quantized: smallest (default: Draco's coding of
+                           the base mesh where it is smaller), plain or draco
   --predictor P            .scm: butterfly (new vertices predicted by the
                            butterfly stencil where it is complete; the
                            default) or midpoint (by their parent edge's midpoint)
@@ -115,6 +117,7 @@ struct Settings {
   ScmPredictor predictor = ScmPredictor::Butterfly;
   int texcoord_bits = 12, normal_bits = 10;
   bool no_attributes = false;
+  ScmBaseCoding base_coding = ScmBaseCoding::Smallest;
   double max_error_relative = -1.0, max_error_absolute = -1.0;
   int max_level = -1;
   std::size_t metric_samples = 50000;
@@ -164,6 +167,12 @@ Settings parse(int argc, char** argv) {
     else if (a == "--texcoord-bits") s.texcoord_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
     else if (a == "--normal-bits") s.normal_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
     else if (a == "--no-attributes") s.no_attributes = true;
+    else if (a == "--base-coding") {
+      const std::string c = value(i);
+      if (c != "smallest" && c != "plain" && c != "draco")
+        throw cli::UsageError("--base-coding is smallest, plain or draco, not '" + c + "'");
+      s.base_coding = c == "draco" ? ScmBaseCoding::Draco : c == "plain" ? ScmBaseCoding::Plain : ScmBaseCoding::Smallest;
+    }
     else if (a == "--predictor") {
       const std::string f = value(i);
       if (f != "butterfly" && f != "midpoint") throw cli::UsageError("--predictor is butterfly or midpoint, not '" + f + "'");
@@ -220,6 +229,8 @@ Settings parse(int argc, char** argv) {
     throw cli::UsageError("--all-levels writes meshes; a .scm file holds every level already");
   if (ext != "scm" && s.quantization_bits > 0)
     throw cli::UsageError("--quantization-bits is for .scm output");
+  if (s.base_coding == ScmBaseCoding::Draco && s.quantization_bits == 0)
+    throw cli::UsageError("--base-coding draco needs --quantization-bits: Draco codes grid coordinates, not doubles");
   return s;
 }
 
@@ -381,6 +392,7 @@ int run(const Settings& s) {
       so.predictor = s.predictor;
       so.texcoord_bits = s.texcoord_bits;
       so.normal_bits = s.normal_bits;
+      so.base_coding = s.base_coding;
       // Quantized, the errors are those of the decoded levels.
       ScmHierarchy decoded;
       if (so.quantization_bits > 0) {

@@ -2,6 +2,7 @@
 #include "scm/format/scm_file.h"
 
 #include "scm/core/error.h"
+#include "scm/format/draco_base.h"
 #include "scm/format/prediction.h"
 #include "scm/io/mesh_io.h"
 
@@ -160,7 +161,7 @@ double level_error(const ScmEncodeOptions& o, int l) {
 
 // ---- per-vertex attributes (texture coordinates, normals) ----
 
-constexpr std::uint32_t kFlagTexcoords = 1, kFlagNormals = 2;
+constexpr std::uint32_t kFlagTexcoords = 1, kFlagNormals = 2, kFlagDracoBase = 4;
 
 // The attribute sections of BASE and LEVL, in this order, for the
 // attributes HEAD's flags announce.
@@ -349,7 +350,6 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
                       : quantized ? kPositionsQuantizedXyz : kPositionsLosslessXor);
   head.u8(options.predictor == ScmPredictor::Butterfly ? kPredictorButterfly : kPredictorMidpoint);
   head.u8(0);
-  append_chunk(file, "HEAD", head.bytes, 0);
 
   // Quantized: one grid over the bounding box, origin at its minimum. The
   // encoder predicts from the positions the decoder will have, so errors do
@@ -367,21 +367,46 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     return static_cast<std::int32_t>(q);
   };
 
+  // The base mesh: plain (grid coordinates or doubles, then indices) or,
+  // quantized, as a Draco stream of the same grid coordinates and triangles
+  // in the same order (format/draco_base.h), whichever is smaller deflated
+  // unless the options insist.
+  if (options.base_coding == ScmBaseCoding::Draco && !quantized)
+    throw Error(ErrorCode::InvalidArgument, "a Draco-coded base mesh needs quantized positions");
+  std::vector<GridPoint> grid(base.n_vertices);
   Writer b;
   b.f64(level_error(options, 0));
   if (quantized) b.f64(step);
+  Writer plain, draco;
   for (std::size_t v = 0; v < base.n_vertices; ++v)
     for (int k = 0; k < 3; ++k) {
       if (!quantized) {
-        b.f64(h.positions[v][k]);
+        plain.f64(h.positions[v][k]);
         continue;
       }
-      const std::int32_t q = quantize(h.positions[v][k], lo[k]);
-      b.u32(static_cast<std::uint32_t>(q));
-      decoded[v][k] = lo[k] + static_cast<double>(q) * step;
+      grid[v][k] = quantize(h.positions[v][k], lo[k]);
+      plain.u32(static_cast<std::uint32_t>(grid[v][k]));
+      decoded[v][k] = lo[k] + static_cast<double>(grid[v][k]) * step;
     }
   for (const Triangle& t : base.triangles)
-    for (int k = 0; k < 3; ++k) b.u32(static_cast<std::uint32_t>(t[k]));
+    for (int k = 0; k < 3; ++k) plain.u32(static_cast<std::uint32_t>(t[k]));
+  bool draco_base = false;
+  if (quantized && options.base_coding != ScmBaseCoding::Plain) {
+    const std::vector<std::uint8_t> stream = encode_base_draco(grid, base.triangles);
+    draco.u32(static_cast<std::uint32_t>(stream.size()));
+    draco.bytes.insert(draco.bytes.end(), stream.begin(), stream.end());
+    // Readers refuse a Draco base much longer than the plain one (parse_chunk).
+    const bool fits = draco.bytes.size() <= plain.bytes.size() + 4 + 256;
+    if (options.base_coding == ScmBaseCoding::Draco && !fits)
+      throw Error(ErrorCode::InvalidArgument, "the Draco stream of the base mesh is too long for a .scm reader");
+    draco_base = fits && (options.base_coding == ScmBaseCoding::Draco ||
+                          smallest_deflate(draco.bytes, std::max(zl, 1), {}).size() <
+                              smallest_deflate(plain.bytes, std::max(zl, 1), {}).size());
+  }
+  const std::vector<std::uint8_t>& mesh_bytes = draco_base ? draco.bytes : plain.bytes;
+  b.bytes.insert(b.bytes.end(), mesh_bytes.begin(), mesh_bytes.end());
+  if (draco_base) head.bytes[4] |= static_cast<std::uint8_t>(kFlagDracoBase);  // flags, little-endian
+  append_chunk(file, "HEAD", head.bytes, 0);
   // Attributes on grids of their own: texture coordinates 2^bits - 1 steps
   // over their largest extent, unit normals' components over [-1, 1].
   if (options.quantization_bits > 0 && (options.texcoord_bits < 1 || options.texcoord_bits > 30 ||
@@ -547,12 +572,20 @@ bool ScmDecoder::parse_chunk() {
   } else if (tag == "BASE") {
     if (levels_decoded() >= 0) throw Error(ErrorCode::InvalidGeometry, where + ": a second BASE");
     const bool quantized = header_.position_coding != kPositionsLosslessXor;
-    const std::uint64_t expect =
-        (quantized ? 16 + 12ull * header_.base_vertices : 8 + 24ull * header_.base_vertices) +
-        12ull * header_.base_triangles +
+    const std::uint64_t attributes =
         attribute_base_bytes<Vec2>(header_.has_texcoords(), quantized, header_.base_vertices) +
         attribute_base_bytes<Vec3>(header_.has_normals(), quantized, header_.base_vertices);
-    if (raw_size != expect)
+    const std::uint64_t expect =
+        (quantized ? 16 + 12ull * header_.base_vertices : 8 + 24ull * header_.base_vertices) +
+        12ull * header_.base_triangles + attributes;
+    // A Draco stream of the base: its own length is checked once read;
+    // here, that it is no longer than the plain coding plus Draco's headers.
+    if (header_.draco_base()) {
+      if (raw_size < 20 + attributes || raw_size > expect + 4 + 256)
+        throw Error(ErrorCode::InvalidGeometry, where + ": " + std::to_string(raw_size) +
+                                                     " bytes cannot hold a Draco base of the header's counts");
+      max_raw = raw_size;
+    } else if (raw_size != expect)
       throw Error(ErrorCode::InvalidGeometry, where + ": " + std::to_string(raw_size) + " bytes, the header's " +
                                                    "counts need " + std::to_string(expect));
   } else if (tag == "LEVL") {
@@ -622,7 +655,7 @@ void ScmDecoder::decode_header(const std::vector<std::uint8_t>& raw) {
                                                 std::to_string(h.version_minor) + ": this reader reads version " +
                                                 std::to_string(kScmVersionMajor) + ".x only");
   h.flags = r.u32();
-  if (h.flags & ~(kFlagTexcoords | kFlagNormals))
+  if (h.flags & ~(kFlagTexcoords | kFlagNormals | kFlagDracoBase))
     throw Error(ErrorCode::InvalidGeometry, "HEAD: unknown flags " + hex(h.flags));
   h.level_count = r.u32();
   h.base_vertices = r.u32();
@@ -659,21 +692,44 @@ void ScmDecoder::decode_base(const std::vector<std::uint8_t>& raw) {
   if (quantized && !(step > 0.0 && std::isfinite(step)))
     throw Error(ErrorCode::InvalidGeometry, "BASE: the quantization step is not a positive number");
   TriangleMesh base;
-  base.points.resize(header_.base_vertices);
-  for (Vec3& p : base.points)
-    for (int k = 0; k < 3; ++k) {
-      p[k] = quantized ? header_.bbox_min[k] + static_cast<double>(static_cast<std::int32_t>(r.u32())) * step : r.f64();
-      if (!std::isfinite(p[k])) throw Error(ErrorCode::InvalidGeometry, "BASE: a vertex position is not finite");
-    }
-  base.triangles.resize(header_.base_triangles);
-  for (Triangle& t : base.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t v = r.u32();
-      if (v >= header_.base_vertices)
-        throw Error(ErrorCode::InvalidTopology, "BASE: a triangle names vertex " + std::to_string(v) + " of " +
-                                                    std::to_string(header_.base_vertices));
-      t[k] = static_cast<int>(v);
-    }
+  if (header_.draco_base()) {
+    if (!quantized) throw Error(ErrorCode::InvalidGeometry, "BASE: a Draco-coded base needs quantized positions");
+    const std::uint32_t n = r.u32();
+    if (n > raw.size() - r.at) throw Error(ErrorCode::InvalidGeometry, "BASE: the Draco stream overruns the chunk");
+    const DracoGridBase d = decode_base_draco(raw.data() + r.at, n, header_.base_vertices, header_.base_triangles);
+    r.at += n;
+    base.points.resize(header_.base_vertices);
+    for (std::size_t v = 0; v < base.points.size(); ++v)
+      for (int k = 0; k < 3; ++k)
+        base.points[v][k] = header_.bbox_min[k] + static_cast<double>(d.grid_points[v][k]) * step;
+    base.triangles = d.triangles;  // indices checked by decode_base_draco
+    for (const Vec3& p : base.points)
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+        throw Error(ErrorCode::InvalidGeometry, "BASE: a vertex position is not finite");
+    const std::size_t attributes =
+        attribute_base_bytes<Vec2>(header_.has_texcoords(), true, header_.base_vertices) +
+        attribute_base_bytes<Vec3>(header_.has_normals(), true, header_.base_vertices);
+    if (raw.size() != r.at + attributes)
+      throw Error(ErrorCode::InvalidGeometry, "BASE: " + std::to_string(raw.size()) + " bytes, the Draco stream and " +
+                                                  "attributes need " + std::to_string(r.at + attributes));
+  } else {
+    base.points.resize(header_.base_vertices);
+    for (Vec3& p : base.points)
+      for (int k = 0; k < 3; ++k) {
+        p[k] = quantized ? header_.bbox_min[k] + static_cast<double>(static_cast<std::int32_t>(r.u32())) * step
+                         : r.f64();
+        if (!std::isfinite(p[k])) throw Error(ErrorCode::InvalidGeometry, "BASE: a vertex position is not finite");
+      }
+    base.triangles.resize(header_.base_triangles);
+    for (Triangle& t : base.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t v = r.u32();
+        if (v >= header_.base_vertices)
+          throw Error(ErrorCode::InvalidTopology, "BASE: a triangle names vertex " + std::to_string(v) + " of " +
+                                                      std::to_string(header_.base_vertices));
+        t[k] = static_cast<int>(v);
+      }
+  }
   if (header_.has_texcoords()) read_attribute_base(r, attributes_.texcoords, base.points.size(), quantized, "texture coordinate");
   if (header_.has_normals()) read_attribute_base(r, attributes_.normals, base.points.size(), quantized, "normal");
   builder_ = std::make_unique<HierarchyBuilder>(base);  // checks it is manifold and oriented

@@ -441,3 +441,41 @@ TEST_CASE("Every single flipped bit of a file with attributes is detected", "[fo
   }
   CHECK(complete == 0);
 }
+
+TEST_CASE("A Draco-coded base mesh decodes to the same hierarchy as the plain one", "[format]") {
+  for (const char* name : {"heightfield_corners.obj", "cone_patch.obj"}) {
+    INFO(name);
+    const ScmHierarchy h = remesh_of(name, true);
+    ScmEncodeOptions plain, draco, smallest;
+    plain.quantization_bits = draco.quantization_bits = smallest.quantization_bits = 12;
+    plain.base_coding = ScmBaseCoding::Plain;
+    draco.base_coding = ScmBaseCoding::Draco;
+    const Bytes a = encode_scm(h, plain), b = encode_scm(h, draco), c = encode_scm(h, smallest);
+    ScmDecoder da, db, dc;
+    REQUIRE(decode(a, da) == ScmDecoder::Status::Complete);
+    REQUIRE(decode(b, db) == ScmDecoder::Status::Complete);
+    REQUIRE(decode(c, dc) == ScmDecoder::Status::Complete);
+    CHECK_FALSE(da.header().draco_base());
+    CHECK(db.header().draco_base());
+    CHECK(db.hierarchy().positions == da.hierarchy().positions);
+    CHECK(adaptivity_masks(db.hierarchy()) == adaptivity_masks(da.hierarchy()));
+    for (int l = 0; l <= h.finest_level(); ++l) CHECK(db.hierarchy().level_mesh(l).triangles == h.level_mesh(l).triangles);
+    // Smallest is the smaller of the two.
+    CHECK(c.size() == std::min(a.size(), b.size()));
+    // Only the base differs: every later chunk is the same bytes.
+    CHECK(b.size() - chunk_ends(b)[1] == a.size() - chunk_ends(a)[1]);
+    // Every flipped bit of the Draco chunk is caught.
+    const std::vector<std::size_t> ends = chunk_ends(b);
+    std::size_t complete = 0;
+    for (std::size_t bit = 8 * ends[0]; bit < 8 * ends[1]; ++bit) {
+      Bytes flipped = b;
+      flipped[bit / 8] ^= static_cast<std::uint8_t>(1u << (bit % 8));
+      ScmDecoder d;
+      if (decode(flipped, d) != ScmDecoder::Status::Failed) ++complete;
+    }
+    CHECK(complete == 0);
+  }
+  ScmEncodeOptions lossless;
+  lossless.base_coding = ScmBaseCoding::Draco;
+  CHECK_THROWS_WITH(encode_scm(remesh_of("tiny_square.obj", false), lossless), Catch::Contains("quantized"));
+}

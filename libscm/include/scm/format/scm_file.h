@@ -41,9 +41,10 @@ struct ScmLimits {
 struct ScmHeader {
   std::uint16_t version_major = kScmVersionMajor;
   std::uint16_t version_minor = kScmVersionMinor;
-  std::uint32_t flags = 0;            ///< bit 0: texture coordinates, bit 1: normals
+  std::uint32_t flags = 0;  ///< bit 0: texture coordinates, bit 1: normals, bit 2: Draco-coded base
   bool has_texcoords() const { return (flags & 1u) != 0; }
   bool has_normals() const { return (flags & 2u) != 0; }
+  bool draco_base() const { return (flags & 4u) != 0; }
   std::uint32_t level_count = 0;      ///< levels in the complete file, base included
   std::uint32_t base_vertices = 0;
   std::uint32_t base_triangles = 0;
@@ -53,6 +54,11 @@ struct ScmHeader {
   std::uint8_t predictor = 0;         ///< 0 edge midpoint, 1 butterfly
   double diagonal() const;
 };
+
+/// How BASE stores the base mesh: grid coordinates and indices as they are,
+/// or (quantized files only) as a Draco stream of the same, in the same
+/// order; Smallest takes whichever deflates smaller.
+enum class ScmBaseCoding { Smallest, Plain, Draco };
 
 struct ScmEncodeOptions {
   /// zlib level of every compressed chunk (0-9).
@@ -75,6 +81,7 @@ struct ScmEncodeOptions {
   /// over [-1, 1] (Draco's defaults are 10 and 8; ours err on the fine side).
   int texcoord_bits = 12;
   int normal_bits = 10;
+  ScmBaseCoding base_coding = ScmBaseCoding::Smallest;
   /// Butterfly: 3-30% smaller than the midpoint on the corpus (format-spec).
   ScmPredictor predictor = ScmPredictor::Butterfly;
 };
