@@ -53,6 +53,17 @@ if [ -d "$shared" ]; then
     render "$tmp/demosthenes_$e.obj" "$out/demosthenes_adaptive_$e.png" "${view[@]}"
   done
   rsvg-convert -w 420 "$tmp/demosthenes_0.005.svg" -o "$out/demosthenes_adaptive_domain.png"
+  # Progressive transmission: one quantized .scm, cut after each level's
+  # chunk (the offsets scm-info prints), every prefix decoded on its own.
+  "$remesh" "$shared/face.obj" -o "$tmp/face.scm" --levels 5 --quantization-bits 11 -q
+  view=(--resolution=300,360 --camera-view-angle=17)
+  build/tools/scm-info "$tmp/face.scm" | awk '$1 ~ /^[0-9]+$/ && NF >= 6 {print $1, $6}' |
+    while read -r level end; do
+      [ "$level" -ge 1 ] || continue
+      head -c "$end" "$tmp/face.scm" > "$tmp/face_prefix.scm"
+      build/tools/scm-extract-lod "$tmp/face_prefix.scm" -o "$tmp/face_prefix$level.obj" -q 2>/dev/null
+      render "$tmp/face_prefix$level.obj" "$out/face_prefix_level$level.png" "${view[@]}"
+    done
 else
   echo "make_figures: $shared not found: the shared-corpus figures are skipped"
 fi

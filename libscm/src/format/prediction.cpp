@@ -30,14 +30,16 @@ CoefficientFrame coefficient_frame(const std::vector<Vec3>& p, const std::vector
     const Triangle& t = coarse[side];
     n += OpenMesh::cross(p[t[1]] - p[t[0]], p[t[2]] - p[t[0]]);
   }
+  // Normalized by multiplying with the reciprocal length: one division per
+  // vector instead of three (the decoder runs this per new vertex).
   const double n_len = n.norm();
   if (!(n_len > 0.0)) return global;
-  n /= n_len;
+  n *= 1.0 / n_len;
   Vec3 t1 = p[b] - p[a];
   t1 -= n * OpenMesh::dot(t1, n);
   const double t_len = t1.norm();
   if (!(t_len > 0.0)) return global;
-  t1 /= t_len;
+  t1 *= 1.0 / t_len;
   return {t1, OpenMesh::cross(n, t1), n};
 }
 
