@@ -6,6 +6,7 @@
 
 #include "scm/core/error.h"
 #include "scm/topology/validate.h"
+#include "support/temp_files.h"
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>
@@ -32,41 +33,11 @@ using scm::Vec3;
 
 namespace {
 
-/// A fresh directory under the system temp dir, removed with everything in
-/// it when the test ends.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() / ("scm_io_test_" + std::to_string(rd()) + std::to_string(rd()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::vector<std::string> entries() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename().string());
-    return names;
-  }
-
- private:
-  fs::path path_;
+using scm::test::read_bytes;
+using scm::test::write_bytes;
+struct TempDir : scm::test::TempDir {
+  TempDir() : scm::test::TempDir("scm_io_test_") {}
 };
-
-void write_bytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
-
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 ErrorCode read_error(const std::string& path) {
   try {

@@ -411,7 +411,11 @@ TEST_CASE("a disk slit open from its boundary: duplicate positions are a warning
         "(a cut seam looks like this)");
 }
 
-TEST_CASE("unreferenced vertices are dropped with the order of the others kept", "[topology]") {
+namespace {
+
+// A 2 x 1 grid with two vertices no face uses, at 0 and 4 (the others keep
+// their order).
+RawMesh grid_with_unreferenced_vertices() {
   const TriangleMesh grid = scm::test::grid_mesh(2, 1);
   RawMesh m;
   m.points = {Vec3(9, 9, 9)};
@@ -424,6 +428,14 @@ TEST_CASE("unreferenced vertices are dropped with the order of the others kept",
     for (int v : t) f.push_back(v + 1 + (v > 2 ? 1 : 0));
     m.faces.push_back(f);
   }
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("unreferenced vertices are dropped with the order of the others kept", "[topology]") {
+  const TriangleMesh grid = scm::test::grid_mesh(2, 1);
+  RawMesh m = grid_with_unreferenced_vertices();
   TopologyReport r;
   const TriangleMesh out = scm::require_disk(m, {}, &r);
   CHECK(r.n_points == 8);
@@ -438,19 +450,7 @@ TEST_CASE("unreferenced vertices are dropped with the order of the others kept",
 
 TEST_CASE("disk_attributes drops the attributes of unreferenced vertices like require_disk drops them",
           "[topology]") {
-  // The same soup as above: unreferenced vertices at 0 and 4.
-  const TriangleMesh grid = scm::test::grid_mesh(2, 1);
-  RawMesh m;
-  m.points = {Vec3(9, 9, 9)};
-  for (std::size_t v = 0; v < grid.points.size(); ++v) {
-    m.points.push_back(grid.points[v]);
-    if (v == 2) m.points.push_back(Vec3(8, 8, 8));
-  }
-  for (const auto& t : grid.triangles) {
-    std::vector<int> f;
-    for (int v : t) f.push_back(v + 1 + (v > 2 ? 1 : 0));
-    m.faces.push_back(f);
-  }
+  RawMesh m = grid_with_unreferenced_vertices();
   // Attributes that encode each raw point, so alignment is visible.
   for (const Vec3& p : m.points) {
     m.texcoords.emplace_back(p[0], p[1]);
