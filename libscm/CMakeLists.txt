@@ -8,3 +8,7 @@ target_include_directories(scm PUBLIC
 target_link_libraries(scm PUBLIC OpenMeshCore Eigen3::Eigen PRIVATE ZLIB::ZLIB draco::draco)
 target_compile_definitions(scm PUBLIC _USE_MATH_DEFINES)
 target_compile_options(scm PRIVATE -Wall -Wextra -Wpedantic)
+# sqrt without errno: the library never reads errno, and it lets the
+# compiler inline and vectorize square roots (format/prediction.cpp). It
+# changes no result: IEEE square roots are correctly rounded either way.
+target_compile_options(scm PRIVATE -fno-math-errno)

@@ -443,11 +443,18 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     canonical.add_level(coarse.refined);
     if (canonical.hierarchy().levels[l].parent_edge != L.parent_edge)
       throw Error(ErrorCode::InvalidArgument, "the hierarchy is not in the canonical numbering of its masks");
+    // Frames from the coarser levels' decoded positions, all final by now.
+    std::vector<CoefficientFrame> frames;
+    if (local_frame) {
+      std::vector<std::array<int, 2>> sides(n_new);
+      for (std::size_t i = 0; i < n_new; ++i) sides[i] = canonical.new_vertex_sides(i);
+      coefficient_frames(decoded, coarse.triangles, sides, L.parent_edge, frames);
+    }
     for (std::size_t i = 0; i < n_new; ++i) {
       const Vec3 pred = predict_new_vertex(decoded, L.parent_edge[i], canonical.new_vertex_stencil(i), options.predictor);
       const std::size_t v = L.first_new_vertex + i;
       if (local_frame) {
-        const CoefficientFrame f = coefficient_frame(decoded, coarse.triangles, canonical.new_vertex_sides(i), L.parent_edge[i]);
+        const CoefficientFrame& f = frames[i];
         const Vec3 d = h.positions[v] - pred;
         std::int32_t q[3];
         for (int j = 0; j < 3; ++j) {
@@ -813,10 +820,16 @@ void ScmDecoder::decode_positions(const std::vector<std::uint8_t>& raw, std::siz
       x |= static_cast<std::uint64_t>(raw[r.at + (3 * byte + k) * n_new + i]) << (8 * byte);
     return x;
   };
+  std::vector<CoefficientFrame> frames;
+  if (local_frame) {
+    std::vector<std::array<int, 2>> sides(n_new);
+    for (std::size_t i = 0; i < n_new; ++i) sides[i] = builder_->new_vertex_sides(i);
+    coefficient_frames(positions, coarse, sides, L.parent_edge, frames);
+  }
   for (std::size_t i = 0; i < n_new; ++i) {
     const Vec3 pred = predict_new_vertex(positions, L.parent_edge[i], builder_->new_vertex_stencil(i), predictor);
     if (local_frame) {
-      const CoefficientFrame f = coefficient_frame(positions, coarse, builder_->new_vertex_sides(i), L.parent_edge[i]);
+      const CoefficientFrame& f = frames[i];
       std::int32_t q[3];
       for (int j = 0; j < 3; ++j) q[j] = unzigzag(static_cast<std::uint32_t>(coefficient(i, j)));
       const Vec3 p = from_frame(pred, f, q, step);

@@ -6,6 +6,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 using namespace scm;
 
@@ -105,4 +107,46 @@ TEST_CASE("Butterfly stencils stop at coarser leaves of an adaptive level", "[fo
   // Each sibling's far wings lie across the parent's edges, where the
   // neighbours were not refined: no level-1 triangle is there.
   CHECK(missing == 6);
+}
+
+TEST_CASE("Frames computed in bulk are the single-vertex frames bit for bit", "[format]") {
+  TriangleMesh base = test::grid_mesh(5, 4);
+  for (Vec3& p : base.points) p[2] = cubic(p[0], p[1]);
+  HierarchyBuilder builder(base);
+  builder.add_level(std::vector<unsigned char>(base.triangles.size(), 1));
+  ScmHierarchy& h = builder.hierarchy();
+  const ScmLevel& coarse = h.levels[0];
+  const ScmLevel& L = h.levels[1];
+  std::vector<std::array<int, 2>> sides, edges = L.parent_edge;
+  for (std::size_t i = 0; i < edges.size(); ++i) sides.push_back(builder.new_vertex_sides(i));
+  // Degenerate ones too: no side (no normal), a zero-length edge, a normal
+  // parallel to the edge, a huge and a tiny normal.
+  std::vector<Vec3> p = h.positions;
+  p.push_back(Vec3(0.3, 0.3, 0.3));
+  const int same = static_cast<int>(p.size()) - 1;
+  sides.push_back({-1, -1}), edges.push_back({0, 1});
+  sides.push_back(sides[0]), edges.push_back({same, same});
+  p.push_back(Vec3(1e-300, 0, 0)), p.push_back(Vec3(0, 1e-300, 0)), p.push_back(Vec3(0, 0, 1e300));
+  const int k = static_cast<int>(p.size()) - 3;
+  std::vector<Triangle> triangles = coarse.triangles;
+  triangles.push_back({same, k, k + 1});
+  triangles.push_back({same, k + 1, k + 2});
+  sides.push_back({static_cast<int>(triangles.size()) - 2, -1}), edges.push_back({0, 1});
+  sides.push_back({static_cast<int>(triangles.size()) - 1, -1}), edges.push_back({same, k + 2});
+  std::vector<CoefficientFrame> bulk;
+  coefficient_frames(p, triangles, sides, edges, bulk);
+  REQUIRE(bulk.size() == edges.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const CoefficientFrame one = coefficient_frame(p, triangles, sides[i], edges[i]);
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c < 3; ++c) {
+        // Bitwise: NaN frames (never used: positions are finite) compare by bits too.
+        std::uint64_t x, y;
+        std::memcpy(&x, &one[a][c], 8);
+        std::memcpy(&y, &bulk[i][a][c], 8);
+        differ += x != y ? 1 : 0;
+      }
+  }
+  CHECK(differ == 0);
 }
