@@ -68,10 +68,9 @@ void normalize_frames(std::size_t n, const double* __restrict nx, const double* 
 
 }  // namespace
 
-void coefficient_frames(const std::vector<Vec3>& p, const std::vector<Triangle>& coarse,
-                        const std::vector<std::array<int, 2>>& sides,
-                        const std::vector<std::array<int, 2>>& parent_edges, std::vector<CoefficientFrame>& frames) {
-  const std::size_t n = parent_edges.size();
+void coefficient_frames(const std::vector<Vec3>& p, const std::vector<Triangle>& coarse, std::size_t n,
+                        const std::array<int, 2>* sides, const std::array<int, 2>* parent_edges,
+                        CoefficientFrame* frames) {
   // The summed normal and the edge of every vertex, gathered into
   // structure-of-arrays for the vectorized arithmetic.
   std::vector<double> in(6 * n);
@@ -89,9 +88,8 @@ void coefficient_frames(const std::vector<Vec3>& p, const std::vector<Triangle>&
   }
   // Steps 2 and 3 of coefficient_frame, operation for operation; a zero or
   // NaN length comes out as NaN or infinity here and is redone below.
-  frames.resize(n);
   static_assert(sizeof(CoefficientFrame) == 9 * sizeof(double), "a frame is nine doubles");
-  normalize_frames(n, nx, ny, nz, ex, ey, ez, frames.empty() ? nullptr : &frames[0][0][0]);
+  if (n > 0) normalize_frames(n, nx, ny, nz, ex, ey, ez, &frames[0][0][0]);
   for (std::size_t i = 0; i < n; ++i) {
     const double nl2 = (nx[i] * nx[i] + ny[i] * ny[i]) + nz[i] * nz[i];
     const CoefficientFrame& f = frames[i];

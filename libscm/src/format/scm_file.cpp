@@ -448,7 +448,8 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     if (local_frame) {
       std::vector<std::array<int, 2>> sides(n_new);
       for (std::size_t i = 0; i < n_new; ++i) sides[i] = canonical.new_vertex_sides(i);
-      coefficient_frames(decoded, coarse.triangles, sides, L.parent_edge, frames);
+      frames.resize(n_new);
+      coefficient_frames(decoded, coarse.triangles, n_new, sides.data(), L.parent_edge.data(), frames.data());
     }
     for (std::size_t i = 0; i < n_new; ++i) {
       const Vec3 pred = predict_new_vertex(decoded, L.parent_edge[i], canonical.new_vertex_stencil(i), options.predictor);
@@ -820,16 +821,19 @@ void ScmDecoder::decode_positions(const std::vector<std::uint8_t>& raw, std::siz
       x |= static_cast<std::uint64_t>(raw[r.at + (3 * byte + k) * n_new + i]) << (8 * byte);
     return x;
   };
-  std::vector<CoefficientFrame> frames;
-  if (local_frame) {
-    std::vector<std::array<int, 2>> sides(n_new);
-    for (std::size_t i = 0; i < n_new; ++i) sides[i] = builder_->new_vertex_sides(i);
-    coefficient_frames(positions, coarse, sides, L.parent_edge, frames);
-  }
+  // Local frames block by block, so their scratch stays in cache.
+  constexpr std::size_t kBlock = 512;
+  std::array<CoefficientFrame, kBlock> frames;
+  std::array<std::array<int, 2>, kBlock> sides;
   for (std::size_t i = 0; i < n_new; ++i) {
+    if (local_frame && i % kBlock == 0) {
+      const std::size_t count = std::min(kBlock, n_new - i);
+      for (std::size_t j = 0; j < count; ++j) sides[j] = builder_->new_vertex_sides(i + j);
+      coefficient_frames(positions, coarse, count, sides.data(), L.parent_edge.data() + i, frames.data());
+    }
     const Vec3 pred = predict_new_vertex(positions, L.parent_edge[i], builder_->new_vertex_stencil(i), predictor);
     if (local_frame) {
-      const CoefficientFrame& f = frames[i];
+      const CoefficientFrame& f = frames[i % kBlock];
       std::int32_t q[3];
       for (int j = 0; j < 3; ++j) q[j] = unzigzag(static_cast<std::uint32_t>(coefficient(i, j)));
       const Vec3 p = from_frame(pred, f, q, step);

@@ -133,8 +133,8 @@ TEST_CASE("Frames computed in bulk are the single-vertex frames bit for bit", "[
   triangles.push_back({same, k + 1, k + 2});
   sides.push_back({static_cast<int>(triangles.size()) - 2, -1}), edges.push_back({0, 1});
   sides.push_back({static_cast<int>(triangles.size()) - 1, -1}), edges.push_back({same, k + 2});
-  std::vector<CoefficientFrame> bulk;
-  coefficient_frames(p, triangles, sides, edges, bulk);
+  std::vector<CoefficientFrame> bulk(edges.size());
+  coefficient_frames(p, triangles, edges.size(), sides.data(), edges.data(), bulk.data());
   REQUIRE(bulk.size() == edges.size());
   std::size_t differ = 0;
   for (std::size_t i = 0; i < edges.size(); ++i) {

@@ -43,13 +43,15 @@ using CoefficientFrame = std::array<Vec3, 3>;
 CoefficientFrame coefficient_frame(const std::vector<Vec3>& positions, const std::vector<Triangle>& coarse,
                                    const std::array<int, 2>& sides, const std::array<int, 2>& parent_edge);
 
-/// coefficient_frame for many new vertices at once (`sides` and
-/// `parent_edges` per vertex): the same doubles, bit for bit, but the square
-/// roots and divisions run in a loop the compiler vectorizes, which is what
-/// a decoder spends most of its time on in position coding 2.
-void coefficient_frames(const std::vector<Vec3>& positions, const std::vector<Triangle>& coarse,
-                        const std::vector<std::array<int, 2>>& sides,
-                        const std::vector<std::array<int, 2>>& parent_edges, std::vector<CoefficientFrame>& frames);
+/// coefficient_frame for `count` new vertices at once (`sides` and
+/// `parent_edges` per vertex, `frames` out): the same doubles, bit for bit,
+/// but the square roots and divisions run in a loop the compiler
+/// vectorizes, which is what a decoder spends much of its time on in
+/// position coding 2. Blocks of a few hundred vertices keep the scratch in
+/// cache.
+void coefficient_frames(const std::vector<Vec3>& positions, const std::vector<Triangle>& coarse, std::size_t count,
+                        const std::array<int, 2>* sides, const std::array<int, 2>* parent_edges,
+                        CoefficientFrame* frames);
 
 /// prediction + step * (q0 f0 + q1 f1 + q2 f2), in this order, per coordinate.
 Vec3 from_frame(const Vec3& prediction, const CoefficientFrame& f, const std::int32_t q[3], double step);
