@@ -8,8 +8,10 @@ cd "$(dirname "$0")/.."
 # clang + libclang-rt-dev: libFuzzer and the sanitizer runtimes, for the fuzz
 # step (scripts/fuzz.sh); the runtimes are only a Recommends of clang, which
 # --no-install-recommends below would skip.
+# python3: the test suite runs scripts/decode_scm.py, the decoder written
+# from format-spec/ alone, against the reference file.
 packages=(g++ cmake ninja-build libopenmesh-dev libeigen3-dev libdraco-dev draco
-          libtinygltf-dev nlohmann-json3-dev zlib1g-dev catch2 clang libclang-rt-dev)
+          libtinygltf-dev nlohmann-json3-dev zlib1g-dev catch2 clang libclang-rt-dev python3)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -20,3 +20,15 @@ catch_discover_tests(scm_tests)
 if(SCM_BUILD_TOOLS)
   add_dependencies(scm_tests scm-remesh scm-metrics scm-info scm-extract-lod)
 endif()
+
+# The decoder written from format-spec/README.md alone (scripts/decode_scm.py)
+# must decode the reference file to its expected meshes: the spec is enough.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME "format-spec: an independent Python decoder reproduces the reference file's levels"
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_independent_decoder.py
+                   ${PROJECT_SOURCE_DIR}/scripts/decode_scm.py ${CMAKE_CURRENT_SOURCE_DIR}/data/scm
+                   ${CMAKE_CURRENT_BINARY_DIR}/independent_decoder)
+else()
+  message(STATUS "python3 not found: the independent-decoder test of format-spec/ is skipped")
+endif()

@@ -273,6 +273,13 @@ void read_attribute_level(Reader& r, std::vector<V>& out, const ScmLevel& L, boo
   r.at += static_cast<std::size_t>(dim * bytes_per) * n_new;
 }
 
+// A level's stated error: NaN (unknown), or a finite distance >= 0.
+double checked_error(double error, const std::string& chunk) {
+  if (!std::isnan(error) && !(error >= 0.0 && std::isfinite(error)))
+    throw Error(ErrorCode::InvalidGeometry, chunk + ": the error bound is neither unknown (NaN) nor a distance >= 0");
+  return error;
+}
+
 // Takes the finest level back off a hierarchy that HierarchyBuilder has
 // just extended (its builder cannot go on after this).
 void drop_finest_level(ScmHierarchy& h) {
@@ -557,8 +564,9 @@ bool ScmDecoder::parse_chunk() {
   const std::uint8_t reserved[3] = {r.u8(), r.u8(), r.u8()};
   const std::uint32_t stored_size = r.u32(), raw_size = r.u32();
   const std::string where = "chunk '" + tag + "' at offset " + std::to_string(consumed_);
+  auto letter = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); };
   for (char c : tag)
-    if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == ' '))
+    if (!(letter(c) || c == ' ') || !letter(tag[0]))
       throw Error(ErrorCode::InvalidGeometry, where + ": not a chunk tag (file corrupt or not .scm)");
   if (codec > kCodecZlib) throw Error(ErrorCode::InvalidGeometry, where + ": unknown codec " + std::to_string(codec));
   if (reserved[0] || reserved[1] || reserved[2])
@@ -626,17 +634,27 @@ bool ScmDecoder::parse_chunk() {
   if (crc != crc_of(buffer_.data(), kChunkHeaderBytes + stored_size))
     throw Error(ErrorCode::InvalidGeometry, where + ": CRC-32 mismatch (the file is corrupt)");
 
+  ScmChunkInfo info{tag, consumed_, total, raw_size, -1};
+  if (!critical) {  // ancillary: checked and skipped, never inflated
+    chunks_.push_back(info);
+    buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(total));
+    consumed_ += total;
+    return true;
+  }
   std::vector<std::uint8_t> raw(raw_size);
   if (codec == kCodecStored) {
     std::copy(buffer_.begin() + kChunkHeaderBytes, buffer_.begin() + kChunkHeaderBytes + stored_size, raw.begin());
   } else {
     uLongf n = raw_size;
-    const int z = uncompress(raw.data(), &n, buffer_.data() + kChunkHeaderBytes, stored_size);
+    uLong consumed = stored_size;
+    const int z = uncompress2(raw.data(), &n, buffer_.data() + kChunkHeaderBytes, &consumed);
     if (z != Z_OK || n != raw_size)
       throw Error(ErrorCode::InvalidGeometry, where + ": the zlib data does not inflate to its stated size");
+    if (consumed != stored_size)
+      throw Error(ErrorCode::InvalidGeometry, where + ": " + std::to_string(stored_size - consumed) +
+                                                   " bytes after the end of the zlib stream");
   }
 
-  ScmChunkInfo info{tag, consumed_, total, raw_size, -1};
   if (tag == "HEAD") decode_header(raw);
   else if (tag == "BASE") decode_base(raw), info.level = 0;
   else if (tag == "LEVL") decode_level(raw), info.level = levels_decoded();
@@ -694,7 +712,7 @@ void ScmDecoder::decode_header(const std::vector<std::uint8_t>& raw) {
 
 void ScmDecoder::decode_base(const std::vector<std::uint8_t>& raw) {
   Reader r{raw.data(), raw.size()};
-  const double error = r.f64();
+  const double error = checked_error(r.f64(), "BASE");
   const bool quantized = header_.position_coding != kPositionsLosslessXor;
   const double step = quantized ? r.f64() : 0.0;
   if (quantized && !(step > 0.0 && std::isfinite(step)))
@@ -754,7 +772,7 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
   if (l >= static_cast<int>(header_.level_count))
     throw Error(ErrorCode::InvalidGeometry, "LEVL: level " + std::to_string(l) + " beyond the header's " +
                                                 std::to_string(header_.level_count) + " levels");
-  const double error = r.f64();
+  const double error = checked_error(r.f64(), "LEVL " + std::to_string(l));
   const bool quantized = header_.position_coding != kPositionsLosslessXor;
   const double step = quantized ? r.f64() : 0.0;
   if (quantized && !(step > 0.0 && std::isfinite(step)))

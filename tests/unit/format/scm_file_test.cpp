@@ -230,6 +230,40 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   Bytes tail = file;
   tail.push_back(0);
   refused(tail, "after the END chunk");
+  // Rules an independent decoder written from the spec asked to be stated:
+  // a tag must start with a letter; an ancillary chunk is not inflated (so
+  // bad zlib inside it is no error); nothing may follow a zlib stream in
+  // its payload; a stated error is NaN or a distance >= 0.
+  refused(splice(file, ends[1], make_chunk(" ote", Bytes(5, 1), 5)), "not a chunk tag");
+  {
+    ScmDecoder d;
+    const Bytes odd = splice(file, ends[1], make_chunk("note", Bytes(5, 1), 50, 1));
+    CHECK(d.feed(odd.data(), odd.size()) == ScmDecoder::Status::Complete);
+  }
+  {
+    // The BASE payload re-deflated with a byte after the stream.
+    Bytes raw(1000);
+    uLongf n = static_cast<uLongf>(raw.size());
+    const Bytes base(file.begin() + static_cast<std::ptrdiff_t>(ends[0]) + 16, file.begin() + static_cast<std::ptrdiff_t>(ends[1]) - 4);
+    REQUIRE(uncompress(raw.data(), &n, base.data(), static_cast<uLong>(base.size())) == Z_OK);
+    raw.resize(n);
+    Bytes z(compressBound(static_cast<uLong>(raw.size())));
+    uLongf zn = static_cast<uLongf>(z.size());
+    REQUIRE(compress(z.data(), &zn, raw.data(), static_cast<uLong>(raw.size())) == Z_OK);
+    z.resize(zn);
+    z.push_back(0);
+    Bytes trailing(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[0]));
+    const Bytes c = make_chunk("BASE", z, static_cast<std::uint32_t>(raw.size()), 1);
+    trailing.insert(trailing.end(), c.begin(), c.end());
+    refused(trailing, "1 bytes after the end of the zlib stream");
+    // The same payload with a negative error bound (its first 8 bytes).
+    const double minus_one = -1.0;
+    std::memcpy(raw.data(), &minus_one, 8);
+    Bytes negative(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[0]));
+    const Bytes c5 = make_chunk("BASE", raw, static_cast<std::uint32_t>(raw.size()));
+    negative.insert(negative.end(), c5.begin(), c5.end());
+    refused(negative, "neither unknown (NaN) nor a distance >= 0");
+  }
   // An inconsistent mask: level 1 of a base mesh with one refined triangle
   // is fine, but refining two neighbours of an unrefined one is not. Level
   // 1 refines base triangles 0 and 1 of heightfield_corners only when the
