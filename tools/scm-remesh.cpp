@@ -62,7 +62,7 @@ Options:
                            largest extent (as Draco's -qp), 1-30; default lossless
   --coefficient-frame F    .scm, quantized: local (residuals along the parent
                            edge, across it and along the normal; the default,
-                           up to 11% smaller on the corpus) or xyz
+                           up to 13% smaller on the corpus) or xyz
   --texcoord-bits N        .scm, quantized: texture coordinates on 2^N - 1 steps
                            over their largest extent (default 12)
   --normal-bits N          .scm, quantized: normal components on 2^N - 1 steps
