@@ -1,8 +1,9 @@
 // Which position coding of the .scm format to use, by measurement (issue 4):
 // per disk of the shared corpus, a uniform remesh (or an adaptive one with
 // --max-error) written with every coding: lossless (XOR against the
-// midpoint), quantized in x, y, z, and quantized in the local frame of the
-// parent edge, at each number of bits; bytes per level and in total.
+// prediction), quantized in x, y, z, and quantized in the local frame of the
+// parent edge, at each number of bits, all with the default predictor (the
+// butterfly; scm_vs_draco compares predictors); bytes per level and in total.
 //
 //   build/bench/scm_coding_report [--levels 5] [--max-error E] [--bits 11,14] [MESH ...]
 #include "bench_common.h"
