@@ -22,82 +22,81 @@ Vec3 predict_new_vertex(const std::vector<Vec3>& p, const std::array<int, 2>& pa
   return out;
 }
 
-CoefficientFrame coefficient_frame(const std::vector<Vec3>& p, const std::vector<Triangle>& coarse,
-                                   const std::array<int, 2>& sides, const std::array<int, 2>& parent_edge) {
-  const CoefficientFrame global{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
-  const int a = parent_edge[0], b = parent_edge[1];
+namespace {
+
+// Steps 2 and 3 of the frame (format-spec/README.md), operation for
+// operation and without a branch, so that the loop of coefficient_frames
+// vectorizes: from the summed side normal n and the edge e, the axes f0,
+// f1, f2 into f[0..8], and the lengths |n| and |e - n (e . n)| that decide
+// whether the frame is degenerate (a zero or NaN length).
+inline void frame_arithmetic(double nx, double ny, double nz, double ex, double ey, double ez, double* f,
+                             double& n_len, double& t_len) {
+  n_len = std::sqrt((nx * nx + ny * ny) + nz * nz);
+  const double inv_n = 1.0 / n_len;
+  const double ux = nx * inv_n, uy = ny * inv_n, uz = nz * inv_n;
+  const double d = (ex * ux + ey * uy) + ez * uz;
+  const double tx = ex - ux * d, ty = ey - uy * d, tz = ez - uz * d;
+  t_len = std::sqrt((tx * tx + ty * ty) + tz * tz);
+  const double inv_t = 1.0 / t_len;
+  const double fx = tx * inv_t, fy = ty * inv_t, fz = tz * inv_t;
+  f[0] = fx, f[1] = fy, f[2] = fz;
+  f[3] = uy * fz - uz * fy, f[4] = uz * fx - ux * fz, f[5] = ux * fy - uy * fx;
+  f[6] = ux, f[7] = uy, f[8] = uz;
+}
+
+const CoefficientFrame kGlobalAxes{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+
+// Step 1: the sum of the cross products of the (up to two) side triangles.
+Vec3 summed_normal(const std::vector<Vec3>& p, const std::vector<Triangle>& coarse, const std::array<int, 2>& sides) {
   Vec3 n(0, 0, 0);
   for (const int side : sides) {
     if (side < 0) continue;
     const Triangle& t = coarse[side];
     n += OpenMesh::cross(p[t[1]] - p[t[0]], p[t[2]] - p[t[0]]);
   }
-  // Normalized by multiplying with the reciprocal length: one division per
-  // vector instead of three (the decoder runs this per new vertex).
-  const double n_len = n.norm();
-  if (!(n_len > 0.0)) return global;
-  n *= 1.0 / n_len;
-  Vec3 t1 = p[b] - p[a];
-  t1 -= n * OpenMesh::dot(t1, n);
-  const double t_len = t1.norm();
-  if (!(t_len > 0.0)) return global;
-  t1 *= 1.0 / t_len;
-  return {t1, OpenMesh::cross(n, t1), n};
+  return n;
 }
 
-namespace {
-
-// The arithmetic of coefficient_frame's steps 2 and 3 over arrays (kept
-// apart so the compiler sees restrict pointers and vectorizes it).
-void normalize_frames(std::size_t n, const double* __restrict nx, const double* __restrict ny,
+void frames_of_arrays(std::size_t count, const double* __restrict nx, const double* __restrict ny,
                       const double* __restrict nz, const double* __restrict ex, const double* __restrict ey,
-                      const double* __restrict ez, double* __restrict f) {
-  for (std::size_t i = 0; i < n; ++i) {
-    const double inv_n = 1.0 / std::sqrt((nx[i] * nx[i] + ny[i] * ny[i]) + nz[i] * nz[i]);
-    const double ux = nx[i] * inv_n, uy = ny[i] * inv_n, uz = nz[i] * inv_n;
-    const double d = (ex[i] * ux + ey[i] * uy) + ez[i] * uz;
-    const double tx = ex[i] - ux * d, ty = ey[i] - uy * d, tz = ez[i] - uz * d;
-    const double inv_t = 1.0 / std::sqrt((tx * tx + ty * ty) + tz * tz);
-    const double fx = tx * inv_t, fy = ty * inv_t, fz = tz * inv_t;
-    double* out = f + 9 * i;  // f0, f1 = cross(n, f0), f2 = n
-    out[0] = fx, out[1] = fy, out[2] = fz;
-    out[3] = uy * fz - uz * fy, out[4] = uz * fx - ux * fz, out[5] = ux * fy - uy * fx;
-    out[6] = ux, out[7] = uy, out[8] = uz;
+                      const double* __restrict ez, double* __restrict f, double* __restrict n_len,
+                      double* __restrict t_len) {
+  for (std::size_t i = 0; i < count; ++i) {
+    double nl, tl;
+    frame_arithmetic(nx[i], ny[i], nz[i], ex[i], ey[i], ez[i], f + 9 * i, nl, tl);
+    n_len[i] = nl, t_len[i] = tl;
   }
 }
 
 }  // namespace
 
+CoefficientFrame coefficient_frame(const std::vector<Vec3>& p, const std::vector<Triangle>& coarse,
+                                   const std::array<int, 2>& sides, const std::array<int, 2>& parent_edge) {
+  const Vec3 n = summed_normal(p, coarse, sides);
+  const Vec3 e = p[parent_edge[1]] - p[parent_edge[0]];
+  CoefficientFrame f;
+  double n_len, t_len;
+  frame_arithmetic(n[0], n[1], n[2], e[0], e[1], e[2], &f[0][0], n_len, t_len);
+  return n_len > 0.0 && t_len > 0.0 ? f : kGlobalAxes;
+}
+
 void coefficient_frames(const std::vector<Vec3>& p, const std::vector<Triangle>& coarse, std::size_t n,
                         const std::array<int, 2>* sides, const std::array<int, 2>* parent_edges,
                         CoefficientFrame* frames) {
-  // The summed normal and the edge of every vertex, gathered into
-  // structure-of-arrays for the vectorized arithmetic.
-  std::vector<double> in(6 * n);
-  double *nx = in.data(), *ny = nx + n, *nz = ny + n, *ex = nz + n, *ey = ex + n, *ez = ey + n;
+  static_assert(sizeof(CoefficientFrame) == 9 * sizeof(double), "a frame is nine doubles");
+  // Gathered into structure-of-arrays for the vectorized arithmetic.
+  std::vector<double> scratch(8 * n);
+  double *nx = scratch.data(), *ny = nx + n, *nz = ny + n, *ex = nz + n, *ey = ex + n, *ez = ey + n;
+  double *n_len = ez + n, *t_len = n_len + n;
   for (std::size_t i = 0; i < n; ++i) {
-    Vec3 normal(0, 0, 0);
-    for (const int side : sides[i]) {
-      if (side < 0) continue;
-      const Triangle& t = coarse[side];
-      normal += OpenMesh::cross(p[t[1]] - p[t[0]], p[t[2]] - p[t[0]]);
-    }
+    const Vec3 normal = summed_normal(p, coarse, sides[i]);
     const Vec3 e = p[parent_edges[i][1]] - p[parent_edges[i][0]];
     nx[i] = normal[0], ny[i] = normal[1], nz[i] = normal[2];
     ex[i] = e[0], ey[i] = e[1], ez[i] = e[2];
   }
-  // Steps 2 and 3 of coefficient_frame, operation for operation; a zero or
-  // NaN length comes out as NaN or infinity here and is redone below.
-  static_assert(sizeof(CoefficientFrame) == 9 * sizeof(double), "a frame is nine doubles");
-  if (n > 0) normalize_frames(n, nx, ny, nz, ex, ey, ez, &frames[0][0][0]);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double nl2 = (nx[i] * nx[i] + ny[i] * ny[i]) + nz[i] * nz[i];
-    const CoefficientFrame& f = frames[i];
-    const double tl2 = (f[0][0] * f[0][0] + f[0][1] * f[0][1]) + f[0][2] * f[0][2];
-    // Degenerate (or non-finite) normal or edge: the scalar path decides.
-    if (!(nl2 > 0.0) || !(tl2 > 0.0) || !std::isfinite(tl2) || !std::isfinite(nl2))
-      frames[i] = coefficient_frame(p, coarse, sides[i], parent_edges[i]);
-  }
+  if (n > 0) frames_of_arrays(n, nx, ny, nz, ex, ey, ez, &frames[0][0][0], n_len, t_len);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(n_len[i] > 0.0 && t_len[i] > 0.0)) frames[i] = kGlobalAxes;
 }
 
 Vec3 from_frame(const Vec3& prediction, const CoefficientFrame& f, const std::int32_t q[3], double step) {
