@@ -163,17 +163,39 @@ double level_error(const ScmEncodeOptions& o, int l) {
 
 constexpr std::uint32_t kFlagTexcoords = 1, kFlagNormals = 2, kFlagDracoBase = 4;
 
-// The attribute sections of BASE and LEVL, in this order, for the
-// attributes HEAD's flags announce.
-template <class V>
-std::size_t attribute_base_bytes(bool present, bool quantized, std::size_t n) {
-  constexpr std::size_t dim = V::size_;
-  return !present ? 0 : quantized ? 8 + 4 * dim * n : 8 * dim * n;
+// The bytes of the attribute sections that HEAD's flags announce, for n
+// vertices (BASE: the base vertices; LEVL: the new ones): per attribute of
+// d components, 8 d n lossless, a step and 4 d n quantized.
+std::size_t attribute_section_bytes(const ScmHeader& h, std::size_t n) {
+  const bool quantized = h.position_coding != kPositionsLosslessXor;
+  auto one = [&](bool present, std::size_t d) -> std::size_t {
+    return !present ? 0 : quantized ? 8 + 4 * d * n : 8 * d * n;
+  };
+  return one(h.has_texcoords(), 2) + one(h.has_normals(), 3);
 }
-template <class V>
-std::size_t attribute_level_bytes(bool present, bool quantized, std::size_t n_new) {
-  constexpr std::size_t dim = V::size_;
-  return !present ? 0 : quantized ? 8 + 4 * dim * n_new : 8 * dim * n_new;
+
+// Appends `dim` x `bytes_per` byte planes of n bytes, low bytes first:
+// plane dim b + c holds byte b of x[dim i + c] for every i. The low byte
+// planes carry nearly all the information; the higher ones are mostly zero
+// and deflate codes them as long runs. `block_starts` gets where a deflate
+// block is worth its own Huffman table: each low byte plane and the rest
+// (quantized), every plane (lossless: the bytes of an XOR differ plane by
+// plane).
+void append_planes(Writer& w, const std::vector<std::uint64_t>& x, int dim, std::size_t n, int bytes_per,
+                   std::vector<std::size_t>& block_starts) {
+  for (int byte = 0; byte < bytes_per; ++byte)
+    for (int c = 0; c < dim; ++c) {
+      if (bytes_per == 8 || byte == 0 || (byte == 1 && c == 0)) block_starts.push_back(w.bytes.size());
+      for (std::size_t i = 0; i < n; ++i) w.u8(static_cast<std::uint8_t>(x[dim * i + c] >> (8 * byte)));
+    }
+}
+
+// Component c of value i from planes written by append_planes.
+std::uint64_t plane_value(const std::uint8_t* planes, int dim, std::size_t n, int bytes_per, std::size_t i, int c) {
+  std::uint64_t x = 0;
+  for (int byte = 0; byte < bytes_per; ++byte)
+    x |= static_cast<std::uint64_t>(planes[(dim * byte + c) * n + i]) << (8 * byte);
+  return x;
 }
 
 // Writes one attribute of the base vertices, keeping what the decoder will
@@ -223,13 +245,7 @@ void write_attribute_level(Writer& w, const std::vector<V>& values, std::vector<
       decoded[v][c] = pred + q * step;
     }
   }
-  const int bytes_per = quantized ? 4 : 8;
-  for (int byte = 0; byte < bytes_per; ++byte)
-    for (int c = 0; c < dim; ++c) {
-      if (!quantized || byte == 0) block_starts.push_back(w.bytes.size());
-      for (std::size_t i = 0; i < n_new; ++i) w.u8(static_cast<std::uint8_t>(x[dim * i + c] >> (8 * byte)));
-    }
-  if (quantized) block_starts.push_back(w.bytes.size() - 3 * dim * n_new);
+  append_planes(w, x, dim, n_new, quantized ? 4 : 8, block_starts);
 }
 
 template <class V>
@@ -260,9 +276,7 @@ void read_attribute_level(Reader& r, std::vector<V>& out, const ScmLevel& L, boo
     const auto [a, b] = L.parent_edge[i];
     V& value = out[L.first_new_vertex + i];
     for (int c = 0; c < dim; ++c) {
-      std::uint64_t x = 0;
-      for (int byte = 0; byte < bytes_per; ++byte)
-        x |= static_cast<std::uint64_t>(r.p[r.at + (dim * byte + c) * n_new + i]) << (8 * byte);
+      const std::uint64_t x = plane_value(r.p + r.at, dim, n_new, bytes_per, i, c);
       const double pred = 0.5 * (out[a][c] + out[b][c]);
       value[c] = quantized ? pred + static_cast<double>(unzigzag(static_cast<std::uint32_t>(x))) * step
                            : double_of(bits_of(pred) ^ x);
@@ -482,18 +496,8 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
         }
       }
     }
-    // Byte planes, low bytes first (byte, then coordinate): the low byte
-    // planes carry nearly all the information; the higher ones are mostly
-    // zero and deflate codes them as long runs.
     std::vector<std::size_t> planes;
-    for (int byte = 0; byte < bytes_per; ++byte)
-      for (int k = 0; k < 3; ++k) {
-        planes.push_back(w.bytes.size());
-        for (std::size_t i = 0; i < n_new; ++i) w.u8(static_cast<std::uint8_t>(x[3 * i + k] >> (8 * byte)));
-      }
-    // Blocks worth their own Huffman table: each low byte plane, and the
-    // rest (every plane, lossless: the bytes of an XOR differ plane by plane).
-    if (quantized) planes.resize(4);
+    append_planes(w, x, 3, n_new, bytes_per, planes);
     if (has_texcoords)
       write_attribute_level(w, attributes.texcoords, decoded_attributes.texcoords, L, uv_step, planes);
     if (has_normals) write_attribute_level(w, attributes.normals, decoded_attributes.normals, L, normal_step, planes);
@@ -588,9 +592,7 @@ bool ScmDecoder::parse_chunk() {
   } else if (tag == "BASE") {
     if (levels_decoded() >= 0) throw Error(ErrorCode::InvalidGeometry, where + ": a second BASE");
     const bool quantized = header_.position_coding != kPositionsLosslessXor;
-    const std::uint64_t attributes =
-        attribute_base_bytes<Vec2>(header_.has_texcoords(), quantized, header_.base_vertices) +
-        attribute_base_bytes<Vec3>(header_.has_normals(), quantized, header_.base_vertices);
+    const std::uint64_t attributes = attribute_section_bytes(header_, header_.base_vertices);
     const std::uint64_t expect =
         (quantized ? 16 + 12ull * header_.base_vertices : 8 + 24ull * header_.base_vertices) +
         12ull * header_.base_triangles + attributes;
@@ -609,10 +611,7 @@ bool ScmDecoder::parse_chunk() {
     const std::uint64_t n_red = hierarchy().levels.back().triangles.size();
     // Level number, error, mask, and at most three new vertices per refined triangle.
     const std::uint64_t fixed = header_.position_coding != kPositionsLosslessXor ? 20 : 12;
-    const bool quantized = header_.position_coding != kPositionsLosslessXor;
-    max_raw = fixed + (n_red + 7) / 8 + 72 * n_red +
-              attribute_level_bytes<Vec2>(header_.has_texcoords(), quantized, 3 * n_red) +
-              attribute_level_bytes<Vec3>(header_.has_normals(), quantized, 3 * n_red);
+    max_raw = fixed + (n_red + 7) / 8 + 72 * n_red + attribute_section_bytes(header_, 3 * n_red);
     if (raw_size > max_raw || raw_size < fixed + (n_red + 7) / 8)
       throw Error(ErrorCode::InvalidGeometry, where + ": " + std::to_string(raw_size) + " bytes cannot be level " +
                                                    std::to_string(levels_decoded() + 1) + " of " +
@@ -732,9 +731,7 @@ void ScmDecoder::decode_base(const std::vector<std::uint8_t>& raw) {
     for (const Vec3& p : base.points)
       if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
         throw Error(ErrorCode::InvalidGeometry, "BASE: a vertex position is not finite");
-    const std::size_t attributes =
-        attribute_base_bytes<Vec2>(header_.has_texcoords(), true, header_.base_vertices) +
-        attribute_base_bytes<Vec3>(header_.has_normals(), true, header_.base_vertices);
+    const std::size_t attributes = attribute_section_bytes(header_, header_.base_vertices);
     if (raw.size() != r.at + attributes)
       throw Error(ErrorCode::InvalidGeometry, "BASE: " + std::to_string(raw.size()) + " bytes, the Draco stream and " +
                                                   "attributes need " + std::to_string(r.at + attributes));
@@ -824,21 +821,14 @@ void ScmDecoder::decode_positions(const std::vector<std::uint8_t>& raw, std::siz
   const std::size_t n_new = L.n_vertices - L.first_new_vertex;
   const int bytes_per = quantized ? 4 : 8;
   Reader r{raw.data(), raw.size(), at};
-  const std::size_t expect = r.at + 3 * bytes_per * n_new +
-                             attribute_level_bytes<Vec2>(header_.has_texcoords(), quantized, n_new) +
-                             attribute_level_bytes<Vec3>(header_.has_normals(), quantized, n_new);
+  const std::size_t expect = r.at + 3 * bytes_per * n_new + attribute_section_bytes(header_, n_new);
   if (raw.size() != expect) {
     throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": " + std::to_string(raw.size()) +
                                                 " bytes, its mask needs " + std::to_string(expect));
   }
   std::vector<Vec3>& positions = next.positions;
   const std::vector<Triangle>& coarse = next.levels[l - 1].triangles;
-  auto coefficient = [&](std::size_t i, int k) {
-    std::uint64_t x = 0;
-    for (int byte = 0; byte < bytes_per; ++byte)
-      x |= static_cast<std::uint64_t>(raw[r.at + (3 * byte + k) * n_new + i]) << (8 * byte);
-    return x;
-  };
+  auto coefficient = [&](std::size_t i, int k) { return plane_value(raw.data() + r.at, 3, n_new, bytes_per, i, k); };
   // Local frames block by block, so their scratch stays in cache.
   constexpr std::size_t kBlock = 512;
   std::array<CoefficientFrame, kBlock> frames;
