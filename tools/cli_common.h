@@ -14,6 +14,8 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace scm::cli {
 
@@ -66,6 +68,26 @@ inline long long parse_int(const std::string& flag, const std::string& text, lon
   if (v < lo || v > hi)
     throw UsageError(flag + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + text);
   return v;
+}
+
+/// The value after option argv[i], advancing i past it.
+inline std::string option_value(int argc, char** argv, int& i) {
+  if (i + 1 >= argc) throw UsageError(std::string(argv[i]) + " needs a value");
+  return argv[++i];
+}
+
+/// One of the named values of an option, e.g. parse_choice("--predictor",
+/// text, {{"butterfly", Butterfly}, {"midpoint", Midpoint}}); the error
+/// lists the names.
+template <class T>
+T parse_choice(const std::string& flag, const std::string& text,
+               const std::vector<std::pair<std::string, T>>& choices) {
+  std::string names;
+  for (const auto& [name, value] : choices) {
+    if (name == text) return value;
+    names += (names.empty() ? "" : ", ") + name;
+  }
+  throw UsageError(flag + " is one of " + names + ", not '" + text + "'");
 }
 
 /// A non-negative integer up to `max` (for counts and seeds up to 2^64 - 1).

@@ -50,10 +50,7 @@ struct Settings {
 Settings parse(int argc, char** argv) {
   Settings s;
   int which = 0;
-  auto value = [&](int& i) -> std::string {
-    if (i + 1 >= argc) throw cli::UsageError(std::string(argv[i]) + " needs a value");
-    return argv[++i];
-  };
+  auto value = [&](int& i) { return cli::option_value(argc, argv, i); };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-h" || a == "--help") {

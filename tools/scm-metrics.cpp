@@ -69,10 +69,7 @@ Settings parse(int argc, char** argv) {
   bool distance_flags = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw scm::cli::UsageError(arg + " needs a value");
-      return argv[++i];
-    };
+    auto value = [&]() { return scm::cli::option_value(argc, argv, i); };
     if (arg == "-h" || arg == "--help") {
       s.help = true;
     } else if (arg == "--samples") {

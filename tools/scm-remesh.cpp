@@ -126,10 +126,7 @@ struct Settings {
 
 Settings parse(int argc, char** argv) {
   Settings s;
-  auto value = [&](int& i) -> std::string {
-    if (i + 1 >= argc) throw cli::UsageError(std::string(argv[i]) + " needs a value");
-    return argv[++i];
-  };
+  auto value = [&](int& i) { return cli::option_value(argc, argv, i); };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-h" || a == "--help") {
@@ -159,25 +156,18 @@ Settings parse(int argc, char** argv) {
     }
     else if (a == "--all-levels") s.all_levels = true;
     else if (a == "--quantization-bits") s.quantization_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
-    else if (a == "--coefficient-frame") {
-      const std::string f = value(i);
-      if (f != "local" && f != "xyz") throw cli::UsageError("--coefficient-frame is local or xyz, not '" + f + "'");
-      s.local_frame = f == "local";
-    }
+    else if (a == "--coefficient-frame")
+      s.local_frame = cli::parse_choice<bool>(a, value(i), {{"local", true}, {"xyz", false}});
     else if (a == "--texcoord-bits") s.texcoord_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
     else if (a == "--normal-bits") s.normal_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
     else if (a == "--no-attributes") s.no_attributes = true;
-    else if (a == "--base-coding") {
-      const std::string c = value(i);
-      if (c != "smallest" && c != "plain" && c != "draco")
-        throw cli::UsageError("--base-coding is smallest, plain or draco, not '" + c + "'");
-      s.base_coding = c == "draco" ? ScmBaseCoding::Draco : c == "plain" ? ScmBaseCoding::Plain : ScmBaseCoding::Smallest;
-    }
-    else if (a == "--predictor") {
-      const std::string f = value(i);
-      if (f != "butterfly" && f != "midpoint") throw cli::UsageError("--predictor is butterfly or midpoint, not '" + f + "'");
-      s.predictor = f == "butterfly" ? ScmPredictor::Butterfly : ScmPredictor::Midpoint;
-    }
+    else if (a == "--base-coding")
+      s.base_coding = cli::parse_choice<ScmBaseCoding>(
+          a, value(i),
+          {{"smallest", ScmBaseCoding::Smallest}, {"plain", ScmBaseCoding::Plain}, {"draco", ScmBaseCoding::Draco}});
+    else if (a == "--predictor")
+      s.predictor = cli::parse_choice<ScmPredictor>(
+          a, value(i), {{"butterfly", ScmPredictor::Butterfly}, {"midpoint", ScmPredictor::Midpoint}});
     else if (a == "--param") {
       try {
         s.remesh.param.method = parse_param_method(value(i));
