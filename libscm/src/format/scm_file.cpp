@@ -161,8 +161,6 @@ double level_error(const ScmEncodeOptions& o, int l) {
 
 // ---- per-vertex attributes (texture coordinates, normals) ----
 
-constexpr std::uint32_t kFlagTexcoords = 1, kFlagNormals = 2, kFlagDracoBase = 4;
-
 // The bytes of the attribute sections that HEAD's flags announce, for n
 // vertices (BASE: the base vertices; LEVL: the new ones): per attribute of
 // d components, 8 d n lossless, a step and 4 d n quantized.
@@ -354,7 +352,7 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   Writer head;
   head.u16(kScmVersionMajor);
   head.u16(kScmVersionMinor);
-  head.u32((has_texcoords ? kFlagTexcoords : 0) | (has_normals ? kFlagNormals : 0));
+  head.u32((has_texcoords ? ScmHeader::kTexcoords : 0) | (has_normals ? ScmHeader::kNormals : 0));
   head.u32(static_cast<std::uint32_t>(h.levels.size()));
   head.u32(static_cast<std::uint32_t>(base.n_vertices));
   head.u32(static_cast<std::uint32_t>(base.triangles.size()));
@@ -426,7 +424,7 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   }
   const std::vector<std::uint8_t>& mesh_bytes = draco_base ? draco.bytes : plain.bytes;
   b.bytes.insert(b.bytes.end(), mesh_bytes.begin(), mesh_bytes.end());
-  if (draco_base) head.bytes[4] |= static_cast<std::uint8_t>(kFlagDracoBase);  // flags, little-endian
+  if (draco_base) head.bytes[4] |= static_cast<std::uint8_t>(ScmHeader::kDracoBase);  // flags, little-endian
   append_chunk(file, "HEAD", head.bytes, 0);
   // Attributes on grids of their own: texture coordinates 2^bits - 1 steps
   // over their largest extent, unit normals' components over [-1, 1].
@@ -524,6 +522,13 @@ void write_scm(const std::string& path, const ScmHierarchy& h, const ScmEncodeOp
 ScmDecoder::ScmDecoder(ScmLimits limits) : limits_(limits) {}
 
 const ScmHierarchy& ScmDecoder::hierarchy() const { return builder_ ? builder_->hierarchy() : kNoLevels; }
+
+ScmHierarchy ScmDecoder::take_hierarchy() {
+  ScmHierarchy h = builder_ ? builder_->take() : ScmHierarchy{};
+  builder_.reset();
+  fail("the decoded levels were taken out of this decoder");
+  return h;
+}
 
 void ScmDecoder::fail(const std::string& why) {
   status_ = Status::Failed;
@@ -680,7 +685,7 @@ void ScmDecoder::decode_header(const std::vector<std::uint8_t>& raw) {
                                                 std::to_string(h.version_minor) + ": this reader reads version " +
                                                 std::to_string(kScmVersionMajor) + ".x only");
   h.flags = r.u32();
-  if (h.flags & ~(kFlagTexcoords | kFlagNormals | kFlagDracoBase))
+  if (h.flags & ~(ScmHeader::kTexcoords | ScmHeader::kNormals | ScmHeader::kDracoBase))
     throw Error(ErrorCode::InvalidGeometry, "HEAD: unknown flags " + hex(h.flags));
   h.level_count = r.u32();
   h.base_vertices = r.u32();
@@ -890,10 +895,10 @@ ScmFile read_scm(const std::string& path, const ScmLimits& limits) {
     out.error = "truncated: the file ends after level " + std::to_string(d.levels_decoded()) +
                 (d.has_header() ? " of " + std::to_string(d.header().level_count - 1) : std::string(" (no header)"));
   out.header = d.header();
-  out.hierarchy = d.hierarchy();
+  out.hierarchy = d.take_hierarchy();
   out.level_error = d.level_error();
   out.level_step = d.level_step();
-  out.attributes = d.attributes();
+  out.attributes = d.take_attributes();
   out.chunks = d.chunks();
   return out;
 }

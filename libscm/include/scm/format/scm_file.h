@@ -41,10 +41,11 @@ struct ScmLimits {
 struct ScmHeader {
   std::uint16_t version_major = kScmVersionMajor;
   std::uint16_t version_minor = kScmVersionMinor;
-  std::uint32_t flags = 0;  ///< bit 0: texture coordinates, bit 1: normals, bit 2: Draco-coded base
-  bool has_texcoords() const { return (flags & 1u) != 0; }
-  bool has_normals() const { return (flags & 2u) != 0; }
-  bool draco_base() const { return (flags & 4u) != 0; }
+  static constexpr std::uint32_t kTexcoords = 1, kNormals = 2, kDracoBase = 4;  ///< bits of flags
+  std::uint32_t flags = 0;
+  bool has_texcoords() const { return (flags & kTexcoords) != 0; }
+  bool has_normals() const { return (flags & kNormals) != 0; }
+  bool draco_base() const { return (flags & kDracoBase) != 0; }
   std::uint32_t level_count = 0;      ///< levels in the complete file, base included
   std::uint32_t base_vertices = 0;
   std::uint32_t base_triangles = 0;
@@ -142,6 +143,10 @@ class ScmDecoder {
   /// the levels decoded so far (each empty when absent).
   const VertexAttributes& attributes() const { return attributes_; }
   const std::vector<ScmChunkInfo>& chunks() const { return chunks_; }
+  /// Moves the decoded levels and attributes out (read_scm, without a
+  /// copy); the decoder is then spent: it holds no levels and takes no bytes.
+  ScmHierarchy take_hierarchy();
+  VertexAttributes take_attributes() { return std::move(attributes_); }
 
  private:
   bool parse_chunk();  // one complete chunk from buffer_, false if incomplete
