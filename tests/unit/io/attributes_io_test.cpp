@@ -7,6 +7,7 @@
 
 #include "scm/core/error.h"
 #include "scm/topology/validate.h"
+#include "support/read_errors.h"
 #include "support/temp_files.h"
 #include "support/test_meshes.h"
 
@@ -68,16 +69,7 @@ std::vector<std::vector<int>> as_faces(const TriangleMesh& m) {
   return faces;
 }
 
-std::string read_error_message(const std::string& path) {
-  try {
-    scm::read_raw_mesh(path);
-  } catch (const scm::Error& e) {
-    CHECK(e.code() == ErrorCode::Io);
-    return e.what();
-  }
-  FAIL("read_raw_mesh(" << path << ") did not throw");
-  return {};
-}
+using scm::test::read_error_message;
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
@@ -391,29 +383,19 @@ TEST_CASE("OBJ corners without a vt while others have one: texture coordinates d
 TEST_CASE("OBJ vt / vn indices naming no earlier line are Error(Io) with the line", "[io][attributes]") {
   TempDir dir;
   const std::string head = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvn 0 0 1\n";
-  struct Case {
-    const char* tail;
-    const char* message_part;
-  };
-  const Case cases[] = {
-      {"f 1/1 2/2 3/3", "line 7: face corner '3/3' references texture coordinate 3, but 2 'vt' lines come before"},
-      {"f 1/1 2/2 3/-3", "line 7: face corner '3/-3' references texture coordinate -3"},
-      {"f 1//1 2//1 3//2", "line 7: face corner '3//2' references normal 2, but 1 'vn' lines come before"},
-      {"f 1/0 2/1 3/1", "cannot parse the texture coordinate index of face corner '1/0'"},
-      {"f 1/1/x 2/1 3/1", "cannot parse the normal index of face corner '1/1/x'"},
-      {"f 1/1/ 2/1 3/1", "a '/' with no normal index after it"},
-      {"vt", "line 7: texture coordinate 2 has no values"},
-      {"vt 0.5 abc", "line 7: cannot parse 'abc' as a texture coordinate"},
-      {"vn 0 1", "line 7: normal 1 has only 2 coordinates"},
-  };
-  for (const Case& c : cases) {
-    INFO(c.tail);
-    const std::string path = dir.file("bad.obj");
-    write_bytes(path, head + c.tail + "\n");
-    const std::string message = read_error_message(path);
-    CHECK(message.find(path) == 0);
-    CHECK(contains(message, c.message_part));
-  }
+  scm::test::check_read_errors(
+      dir, "bad.obj", head,
+      {
+          {"f 1/1 2/2 3/3\n", "line 7: face corner '3/3' references texture coordinate 3, but 2 'vt' lines come before"},
+          {"f 1/1 2/2 3/-3\n", "line 7: face corner '3/-3' references texture coordinate -3"},
+          {"f 1//1 2//1 3//2\n", "line 7: face corner '3//2' references normal 2, but 1 'vn' lines come before"},
+          {"f 1/0 2/1 3/1\n", "cannot parse the texture coordinate index of face corner '1/0'"},
+          {"f 1/1/x 2/1 3/1\n", "cannot parse the normal index of face corner '1/1/x'"},
+          {"f 1/1/ 2/1 3/1\n", "a '/' with no normal index after it"},
+          {"vt\n", "line 7: texture coordinate 2 has no values"},
+          {"vt 0.5 abc\n", "line 7: cannot parse 'abc' as a texture coordinate"},
+          {"vn 0 1\n", "line 7: normal 1 has only 2 coordinates"},
+      });
   // A vt defined only after the face that uses it is out of range too.
   write_bytes(dir.file("late.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2/1 3/1\nvt 0 0\n");
   CHECK(contains(read_error_message(dir.file("late.obj")), "line 4: face corner '1/1' references texture coordinate 1"));

@@ -6,6 +6,7 @@
 
 #include "scm/core/error.h"
 #include "scm/topology/validate.h"
+#include "support/read_errors.h"
 #include "support/temp_files.h"
 #include "support/test_meshes.h"
 
@@ -49,16 +50,7 @@ ErrorCode read_error(const std::string& path) {
   return ErrorCode::InvalidArgument;
 }
 
-std::string read_error_message(const std::string& path) {
-  try {
-    scm::read_raw_mesh(path);
-  } catch (const scm::Error& e) {
-    CHECK(e.code() == ErrorCode::Io);
-    return e.what();
-  }
-  FAIL("read_raw_mesh(" << path << ") did not throw");
-  return {};
-}
+using scm::test::read_error_message;
 
 /// A grid whose coordinates need all 17 digits: a large offset, thirds,
 /// sevenths, a subnormal and a negative zero.
@@ -249,27 +241,16 @@ TEST_CASE("OBJ reader keeps every face as written and resolves all index forms",
 TEST_CASE("OBJ lines cut off or malformed are Error(Io) naming file and line", "[io]") {
   TempDir dir;
   const std::string good = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-  struct Case {
-    const char* tail;
-    const char* message_part;
-  };
-  const Case cases[] = {
-      {"v 0.5 1", "line 4: vertex 3 has only 2 coordinates"},
-      {"v 0.5 1 abc", "line 4: cannot parse 'abc' as a coordinate"},
-      {"f 1 2", "line 4: face 0 has only 2 corners"},
-      {"f 1 2 ", "line 4: face 0 has only 2 corners"},
-      {"f 1 2 x", "line 4: cannot parse face corner 'x'"},
-      {"f 0 1 2", "vertex index 0 (OBJ indices start at 1)"},
-      {"f 1 2 99999999999", "out of the supported index range"},
-  };
-  for (const Case& c : cases) {
-    INFO(c.tail);
-    const std::string path = dir.file("cut.obj");
-    write_bytes(path, good + c.tail);
-    const std::string message = read_error_message(path);
-    CHECK(message.find(path) == 0);
-    CHECK(message.find(c.message_part) != std::string::npos);
-  }
+  scm::test::check_read_errors(dir, "cut.obj", good,
+                               {
+                                   {"v 0.5 1", "line 4: vertex 3 has only 2 coordinates"},
+                                   {"v 0.5 1 abc", "line 4: cannot parse 'abc' as a coordinate"},
+                                   {"f 1 2", "line 4: face 0 has only 2 corners"},
+                                   {"f 1 2 ", "line 4: face 0 has only 2 corners"},
+                                   {"f 1 2 x", "line 4: cannot parse face corner 'x'"},
+                                   {"f 0 1 2", "vertex index 0 (OBJ indices start at 1)"},
+                                   {"f 1 2 99999999999", "out of the supported index range"},
+                               });
 }
 
 // ---------------------------------------------------------------------------
