@@ -34,10 +34,8 @@ using scm::VertexAttributes;
 namespace {
 
 using scm::test::read_bytes;
+using scm::test::TempDir;
 using scm::test::write_bytes;
-struct TempDir : scm::test::TempDir {
-  TempDir() : scm::test::TempDir("scm_attr_test_") {}
-};
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 double as_float(double v) { return static_cast<double>(static_cast<float>(v)); }

@@ -35,10 +35,8 @@ using scm::Vec3;
 namespace {
 
 using scm::test::read_bytes;
+using scm::test::TempDir;
 using scm::test::write_bytes;
-struct TempDir : scm::test::TempDir {
-  TempDir() : scm::test::TempDir("scm_io_test_") {}
-};
 
 ErrorCode read_error(const std::string& path) {
   try {
