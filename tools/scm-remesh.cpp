@@ -383,12 +383,16 @@ int run(const Settings& s) {
       so.texcoord_bits = s.texcoord_bits;
       so.normal_bits = s.normal_bits;
       so.base_coding = s.base_coding;
-      // Quantized, the errors are those of the decoded levels.
+      // Quantized, the errors are those of the decoded levels. Their
+      // positions do not depend on deflate, so this pass stores the chunks
+      // as they are instead of trying every deflate strategy twice.
       ScmHierarchy decoded;
       if (so.quantization_bits > 0) {
+        ScmEncodeOptions stored = so;
+        stored.zlib_level = 0;
         ScmDecoder d;
-        d.feed(encode_scm(h, so));
-        decoded = d.hierarchy();
+        d.feed(encode_scm(h, stored));
+        decoded = d.take_hierarchy();
       }
       const ScmHierarchy& measured = so.quantization_bits > 0 ? decoded : h;
       for (int l = 0; l <= h.finest_level(); ++l) {
