@@ -9,15 +9,18 @@
 //      the cumulative prefix, against draco_encoder -qp N (default settings
 //      otherwise) on the finest level exported as an OBJ; and the finest
 //      level's stored coefficients (mean size, order-0 entropy), which say
-//      how far any coder of them could get;
+//      how far any coder of them could get; the geometric error of both
+//      decoded finest levels (surface distance to the unquantized remesh),
+//      which --tangent-shifts T1,T2 (frame codings, format-spec "The tangent
+//      shift") trades for bytes;
 //   2. speed: decoding every level of the .scm in memory (ScmDecoder fed the
 //      whole file, then level_mesh(l) for every l) against decoding the
 //      .drc, both in this process with the Draco library (when the build
 //      found it) and with the draco_decoder CLI (process start and writing
 //      a PLY included), median of --repeat runs each, side by side.
 //
-//   build/bench/scm_vs_draco [--bits 11,14] [--coding midpoint-xyz,butterfly-frame,...] [--levels 5] [--max-error E] [--repeat 5]
-//                            [MESH ...]
+//   build/bench/scm_vs_draco [--bits 11,14] [--coding midpoint-xyz,butterfly-frame,...] [--tangent-shifts 0,1]
+//                            [--levels 5] [--max-error E] [--repeat 5] [MESH ...]
 //
 // Without meshes, every disk of the shared corpus. --max-error E remeshes
 // adaptively to E times the bounding-box diagonal instead of uniformly to
@@ -77,6 +80,7 @@ constexpr Coding kCodings[] = {{"midpoint-xyz", false, scm::ScmPredictor::Midpoi
 struct Args {
   std::vector<int> bits{11, 14};
   std::vector<Coding> codings{std::begin(kCodings), std::end(kCodings)};
+  std::vector<int> tangent_shifts{0};  ///< for the frame codings (xyz ones take 0 only)
   int levels = 5;
   double max_error = 0.0;  ///< relative to the diagonal; 0: uniform
   int repeat = 5;
@@ -85,25 +89,26 @@ struct Args {
 
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
-               "scm_vs_draco: %s\nusage: scm_vs_draco [--bits N1,N2,...] [--coding midpoint-xyz,butterfly-frame,...] [--levels L] "
-               "[--max-error E] [--repeat K] [MESH ...]\n",
+               "scm_vs_draco: %s\nusage: scm_vs_draco [--bits N1,N2,...] [--coding midpoint-xyz,butterfly-frame,...] "
+               "[--tangent-shifts T1,T2,...] [--levels L] [--max-error E] [--repeat K] [MESH ...]\n",
                why.c_str());
   std::exit(2);
 }
 
-std::vector<int> parse_bits(const std::string& list) {
-  std::vector<int> bits;
+/// A comma-separated list of integers in [lo, hi]; `what` names them in errors.
+std::vector<int> parse_int_list(const std::string& list, long lo, long hi, const std::string& what) {
+  std::vector<int> values;
   std::stringstream in(list);
   std::string item;
   while (std::getline(in, item, ',')) {
     char* end = nullptr;
     const long n = std::strtol(item.c_str(), &end, 10);
-    // 30 is the most both sides take (ScmEncodeOptions and draco's -qp).
-    if (item.empty() || *end != '\0' || n < 1 || n > 30) usage("bad bit count '" + item + "' (1-30)");
-    bits.push_back(static_cast<int>(n));
+    if (item.empty() || *end != '\0' || n < lo || n > hi)
+      usage("bad " + what + " '" + item + "' (" + std::to_string(lo) + "-" + std::to_string(hi) + ")");
+    values.push_back(static_cast<int>(n));
   }
-  if (bits.empty()) usage("--bits needs at least one value");
-  return bits;
+  if (values.empty()) usage("the list of " + what + "s needs at least one value");
+  return values;
 }
 
 std::vector<Coding> parse_codings(const std::string& list) {
@@ -128,7 +133,10 @@ Args parse_args(int argc, char** argv) {
       if (i + 1 >= argc) usage(s + " needs a value");
       return argv[++i];
     };
-    if (s == "--bits") a.bits = parse_bits(value());
+    // 30 bits is the most both sides take (ScmEncodeOptions and draco's -qp).
+    if (s == "--bits") a.bits = parse_int_list(value(), 1, 30, "bit count");
+    else if (s == "--tangent-shifts")
+      a.tangent_shifts = parse_int_list(value(), 0, scm::ScmHeader::kMaxTangentShift, "tangent shift");
     else if (s == "--coding") a.codings = parse_codings(value());
     else if (s == "--levels") a.levels = std::atoi(value().c_str());
     else if (s == "--max-error") a.max_error = std::atof(value().c_str());
@@ -169,6 +177,9 @@ struct ScmSize {
   std::vector<std::size_t> prefix_bytes;  ///< per level: the file up to the end of its chunk
   std::vector<std::size_t> level_triangles;
   double max_error_steps = 0.0;  ///< largest decoded coordinate error, in grid steps (<= 0.5)
+  /// The decoded finest level against the unquantized one as surfaces
+  /// (both directions, samples + vertices), in grid steps.
+  double surface_rms_steps = 0.0, surface_max_steps = 0.0;
   /// The finest level's grid residuals (what its chunk codes): mean |r| and
   /// their order-0 entropy as bytes, the least an entropy coder that looks
   /// at one residual at a time would need for them.
@@ -211,15 +222,24 @@ void coefficient_stats(const std::vector<std::uint8_t>& file, const scm::ScmChun
   s.finest_entropy_bytes = bits / 8.0;
 }
 
+/// A decoded mesh against the unquantized one, as surfaces: what a
+/// quantization moved off the surface, as opposed to along it.
+scm::SurfaceDistance surface_error(const scm::TriangleMesh& reference, const scm::TriangleMesh& decoded) {
+  scm::DistanceOptions o;
+  o.samples = 20000;
+  return scm::surface_distance(reference, decoded, o);
+}
+
 /// Encodes `h` with N bits and reads the chunk list back: the chunk that
 /// completes a level ends that level's prefix; what lies between the
 /// previous prefix and it (magic and HEAD, for the base) is the level's.
-ScmSize measure_scm(const scm::ScmHierarchy& h, int bits, const Coding& coding) {
+ScmSize measure_scm(const scm::ScmHierarchy& h, int bits, const Coding& coding, int tangent_shift) {
   ScmSize s;
   scm::ScmEncodeOptions o;
   o.quantization_bits = bits;
   o.local_frame = coding.local_frame;
   o.predictor = coding.predictor;
+  o.tangent_shift = tangent_shift;
   s.bytes = scm::encode_scm(h, o);
   scm::ScmDecoder d;
   if (d.feed(s.bytes) != scm::ScmDecoder::Status::Complete) throw scm::Error(scm::ErrorCode::Io, d.error());
@@ -240,6 +260,9 @@ ScmSize measure_scm(const scm::ScmHierarchy& h, int bits, const Coding& coding) 
     for (int c = 0; c < 3; ++c)
       s.max_error_steps = std::max(s.max_error_steps, std::abs(got.positions[v][c] - h.positions[v][c]) / step);
   const int finest = got.finest_level();
+  const scm::SurfaceDistance sd = surface_error(h.level_mesh(finest), got.level_mesh(finest));
+  s.surface_rms_steps = sd.rms / step;
+  s.surface_max_steps = sd.hausdorff / step;
   if (finest > 0)
     coefficient_stats(s.bytes, d.chunks()[d.chunks().size() - 2], got.levels[finest - 1].triangles.size(),
                       got.levels[finest].n_vertices - got.levels[finest].first_new_vertex, s);
@@ -296,6 +319,7 @@ struct Row {
   std::string mesh;
   int bits = 0;
   Coding coding{};
+  int tangent_shift = 0;
   std::size_t f_in = 0;
   ScmSize scm;
   std::size_t draco_bytes = 0;  ///< 0: draco_encoder failed
@@ -304,6 +328,11 @@ struct Row {
   double scm_feed_s = 0.0, scm_meshes_s = 0.0;                  ///< medians of the two parts of scm_s
   std::size_t draco_faces = 0;
   std::size_t new_vertices_finest = 0;
+  double draco_surface_rms_steps = -1.0, draco_surface_max_steps = -1.0;  ///< < 0: not measured
+  /// The coding as the tables name it: "-tN" for a tangent shift N.
+  std::string coding_name() const {
+    return std::string(coding.name) + (tangent_shift > 0 ? "-t" + std::to_string(tangent_shift) : "");
+  }
 };
 
 /// The finest level as a mesh file, encoded by draco_encoder with default
@@ -358,6 +387,25 @@ std::string ms_cell(double seconds) {
   return buf;
 }
 
+/// A triangle mesh as it was read (Draco's decoded OBJ), without the checks
+/// of require_disk: only its surface is measured.
+scm::TriangleMesh triangles_of(const scm::RawMesh& raw) {
+  scm::TriangleMesh m;
+  m.points = raw.points;
+  for (const std::vector<int>& f : raw.faces)
+    if (f.size() == 3) m.triangles.push_back({f[0], f[1], f[2]});
+  return m;
+}
+
+/// The grid step of N bits over the largest bounding-box extent of `m`
+/// (what -qp N and quantization_bits = N both mean).
+double grid_step(const scm::TriangleMesh& m, int bits) {
+  scm::Vec3 lo = m.points[0], hi = lo;
+  for (const scm::Vec3& p : m.points) lo.minimize(p), hi.maximize(p);
+  const scm::Vec3 ext = hi - lo;
+  return std::max({ext[0], ext[1], ext[2]}) / static_cast<double>((1ll << bits) - 1);
+}
+
 /// Remeshes one disk as the command line says; throws scm::Error.
 scm::RemeshResult remesh_disk(const scm::TriangleMesh& input, const Args& args) {
   scm::RemeshOptions o;
@@ -399,13 +447,27 @@ std::vector<Row> measure_mesh(const std::string& path, const Args& args, const f
     const fs::path drc = dir / (name + "." + std::to_string(bits) + ".drc");
     const std::vector<std::uint8_t> drc_bytes = draco_encode(obj, drc, bits);
     if (drc_bytes.empty()) std::fprintf(stderr, "scm_vs_draco: %s: draco_encoder failed\n", name.c_str());
-    for (const Coding& coding : args.codings) {
+    // Draco's decoded mesh against the same reference, on the same grid step.
+    double draco_rms = -1.0, draco_max = -1.0;
+    const fs::path drc_obj = dir / (name + ".draco.obj");
+    if (!drc_bytes.empty() && run_quiet("draco_decoder -i " + quoted(drc) + " -o " + quoted(drc_obj))) {
+      const scm::SurfaceDistance sd = surface_error(finest, triangles_of(scm::read_raw_mesh(drc_obj.string())));
+      const double step = grid_step(finest, bits);
+      draco_rms = sd.rms / step;
+      draco_max = sd.hausdorff / step;
+      fs::remove(drc_obj);
+    }
+    for (const Coding& coding : args.codings)
+      for (int tangent_shift : coding.local_frame ? args.tangent_shifts : std::vector<int>{0}) {
       Row r;
       r.mesh = name;
       r.bits = bits;
       r.coding = coding;
+      r.tangent_shift = tangent_shift;
       r.f_in = input.triangles.size();
-      r.scm = measure_scm(h, bits, coding);
+      r.draco_surface_rms_steps = draco_rms;
+      r.draco_surface_max_steps = draco_max;
+      r.scm = measure_scm(h, bits, coding, tangent_shift);
       r.finest_triangles = finest.triangles.size();
       r.new_vertices_finest = h.levels.back().parent_edge.size();
       r.draco_bytes = drc_bytes.size();
@@ -414,10 +476,10 @@ std::vector<Row> measure_mesh(const std::string& path, const Args& args, const f
       std::fprintf(stderr,
                    "scm_vs_draco: %s -qp %d %s: scm %zu B, draco %zu B; decode scm %.3f ms, draco lib %.3f ms, "
                    "draco CLI %.3f ms\n",
-                   name.c_str(), bits, coding.name, r.scm.bytes.size(), r.draco_bytes, r.scm_s * 1e3,
+                   name.c_str(), bits, r.coding_name().c_str(), r.scm.bytes.size(), r.draco_bytes, r.scm_s * 1e3,
                    r.draco_lib_s * 1e3, r.draco_cli_s * 1e3);
       rows.push_back(std::move(r));
-    }
+      }
   }
   fs::remove(obj);
   return rows;
@@ -444,11 +506,35 @@ void table_size(const std::vector<Row>& rows) {
     const double f = static_cast<double>(r.finest_triangles);
     const std::string met = r.draco_bytes == 0 ? "-" : prefix / draco <= kSizeTarget ? "yes" : "NO";
     std::printf("| %s | %d | %s | %zu | %zu | %zu | %zu | %zu | %.3f | %s | %s | %s | %s | %s | %.3f |\n",
-                r.mesh.c_str(), r.bits, r.coding.name, r.finest_triangles, r.scm.level_bytes.back(), r.scm.prefix_bytes.back(),
+                r.mesh.c_str(), r.bits, r.coding_name().c_str(), r.finest_triangles, r.scm.level_bytes.back(), r.scm.prefix_bytes.back(),
                 r.scm.bytes.size(), r.draco_bytes, prefix / f, ratio_cell(draco, f).c_str(),
                 ratio_cell(static_cast<double>(r.scm.level_bytes.back()), draco).c_str(),
                 ratio_cell(prefix, draco).c_str(), ratio_cell(static_cast<double>(r.scm.bytes.size()), draco).c_str(),
                 met.c_str(), r.scm.max_error_steps);
+  }
+  std::printf("\n");
+}
+
+/// What each quantization costs in geometry: vertices moved off the
+/// surface, which a tangential step does little of, against Draco's.
+void table_geometry(const std::vector<Row>& rows) {
+  std::printf("## Geometric error of the decoded finest level\n\n");
+  std::printf("The decoded finest level against the unquantized remesh, as surfaces (area-uniform samples and "
+              "vertices of both, both directions), in grid steps of N bits; Draco's decoded .drc against the same "
+              "reference on the same step. *coord err* is the largest error of a decoded .scm coordinate (a "
+              "vertex may slide along the surface by up to this much). *-tN* codings put the tangential frame "
+              "residuals on a step 2^N times coarser.\n\n");
+  std::printf("| mesh | N | coding | scm coord err max | scm surface RMS | scm surface max | draco surface RMS | "
+              "draco surface max | RMS scm / draco | finest chunk / draco | finest prefix / draco |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Row& r : rows) {
+    const double draco = static_cast<double>(r.draco_bytes);
+    std::printf("| %s | %d | %s | %.3f | %.3f | %.3f | %.3f | %.3f | %s | %s | %s |\n", r.mesh.c_str(), r.bits,
+                r.coding_name().c_str(), r.scm.max_error_steps, r.scm.surface_rms_steps, r.scm.surface_max_steps,
+                r.draco_surface_rms_steps, r.draco_surface_max_steps,
+                ratio_cell(r.scm.surface_rms_steps, r.draco_surface_rms_steps).c_str(),
+                ratio_cell(static_cast<double>(r.scm.level_bytes.back()), draco).c_str(),
+                ratio_cell(static_cast<double>(r.scm.prefix_bytes.back()), draco).c_str());
   }
   std::printf("\n");
 }
@@ -466,7 +552,7 @@ void table_residuals(const std::vector<Row>& rows) {
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
     const std::size_t new_vertices = r.new_vertices_finest;
-    std::printf("| %s | %d | %s | %zu | %.2f | %.0f | %zu | %s | %zu |\n", r.mesh.c_str(), r.bits, r.coding.name,
+    std::printf("| %s | %d | %s | %zu | %.2f | %.0f | %zu | %s | %zu |\n", r.mesh.c_str(), r.bits, r.coding_name().c_str(),
                 new_vertices,
                 r.scm.finest_mean_abs_residual, r.scm.finest_entropy_bytes, r.scm.level_bytes.back(),
                 ratio_cell(static_cast<double>(r.scm.level_bytes.back()), r.scm.finest_entropy_bytes).c_str(),
@@ -485,7 +571,7 @@ void table_levels(const std::vector<Row>& rows) {
     for (std::size_t l = 0; l < r.scm.level_bytes.size(); ++l) {
       const std::size_t f_prev = l == 0 ? 0 : r.scm.level_triangles[l - 1];
       const double new_f = static_cast<double>(r.scm.level_triangles[l]) - static_cast<double>(f_prev);
-      std::printf("| %s | %d | %s | %zu | %zu | %zu | %zu | %s | %s |\n", r.mesh.c_str(), r.bits, r.coding.name, l,
+      std::printf("| %s | %d | %s | %zu | %zu | %zu | %zu | %s | %s |\n", r.mesh.c_str(), r.bits, r.coding_name().c_str(), l,
                   r.scm.level_triangles[l], r.scm.level_bytes[l], r.scm.prefix_bytes[l],
                   ratio_cell(static_cast<double>(r.scm.level_bytes[l]), new_f).c_str(),
                   ratio_cell(static_cast<double>(r.scm.prefix_bytes[l]), static_cast<double>(r.draco_bytes)).c_str());
@@ -519,7 +605,7 @@ void table_speed(const std::vector<Row>& rows, int repeat) {
     const double cli = r.draco_cli_s < 0.0 ? -1.0 : r.draco_cli_s * 1e9 / static_cast<double>(r.finest_triangles);
     const std::string met = lib < 0.0 ? "-" : lib / scm_all >= kSpeedTarget ? "yes" : "NO";
     std::printf("| %s | %d | %s | %zu | %zu | %s | %s | %s | %.1f | %.1f | %s | %s | %s | %s | %s | %s | %s | %s |\n",
-                r.mesh.c_str(), r.bits, r.coding.name, r.finest_triangles, r.all_triangles, ms_cell(r.scm_s).c_str(),
+                r.mesh.c_str(), r.bits, r.coding_name().c_str(), r.finest_triangles, r.all_triangles, ms_cell(r.scm_s).c_str(),
                 ms_cell(r.scm_feed_s).c_str(), ms_cell(r.scm_meshes_s).c_str(), scm_all,
                 scm_finest, ms_cell(r.draco_lib_s).c_str(), ns_cell(r.draco_lib_s, r.finest_triangles).c_str(),
                 ms_cell(r.draco_cli_s).c_str(), ns_cell(r.draco_cli_s, r.finest_triangles).c_str(),
@@ -564,6 +650,7 @@ int main(int argc, char** argv) {
   fs::remove_all(dir);
   if (rows.empty()) return 0;
   table_size(rows);
+  table_geometry(rows);
   table_residuals(rows);
   table_levels(rows);
   table_speed(rows, args.repeat);

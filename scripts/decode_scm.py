@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Decodes a .scm file (format 2.0) into OBJ meshes, written from
+"""Decodes a .scm file (format 2.x, up to 2.1) into OBJ meshes, written from
 format-spec/README.md alone (standard library only).
 
 Usage: decode_scm.py FILE.scm -o OUT.obj [--level N | --all]
@@ -199,7 +199,7 @@ class Scm:
         (major, minor, flags, levels, nv, nf) = struct.unpack_from("<HHIIII", b, 0)
         self.bbox_min = struct.unpack_from("<3d", b, 20)
         self.bbox_max = struct.unpack_from("<3d", b, 44)
-        units, coding, predictor, reserved = struct.unpack_from("<BBBB", b, 68)
+        units, coding, predictor, tshift = struct.unpack_from("<BBBB", b, 68)
         if major != 2:
             raise Invalid("version %d.%d: not 2.x" % (major, minor))
         if flags & ~7:
@@ -208,16 +208,17 @@ class Scm:
             raise Invalid("level_count %d not in 1..21" % levels)
         if not 3 <= nv <= MAX_V or not 1 <= nf <= MAX_F:
             raise Invalid("base size V=%d F=%d out of range" % (nv, nf))
-        if coding > 2 or predictor > 1 or reserved:
-            raise Invalid("position_coding %d / predictor %d / reserved %d"
-                          % (coding, predictor, reserved))
+        if coding > 2 or predictor > 1:
+            raise Invalid("position_coding %d / predictor %d" % (coding, predictor))
+        if tshift > (8 if coding == 2 else 0):
+            raise Invalid("tangent shift %d with position_coding %d" % (tshift, coding))
         if flags & 4 and coding == 0:
             raise Invalid("Draco base with lossless coding")
         if units > 4:
             self.notes.append("units %d unknown" % units)
         self.version = (major, minor)
         self.flags, self.level_count, self.V, self.F = flags, levels, nv, nf
-        self.units, self.coding, self.predictor = units, coding, predictor
+        self.units, self.coding, self.predictor, self.tshift = units, coding, predictor, tshift
         self.attrs = [d for bit, d in ((1, 2), (2, 3)) if flags & bit]  # dims, tex first
 
     # ------------------------------------------------------------------ BASE
@@ -434,7 +435,8 @@ class Scm:
                     newpos.append(tuple(pr[k] + r[k] * step for k in range(3)))
                 else:
                     f0, f1, f2 = self.frame(new[i][0], new[i][1], dedge, parents)
-                    newpos.append(tuple(pr[k] + step * (r[0] * f0[k] + r[1] * f1[k] + r[2] * f2[k])
+                    t0, t1 = r[0] << self.tshift, r[1] << self.tshift  # exact integers
+                    newpos.append(tuple(pr[k] + step * (t0 * f0[k] + t1 * f1[k] + r[2] * f2[k])
                                         for k in range(3)))
         for i, q in enumerate(newpos):
             if not all(map(math.isfinite, q)):

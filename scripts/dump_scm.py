@@ -26,11 +26,12 @@ def main(path):
         if tag == b"HEAD":
             (major, minor, flags, levels, nv, nf) = struct.unpack_from("<HHIIII", body, 0)
             bbox = struct.unpack_from("<6d", body, 20)
-            units, coding, predictor, reserved = struct.unpack_from("<BBBB", body, 68)
+            units, coding, predictor, tangent_shift = struct.unpack_from("<BBBB", body, 68)
             print(f"        version {major}.{minor} flags {flags} levels {levels} base vertices {nv} "
                   f"base triangles {nf}")
             print(f"        bbox min {bbox[:3]} max {bbox[3:]} units {units} position coding {coding} "
-                  f"predictor {predictor} ({'butterfly' if predictor == 1 else 'edge midpoint'})")
+                  f"predictor {predictor} ({'butterfly' if predictor == 1 else 'edge midpoint'})"
+                  + (f" tangent shift {tangent_shift}" if tangent_shift else ""))
         elif tag == b"BASE":
             (err,) = struct.unpack_from("<d", body, 0)
             if flags & 4:  # a Draco stream of the grid and the triangles

@@ -81,6 +81,8 @@ def main():
            "--quantization-bits", "10", "--coefficient-frame", "xyz")
     remesh("heightfield_corners.obj", "heightfield_corners_5pct_q10_midpoint.scm", "--max-error", "0.05",
            "--quantization-bits", "10", "--predictor", "midpoint")
+    remesh("cylinder_patch.obj", "cylinder_patch_5pct_q12_tangent2.scm", "--max-error", "0.05",
+           "--quantization-bits", "12", "--tangent-shift", "2")
     remesh("cylinder_patch.obj", "cylinder_patch_5pct_q12_draco_base.scm", "--max-error", "0.05",
            "--quantization-bits", "12", "--base-coding", "draco")
     with tempfile.TemporaryDirectory() as tmp:

@@ -1,9 +1,11 @@
 #!/bin/bash
-# Regenerates the reference .scm file of tests/data/scm/ and its expected
-# decoded levels (OBJ, coordinates printed to round-trip exactly). The test
-# "The reference file in tests/data decodes to its expected meshes" decodes
-# the committed file and compares: a decoder written from format-spec/ can
-# be checked against the same pair. Only rerun this when the format changes.
+# Regenerates the reference .scm files of tests/data/scm/ and their expected
+# decoded levels (OBJ, coordinates printed to round-trip exactly): one
+# lossless and adaptive, one quantized in local frames with a tangent shift,
+# uniform. The test "The reference files in tests/data decode to their
+# expected meshes" decodes the committed files and compares: a decoder
+# written from format-spec/ can be checked against the same pairs. Only
+# rerun this when the format changes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=tests/data/scm
@@ -12,3 +14,8 @@ build/tools/scm-remesh corpus/heightfield_corners.obj -o "$out/heightfield_corne
 rm -f "$out"/heightfield_corners_2pct_level*.obj
 build/tools/scm-extract-lod "$out/heightfield_corners_2pct.scm" -o "$out/heightfield_corners_2pct.obj" --all -q
 build/tools/scm-info "$out/heightfield_corners_2pct.scm"
+build/tools/scm-remesh corpus/heightfield_corners.obj -o "$out/heightfield_corners_q11_t1.scm" --levels 3 \
+  --quantization-bits 11 --tangent-shift 1 -q
+rm -f "$out"/heightfield_corners_q11_t1_level*.obj
+build/tools/scm-extract-lod "$out/heightfield_corners_q11_t1.scm" -o "$out/heightfield_corners_q11_t1.obj" --all -q
+build/tools/scm-info "$out/heightfield_corners_q11_t1.scm"

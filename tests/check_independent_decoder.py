@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The independent decoder written from format-spec/README.md alone
-(scripts/decode_scm.py) against the reference file of tests/data/scm/ and
+(scripts/decode_scm.py) against every reference file of tests/data/scm/ and
 its expected decoded levels: every vertex coordinate equal as a double, every
 face the same and in the same order. A failure means the specification and
 the reference implementation have drifted apart.
@@ -24,25 +24,34 @@ def read_obj(path):
     return vertices, faces
 
 
-def main(decoder, data, scratch):
-    os.makedirs(scratch, exist_ok=True)
-    out = os.path.join(scratch, "independent.obj")
-    subprocess.run([sys.executable, decoder, os.path.join(data, "heightfield_corners_2pct.scm"), "-o", out, "--all"],
+def check(decoder, data, scratch, name):
+    out = os.path.join(scratch, name + ".obj")
+    subprocess.run([sys.executable, decoder, os.path.join(data, name + ".scm"), "-o", out, "--all"],
                    check=True, stdout=subprocess.DEVNULL)
     levels = 0
-    while os.path.exists(os.path.join(data, f"heightfield_corners_2pct_level{levels}.obj")):
-        expected = read_obj(os.path.join(data, f"heightfield_corners_2pct_level{levels}.obj"))
-        got = read_obj(os.path.join(scratch, f"independent_level{levels}.obj"))
+    while os.path.exists(os.path.join(data, f"{name}_level{levels}.obj")):
+        expected = read_obj(os.path.join(data, f"{name}_level{levels}.obj"))
+        got = read_obj(os.path.join(scratch, f"{name}_level{levels}.obj"))
         if got != expected:
-            print(f"level {levels}: the independent decoder differs from the expected mesh "
+            print(f"{name} level {levels}: the independent decoder differs from the expected mesh "
                   f"({len(got[0])} vs {len(expected[0])} vertices, {len(got[1])} vs {len(expected[1])} faces)")
-            return 1
+            return False
         levels += 1
     if levels == 0:
-        print("no expected levels found in " + data)
+        print(f"no expected levels of {name} found in {data}")
+        return False
+    print(f"{name}: {levels} levels decoded by {os.path.basename(decoder)} equal the expected meshes")
+    return True
+
+
+def main(decoder, data, scratch):
+    os.makedirs(scratch, exist_ok=True)
+    names = sorted(f[:-4] for f in os.listdir(data) if f.endswith(".scm"))
+    if not names:
+        print("no reference .scm files in " + data)
         return 1
-    print(f"{levels} levels decoded by {os.path.basename(decoder)} equal the expected meshes")
-    return 0
+    results = [check(decoder, data, scratch, name) for name in names]
+    return 0 if all(results) else 1
 
 
 if __name__ == "__main__":

@@ -88,9 +88,16 @@ int main(int argc, char** argv) {
       if (hd.position_coding == 1 && !f.level_step.empty())
         std::printf("positions quantized in x, y, z, predicted by %s: step %g (each coordinate within %g)\n",
                     predictor, f.level_step[0], 0.5 * f.level_step[0]);
-      else if (hd.position_coding == 2 && !f.level_step.empty())
+      else if (hd.position_coding == 2 && !f.level_step.empty() && hd.tangent_shift == 0)
         std::printf("positions quantized in local frames, predicted by %s: step %g (each position within %g)\n",
                     predictor, f.level_step[0], 0.5 * std::sqrt(3.0) * f.level_step[0]);
+      else if (hd.position_coding == 2 && !f.level_step.empty()) {
+        const double tangential = std::ldexp(f.level_step[0], hd.tangent_shift);
+        std::printf("positions quantized in local frames, predicted by %s: step %g along the normal, %g along the "
+                    "surface (tangent shift %d; each position within %g)\n",
+                    predictor, f.level_step[0], tangential, hd.tangent_shift,
+                    0.5 * std::sqrt(2.0 * tangential * tangential + f.level_step[0] * f.level_step[0]));
+      }
       else
         std::printf("positions lossless, predicted by %s\n", predictor);
       std::printf("%5s %10s %10s %10s %10s %12s  %s\n", "level", "triangles", "vertices", "refined", "bytes",

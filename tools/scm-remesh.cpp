@@ -63,6 +63,11 @@ Options:
   --coefficient-frame F    .scm, quantized: local (residuals along the parent
                            edge, across it and along the normal; the default,
                            up to 13% smaller on the corpus) or xyz
+  --tangent-shift T        .scm, local frames: residuals along and across the
+                           parent edge on a step 2^T times coarser (0-8; default
+                           0). Vertices slide along the surface by up to ~2^T
+                           steps; on the corpus T = 1 makes files 9-23% smaller
+                           for -2% to +11% surface RMS error (format-spec)
   --texcoord-bits N        .scm, quantized: texture coordinates on 2^N - 1 steps
                            over their largest extent (default 12)
   --normal-bits N          .scm, quantized: normal components on 2^N - 1 steps
@@ -114,6 +119,7 @@ struct Settings {
   bool levels_given = false;
   int quantization_bits = 0;
   bool local_frame = true;
+  int tangent_shift = 0;
   ScmPredictor predictor = ScmPredictor::Butterfly;
   int texcoord_bits = 12, normal_bits = 10;
   bool no_attributes = false;
@@ -158,6 +164,8 @@ Settings parse(int argc, char** argv) {
     else if (a == "--quantization-bits") s.quantization_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
     else if (a == "--coefficient-frame")
       s.local_frame = cli::parse_choice<bool>(a, value(i), {{"local", true}, {"xyz", false}});
+    else if (a == "--tangent-shift")
+      s.tangent_shift = static_cast<int>(cli::parse_int(a, value(i), 0, ScmHeader::kMaxTangentShift));
     else if (a == "--texcoord-bits") s.texcoord_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
     else if (a == "--normal-bits") s.normal_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
     else if (a == "--no-attributes") s.no_attributes = true;
@@ -219,6 +227,8 @@ Settings parse(int argc, char** argv) {
     throw cli::UsageError("--all-levels writes meshes; a .scm file holds every level already");
   if (ext != "scm" && s.quantization_bits > 0)
     throw cli::UsageError("--quantization-bits is for .scm output");
+  if (s.tangent_shift > 0 && (s.quantization_bits == 0 || !s.local_frame))
+    throw cli::UsageError("--tangent-shift needs --quantization-bits and local frames (--coefficient-frame local)");
   if (s.base_coding == ScmBaseCoding::Draco && s.quantization_bits == 0)
     throw cli::UsageError("--base-coding draco needs --quantization-bits: Draco codes grid coordinates, not doubles");
   return s;
@@ -379,6 +389,7 @@ int run(const Settings& s) {
       ScmEncodeOptions so;
       so.quantization_bits = s.quantization_bits;
       so.local_frame = s.local_frame;
+      so.tangent_shift = s.tangent_shift;
       so.predictor = s.predictor;
       so.texcoord_bits = s.texcoord_bits;
       so.normal_bits = s.normal_bits;

@@ -121,6 +121,16 @@ TEST_CASE("scm-remesh --quantization-bits writes a smaller .scm within the quant
                                 " --levels 3 -q --quantization-bits 12 --coefficient-frame xyz") == 0);
   CHECK(read_scm((dir / "x.scm").string()).header.position_coding == 1);
   CHECK(run("scm-remesh", "'" + input + "' -o " + q(dir / "x.scm") + " --coefficient-frame polar") == 2);
+  // --tangent-shift: HEAD says it, and it needs quantized local frames.
+  REQUIRE(run("scm-remesh", "'" + input + "' -o " + q(dir / "t.scm") +
+                                " --levels 3 -q --quantization-bits 12 --tangent-shift 2") == 0);
+  const ScmFile t = read_scm((dir / "t.scm").string());
+  CHECK(t.header.tangent_shift == 2);
+  CHECK(fs::file_size(dir / "t.scm") < fs::file_size(dir / "q.scm"));
+  CHECK(run("scm-remesh", "'" + input + "' -o " + q(dir / "x.scm") + " --levels 3 --tangent-shift 1") == 2);
+  CHECK(run("scm-remesh", "'" + input + "' -o " + q(dir / "x.scm") +
+                              " --levels 3 --quantization-bits 12 --coefficient-frame xyz --tangent-shift 1") == 2);
+  CHECK(run("scm-remesh", "'" + input + "' -o " + q(dir / "x.scm") + " --quantization-bits 12 --tangent-shift 9") == 2);
   // The stated errors are those of the quantized levels: close to the lossless ones.
   for (std::size_t k = 0; k < l.level_error.size(); ++k)
     CHECK(std::abs(qf.level_error[k] - l.level_error[k]) <= 2 * qf.level_step[0]);

@@ -99,11 +99,9 @@ void coefficient_frames(const std::vector<Vec3>& p, const std::vector<Triangle>&
     if (!(n_len[i] > 0.0 && t_len[i] > 0.0)) frames[i] = kGlobalAxes;
 }
 
-Vec3 from_frame(const Vec3& prediction, const CoefficientFrame& f, const std::int32_t q[3], double step) {
+Vec3 from_frame(const Vec3& prediction, const CoefficientFrame& f, const double r[3], double step) {
   Vec3 out;
-  for (int k = 0; k < 3; ++k)
-    out[k] = prediction[k] + step * (static_cast<double>(q[0]) * f[0][k] + static_cast<double>(q[1]) * f[1][k] +
-                                     static_cast<double>(q[2]) * f[2][k]);
+  for (int k = 0; k < 3; ++k) out[k] = prediction[k] + step * (r[0] * f[0][k] + r[1] * f[1][k] + r[2] * f[2][k]);
   return out;
 }
 

@@ -368,7 +368,11 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   head.u8(local_frame ? kPositionsQuantizedLocalFrame
                       : quantized ? kPositionsQuantizedXyz : kPositionsLosslessXor);
   head.u8(options.predictor == ScmPredictor::Butterfly ? kPredictorButterfly : kPredictorMidpoint);
-  head.u8(0);
+  if (options.tangent_shift < 0 || options.tangent_shift > ScmHeader::kMaxTangentShift)
+    throw Error(ErrorCode::InvalidArgument, "the tangent shift must be in [0, " +
+                                                std::to_string(ScmHeader::kMaxTangentShift) + "]");
+  const int tangent_shift = local_frame ? options.tangent_shift : 0;
+  head.u8(static_cast<std::uint8_t>(tangent_shift));
 
   // Quantized: one grid over the bounding box, origin at its minimum. The
   // encoder predicts from the positions the decoder will have, so errors do
@@ -478,10 +482,13 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
         const Vec3 d = h.positions[v] - pred;
         std::int32_t q[3];
         for (int j = 0; j < 3; ++j) {
-          q[j] = quantize(OpenMesh::dot(d, f[j]), 0.0);
+          const double on_axis = OpenMesh::dot(d, f[j]);
+          q[j] = quantize(j < 2 ? std::ldexp(on_axis, -tangent_shift) : on_axis, 0.0);
           x[3 * i + j] = zigzag(q[j]);
         }
-        decoded[v] = from_frame(pred, f, q, step);
+        double r[3];
+        frame_residuals(q, tangent_shift, r);
+        decoded[v] = from_frame(pred, f, r, step);
         continue;
       }
       for (int k = 0; k < 3; ++k) {
@@ -701,7 +708,12 @@ void ScmDecoder::decode_header(const std::vector<std::uint8_t>& raw) {
   h.predictor = r.u8();
   if (h.predictor != kPredictorMidpoint && h.predictor != kPredictorButterfly)
     throw Error(ErrorCode::InvalidGeometry, "HEAD: unknown predictor " + std::to_string(h.predictor));
-  if (r.u8() != 0) throw Error(ErrorCode::InvalidGeometry, "HEAD: the reserved byte 71 is not zero");
+  h.tangent_shift = r.u8();
+  if (h.tangent_shift != 0 && coding != kPositionsQuantizedLocalFrame)
+    throw Error(ErrorCode::InvalidGeometry, "HEAD: a tangent shift (byte 71) without position coding 2");
+  if (h.tangent_shift > ScmHeader::kMaxTangentShift)
+    throw Error(ErrorCode::InvalidGeometry, "HEAD: tangent shift " + std::to_string(h.tangent_shift) + " (0 to " +
+                                                std::to_string(ScmHeader::kMaxTangentShift) + " allowed)");
   if (h.level_count < 1 || h.level_count > limits_.max_levels)
     throw Error(ErrorCode::InvalidGeometry, "HEAD: " + std::to_string(h.level_count) + " levels (1 to " +
                                                 std::to_string(limits_.max_levels) + " allowed)");
@@ -849,7 +861,9 @@ void ScmDecoder::decode_positions(const std::vector<std::uint8_t>& raw, std::siz
       const CoefficientFrame& f = frames[i % kBlock];
       std::int32_t q[3];
       for (int j = 0; j < 3; ++j) q[j] = unzigzag(static_cast<std::uint32_t>(coefficient(i, j)));
-      const Vec3 p = from_frame(pred, f, q, step);
+      double residual[3];
+      frame_residuals(q, header_.tangent_shift, residual);
+      const Vec3 p = from_frame(pred, f, residual, step);
       if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
         throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": a vertex position is not finite");
       }

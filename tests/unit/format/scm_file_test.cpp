@@ -191,10 +191,31 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   // Version 3.0: an unknown major version.
   Bytes v2 = head;
   v2[0] = 3;
+  v2[2] = 0;
   Bytes f2 = magic;
   const Bytes c2 = make_chunk("HEAD", v2, static_cast<std::uint32_t>(v2.size()));
   f2.insert(f2.end(), c2.begin(), c2.end());
   refused(f2, "version 3.0");
+  // Byte 71, the tangent shift: only with position coding 2, at most 8.
+  // (This file is lossless, coding 0.)
+  auto with_head_byte = [&](std::size_t at, std::uint8_t value) {
+    Bytes changed = head;
+    changed[at] = value;
+    Bytes f = magic;
+    const Bytes c = make_chunk("HEAD", changed, static_cast<std::uint32_t>(changed.size()));
+    f.insert(f.end(), c.begin(), c.end());
+    return f;
+  };
+  refused(with_head_byte(71, 1), "tangent shift (byte 71) without position coding 2");
+  {
+    Bytes coding2 = head;
+    coding2[69] = 2;
+    coding2[71] = ScmHeader::kMaxTangentShift + 1;
+    Bytes f = magic;
+    const Bytes c = make_chunk("HEAD", coding2, static_cast<std::uint32_t>(coding2.size()));
+    f.insert(f.end(), c.begin(), c.end());
+    refused(f, "tangent shift 9 (0 to 8 allowed)");
+  }
   // A decompression bomb: a LEVL claiming 4 GB of raw data.
   Bytes bomb(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[1]));
   const Bytes c3 = make_chunk("LEVL", Bytes(100, 0), 0xffffffffu, 1);
@@ -291,19 +312,22 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   CHECK(d.levels_decoded() == 0);  // the base is still there
 }
 
-TEST_CASE("The reference file in tests/data decodes to its expected meshes", "[format]") {
+TEST_CASE("The reference files in tests/data decode to their expected meshes", "[format]") {
   const std::string dir = std::string(SCM_TEST_DATA) + "/scm/";
-  const ScmFile f = read_scm(dir + "heightfield_corners_2pct.scm");
-  REQUIRE(f.status == ScmDecoder::Status::Complete);
-  for (int l = 0; l <= f.hierarchy.finest_level(); ++l) {
-    INFO("level " << l);
-    const RawMesh expected = read_raw_mesh(dir + "heightfield_corners_2pct_level" + std::to_string(l) + ".obj");
-    const TriangleMesh got = f.hierarchy.level_mesh(l);
-    REQUIRE(got.points.size() == expected.points.size());
-    for (std::size_t v = 0; v < got.points.size(); ++v) CHECK(got.points[v] == expected.points[v]);
-    REQUIRE(got.triangles.size() == expected.faces.size());
-    for (std::size_t t = 0; t < got.triangles.size(); ++t)
-      for (int k = 0; k < 3; ++k) CHECK(got.triangles[t][k] == expected.faces[t][k]);
+  // Lossless adaptive; quantized in local frames with a tangent shift.
+  for (const std::string name : {"heightfield_corners_2pct", "heightfield_corners_q11_t1"}) {
+    const ScmFile f = read_scm(dir + name + ".scm");
+    REQUIRE(f.status == ScmDecoder::Status::Complete);
+    for (int l = 0; l <= f.hierarchy.finest_level(); ++l) {
+      INFO(name << " level " << l);
+      const RawMesh expected = read_raw_mesh(dir + name + "_level" + std::to_string(l) + ".obj");
+      const TriangleMesh got = f.hierarchy.level_mesh(l);
+      REQUIRE(got.points.size() == expected.points.size());
+      for (std::size_t v = 0; v < got.points.size(); ++v) CHECK(got.points[v] == expected.points[v]);
+      REQUIRE(got.triangles.size() == expected.faces.size());
+      for (std::size_t t = 0; t < got.triangles.size(); ++t)
+        for (int k = 0; k < 3; ++k) CHECK(got.triangles[t][k] == expected.faces[t][k]);
+    }
   }
 }
 
@@ -345,6 +369,48 @@ TEST_CASE("A quantized .scm file keeps every coordinate within half a step", "[f
       // Fewer bits, fewer bytes than lossless.
       CHECK(file.size() < encode_scm(h).size());
     }
+}
+
+TEST_CASE("A tangent shift codes the tangential residuals on a coarser step, within its bound", "[format]") {
+  for (bool adaptive : {false, true}) {
+    const ScmHierarchy h = remesh_of("heightfield_corners.obj", adaptive);
+    ScmEncodeOptions o;
+    o.quantization_bits = 12;
+    o.local_frame = true;
+    const Bytes unshifted = encode_scm(h, o);
+    std::size_t previous_size = unshifted.size();
+    double previous_worst = 0.0;
+    for (int shift = 0; shift <= 3; ++shift) {
+      INFO((adaptive ? "adaptive" : "uniform") << ", tangent shift " << shift);
+      o.tangent_shift = shift;
+      const Bytes file = encode_scm(h, o);
+      if (shift == 0) CHECK(file == unshifted);  // the default is no shift
+      ScmDecoder d;
+      REQUIRE(decode(file, d) == ScmDecoder::Status::Complete);
+      CHECK(d.header().tangent_shift == shift);
+      const ScmHierarchy& q = d.hierarchy();
+      CHECK(adaptivity_masks(q) == adaptivity_masks(h));
+      // Half a step along the normal, half of 2^shift steps along each
+      // tangent: |error| <= sqrt(2 4^shift + 1) / 2 steps.
+      const double step = d.level_step()[0];
+      const double tangential = std::ldexp(step, shift);
+      const double bound = 0.5 * std::sqrt(2 * tangential * tangential + step * step);
+      double worst = 0.0;
+      for (std::size_t v = 0; v < h.positions.size(); ++v)
+        worst = std::max(worst, (q.positions[v] - h.positions[v]).norm());
+      CHECK(worst <= bound * (1 + 1e-9));
+      // Each shift uses its coarser grid (errors beyond the previous bound's
+      // reach are there) and pays fewer bytes for it.
+      if (shift > 0) {
+        CHECK(worst > previous_worst);
+        CHECK(file.size() < previous_size);
+      }
+      previous_worst = worst;
+      previous_size = file.size();
+    }
+    o.tangent_shift = ScmHeader::kMaxTangentShift + 1;
+    CHECK_THROWS_AS(encode_scm(h, o), Error);
+  }
 }
 
 TEST_CASE("Every disk of the shared corpus round-trips through .scm, uniform and adaptive", "[format][corpus]") {

@@ -53,7 +53,19 @@ void coefficient_frames(const std::vector<Vec3>& positions, const std::vector<Tr
                         const std::array<int, 2>* sides, const std::array<int, 2>* parent_edges,
                         CoefficientFrame* frames);
 
-/// prediction + step * (q0 f0 + q1 f1 + q2 f2), in this order, per coordinate.
-Vec3 from_frame(const Vec3& prediction, const CoefficientFrame& f, const std::int32_t q[3], double step);
+/// prediction + step * (r0 f0 + r1 f1 + r2 f2), in this order, per
+/// coordinate. The r are the stored integer residuals, the tangential ones
+/// times 2^tangent_shift (exact in binary64).
+Vec3 from_frame(const Vec3& prediction, const CoefficientFrame& f, const double r[3], double step);
+
+/// The frame residuals as from_frame takes them: r0 and r1 (along and across
+/// the parent edge) on a grid 2^tangent_shift times coarser than r2 (along
+/// the normal).
+inline void frame_residuals(const std::int32_t q[3], int tangent_shift, double r[3]) {
+  const double scale = static_cast<double>(std::int64_t{1} << tangent_shift);
+  r[0] = static_cast<double>(q[0]) * scale;
+  r[1] = static_cast<double>(q[1]) * scale;
+  r[2] = static_cast<double>(q[2]);
+}
 
 }  // namespace scm

@@ -26,7 +26,7 @@
 namespace scm {
 
 constexpr std::uint16_t kScmVersionMajor = 2;
-constexpr std::uint16_t kScmVersionMinor = 0;
+constexpr std::uint16_t kScmVersionMinor = 1;
 
 /// Limits every reader enforces before it allocates (format-spec/README.md).
 struct ScmLimits {
@@ -53,6 +53,10 @@ struct ScmHeader {
   std::uint8_t units = 0;             ///< 0 unknown, 1 metre, 2 centimetre, 3 millimetre, 4 inch
   std::uint8_t position_coding = 0;   ///< 0 lossless, 1 quantized, 2 quantized in local frames
   std::uint8_t predictor = 0;         ///< 0 edge midpoint, 1 butterfly
+  /// Position coding 2: the two tangential frame residuals are on a step
+  /// 2^tangent_shift times the level's (0 .. kMaxTangentShift); else 0.
+  std::uint8_t tangent_shift = 0;
+  static constexpr int kMaxTangentShift = 8;
   double diagonal() const;
 };
 
@@ -77,6 +81,15 @@ struct ScmEncodeOptions {
   /// z (position coding 2). Each frame coordinate is then within half a
   /// step, so each position within sqrt(3)/2 steps.
   bool local_frame = false;
+  /// Local frame only: the residuals along and across the parent edge on a
+  /// grid 2^tangent_shift times coarser than the normal one (0 ..
+  /// ScmHeader::kMaxTangentShift). A tangential error moves a vertex along
+  /// the surface rather than off it, so it costs little distance to the
+  /// surface and saves about tangent_shift bits per tangential residual
+  /// (the normal-mesh idea; MPEG V-DMC quantizes its displacements'
+  /// tangential components coarser for the same reason). Each position is
+  /// then within sqrt(2 * 4^tangent_shift + 1)/2 steps of the original.
+  int tangent_shift = 0;
   /// Quantized only: texture coordinates on a grid of 2^bits - 1 steps over
   /// their largest extent, normals' components on one of 2^bits - 1 steps
   /// over [-1, 1] (Draco's defaults are 10 and 8; ours err on the fine side).
