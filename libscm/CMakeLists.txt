@@ -12,3 +12,7 @@ target_compile_options(scm PRIVATE -Wall -Wextra -Wpedantic)
 # compiler inline and vectorize square roots (format/prediction.cpp). It
 # changes no result: IEEE square roots are correctly rounded either way.
 target_compile_options(scm PRIVATE -fno-math-errno)
+# No fused multiply-adds: the .scm format fixes the order and rounding of
+# every operation of its predictions and frames (format-spec/README.md), so
+# that a build with -march=native decodes the same doubles as any other.
+target_compile_options(scm PRIVATE -ffp-contract=off)

@@ -1,25 +1,49 @@
 // Prediction of new vertices and coefficient frames of the .scm file.
 #include "scm/format/prediction.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace scm {
 
-Vec3 predict_new_vertex(const std::vector<Vec3>& p, const std::array<int, 2>& parent_edge,
-                        const std::array<int, 6>& stencil, ScmPredictor predictor) {
-  const Vec3& a = p[parent_edge[0]];
-  const Vec3& b = p[parent_edge[1]];
-  bool butterfly = predictor == ScmPredictor::Butterfly;
-  for (const int v : stencil) butterfly = butterfly && v >= 0;
+namespace {
+
+// The prediction from the parent edge (a, b) and, if `stencil` is given
+// (complete butterfly), its six other points, in the order the format
+// fixes (format-spec/README.md, "Predicting new vertices").
+inline Vec3 prediction_arithmetic(const Vec3* p, int a, int b, const int* stencil) {
   Vec3 out;
   for (int k = 0; k < 3; ++k) {
-    out[k] = 0.5 * (a[k] + b[k]);
-    if (!butterfly) continue;
+    out[k] = 0.5 * (p[a][k] + p[b][k]);
+    if (!stencil) continue;
     const double near = p[stencil[0]][k] + p[stencil[1]][k];
     const double far = (p[stencil[2]][k] + p[stencil[3]][k]) + (p[stencil[4]][k] + p[stencil[5]][k]);
     out[k] += 0.125 * near - 0.0625 * far;
   }
   return out;
+}
+
+// The stencil if the butterfly applies to it (all six points there).
+inline const int* butterfly_stencil(const std::array<int, 6>& stencil, ScmPredictor predictor) {
+  if (predictor != ScmPredictor::Butterfly) return nullptr;
+  const bool complete = (stencil[0] | stencil[1] | stencil[2] | stencil[3] | stencil[4] | stencil[5]) >= 0;
+  return complete ? stencil.data() : nullptr;
+}
+
+}  // namespace
+
+Vec3 predict_new_vertex(const std::vector<Vec3>& p, const std::array<int, 2>& parent_edge,
+                        const std::array<int, 6>& stencil, ScmPredictor predictor) {
+  return prediction_arithmetic(p.data(), parent_edge[0], parent_edge[1], butterfly_stencil(stencil, predictor));
+}
+
+void predict_new_vertices(const std::vector<Vec3>& positions, std::size_t count,
+                          const std::array<int, 2>* parent_edges, const NewVertexNeighbours* neighbours,
+                          ScmPredictor predictor, Vec3* predictions) {
+  const Vec3* p = positions.data();
+  for (std::size_t i = 0; i < count; ++i)
+    predictions[i] = prediction_arithmetic(p, parent_edges[i][0], parent_edges[i][1],
+                                           butterfly_stencil(neighbours[i].stencil, predictor));
 }
 
 namespace {
@@ -47,7 +71,7 @@ inline void frame_arithmetic(double nx, double ny, double nz, double ex, double 
 const CoefficientFrame kGlobalAxes{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
 
 // Step 1: the sum of the cross products of the (up to two) side triangles.
-Vec3 summed_normal(const std::vector<Vec3>& p, const std::vector<Triangle>& coarse, const std::array<int, 2>& sides) {
+inline Vec3 summed_normal(const std::vector<Vec3>& p, const std::vector<Triangle>& coarse, const std::array<int, 2>& sides) {
   Vec3 n(0, 0, 0);
   for (const int side : sides) {
     if (side < 0) continue;
@@ -81,28 +105,27 @@ CoefficientFrame coefficient_frame(const std::vector<Vec3>& p, const std::vector
 }
 
 void coefficient_frames(const std::vector<Vec3>& p, const std::vector<Triangle>& coarse, std::size_t n,
-                        const std::array<int, 2>* sides, const std::array<int, 2>* parent_edges,
+                        const NewVertexNeighbours* neighbours, const std::array<int, 2>* parent_edges,
                         CoefficientFrame* frames) {
   static_assert(sizeof(CoefficientFrame) == 9 * sizeof(double), "a frame is nine doubles");
-  // Gathered into structure-of-arrays for the vectorized arithmetic.
-  std::vector<double> scratch(8 * n);
-  double *nx = scratch.data(), *ny = nx + n, *nz = ny + n, *ex = nz + n, *ey = ex + n, *ez = ey + n;
-  double *n_len = ez + n, *t_len = n_len + n;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 normal = summed_normal(p, coarse, sides[i]);
-    const Vec3 e = p[parent_edges[i][1]] - p[parent_edges[i][0]];
-    nx[i] = normal[0], ny[i] = normal[1], nz[i] = normal[2];
-    ex[i] = e[0], ey[i] = e[1], ez[i] = e[2];
+  // Gathered into structure-of-arrays for the vectorized arithmetic, a
+  // block at a time so that the scratch stays in cache.
+  constexpr std::size_t kBlock = 256;
+  double nx[kBlock], ny[kBlock], nz[kBlock], ex[kBlock], ey[kBlock], ez[kBlock], n_len[kBlock], t_len[kBlock];
+  for (std::size_t first = 0; first < n; first += kBlock) {
+    const std::size_t m = std::min(kBlock, n - first);
+    for (std::size_t j = 0; j < m; ++j) {
+      const Vec3 normal = summed_normal(p, coarse, neighbours[first + j].sides);
+      const std::array<int, 2>& edge = parent_edges[first + j];
+      const Vec3 e = p[edge[1]] - p[edge[0]];
+      nx[j] = normal[0], ny[j] = normal[1], nz[j] = normal[2];
+      ex[j] = e[0], ey[j] = e[1], ez[j] = e[2];
+    }
+    frames_of_arrays(m, nx, ny, nz, ex, ey, ez, &frames[first][0][0], n_len, t_len);
+    for (std::size_t j = 0; j < m; ++j)
+      if (!(n_len[j] > 0.0 && t_len[j] > 0.0)) frames[first + j] = kGlobalAxes;
   }
-  if (n > 0) frames_of_arrays(n, nx, ny, nz, ex, ey, ez, &frames[0][0][0], n_len, t_len);
-  for (std::size_t i = 0; i < n; ++i)
-    if (!(n_len[i] > 0.0 && t_len[i] > 0.0)) frames[i] = kGlobalAxes;
 }
 
-Vec3 from_frame(const Vec3& prediction, const CoefficientFrame& f, const double r[3], double step) {
-  Vec3 out;
-  for (int k = 0; k < 3; ++k) out[k] = prediction[k] + step * (r[0] * f[0][k] + r[1] * f[1][k] + r[2] * f[2][k]);
-  return out;
-}
 
 }  // namespace scm

@@ -469,10 +469,9 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     // Frames from the coarser levels' decoded positions, all final by now.
     std::vector<CoefficientFrame> frames;
     if (local_frame) {
-      std::vector<std::array<int, 2>> sides(n_new);
-      for (std::size_t i = 0; i < n_new; ++i) sides[i] = canonical.new_vertex_sides(i);
       frames.resize(n_new);
-      coefficient_frames(decoded, coarse.triangles, n_new, sides.data(), L.parent_edge.data(), frames.data());
+      coefficient_frames(decoded, coarse.triangles, n_new, canonical.new_vertex_neighbours().data(),
+                         L.parent_edge.data(), frames.data());
     }
     for (std::size_t i = 0; i < n_new; ++i) {
       const Vec3 pred = predict_new_vertex(decoded, L.parent_edge[i], canonical.new_vertex_stencil(i), options.predictor);
@@ -845,40 +844,45 @@ void ScmDecoder::decode_positions(const std::vector<std::uint8_t>& raw, std::siz
   }
   std::vector<Vec3>& positions = next.positions;
   const std::vector<Triangle>& coarse = next.levels[l - 1].triangles;
-  auto coefficient = [&](std::size_t i, int k) { return plane_value(raw.data() + r.at, 3, n_new, bytes_per, i, k); };
-  // Local frames block by block, so their scratch stays in cache.
-  constexpr std::size_t kBlock = 512;
+  const std::vector<NewVertexNeighbours>& neighbours = builder_->new_vertex_neighbours();
+  const std::uint8_t* planes = raw.data() + r.at;
+  auto coefficient = [&](std::size_t i, int k) { return plane_value(planes, 3, n_new, bytes_per, i, k); };
+  auto not_finite = [&]() {
+    return Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": a vertex position is not finite");
+  };
+  // A block at a time: predictions (and frames) in loops of their own,
+  // which only read the coarser levels, then the residuals added.
+  constexpr std::size_t kBlock = 256;
+  std::array<Vec3, kBlock> predictions;
   std::array<CoefficientFrame, kBlock> frames;
-  std::array<std::array<int, 2>, kBlock> sides;
-  for (std::size_t i = 0; i < n_new; ++i) {
-    if (local_frame && i % kBlock == 0) {
-      const std::size_t count = std::min(kBlock, n_new - i);
-      for (std::size_t j = 0; j < count; ++j) sides[j] = builder_->new_vertex_sides(i + j);
-      coefficient_frames(positions, coarse, count, sides.data(), L.parent_edge.data() + i, frames.data());
-    }
-    const Vec3 pred = predict_new_vertex(positions, L.parent_edge[i], builder_->new_vertex_stencil(i), predictor);
+  for (std::size_t first = 0; first < n_new; first += kBlock) {
+    const std::size_t count = std::min(kBlock, n_new - first);
+    predict_new_vertices(positions, count, L.parent_edge.data() + first, neighbours.data() + first, predictor,
+                         predictions.data());
+    Vec3* out = positions.data() + L.first_new_vertex + first;
     if (local_frame) {
-      const CoefficientFrame& f = frames[i % kBlock];
-      std::int32_t q[3];
-      for (int j = 0; j < 3; ++j) q[j] = unzigzag(static_cast<std::uint32_t>(coefficient(i, j)));
-      double residual[3];
-      frame_residuals(q, header_.tangent_shift, residual);
-      const Vec3 p = from_frame(pred, f, residual, step);
-      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
-        throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": a vertex position is not finite");
+      coefficient_frames(positions, coarse, count, neighbours.data() + first, L.parent_edge.data() + first,
+                         frames.data());
+      for (std::size_t j = 0; j < count; ++j) {
+        std::int32_t q[3];
+        for (int k = 0; k < 3; ++k) q[k] = unzigzag(static_cast<std::uint32_t>(coefficient(first + j, k)));
+        double residual[3];
+        frame_residuals(q, header_.tangent_shift, residual);
+        out[j] = from_frame(predictions[j], frames[j], residual, step);
       }
-      positions[L.first_new_vertex + i] = p;
-      continue;
+    } else if (quantized) {
+      for (std::size_t j = 0; j < count; ++j)
+        for (int k = 0; k < 3; ++k)
+          out[j][k] = predictions[j][k] +
+                      static_cast<double>(unzigzag(static_cast<std::uint32_t>(coefficient(first + j, k)))) * step;
+    } else {
+      for (std::size_t j = 0; j < count; ++j)
+        for (int k = 0; k < 3; ++k) out[j][k] = double_of(bits_of(predictions[j][k]) ^ coefficient(first + j, k));
     }
-    for (int k = 0; k < 3; ++k) {
-      const std::uint64_t x = coefficient(i, k);
-      const double p = quantized ? pred[k] + static_cast<double>(unzigzag(static_cast<std::uint32_t>(x))) * step
-                                 : double_of(bits_of(pred[k]) ^ x);
-      if (!std::isfinite(p)) {
-        throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": a vertex position is not finite");
-      }
-      positions[L.first_new_vertex + i][k] = p;
-    }
+    // One check per block: a non-finite coordinate anywhere poisons the sum.
+    double sum = 0.0;
+    for (std::size_t j = 0; j < count; ++j) sum += (out[j][0] * 0.0 + out[j][1] * 0.0) + out[j][2] * 0.0;
+    if (!(sum == 0.0)) throw not_finite();
   }
   r.at += 3 * bytes_per * n_new;
   if (header_.has_texcoords()) read_attribute_level(r, attributes_.texcoords, L, quantized, "texture coordinate");

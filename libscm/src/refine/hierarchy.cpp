@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cassert>
 #include <map>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -281,7 +282,10 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
   // unrefined triangle with two refined neighbours; a refined triangle with
   // an edge that is neither on the boundary nor shared with a triangle of
   // its own level, i.e. that faces a coarser, unrefined one, whose edge it
-  // would split a second time.
+  // would split a second time. On the way, the new vertices are counted:
+  // one per edge of a refined triangle, unless an earlier refined triangle
+  // shares it.
+  std::size_t n_new = 0;
   for (std::size_t t = 0; t < n; ++t) {
     const Triangle& v = L.triangles[t];
     if (!mask[t]) {
@@ -292,12 +296,15 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
                                                     " of its edges are split: the closure rule needs it refined");
       continue;
     }
-    for (int k = 0; k < 3; ++k)
-      if (twin_[t][k] < 0 && !(bits_[t] & (1u << k)))
+    for (int k = 0; k < 3; ++k) {
+      const int q = twin_[t][k];
+      if (q < 0 && !(bits_[t] & (1u << k)))
         throw Error(ErrorCode::InvalidTopology,
                     where(l, t) + " is refined, but across its edge " + std::to_string(v[k]) + "-" +
                         std::to_string(v[(k + 1) % 3]) + " lies an unrefined triangle a level coarser, whose edge " +
                         "would be split twice (unbalanced: neighbouring triangles may differ by one level only)");
+      n_new += q >= 0 && mask[q] && static_cast<std::size_t>(q) < t ? 0 : 1;
+    }
   }
 
   // The edge of the neighbour across edge k of t that is that edge reversed.
@@ -307,56 +314,82 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
   // first appearance over the refined triangles in order, edges (a,b),
   // (b,c), (c,a); an edge shared with an earlier refined triangle has its
   // vertex already.
+  // Every array is sized up front and filled through plain pointers: a
+  // decoder spends much of its time here, and push_back's reloads of the
+  // vector ends were most of it.
   ScmLevel fine;
   fine.first_new_vertex = L.n_vertices;
-  int next = static_cast<int>(L.n_vertices);
-  std::vector<std::array<int, 3>> mid(n, {-1, -1, -1});
+  fine.n_vertices = L.n_vertices + n_new;
+  const std::size_t n_fine = kChildrenPerTriangle * n_refined;
+  fine.triangles.resize(n_fine);
+  fine.parent_triangle.resize(n_fine);
+  fine.child_index.resize(n_fine);
+  fine.parent_edge.resize(n_new);
+  h_.positions.resize(fine.n_vertices);
+  h_.on_boundary.resize(fine.n_vertices);
+  std::vector<NewVertexNeighbours> neighbours(n_new);
+  // Per refined triangle, its edges' midpoint vertices (left uninitialized:
+  // only refined triangles' entries are ever read).
+  const std::unique_ptr<std::array<int, 3>[]> mid(new std::array<int, 3>[n]);
   std::vector<int> first_child(n, -1);
-  h_.positions.reserve(h_.positions.size() + 3 * n_refined);
-  h_.on_boundary.reserve(h_.on_boundary.size() + 3 * n_refined);
-  fine.triangles.reserve(kChildrenPerTriangle * n_refined);
-  fine.parent_triangle.reserve(kChildrenPerTriangle * n_refined);
-  fine.child_index.reserve(kChildrenPerTriangle * n_refined);
-  std::vector<int> side;
-  side.reserve(3 * n_refined);
-  std::vector<unsigned char> side_edge;
-  side_edge.reserve(3 * n_refined);
+  Triangle* child = fine.triangles.data();
+  int* parent = fine.parent_triangle.data();
+  unsigned char* child_index = fine.child_index.data();
+  Vec3* position = h_.positions.data();
+  char* on_boundary = h_.on_boundary.data() + L.n_vertices;
+  std::array<int, 2>* parent_edge = fine.parent_edge.data();
+  NewVertexNeighbours* nb = neighbours.data();
+  const Triangle* coarse = L.triangles.data();
+  // The corner of the triangle across edge k of t (same level) that is not
+  // on that edge; -1 if no triangle of that level is there.
+  static constexpr int kNext[3] = {1, 2, 0}, kPrevious[3] = {2, 0, 1};  // (k + 1) % 3, (k + 2) % 3
+  auto across = [&](int t, int k) {
+    const int q = twin_[t][k];
+    return q < 0 ? -1 : coarse[q][kPrevious[twin_edge_[t][k]]];
+  };
+  int next = static_cast<int>(L.n_vertices);
+  int children = 0;
   for (std::size_t t = 0; t < n; ++t) {
     if (!mask[t]) continue;
-    const Triangle& v = L.triangles[t];
+    const int ti = static_cast<int>(t);
+    const Triangle& v = coarse[t];
     for (int k = 0; k < 3; ++k) {
       const int q = twin_[t][k];
-      if (q >= 0 && mask[q] && static_cast<std::size_t>(q) < t) {
-        mid[t][k] = mid[q][twin_edge(static_cast<int>(t), k)];
+      if (q >= 0 && mask[q] && q < ti) {
+        mid[t][k] = mid[q][twin_edge(ti, k)];
         continue;
       }
-      const int a = v[k], b = v[(k + 1) % 3];
+      const int a = v[k], b = v[kNext[k]];
+      nb->sides = {ti, q};
+      nb->stencil = {v[kPrevious[k]], -1, across(ti, kNext[k]), across(ti, kPrevious[k]), -1, -1};
+      if (q >= 0) {
+        const int kq = twin_edge(ti, k);
+        nb->stencil[1] = coarse[q][kPrevious[kq]];
+        nb->stencil[4] = across(q, kNext[kq]);
+        nb->stencil[5] = across(q, kPrevious[kq]);
+      }
+      ++nb;
+      *parent_edge++ = {std::min(a, b), std::max(a, b)};
+      position[next] = (position[a] + position[b]) * 0.5;
+      *on_boundary++ = (bits_[t] >> k) & 1u ? 1 : 0;
       mid[t][k] = next++;
-      side.push_back(static_cast<int>(t));
-      side_edge.push_back(static_cast<unsigned char>(k));
-      fine.parent_edge.push_back({std::min(a, b), std::max(a, b)});
-      h_.positions.push_back((h_.positions[a] + h_.positions[b]) * 0.5);
-      h_.on_boundary.push_back((bits_[t] >> k) & 1u ? 1 : 0);
     }
     const auto [a, b, c] = v;
     const int ab = mid[t][0], bc = mid[t][1], ca = mid[t][2];
-    const Triangle children[kChildrenPerTriangle] = {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};
-    first_child[t] = static_cast<int>(fine.triangles.size());
-    for (int k = 0; k < kChildrenPerTriangle; ++k) {
-      fine.triangles.push_back(children[k]);
-      fine.parent_triangle.push_back(static_cast<int>(t));
-      fine.child_index.push_back(static_cast<unsigned char>(k));
-    }
+    first_child[t] = children;
+    child[0] = {a, ab, ca}, child[1] = {ab, b, bc}, child[2] = {ca, bc, c}, child[3] = {ab, bc, ca};
+    child += kChildrenPerTriangle;
+    for (int k = 0; k < kChildrenPerTriangle; ++k) *parent++ = ti, *child_index++ = static_cast<unsigned char>(k);
+    children += kChildrenPerTriangle;
   }
-  fine.n_vertices = static_cast<std::size_t>(next);
-  fine.refined.assign(fine.triangles.size(), 0);
+  assert(static_cast<std::size_t>(next) == fine.n_vertices && static_cast<std::size_t>(children) == n_fine);
+  fine.refined.assign(n_fine, 0);
   h_.levels.back().refined = mask;
   h_.levels.push_back(std::move(fine));
   // The neighbours stay those of this level, for the stencils of the new
   // vertices; the new level's follow from them if a finer one is added.
   first_child_ = std::move(first_child);
-  side_ = std::move(side);
-  side_edge_ = std::move(side_edge);
+  new_vertex_neighbours_ = std::move(neighbours);
 }
 
 void HierarchyBuilder::derive_finest_neighbours() {
@@ -396,31 +429,6 @@ void HierarchyBuilder::derive_finest_neighbours() {
   twin_ = std::move(fine_twin);
   twin_edge_ = std::move(fine_twin_edge);
   neighbours_level_ = l;
-}
-
-std::array<int, 2> HierarchyBuilder::new_vertex_sides(std::size_t i) const {
-  const int t = side_[i];
-  return {t, twin_[t][side_edge_[i]]};
-}
-
-std::array<int, 6> HierarchyBuilder::new_vertex_stencil(std::size_t i) const {
-  const std::vector<Triangle>& coarse = h_.levels[h_.levels.size() - 2].triangles;
-  // The corner of the triangle across edge k of t (same level) that is not
-  // on that edge; -1 if no triangle of that level is there.
-  auto across = [&](int t, int k) {
-    const int q = twin_[t][k];
-    return q < 0 ? -1 : coarse[q][(twin_edge_[t][k] + 2) % 3];
-  };
-  const int t = side_[i], k = side_edge_[i];
-  const int q = twin_[t][k];
-  std::array<int, 6> st{coarse[t][(k + 2) % 3], -1, across(t, (k + 1) % 3), across(t, (k + 2) % 3), -1, -1};
-  if (q >= 0) {
-    const int kq = twin_edge_[t][k];
-    st[1] = coarse[q][(kq + 2) % 3];
-    st[4] = across(q, (kq + 1) % 3);
-    st[5] = across(q, (kq + 2) % 3);
-  }
-  return st;
 }
 
 ScmHierarchy hierarchy_from_masks(const TriangleMesh& base, const std::vector<std::vector<unsigned char>>& masks) {

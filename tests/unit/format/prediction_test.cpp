@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -109,6 +110,27 @@ TEST_CASE("Butterfly stencils stop at coarser leaves of an adaptive level", "[fo
   CHECK(missing == 6);
 }
 
+TEST_CASE("Predictions computed in bulk are the single-vertex predictions bit for bit", "[format]") {
+  TriangleMesh base = test::grid_mesh(7, 6);
+  for (Vec3& p : base.points) p[2] = cubic(p[0], p[1]) + 0.01 * std::sin(37.0 * p[0] * p[1]);
+  HierarchyBuilder builder(base);
+  builder.add_level(std::vector<unsigned char>(base.triangles.size(), 1));
+  const ScmHierarchy& h = builder.hierarchy();
+  const ScmLevel& L = h.levels[1];
+  const std::vector<NewVertexNeighbours>& nb = builder.new_vertex_neighbours();
+  REQUIRE(nb.size() == L.parent_edge.size());
+  std::size_t complete = 0;
+  for (const NewVertexNeighbours& n : nb) complete += *std::min_element(n.stencil.begin(), n.stencil.end()) >= 0;
+  CHECK(complete > 0);                  // butterflies inside,
+  CHECK(complete < L.parent_edge.size());  // midpoints at the boundary
+  for (ScmPredictor predictor : {ScmPredictor::Butterfly, ScmPredictor::Midpoint}) {
+    std::vector<Vec3> bulk(nb.size());
+    predict_new_vertices(h.positions, nb.size(), L.parent_edge.data(), nb.data(), predictor, bulk.data());
+    for (std::size_t i = 0; i < nb.size(); ++i)
+      CHECK(bulk[i] == predict_new_vertex(h.positions, L.parent_edge[i], builder.new_vertex_stencil(i), predictor));
+  }
+}
+
 TEST_CASE("Frames computed in bulk are the single-vertex frames bit for bit", "[format]") {
   TriangleMesh base = test::grid_mesh(5, 4);
   for (Vec3& p : base.points) p[2] = cubic(p[0], p[1]);
@@ -133,8 +155,15 @@ TEST_CASE("Frames computed in bulk are the single-vertex frames bit for bit", "[
   triangles.push_back({same, k + 1, k + 2});
   sides.push_back({static_cast<int>(triangles.size()) - 2, -1}), edges.push_back({0, 1});
   sides.push_back({static_cast<int>(triangles.size()) - 1, -1}), edges.push_back({same, k + 2});
+  // More than one block of the bulk loop (256), so that its seams are crossed.
+  while (sides.size() < 700) {
+    sides.push_back(sides[sides.size() % L.parent_edge.size()]);
+    edges.push_back(edges[edges.size() % L.parent_edge.size()]);
+  }
+  std::vector<NewVertexNeighbours> neighbours;
+  for (const std::array<int, 2>& side : sides) neighbours.push_back({side, {-1, -1, -1, -1, -1, -1}});
   std::vector<CoefficientFrame> bulk(edges.size());
-  coefficient_frames(p, triangles, edges.size(), sides.data(), edges.data(), bulk.data());
+  coefficient_frames(p, triangles, edges.size(), neighbours.data(), edges.data(), bulk.data());
   REQUIRE(bulk.size() == edges.size());
   std::size_t differ = 0;
   for (std::size_t i = 0; i < edges.size(); ++i) {

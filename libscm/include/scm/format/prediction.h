@@ -6,6 +6,7 @@
 #pragma once
 
 #include "scm/core/mesh.h"
+#include "scm/refine/hierarchy.h"
 
 #include <array>
 #include <cstdint>
@@ -32,6 +33,13 @@ enum class ScmPredictor {
 Vec3 predict_new_vertex(const std::vector<Vec3>& positions, const std::array<int, 2>& parent_edge,
                         const std::array<int, 6>& stencil, ScmPredictor predictor);
 
+/// predict_new_vertex for `count` new vertices at once (`parent_edges` and
+/// `neighbours` per vertex, `predictions` out): the same doubles, bit for
+/// bit, in one loop without a call per vertex (what a decoder runs).
+void predict_new_vertices(const std::vector<Vec3>& positions, std::size_t count,
+                          const std::array<int, 2>* parent_edges, const NewVertexNeighbours* neighbours,
+                          ScmPredictor predictor, Vec3* predictions);
+
 /// Three orthonormal axes: along the parent edge, across it, along the normal.
 using CoefficientFrame = std::array<Vec3, 3>;
 
@@ -43,20 +51,23 @@ using CoefficientFrame = std::array<Vec3, 3>;
 CoefficientFrame coefficient_frame(const std::vector<Vec3>& positions, const std::vector<Triangle>& coarse,
                                    const std::array<int, 2>& sides, const std::array<int, 2>& parent_edge);
 
-/// coefficient_frame for `count` new vertices at once (`sides` and
-/// `parent_edges` per vertex, `frames` out): the same doubles, bit for bit,
-/// but the square roots and divisions run in a loop the compiler
-/// vectorizes, which is what a decoder spends much of its time on in
-/// position coding 2. Blocks of a few hundred vertices keep the scratch in
-/// cache.
+/// coefficient_frame for `count` new vertices at once (their sides are
+/// neighbours[i].sides; `parent_edges` per vertex, `frames` out): the same
+/// doubles, bit for bit, but the square roots and divisions run in a loop
+/// the compiler vectorizes, which is what a decoder spends much of its time
+/// on in position coding 2.
 void coefficient_frames(const std::vector<Vec3>& positions, const std::vector<Triangle>& coarse, std::size_t count,
-                        const std::array<int, 2>* sides, const std::array<int, 2>* parent_edges,
+                        const NewVertexNeighbours* neighbours, const std::array<int, 2>* parent_edges,
                         CoefficientFrame* frames);
 
 /// prediction + step * (r0 f0 + r1 f1 + r2 f2), in this order, per
 /// coordinate. The r are the stored integer residuals, the tangential ones
 /// times 2^tangent_shift (exact in binary64).
-Vec3 from_frame(const Vec3& prediction, const CoefficientFrame& f, const double r[3], double step);
+inline Vec3 from_frame(const Vec3& prediction, const CoefficientFrame& f, const double r[3], double step) {
+  Vec3 out;
+  for (int k = 0; k < 3; ++k) out[k] = prediction[k] + step * (r[0] * f[0][k] + r[1] * f[1][k] + r[2] * f[2][k]);
+  return out;
+}
 
 /// The frame residuals as from_frame takes them: r0 and r1 (along and across
 /// the parent edge) on a grid 2^tangent_shift times coarser than r2 (along

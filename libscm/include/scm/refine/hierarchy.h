@@ -129,6 +129,22 @@ ScmHierarchy make_hierarchy(const TriangleMesh& base, const std::vector<char>& o
 /// that carries a midpoint of a midpoint.
 ScmHierarchy hierarchy_from_masks(const TriangleMesh& base, const std::vector<std::vector<unsigned char>>& masks);
 
+/// Where a new vertex of the finest level sits among the red triangles of
+/// the level below: what the .scm file's predictor and local frame read
+/// (format/prediction.h). Found once, when the vertex is numbered.
+struct NewVertexNeighbours {
+  /// The red triangles on both sides of its parent edge, refined or not (the
+  /// second is -1 on the boundary or where that side is a coarser leaf).
+  std::array<int, 2> sides;
+  /// The butterfly stencil {c, d, e1, e2, e3, e4}: on parent edge (a, b) of
+  /// red triangle (a, b, c) (the first refined one that has it) and its
+  /// neighbour (b, a, d), e1, e2 are the far corners of the triangles
+  /// across (b, c) and (c, a), and e3, e4 those across the other two edges
+  /// of (b, a, d); -1 where no triangle of that level is (the boundary, or
+  /// a coarser leaf).
+  std::array<int, 6> stencil;
+};
+
 /// hierarchy_from_masks one level at a time, as a streaming decoder needs
 /// it: each add_level checks the mask and what it changes (balance, the
 /// closure rule) before it appends the level, so after a refused mask the
@@ -143,18 +159,11 @@ class HierarchyBuilder {
   const ScmHierarchy& hierarchy() const { return h_; }
   ScmHierarchy& hierarchy() { return h_; }
   ScmHierarchy take() { return std::move(h_); }
-  /// For new vertex i of the finest level: the red triangles of the level
-  /// below on both sides of its parent edge, refined or not (the second is
-  /// -1 on the boundary or where that side is a coarser leaf).
-  std::array<int, 2> new_vertex_sides(std::size_t i) const;
-  /// For new vertex i of the finest level, on parent edge (a, b) of red
-  /// triangle (a, b, c) of the level below (the first refined one that has
-  /// it) and its neighbour (b, a, d) of the same level: {c, d, e1, e2, e3,
-  /// e4}, where e1, e2 are the far corners of the triangles of that level
-  /// across (b, c) and (c, a), and e3, e4 those across the other two edges
-  /// of (b, a, d): the butterfly stencil. -1 where no triangle of that
-  /// level is (the boundary, or a coarser leaf).
-  std::array<int, 6> new_vertex_stencil(std::size_t i) const;
+  /// Per new vertex of the finest level (index - first_new_vertex), its
+  /// neighbours in the level below.
+  const std::vector<NewVertexNeighbours>& new_vertex_neighbours() const { return new_vertex_neighbours_; }
+  std::array<int, 2> new_vertex_sides(std::size_t i) const { return new_vertex_neighbours_[i].sides; }
+  std::array<int, 6> new_vertex_stencil(std::size_t i) const { return new_vertex_neighbours_[i].stencil; }
 
  private:
   void derive_finest_neighbours();
@@ -171,11 +180,9 @@ class HierarchyBuilder {
   std::vector<std::array<int, 3>> twin_;
   std::vector<std::array<signed char, 3>> twin_edge_;
   // Per red triangle of the level below the finest, its first child (-1:
-  // not refined); per new vertex of the finest level, the red triangle of
-  // the level below and edge it was made on.
+  // not refined).
   std::vector<int> first_child_;
-  std::vector<int> side_;
-  std::vector<unsigned char> side_edge_;
+  std::vector<NewVertexNeighbours> new_vertex_neighbours_;
 };
 
 /// The masks of `h`, levels 0..finest-1 (the input of hierarchy_from_masks).
