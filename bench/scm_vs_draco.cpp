@@ -53,6 +53,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -202,14 +203,16 @@ void coefficient_stats(const std::vector<std::uint8_t>& file, const scm::ScmChun
   } else {
     std::copy(stored, stored + stored_size, raw.begin());
   }
-  const std::size_t planes = 4 + 8 + 8 + (n_parents + 7) / 8;  // level, error, step, mask
-  if (raw.size() != planes + 12 * n_new || n_new == 0) return;
+  if (raw.size() < 21 || n_new == 0) return;
+  const int k = raw[20];                                             // bytes per coefficient
+  const std::size_t planes = 4 + 8 + 8 + 1 + (n_parents + 7) / 8;  // level, error, step, k, mask
+  if (raw.size() != planes + 3 * k * n_new) return;
   std::map<long long, std::size_t> histogram;
   double sum_abs = 0.0;
   for (int c = 0; c < 3; ++c)
     for (std::size_t i = 0; i < n_new; ++i) {
       std::uint32_t u = 0;
-      for (int byte = 0; byte < 4; ++byte)
+      for (int byte = 0; byte < k; ++byte)
         u |= static_cast<std::uint32_t>(raw[planes + (3 * byte + c) * n_new + i]) << (8 * byte);
       const long long r = static_cast<long long>(u >> 1) ^ -static_cast<long long>(u & 1);
       ++histogram[r];
@@ -271,23 +274,35 @@ ScmSize measure_scm(const scm::ScmHierarchy& h, int bits, const Coding& coding, 
 
 /// One timed decode of all levels, split where the time goes.
 struct ScmDecodeTime {
-  double feed = 0.0, meshes = 0.0;  ///< seconds: ScmDecoder::feed, then level_mesh of every level
+  double feed = 0.0;    ///< seconds of ScmDecoder::feed
+  double meshes = 0.0;  ///< then every level's mesh: level_view, level_mesh where there is none (adaptive)
+  double copies = 0.0;  ///< instead, level_mesh (an owning copy) of every level
 };
 
 /// Decoding all levels, as a client of the format does it: the whole file
-/// from memory, then every level's mesh. `triangles` gets the sum over the
-/// levels (and keeps the work from being optimized away).
+/// from memory, then every level's mesh as the hierarchy holds it (views:
+/// nested numbering makes level l's vertices a prefix of the finest
+/// level's), and, timed apart, as owning copies. `triangles` gets the sum
+/// over the levels (and keeps the work from being optimized away).
 ScmDecodeTime time_scm_decode(const std::vector<std::uint8_t>& bytes, std::size_t& triangles) {
   ScmDecodeTime t;
   const auto t0 = Clock::now();
   scm::ScmDecoder d;
   if (d.feed(bytes) != scm::ScmDecoder::Status::Complete) throw scm::Error(scm::ErrorCode::Io, d.error());
   t.feed = seconds_since(t0);
-  const auto t1 = Clock::now();
   const scm::ScmHierarchy& h = d.hierarchy();
+  const auto t1 = Clock::now();
   triangles = 0;
-  for (int l = 0; l <= h.finest_level(); ++l) triangles += h.level_mesh(l).triangles.size();
+  for (int l = 0; l <= h.finest_level(); ++l) {
+    const std::optional<scm::LevelMeshView> view = h.level_view(l);
+    triangles += view ? view->n_triangles : h.level_mesh(l).triangles.size();
+  }
   t.meshes = seconds_since(t1);
+  const auto t2 = Clock::now();
+  std::size_t copied = 0;
+  for (int l = 0; l <= h.finest_level(); ++l) copied += h.level_mesh(l).triangles.size();
+  t.copies = seconds_since(t2);
+  if (copied != triangles) throw scm::Error(scm::ErrorCode::Io, "level views and level meshes differ");
   return t;
 }
 
@@ -326,6 +341,7 @@ struct Row {
   std::size_t finest_triangles = 0, all_triangles = 0;
   double scm_s = 0.0, draco_lib_s = -1.0, draco_cli_s = -1.0;  ///< medians; < 0: not measured
   double scm_feed_s = 0.0, scm_meshes_s = 0.0;                  ///< medians of the two parts of scm_s
+  double scm_copies_s = 0.0;  ///< median of feed + level_mesh copies of every level
   std::size_t draco_faces = 0;
   std::size_t new_vertices_finest = 0;
   double draco_surface_rms_steps = -1.0, draco_surface_max_steps = -1.0;  ///< < 0: not measured
@@ -346,12 +362,13 @@ std::vector<std::uint8_t> draco_encode(const fs::path& obj, const fs::path& drc,
 /// of the machine (frequency, other load) hits them alike.
 void measure_speed(Row& r, const std::vector<std::uint8_t>& drc_bytes, const fs::path& drc, const fs::path& out,
                    int repeat) {
-  std::vector<double> scm_s, feed_s, meshes_s, lib_s, cli_s;
+  std::vector<double> scm_s, feed_s, meshes_s, copies_s, lib_s, cli_s;
   for (int i = 0; i < repeat; ++i) {
     const ScmDecodeTime t = time_scm_decode(r.scm.bytes, r.all_triangles);
     scm_s.push_back(t.feed + t.meshes);
     feed_s.push_back(t.feed);
     meshes_s.push_back(t.meshes);
+    copies_s.push_back(t.feed + t.copies);
     if (drc_bytes.empty()) continue;
 #if defined(SCM_DRACO_LIB)
     lib_s.push_back(time_draco_library(drc_bytes, r.draco_faces));
@@ -362,6 +379,7 @@ void measure_speed(Row& r, const std::vector<std::uint8_t>& drc_bytes, const fs:
   r.scm_s = median(scm_s);
   r.scm_feed_s = median(feed_s);
   r.scm_meshes_s = median(meshes_s);
+  r.scm_copies_s = median(copies_s);
   if (!lib_s.empty()) r.draco_lib_s = median(lib_s);
   if (!cli_s.empty()) r.draco_cli_s = median(cli_s);
 }
@@ -582,7 +600,10 @@ void table_levels(const std::vector<Row>& rows) {
 void table_speed(const std::vector<Row>& rows, int repeat) {
   std::printf("## Decoding speed: all .scm levels against Draco's finest level\n\n");
   std::printf("Medians of %d runs, interleaved in one process. *scm* = ScmDecoder fed the whole file from memory "
-              "+ level_mesh(l) for every level. ns/F *all* divides by the triangles of all level meshes, *finest* "
+              "+ every level's mesh as the hierarchy holds it (level_view: positions[0, n_l) and the level's "
+              "triangles, no copy; level_mesh where a level has no view, i.e. adaptive ones); *with copies* "
+              "takes level_mesh (an owning copy) of every level instead. ns/F *all* divides by the triangles of "
+              "all level meshes, *finest* "
               "by the finest level's only (the same time). *draco lib* = draco::Decoder::DecodeMeshFromBuffer in "
               "memory, per finest triangle%s. *draco CLI* = wall time of `draco_decoder -i F.drc -o OUT.ply`, "
               "which includes process start-up and writing the PLY: not a decoder figure. Speed-up = draco ns/F "
@@ -596,21 +617,23 @@ void table_speed(const std::vector<Row>& rows, int repeat) {
               kSpeedTarget);
   std::printf("| mesh | N | coding | F finest | F all levels | scm ms | scm feed ms | scm level meshes ms | scm ns/F all | scm ns/F finest | draco lib ms | "
               "draco lib ns/F | draco CLI ms | draco CLI ns/F | speed-up lib / scm all | speed-up lib / scm finest | "
-              "target met (lib / scm all) | speed-up CLI / scm all |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "target met (lib / scm all) | scm with copies ms | speed-up lib / scm all with copies | "
+              "speed-up CLI / scm all |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
     const double scm_all = r.scm_s * 1e9 / static_cast<double>(r.all_triangles);
     const double scm_finest = r.scm_s * 1e9 / static_cast<double>(r.finest_triangles);
     const double lib = r.draco_lib_s < 0.0 ? -1.0 : r.draco_lib_s * 1e9 / static_cast<double>(r.finest_triangles);
     const double cli = r.draco_cli_s < 0.0 ? -1.0 : r.draco_cli_s * 1e9 / static_cast<double>(r.finest_triangles);
     const std::string met = lib < 0.0 ? "-" : lib / scm_all >= kSpeedTarget ? "yes" : "NO";
-    std::printf("| %s | %d | %s | %zu | %zu | %s | %s | %s | %.1f | %.1f | %s | %s | %s | %s | %s | %s | %s | %s |\n",
+    const double copies = r.scm_copies_s * 1e9 / static_cast<double>(r.all_triangles);
+    std::printf("| %s | %d | %s | %zu | %zu | %s | %s | %s | %.1f | %.1f | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
                 r.mesh.c_str(), r.bits, r.coding_name().c_str(), r.finest_triangles, r.all_triangles, ms_cell(r.scm_s).c_str(),
                 ms_cell(r.scm_feed_s).c_str(), ms_cell(r.scm_meshes_s).c_str(), scm_all,
                 scm_finest, ms_cell(r.draco_lib_s).c_str(), ns_cell(r.draco_lib_s, r.finest_triangles).c_str(),
                 ms_cell(r.draco_cli_s).c_str(), ns_cell(r.draco_cli_s, r.finest_triangles).c_str(),
                 ratio_cell(lib, scm_all).c_str(), ratio_cell(lib, scm_finest).c_str(), met.c_str(),
-                ratio_cell(cli, scm_all).c_str());
+                ms_cell(r.scm_copies_s).c_str(), ratio_cell(lib, copies).c_str(), ratio_cell(cli, scm_all).c_str());
   }
   std::printf("\n");
 }

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Decodes a .scm file (format 2.x, up to 2.1) into OBJ meshes, written from
+"""Decodes a .scm file (format 3.0) into OBJ meshes, written from
 format-spec/README.md alone (standard library only).
 
 Usage: decode_scm.py FILE.scm -o OUT.obj [--level N | --all]
@@ -200,8 +200,8 @@ class Scm:
         self.bbox_min = struct.unpack_from("<3d", b, 20)
         self.bbox_max = struct.unpack_from("<3d", b, 44)
         units, coding, predictor, tshift = struct.unpack_from("<BBBB", b, 68)
-        if major != 2:
-            raise Invalid("version %d.%d: not 2.x" % (major, minor))
+        if major != 3:
+            raise Invalid("version %d.%d: not 3.x" % (major, minor))
         if flags & ~7:
             raise Invalid("unknown HEAD flags 0x%x" % flags)
         if not 1 <= levels <= MAX_LEVELS:
@@ -329,7 +329,7 @@ class Scm:
 
     # ------------------------------------------------------------------ LEVL
     def levl_header(self):
-        return 12 if self.coding == 0 else 20
+        return 12 if self.coding == 0 else 21
 
     def check_levl_bounds(self, raw, where):
         R = len(self.red[-1])
@@ -344,12 +344,14 @@ class Scm:
         level, err = struct.unpack_from("<Id", b, 0)
         if level != l:
             raise Invalid(where + ": level %d, expected %d" % (level, l))
-        off, step = 12, None
+        off, step, nbytes = 12, None, 8
         if self.coding:
-            (step,) = struct.unpack_from("<d", b, 12)
-            off = 20
+            (step, nbytes) = struct.unpack_from("<dB", b, 12)
+            off = 21
             if not step > 0 or not math.isfinite(step):
                 raise Invalid(where + ": step %r not > 0" % step)
+            if not 1 <= nbytes <= 4:
+                raise Invalid(where + ": %d bytes per coefficient, not 1 .. 4" % nbytes)
         parents = self.red[l - 1]
         R = len(parents)
         mb = (R + 7) // 8
@@ -375,7 +377,7 @@ class Scm:
                     self.mid[key] = n0 + len(new)
                     new.append((a, c, t))
         N = len(new)
-        per_vertex = (24 if self.coding == 0 else 12) + sum(
+        per_vertex = 3 * nbytes + sum(
             8 * d if self.coding == 0 else 4 * d for d in self.attrs)
         fixed = self.levl_header() + mb + (0 if self.coding == 0 else 8 * len(self.attrs))
         if len(b) != fixed + per_vertex * N:
@@ -427,9 +429,9 @@ class Scm:
                 x = gather(pl, i, 3, 8)
                 newpos.append(tuple(bits_f64(f64_bits(preds[i][k]) ^ x[k]) for k in range(3)))
         else:
-            pl, off = planes(b, off, N, 12)
+            pl, off = planes(b, off, N, 3 * nbytes)
             for i in range(N):
-                r = [unzigzag(z) for z in gather(pl, i, 3, 4)]
+                r = [unzigzag(z) for z in gather(pl, i, 3, nbytes)]
                 pr = preds[i]
                 if self.coding == 1:
                     newpos.append(tuple(pr[k] + r[k] * step for k in range(3)))

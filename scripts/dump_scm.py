@@ -58,10 +58,11 @@ def main(path):
             n_red = nf
         elif tag == b"LEVL":
             level, err = struct.unpack_from("<Id", body, 0)
-            fixed = 12 if coding == 0 else 20
+            fixed = 12 if coding == 0 else 21
+            k = 8 if coding == 0 else body[20]  # bytes per coefficient
             mask_bytes = (n_red + 7) // 8
             mask = [(body[fixed + t // 8] >> (t % 8)) & 1 for t in range(n_red)]
-            per_vertex = 24 if coding == 0 else 12
+            per_vertex = 3 * k
             attr = 0  # bytes per new vertex and fixed bytes of the attribute sections
             for present, d in ((flags & 1, 2), (flags & 2, 3)):
                 if present:
@@ -69,7 +70,8 @@ def main(path):
                     attr += 0 if coding == 0 else 8
             n_new = (len(body) - fixed - mask_bytes - attr) // per_vertex
             print(f"        level {level} error {err!r}" +
-                  ("" if coding == 0 else f" step {struct.unpack_from('<d', body, 12)[0]!r}"))
+                  ("" if coding == 0 else f" step {struct.unpack_from('<d', body, 12)[0]!r} "
+                                          f"bytes per coefficient {k}"))
             print(f"        mask of {n_red} parent triangles: {''.join(map(str, mask))} "
                   f"({sum(mask)} refined)")
             print(f"        {n_new} new vertices, {per_vertex} byte planes of {n_new} bytes "

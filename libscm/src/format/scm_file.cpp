@@ -196,6 +196,18 @@ std::uint64_t plane_value(const std::uint8_t* planes, int dim, std::size_t n, in
   return x;
 }
 
+// Values first .. first + count - 1 of planes written by append_planes, all
+// components (out[dim j + c]): plane by plane, so each is read in order.
+void gather_planes(const std::uint8_t* planes, int dim, std::size_t n, int bytes_per, std::size_t first,
+                   std::size_t count, std::uint64_t* out) {
+  std::fill(out, out + dim * count, 0);
+  for (int byte = 0; byte < bytes_per; ++byte)
+    for (int c = 0; c < dim; ++c) {
+      const std::uint8_t* plane = planes + (dim * byte + c) * n + first;
+      for (std::size_t j = 0; j < count; ++j) out[dim * j + c] |= static_cast<std::uint64_t>(plane[j]) << (8 * byte);
+    }
+}
+
 // Writes one attribute of the base vertices, keeping what the decoder will
 // have in `decoded`: the values (lossless) or, quantized, the step and the
 // grid coordinates round(value / step).
@@ -452,16 +464,7 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   for (int l = 1; l <= h.finest_level(); ++l) {
     const ScmLevel& coarse = h.levels[l - 1];
     const ScmLevel& L = h.levels[l];
-    Writer w;
-    w.u32(static_cast<std::uint32_t>(l));
-    w.f64(level_error(options, l));
-    if (quantized) w.f64(step);
-    std::vector<std::uint8_t> mask((coarse.refined.size() + 7) / 8, 0);
-    for (std::size_t t = 0; t < coarse.refined.size(); ++t)
-      if (coarse.refined[t]) mask[t / 8] |= static_cast<std::uint8_t>(1u << (t % 8));
-    w.bytes.insert(w.bytes.end(), mask.begin(), mask.end());
     const std::size_t n_new = L.n_vertices - L.first_new_vertex;
-    const int bytes_per = quantized ? 4 : 8;
     std::vector<std::uint64_t> x(3 * n_new);
     canonical.add_level(coarse.refined);
     if (canonical.hierarchy().levels[l].parent_edge != L.parent_edge)
@@ -500,6 +503,25 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
         }
       }
     }
+    // Quantized: as few byte planes as hold every zigzagged residual of the
+    // level (the finest levels' residuals are a few steps: one or two).
+    int bytes_per = 8;
+    if (quantized) {
+      const std::uint64_t largest = x.empty() ? 0 : *std::max_element(x.begin(), x.end());
+      bytes_per = 1;
+      while (bytes_per < 4 && (largest >> (8 * bytes_per)) != 0) ++bytes_per;
+    }
+    Writer w;
+    w.u32(static_cast<std::uint32_t>(l));
+    w.f64(level_error(options, l));
+    if (quantized) {
+      w.f64(step);
+      w.u8(static_cast<std::uint8_t>(bytes_per));
+    }
+    std::vector<std::uint8_t> mask((coarse.refined.size() + 7) / 8, 0);
+    for (std::size_t t = 0; t < coarse.refined.size(); ++t)
+      if (coarse.refined[t]) mask[t / 8] |= static_cast<std::uint8_t>(1u << (t % 8));
+    w.bytes.insert(w.bytes.end(), mask.begin(), mask.end());
     std::vector<std::size_t> planes;
     append_planes(w, x, 3, n_new, bytes_per, planes);
     if (has_texcoords)
@@ -547,33 +569,50 @@ ScmDecoder::Status ScmDecoder::feed(const std::uint8_t* data, std::size_t size) 
       fail("bytes after the END chunk at offset " + std::to_string(consumed_));
     return status_;
   }
-  buffer_.insert(buffer_.end(), data, data + size);
+  // Whole chunks are decoded straight from the caller's bytes; only the
+  // start of an incomplete one waits in buffer_ for the rest.
+  const bool buffered = !buffer_.empty();
+  if (buffered) buffer_.insert(buffer_.end(), data, data + size);
+  const std::uint8_t* p = buffered ? buffer_.data() : data;
+  std::size_t n = buffered ? buffer_.size() : size;
+  auto keep_rest = [&]() {
+    if (buffered) buffer_.erase(buffer_.begin(), buffer_.begin() + (p - buffer_.data()));
+    else buffer_.assign(p, p + n);
+  };
   if (!has_magic_) {
-    const std::size_t n = std::min(buffer_.size(), sizeof(kMagic));
-    if (n > 0 && std::memcmp(buffer_.data(), kMagic, n) != 0) {
+    const std::size_t m = std::min(n, sizeof(kMagic));
+    if (m > 0 && std::memcmp(p, kMagic, m) != 0) {
       fail("not a .scm file: bad magic (the first 8 bytes must be 89 53 43 4d 0d 0a 1a 0a)");
       return status_;
     }
-    if (buffer_.size() < sizeof(kMagic)) return status_;
-    buffer_.erase(buffer_.begin(), buffer_.begin() + sizeof(kMagic));
+    if (n < sizeof(kMagic)) {
+      keep_rest();
+      return status_;
+    }
+    p += sizeof(kMagic), n -= sizeof(kMagic);
     consumed_ += sizeof(kMagic);
     has_magic_ = true;
   }
   try {
-    while (status_ == Status::NeedMore && parse_chunk()) {
+    while (status_ == Status::NeedMore) {
+      const std::size_t used = parse_chunk(p, n);
+      if (used == 0) break;
+      p += used, n -= used;
     }
   } catch (const Error& e) {
     fail(e.what());
   }
-  if (status_ == Status::Complete && !buffer_.empty())
+  if (status_ == Status::Complete && n > 0)
     fail("bytes after the END chunk at offset " + std::to_string(consumed_));
+  if (status_ == Status::NeedMore) keep_rest();
+  else buffer_.clear();
   return status_;
 }
 
-bool ScmDecoder::parse_chunk() {
-  if (buffer_.size() < kChunkHeaderBytes) return false;
-  Reader r{buffer_.data(), buffer_.size()};
-  const std::string tag(reinterpret_cast<const char*>(buffer_.data()), 4);
+std::size_t ScmDecoder::parse_chunk(const std::uint8_t* data, std::size_t size) {
+  if (size < kChunkHeaderBytes) return 0;
+  Reader r{data, size};
+  const std::string tag(reinterpret_cast<const char*>(data), 4);
   r.at = 4;
   const std::uint8_t codec = r.u8();
   const std::uint8_t reserved[3] = {r.u8(), r.u8(), r.u8()};
@@ -621,7 +660,7 @@ bool ScmDecoder::parse_chunk() {
     if (levels_decoded() < 0) throw Error(ErrorCode::InvalidGeometry, where + ": a level before BASE");
     const std::uint64_t n_red = hierarchy().levels.back().triangles.size();
     // Level number, error, mask, and at most three new vertices per refined triangle.
-    const std::uint64_t fixed = header_.position_coding != kPositionsLosslessXor ? 20 : 12;
+    const std::uint64_t fixed = header_.position_coding != kPositionsLosslessXor ? 21 : 12;
     max_raw = fixed + (n_red + 7) / 8 + 72 * n_red + attribute_section_bytes(header_, 3 * n_red);
     if (raw_size > max_raw || raw_size < fixed + (n_red + 7) / 8)
       throw Error(ErrorCode::InvalidGeometry, where + ": " + std::to_string(raw_size) + " bytes cannot be level " +
@@ -631,33 +670,34 @@ bool ScmDecoder::parse_chunk() {
     if (raw_size != 0) throw Error(ErrorCode::InvalidGeometry, where + ": END must be empty");
   } else if (critical) {
     throw Error(ErrorCode::InvalidGeometry,
-                where + ": unknown critical chunk (a reader of version 2.0 cannot skip chunks whose tag starts "
+                where + ": unknown critical chunk (a reader of version 3.0 cannot skip chunks whose tag starts "
                         "with a capital letter)");
   }
   if (raw_size > max_raw || stored_size > max_raw + max_raw / 16 + 1024)
     throw Error(ErrorCode::InvalidGeometry, where + ": sizes beyond the limits");
 
   const std::size_t total = kChunkHeaderBytes + stored_size + kCrcBytes;
-  if (buffer_.size() < total) return false;  // the rest has not arrived yet
+  if (size < total) return 0;  // the rest has not arrived yet
   r.at = kChunkHeaderBytes + stored_size;
   const std::uint32_t crc = r.u32();
-  if (crc != crc_of(buffer_.data(), kChunkHeaderBytes + stored_size))
+  if (crc != crc_of(data, kChunkHeaderBytes + stored_size))
     throw Error(ErrorCode::InvalidGeometry, where + ": CRC-32 mismatch (the file is corrupt)");
 
   ScmChunkInfo info{tag, consumed_, total, raw_size, -1};
   if (!critical) {  // ancillary: checked and skipped, never inflated
     chunks_.push_back(info);
-    buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(total));
     consumed_ += total;
-    return true;
+    return total;
   }
-  std::vector<std::uint8_t> raw(raw_size);
-  if (codec == kCodecStored) {
-    std::copy(buffer_.begin() + kChunkHeaderBytes, buffer_.begin() + kChunkHeaderBytes + stored_size, raw.begin());
-  } else {
+  // Stored payloads are read where they are; inflated ones go to a buffer
+  // that is written once (not zeroed first).
+  const std::uint8_t* stored = data + kChunkHeaderBytes;
+  std::unique_ptr<std::uint8_t[]> inflated;
+  if (codec != kCodecStored) {
+    inflated.reset(new std::uint8_t[std::max<std::size_t>(raw_size, 1)]);
     uLongf n = raw_size;
     uLong consumed = stored_size;
-    const int z = uncompress2(raw.data(), &n, buffer_.data() + kChunkHeaderBytes, &consumed);
+    const int z = uncompress2(inflated.get(), &n, stored, &consumed);
     if (z != Z_OK || n != raw_size)
       throw Error(ErrorCode::InvalidGeometry, where + ": the zlib data does not inflate to its stated size");
     if (consumed != stored_size)
@@ -665,6 +705,7 @@ bool ScmDecoder::parse_chunk() {
                                                    " bytes after the end of the zlib stream");
   }
 
+  const Payload raw{codec == kCodecStored ? stored : inflated.get(), raw_size};
   if (tag == "HEAD") decode_header(raw);
   else if (tag == "BASE") decode_base(raw), info.level = 0;
   else if (tag == "LEVL") decode_level(raw), info.level = levels_decoded();
@@ -676,12 +717,11 @@ bool ScmDecoder::parse_chunk() {
     status_ = Status::Complete;
   }
   chunks_.push_back(info);
-  buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(total));
   consumed_ += total;
-  return true;
+  return total;
 }
 
-void ScmDecoder::decode_header(const std::vector<std::uint8_t>& raw) {
+void ScmDecoder::decode_header(Payload raw) {
   Reader r{raw.data(), raw.size()};
   ScmHeader h;
   h.version_major = r.u16();
@@ -725,7 +765,7 @@ void ScmDecoder::decode_header(const std::vector<std::uint8_t>& raw) {
   has_header_ = true;
 }
 
-void ScmDecoder::decode_base(const std::vector<std::uint8_t>& raw) {
+void ScmDecoder::decode_base(Payload raw) {
   Reader r{raw.data(), raw.size()};
   const double error = checked_error(r.f64(), "BASE");
   const bool quantized = header_.position_coding != kPositionsLosslessXor;
@@ -776,7 +816,7 @@ void ScmDecoder::decode_base(const std::vector<std::uint8_t>& raw) {
   level_step_.push_back(step);
 }
 
-void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
+void ScmDecoder::decode_level(Payload raw) {
   Reader r{raw.data(), raw.size()};
   const int l = static_cast<int>(r.u32());
   if (l != levels_decoded() + 1)
@@ -790,6 +830,10 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
   const double step = quantized ? r.f64() : 0.0;
   if (quantized && !(step > 0.0 && std::isfinite(step)))
     throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": the quantization step is not positive");
+  const int coefficient_bytes = quantized ? r.u8() : 8;
+  if (coefficient_bytes < 1 || coefficient_bytes > 8 || (quantized && coefficient_bytes > 4))
+    throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": " + std::to_string(coefficient_bytes) +
+                                                " bytes per coefficient (1 to 4 allowed)");
   const std::size_t n_red = hierarchy().levels.back().triangles.size();
   std::vector<unsigned char> mask(n_red);
   std::size_t n_refined = 0;
@@ -815,7 +859,7 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
   // level back off: a level is never shown before it is whole.
   ScmHierarchy& next = builder_->hierarchy();
   try {
-    decode_positions(raw, r.at, step);
+    decode_positions(raw, r.at, step, coefficient_bytes);
   } catch (const Error&) {
     drop_finest_level(next);
     if (header_.has_texcoords()) attributes_.texcoords.resize(next.positions.size());
@@ -826,7 +870,7 @@ void ScmDecoder::decode_level(const std::vector<std::uint8_t>& raw) {
   level_step_.push_back(step);
 }
 
-void ScmDecoder::decode_positions(const std::vector<std::uint8_t>& raw, std::size_t at, double step) {
+void ScmDecoder::decode_positions(Payload raw, std::size_t at, double step, int bytes_per) {
   ScmHierarchy& next = builder_->hierarchy();
   const int l = next.finest_level();
   const bool quantized = header_.position_coding != kPositionsLosslessXor;
@@ -835,7 +879,6 @@ void ScmDecoder::decode_positions(const std::vector<std::uint8_t>& raw, std::siz
       header_.predictor == kPredictorButterfly ? ScmPredictor::Butterfly : ScmPredictor::Midpoint;
   const ScmLevel& L = next.levels.back();
   const std::size_t n_new = L.n_vertices - L.first_new_vertex;
-  const int bytes_per = quantized ? 4 : 8;
   Reader r{raw.data(), raw.size(), at};
   const std::size_t expect = r.at + 3 * bytes_per * n_new + attribute_section_bytes(header_, n_new);
   if (raw.size() != expect) {
@@ -846,7 +889,6 @@ void ScmDecoder::decode_positions(const std::vector<std::uint8_t>& raw, std::siz
   const std::vector<Triangle>& coarse = next.levels[l - 1].triangles;
   const std::vector<NewVertexNeighbours>& neighbours = builder_->new_vertex_neighbours();
   const std::uint8_t* planes = raw.data() + r.at;
-  auto coefficient = [&](std::size_t i, int k) { return plane_value(planes, 3, n_new, bytes_per, i, k); };
   auto not_finite = [&]() {
     return Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": a vertex position is not finite");
   };
@@ -855,8 +897,11 @@ void ScmDecoder::decode_positions(const std::vector<std::uint8_t>& raw, std::siz
   constexpr std::size_t kBlock = 256;
   std::array<Vec3, kBlock> predictions;
   std::array<CoefficientFrame, kBlock> frames;
+  std::array<std::uint64_t, 3 * kBlock> x;  // the block's coefficients
   for (std::size_t first = 0; first < n_new; first += kBlock) {
     const std::size_t count = std::min(kBlock, n_new - first);
+    gather_planes(planes, 3, n_new, bytes_per, first, count, x.data());
+    auto coefficient = [&](std::size_t j, int k) { return x[3 * j + k]; };
     predict_new_vertices(positions, count, L.parent_edge.data() + first, neighbours.data() + first, predictor,
                          predictions.data());
     Vec3* out = positions.data() + L.first_new_vertex + first;
@@ -865,7 +910,7 @@ void ScmDecoder::decode_positions(const std::vector<std::uint8_t>& raw, std::siz
                          frames.data());
       for (std::size_t j = 0; j < count; ++j) {
         std::int32_t q[3];
-        for (int k = 0; k < 3; ++k) q[k] = unzigzag(static_cast<std::uint32_t>(coefficient(first + j, k)));
+        for (int k = 0; k < 3; ++k) q[k] = unzigzag(static_cast<std::uint32_t>(coefficient(j, k)));
         double residual[3];
         frame_residuals(q, header_.tangent_shift, residual);
         out[j] = from_frame(predictions[j], frames[j], residual, step);
@@ -874,15 +919,16 @@ void ScmDecoder::decode_positions(const std::vector<std::uint8_t>& raw, std::siz
       for (std::size_t j = 0; j < count; ++j)
         for (int k = 0; k < 3; ++k)
           out[j][k] = predictions[j][k] +
-                      static_cast<double>(unzigzag(static_cast<std::uint32_t>(coefficient(first + j, k)))) * step;
+                      static_cast<double>(unzigzag(static_cast<std::uint32_t>(coefficient(j, k)))) * step;
     } else {
       for (std::size_t j = 0; j < count; ++j)
-        for (int k = 0; k < 3; ++k) out[j][k] = double_of(bits_of(predictions[j][k]) ^ coefficient(first + j, k));
+        for (int k = 0; k < 3; ++k) out[j][k] = double_of(bits_of(predictions[j][k]) ^ coefficient(j, k));
     }
-    // One check per block: a non-finite coordinate anywhere poisons the sum.
-    double sum = 0.0;
-    for (std::size_t j = 0; j < count; ++j) sum += (out[j][0] * 0.0 + out[j][1] * 0.0) + out[j][2] * 0.0;
-    if (!(sum == 0.0)) throw not_finite();
+    // One check per block, without a branch per coordinate.
+    bool finite = true;
+    for (std::size_t j = 0; j < count; ++j)
+      finite &= std::isfinite(out[j][0]) & std::isfinite(out[j][1]) & std::isfinite(out[j][2]);
+    if (!finite) throw not_finite();
   }
   r.at += 3 * bytes_per * n_new;
   if (header_.has_texcoords()) read_attribute_level(r, attributes_.texcoords, L, quantized, "texture coordinate");

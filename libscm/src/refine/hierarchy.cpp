@@ -208,6 +208,13 @@ TriangleMesh ScmHierarchy::level_mesh(int level) const {
   return m;
 }
 
+std::optional<LevelMeshView> ScmHierarchy::level_view(int level) const {
+  assert(level >= 0 && level <= finest_level());
+  if (level > 0 && !is_uniform()) return std::nullopt;
+  const ScmLevel& L = levels[level];
+  return LevelMeshView{positions.data(), L.n_vertices, L.triangles.data(), L.triangles.size()};
+}
+
 ScmHierarchy make_hierarchy(const TriangleMesh& base, const std::vector<char>& on_boundary) {
   ScmHierarchy h;
   h.positions = base.points;
@@ -340,13 +347,16 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
   std::array<int, 2>* parent_edge = fine.parent_edge.data();
   NewVertexNeighbours* nb = neighbours.data();
   const Triangle* coarse = L.triangles.data();
-  // The corner of the triangle across edge k of t (same level) that is not
-  // on that edge; -1 if no triangle of that level is there.
+  // Per triangle of this level and edge k, the corner of the triangle
+  // across it that is off that edge (-1: no triangle of this level there):
+  // the butterfly's far points, each read by up to six stencils.
   static constexpr int kNext[3] = {1, 2, 0}, kPrevious[3] = {2, 0, 1};  // (k + 1) % 3, (k + 2) % 3
-  auto across = [&](int t, int k) {
-    const int q = twin_[t][k];
-    return q < 0 ? -1 : coarse[q][kPrevious[twin_edge_[t][k]]];
-  };
+  const std::unique_ptr<std::array<int, 3>[]> across(new std::array<int, 3>[n]);
+  for (std::size_t t = 0; t < n; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int q = twin_[t][k];
+      across[t][k] = q < 0 ? -1 : coarse[q][kPrevious[twin_edge_[t][k]]];
+    }
   int next = static_cast<int>(L.n_vertices);
   int children = 0;
   for (std::size_t t = 0; t < n; ++t) {
@@ -361,12 +371,11 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
       }
       const int a = v[k], b = v[kNext[k]];
       nb->sides = {ti, q};
-      nb->stencil = {v[kPrevious[k]], -1, across(ti, kNext[k]), across(ti, kPrevious[k]), -1, -1};
+      nb->stencil = {v[kPrevious[k]], across[t][k], across[t][kNext[k]], across[t][kPrevious[k]], -1, -1};
       if (q >= 0) {
         const int kq = twin_edge(ti, k);
-        nb->stencil[1] = coarse[q][kPrevious[kq]];
-        nb->stencil[4] = across(q, kNext[kq]);
-        nb->stencil[5] = across(q, kPrevious[kq]);
+        nb->stencil[4] = across[q][kNext[kq]];
+        nb->stencil[5] = across[q][kPrevious[kq]];
       }
       ++nb;
       *parent_edge++ = {std::min(a, b), std::max(a, b)};

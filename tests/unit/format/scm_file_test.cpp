@@ -188,14 +188,14 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   const Bytes c1 = make_chunk("HEAD", huge, static_cast<std::uint32_t>(huge.size()));
   f1.insert(f1.end(), c1.begin(), c1.end());
   refused(f1, "beyond the limits");
-  // Version 3.0: an unknown major version.
+  // Version 4.0: an unknown major version.
   Bytes v2 = head;
-  v2[0] = 3;
+  v2[0] = 4;
   v2[2] = 0;
   Bytes f2 = magic;
   const Bytes c2 = make_chunk("HEAD", v2, static_cast<std::uint32_t>(v2.size()));
   f2.insert(f2.end(), c2.begin(), c2.end());
-  refused(f2, "version 3.0");
+  refused(f2, "version 4.0");
   // Byte 71, the tangent shift: only with position coding 2, at most 8.
   // (This file is lossless, coding 0.)
   auto with_head_byte = [&](std::size_t at, std::uint8_t value) {
@@ -207,6 +207,24 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
     return f;
   };
   refused(with_head_byte(71, 1), "tangent shift (byte 71) without position coding 2");
+  // A quantized level's bytes per coefficient: 1 to 4. (Byte 20 of a LEVL
+  // payload: after level, error and step.)
+  {
+    ScmEncodeOptions o;
+    o.quantization_bits = 12;
+    o.zlib_level = 0;  // stored chunks: the payload is at hand
+    const Bytes quantized = encode_scm(h, o);
+    const std::vector<std::size_t> q_ends = chunk_ends(quantized);
+    for (const std::uint8_t k : {0, 5}) {
+      Bytes payload(quantized.begin() + static_cast<std::ptrdiff_t>(q_ends[1]) + 16,
+                    quantized.begin() + static_cast<std::ptrdiff_t>(q_ends[2]) - 4);
+      payload[20] = k;
+      Bytes f(quantized.begin(), quantized.begin() + static_cast<std::ptrdiff_t>(q_ends[1]));
+      const Bytes c = make_chunk("LEVL", payload, static_cast<std::uint32_t>(payload.size()));
+      f.insert(f.end(), c.begin(), c.end());
+      refused(f, std::to_string(k) + " bytes per coefficient (1 to 4 allowed)");
+    }
+  }
   {
     Bytes coding2 = head;
     coding2[69] = 2;
@@ -368,6 +386,19 @@ TEST_CASE("A quantized .scm file keeps every coordinate within half a step", "[f
       CHECK(d.header().position_coding == (local_frame ? 2 : 1));
       // Fewer bits, fewer bytes than lossless.
       CHECK(file.size() < encode_scm(h).size());
+      // Each level stores as few byte planes as its residuals need: its raw
+      // size is 21 + mask + 3 k N with k the bytes of its largest zigzag
+      // value, and the finest level's are a few steps, so k < 4 there.
+      for (const ScmChunkInfo& c : d.chunks()) {
+        if (c.tag != "LEVL") continue;
+        const ScmLevel& L = q.levels[c.level];
+        const std::size_t n_new = L.n_vertices - L.first_new_vertex;
+        const std::size_t mask = (q.levels[c.level - 1].triangles.size() + 7) / 8;
+        const std::size_t k = (c.raw_bytes - 21 - mask) / (3 * n_new);
+        CHECK(c.raw_bytes == 21 + mask + 3 * k * n_new);
+        CHECK((k >= 1 && k <= 4));
+        if (c.level == q.finest_level() && bits <= 12) CHECK(k < 4);
+      }
     }
 }
 

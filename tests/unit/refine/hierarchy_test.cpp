@@ -124,8 +124,14 @@ TEST_CASE("A uniform hierarchy rebuilds from its masks exactly", "[refine]") {
   for (int l = 1; l <= 3; ++l) split_finest_level(h);
   CHECK(h.is_uniform());
   for (int l = 0; l <= h.finest_level(); ++l) {
-    CHECK(h.level_mesh(l).triangles == h.levels[l].triangles);
+    const TriangleMesh m = h.level_mesh(l);
+    CHECK(m.triangles == h.levels[l].triangles);
     test::check_crack_free(h, l);
+    // The view without a copy is the same mesh.
+    const std::optional<LevelMeshView> v = h.level_view(l);
+    REQUIRE(v.has_value());
+    CHECK(std::vector<Vec3>(v->points, v->points + v->n_points) == m.points);
+    CHECK(std::vector<Triangle>(v->triangles, v->triangles + v->n_triangles) == m.triangles);
   }
   test::check_rebuilds_from_masks(h);
 }
@@ -152,6 +158,9 @@ TEST_CASE("One red split is closed by green halves in its neighbours", "[refine]
   // The level mesh covers the base exactly (planar, midpoints on the edges).
   CHECK(total_area(h.level_mesh(1)) == Approx(total_area(base)).epsilon(1e-12));
   test::check_rebuilds_from_masks(h);
+  // An adaptive level has no view: its green halves are made by level_mesh.
+  CHECK(h.level_view(0).has_value());
+  CHECK_FALSE(h.level_view(1).has_value());
 }
 
 TEST_CASE("Masks that are not balanced and closed are refused with the reason", "[refine]") {

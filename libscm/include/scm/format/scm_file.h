@@ -25,8 +25,8 @@
 
 namespace scm {
 
-constexpr std::uint16_t kScmVersionMajor = 2;
-constexpr std::uint16_t kScmVersionMinor = 1;
+constexpr std::uint16_t kScmVersionMajor = 3;
+constexpr std::uint16_t kScmVersionMinor = 0;
 
 /// Limits every reader enforces before it allocates (format-spec/README.md).
 struct ScmLimits {
@@ -162,17 +162,28 @@ class ScmDecoder {
   VertexAttributes take_attributes() { return std::move(attributes_); }
 
  private:
-  bool parse_chunk();  // one complete chunk from buffer_, false if incomplete
-  void decode_header(const std::vector<std::uint8_t>& raw);
-  void decode_base(const std::vector<std::uint8_t>& raw);
-  void decode_level(const std::vector<std::uint8_t>& raw);
-  void decode_positions(const std::vector<std::uint8_t>& raw, std::size_t at, double step);
+  // A chunk's payload after inflating: bytes the decoder owns for as long
+  // as the chunk is being decoded.
+  struct Payload {
+    const std::uint8_t* bytes;
+    std::size_t n;
+    const std::uint8_t* data() const { return bytes; }
+    std::size_t size() const { return n; }
+    std::uint8_t operator[](std::size_t i) const { return bytes[i]; }
+  };
+  // Decodes the chunk at the start of [data, data + size): its size, or 0
+  // if it is not complete yet.
+  std::size_t parse_chunk(const std::uint8_t* data, std::size_t size);
+  void decode_header(Payload raw);
+  void decode_base(Payload raw);
+  void decode_level(Payload raw);
+  void decode_positions(Payload raw, std::size_t at, double step, int coefficient_bytes);
   void fail(const std::string& why);
 
   ScmLimits limits_;
   Status status_ = Status::NeedMore;
   std::string error_;
-  std::vector<std::uint8_t> buffer_;  // bytes fed but not yet consumed
+  std::vector<std::uint8_t> buffer_;  // bytes fed but not yet consumed (an incomplete chunk)
   std::size_t consumed_ = 0;          // bytes of the file consumed before buffer_
   bool has_magic_ = false, has_header_ = false;
   ScmHeader header_;

@@ -47,6 +47,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 namespace scm {
@@ -82,6 +83,16 @@ struct LeafTriangle {
   int green_half = -1;  ///< -1: the red triangle itself; 0 or 1: that green half of it
 };
 
+/// A level mesh as the hierarchy already holds it, without a copy: the
+/// first n_points of ScmHierarchy::positions (vertex numbering is nested)
+/// and the red triangles of the level.
+struct LevelMeshView {
+  const Vec3* points = nullptr;
+  std::size_t n_points = 0;
+  const Triangle* triangles = nullptr;
+  std::size_t n_triangles = 0;
+};
+
 struct ScmHierarchy {
   std::vector<Vec3> positions;               ///< final position of every vertex of the finest level
   std::vector<ScmLevel> levels;              ///< levels[0] is the base mesh S^0
@@ -93,6 +104,11 @@ struct ScmHierarchy {
   /// The crack-free mesh of level l (see the closure rule above), with
   /// vertices [0, n_vertices(l)).
   TriangleMesh level_mesh(int level) const;
+  /// level_mesh(level) without a copy, where it is made of red triangles
+  /// alone: level 0, and every level of a uniform hierarchy; nullopt for the
+  /// others (an adaptive level needs its closure: level_mesh). Valid while
+  /// the hierarchy is unchanged.
+  std::optional<LevelMeshView> level_view(int level) const;
   /// The triangles of level_mesh(level), with their red triangle.
   std::vector<LeafTriangle> leaf_triangles(int level) const;
 };
