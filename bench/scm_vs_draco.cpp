@@ -477,26 +477,26 @@ std::vector<Row> measure_mesh(const std::string& path, const Args& args, const f
     }
     for (const Coding& coding : args.codings)
       for (int tangent_shift : coding.local_frame ? args.tangent_shifts : std::vector<int>{0}) {
-      Row r;
-      r.mesh = name;
-      r.bits = bits;
-      r.coding = coding;
-      r.tangent_shift = tangent_shift;
-      r.f_in = input.triangles.size();
-      r.draco_surface_rms_steps = draco_rms;
-      r.draco_surface_max_steps = draco_max;
-      r.scm = measure_scm(h, bits, coding, tangent_shift);
-      r.finest_triangles = finest.triangles.size();
-      r.new_vertices_finest = h.levels.back().parent_edge.size();
-      r.draco_bytes = drc_bytes.size();
-      // Draco is timed again beside each coding: side by side, not from memory.
-      measure_speed(r, drc_bytes, drc, dir / (name + ".decoded.ply"), args.repeat);
-      std::fprintf(stderr,
-                   "scm_vs_draco: %s -qp %d %s: scm %zu B, draco %zu B; decode scm %.3f ms, draco lib %.3f ms, "
-                   "draco CLI %.3f ms\n",
-                   name.c_str(), bits, r.coding_name().c_str(), r.scm.bytes.size(), r.draco_bytes, r.scm_s * 1e3,
-                   r.draco_lib_s * 1e3, r.draco_cli_s * 1e3);
-      rows.push_back(std::move(r));
+        Row r;
+        r.mesh = name;
+        r.bits = bits;
+        r.coding = coding;
+        r.tangent_shift = tangent_shift;
+        r.f_in = input.triangles.size();
+        r.draco_surface_rms_steps = draco_rms;
+        r.draco_surface_max_steps = draco_max;
+        r.scm = measure_scm(h, bits, coding, tangent_shift);
+        r.finest_triangles = finest.triangles.size();
+        r.new_vertices_finest = h.levels.back().parent_edge.size();
+        r.draco_bytes = drc_bytes.size();
+        // Draco is timed again beside each coding: side by side, not from memory.
+        measure_speed(r, drc_bytes, drc, dir / (name + ".decoded.ply"), args.repeat);
+        std::fprintf(stderr,
+                     "scm_vs_draco: %s -qp %d %s: scm %zu B, draco %zu B; decode scm %.3f ms, draco lib %.3f ms, "
+                     "draco CLI %.3f ms\n",
+                     name.c_str(), bits, r.coding_name().c_str(), r.scm.bytes.size(), r.draco_bytes, r.scm_s * 1e3,
+                     r.draco_lib_s * 1e3, r.draco_cli_s * 1e3);
+        rows.push_back(std::move(r));
       }
   }
   fs::remove(obj);

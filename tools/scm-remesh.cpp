@@ -66,7 +66,7 @@ Options:
   --tangent-shift T        .scm, local frames: residuals along and across the
                            parent edge on a step 2^T times coarser (0-8; default
                            0). Vertices slide along the surface by up to ~2^T
-                           steps; on the corpus T = 1 makes files 9-23% smaller
+                           steps; on the corpus T = 1 makes files 10-24% smaller
                            for -2% to +11% surface RMS error (format-spec)
   --texcoord-bits N        .scm, quantized: texture coordinates on 2^N - 1 steps
                            over their largest extent (default 12)

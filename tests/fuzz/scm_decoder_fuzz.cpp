@@ -134,7 +134,6 @@ void check_state(const ScmDecoder& d) {
 void check_level_structure(const ScmHierarchy& h, int l) {
   const scm::ScmLevel& L = h.levels[l];
   require(L.refined.size() == L.triangles.size());
-  require(L.parent_triangle.size() == L.triangles.size() && L.child_index.size() == L.triangles.size());
   require(L.first_new_vertex <= L.n_vertices && L.n_vertices <= h.positions.size());
   for (const scm::Triangle& t : L.triangles)
     for (int v : t) require(v >= 0 && static_cast<std::size_t>(v) < L.n_vertices);

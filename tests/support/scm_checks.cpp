@@ -89,8 +89,6 @@ void check_rebuilds_from_masks(const ScmHierarchy& h) {
     CHECK(a.triangles == b.triangles);
     CHECK(a.refined == b.refined);
     CHECK(a.parent_edge == b.parent_edge);
-    CHECK(a.parent_triangle == b.parent_triangle);
-    CHECK(a.child_index == b.child_index);
   }
   r.positions = h.positions;
   for (int l = 0; l <= h.finest_level(); ++l) {

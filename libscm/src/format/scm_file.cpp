@@ -469,15 +469,17 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     canonical.add_level(coarse.refined);
     if (canonical.hierarchy().levels[l].parent_edge != L.parent_edge)
       throw Error(ErrorCode::InvalidArgument, "the hierarchy is not in the canonical numbering of its masks");
-    // Frames from the coarser levels' decoded positions, all final by now.
+    // Stencils and frames from the coarser levels' decoded positions, all
+    // final by now.
+    std::vector<NewVertexNeighbours> neighbours(n_new);
+    canonical.new_vertex_neighbours(0, n_new, neighbours.data());
     std::vector<CoefficientFrame> frames;
     if (local_frame) {
       frames.resize(n_new);
-      coefficient_frames(decoded, coarse.triangles, n_new, canonical.new_vertex_neighbours().data(),
-                         L.parent_edge.data(), frames.data());
+      coefficient_frames(decoded, coarse.triangles, n_new, neighbours.data(), L.parent_edge.data(), frames.data());
     }
     for (std::size_t i = 0; i < n_new; ++i) {
-      const Vec3 pred = predict_new_vertex(decoded, L.parent_edge[i], canonical.new_vertex_stencil(i), options.predictor);
+      const Vec3 pred = predict_new_vertex(decoded, L.parent_edge[i], neighbours[i].stencil, options.predictor);
       const std::size_t v = L.first_new_vertex + i;
       if (local_frame) {
         const CoefficientFrame& f = frames[i];
@@ -887,7 +889,6 @@ void ScmDecoder::decode_positions(Payload raw, std::size_t at, double step, int 
   }
   std::vector<Vec3>& positions = next.positions;
   const std::vector<Triangle>& coarse = next.levels[l - 1].triangles;
-  const std::vector<NewVertexNeighbours>& neighbours = builder_->new_vertex_neighbours();
   const std::uint8_t* planes = raw.data() + r.at;
   auto not_finite = [&]() {
     return Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": a vertex position is not finite");
@@ -898,16 +899,17 @@ void ScmDecoder::decode_positions(Payload raw, std::size_t at, double step, int 
   std::array<Vec3, kBlock> predictions;
   std::array<CoefficientFrame, kBlock> frames;
   std::array<std::uint64_t, 3 * kBlock> x;  // the block's coefficients
+  std::array<NewVertexNeighbours, kBlock> neighbours;
   for (std::size_t first = 0; first < n_new; first += kBlock) {
     const std::size_t count = std::min(kBlock, n_new - first);
+    builder_->new_vertex_neighbours(first, count, neighbours.data());
     gather_planes(planes, 3, n_new, bytes_per, first, count, x.data());
     auto coefficient = [&](std::size_t j, int k) { return x[3 * j + k]; };
-    predict_new_vertices(positions, count, L.parent_edge.data() + first, neighbours.data() + first, predictor,
+    predict_new_vertices(positions, count, L.parent_edge.data() + first, neighbours.data(), predictor,
                          predictions.data());
     Vec3* out = positions.data() + L.first_new_vertex + first;
     if (local_frame) {
-      coefficient_frames(positions, coarse, count, neighbours.data() + first, L.parent_edge.data() + first,
-                         frames.data());
+      coefficient_frames(positions, coarse, count, neighbours.data(), L.parent_edge.data() + first, frames.data());
       for (std::size_t j = 0; j < count; ++j) {
         std::int32_t q[3];
         for (int k = 0; k < 3; ++k) q[k] = unzigzag(static_cast<std::uint32_t>(coefficient(j, k)));

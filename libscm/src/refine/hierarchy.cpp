@@ -19,6 +19,8 @@ namespace {
 // boundary of the surface.
 using EdgeBits = unsigned char;
 
+constexpr int kNext[3] = {1, 2, 0}, kPrevious[3] = {2, 0, 1};  // (k + 1) % 3, (k + 2) % 3
+
 
 // The midpoint vertex of every split edge over all levels. One map serves
 // all levels because a vertex pair is an edge of exactly one level: every
@@ -56,8 +58,6 @@ void append_level(ScmHierarchy& h, std::vector<EdgeBits>& bits) {
   h.positions.reserve(h.positions.size() + 3 * n_refined);
   h.on_boundary.reserve(h.on_boundary.size() + 3 * n_refined);
   fine.triangles.reserve(kChildrenPerTriangle * n_refined);
-  fine.parent_triangle.reserve(kChildrenPerTriangle * n_refined);
-  fine.child_index.reserve(kChildrenPerTriangle * n_refined);
   fine_bits.reserve(kChildrenPerTriangle * n_refined);
   int next = static_cast<int>(coarse.n_vertices);
   auto vertex_on = [&](int a, int b, bool boundary) {
@@ -77,8 +77,6 @@ void append_level(ScmHierarchy& h, std::vector<EdgeBits>& bits) {
     const Triangle children[kChildrenPerTriangle] = {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};
     for (int k = 0; k < kChildrenPerTriangle; ++k) {
       fine.triangles.push_back(children[k]);
-      fine.parent_triangle.push_back(static_cast<int>(t));
-      fine.child_index.push_back(static_cast<unsigned char>(k));
       fine_bits.push_back(child_boundary_edges(bits[t], k));
     }
   }
@@ -92,10 +90,12 @@ void append_level(ScmHierarchy& h, std::vector<EdgeBits>& bits) {
 std::vector<EdgeBits> finest_boundary_bits(const ScmHierarchy& h) {
   std::vector<EdgeBits> bits = boundary_edges(h.levels[0].triangles);
   for (int l = 1; l <= h.finest_level(); ++l) {
-    const ScmLevel& L = h.levels[l];
-    std::vector<EdgeBits> next(L.triangles.size());
-    for (std::size_t t = 0; t < L.triangles.size(); ++t)
-      next[t] = child_boundary_edges(bits[L.parent_triangle[t]], L.child_index[t]);
+    const std::vector<unsigned char>& refined = h.levels[l - 1].refined;
+    std::vector<EdgeBits> next;
+    next.reserve(h.levels[l].triangles.size());
+    for (std::size_t t = 0; t < refined.size(); ++t)
+      if (refined[t])
+        for (int k = 0; k < kChildrenPerTriangle; ++k) next.push_back(child_boundary_edges(bits[t], k));
     bits = std::move(next);
   }
   return bits;
@@ -215,6 +215,16 @@ std::optional<LevelMeshView> ScmHierarchy::level_view(int level) const {
   return LevelMeshView{positions.data(), L.n_vertices, L.triangles.data(), L.triangles.size()};
 }
 
+std::vector<int> parent_triangles(const ScmHierarchy& h, int level) {
+  assert(level >= 1 && level <= h.finest_level());
+  const std::vector<unsigned char>& refined = h.levels[level - 1].refined;
+  std::vector<int> parents;
+  parents.reserve(h.levels[level].triangles.size());
+  for (std::size_t t = 0; t < refined.size(); ++t)
+    if (refined[t]) parents.insert(parents.end(), kChildrenPerTriangle, static_cast<int>(t));
+  return parents;
+}
+
 ScmHierarchy make_hierarchy(const TriangleMesh& base, const std::vector<char>& on_boundary) {
   ScmHierarchy h;
   h.positions = base.points;
@@ -224,8 +234,6 @@ ScmHierarchy make_hierarchy(const TriangleMesh& base, const std::vector<char>& o
   L.first_new_vertex = 0;
   L.triangles = base.triangles;
   L.refined.assign(base.triangles.size(), 0);
-  L.parent_triangle.assign(base.triangles.size(), -1);
-  L.child_index.assign(base.triangles.size(), 0);
   h.levels.push_back(std::move(L));
   return h;
 }
@@ -329,29 +337,22 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
   fine.n_vertices = L.n_vertices + n_new;
   const std::size_t n_fine = kChildrenPerTriangle * n_refined;
   fine.triangles.resize(n_fine);
-  fine.parent_triangle.resize(n_fine);
-  fine.child_index.resize(n_fine);
   fine.parent_edge.resize(n_new);
   h_.positions.resize(fine.n_vertices);
   h_.on_boundary.resize(fine.n_vertices);
-  std::vector<NewVertexNeighbours> neighbours(n_new);
+  std::vector<int> side(n_new);
+  std::vector<unsigned char> side_edge(n_new);
   // Per refined triangle, its edges' midpoint vertices (left uninitialized:
   // only refined triangles' entries are ever read).
   const std::unique_ptr<std::array<int, 3>[]> mid(new std::array<int, 3>[n]);
   std::vector<int> first_child(n, -1);
   Triangle* child = fine.triangles.data();
-  int* parent = fine.parent_triangle.data();
-  unsigned char* child_index = fine.child_index.data();
   Vec3* position = h_.positions.data();
   char* on_boundary = h_.on_boundary.data() + L.n_vertices;
   std::array<int, 2>* parent_edge = fine.parent_edge.data();
-  NewVertexNeighbours* nb = neighbours.data();
   const Triangle* coarse = L.triangles.data();
-  // Per triangle of this level and edge k, the corner of the triangle
-  // across it that is off that edge (-1: no triangle of this level there):
-  // the butterfly's far points, each read by up to six stencils.
-  static constexpr int kNext[3] = {1, 2, 0}, kPrevious[3] = {2, 0, 1};  // (k + 1) % 3, (k + 2) % 3
-  const std::unique_ptr<std::array<int, 3>[]> across(new std::array<int, 3>[n]);
+  // The butterfly's far points (across_), each read by up to six stencils.
+  std::unique_ptr<std::array<int, 3>[]> across(new std::array<int, 3>[n]);
   for (std::size_t t = 0; t < n; ++t)
     for (int k = 0; k < 3; ++k) {
       const int q = twin_[t][k];
@@ -370,14 +371,8 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
         continue;
       }
       const int a = v[k], b = v[kNext[k]];
-      nb->sides = {ti, q};
-      nb->stencil = {v[kPrevious[k]], across[t][k], across[t][kNext[k]], across[t][kPrevious[k]], -1, -1};
-      if (q >= 0) {
-        const int kq = twin_edge(ti, k);
-        nb->stencil[4] = across[q][kNext[kq]];
-        nb->stencil[5] = across[q][kPrevious[kq]];
-      }
-      ++nb;
+      side[next - L.n_vertices] = ti;
+      side_edge[next - L.n_vertices] = static_cast<unsigned char>(k);
       *parent_edge++ = {std::min(a, b), std::max(a, b)};
       position[next] = (position[a] + position[b]) * 0.5;
       *on_boundary++ = (bits_[t] >> k) & 1u ? 1 : 0;
@@ -388,7 +383,6 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
     first_child[t] = children;
     child[0] = {a, ab, ca}, child[1] = {ab, b, bc}, child[2] = {ca, bc, c}, child[3] = {ab, bc, ca};
     child += kChildrenPerTriangle;
-    for (int k = 0; k < kChildrenPerTriangle; ++k) *parent++ = ti, *child_index++ = static_cast<unsigned char>(k);
     children += kChildrenPerTriangle;
   }
   assert(static_cast<std::size_t>(next) == fine.n_vertices && static_cast<std::size_t>(children) == n_fine);
@@ -398,7 +392,9 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
   // The neighbours stay those of this level, for the stencils of the new
   // vertices; the new level's follow from them if a finer one is added.
   first_child_ = std::move(first_child);
-  new_vertex_neighbours_ = std::move(neighbours);
+  across_ = std::move(across);
+  side_ = std::move(side);
+  side_edge_ = std::move(side_edge);
 }
 
 void HierarchyBuilder::derive_finest_neighbours() {
@@ -438,6 +434,35 @@ void HierarchyBuilder::derive_finest_neighbours() {
   twin_ = std::move(fine_twin);
   twin_edge_ = std::move(fine_twin_edge);
   neighbours_level_ = l;
+}
+
+void HierarchyBuilder::new_vertex_neighbours(std::size_t first, std::size_t count, NewVertexNeighbours* out) const {
+  assert(first + count <= side_.size());
+  const Triangle* coarse = h_.levels.size() >= 2 ? h_.levels[h_.levels.size() - 2].triangles.data() : nullptr;
+  for (std::size_t i = 0; i < count; ++i) {
+    const int t = side_[first + i], k = side_edge_[first + i];
+    const int q = twin_[t][k];
+    NewVertexNeighbours& nb = out[i];
+    nb.sides = {t, q};
+    nb.stencil = {coarse[t][kPrevious[k]], across_[t][k], across_[t][kNext[k]], across_[t][kPrevious[k]], -1, -1};
+    if (q >= 0) {
+      const int kq = twin_edge_[t][k];
+      nb.stencil[4] = across_[q][kNext[kq]];
+      nb.stencil[5] = across_[q][kPrevious[kq]];
+    }
+  }
+}
+
+std::array<int, 2> HierarchyBuilder::new_vertex_sides(std::size_t i) const {
+  NewVertexNeighbours nb;
+  new_vertex_neighbours(i, 1, &nb);
+  return nb.sides;
+}
+
+std::array<int, 6> HierarchyBuilder::new_vertex_stencil(std::size_t i) const {
+  NewVertexNeighbours nb;
+  new_vertex_neighbours(i, 1, &nb);
+  return nb.stencil;
 }
 
 ScmHierarchy hierarchy_from_masks(const TriangleMesh& base, const std::vector<std::vector<unsigned char>>& masks) {

@@ -117,8 +117,8 @@ TEST_CASE("Predictions computed in bulk are the single-vertex predictions bit fo
   builder.add_level(std::vector<unsigned char>(base.triangles.size(), 1));
   const ScmHierarchy& h = builder.hierarchy();
   const ScmLevel& L = h.levels[1];
-  const std::vector<NewVertexNeighbours>& nb = builder.new_vertex_neighbours();
-  REQUIRE(nb.size() == L.parent_edge.size());
+  std::vector<NewVertexNeighbours> nb(L.parent_edge.size());
+  builder.new_vertex_neighbours(0, nb.size(), nb.data());
   std::size_t complete = 0;
   for (const NewVertexNeighbours& n : nb) complete += *std::min_element(n.stencil.begin(), n.stencil.end()) >= 0;
   CHECK(complete > 0);                  // butterflies inside,

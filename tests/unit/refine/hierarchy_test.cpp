@@ -38,10 +38,12 @@ TEST_CASE("1-to-4 splits give F0 * 4^m triangles with the documented numbering",
   }
   // Children and parents are consistent: child k of t shares corner k.
   const ScmLevel& L1 = h.levels[1];
+  const std::vector<int> parents = parent_triangles(h, 1);
+  REQUIRE(parents.size() == L1.triangles.size());
   for (std::size_t t = 0; t < L1.triangles.size(); ++t) {
-    const int parent = L1.parent_triangle[t];
+    const int parent = parents[t];
     CHECK(parent == static_cast<int>(t / 4));
-    const int k = L1.child_index[t];
+    const std::size_t k = t % kChildrenPerTriangle;
     if (k < 3) CHECK(L1.triangles[t][k] == h.levels[0].triangles[parent][k]);
   }
   // Each new vertex sits at the midpoint of its parent edge (before smoothing).
@@ -209,8 +211,9 @@ TEST_CASE("Closing a mask by hand gives a balanced two-level hierarchy", "[refin
   for (int u : edge_neighbours(base, t)) level0[u] = 1;
   ScmHierarchy probe = hierarchy_from_masks(base, {level0});
   std::vector<unsigned char> level1(probe.levels[1].triangles.size(), 0);
+  const std::vector<int> parents = parent_triangles(probe, 1);
   for (std::size_t c = 0; c < level1.size(); ++c)
-    if (probe.levels[1].parent_triangle[c] == t && probe.levels[1].child_index[c] == 3) level1[c] = 1;
+    if (parents[c] == t && c % kChildrenPerTriangle == 3) level1[c] = 1;  // the middle child
   const ScmHierarchy h = hierarchy_from_masks(base, {level0, level1});
   REQUIRE(h.finest_level() == 2);
   for (int l = 0; l <= 2; ++l) test::check_crack_free(h, l);

@@ -96,7 +96,7 @@ struct ScmEncodeOptions {
   int texcoord_bits = 12;
   int normal_bits = 10;
   ScmBaseCoding base_coding = ScmBaseCoding::Smallest;
-  /// Butterfly: 3-30% smaller than the midpoint on the corpus (format-spec).
+  /// Butterfly: 3-31% smaller than the midpoint on the corpus (format-spec).
   ScmPredictor predictor = ScmPredictor::Butterfly;
 };
 

@@ -18,7 +18,9 @@
 // Levels. The red triangles of level 0 are the base mesh; those of level
 // l+1 are the four children of every refined red triangle of level l, in
 // the order of their parents, each parent's children in the order of
-// kChildrenPerTriangle. A uniform hierarchy refines every triangle.
+// kChildrenPerTriangle: triangle t of level l+1 is child t % 4 of the
+// (t / 4)-th refined triangle of level l (parent_triangles). A uniform
+// hierarchy refines every triangle.
 //
 // Vertex numbering is interpolatory and nested: level l uses the vertices
 // [0, n_vertices(l)); level l+1 appends one vertex per edge of a refined
@@ -47,6 +49,7 @@
 
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -68,11 +71,6 @@ struct ScmLevel {
   /// Per new vertex (index - first_new_vertex): the endpoints of the coarser
   /// edge it splits, smaller index first. Empty on the base level.
   std::vector<std::array<int, 2>> parent_edge;
-  /// Per triangle: the refined triangle of the coarser level it lies in (-1
-  /// on the base level), and which child it is (0..3, see
-  /// kChildrenPerTriangle).
-  std::vector<int> parent_triangle;
-  std::vector<unsigned char> child_index;
 };
 
 /// A triangle of a level mesh and where it comes from.
@@ -113,6 +111,10 @@ struct ScmHierarchy {
   std::vector<LeafTriangle> leaf_triangles(int level) const;
 };
 
+/// Per triangle of level `level` >= 1, the refined triangle of level - 1 it
+/// lies in (it is child t % kChildrenPerTriangle of it).
+std::vector<int> parent_triangles(const ScmHierarchy& h, int level);
+
 /// Appends level l+1 = the 1-to-4 split of every triangle of the finest
 /// level of `h` (marks them all refined). New positions are the edge
 /// midpoints (the caller moves them).
@@ -147,7 +149,7 @@ ScmHierarchy hierarchy_from_masks(const TriangleMesh& base, const std::vector<st
 
 /// Where a new vertex of the finest level sits among the red triangles of
 /// the level below: what the .scm file's predictor and local frame read
-/// (format/prediction.h). Found once, when the vertex is numbered.
+/// (format/prediction.h).
 struct NewVertexNeighbours {
   /// The red triangles on both sides of its parent edge, refined or not (the
   /// second is -1 on the boundary or where that side is a coarser leaf).
@@ -175,11 +177,14 @@ class HierarchyBuilder {
   const ScmHierarchy& hierarchy() const { return h_; }
   ScmHierarchy& hierarchy() { return h_; }
   ScmHierarchy take() { return std::move(h_); }
-  /// Per new vertex of the finest level (index - first_new_vertex), its
-  /// neighbours in the level below.
-  const std::vector<NewVertexNeighbours>& new_vertex_neighbours() const { return new_vertex_neighbours_; }
-  std::array<int, 2> new_vertex_sides(std::size_t i) const { return new_vertex_neighbours_[i].sides; }
-  std::array<int, 6> new_vertex_stencil(std::size_t i) const { return new_vertex_neighbours_[i].stencil; }
+  /// The neighbours in the level below of new vertices first .. first +
+  /// count - 1 of the finest level (index - first_new_vertex), into `out`.
+  /// They are found from where each vertex was numbered, a block at a time
+  /// as a decoder asks for them: between numbering and positions it keeps
+  /// five bytes per new vertex, not a stencil.
+  void new_vertex_neighbours(std::size_t first, std::size_t count, NewVertexNeighbours* out) const;
+  std::array<int, 2> new_vertex_sides(std::size_t i) const;
+  std::array<int, 6> new_vertex_stencil(std::size_t i) const;
 
  private:
   void derive_finest_neighbours();
@@ -196,9 +201,14 @@ class HierarchyBuilder {
   std::vector<std::array<int, 3>> twin_;
   std::vector<std::array<signed char, 3>> twin_edge_;
   // Per red triangle of the level below the finest, its first child (-1:
-  // not refined).
+  // not refined), and per edge the corner of the triangle across it that is
+  // off that edge (-1: none of that level): the butterfly's far points.
   std::vector<int> first_child_;
-  std::vector<NewVertexNeighbours> new_vertex_neighbours_;
+  std::unique_ptr<std::array<int, 3>[]> across_;
+  // Per new vertex of the finest level, the red triangle of the level below
+  // and the edge it was numbered on.
+  std::vector<int> side_;
+  std::vector<unsigned char> side_edge_;
 };
 
 /// The masks of `h`, levels 0..finest-1 (the input of hierarchy_from_masks).
