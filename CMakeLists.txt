@@ -19,6 +19,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(draco CONFIG REQUIRED)  # libdraco-dev: the optional Draco coding of the base mesh
+# libdeflate-dev (no CMake config in Debian's 1.14: pkg-config): inflates the
+# chunks two to three times as fast as zlib; zlib still writes them.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 
 # Where the shared, externally sourced corpus lives (never copied into the tree).
 set(SCM_SHARED_CORPUS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/corpus" CACHE PATH

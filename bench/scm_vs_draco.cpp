@@ -358,21 +358,32 @@ std::vector<std::uint8_t> draco_encode(const fs::path& obj, const fs::path& drc,
   return read_bytes(drc);
 }
 
-/// The three decoders, interleaved within each repetition so that any drift
-/// of the machine (frequency, other load) hits them alike.
+/// The two in-process decoders interleaved within each repetition, taking
+/// turns at going first, so that any drift of the machine (frequency, other
+/// load) and the state each leaves behind hit them alike; the draco_decoder
+/// process apart, afterwards: starting it forks this process, and the
+/// copy-on-write faults that follows would fall on whichever decoder ran
+/// next.
 void measure_speed(Row& r, const std::vector<std::uint8_t>& drc_bytes, const fs::path& drc, const fs::path& out,
                    int repeat) {
   std::vector<double> scm_s, feed_s, meshes_s, copies_s, lib_s, cli_s;
-  for (int i = 0; i < repeat; ++i) {
+  auto scm = [&]() {
     const ScmDecodeTime t = time_scm_decode(r.scm.bytes, r.all_triangles);
     scm_s.push_back(t.feed + t.meshes);
     feed_s.push_back(t.feed);
     meshes_s.push_back(t.meshes);
     copies_s.push_back(t.feed + t.copies);
-    if (drc_bytes.empty()) continue;
+  };
+  auto library = [&]() {
 #if defined(SCM_DRACO_LIB)
-    lib_s.push_back(time_draco_library(drc_bytes, r.draco_faces));
+    if (!drc_bytes.empty()) lib_s.push_back(time_draco_library(drc_bytes, r.draco_faces));
 #endif
+  };
+  for (int i = 0; i < repeat; ++i) {
+    if (i % 2 == 0) scm(), library();
+    else library(), scm();
+  }
+  for (int i = 0; i < repeat && !drc_bytes.empty(); ++i) {
     const double c = time_draco_cli(drc, out);
     if (c >= 0.0) cli_s.push_back(c);
   }

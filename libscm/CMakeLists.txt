@@ -5,7 +5,7 @@ add_library(scm::scm ALIAS scm)
 target_include_directories(scm PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(scm PUBLIC OpenMeshCore Eigen3::Eigen PRIVATE ZLIB::ZLIB draco::draco)
+target_link_libraries(scm PUBLIC OpenMeshCore Eigen3::Eigen PRIVATE ZLIB::ZLIB PkgConfig::LIBDEFLATE draco::draco)
 target_compile_definitions(scm PUBLIC _USE_MATH_DEFINES)
 target_compile_options(scm PRIVATE -Wall -Wextra -Wpedantic)
 # sqrt without errno: the library never reads errno, and it lets the

@@ -9,9 +9,11 @@ cd "$(dirname "$0")/.."
 # step (scripts/fuzz.sh); the runtimes are only a Recommends of clang, which
 # --no-install-recommends below would skip.
 # python3: the test suite runs scripts/decode_scm.py, the decoder written
-# from format-spec/ alone, against the reference file.
-packages=(g++ cmake ninja-build libopenmesh-dev libeigen3-dev libdraco-dev draco
-          libtinygltf-dev nlohmann-json3-dev zlib1g-dev catch2 clang libclang-rt-dev python3)
+# from format-spec/ alone, against the reference files.
+# libdeflate-dev (found through pkgconf): the decoder's inflate, two to three
+# times as fast as zlib's.
+packages=(g++ cmake ninja-build pkgconf libopenmesh-dev libeigen3-dev libdraco-dev draco
+          libtinygltf-dev nlohmann-json3-dev zlib1g-dev libdeflate-dev catch2 clang libclang-rt-dev python3)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -6,6 +6,7 @@
 #include "scm/format/prediction.h"
 #include "scm/io/mesh_io.h"
 
+#include <libdeflate.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -697,10 +698,15 @@ std::size_t ScmDecoder::parse_chunk(const std::uint8_t* data, std::size_t size) 
   std::unique_ptr<std::uint8_t[]> inflated;
   if (codec != kCodecStored) {
     inflated.reset(new std::uint8_t[std::max<std::size_t>(raw_size, 1)]);
-    uLongf n = raw_size;
-    uLong consumed = stored_size;
-    const int z = uncompress2(inflated.get(), &n, stored, &consumed);
-    if (z != Z_OK || n != raw_size)
+    // libdeflate: the same RFC 1950 checks as zlib's inflate (header,
+    // window, no preset dictionary, Adler-32), two to three times as fast.
+    const std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> inflater(
+        libdeflate_alloc_decompressor(), libdeflate_free_decompressor);
+    if (!inflater) throw std::bad_alloc();
+    std::size_t consumed = 0;
+    const libdeflate_result z = libdeflate_zlib_decompress_ex(inflater.get(), stored, stored_size, inflated.get(),
+                                                              raw_size, &consumed, nullptr);
+    if (z != LIBDEFLATE_SUCCESS)
       throw Error(ErrorCode::InvalidGeometry, where + ": the zlib data does not inflate to its stated size");
     if (consumed != stored_size)
       throw Error(ErrorCode::InvalidGeometry, where + ": " + std::to_string(stored_size - consumed) +
