@@ -342,11 +342,16 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
   h_.on_boundary.resize(fine.n_vertices);
   std::vector<int> side(n_new);
   std::vector<unsigned char> side_edge(n_new);
-  // Per refined triangle, its edges' midpoint vertices (left uninitialized:
-  // only refined triangles' entries are ever read).
-  const std::unique_ptr<std::array<int, 3>[]> mid(new std::array<int, 3>[n]);
   std::vector<int> first_child(n, -1);
-  Triangle* child = fine.triangles.data();
+  Triangle* const first = fine.triangles.data();
+  Triangle* child = first;
+  // The midpoint vertex of edge j of a refined triangle, read off its
+  // children (kChildrenPerTriangle): m_ab and m_ca are corners 1 and 2 of
+  // child 0, m_bc corner 2 of child 1.
+  auto midpoint_of = [&](int q, int j) {
+    const Triangle* c = first + first_child[q];
+    return j == 1 ? c[1][2] : c[0][j == 0 ? 1 : 2];
+  };
   Vec3* position = h_.positions.data();
   char* on_boundary = h_.on_boundary.data() + L.n_vertices;
   std::array<int, 2>* parent_edge = fine.parent_edge.data();
@@ -364,10 +369,11 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
     if (!mask[t]) continue;
     const int ti = static_cast<int>(t);
     const Triangle& v = coarse[t];
+    int mid[3];
     for (int k = 0; k < 3; ++k) {
       const int q = twin_[t][k];
       if (q >= 0 && mask[q] && q < ti) {
-        mid[t][k] = mid[q][twin_edge(ti, k)];
+        mid[k] = midpoint_of(q, twin_edge(ti, k));
         continue;
       }
       const int a = v[k], b = v[kNext[k]];
@@ -376,10 +382,10 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
       *parent_edge++ = {std::min(a, b), std::max(a, b)};
       position[next] = (position[a] + position[b]) * 0.5;
       *on_boundary++ = (bits_[t] >> k) & 1u ? 1 : 0;
-      mid[t][k] = next++;
+      mid[k] = next++;
     }
     const auto [a, b, c] = v;
-    const int ab = mid[t][0], bc = mid[t][1], ca = mid[t][2];
+    const int ab = mid[0], bc = mid[1], ca = mid[2];
     first_child[t] = children;
     child[0] = {a, ab, ca}, child[1] = {ab, b, bc}, child[2] = {ca, bc, c}, child[3] = {ab, bc, ca};
     child += kChildrenPerTriangle;
