@@ -14,10 +14,12 @@
 //      which --tangent-shifts T1,T2 (frame codings, format-spec "The tangent
 //      shift") trades for bytes;
 //   2. speed: decoding every level of the .scm in memory (ScmDecoder fed the
-//      whole file, then level_mesh(l) for every l) against decoding the
-//      .drc, both in this process with the Draco library (when the build
-//      found it) and with the draco_decoder CLI (process start and writing
-//      a PLY included), median of --repeat runs each, side by side.
+//      whole file, then every level's mesh: level_view, or level_mesh where
+//      a level has no view; owning level_mesh copies timed beside) against
+//      decoding the .drc in this process with the Draco library (when the
+//      build found it), the two interleaved, median of --repeat runs each;
+//      and the draco_decoder CLI (process start and writing a PLY included)
+//      in a loop of its own.
 //
 //   build/bench/scm_vs_draco [--bits 11,14] [--coding midpoint-xyz,butterfly-frame,...] [--tangent-shifts 0,1]
 //                            [--levels 5] [--max-error E] [--repeat 5] [MESH ...]
@@ -610,7 +612,9 @@ void table_levels(const std::vector<Row>& rows) {
 
 void table_speed(const std::vector<Row>& rows, int repeat) {
   std::printf("## Decoding speed: all .scm levels against Draco's finest level\n\n");
-  std::printf("Medians of %d runs, interleaved in one process. *scm* = ScmDecoder fed the whole file from memory "
+  std::printf("Medians of %d runs; scm and draco lib interleaved in one process, taking turns at going first, "
+              "draco CLI in a loop of its own (its fork would leave copy-on-write faults to the next decoder). "
+              "*scm* = ScmDecoder fed the whole file from memory "
               "+ every level's mesh as the hierarchy holds it (level_view: positions[0, n_l) and the level's "
               "triangles, no copy; level_mesh where a level has no view, i.e. adaptive ones); *with copies* "
               "takes level_mesh (an owning copy) of every level instead. ns/F *all* divides by the triangles of "

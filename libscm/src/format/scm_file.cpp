@@ -838,8 +838,8 @@ void ScmDecoder::decode_level(Payload raw) {
   const double step = quantized ? r.f64() : 0.0;
   if (quantized && !(step > 0.0 && std::isfinite(step)))
     throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": the quantization step is not positive");
-  const int coefficient_bytes = quantized ? r.u8() : 8;
-  if (coefficient_bytes < 1 || coefficient_bytes > 8 || (quantized && coefficient_bytes > 4))
+  const int coefficient_bytes = quantized ? r.u8() : 8;  // lossless: the 8 bytes of an XOR
+  if (coefficient_bytes < 1 || coefficient_bytes > (quantized ? 4 : 8))
     throw Error(ErrorCode::InvalidGeometry, "LEVL " + std::to_string(l) + ": " + std::to_string(coefficient_bytes) +
                                                 " bytes per coefficient (1 to 4 allowed)");
   const std::size_t n_red = hierarchy().levels.back().triangles.size();

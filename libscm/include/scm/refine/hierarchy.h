@@ -1,8 +1,8 @@
 // The subdivision-connectivity hierarchy S^0, ..., S^m (paper Sec. 3, 5.4)
 // as a first-class data structure: the base mesh plus, per level, the
 // triangles that level refines, the vertices it adds (each with its parent
-// edge) and its triangles (each with its parent triangle), so that any
-// level can be extracted and serialized.
+// edge) and its triangles (in the order of their parents, four each), so
+// that any level can be extracted and serialized.
 //
 // Naming (the finite-element one, used everywhere in this project and in
 // format-spec/; the paper uses the opposite colours):
