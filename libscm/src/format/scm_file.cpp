@@ -311,6 +311,7 @@ void drop_finest_level(ScmHierarchy& h) {
   h.levels.pop_back();
   ScmLevel& L = h.levels.back();
   std::fill(L.refined.begin(), L.refined.end(), 0);
+  L.green_splits.reset();
   h.positions.resize(L.n_vertices);
   h.on_boundary.resize(L.n_vertices);
 }

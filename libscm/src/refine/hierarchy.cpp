@@ -162,17 +162,32 @@ bool ScmHierarchy::is_uniform() const {
   return true;
 }
 
-std::vector<LeafTriangle> ScmHierarchy::leaf_triangles(int level) const {
-  assert(level >= 0 && level <= finest_level());
-  const MidpointMap mid = midpoints_up_to(*this, level);
-  std::vector<LeafTriangle> out;
+namespace {
+
+// Calls emit(vertices, k, t, green_half) for every triangle of level_mesh(level),
+// in its order (hierarchy.h). A leaf's closure comes from its level's
+// green_splits where they are known, else from a map of the midpoints.
+template <class Emit>
+void for_each_leaf(const ScmHierarchy& h, int level, Emit emit) {
+  MidpointMap mid;  // built only if some level's closure is unknown
+  bool have_mid = false;
   for (int k = 0; k <= level; ++k) {
-    const ScmLevel& L = levels[k];
+    const ScmLevel& L = h.levels[k];
+    const bool closed = k < level;  // a leaf below the level may be split green
+    const std::vector<std::array<int, 3>>* greens = closed && L.green_splits ? &*L.green_splits : nullptr;
+    if (closed && !greens && !have_mid) mid = midpoints_up_to(h, level), have_mid = true;
+    std::size_t next_green = 0;
     for (std::size_t t = 0; t < L.triangles.size(); ++t) {
-      if (k < level && L.refined[t]) continue;
+      if (closed && L.refined[t]) continue;
       const Triangle& v = L.triangles[t];
       int split_edge = -1, m = -1;
-      if (k < level)
+      if (greens) {
+        if (next_green < greens->size() && (*greens)[next_green][0] == static_cast<int>(t)) {
+          split_edge = (*greens)[next_green][1];
+          m = (*greens)[next_green][2];
+          ++next_green;
+        }
+      } else if (closed) {
         for (int j = 0; j < 3; ++j) {
           const auto it = mid.find(undirected_edge_key(v[j], v[(j + 1) % 3]));
           if (it == mid.end()) continue;
@@ -182,15 +197,24 @@ std::vector<LeafTriangle> ScmHierarchy::leaf_triangles(int level) const {
           split_edge = j;
           m = it->second;
         }
+      }
       if (split_edge < 0) {
-        out.push_back({v, k, static_cast<int>(t), -1});
+        emit(v, k, static_cast<int>(t), -1);
       } else {
         const int a = v[split_edge], b = v[(split_edge + 1) % 3], c = v[(split_edge + 2) % 3];
-        out.push_back({{a, m, c}, k, static_cast<int>(t), 0});
-        out.push_back({{m, b, c}, k, static_cast<int>(t), 1});
+        emit(Triangle{a, m, c}, k, static_cast<int>(t), 0);
+        emit(Triangle{m, b, c}, k, static_cast<int>(t), 1);
       }
     }
   }
+}
+
+}  // namespace
+
+std::vector<LeafTriangle> ScmHierarchy::leaf_triangles(int level) const {
+  assert(level >= 0 && level <= finest_level());
+  std::vector<LeafTriangle> out;
+  for_each_leaf(*this, level, [&](const Triangle& v, int k, int t, int half) { out.push_back({v, k, t, half}); });
   return out;
 }
 
@@ -202,9 +226,7 @@ TriangleMesh ScmHierarchy::level_mesh(int level) const {
     m.triangles = levels[level].triangles;
     return m;
   }
-  const std::vector<LeafTriangle> leaves = leaf_triangles(level);
-  m.triangles.reserve(leaves.size());
-  for (const LeafTriangle& t : leaves) m.triangles.push_back(t.vertices);
+  for_each_leaf(*this, level, [&](const Triangle& v, int, int, int) { m.triangles.push_back(v); });
   return m;
 }
 
@@ -241,6 +263,7 @@ ScmHierarchy make_hierarchy(const TriangleMesh& base, const std::vector<char>& o
 void split_finest_level(ScmHierarchy& h) {
   std::vector<EdgeBits> bits = finest_boundary_bits(h);
   std::fill(h.levels.back().refined.begin(), h.levels.back().refined.end(), 1);
+  h.levels.back().green_splits.emplace();  // every triangle refined: none closed green
   append_level(h, bits);
 }
 
@@ -392,8 +415,19 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
     children += kChildrenPerTriangle;
   }
   assert(static_cast<std::size_t>(next) == fine.n_vertices && static_cast<std::size_t>(children) == n_fine);
+  // The closure of this level's unrefined triangles (at most one split edge
+  // each, checked above): what level_mesh would otherwise look up by hashing.
+  std::vector<std::array<int, 3>> greens;
+  for (std::size_t t = 0; t < n; ++t) {
+    if (mask[t]) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int q = twin_[t][k];
+      if (q >= 0 && mask[q]) greens.push_back({static_cast<int>(t), k, midpoint_of(q, twin_edge(static_cast<int>(t), k))});
+    }
+  }
   fine.refined.assign(n_fine, 0);
   h_.levels.back().refined = mask;
+  h_.levels.back().green_splits = std::move(greens);
   h_.levels.push_back(std::move(fine));
   // The neighbours stay those of this level, for the stencils of the new
   // vertices; the new level's follow from them if a finer one is added.

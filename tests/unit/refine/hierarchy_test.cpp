@@ -228,6 +228,7 @@ TEST_CASE("Whatever masks the level-by-level builder accepts are balanced and cl
   std::uint32_t state = 12345;
   auto next = [&]() { return state = state * 1664525u + 1013904223u; };
   int accepted = 0, refused = 0;
+  std::size_t greens = 0;
   for (int trial = 0; trial < 300; ++trial) {
     HierarchyBuilder b(base);
     const unsigned threshold = 1 + next() % 9;  // refine with probability threshold/10
@@ -245,7 +246,23 @@ TEST_CASE("Whatever masks the level-by-level builder accepts are balanced and cl
     }
     CHECK_NOTHROW(check_balanced(b.hierarchy()));
     for (int l = 0; l <= b.hierarchy().finest_level(); ++l) test::check_crack_free(b.hierarchy(), l);
+    // The closure the builder records is the one level_mesh finds from the
+    // midpoints when it is not recorded.
+    ScmHierarchy unrecorded = b.hierarchy();
+    for (ScmLevel& L : unrecorded.levels) {
+      greens += L.green_splits ? L.green_splits->size() : 0;
+      L.green_splits.reset();
+    }
+    for (int l = 0; l <= b.hierarchy().finest_level(); ++l) {
+      CHECK(b.hierarchy().level_mesh(l).triangles == unrecorded.level_mesh(l).triangles);
+      const std::vector<LeafTriangle> x = b.hierarchy().leaf_triangles(l), y = unrecorded.leaf_triangles(l);
+      REQUIRE(x.size() == y.size());
+      for (std::size_t i = 0; i < x.size(); ++i)
+        CHECK((x[i].vertices == y[i].vertices && x[i].level == y[i].level && x[i].red == y[i].red &&
+               x[i].green_half == y[i].green_half));
+    }
   }
   CHECK(accepted > 20);
   CHECK(refused > 50);
+  CHECK(greens > 100);  // the recorded closures were exercised
 }

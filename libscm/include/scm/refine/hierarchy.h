@@ -71,6 +71,12 @@ struct ScmLevel {
   /// Per new vertex (index - first_new_vertex): the endpoints of the coarser
   /// edge it splits, smaller index first. Empty on the base level.
   std::vector<std::array<int, 2>> parent_edge;
+  /// The closure this level's unrefined triangles get from the next level,
+  /// when the builder of the hierarchy knew it (HierarchyBuilder,
+  /// split_finest_level): {triangle, edge j, midpoint vertex} for every one
+  /// whose edge (t[j], t[j+1]) the next level splits, in triangle order.
+  /// nullopt: unknown, and level_mesh finds it by the edges' midpoints.
+  std::optional<std::vector<std::array<int, 3>>> green_splits;
 };
 
 /// A triangle of a level mesh and where it comes from.
