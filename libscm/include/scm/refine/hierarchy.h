@@ -76,6 +76,7 @@ struct ScmLevel {
   /// split_finest_level): {triangle, edge j, midpoint vertex} for every one
   /// whose edge (t[j], t[j+1]) the next level splits, in triangle order.
   /// nullopt: unknown, and level_mesh finds it by the edges' midpoints.
+  /// Code that changes `refined` by hand must reset it.
   std::optional<std::vector<std::array<int, 3>>> green_splits;
 };
 
