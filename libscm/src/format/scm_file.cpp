@@ -189,14 +189,6 @@ void append_planes(Writer& w, const std::vector<std::uint64_t>& x, int dim, std:
     }
 }
 
-// Component c of value i from planes written by append_planes.
-std::uint64_t plane_value(const std::uint8_t* planes, int dim, std::size_t n, int bytes_per, std::size_t i, int c) {
-  std::uint64_t x = 0;
-  for (int byte = 0; byte < bytes_per; ++byte)
-    x |= static_cast<std::uint64_t>(planes[(dim * byte + c) * n + i]) << (8 * byte);
-  return x;
-}
-
 // Values first .. first + count - 1 of planes written by append_planes, all
 // components (out[dim j + c]): plane by plane, so each is read in order.
 void gather_planes(const std::uint8_t* planes, int dim, std::size_t n, int bytes_per, std::size_t first,
@@ -283,14 +275,16 @@ void read_attribute_level(Reader& r, std::vector<V>& out, const ScmLevel& L, boo
     throw Error(ErrorCode::InvalidGeometry, std::string("LEVL: the ") + what + " step is not a positive number");
   const int bytes_per = quantized ? 4 : 8;
   out.resize(L.n_vertices);
+  std::vector<std::uint64_t> x(dim * n_new);
+  gather_planes(r.p + r.at, dim, n_new, bytes_per, 0, n_new, x.data());
   for (std::size_t i = 0; i < n_new; ++i) {
     const auto [a, b] = L.parent_edge[i];
     V& value = out[L.first_new_vertex + i];
     for (int c = 0; c < dim; ++c) {
-      const std::uint64_t x = plane_value(r.p + r.at, dim, n_new, bytes_per, i, c);
+      const std::uint64_t coefficient = x[dim * i + c];
       const double pred = 0.5 * (out[a][c] + out[b][c]);
-      value[c] = quantized ? pred + static_cast<double>(unzigzag(static_cast<std::uint32_t>(x))) * step
-                           : double_of(bits_of(pred) ^ x);
+      value[c] = quantized ? pred + static_cast<double>(unzigzag(static_cast<std::uint32_t>(coefficient))) * step
+                           : double_of(bits_of(pred) ^ coefficient);
       if (!std::isfinite(value[c]))
         throw Error(ErrorCode::InvalidGeometry, std::string("LEVL: a vertex's ") + what + " is not finite");
     }
