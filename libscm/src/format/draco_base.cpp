@@ -31,9 +31,8 @@ namespace {
 //   u16 if V < 2^16, varint if V < 2^21, else u32), 0 = deltas of
 //   consecutive indices, entropy coded (Draco's symbol coding)
 //   u8 attribute decoders 1  varint attributes 1
-//   u8 type 0 (POSITION)  u8 data type (5 INT32 / 10 FLOAT64)  u8 components 3
-//   u8 normalized 0  varint unique id 0  u8 sequential decoder (1 integer /
-//   0 generic)
+//   u8 type 0 (POSITION)  u8 data type 5 (INT32)  u8 components 3
+//   u8 normalized 0  varint unique id 0  u8 sequential decoder 1 (integer)
 //   the attribute data: Draco's integer coder (prediction, wrap bounds,
 //   symbols) or V x 24 raw bytes.
 //
@@ -50,19 +49,10 @@ constexpr std::uint32_t kMaxVertices = 1u << 24, kMaxTriangles = 1u << 25;
 // kept below this (16 MB), or the values are stored without entropy coding.
 constexpr std::int64_t kMaxEntropySymbol = std::int64_t{1} << 22;
 
-enum class Kind { Grid, Lossless };
-
-struct KindTraits {
-  draco::DataType data_type;
-  std::uint8_t sequential_decoder;
-  const char* name;
-};
-
-KindTraits traits(Kind kind) {
-  if (kind == Kind::Grid)
-    return {draco::DT_INT32, draco::SEQUENTIAL_ATTRIBUTE_ENCODER_INTEGER, "3 x INT32 (grid positions)"};
-  return {draco::DT_FLOAT64, draco::SEQUENTIAL_ATTRIBUTE_ENCODER_GENERIC, "3 x FLOAT64 (lossless positions)"};
-}
+// The one attribute: grid positions, 3 x INT32, Draco's sequential integer coder.
+constexpr draco::DataType kPositionType = draco::DT_INT32;
+constexpr std::uint8_t kPositionCoder = draco::SEQUENTIAL_ATTRIBUTE_ENCODER_INTEGER;
+constexpr const char* kPositionName = "3 x INT32 (grid positions)";
 
 [[noreturn]] void bad(const std::string& what) {
   throw Error(ErrorCode::InvalidGeometry, "Draco base mesh: " + what);
@@ -117,7 +107,7 @@ void check_index(std::int64_t index, std::uint32_t vertices, std::size_t corner)
 // Checks the stream up to the attribute data against the layout above and
 // the expected counts, before libdraco parses anything.
 void check_layout(const std::uint8_t* data, std::size_t size, std::uint32_t vertices,
-                  std::uint32_t triangles, Kind kind) {
+                  std::uint32_t triangles) {
   if (vertices == 0 || triangles == 0)
     bad("expected " + num(vertices) + " vertices and " + num(triangles) + " triangles: both must be at least 1");
   if (static_cast<std::uint64_t>(vertices) > 3ull * triangles)
@@ -176,7 +166,6 @@ void check_layout(const std::uint8_t* data, std::size_t size, std::uint32_t vert
     bad("unknown Draco connectivity method " + num(connectivity));
   }
 
-  const KindTraits t = traits(kind);
   const std::uint8_t decoders = c.u8("attribute decoder count");
   if (decoders != 1) bad(num(decoders) + " attribute decoders, a base mesh has 1");
   const std::uint32_t attributes = c.varint("attribute count");
@@ -186,25 +175,21 @@ void check_layout(const std::uint8_t* data, std::size_t size, std::uint32_t vert
   const std::uint8_t data_type = c.u8("attribute data type");
   const std::uint8_t components = c.u8("attribute components");
   const std::uint8_t normalized = c.u8("attribute normalized flag");
-  if (data_type != t.data_type || components != 3 || normalized != 0)
+  if (data_type != kPositionType || components != 3 || normalized != 0)
     bad("positions of Draco data type " + num(data_type) + " x " + num(components) +
-        (normalized ? " (normalized)" : "") + ", expected " + t.name);
+        (normalized ? " (normalized)" : "") + ", expected " + kPositionName);
   const std::uint32_t unique_id = c.varint("attribute id");
   if (unique_id != 0) bad("attribute id " + num(unique_id) + ", expected 0");
   const std::uint8_t decoder = c.u8("attribute coder");
-  if (decoder != t.sequential_decoder)
-    bad("positions coded with Draco sequential coder " + num(decoder) + ", expected " + num(t.sequential_decoder));
-  if (kind == Kind::Lossless && c.left() != 24ull * vertices)
-    bad(num(vertices) + " lossless positions take " + num(24ull * vertices) + " bytes, the stream has " +
-        num(c.left()) + " left");
+  if (decoder != kPositionCoder)
+    bad("positions coded with Draco sequential coder " + num(decoder) + ", expected " + num(kPositionCoder));
 }
 
 // Checks the layout, has Draco decode, checks its mesh; returns the mesh
 // with its triangles copied to `triangles_out`.
 std::unique_ptr<draco::Mesh> decode_checked(const std::uint8_t* data, std::size_t size, std::uint32_t vertices,
-                                            std::uint32_t triangles, Kind kind,
-                                            std::vector<Triangle>& triangles_out) {
-  check_layout(data, size, vertices, triangles, kind);
+                                            std::uint32_t triangles, std::vector<Triangle>& triangles_out) {
+  check_layout(data, size, vertices, triangles);
   draco::DecoderBuffer buffer;
   buffer.Init(reinterpret_cast<const char*>(data), size);
   draco::Decoder decoder;
@@ -215,12 +200,12 @@ std::unique_ptr<draco::Mesh> decode_checked(const std::uint8_t* data, std::size_
   if (mesh->num_faces() != triangles || mesh->num_points() != vertices)
     bad("Draco decoded " + num(mesh->num_points()) + " vertices and " + num(mesh->num_faces()) +
         " triangles, expected " + num(vertices) + " and " + num(triangles));
-  const KindTraits t = traits(kind);
   const draco::PointAttribute* att = mesh->num_attributes() == 1 ? mesh->attribute(0) : nullptr;
-  const std::size_t stride = 3 * draco::DataTypeLength(t.data_type);
+  const std::size_t stride = 3 * draco::DataTypeLength(kPositionType);
   if (att == nullptr || att->attribute_type() != draco::GeometryAttribute::POSITION ||
-      att->data_type() != t.data_type || att->num_components() != 3 || att->byte_stride() != static_cast<std::int64_t>(stride))
-    bad(std::string("Draco decoded other attributes than ") + t.name);
+      att->data_type() != kPositionType || att->num_components() != 3 ||
+      att->byte_stride() != static_cast<std::int64_t>(stride))
+    bad(std::string("Draco decoded other attributes than ") + kPositionName);
   for (draco::PointIndex i(0); i < vertices; ++i)
     if (att->mapped_index(i).value() >= att->size()) bad("vertex " + num(i.value()) + " has no position");
 
@@ -235,7 +220,7 @@ std::unique_ptr<draco::Mesh> decode_checked(const std::uint8_t* data, std::size_
   return mesh;
 }
 
-// The input checks of both encoders.
+// The encoder's input checks.
 void check_input(std::size_t vertices, const std::vector<Triangle>& triangles) {
   if (vertices < 1 || vertices > kMaxVertices || triangles.empty() || triangles.size() > kMaxTriangles)
     throw Error(ErrorCode::InvalidArgument, "a Draco base mesh holds 1 to 2^24 vertices and 1 to 2^25 triangles, not " +
@@ -253,15 +238,12 @@ void check_input(std::size_t vertices, const std::vector<Triangle>& triangles) {
 
 // A Draco mesh of the base: points 0..V-1 with identity mapping (one
 // position value per point, nothing deduplicated), faces in order.
-template <typename Point>
-std::unique_ptr<draco::Mesh> make_mesh(const std::vector<Point>& points, const std::vector<Triangle>& triangles,
-                                       Kind kind) {
-  const KindTraits t = traits(kind);
+std::unique_ptr<draco::Mesh> make_mesh(const std::vector<GridPoint>& points, const std::vector<Triangle>& triangles) {
   auto mesh = std::make_unique<draco::Mesh>();
   mesh->set_num_points(static_cast<std::uint32_t>(points.size()));
   draco::GeometryAttribute ga;
-  const int stride = 3 * static_cast<int>(draco::DataTypeLength(t.data_type));
-  ga.Init(draco::GeometryAttribute::POSITION, nullptr, 3, t.data_type, false, stride, 0);
+  const int stride = 3 * static_cast<int>(draco::DataTypeLength(kPositionType));
+  ga.Init(draco::GeometryAttribute::POSITION, nullptr, 3, kPositionType, false, stride, 0);
   const int id = mesh->AddAttribute(ga, true, static_cast<std::uint32_t>(points.size()));
   draco::PointAttribute* att = mesh->attribute(id);
   for (std::size_t i = 0; i < points.size(); ++i)
@@ -322,7 +304,7 @@ std::vector<std::uint8_t> encode_base_draco(const std::vector<GridPoint>& grid_p
   for (const GridPoint& p : grid_points)
     for (const std::int32_t q : p) lo = std::min<std::int64_t>(lo, q), hi = std::max<std::int64_t>(hi, q);
   const bool unpredicted = hi - lo >= kMaxEntropySymbol - 2;
-  std::vector<std::uint8_t> bytes = encode_smallest(*make_mesh(grid_points, triangles, Kind::Grid), unpredicted);
+  std::vector<std::uint8_t> bytes = encode_smallest(*make_mesh(grid_points, triangles), unpredicted);
 
   DracoGridBase back;
   try {
@@ -336,46 +318,13 @@ std::vector<std::uint8_t> encode_base_draco(const std::vector<GridPoint>& grid_p
   return bytes;
 }
 
-std::vector<std::uint8_t> encode_base_draco_lossless(const std::vector<Vec3>& positions,
-                                                     const std::vector<Triangle>& triangles) {
-  check_input(positions.size(), triangles);
-  std::vector<std::uint8_t> bytes = encode_smallest(*make_mesh(positions, triangles, Kind::Lossless), false);
-
-  DracoLosslessBase back;
-  try {
-    back = decode_base_draco_lossless(bytes.data(), bytes.size(), static_cast<std::uint32_t>(positions.size()),
-                                      static_cast<std::uint32_t>(triangles.size()));
-  } catch (const Error& e) {
-    round_trip_failed(e.what());
-  }
-  if (back.triangles != triangles) round_trip_failed("the triangles differ");
-  for (std::size_t i = 0; i < positions.size(); ++i)
-    if (std::memcmp(back.positions[i].data(), positions[i].data(), 3 * sizeof(double)) != 0)
-      round_trip_failed("the bits of vertex " + num(i) + " differ");
-  return bytes;
-}
-
 DracoGridBase decode_base_draco(const std::uint8_t* data, std::size_t size, std::uint32_t expected_vertices,
                                 std::uint32_t expected_triangles) {
   DracoGridBase out;
-  const auto mesh = decode_checked(data, size, expected_vertices, expected_triangles, Kind::Grid, out.triangles);
+  const auto mesh = decode_checked(data, size, expected_vertices, expected_triangles, out.triangles);
   const draco::PointAttribute* att = mesh->attribute(0);
   out.grid_points.resize(expected_vertices);
   for (draco::PointIndex i(0); i < expected_vertices; ++i) att->GetMappedValue(i, out.grid_points[i.value()].data());
-  return out;
-}
-
-DracoLosslessBase decode_base_draco_lossless(const std::uint8_t* data, std::size_t size,
-                                             std::uint32_t expected_vertices, std::uint32_t expected_triangles) {
-  DracoLosslessBase out;
-  const auto mesh = decode_checked(data, size, expected_vertices, expected_triangles, Kind::Lossless, out.triangles);
-  const draco::PointAttribute* att = mesh->attribute(0);
-  out.positions.resize(expected_vertices);
-  for (draco::PointIndex i(0); i < expected_vertices; ++i) {
-    double xyz[3];
-    att->GetMappedValue(i, xyz);
-    out.positions[i.value()] = Vec3(xyz[0], xyz[1], xyz[2]);
-  }
   return out;
 }
 

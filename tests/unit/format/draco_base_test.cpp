@@ -72,19 +72,6 @@ GridMesh grid_base(int n, int bits, bool shuffled, std::uint32_t seed = 1) {
   return m;
 }
 
-std::vector<Vec3> to_doubles(const std::vector<GridPoint>& points, double step) {
-  std::vector<Vec3> out;
-  for (const GridPoint& q : points) out.emplace_back(-3.25 + q[0] * step, 1e-3 + q[1] * step, q[2] * step - 7.0);
-  return out;
-}
-
-bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::memcmp(a[i].data(), b[i].data(), 3 * sizeof(double)) != 0) return false;
-  return true;
-}
-
 std::size_t raw_size(const GridMesh& m) { return 12 * m.points.size() + 12 * m.triangles.size(); }
 
 // The raw BASE arrays (i32[3] x V, u32[3] x F).
@@ -208,11 +195,6 @@ TEST_CASE("A single triangle comes back with its corners in order", "[format][dr
   check_round_trip(m);
   m.triangles = {{2, 0, 1}};
   check_round_trip(m);
-  const std::vector<Vec3> p = {Vec3(0.1, 0.2, 0.3), Vec3(-1.0 / 3.0, 1e300, 5e-324), Vec3(-0.0, 2.0, 1.0)};
-  const Bytes b = encode_base_draco_lossless(p, m.triangles);
-  const DracoLosslessBase back = decode_base_draco_lossless(b.data(), b.size(), 3, 1);
-  CHECK(same_bits(back.positions, p));
-  CHECK(back.triangles == m.triangles);
 }
 
 TEST_CASE("Bases of 8 to 5000 triangles in shuffled order round trip exactly", "[format][draco]") {
@@ -224,15 +206,6 @@ TEST_CASE("Bases of 8 to 5000 triangles in shuffled order round trip exactly", "
         check_round_trip(m);
         const Bytes bytes = encode_base_draco(m.points, m.triangles);
         CHECK(bytes.size() < raw_size(m));  // the raw BASE: 12 bytes a vertex and 12 a triangle
-        if (bits == 30) continue;
-        const std::vector<Vec3> p = to_doubles(m.points, 1.0 / 3.0);
-        const Bytes lossless = encode_base_draco_lossless(p, m.triangles);
-        const DracoLosslessBase back = decode_base_draco_lossless(
-            lossless.data(), lossless.size(), static_cast<std::uint32_t>(p.size()),
-            static_cast<std::uint32_t>(m.triangles.size()));
-        CHECK(same_bits(back.positions, p));
-        CHECK(back.triangles == m.triangles);
-        CHECK(lossless.size() < 24 * p.size() + 12 * m.triangles.size());
       }
 }
 
@@ -257,24 +230,6 @@ TEST_CASE("Large, negative and extreme grid coordinates are exact", "[format][dr
     for (std::int32_t& q : p) q -= 1 << 30;
   check_round_trip(far);
   CHECK(encode_base_draco(far.points, far.triangles).size() < raw_size(far) * 3 / 4);
-}
-
-TEST_CASE("Lossless positions keep every bit", "[format][draco]") {
-  const GridMesh m = grid_base(2, 8, true);
-  std::vector<Vec3> p = to_doubles(m.points, 0.1);
-  const double nan_payload = [] {
-    const std::uint64_t bits = 0x7ff8dead0000beefull;
-    double d;
-    std::memcpy(&d, &bits, 8);
-    return d;
-  }();
-  p[0] = Vec3(-0.0, std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max());
-  p[1] = Vec3(nan_payload, -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::min());
-  const Bytes b = encode_base_draco_lossless(p, m.triangles);
-  const DracoLosslessBase back = decode_base_draco_lossless(b.data(), b.size(), static_cast<std::uint32_t>(p.size()),
-                                                            static_cast<std::uint32_t>(m.triangles.size()));
-  CHECK(same_bits(back.positions, p));
-  CHECK(back.triangles == m.triangles);
 }
 
 TEST_CASE("Streams written by libdraco directly decode in order, all index widths", "[format][draco]") {
@@ -333,11 +288,7 @@ TEST_CASE("Draco streams of other shapes are refused before libdraco decodes the
   s = {};
   s.metadata = true;
   refused(draco_stream(m, s), v, f, "no metadata");
-  // A grid stream read as lossless, a lossless one read as grid.
   const Bytes grid = encode_base_draco(m.points, m.triangles);
-  refused([&] { decode_base_draco_lossless(grid.data(), grid.size(), v, f); }, "expected 3 x FLOAT64");
-  const Bytes lossless = encode_base_draco_lossless(to_doubles(m.points, 0.5), m.triangles);
-  refused(lossless, v, f, "expected 3 x INT32");
   // Not Draco at all; a future Draco bitstream.
   refused(Bytes{'P', 'L', 'Y', '\n', 0, 0, 0, 0, 0, 0, 0, 0}, v, f, "no DRACO magic");
   Bytes future = grid;
@@ -366,25 +317,16 @@ TEST_CASE("Counts other than the .scm header's are refused", "[format][draco]") 
 TEST_CASE("Every truncation and appended byte of a small stream is refused", "[format][draco]") {
   const GridMesh m = grid_base(2, 16, true);
   const auto v = static_cast<std::uint32_t>(m.points.size()), f = static_cast<std::uint32_t>(m.triangles.size());
-  const std::vector<Vec3> p = to_doubles(m.points, 0.25);
-  for (const bool lossless : {false, true}) {
-    const Bytes b = lossless ? encode_base_draco_lossless(p, m.triangles) : encode_base_draco(m.points, m.triangles);
-    for (std::size_t n = 0; n < b.size(); ++n) {
-      INFO("lossless " << lossless << ", prefix of " << n << " of " << b.size() << " bytes");
-      const Bytes prefix(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(n));
-      const std::uint8_t* data = n == 0 ? nullptr : prefix.data();
-      if (lossless)
-        refused([&] { decode_base_draco_lossless(data, n, v, f); }, "");
-      else
-        refused([&] { decode_base_draco(data, n, v, f); }, "");
-    }
-    Bytes longer = b;
-    longer.push_back(0);
-    if (lossless)
-      refused([&] { decode_base_draco_lossless(longer.data(), longer.size(), v, f); }, "left");
-    else
-      refused(longer, v, f, "1 bytes follow the Draco mesh");
+  const Bytes b = encode_base_draco(m.points, m.triangles);
+  for (std::size_t n = 0; n < b.size(); ++n) {
+    INFO("prefix of " << n << " of " << b.size() << " bytes");
+    const Bytes prefix(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(n));
+    const std::uint8_t* data = n == 0 ? nullptr : prefix.data();
+    refused([&] { decode_base_draco(data, n, v, f); }, "");
   }
+  Bytes longer = b;
+  longer.push_back(0);
+  refused(longer, v, f, "1 bytes follow the Draco mesh");
 }
 
 TEST_CASE("Corrupted streams decode to a well-formed base or throw scm::Error", "[format][draco]") {
@@ -397,33 +339,22 @@ TEST_CASE("Corrupted streams decode to a well-formed base or throw scm::Error", 
   int decoded = 0, errors = 0;
   for (const GridMesh* m : {&small, &medium, &shuffled}) {
     const auto v = static_cast<std::uint32_t>(m->points.size()), f = static_cast<std::uint32_t>(m->triangles.size());
-    const std::vector<Vec3> p = to_doubles(m->points, 0.01);
-    for (const bool lossless : {false, true}) {
-      const Bytes b = lossless ? encode_base_draco_lossless(p, m->triangles) : encode_base_draco(m->points, m->triangles);
-      for (int trial = 0; trial < 1500; ++trial) {
-        Bytes c = b;
-        const int flips = 1 + trial % 3;
-        for (int k = 0; k < flips; ++k) c[rng() % c.size()] ^= static_cast<std::uint8_t>(1 + rng() % 255);
-        try {
-          std::vector<Triangle> t;
-          if (lossless) {
-            const DracoLosslessBase r = decode_base_draco_lossless(c.data(), c.size(), v, f);
-            CHECK(r.positions.size() == v);
-            t = r.triangles;
-          } else {
-            const DracoGridBase r = decode_base_draco(c.data(), c.size(), v, f);
-            CHECK(r.grid_points.size() == v);
-            t = r.triangles;
-          }
-          bool in_range = t.size() == f;
-          for (const Triangle& tri : t)
-            for (int i : tri) in_range = in_range && i >= 0 && static_cast<std::uint32_t>(i) < v;
-          REQUIRE(in_range);
-          ++decoded;
-        } catch (const Error& e) {
-          CHECK(e.code() == ErrorCode::InvalidGeometry);
-          ++errors;
-        }
+    const Bytes b = encode_base_draco(m->points, m->triangles);
+    for (int trial = 0; trial < 1500; ++trial) {
+      Bytes c = b;
+      const int flips = 1 + trial % 3;
+      for (int k = 0; k < flips; ++k) c[rng() % c.size()] ^= static_cast<std::uint8_t>(1 + rng() % 255);
+      try {
+        const DracoGridBase r = decode_base_draco(c.data(), c.size(), v, f);
+        CHECK(r.grid_points.size() == v);
+        bool in_range = r.triangles.size() == f;
+        for (const Triangle& tri : r.triangles)
+          for (int i : tri) in_range = in_range && i >= 0 && static_cast<std::uint32_t>(i) < v;
+        REQUIRE(in_range);
+        ++decoded;
+      } catch (const Error& e) {
+        CHECK(e.code() == ErrorCode::InvalidGeometry);
+        ++errors;
       }
     }
   }
@@ -447,36 +378,26 @@ TEST_CASE("The encoders refuse what a base mesh cannot be", "[format][draco]") {
   invalid([&] { encode_base_draco({}, {{0, 1, 2}}); }, "1 to 2^24 vertices");
   invalid([&] { encode_base_draco(p, {{0, 1, 4}, {0, 1, 2}}); }, "vertex index 4");
   invalid([&] { encode_base_draco(p, {{0, 1, 2}, {0, -1, 2}}); }, "vertex index -1");
-  invalid([&] { encode_base_draco_lossless(std::vector<Vec3>(3, Vec3(0, 0, 0)), {{0, 1, 9}}); }, "vertex index 9");
   invalid([&] { encode_base_draco(p, {{0, 1, 2}}); }, "more than 3 per triangle");
 }
 
 // Not run by default (scm_tests "[draco-size]"): the byte counts of the
-// report. For the grid (16 bits) and the lossless base: the raw BASE
-// arrays, what zlib level 9 makes of them (the BASE chunk is deflated), the
-// Draco stream, and the Draco stream deflated. Generated bases, then the
+// report. For the grid (16 bits): the raw BASE arrays, what zlib level 9
+// makes of them (the BASE chunk is deflated), the Draco stream, and the
+// Draco stream deflated. Generated bases, then the
 // bases of the project's and the shared corpus remeshed.
 TEST_CASE("Sizes of Draco base meshes", "[.][draco-size]") {
-  auto report = [](const std::string& name, const GridMesh& m, const std::vector<Vec3>& p) {
+  auto report = [](const std::string& name, const GridMesh& m) {
     check_round_trip(m);
-    const Bytes draco = encode_base_draco(m.points, m.triangles), lossless = encode_base_draco_lossless(p, m.triangles);
-    Bytes raw_lossless;
-    for (const Vec3& q : p)
-      for (int k = 0; k < 3; ++k)
-        for (int b = 0; b < 8; ++b) raw_lossless.push_back(reinterpret_cast<const std::uint8_t*>(&q[k])[b]);
-    Bytes lossless_all = raw_lossless;
-    for (const Triangle& t : m.triangles)
-      for (int v : t)
-        for (int b = 0; b < 4; ++b) lossless_all.push_back(static_cast<std::uint8_t>(static_cast<std::uint32_t>(v) >> (8 * b)));
+    const Bytes draco = encode_base_draco(m.points, m.triangles);
     WARN(name << ": " << m.triangles.size() << " triangles, " << m.points.size() << " vertices | grid: raw "
               << raw_size(m) << ", zlib " << deflated(raw_arrays(m)) << ", Draco " << draco.size() << ", Draco+zlib "
-              << deflated(draco) << " | lossless: raw " << lossless_all.size() << ", zlib " << deflated(lossless_all)
-              << ", Draco " << lossless.size() << ", Draco+zlib " << deflated(lossless));
+              << deflated(draco));
   };
   for (const int n : {2, 5, 16, 50})
     for (const bool shuffled : {false, true}) {
       const GridMesh m = grid_base(n, 16, shuffled);
-      report(std::string("grid ") + (shuffled ? "shuffled" : "in order"), m, to_doubles(m.points, 1e-3 / 3));
+      report(std::string("grid ") + (shuffled ? "shuffled" : "in order"), m);
     }
   std::vector<std::pair<std::string, std::string>> files;  // name, path
   for (const char* name : {"heightfield_corners.obj", "hemisphere_cap.obj", "cone_patch.obj"})
@@ -499,6 +420,6 @@ TEST_CASE("Sizes of Draco base meshes", "[.][draco-size]") {
       m.points.push_back(g);
     }
     m.triangles = base.triangles;
-    report(name + " base", m, base.points);
+    report(name + " base", m);
   }
 }

@@ -33,12 +33,6 @@ struct DracoGridBase {
   std::vector<Triangle> triangles;
 };
 
-/// A decoded lossless base, in the order it was encoded; every coordinate
-/// has the encoded bits (signed zeros and NaN payloads included).
-struct DracoLosslessBase {
-  std::vector<Vec3> positions;
-  std::vector<Triangle> triangles;
-};
 
 /// The base mesh of a quantized .scm file as a Draco stream. Exact: any
 /// int32 coordinates come back unchanged. The positions are one INT32
@@ -60,15 +54,6 @@ struct DracoLosslessBase {
 std::vector<std::uint8_t> encode_base_draco(const std::vector<GridPoint>& grid_points,
                                             const std::vector<Triangle>& triangles);
 
-/// The base mesh of a lossless .scm file as a Draco stream. The positions
-/// are one FLOAT64 attribute with 3 components, which Draco stores as raw
-/// bytes without prediction or entropy coding (its only lossless path for
-/// doubles: quantization is lossy, its integer coders take at most 32
-/// bits): bit exact, 24 bytes per vertex like the raw BASE, so only the
-/// triangles get smaller. Preconditions and errors as encode_base_draco.
-std::vector<std::uint8_t> encode_base_draco_lossless(const std::vector<Vec3>& positions,
-                                                     const std::vector<Triangle>& triangles);
-
 /// Decodes a stream of encode_base_draco. `expected_vertices` and
 /// `expected_triangles` are the counts of the .scm header; the stream must
 /// state exactly these. Safe on any bytes: its layout (header, counts,
@@ -85,12 +70,5 @@ std::vector<std::uint8_t> encode_base_draco_lossless(const std::vector<Vec3>& po
 /// checks the base as it checks a raw BASE.
 DracoGridBase decode_base_draco(const std::uint8_t* data, std::size_t size,
                                 std::uint32_t expected_vertices, std::uint32_t expected_triangles);
-
-/// Decodes a stream of encode_base_draco_lossless; as decode_base_draco,
-/// except that the positions must be 3 x FLOAT64 (and take exactly 24 V
-/// bytes, checked before Draco runs).
-DracoLosslessBase decode_base_draco_lossless(const std::uint8_t* data, std::size_t size,
-                                             std::uint32_t expected_vertices,
-                                             std::uint32_t expected_triangles);
 
 }  // namespace scm
