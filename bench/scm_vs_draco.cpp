@@ -238,7 +238,8 @@ scm::SurfaceDistance surface_error(const scm::TriangleMesh& reference, const scm
 /// Encodes `h` with N bits and reads the chunk list back: the chunk that
 /// completes a level ends that level's prefix; what lies between the
 /// previous prefix and it (magic and HEAD, for the base) is the level's.
-ScmSize measure_scm(const scm::ScmHierarchy& h, int bits, const Coding& coding, int tangent_shift) {
+ScmSize measure_scm(const scm::ScmHierarchy& h, const scm::TriangleMesh& finest_mesh, int bits, const Coding& coding,
+                    int tangent_shift) {
   ScmSize s;
   scm::ScmEncodeOptions o;
   o.quantization_bits = bits;
@@ -265,7 +266,7 @@ ScmSize measure_scm(const scm::ScmHierarchy& h, int bits, const Coding& coding, 
     for (int c = 0; c < 3; ++c)
       s.max_error_steps = std::max(s.max_error_steps, std::abs(got.positions[v][c] - h.positions[v][c]) / step);
   const int finest = got.finest_level();
-  const scm::SurfaceDistance sd = surface_error(h.level_mesh(finest), got.level_mesh(finest));
+  const scm::SurfaceDistance sd = surface_error(finest_mesh, got.level_mesh(finest));
   s.surface_rms_steps = sd.rms / step;
   s.surface_max_steps = sd.hausdorff / step;
   if (finest > 0)
@@ -498,7 +499,7 @@ std::vector<Row> measure_mesh(const std::string& path, const Args& args, const f
         r.f_in = input.triangles.size();
         r.draco_surface_rms_steps = draco_rms;
         r.draco_surface_max_steps = draco_max;
-        r.scm = measure_scm(h, bits, coding, tangent_shift);
+        r.scm = measure_scm(h, finest, bits, coding, tangent_shift);
         r.finest_triangles = finest.triangles.size();
         r.new_vertices_finest = h.levels.back().parent_edge.size();
         r.draco_bytes = drc_bytes.size();
