@@ -7,9 +7,11 @@
 //      default of scm-remesh is butterfly-frame), bytes per level (the
 //      level's chunk; the base level also carries the magic and HEAD) and
 //      the cumulative prefix, against draco_encoder -qp N (default settings
-//      otherwise) on the finest level exported as an OBJ; and the finest
-//      level's stored coefficients (mean size, order-0 entropy), which say
-//      how far any coder of them could get; the geometric error of both
+//      otherwise) on the finest level exported as an OBJ; every level's
+//      stored coefficients (entropy per component), which bound what any
+//      coder of them could write, beside what Draco spends on connectivity
+//      (draco_encoder -qp 1), which is all the .scm saves by construction;
+//      the geometric error of both
 //      decoded finest levels (surface distance to the unquantized remesh),
 //      which --tangent-shifts T1,T2 (frame codings, format-spec "The tangent
 //      shift") trades for bytes;
@@ -46,6 +48,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -184,47 +187,121 @@ struct ScmSize {
   /// (both directions, samples + vertices), in grid steps.
   double surface_rms_steps = 0.0, surface_max_steps = 0.0;
   /// The finest level's grid residuals (what its chunk codes): mean |r| and
-  /// their order-0 entropy as bytes, the least an entropy coder that looks
-  /// at one residual at a time would need for them.
+  /// their order-0 entropy as bytes (one model per component), the least an
+  /// entropy coder that looks at one residual at a time would need for them.
   double finest_mean_abs_residual = 0.0;
   double finest_entropy_bytes = 0.0;
+  /// Per level 1..L, per stored component (frame codings: along the parent
+  /// edge, across it, along the normal), the entropy in bytes of its
+  /// coefficients given their parents' size (coefficient_stats).
+  std::vector<std::array<double, 3>> level_entropy_bytes;
+  /// Level 0 as stored (magic, HEAD, BASE) plus every level's coefficient
+  /// entropy: the finest prefix an ideal coder of these coefficients would
+  /// write (no mask, header, CRC or code tables); and the same with the
+  /// normal component alone, what a normal mesh (tangential coefficients
+  /// all zero) of these levels would need at best.
+  double prefix_bound_bytes() const {
+    double b = level_bytes.empty() ? 0.0 : static_cast<double>(level_bytes[0]);
+    for (const auto& e : level_entropy_bytes) b += e[0] + e[1] + e[2];
+    return b;
+  }
+  double normal_only_bound_bytes() const {
+    double b = level_bytes.empty() ? 0.0 : static_cast<double>(level_bytes[0]);
+    for (const auto& e : level_entropy_bytes) b += e[2];
+    return b;
+  }
 };
 
-/// The finest level's coefficients as the file stores them, whatever the
-/// predictor and frame: its LEVL chunk inflated, the 32-bit values rebuilt
-/// from their byte planes (format-spec/README.md, LEVL), unzigzagged.
-void coefficient_stats(const std::vector<std::uint8_t>& file, const scm::ScmChunkInfo& chunk,
-                       std::size_t n_parents, std::size_t n_new, ScmSize& s) {
+/// One level's coefficients as the file stores them, whatever the predictor
+/// and frame: its LEVL chunk inflated, the 32-bit values rebuilt from their
+/// byte planes (format-spec/README.md, LEVL), unzigzagged; component-major
+/// (c n_new + i). Empty if the chunk is not a quantized LEVL of that size.
+std::vector<std::int32_t> level_coefficients(const std::vector<std::uint8_t>& file, const scm::ScmChunkInfo& chunk,
+                                             std::size_t n_parents, std::size_t n_new) {
   constexpr std::size_t kChunkHeader = 16;
   const std::uint8_t* stored = file.data() + chunk.offset + kChunkHeader;
   const std::size_t stored_size = chunk.file_bytes - kChunkHeader - 4;
   std::vector<std::uint8_t> raw(chunk.raw_bytes);
   if (file[chunk.offset + 4] == 1) {
     uLongf n = static_cast<uLongf>(raw.size());
-    if (uncompress(raw.data(), &n, stored, static_cast<uLong>(stored_size)) != Z_OK) return;
+    if (uncompress(raw.data(), &n, stored, static_cast<uLong>(stored_size)) != Z_OK) return {};
   } else {
     std::copy(stored, stored + stored_size, raw.begin());
   }
-  if (raw.size() < 21 || n_new == 0) return;
+  if (raw.size() < 21 || n_new == 0) return {};
   const int k = raw[20];                                             // bytes per coefficient
   const std::size_t planes = 4 + 8 + 8 + 1 + (n_parents + 7) / 8;  // level, error, step, k, mask
-  if (raw.size() != planes + 3 * k * n_new) return;
-  std::map<long long, std::size_t> histogram;
-  double sum_abs = 0.0;
+  if (raw.size() != planes + 3 * k * n_new) return {};
+  std::vector<std::int32_t> r(3 * n_new);
   for (int c = 0; c < 3; ++c)
     for (std::size_t i = 0; i < n_new; ++i) {
       std::uint32_t u = 0;
       for (int byte = 0; byte < k; ++byte)
         u |= static_cast<std::uint32_t>(raw[planes + (3 * byte + c) * n_new + i]) << (8 * byte);
-      const long long r = static_cast<long long>(u >> 1) ^ -static_cast<long long>(u & 1);
-      ++histogram[r];
-      sum_abs += std::abs(static_cast<double>(r));
+      r[c * n_new + i] = static_cast<std::int32_t>(u >> 1) ^ -static_cast<std::int32_t>(u & 1);
     }
-  const double n = 3.0 * static_cast<double>(n_new);
+  return r;
+}
+
+/// The empirical entropy in bytes of values[i] given context[i]: what an
+/// entropy coder with one adaptive model per context would need at best
+/// (less than any real one, which also pays for learning its models).
+double conditional_entropy_bytes(const std::int32_t* values, const std::vector<int>& context, std::size_t n) {
+  std::map<std::pair<int, std::int32_t>, std::size_t> joint;
+  std::map<int, std::size_t> marginal;
+  for (std::size_t i = 0; i < n; ++i) ++joint[{context[i], values[i]}], ++marginal[context[i]];
   double bits = 0.0;
-  for (const auto& [r, count] : histogram) bits -= static_cast<double>(count) * std::log2(count / n);
-  s.finest_mean_abs_residual = sum_abs / n;
-  s.finest_entropy_bytes = bits / 8.0;
+  for (const auto& [key, count] : joint)
+    bits -= static_cast<double>(count) * std::log2(static_cast<double>(count) / marginal[key.first]);
+  return bits / 8.0;
+}
+
+/// A coarse size class of a mean coefficient magnitude (in steps).
+int magnitude_class(double m) { return m == 0.0 ? 0 : m <= 1.0 ? 1 : m <= 2.0 ? 2 : m <= 4.0 ? 3 : m <= 8.0 ? 4 : 5; }
+
+/// Per level of the file, the entropy of its stored coefficients, each
+/// component apart, given the size class of the coefficients of the parent
+/// edge's endpoints where the previous level made them (in wavelet terms,
+/// the parents: on smooth parts both are small, on detail both large), which
+/// is never more than their order-0 entropy. Also the finest level's mean
+/// |coefficient| and order-0 entropy (table_residuals).
+void coefficient_stats(const std::vector<std::uint8_t>& file, const scm::ScmDecoder& d, ScmSize& s) {
+  const scm::ScmHierarchy& h = d.hierarchy();
+  std::vector<double> magnitude(h.positions.size(), 0.0);  // mean |coefficient| of a vertex, where it has one
+  std::vector<int> made_on(h.positions.size(), 0);         // the level that made a vertex
+  std::size_t chunk = 0;
+  for (int l = 1; l <= h.finest_level(); ++l) {
+    while (chunk < d.chunks().size() && d.chunks()[chunk].level != l) ++chunk;
+    if (chunk == d.chunks().size()) return;
+    const scm::ScmLevel& L = h.levels[l];
+    const std::size_t n = L.n_vertices - L.first_new_vertex;
+    const std::vector<std::int32_t> r = level_coefficients(file, d.chunks()[chunk], h.levels[l - 1].triangles.size(), n);
+    if (r.empty()) return;
+    std::vector<int> parents(n), none(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      double sum = 0.0;
+      int count = 0;
+      for (const int e : L.parent_edge[i])
+        if (l > 1 && made_on[e] == l - 1) sum += magnitude[e], ++count;
+      parents[i] = count == 0 ? 6 : magnitude_class(sum / count);
+    }
+    std::array<double, 3> bytes{};
+    double order0 = 0.0, sum_abs = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const double h0 = conditional_entropy_bytes(&r[c * n], none, n);
+      order0 += h0;
+      bytes[c] = conditional_entropy_bytes(&r[c * n], parents, n);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t v = L.first_new_vertex + i;
+      const double m = (std::abs(double(r[i])) + std::abs(double(r[n + i])) + std::abs(double(r[2 * n + i]))) / 3.0;
+      magnitude[v] = m, made_on[v] = l;
+      sum_abs += 3.0 * m;
+    }
+    s.level_entropy_bytes.push_back(bytes);
+    s.finest_mean_abs_residual = sum_abs / (3.0 * static_cast<double>(n));
+    s.finest_entropy_bytes = order0;  // the last level's, when the loop ends
+  }
 }
 
 /// A decoded mesh against the unquantized one, as surfaces: what a
@@ -269,9 +346,7 @@ ScmSize measure_scm(const scm::ScmHierarchy& h, const scm::TriangleMesh& finest_
   const scm::SurfaceDistance sd = surface_error(finest_mesh, got.level_mesh(finest));
   s.surface_rms_steps = sd.rms / step;
   s.surface_max_steps = sd.hausdorff / step;
-  if (finest > 0)
-    coefficient_stats(s.bytes, d.chunks()[d.chunks().size() - 2], got.levels[finest - 1].triangles.size(),
-                      got.levels[finest].n_vertices - got.levels[finest].first_new_vertex, s);
+  coefficient_stats(s.bytes, d, s);
   return s;
 }
 
@@ -341,6 +416,10 @@ struct Row {
   std::size_t f_in = 0;
   ScmSize scm;
   std::size_t draco_bytes = 0;  ///< 0: draco_encoder failed
+  /// draco_encoder -qp 1 on the same mesh: positions on a grid of one step
+  /// per axis cost next to nothing, so this is at most what Draco spends on
+  /// connectivity and its header (0: not measured).
+  std::size_t draco_connectivity_bytes = 0;
   std::size_t finest_triangles = 0, all_triangles = 0;
   double scm_s = 0.0, draco_lib_s = -1.0, draco_cli_s = -1.0;  ///< medians; < 0: not measured
   double scm_feed_s = 0.0, scm_meshes_s = 0.0;                  ///< medians of the two parts of scm_s
@@ -474,6 +553,7 @@ std::vector<Row> measure_mesh(const std::string& path, const Args& args, const f
   // positions only (no normals or texture coordinates to encode).
   const fs::path obj = dir / (name + ".finest.obj");
   scm::write_mesh(obj.string(), finest);
+  const std::size_t connectivity_bytes = draco_encode(obj, dir / (name + ".qp1.drc"), 1).size();
   std::vector<Row> rows;
   for (int bits : args.bits) {
     const fs::path drc = dir / (name + "." + std::to_string(bits) + ".drc");
@@ -503,6 +583,7 @@ std::vector<Row> measure_mesh(const std::string& path, const Args& args, const f
         r.finest_triangles = finest.triangles.size();
         r.new_vertices_finest = h.levels.back().parent_edge.size();
         r.draco_bytes = drc_bytes.size();
+        r.draco_connectivity_bytes = connectivity_bytes;
         // Draco is timed again beside each coding: side by side, not from memory.
         measure_speed(r, drc_bytes, drc, dir / (name + ".decoded.ply"), args.repeat);
         std::fprintf(stderr,
@@ -577,8 +658,8 @@ void table_residuals(const std::vector<Row>& rows) {
   std::printf("## The finest level's residuals\n\n");
   std::printf("Per new vertex of the finest level, its three stored coefficients (grid residuals against the "
               "prediction, in x, y, z or in the local frame), read back from the file. *order-0 entropy B*: "
-              "their empirical entropy, i.e. what an entropy coder taking one coefficient at a time would need "
-              "at best (the chunk also holds the mask and a 20-byte header + 4-byte CRC).\n\n");
+              "their empirical entropy per component, i.e. what an entropy coder taking one coefficient at a "
+              "time would need at best (the chunk also holds the mask and a 20-byte header + 4-byte CRC).\n\n");
   std::printf("| mesh | N | coding | new vertices | mean abs coefficient (steps) | order-0 entropy B | finest chunk B | "
               "chunk / entropy | draco B |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
@@ -589,6 +670,42 @@ void table_residuals(const std::vector<Row>& rows) {
                 r.scm.finest_mean_abs_residual, r.scm.finest_entropy_bytes, r.scm.level_bytes.back(),
                 ratio_cell(static_cast<double>(r.scm.level_bytes.back()), r.scm.finest_entropy_bytes).c_str(),
                 r.draco_bytes);
+  }
+  std::printf("\n");
+}
+
+/// Whether any coder of these coefficients could meet the size target, and
+/// what the target's premise (connectivity is what .scm saves) is worth.
+void table_bound(const std::vector<Row>& rows) {
+  std::printf("## How small the finest prefix could be\n\n");
+  std::printf("*draco connectivity B*: draco_encoder -qp 1 on the same mesh (positions on a 1-step grid cost "
+              "next to nothing), an upper bound on what Draco spends on connectivity and header, which is all the "
+              ".scm saves by construction. *entropy bound B*: level 0 as stored plus, for every level and "
+              "component, the empirical entropy of its stored coefficients given the size of the parent edge's "
+              "coefficients: the prefix an ideal entropy coder of these "
+              "coefficients would write, with no mask, header, CRC or code table. *normal only*: the same with "
+              "the normal coefficients alone, i.e. a normal mesh of the same levels (tangential coefficients all "
+              "zero, which a different remesh would be). *tangential share*: of the finest level's entropy.\n\n");
+  std::printf("| mesh | N | coding | draco B | draco connectivity B | connectivity / draco | finest prefix B | "
+              "entropy bound B | bound / draco | prefix / bound | normal only B | normal only / draco | "
+              "tangential share |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Row& r : rows) {
+    const double draco = static_cast<double>(r.draco_bytes), bound = r.scm.prefix_bound_bytes();
+    const double prefix = static_cast<double>(r.scm.prefix_bytes.back());
+    const bool frame = r.coding.local_frame && !r.scm.level_entropy_bytes.empty();
+    std::string normal = "-", normal_ratio = "-", share = "-";
+    if (frame) {
+      const auto& e = r.scm.level_entropy_bytes.back();
+      normal = std::to_string(static_cast<long>(std::lround(r.scm.normal_only_bound_bytes())));
+      normal_ratio = ratio_cell(r.scm.normal_only_bound_bytes(), draco);
+      share = ratio_cell(e[0] + e[1], e[0] + e[1] + e[2]);
+    }
+    std::printf("| %s | %d | %s | %zu | %zu | %s | %.0f | %.0f | %s | %s | %s | %s | %s |\n", r.mesh.c_str(), r.bits,
+                r.coding_name().c_str(), r.draco_bytes, r.draco_connectivity_bytes,
+                ratio_cell(static_cast<double>(r.draco_connectivity_bytes), draco).c_str(), prefix, bound,
+                ratio_cell(bound, draco).c_str(), ratio_cell(prefix, bound).c_str(), normal.c_str(),
+                normal_ratio.c_str(), share.c_str());
   }
   std::printf("\n");
 }
@@ -691,6 +808,7 @@ int main(int argc, char** argv) {
   table_size(rows);
   table_geometry(rows);
   table_residuals(rows);
+  table_bound(rows);
   table_levels(rows);
   table_speed(rows, args.repeat);
   check_face_counts(rows);
