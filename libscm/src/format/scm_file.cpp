@@ -94,11 +94,21 @@ std::uint32_t crc_of(const std::uint8_t* data, std::size_t n) {
 // strategies beat the default's string matching, which spends bits on short
 // chance repeats; and each plane coded in a block of its own gets a Huffman
 // table fitted to it (the normal component is spread wider than the
-// tangential ones) for some 60 bytes of table. Every variant inflates with
-// the same call: the choice is the encoder's alone.
+// tangential ones) for some 60 bytes of table. At zlib level 9, also
+// libdeflate's level 12, whose optimal parsing and own block splitting win
+// up to 4% on the smaller levels of smooth meshes. Every variant inflates
+// with the same call: the choice is the encoder's alone.
 std::vector<std::uint8_t> smallest_deflate(const std::vector<std::uint8_t>& raw, int zlib_level,
                                            const std::vector<std::size_t>& block_starts) {
   std::vector<std::uint8_t> best;
+  if (zlib_level >= 9) {
+    const std::unique_ptr<libdeflate_compressor, void (*)(libdeflate_compressor*)> deflater(
+        libdeflate_alloc_compressor(12), libdeflate_free_compressor);
+    if (!deflater) throw Error(ErrorCode::NumericalFailure, "libdeflate could not start compressing a chunk");
+    best.resize(libdeflate_zlib_compress_bound(deflater.get(), raw.size()));
+    best.resize(libdeflate_zlib_compress(deflater.get(), raw.data(), raw.size(), best.data(), best.size()));
+    if (best.empty()) throw Error(ErrorCode::NumericalFailure, "libdeflate could not compress a chunk");
+  }
   for (const int strategy : {Z_DEFAULT_STRATEGY, Z_FILTERED, Z_HUFFMAN_ONLY, Z_RLE})
     for (const bool split : {false, true}) {
       if (split && block_starts.empty()) continue;

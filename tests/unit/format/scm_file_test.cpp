@@ -402,6 +402,39 @@ TEST_CASE("A quantized .scm file keeps every coordinate within half a step", "[f
     }
 }
 
+TEST_CASE("Every deflated chunk is a zlib stream zlib inflates, no longer than zlib's own level 9", "[format]") {
+  // The writer keeps the smallest of several compressors (zlib's
+  // strategies and libdeflate): whichever wins, any RFC 1950 inflater must
+  // read it, and it may not lose to plain compress2.
+  for (bool quantized : {false, true})
+    for (bool adaptive : {false, true}) {
+      INFO((quantized ? "11 bits" : "lossless") << (adaptive ? ", adaptive" : ", uniform"));
+      ScmEncodeOptions o;
+      o.quantization_bits = quantized ? 11 : 0;
+      o.local_frame = quantized;
+      const Bytes file = encode_scm(remesh_of("heightfield_corners.obj", adaptive), o);
+      ScmDecoder d;
+      REQUIRE(decode(file, d) == ScmDecoder::Status::Complete);
+      int deflated = 0;
+      for (const ScmChunkInfo& c : d.chunks()) {
+        if (file[c.offset + 4] != 1) continue;
+        ++deflated;
+        INFO("chunk " << c.tag << " at " << c.offset);
+        const std::uint8_t* stored = file.data() + c.offset + 16;
+        const std::size_t stored_size = c.file_bytes - 20;
+        Bytes raw(c.raw_bytes + 1);
+        uLongf n = static_cast<uLongf>(raw.size());
+        REQUIRE(uncompress(raw.data(), &n, stored, static_cast<uLong>(stored_size)) == Z_OK);
+        REQUIRE(n == c.raw_bytes);
+        Bytes plain(compressBound(static_cast<uLong>(n)));
+        uLongf plain_size = static_cast<uLongf>(plain.size());
+        REQUIRE(compress2(plain.data(), &plain_size, raw.data(), n, 9) == Z_OK);
+        CHECK(stored_size <= plain_size);
+      }
+      CHECK(deflated >= 2);  // BASE and at least one LEVL
+    }
+}
+
 TEST_CASE("A tangent shift codes the tangential residuals on a coarser step, within its bound", "[format]") {
   for (bool adaptive : {false, true}) {
     const ScmHierarchy h = remesh_of("heightfield_corners.obj", adaptive);
