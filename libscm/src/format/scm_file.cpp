@@ -937,11 +937,12 @@ void ScmDecoder::decode_positions(Payload raw, std::size_t at, double step, int 
       for (std::size_t j = 0; j < count; ++j)
         for (int k = 0; k < 3; ++k) out[j][k] = double_of(bits_of(predictions[j][k]) ^ coefficient(j, k));
     }
-    // One check per block, without a branch per coordinate.
-    bool finite = true;
+    // One check per block, without a branch per coordinate (hence & on
+    // integers, not &&).
+    unsigned finite = 1;
     for (std::size_t j = 0; j < count; ++j)
-      finite &= std::isfinite(out[j][0]) & std::isfinite(out[j][1]) & std::isfinite(out[j][2]);
-    if (!finite) throw not_finite();
+      for (int k = 0; k < 3; ++k) finite &= static_cast<unsigned>(std::isfinite(out[j][k]));
+    if (finite == 0) throw not_finite();
   }
   r.at += 3 * bytes_per * n_new;
   if (header_.has_texcoords()) read_attribute_level(r, attributes_.texcoords, L, quantized, "texture coordinate");
