@@ -682,8 +682,8 @@ void table_bound(const std::vector<Row>& rows) {
               "next to nothing), an upper bound on what Draco spends on connectivity and header, which is all the "
               ".scm saves by construction. *entropy bound B*: level 0 as stored plus, for every level and "
               "component, the empirical entropy of its stored coefficients given the size of the parent edge's "
-              "coefficients: the prefix an ideal entropy coder of these "
-              "coefficients would write, with no mask, header, CRC or code table. *normal only*: the same with "
+              "coefficients: the prefix an ideal entropy coder of these coefficients would write, with no mask, "
+              "header, CRC or code table. *normal only*: the same with "
               "the normal coefficients alone, i.e. a normal mesh of the same levels (tangential coefficients all "
               "zero, which a different remesh would be). *tangential share*: of the finest level's entropy.\n\n");
   std::printf("| mesh | N | coding | draco B | draco connectivity B | connectivity / draco | finest prefix B | "
