@@ -475,17 +475,20 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     canonical.add_level(coarse.refined);
     if (canonical.hierarchy().levels[l].parent_edge != L.parent_edge)
       throw Error(ErrorCode::InvalidArgument, "the hierarchy is not in the canonical numbering of its masks");
-    // Stencils and frames from the coarser levels' decoded positions, all
-    // final by now.
+    // Predictions and frames from the coarser levels' decoded positions, all
+    // final by now, by the same bulk calls the decoder makes.
     std::vector<NewVertexNeighbours> neighbours(n_new);
     canonical.new_vertex_neighbours(0, n_new, neighbours.data());
+    std::vector<Vec3> predictions(n_new);
+    predict_new_vertices(decoded, n_new, L.parent_edge.data(), neighbours.data(), options.predictor,
+                         predictions.data());
     std::vector<CoefficientFrame> frames;
     if (local_frame) {
       frames.resize(n_new);
       coefficient_frames(decoded, coarse.triangles, n_new, neighbours.data(), L.parent_edge.data(), frames.data());
     }
     for (std::size_t i = 0; i < n_new; ++i) {
-      const Vec3 pred = predict_new_vertex(decoded, L.parent_edge[i], neighbours[i].stencil, options.predictor);
+      const Vec3& pred = predictions[i];
       const std::size_t v = L.first_new_vertex + i;
       if (local_frame) {
         const CoefficientFrame& f = frames[i];
