@@ -5,6 +5,7 @@
 #include "scm/io/mesh_io.h"
 #include "scm/io/svg.h"
 #include "scm/lift/attributes.h"
+#include "scm/lift/normal_lift.h"
 #include "scm/metrics/distance.h"
 #include "scm/metrics/quality.h"
 #include "scm/refine/uniform_equivalent.h"
@@ -68,6 +69,15 @@ Options:
                            0). Vertices slide along the surface by up to ~2^T
                            steps; on the corpus T = 1 makes files 10-24% smaller
                            for -2% to +11% surface RMS error (format-spec)
+  --normal-lift            .scm, quantized, local frames: move each new vertex
+                           (from level 2 on, off the boundary) to where the
+                           normal line of its prediction meets the input, near
+                           the remesh's vertex, as normal meshes do: it then
+                           costs one residual instead of three. Implies
+                           --tangent-shift 2 unless given. On the corpus the
+                           files are 27-59% of the default's, for 0.94-1.83x
+                           its RMS distance to the input (format-spec,
+                           "Normal lifting")
   --texcoord-bits N        .scm, quantized: texture coordinates on 2^N - 1 steps
                            over their largest extent (default 12)
   --normal-bits N          .scm, quantized: normal components on 2^N - 1 steps
@@ -120,6 +130,7 @@ struct Settings {
   int quantization_bits = 0;
   bool local_frame = true;
   int tangent_shift = 0;
+  bool tangent_shift_given = false, normal_lift = false;
   ScmPredictor predictor = ScmPredictor::Butterfly;
   int texcoord_bits = 12, normal_bits = 10;
   bool no_attributes = false;
@@ -164,8 +175,11 @@ Settings parse(int argc, char** argv) {
     else if (a == "--quantization-bits") s.quantization_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
     else if (a == "--coefficient-frame")
       s.local_frame = cli::parse_choice<bool>(a, value(i), {{"local", true}, {"xyz", false}});
-    else if (a == "--tangent-shift")
+    else if (a == "--tangent-shift") {
       s.tangent_shift = static_cast<int>(cli::parse_int(a, value(i), 0, ScmHeader::kMaxTangentShift));
+      s.tangent_shift_given = true;
+    }
+    else if (a == "--normal-lift") s.normal_lift = true;
     else if (a == "--texcoord-bits") s.texcoord_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
     else if (a == "--normal-bits") s.normal_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
     else if (a == "--no-attributes") s.no_attributes = true;
@@ -227,6 +241,12 @@ Settings parse(int argc, char** argv) {
     throw cli::UsageError("--all-levels writes meshes; a .scm file holds every level already");
   if (ext != "scm" && s.quantization_bits > 0)
     throw cli::UsageError("--quantization-bits is for .scm output");
+  if (s.normal_lift && (ext != "scm" || s.quantization_bits == 0 || !s.local_frame))
+    throw cli::UsageError("--normal-lift is for .scm output with --quantization-bits and local frames");
+  // A vertex moved along the surface by normal lifting has slid far more
+  // than a tangential step: the tangential residuals of the vertices it
+  // could not move need no finer grid than that.
+  if (s.normal_lift && !s.tangent_shift_given) s.tangent_shift = 2;
   if (s.tangent_shift > 0 && (s.quantization_bits == 0 || !s.local_frame))
     throw cli::UsageError("--tangent-shift needs --quantization-bits and local frames (--coefficient-frame local)");
   if (s.base_coding == ScmBaseCoding::Draco && s.quantization_bits == 0)
@@ -394,6 +414,11 @@ int run(const Settings& s) {
       so.texcoord_bits = s.texcoord_bits;
       so.normal_bits = s.normal_bits;
       so.base_coding = s.base_coding;
+      std::unique_ptr<NormalLift> lift;
+      if (s.normal_lift) {
+        lift = std::make_unique<NormalLift>(input);
+        so.place_new_vertices = lift->placement();
+      }
       // Quantized, the errors are those of the decoded levels. Their
       // positions do not depend on deflate, so this pass stores the chunks
       // as they are instead of trying every deflate strategy twice.
@@ -405,12 +430,29 @@ int run(const Settings& s) {
         d.feed(encode_scm(h, stored));
         decoded = d.take_hierarchy();
       }
+      VertexAttributes file_attributes = attributes;
+      if (lift) {
+        // The placement decides the same on every pass: what this one
+        // moved is what the file will hold. Moved vertices take the
+        // attributes of where they now lie on the input.
+        std::size_t moved = 0, all = 0;
+        for (const NormalLiftLevel& l : lift->levels()) moved += l.on_normal_line, all += l.new_vertices;
+        if (!s.quiet)
+          std::fprintf(stderr, "scm-remesh: normal lift: %zu of %zu new vertices on their normal lines (%.1f%%)\n",
+                       moved, all, all ? 100.0 * static_cast<double>(moved) / static_cast<double>(all) : 0.0);
+        if (!attributes.empty()) {
+          std::vector<Location> locations = r.remesh.locations;
+          for (std::size_t v = 0; v < locations.size() && v < lift->moved().size(); ++v)
+            if (lift->moved()[v].triangle >= 0) locations[v] = {lift->moved()[v].triangle, lift->moved()[v].weight};
+          file_attributes = lift_attributes(input_attributes, input, locations);
+        }
+      }
       const ScmHierarchy& measured = so.quantization_bits > 0 ? decoded : h;
       for (int l = 0; l <= h.finest_level(); ++l) {
         if (!s.quiet) progress("level errors", static_cast<double>(l) / (h.finest_level() + 1));
         so.level_error.push_back(one_sided_distance(input, measured.level_mesh(l)).max);
       }
-      write_scm(s.output, h, so, attributes);
+      write_scm(s.output, h, so, file_attributes);
     } else {
       write_mesh(s.output, h.level_mesh(h.finest_level()), attributes);
     }

@@ -178,3 +178,48 @@ TEST_CASE("Texture coordinates of the input go through scm-remesh, the .scm and 
   CHECK(uv_worst > 0.0);
   fs::remove_all(dir);
 }
+
+TEST_CASE("scm-remesh --normal-lift writes a smaller file whose moved vertices keep their texture coordinates",
+          "[tools][format][lift]") {
+  const fs::path dir = scratch_dir("scm_normal_lift_tool");
+  TriangleMesh grid = test::grid_mesh(12, 9, 2.0, 1.5);
+  VertexAttributes uv;
+  for (Vec3& p : grid.points) {
+    p[2] = 0.1 * std::sin(3.0 * p[0]) * std::cos(2.0 * p[1]);
+    uv.texcoords.push_back(Vec2(p[0], p[1]));
+  }
+  const fs::path input = dir / "grid_uv.obj", plain = dir / "plain.scm", lifted = dir / "lifted.scm";
+  write_mesh(input.string(), grid, uv);
+  REQUIRE(run("scm-remesh", q(input) + " -o " + q(plain) + " --levels 4 -q --quantization-bits 12 --tangent-shift 2 "
+                            "--texcoord-bits 16") == 0);
+  REQUIRE(run("scm-remesh", q(input) + " -o " + q(lifted) + " --levels 4 -q --quantization-bits 12 --normal-lift "
+                            "--texcoord-bits 16") == 0);
+  const ScmFile p = read_scm(plain.string()), f = read_scm(lifted.string());
+  REQUIRE(f.status == ScmDecoder::Status::Complete);
+  CHECK(f.header.tangent_shift == 2);  // implied by --normal-lift
+  CHECK(fs::file_size(lifted) < fs::file_size(plain));
+  // The vertices moved, and their texture coordinates are those of where
+  // they now lie: still their x and y, up to the rounding of positions and
+  // texture coordinates.
+  std::size_t moved = 0;
+  double worst = 0.0;
+  const double step = f.level_step.back();
+  for (std::size_t v = 0; v < f.hierarchy.positions.size(); ++v) {
+    moved += (f.hierarchy.positions[v] - p.hierarchy.positions[v]).norm() > 4.0 * step;
+    for (int c = 0; c < 2; ++c)
+      worst = std::max(worst, std::abs(f.attributes.texcoords[v][c] - f.hierarchy.positions[v][c]));
+  }
+  CHECK(moved > f.hierarchy.positions.size() / 10);
+  CHECK(worst <= std::sqrt(33.0) / 2.0 * step + 2.0 / 65535.0);
+  // The stated errors are those of the lifted levels.
+  const TriangleMesh original = require_disk(read_raw_mesh(input.string()));
+  const int finest = f.hierarchy.finest_level();
+  CHECK(f.level_error[finest] == Approx(one_sided_distance(original, f.hierarchy.level_mesh(finest)).max));
+  // It needs quantized local frames and a .scm.
+  CHECK(run("scm-remesh", q(input) + " -o " + q(dir / "x.scm") + " --levels 3 --normal-lift") == 2);
+  CHECK(run("scm-remesh", q(input) + " -o " + q(dir / "x.scm") +
+                              " --levels 3 --quantization-bits 12 --coefficient-frame xyz --normal-lift") == 2);
+  CHECK(run("scm-remesh", q(input) + " -o " + q(dir / "x.obj") + " --levels 3 --normal-lift") == 2);
+  CHECK_FALSE(fs::exists(dir / "x.scm"));
+  fs::remove_all(dir);
+}

@@ -380,6 +380,8 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   for (int k = 0; k < 3; ++k) head.f64(hi[k]);
   const bool quantized = options.quantization_bits > 0;
   const bool local_frame = quantized && options.local_frame;
+  if (options.place_new_vertices && !local_frame)
+    throw Error(ErrorCode::InvalidArgument, "placing new vertices needs quantized local-frame coding");
   if (options.quantization_bits < 0 || options.quantization_bits > 30)
     throw Error(ErrorCode::InvalidArgument, "quantization bits must be in [0, 30]");
   head.u8(options.units);
@@ -487,12 +489,22 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
       frames.resize(n_new);
       coefficient_frames(decoded, coarse.triangles, n_new, neighbours.data(), L.parent_edge.data(), frames.data());
     }
+    std::vector<Vec3> targets(h.positions.begin() + static_cast<std::ptrdiff_t>(L.first_new_vertex),
+                              h.positions.begin() + static_cast<std::ptrdiff_t>(L.n_vertices));
+    if (options.place_new_vertices) {
+      const ScmNewVertices level{l, &h, &decoded, n_new, predictions.data(), frames.data(), step};
+      options.place_new_vertices(level, targets);
+      if (targets.size() != n_new) throw Error(ErrorCode::InvalidArgument, "the vertex placement changed the vertex count");
+      for (const Vec3& t : targets)
+        if (!std::isfinite(t[0]) || !std::isfinite(t[1]) || !std::isfinite(t[2]))
+          throw Error(ErrorCode::InvalidArgument, "the vertex placement gave a non-finite position");
+    }
     for (std::size_t i = 0; i < n_new; ++i) {
       const Vec3& pred = predictions[i];
       const std::size_t v = L.first_new_vertex + i;
       if (local_frame) {
         const CoefficientFrame& f = frames[i];
-        const Vec3 d = h.positions[v] - pred;
+        const Vec3 d = targets[i] - pred;
         std::int32_t q[3];
         for (int j = 0; j < 3; ++j) {
           const double on_axis = OpenMesh::dot(d, f[j]);

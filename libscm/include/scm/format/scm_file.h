@@ -19,6 +19,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -65,6 +66,27 @@ struct ScmHeader {
 /// order; Smallest takes whichever deflates smaller.
 enum class ScmBaseCoding { Smallest, Plain, Draco };
 
+/// One level's new vertices as the writer is about to code them in local
+/// frames (ScmEncodeOptions::place_new_vertices): new vertex i is vertex
+/// hierarchy->levels[level].first_new_vertex + i.
+struct ScmNewVertices {
+  int level = 0;
+  const ScmHierarchy* hierarchy = nullptr;
+  /// What a reader will have decoded: final for every vertex of the coarser
+  /// levels; the new vertices' entries are not yet meaningful.
+  const std::vector<Vec3>* decoded = nullptr;
+  std::size_t count = 0;
+  const Vec3* predictions = nullptr;           ///< from `decoded`, per new vertex
+  const CoefficientFrame* frames = nullptr;    ///< per new vertex; f[2] is the unit normal
+  double step = 0.0;                           ///< the grid step of the normal residual
+};
+
+/// Moves new vertices before they are coded: `targets` holds the
+/// hierarchy's positions of the level's new vertices and gets the ones to
+/// code. A target on the normal line of its prediction (prediction + t f[2])
+/// codes with both tangential residuals zero: a normal mesh (lift/normal_lift.h).
+using ScmVertexPlacement = std::function<void(const ScmNewVertices& level, std::vector<Vec3>& targets)>;
+
 struct ScmEncodeOptions {
   /// zlib level of every compressed chunk (0-9).
   int zlib_level = 9;
@@ -98,6 +120,11 @@ struct ScmEncodeOptions {
   ScmBaseCoding base_coding = ScmBaseCoding::Smallest;
   /// Butterfly: 3-31% smaller than the midpoint on the corpus (format-spec).
   ScmPredictor predictor = ScmPredictor::Butterfly;
+  /// Local frames only: where set, called once per level before its new
+  /// vertices are coded, with the predictions and frames from the decoded
+  /// coarser levels (closed loop). The file then holds the moved vertices;
+  /// the hierarchy is left as it was.
+  ScmVertexPlacement place_new_vertices;
 };
 
 /// The complete file for `h`. Throws Error(InvalidArgument) for a hierarchy

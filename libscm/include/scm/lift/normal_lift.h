@@ -1,0 +1,93 @@
+// Normal lifting: a writer's vertex placement (format/scm_file.h) that moves
+// each new vertex of a remesh to where the normal line of its prediction
+// meets the input surface, as normal meshes do (Guskov, Vidimce, Sweldens,
+// Schroeder 2000). The coder then stores one normal offset per vertex and
+// two zero tangential residuals, instead of three residuals.
+//
+// The paper's remesh stays the guide: a vertex moves only where the point
+// on its normal line lies close to the vertex the remesh put there (so the
+// sampling density of the smoothing, eq. 2, and the triangles' shapes are
+// kept), off the boundary (border adaption put boundary vertices on the
+// input's boundary), and where no triangle of its level folds over. The
+// others keep the remesh's position and cost three residuals as before.
+//
+// It works closed loop, on the predictions and frames the writer computes
+// from the decoded coarser levels, so its decisions are on what a reader
+// sees; the file it leads to is an ordinary position-coding-2 file.
+#pragma once
+
+#include "scm/core/mesh.h"
+#include "scm/format/scm_file.h"
+#include "scm/metrics/distance.h"
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+namespace scm {
+
+struct NormalLiftOptions {
+  /// Levels below this keep the remesh's vertices: they are few, cost few
+  /// bytes, and carry the shape that the finer levels follow.
+  int first_level = 2;
+  /// A vertex moves only if its point on the normal line is at most this
+  /// fraction of its parent edge's length from the remesh's vertex.
+  double max_slide = 0.5;
+  /// ... and its normal offset (from the prediction) is at most this
+  /// fraction of the parent edge: a larger one means the coarser level has
+  /// not resolved the surface there yet, and the line may cross it
+  /// anywhere.
+  double max_offset = 0.3;
+  /// ... and if no triangle of its level turns its normal by more than this
+  /// (degrees) from the remesh triangle's; those triangles' new vertices go
+  /// back to the remesh's positions.
+  double max_normal_turn_degrees = 60.0;
+  /// Newton steps along the normal line, and how close to the surface (in
+  /// grid steps of the normal residual) the point must end.
+  int max_iterations = 12;
+  double surface_tolerance_steps = 1e-3;
+};
+
+/// What the placement did on one level.
+struct NormalLiftLevel {
+  std::size_t new_vertices = 0;
+  std::size_t on_normal_line = 0;  ///< moved onto their normal lines
+  std::size_t no_hit = 0;          ///< the line found no surface point near enough
+  std::size_t too_far = 0;         ///< the point was farther than max_slide
+  std::size_t boundary = 0;        ///< on the boundary: kept
+  std::size_t kept = 0;            ///< below first_level: kept
+  std::size_t folded = 0;          ///< moved back because a triangle folded
+};
+
+/// Holds the input surface (a nearest-point index over it) for the
+/// placements it hands out; it must outlive them.
+class NormalLift {
+ public:
+  /// Throws Error(InvalidArgument) for a surface without triangles, and as
+  /// TriangleDistanceIndex does for bad indices or non-finite points.
+  explicit NormalLift(const TriangleMesh& surface, NormalLiftOptions options = {});
+  ~NormalLift();
+  NormalLift(const NormalLift&) = delete;
+  NormalLift& operator=(const NormalLift&) = delete;
+
+  /// For ScmEncodeOptions::place_new_vertices. Each call of the placement
+  /// records its level's figures (levels(): the latest encode's).
+  ScmVertexPlacement placement();
+  const std::vector<NormalLiftLevel>& levels() const { return levels_; }
+  /// Per vertex of the last hierarchy placed: where it ended on the input
+  /// (its nearest input triangle and barycentric weights), for
+  /// re-interpolating attributes; entries of vertices that did not move
+  /// have triangle -1.
+  const std::vector<SurfaceSample>& moved() const { return moved_; }
+
+ private:
+  void place(const ScmNewVertices& level, std::vector<Vec3>& targets);
+
+  TriangleMesh surface_;
+  TriangleDistanceIndex index_;
+  NormalLiftOptions options_;
+  std::vector<NormalLiftLevel> levels_;
+  std::vector<SurfaceSample> moved_;
+};
+
+}  // namespace scm

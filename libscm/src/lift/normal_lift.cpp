@@ -1,0 +1,149 @@
+#include "scm/lift/normal_lift.h"
+
+#include "scm/core/error.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace scm {
+
+namespace {
+
+Vec3 triangle_normal(const Vec3& a, const Vec3& b, const Vec3& c) { return OpenMesh::cross(b - a, c - a); }
+
+/// Barycentric weights of p (a point of the triangle's plane) in (a, b, c).
+std::array<double, 3> barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = triangle_normal(a, b, c);
+  const double area2 = OpenMesh::dot(n, n);
+  if (!(area2 > 0.0)) return {1.0, 0.0, 0.0};
+  const double w0 = OpenMesh::dot(triangle_normal(p, b, c), n) / area2;
+  const double w1 = OpenMesh::dot(triangle_normal(a, p, c), n) / area2;
+  return {w0, w1, 1.0 - w0 - w1};
+}
+
+}  // namespace
+
+NormalLift::NormalLift(const TriangleMesh& surface, NormalLiftOptions options)
+    : surface_(surface), index_(surface), options_(options) {
+  if (surface.triangles.empty()) throw Error(ErrorCode::InvalidArgument, "normal lifting needs a surface with triangles");
+}
+
+NormalLift::~NormalLift() = default;
+
+ScmVertexPlacement NormalLift::placement() {
+  levels_.clear();
+  moved_.clear();
+  return [this](const ScmNewVertices& level, std::vector<Vec3>& targets) { place(level, targets); };
+}
+
+void NormalLift::place(const ScmNewVertices& level, std::vector<Vec3>& targets) {
+  const ScmHierarchy& h = *level.hierarchy;
+  const ScmLevel& L = h.levels[level.level];
+  const std::vector<Vec3>& decoded = *level.decoded;
+  if (level.level == 1) levels_.clear();
+  if (moved_.size() != h.positions.size()) moved_.assign(h.positions.size(), SurfaceSample{});
+  NormalLiftLevel stats;
+  stats.new_vertices = level.count;
+  const double tolerance = options_.surface_tolerance_steps * level.step;
+  // Off the normal line, a vertex goes to the surface point nearest the
+  // remesh's vertex carried along with its parent edge's ends (which may
+  // have moved): where the paper's sampling puts it, relative to them.
+  std::vector<Vec3> nearest = targets;
+  std::vector<SurfaceSample> nearest_sample(level.count);
+  std::vector<char> placed(level.count, 0);
+
+  for (std::size_t i = 0; i < level.count; ++i) {
+    const std::size_t v = L.first_new_vertex + i;
+    if (level.level < options_.first_level) {
+      ++stats.kept;
+      continue;
+    }
+    if (h.on_boundary[v]) {
+      ++stats.boundary;
+      continue;
+    }
+    const Vec3& p = level.predictions[i];
+    const Vec3& n = level.frames[i][2];
+    const int a = L.parent_edge[i][0], b = L.parent_edge[i][1];
+    const Vec3 guide = targets[i] + 0.5 * ((decoded[a] - h.positions[a]) + (decoded[b] - h.positions[b]));
+    // Newton on the signed distance along the line, from the guide's foot:
+    // the nearest surface point's triangle is the local plane the line is
+    // intersected with (exact on a plane in one step).
+    double t = OpenMesh::dot(guide - p, n);
+    bool hit = false;
+    Vec3 x, q;
+    int triangle = -1;
+    for (int it = 0; it < options_.max_iterations; ++it) {
+      x = p + t * n;
+      index_.distance(x, &triangle, &q);
+      const Triangle& f = surface_.triangles[triangle];
+      Vec3 m = triangle_normal(surface_.points[f[0]], surface_.points[f[1]], surface_.points[f[2]]);
+      const double length = m.norm();
+      const Vec3 off = x - q;
+      if (off.norm() <= tolerance) {
+        hit = true;
+        break;
+      }
+      const double cosine = length > 0.0 ? OpenMesh::dot(m, n) / length : 0.0;
+      // Where the line crosses the nearest triangle's plane; if it runs
+      // nearly parallel to it, the foot of the nearest point instead,
+      // which converges more slowly but does not overshoot.
+      t = std::abs(cosine) > 0.2 ? t - OpenMesh::dot(off, m) / (length * cosine) : OpenMesh::dot(q - p, n);
+    }
+    {
+      int nearest_triangle = -1;
+      index_.distance(guide, &nearest_triangle, &nearest[i]);
+      const Triangle& f = surface_.triangles[nearest_triangle];
+      nearest_sample[i] = {nearest_triangle,
+                           barycentric(nearest[i], surface_.points[f[0]], surface_.points[f[1]], surface_.points[f[2]])};
+    }
+    const Vec3 e = decoded[L.parent_edge[i][1]] - decoded[L.parent_edge[i][0]];
+    const double length = e.norm();
+    if (hit && (x - guide).norm() <= options_.max_slide * length && std::abs(t) <= options_.max_offset * length) {
+      targets[i] = p + t * n;
+      placed[i] = 1;
+      const Triangle& f = surface_.triangles[triangle];
+      moved_[v] = {triangle, barycentric(q, surface_.points[f[0]], surface_.points[f[1]], surface_.points[f[2]])};
+    } else {
+      hit ? ++stats.too_far : ++stats.no_hit;
+      targets[i] = nearest[i];
+      moved_[v] = nearest_sample[i];
+    }
+  }
+
+  // Folds: a triangle of this level whose normal turned too far from its
+  // parent's takes its vertices off their normal lines; that can fold a
+  // neighbour in turn, so repeat until none changes (each round moves at
+  // least one vertex off for good).
+  const double min_cosine = std::cos(options_.max_normal_turn_degrees * M_PI / 180.0);
+  const std::vector<int> parents = parent_triangles(h, level.level);
+  const std::vector<Triangle>& coarse = h.levels[level.level - 1].triangles;
+  auto position = [&](int v) -> const Vec3& {
+    return static_cast<std::size_t>(v) < L.first_new_vertex ? decoded[v] : targets[v - L.first_new_vertex];
+  };
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t k = 0; k < L.triangles.size(); ++k) {
+      const Triangle& t = L.triangles[k];
+      const Triangle& c = coarse[parents[k]];
+      const Vec3 now = triangle_normal(position(t[0]), position(t[1]), position(t[2]));
+      const Vec3 was = triangle_normal(decoded[c[0]], decoded[c[1]], decoded[c[2]]);
+      const double lengths = now.norm() * was.norm();
+      if (lengths > 0.0 && OpenMesh::dot(now, was) >= min_cosine * lengths) continue;
+      for (int j = 0; j < 3; ++j) {
+        if (static_cast<std::size_t>(t[j]) < L.first_new_vertex) continue;
+        const std::size_t i = t[j] - L.first_new_vertex;
+        if (!placed[i]) continue;
+        placed[i] = 0;
+        targets[i] = nearest[i];
+        moved_[t[j]] = nearest_sample[i];
+        ++stats.folded;
+        changed = true;
+      }
+    }
+  }
+  for (std::size_t i = 0; i < level.count; ++i) stats.on_normal_line += placed[i];
+  levels_.push_back(stats);
+}
+
+}  // namespace scm
