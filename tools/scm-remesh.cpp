@@ -69,15 +69,15 @@ Options:
                            0). Vertices slide along the surface by up to ~2^T
                            steps; on the corpus T = 1 makes files 10-24% smaller
                            for -2% to +11% surface RMS error (format-spec)
-  --normal-lift            .scm, quantized, local frames: move each new vertex
-                           (from level 2 on, off the boundary) to where the
-                           normal line of its prediction meets the input, near
-                           the remesh's vertex, as normal meshes do: it then
-                           costs one residual instead of three. Implies
-                           --tangent-shift 2 unless given. On the corpus the
-                           files are 27-59% of the default's, for 0.94-1.83x
-                           its RMS distance to the input (format-spec,
-                           "Normal lifting")
+  --normal-lift            .scm, quantized, local frames, uniform (--levels):
+                           move each new vertex (from level 2 on, off the
+                           boundary) to where the normal line of its prediction
+                           meets the input, near the remesh's vertex, as normal
+                           meshes do: it then costs one residual instead of
+                           three. Implies --tangent-shift 2 unless given. On
+                           the corpus the files are 27-59% of the default's,
+                           for 0.94-1.83x its RMS distance to the input
+                           (format-spec, "Normal lifting")
   --texcoord-bits N        .scm, quantized: texture coordinates on 2^N - 1 steps
                            over their largest extent (default 12)
   --normal-bits N          .scm, quantized: normal components on 2^N - 1 steps
@@ -243,6 +243,11 @@ Settings parse(int argc, char** argv) {
     throw cli::UsageError("--quantization-bits is for .scm output");
   if (s.normal_lift && (ext != "scm" || s.quantization_bits == 0 || !s.local_frame))
     throw cli::UsageError("--normal-lift is for .scm output with --quantization-bits and local frames");
+  // Adaptive refinement checked the paper's vertices against the bound;
+  // moved ones can miss it (face.obj at 0.2%: 1.45% after lifting).
+  if (s.normal_lift && s.remesh.refine.adaptive)
+    throw cli::UsageError("--normal-lift moves the vertices that --max-error was checked on, so the bound would not "
+                          "hold: use it with --levels");
   // A vertex moved along the surface by normal lifting has slid far more
   // than a tangential step: the tangential residuals of the vertices it
   // could not move need no finer grid than that.

@@ -220,6 +220,9 @@ TEST_CASE("scm-remesh --normal-lift writes a smaller file whose moved vertices k
   CHECK(run("scm-remesh", q(input) + " -o " + q(dir / "x.scm") +
                               " --levels 3 --quantization-bits 12 --coefficient-frame xyz --normal-lift") == 2);
   CHECK(run("scm-remesh", q(input) + " -o " + q(dir / "x.obj") + " --levels 3 --normal-lift") == 2);
+  // Nor with an error bound: the bound was checked on the unmoved vertices.
+  CHECK(run("scm-remesh", q(input) + " -o " + q(dir / "x.scm") +
+                              " --max-error 0.01 --quantization-bits 12 --normal-lift") == 2);
   CHECK_FALSE(fs::exists(dir / "x.scm"));
   fs::remove_all(dir);
 }

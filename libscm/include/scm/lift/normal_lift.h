@@ -11,6 +11,9 @@
 // input's boundary), and where no triangle of its level folds over. The
 // others keep the remesh's position and cost three residuals as before.
 //
+// An adaptive remesh's error bound does not carry over: its refinement was
+// checked on the paper's vertices, and lifted ones can miss it.
+//
 // It works closed loop, on the predictions and frames the writer computes
 // from the decoded coarser levels, so its decisions are on what a reader
 // sees; the file it leads to is an ordinary position-coding-2 file.
