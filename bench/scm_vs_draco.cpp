@@ -24,7 +24,14 @@
 //      in a loop of its own.
 //
 //   build/bench/scm_vs_draco [--bits 11,14] [--coding midpoint-xyz,butterfly-frame,...] [--tangent-shifts 0,1]
-//                            [--levels 5] [--max-error E] [--repeat 5] [MESH ...]
+//                            [--levels 5] [--max-error E] [--repeat 5] [--normal-lift] [MESH ...]
+//
+// --normal-lift writes every frame coding with normal lifting
+// (lift/normal_lift.h; give --tangent-shifts 2 for what scm-remesh does),
+// and gives Draco, per bit count, the finest level that lifted file
+// decodes to (the first frame coding's): the mesh it ships. Its geometry
+// table then measures against that mesh; bench/normal_lift_report compares
+// both remeshes with the input.
 //
 // Without meshes, every disk of the shared corpus. --max-error E remeshes
 // adaptively to E times the bounding-box diagonal instead of uniformly to
@@ -34,6 +41,7 @@
 #include "scm/core/error.h"
 #include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
+#include "scm/lift/normal_lift.h"
 #include "scm/metrics/distance.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
@@ -58,6 +66,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -90,13 +99,14 @@ struct Args {
   int levels = 5;
   double max_error = 0.0;  ///< relative to the diagonal; 0: uniform
   int repeat = 5;
+  bool normal_lift = false;
   std::vector<std::string> meshes;
 };
 
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
                "scm_vs_draco: %s\nusage: scm_vs_draco [--bits N1,N2,...] [--coding midpoint-xyz,butterfly-frame,...] "
-               "[--tangent-shifts T1,T2,...] [--levels L] [--max-error E] [--repeat K] [MESH ...]\n",
+               "[--tangent-shifts T1,T2,...] [--levels L] [--max-error E] [--repeat K] [--normal-lift] [MESH ...]\n",
                why.c_str());
   std::exit(2);
 }
@@ -146,6 +156,7 @@ Args parse_args(int argc, char** argv) {
     else if (s == "--coding") a.codings = parse_codings(value());
     else if (s == "--levels") a.levels = std::atoi(value().c_str());
     else if (s == "--max-error") a.max_error = std::atof(value().c_str());
+    else if (s == "--normal-lift") a.normal_lift = true;
     else if (s == "--repeat") a.repeat = std::max(1, std::atoi(value().c_str()));
     else if (s == "--help" || s == "-h") usage("compares .scm with Draco in size and decoding speed");
     else if (!s.empty() && s[0] == '-') usage("unknown option " + s);
@@ -154,6 +165,13 @@ Args parse_args(int argc, char** argv) {
   if (a.levels < 1) usage("--levels must be at least 1");
   if (!(a.max_error >= 0.0) || !std::isfinite(a.max_error)) usage("--max-error must be a finite number >= 0");
   if (a.meshes.empty()) a.meshes = scm::bench::shared_disks();
+  if (a.normal_lift) {
+    // Normal lifting places vertices along the local frame's normal.
+    a.codings.erase(std::remove_if(a.codings.begin(), a.codings.end(), [](const Coding& c) { return !c.local_frame; }),
+                    a.codings.end());
+    if (a.codings.empty()) usage("--normal-lift needs a frame coding (butterfly-frame or midpoint-frame)");
+    if (a.max_error > 0.0) usage("--normal-lift is for uniform remeshes (scm-remesh refuses it with --max-error)");
+  }
   return a;
 }
 
@@ -316,13 +334,14 @@ scm::SurfaceDistance surface_error(const scm::TriangleMesh& reference, const scm
 /// completes a level ends that level's prefix; what lies between the
 /// previous prefix and it (magic and HEAD, for the base) is the level's.
 ScmSize measure_scm(const scm::ScmHierarchy& h, const scm::TriangleMesh& finest_mesh, int bits, const Coding& coding,
-                    int tangent_shift) {
+                    int tangent_shift, const scm::ScmVertexPlacement& place = {}) {
   ScmSize s;
   scm::ScmEncodeOptions o;
   o.quantization_bits = bits;
   o.local_frame = coding.local_frame;
   o.predictor = coding.predictor;
   o.tangent_shift = tangent_shift;
+  o.place_new_vertices = place;
   s.bytes = scm::encode_scm(h, o);
   scm::ScmDecoder d;
   if (d.feed(s.bytes) != scm::ScmDecoder::Status::Complete) throw scm::Error(scm::ErrorCode::Io, d.error());
@@ -339,9 +358,10 @@ ScmSize measure_scm(const scm::ScmHierarchy& h, const scm::TriangleMesh& finest_
   // The quantization both sides are given is the same only if the step is
   // what -qp means; the error in steps shows the grid was honoured.
   const double step = d.level_step().back();
-  for (std::size_t v = 0; v < h.positions.size(); ++v)
+  for (std::size_t v = 0; v < h.positions.size() && !place; ++v)
     for (int c = 0; c < 3; ++c)
       s.max_error_steps = std::max(s.max_error_steps, std::abs(got.positions[v][c] - h.positions[v][c]) / step);
+  if (place) s.max_error_steps = std::nan("");  // moved on purpose: no bound against h
   const int finest = got.finest_level();
   const scm::SurfaceDistance sd = surface_error(finest_mesh, got.level_mesh(finest));
   s.surface_rms_steps = sd.rms / step;
@@ -413,6 +433,7 @@ struct Row {
   int bits = 0;
   Coding coding{};
   int tangent_shift = 0;
+  bool normal_lift = false;
   std::size_t f_in = 0;
   ScmSize scm;
   std::size_t draco_bytes = 0;  ///< 0: draco_encoder failed
@@ -429,7 +450,8 @@ struct Row {
   double draco_surface_rms_steps = -1.0, draco_surface_max_steps = -1.0;  ///< < 0: not measured
   /// The coding as the tables name it: "-tN" for a tangent shift N.
   std::string coding_name() const {
-    return std::string(coding.name) + (tangent_shift > 0 ? "-t" + std::to_string(tangent_shift) : "");
+    return std::string(coding.name) + (tangent_shift > 0 ? "-t" + std::to_string(tangent_shift) : "") +
+           (normal_lift ? "-lift" : "");
   }
 };
 
@@ -546,16 +568,34 @@ std::vector<Row> measure_mesh(const std::string& path, const Args& args, const f
     return {};
   }
   const scm::ScmHierarchy& h = result.remesh.hierarchy;
-  const scm::TriangleMesh finest = h.level_mesh(h.finest_level());
+  const scm::TriangleMesh remesh_finest = h.level_mesh(h.finest_level());
+  std::unique_ptr<scm::NormalLift> lift;
+  if (args.normal_lift) lift = std::make_unique<scm::NormalLift>(input);
   std::fprintf(stderr, "scm_vs_draco: %s: %zu -> %zu triangles, levels 0-%d, remesh %.2f s\n", name.c_str(),
-               input.triangles.size(), finest.triangles.size(), h.finest_level(), result.timings.total);
+               input.triangles.size(), remesh_finest.triangles.size(), h.finest_level(), result.timings.total);
   // OBJ: shortest round-trip decimals, which Draco's OBJ reader takes as
   // positions only (no normals or texture coordinates to encode).
   const fs::path obj = dir / (name + ".finest.obj");
-  scm::write_mesh(obj.string(), finest);
+  scm::write_mesh(obj.string(), remesh_finest);
   const std::size_t connectivity_bytes = draco_encode(obj, dir / (name + ".qp1.drc"), 1).size();
   std::vector<Row> rows;
   for (int bits : args.bits) {
+    // What Draco is given: the remesh's finest level, or the one the lifted
+    // file decodes to (the same connectivity).
+    scm::TriangleMesh finest = remesh_finest;
+    if (lift) {
+      scm::ScmEncodeOptions o;
+      o.quantization_bits = bits;
+      o.local_frame = true;
+      o.predictor = args.codings[0].predictor;
+      o.tangent_shift = args.tangent_shifts[0];
+      o.place_new_vertices = lift->placement();
+      scm::ScmDecoder d;
+      const std::vector<std::uint8_t> bytes = scm::encode_scm(h, o);
+      if (d.feed(bytes) != scm::ScmDecoder::Status::Complete) throw scm::Error(scm::ErrorCode::Io, d.error());
+      finest = d.hierarchy().level_mesh(d.hierarchy().finest_level());
+      scm::write_mesh(obj.string(), finest);
+    }
     const fs::path drc = dir / (name + "." + std::to_string(bits) + ".drc");
     const std::vector<std::uint8_t> drc_bytes = draco_encode(obj, drc, bits);
     if (drc_bytes.empty()) std::fprintf(stderr, "scm_vs_draco: %s: draco_encoder failed\n", name.c_str());
@@ -576,10 +616,12 @@ std::vector<Row> measure_mesh(const std::string& path, const Args& args, const f
         r.bits = bits;
         r.coding = coding;
         r.tangent_shift = tangent_shift;
+        r.normal_lift = args.normal_lift;
         r.f_in = input.triangles.size();
         r.draco_surface_rms_steps = draco_rms;
         r.draco_surface_max_steps = draco_max;
-        r.scm = measure_scm(h, finest, bits, coding, tangent_shift);
+        r.scm = measure_scm(h, finest, bits, coding, tangent_shift,
+                            lift ? lift->placement() : scm::ScmVertexPlacement{});
         r.finest_triangles = finest.triangles.size();
         r.new_vertices_finest = h.levels.back().parent_edge.size();
         r.draco_bytes = drc_bytes.size();
