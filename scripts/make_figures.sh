@@ -64,6 +64,19 @@ if [ -d "$shared" ]; then
       build/tools/scm-extract-lod "$tmp/face_prefix.scm" -o "$tmp/face_prefix$level.obj" -q 2>/dev/null
       render "$tmp/face_prefix$level.obj" "$out/face_prefix_level$level.png" "${view[@]}"
     done
+  # The default placement against --normal-lift, level 5 at 11 bits: the
+  # best case (face) and the worst (camelhead) of format-spec's table.
+  for m in face.obj camelhead.off; do
+    name=${m%.*}
+    view=(--resolution=360,420 --camera-view-angle=17)
+    [ "$name" = camelhead ] && view=(--resolution=480,320 --camera-azimuth-angle=90 --camera-view-angle=19)
+    "$remesh" "$shared/$m" -o "$tmp/$name.default.scm" --levels 5 --quantization-bits 11 -q --no-attributes
+    "$remesh" "$shared/$m" -o "$tmp/$name.lifted.scm" --levels 5 --quantization-bits 11 -q --no-attributes --normal-lift
+    for v in default lifted; do
+      build/tools/scm-extract-lod "$tmp/$name.$v.scm" -o "$tmp/$name.$v.obj" -q 2>/dev/null
+      render "$tmp/$name.$v.obj" "$out/${name}_level5_$v.png" "${view[@]}"
+    done
+  done
 else
   echo "make_figures: $shared not found: the shared-corpus figures are skipped"
 fi
