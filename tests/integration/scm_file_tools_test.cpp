@@ -4,11 +4,11 @@
 #include "scm/metrics/distance.h"
 #include "scm/topology/validate.h"
 #include "support/run_tool.h"
+#include "support/temp_files.h"
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>
 
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -24,13 +24,6 @@ namespace {
 
 int run(const char* tool, const std::string& arguments) { return test::run_tool(test::tool_path(tool), arguments); }
 
-fs::path scratch_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 std::vector<char> bytes_of(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), {}};
@@ -45,7 +38,8 @@ std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 }  // namespace
 
 TEST_CASE("scm-remesh writes a .scm that scm-info validates and scm-extract-lod unpacks", "[tools][format]") {
-  const fs::path dir = scratch_dir("scm_file_tools");
+  const test::TempDir scratch("scm_file_tools_");
+  const fs::path& dir = scratch.path();
   const std::string input = test::project_corpus_file("heightfield_corners.obj");
   const fs::path scm = dir / "hf.scm";
   REQUIRE(run("scm-remesh", "'" + input + "' -o " + q(scm) + " --max-error 0.005 -q") == 0);
@@ -104,7 +98,8 @@ TEST_CASE("scm-remesh writes a .scm that scm-info validates and scm-extract-lod 
 }
 
 TEST_CASE("scm-remesh --quantization-bits writes a smaller .scm within the quantization error", "[tools][format]") {
-  const fs::path dir = scratch_dir("scm_file_tools_q");
+  const test::TempDir scratch("scm_file_tools_q_");
+  const fs::path& dir = scratch.path();
   const std::string input = test::project_corpus_file("hemisphere_cap.obj");
   REQUIRE(run("scm-remesh", "'" + input + "' -o " + q(dir / "l.scm") + " --levels 3 -q") == 0);
   REQUIRE(run("scm-remesh", "'" + input + "' -o " + q(dir / "q.scm") + " --levels 3 -q --quantization-bits 12") == 0);
@@ -137,7 +132,8 @@ TEST_CASE("scm-remesh --quantization-bits writes a smaller .scm within the quant
 }
 
 TEST_CASE("Texture coordinates of the input go through scm-remesh, the .scm and scm-extract-lod", "[tools][format]") {
-  const fs::path dir = scratch_dir("scm_attribute_tools");
+  const test::TempDir scratch("scm_attribute_tools_");
+  const fs::path& dir = scratch.path();
   // A bumpy grid whose texture coordinates are its x and y: interpolated at
   // any point of the surface they stay the point's x and y.
   TriangleMesh grid = test::grid_mesh(12, 9, 2.0, 1.5);
@@ -176,12 +172,12 @@ TEST_CASE("Texture coordinates of the input go through scm-remesh, the .scm and 
       uv_worst = std::max(uv_worst, std::abs(s.attributes.texcoords[v][c] - f.attributes.texcoords[v][c]));
   CHECK(uv_worst <= 0.5 * 2.0 / 255.0 * (1 + 1e-9));  // extent 2 over 2^8 - 1 steps
   CHECK(uv_worst > 0.0);
-  fs::remove_all(dir);
 }
 
 TEST_CASE("scm-remesh --normal-lift writes a smaller file whose moved vertices keep their texture coordinates",
           "[tools][format][lift]") {
-  const fs::path dir = scratch_dir("scm_normal_lift_tool");
+  const test::TempDir scratch("scm_normal_lift_tool_");
+  const fs::path& dir = scratch.path();
   TriangleMesh grid = test::grid_mesh(12, 9, 2.0, 1.5);
   VertexAttributes uv;
   for (Vec3& p : grid.points) {
@@ -224,5 +220,4 @@ TEST_CASE("scm-remesh --normal-lift writes a smaller file whose moved vertices k
   CHECK(run("scm-remesh", q(input) + " -o " + q(dir / "x.scm") +
                               " --max-error 0.01 --quantization-bits 12 --normal-lift") == 2);
   CHECK_FALSE(fs::exists(dir / "x.scm"));
-  fs::remove_all(dir);
 }

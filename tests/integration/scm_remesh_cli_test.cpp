@@ -4,6 +4,7 @@
 #include "scm/metrics/distance.h"
 #include "scm/topology/validate.h"
 #include "support/run_tool.h"
+#include "support/temp_files.h"
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>
@@ -24,18 +25,12 @@ const std::string kTool = test::tool_path("scm-remesh");
 
 int remesh(const std::string& arguments) { return test::run_tool(kTool, arguments); }
 
-fs::path scratch_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 }  // namespace
 
 TEST_CASE("scm-remesh refuses bad inputs with the input's exit code and writes nothing", "[tools]") {
   REQUIRE(fs::exists(kTool));
-  const fs::path dir = scratch_dir("scm_remesh_cli_bad");
+  const test::TempDir scratch("scm_remesh_cli_bad_");
+  const fs::path& dir = scratch.path();
   const fs::path out = dir / "out.obj";
   // Unreadable or malformed files: 3. Read but not a usable disk: 4.
   const std::pair<const char*, int> cases[] = {
@@ -90,7 +85,8 @@ TEST_CASE("scm-remesh usage errors exit 2", "[tools]") {
 
 TEST_CASE("scm-remesh writes the levels, the parametrization and the statistics", "[tools]") {
   REQUIRE(fs::exists(kTool));
-  const fs::path dir = scratch_dir("scm_remesh_cli_ok");
+  const test::TempDir scratch("scm_remesh_cli_ok_");
+  const fs::path& dir = scratch.path();
   const std::string input = test::project_corpus_file("heightfield_corners.obj");
   const fs::path out = dir / "remesh.ply";
   REQUIRE(remesh("'" + input + "' -o '" + out.string() + "' --levels 3 --all-levels -q --param-obj '" +
@@ -120,7 +116,8 @@ TEST_CASE("scm-remesh writes the levels, the parametrization and the statistics"
 
 TEST_CASE("scm-remesh --max-error refines adaptively and reports the bound it reached", "[tools][adaptive]") {
   REQUIRE(fs::exists(kTool));
-  const fs::path dir = scratch_dir("scm_remesh_cli_adaptive");
+  const test::TempDir scratch("scm_remesh_cli_adaptive_");
+  const fs::path& dir = scratch.path();
   const std::string input = test::project_corpus_file("heightfield_corners.obj");
   const fs::path out = dir / "remesh.obj", stats = dir / "stats.json";
   REQUIRE(remesh("'" + input + "' -o '" + out.string() + "' --max-error 0.005 --all-levels -q --stats '" +
@@ -156,7 +153,8 @@ TEST_CASE("scm-remesh --max-error refines adaptively and reports the bound it re
 
 TEST_CASE("scm-remesh warns when --max-level is too low for --max-error", "[tools][adaptive]") {
   REQUIRE(fs::exists(kTool));
-  const fs::path dir = scratch_dir("scm_remesh_cli_cap");
+  const test::TempDir scratch("scm_remesh_cli_cap_");
+  const fs::path& dir = scratch.path();
   const std::string input = test::project_corpus_file("heightfield_corners.obj");
   const fs::path stats = dir / "stats.json";
   REQUIRE(test::run_tool(kTool,

@@ -27,6 +27,7 @@ class TempDir {
   TempDir(const TempDir&) = delete;
   TempDir& operator=(const TempDir&) = delete;
   std::string file(const std::string& name) const { return (path_ / name).string(); }
+  const std::filesystem::path& path() const { return path_; }
   /// The names of the files in it (to check nothing half-written is left).
   std::vector<std::string> entries() const {
     std::vector<std::string> names;
