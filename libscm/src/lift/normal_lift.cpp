@@ -40,8 +40,11 @@ void NormalLift::place(const ScmNewVertices& level, std::vector<Vec3>& targets) 
   const ScmHierarchy& h = *level.hierarchy;
   const ScmLevel& L = h.levels[level.level];
   const std::vector<Vec3>& decoded = *level.decoded;
-  if (level.level == 1) levels_.clear();
-  if (moved_.size() != h.positions.size()) moved_.assign(h.positions.size(), SurfaceSample{});
+  // Level 1 starts an encode (scm-remesh runs two with one placement).
+  if (level.level == 1 || moved_.size() != h.positions.size()) {
+    levels_.clear();
+    moved_.assign(h.positions.size(), SurfaceSample{});
+  }
   NormalLiftLevel stats;
   stats.new_vertices = level.count;
   const double tolerance = options_.surface_tolerance_steps * level.step;

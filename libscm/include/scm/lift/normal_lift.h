@@ -4,12 +4,14 @@
 // Schroeder 2000). The coder then stores one normal offset per vertex and
 // two zero tangential residuals, instead of three residuals.
 //
-// The paper's remesh stays the guide: a vertex moves only where the point
-// on its normal line lies close to the vertex the remesh put there (so the
-// sampling density of the smoothing, eq. 2, and the triangles' shapes are
-// kept), off the boundary (border adaption put boundary vertices on the
-// input's boundary), and where no triangle of its level folds over. The
-// others keep the remesh's position and cost three residuals as before.
+// The paper's remesh stays the guide: each vertex's guide is the remesh's
+// vertex carried along with the moves of its parent edge's ends, and a
+// vertex moves onto its normal line only where the point there lies close
+// to its guide (so the sampling of the smoothing, eq. 2, is followed, not
+// kept exactly), off the boundary (border adaption put boundary vertices on
+// the input's boundary), from level 2 on, and where no triangle of its
+// level folds over. The other interior vertices go to the input point
+// nearest their guide and cost three residuals.
 //
 // An adaptive remesh's error bound does not carry over: its refinement was
 // checked on the paper's vertices, and lifted ones can miss it.
@@ -33,8 +35,8 @@ struct NormalLiftOptions {
   /// Levels below this keep the remesh's vertices: they are few, cost few
   /// bytes, and carry the shape that the finer levels follow.
   int first_level = 2;
-  /// A vertex moves only if its point on the normal line is at most this
-  /// fraction of its parent edge's length from the remesh's vertex.
+  /// A vertex moves onto its normal line only if the point there is at most
+  /// this fraction of its parent edge's length from its guide.
   double max_slide = 0.5;
   /// ... and its normal offset (from the prediction) is at most this
   /// fraction of the parent edge: a larger one means the coarser level has
@@ -42,8 +44,8 @@ struct NormalLiftOptions {
   /// anywhere.
   double max_offset = 0.3;
   /// ... and if no triangle of its level turns its normal by more than this
-  /// (degrees) from the remesh triangle's; those triangles' new vertices go
-  /// back to the remesh's positions.
+  /// (degrees) from its parent triangle's; those triangles' new vertices go
+  /// to the input points nearest their guides instead.
   double max_normal_turn_degrees = 60.0;
   /// Newton steps along the normal line, and how close to the surface (in
   /// grid steps of the normal residual) the point must end.
@@ -56,10 +58,10 @@ struct NormalLiftLevel {
   std::size_t new_vertices = 0;
   std::size_t on_normal_line = 0;  ///< moved onto their normal lines
   std::size_t no_hit = 0;          ///< the line found no surface point near enough
-  std::size_t too_far = 0;         ///< the point was farther than max_slide
+  std::size_t too_far = 0;         ///< the point was beyond max_slide or max_offset
   std::size_t boundary = 0;        ///< on the boundary: kept
   std::size_t kept = 0;            ///< below first_level: kept
-  std::size_t folded = 0;          ///< moved back because a triangle folded
+  std::size_t folded = 0;          ///< taken off the line because a triangle folded
 };
 
 /// Holds the input surface (a nearest-point index over it) for the
@@ -78,9 +80,9 @@ class NormalLift {
   ScmVertexPlacement placement();
   const std::vector<NormalLiftLevel>& levels() const { return levels_; }
   /// Per vertex of the last hierarchy placed: where it ended on the input
-  /// (its nearest input triangle and barycentric weights), for
-  /// re-interpolating attributes; entries of vertices that did not move
-  /// have triangle -1.
+  /// (an input triangle and barycentric weights), for re-interpolating
+  /// attributes; vertices that kept the remesh's position (base, level 1,
+  /// boundary) have triangle -1.
   const std::vector<SurfaceSample>& moved() const { return moved_; }
 
  private:
