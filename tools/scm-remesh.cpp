@@ -406,6 +406,10 @@ int run(const Settings& s) {
                    r.remesh.over_bound_at_max_level, ro.max_level, 100.0 * r.remesh.error_bound / diagonal);
   }
 
+  // With --normal-lift, the levels the file holds (decoded) and what the
+  // lifting did per level, for --stats: they are not the remesh's.
+  ScmHierarchy lifted;
+  std::vector<NormalLiftLevel> lift_levels;
   try {
     if (file_extension(s.output) == "scm") {
       // Every level's error, as the metrics module measures it (input to
@@ -440,8 +444,10 @@ int run(const Settings& s) {
         // The placement decides the same on every pass: what this one
         // moved is what the file will hold. Moved vertices take the
         // attributes of where they now lie on the input.
+        lift_levels = lift->levels();
+        lifted = decoded;
         std::size_t moved = 0, all = 0;
-        for (const NormalLiftLevel& l : lift->levels()) moved += l.on_normal_line, all += l.new_vertices;
+        for (const NormalLiftLevel& l : lift_levels) moved += l.on_normal_line, all += l.new_vertices;
         if (!s.quiet)
           std::fprintf(stderr, "scm-remesh: normal lift: %zu of %zu new vertices on their normal lines (%.1f%%)\n",
                        moved, all, all ? 100.0 * static_cast<double>(moved) / static_cast<double>(all) : 0.0);
@@ -577,6 +583,28 @@ int run(const Settings& s) {
       levels.push_back(lj);
     }
     j["levels"] = levels;
+    if (!lift_levels.empty()) {
+      // "levels" above describe the paper's remesh; the file holds these.
+      nlohmann::json lj = nlohmann::json::array();
+      for (std::size_t k = 0; k < lift_levels.size(); ++k) {
+        const NormalLiftLevel& n = lift_levels[k];
+        nlohmann::json e = {{"level", k + 1},          {"new_vertices", n.new_vertices},
+                            {"on_normal_line", n.on_normal_line}, {"no_hit", n.no_hit},
+                            {"too_far", n.too_far},    {"boundary", n.boundary},
+                            {"kept", n.kept},          {"folded", n.folded}};
+        if (s.metrics) {
+          const TriangleMesh level = lifted.level_mesh(static_cast<int>(k + 1));
+          const SurfaceDistance d = reference->compare(level);
+          e["distance"] = {{"hausdorff", d.hausdorff},
+                           {"rms", d.rms},
+                           {"hausdorff_relative", d.hausdorff / d.diagonal},
+                           {"rms_relative", d.rms / d.diagonal}};
+          e["quality"] = quality_json(triangle_quality(level));
+        }
+        lj.push_back(e);
+      }
+      j["normal_lift"] = {{"tangent_shift", s.tangent_shift}, {"levels", lj}};
+    }
     j["timings_seconds"] = {{"parametrize", r.timings.parametrize},
                             {"base_mesh", r.timings.base_mesh},
                             {"refine_and_lift", r.timings.refine},

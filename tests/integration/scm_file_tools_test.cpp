@@ -8,6 +8,7 @@
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 
 #include <algorithm>
@@ -188,8 +189,9 @@ TEST_CASE("scm-remesh --normal-lift writes a smaller file whose moved vertices k
   write_mesh(input.string(), grid, uv);
   REQUIRE(run("scm-remesh", q(input) + " -o " + q(plain) + " --levels 4 -q --quantization-bits 12 --tangent-shift 2 "
                             "--texcoord-bits 16") == 0);
+  const fs::path stats = dir / "lifted.json";
   REQUIRE(run("scm-remesh", q(input) + " -o " + q(lifted) + " --levels 4 -q --quantization-bits 12 --normal-lift "
-                            "--texcoord-bits 16") == 0);
+                            "--texcoord-bits 16 --stats " + q(stats)) == 0);
   const ScmFile p = read_scm(plain.string()), f = read_scm(lifted.string());
   REQUIRE(f.status == ScmDecoder::Status::Complete);
   CHECK(f.header.tangent_shift == 2);  // implied by --normal-lift
@@ -211,6 +213,23 @@ TEST_CASE("scm-remesh --normal-lift writes a smaller file whose moved vertices k
   const TriangleMesh original = require_disk(read_raw_mesh(input.string()));
   const int finest = f.hierarchy.finest_level();
   CHECK(f.level_error[finest] == Approx(one_sided_distance(original, f.hierarchy.level_mesh(finest)).max));
+  // --stats says what the lifting did, per level, and measures the lifted
+  // levels (the file's), beside the remesh's.
+  std::ifstream stats_in(stats);
+  const nlohmann::json j = nlohmann::json::parse(stats_in);
+  REQUIRE(j.contains("normal_lift"));
+  const nlohmann::json& lift_levels = j["normal_lift"]["levels"];
+  REQUIRE(lift_levels.size() == 4);
+  for (const nlohmann::json& e : lift_levels) {
+    const std::size_t accounted = e["on_normal_line"].get<std::size_t>() + e["no_hit"].get<std::size_t>() +
+                                  e["too_far"].get<std::size_t>() + e["boundary"].get<std::size_t>() +
+                                  e["kept"].get<std::size_t>() + e["folded"].get<std::size_t>();
+    CHECK(accounted == e["new_vertices"].get<std::size_t>());
+  }
+  const double rms = lift_levels[3]["distance"]["rms"].get<double>();
+  CHECK(rms > 0.0);
+  CHECK(rms <= lift_levels[3]["distance"]["hausdorff"].get<double>());
+  CHECK(rms != j["levels"][4]["distance"]["rms"].get<double>());  // the lifted level, not the remesh's
   // It needs quantized local frames and a .scm.
   CHECK(run("scm-remesh", q(input) + " -o " + q(dir / "x.scm") + " --levels 3 --normal-lift") == 2);
   CHECK(run("scm-remesh", q(input) + " -o " + q(dir / "x.scm") +
