@@ -1,6 +1,7 @@
 #include "scm/lift/normal_lift.h"
 
 #include "scm/core/error.h"
+#include "scm/topology/boundary.h"
 
 #include <algorithm>
 #include <cmath>
@@ -21,11 +22,68 @@ std::array<double, 3> barycentric(const Vec3& p, const Vec3& a, const Vec3& b, c
   return {w0, w1, 1.0 - w0 - w1};
 }
 
+/// How far c, if it lies between a and b along a -> b, is from the segment
+/// (0 for a point before a or after b: the walk may start a little behind
+/// the guide, at a loop point the slide does not pass).
+double deviation_from_slide(const Vec3& c, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double length2 = OpenMesh::dot(ab, ab);
+  const double t = length2 > 0.0 ? OpenMesh::dot(c - a, ab) / length2 : 0.0;
+  return t > 0.0 && t < 1.0 ? (c - (a + t * ab)).norm() : 0.0;
+}
+
 }  // namespace
 
 NormalLift::NormalLift(const TriangleMesh& surface, NormalLiftOptions options)
     : surface_(surface), index_(surface), options_(options) {
   if (surface.triangles.empty()) throw Error(ErrorCode::InvalidArgument, "normal lifting needs a surface with triangles");
+  try {
+    loop_ = boundary_loop(surface_);
+  } catch (const Error&) {
+    loop_.clear();  // not one loop: boundary vertices stay where they are
+  }
+  loop_index_.assign(surface_.points.size(), -1);
+  for (std::size_t k = 0; k < loop_.size(); ++k) loop_index_[loop_[k]] = static_cast<int>(k);
+}
+
+std::optional<Vec3> NormalLift::slide_along_boundary(const Vec3& guide, const Vec3& prediction, const Vec3& along,
+                                                     double radius, double tolerance) const {
+  if (loop_.size() < 3) return std::nullopt;
+  // Start at the loop points of the input triangle nearest the guide
+  // (which lies on the boundary) and walk both ways until the loop leaves
+  // the radius: the crossing of the plane nearest the guide wins, if the
+  // loop points passed on the way lie within `tolerance` of the straight
+  // slide (so no corner or claw tip of the boundary is cut off).
+  int triangle = -1;
+  index_.distance(guide, &triangle);
+  std::optional<Vec3> best;
+  double best_distance = radius;
+  const int n = static_cast<int>(loop_.size());
+  std::vector<Vec3> passed;
+  for (const int corner : surface_.triangles[triangle]) {
+    const int start = loop_index_[corner];
+    if (start < 0) continue;
+    for (const int step : {1, -1}) {
+      passed.clear();
+      for (int walked = 0, k = start; walked < n; ++walked) {
+        const int next = ((k + step) % n + n) % n;
+        const Vec3& a = surface_.points[loop_[k]];
+        const Vec3& b = surface_.points[loop_[next]];
+        passed.push_back(a);
+        const double da = OpenMesh::dot(a - prediction, along), db = OpenMesh::dot(b - prediction, along);
+        if ((da <= 0.0) != (db <= 0.0)) {
+          const Vec3 x = a + (da / (da - db)) * (b - a);
+          const double d = (x - guide).norm();
+          bool straight = true;
+          for (const Vec3& c : passed) straight &= deviation_from_slide(c, guide, x) <= tolerance;
+          if (d <= best_distance && straight) best_distance = d, best = x;
+        }
+        if ((a - guide).norm() > radius && (b - guide).norm() > radius) break;
+        k = next;
+      }
+    }
+  }
+  return best;
 }
 
 NormalLift::~NormalLift() = default;
@@ -53,7 +111,8 @@ void NormalLift::place(const ScmNewVertices& level, std::vector<Vec3>& targets) 
   // have moved): where the paper's sampling puts it, relative to them.
   std::vector<Vec3> nearest = targets;
   std::vector<SurfaceSample> nearest_sample(level.count);
-  std::vector<char> placed(level.count, 0);
+  std::vector<char> placed(level.count, 0), slid(level.count, 0);
+  const std::vector<Vec3> unmoved(targets);  // the remesh's positions
 
   for (std::size_t i = 0; i < level.count; ++i) {
     const std::size_t v = L.first_new_vertex + i;
@@ -63,6 +122,21 @@ void NormalLift::place(const ScmNewVertices& level, std::vector<Vec3>& targets) 
     }
     if (h.on_boundary[v]) {
       ++stats.boundary;
+      // The remesh's vertex is on the input's boundary already, as are its
+      // parent edge's ends (boundary vertices do not move otherwise).
+      const Vec3 e = decoded[L.parent_edge[i][1]] - decoded[L.parent_edge[i][0]];
+      const std::optional<Vec3> x =
+          slide_along_boundary(targets[i], level.predictions[i], level.frames[i][0], options_.max_slide * e.norm(),
+                               options_.boundary_tolerance_steps * level.step);
+      if (x) {
+        targets[i] = *x;
+        slid[i] = 1;
+        int triangle = -1;
+        Vec3 q;
+        index_.distance(*x, &triangle, &q);
+        const Triangle& f = surface_.triangles[triangle];
+        moved_[v] = {triangle, barycentric(q, surface_.points[f[0]], surface_.points[f[1]], surface_.points[f[2]])};
+      }
       continue;
     }
     const Vec3& p = level.predictions[i];
@@ -115,7 +189,8 @@ void NormalLift::place(const ScmNewVertices& level, std::vector<Vec3>& targets) 
   }
 
   // Folds: a triangle of this level whose normal turned too far from its
-  // parent's takes its vertices off their normal lines; that can fold a
+  // parent's, or over against the remesh's own triangle, takes its vertices
+  // off their normal lines; that can fold a
   // neighbour in turn, so repeat until none changes (each round moves at
   // least one vertex off for good).
   const double min_cosine = std::cos(options_.max_normal_turn_degrees * M_PI / 180.0);
@@ -131,11 +206,19 @@ void NormalLift::place(const ScmNewVertices& level, std::vector<Vec3>& targets) 
       const Triangle& c = coarse[parents[k]];
       const Vec3 now = triangle_normal(position(t[0]), position(t[1]), position(t[2]));
       const Vec3 was = triangle_normal(decoded[c[0]], decoded[c[1]], decoded[c[2]]);
+      const Vec3 remesh = triangle_normal(h.positions[t[0]], h.positions[t[1]], h.positions[t[2]]);
       const double lengths = now.norm() * was.norm();
-      if (lengths > 0.0 && OpenMesh::dot(now, was) >= min_cosine * lengths) continue;
+      if (lengths > 0.0 && OpenMesh::dot(now, was) >= min_cosine * lengths && (OpenMesh::dot(now, remesh) > 0.0)) continue;
       for (int j = 0; j < 3; ++j) {
         if (static_cast<std::size_t>(t[j]) < L.first_new_vertex) continue;
         const std::size_t i = t[j] - L.first_new_vertex;
+        if (slid[i]) {
+          slid[i] = 0;
+          targets[i] = unmoved[i];
+          moved_[t[j]] = SurfaceSample{};
+          changed = true;
+          continue;
+        }
         if (!placed[i]) continue;
         placed[i] = 0;
         targets[i] = nearest[i];
@@ -145,7 +228,7 @@ void NormalLift::place(const ScmNewVertices& level, std::vector<Vec3>& targets) 
       }
     }
   }
-  for (std::size_t i = 0; i < level.count; ++i) stats.on_normal_line += placed[i];
+  for (std::size_t i = 0; i < level.count; ++i) stats.on_normal_line += placed[i], stats.boundary_slid += slid[i];
   levels_.push_back(stats);
 }
 

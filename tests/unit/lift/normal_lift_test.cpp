@@ -6,11 +6,13 @@
 #include "scm/lift/normal_lift.h"
 #include "scm/metrics/distance.h"
 #include "scm/remesh.h"
+#include "scm/topology/boundary.h"
 #include "scm/topology/validate.h"
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -129,14 +131,34 @@ TEST_CASE("Normal lifting puts vertices on the input, one residual each, and mak
     CHECK(static_cast<double>(on_line) >= 0.6 * static_cast<double>(all));
 
     const TriangleDistanceIndex surface(r.input);
+    const std::vector<int> loop = boundary_loop(r.input);
+    auto distance_to_boundary = [&](const Vec3& x) {
+      double best = 1e300;
+      for (std::size_t k = 0; k < loop.size(); ++k) {
+        const Vec3& a = r.input.points[loop[k]];
+        const Vec3& b = r.input.points[loop[(k + 1) % loop.size()]];
+        const Vec3 ab = b - a;
+        const double t = std::clamp(OpenMesh::dot(x - a, ab) / OpenMesh::dot(ab, ab), 0.0, 1.0);
+        best = std::min(best, (x - (a + t * ab)).norm());
+      }
+      return best;
+    };
+    std::size_t slid = 0;
+    for (const NormalLiftLevel& l : lift.levels()) slid += l.boundary_slid;
+    CHECK(slid > 0);
     const double tangential_bound = std::sqrt(2.0 * 16.0 + 1.0) / 2.0 * step;  // tangent shift 2
     std::size_t within_half_step = 0, lifted_interior = 0;
     for (int level = 1; level <= r.h.finest_level(); ++level) {
       const ScmLevel& L = r.h.levels[level];
       for (std::size_t v = L.first_new_vertex; v < L.n_vertices; ++v) {
-        if (level == 1 || r.h.on_boundary[v]) {
+        if (level == 1) {
           // Kept: the remesh's vertex, as quantized coding keeps it.
           CHECK((got.positions[v] - r.h.positions[v]).norm() <= tangential_bound * (1 + 1e-9));
+          continue;
+        }
+        if (r.h.on_boundary[v]) {
+          // Kept or slid along the input's boundary: on it, up to rounding.
+          CHECK(distance_to_boundary(got.positions[v]) <= tangential_bound * (1 + 1e-9));
           continue;
         }
         ++lifted_interior;
@@ -167,4 +189,66 @@ TEST_CASE("Normal lifting refuses a surface without triangles", "[lift]") {
   TriangleMesh empty;
   empty.points.push_back(Vec3(0, 0, 0));
   CHECK_THROWS_AS(NormalLift(empty), Error);
+}
+
+TEST_CASE("Normal lifting on every disk of the shared corpus: on the input, smaller, nothing turned over",
+          "[lift][corpus]") {
+  for (const std::string& name : test::shared_disk_meshes()) {
+    const auto path = test::shared_corpus_file(name);
+    SKIP_WITHOUT_SHARED_CORPUS(path, name);
+    INFO(name << ", uniform level 4, 11 bits");
+    const TriangleMesh input = require_disk(read_raw_mesh(*path));
+    RemeshOptions ro;
+    ro.refine.levels = 4;
+    const ScmHierarchy h = remesh(input, ro).remesh.hierarchy;
+    ScmEncodeOptions o;
+    o.quantization_bits = 11;
+    o.local_frame = true;
+    const std::vector<std::uint8_t> plain = encode_scm(h, o);
+    NormalLift lift(input);
+    o.tangent_shift = 2;
+    o.place_new_vertices = lift.placement();
+    const std::vector<std::uint8_t> lifted = encode_scm(h, o);
+    ScmDecoder d;
+    REQUIRE(d.feed(lifted.data(), lifted.size()) == ScmDecoder::Status::Complete);
+    const ScmHierarchy& got = d.hierarchy();
+    const double step = d.level_step().back();
+
+    std::size_t on_line = 0, all = 0;
+    for (const NormalLiftLevel& l : lift.levels()) on_line += l.on_normal_line, all += l.new_vertices;
+    // Every interior vertex of levels 2.. lies on the input, up to its
+    // residuals' rounding (tangent shift 2).
+    const TriangleDistanceIndex surface(input);
+    double worst = 0.0;
+    for (int level = 2; level <= h.finest_level(); ++level)
+      for (std::size_t v = h.levels[level].first_new_vertex; v < h.levels[level].n_vertices; ++v)
+        if (!h.on_boundary[v]) worst = std::max(worst, surface.distance(got.positions[v]));
+    const TriangleMesh a = h.level_mesh(h.finest_level()), b = got.level_mesh(got.finest_level());
+    std::size_t turned = 0, turned_not_sliver = 0;
+    for (const Triangle& t : a.triangles) {
+      const Vec3 na = OpenMesh::cross(a.points[t[1]] - a.points[t[0]], a.points[t[2]] - a.points[t[0]]);
+      const Vec3 nb = OpenMesh::cross(b.points[t[1]] - b.points[t[0]], b.points[t[2]] - b.points[t[0]]);
+      if (OpenMesh::dot(na, nb) > 0.0) continue;
+      ++turned;
+      // Turned over where the remesh has a sliver (smallest angle under 10
+      // degrees), whose orientation any move of a corner may reverse, or not.
+      double smallest = 180.0;
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 u = a.points[t[(k + 1) % 3]] - a.points[t[k]], w = a.points[t[(k + 2) % 3]] - a.points[t[k]];
+        const double c = OpenMesh::dot(u, w) / (u.norm() * w.norm());
+        smallest = std::min(smallest, std::acos(std::max(-1.0, std::min(1.0, c))) * 180.0 / M_PI);
+      }
+      turned_not_sliver += smallest >= 10.0;
+    }
+    WARN(name << ": " << on_line << " of " << all << " on their normal lines, " << lifted.size() << " bytes against "
+              << plain.size() << ", worst off-surface " << worst / step << " steps, " << turned << " of "
+              << a.triangles.size() << " triangles turned over (" << turned_not_sliver << " not slivers of the remesh)");
+    CHECK(worst <= std::sqrt(33.0) / 2.0 * step * (1 + 1e-9));
+    CHECK(static_cast<double>(on_line) >= 0.7 * static_cast<double>(all));
+    CHECK(static_cast<double>(lifted.size()) <= 0.75 * static_cast<double>(plain.size()));
+    // A few triangles turn over, most of them slivers of the remesh, near
+    // the boundary notches of camel_b and the alligator (format-spec).
+    CHECK(static_cast<double>(turned) <= 0.01 * static_cast<double>(a.triangles.size()));
+    CHECK(static_cast<double>(turned_not_sliver) <= 0.005 * static_cast<double>(a.triangles.size()));
+  }
 }

@@ -8,10 +8,12 @@
 // vertex carried along with the moves of its parent edge's ends, and a
 // vertex moves onto its normal line only where the point there lies close
 // to its guide (so the sampling of the smoothing, eq. 2, is followed, not
-// kept exactly), off the boundary (border adaption put boundary vertices on
-// the input's boundary), from level 2 on, and where no triangle of its
-// level folds over. The other interior vertices go to the input point
-// nearest their guide and cost three residuals.
+// kept exactly), from level 2 on, and where no triangle of its level folds
+// over. The other interior vertices go to the input point nearest their
+// guide and cost three residuals. Boundary vertices stay on the input's
+// boundary (where border adaption put them): they slide along it to where
+// the plane through their prediction across the parent edge meets it,
+// which saves the residual along the edge.
 //
 // An adaptive remesh's error bound does not carry over: its refinement was
 // checked on the paper's vertices, and lifted ones can miss it.
@@ -27,6 +29,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace scm {
@@ -44,11 +47,15 @@ struct NormalLiftOptions {
   /// anywhere.
   double max_offset = 0.3;
   /// ... and if no triangle of its level turns its normal by more than this
-  /// (degrees) from its parent triangle's; those triangles' new vertices go
-  /// to the input points nearest their guides instead.
+  /// (degrees) from its parent triangle's, or over against the remesh's
+  /// triangle; those triangles' new vertices go to the input points nearest
+  /// their guides instead.
   double max_normal_turn_degrees = 60.0;
   /// Newton steps along the normal line, and how close to the surface (in
   /// grid steps of the normal residual) the point must end.
+  /// A boundary vertex slides (at most max_slide) only along boundary that
+  /// stays within this many grid steps of the straight slide.
+  double boundary_tolerance_steps = 1.0;
   int max_iterations = 12;
   double surface_tolerance_steps = 1e-3;
 };
@@ -59,7 +66,11 @@ struct NormalLiftLevel {
   std::size_t on_normal_line = 0;  ///< moved onto their normal lines
   std::size_t no_hit = 0;          ///< the line found no surface point near enough
   std::size_t too_far = 0;         ///< the point was beyond max_slide or max_offset
-  std::size_t boundary = 0;        ///< on the boundary: kept
+  std::size_t boundary = 0;        ///< on the boundary (kept, or slid along it)
+  /// Of those: slid along the input's boundary to where the plane through
+  /// the prediction across the parent edge meets it (no residual along the
+  /// edge then).
+  std::size_t boundary_slid = 0;
   std::size_t kept = 0;            ///< below first_level: kept
   std::size_t folded = 0;          ///< taken off the line because a triangle folded
 };
@@ -87,9 +98,17 @@ class NormalLift {
 
  private:
   void place(const ScmNewVertices& level, std::vector<Vec3>& targets);
+  /// The point of the boundary loop within `radius` of `guide` nearest it
+  /// where the plane through `prediction` with normal `along` crosses it.
+  std::optional<Vec3> slide_along_boundary(const Vec3& guide, const Vec3& prediction, const Vec3& along,
+                                           double radius, double tolerance) const;
 
   TriangleMesh surface_;
   TriangleDistanceIndex index_;
+  /// The surface's boundary loop (topology/boundary.h) and each point's
+  /// place on it (-1: interior); empty when it has no single loop.
+  std::vector<int> loop_;
+  std::vector<int> loop_index_;
   NormalLiftOptions options_;
   std::vector<NormalLiftLevel> levels_;
   std::vector<SurfaceSample> moved_;
