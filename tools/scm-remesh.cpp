@@ -70,14 +70,15 @@ Options:
                            steps; on the corpus T = 1 makes files 10-24% smaller
                            for -2% to +11% surface RMS error (format-spec)
   --normal-lift            .scm, quantized, local frames, uniform (--levels):
-                           move each new vertex (from level 2 on, off the
-                           boundary) to where the normal line of its prediction
-                           meets the input, near the remesh's vertex, as normal
-                           meshes do: it then costs one residual instead of
-                           three. Implies --tangent-shift 2 unless given. On
-                           the corpus the files are 27-59% of the default's,
-                           for 0.94-1.83x its RMS distance to the input
-                           (format-spec, "Normal lifting")
+                           move each new vertex (from level 2 on) to where
+                           the normal line of its prediction meets the input,
+                           near the remesh's vertex, as normal meshes do: it
+                           then costs one residual instead of three (boundary
+                           vertices slide along the boundary instead).
+                           Implies --tangent-shift 2 unless given.
+                           On the corpus the files are 26-58% of the
+                           default's, for 0.94-1.89x its RMS distance to the
+                           input (format-spec, "Normal lifting")
   --texcoord-bits N        .scm, quantized: texture coordinates on 2^N - 1 steps
                            over their largest extent (default 12)
   --normal-bits N          .scm, quantized: normal components on 2^N - 1 steps
