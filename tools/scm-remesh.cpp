@@ -592,6 +592,7 @@ int run(const Settings& s) {
         nlohmann::json e = {{"level", k + 1},          {"new_vertices", n.new_vertices},
                             {"on_normal_line", n.on_normal_line}, {"no_hit", n.no_hit},
                             {"too_far", n.too_far},    {"boundary", n.boundary},
+                            {"boundary_slid", n.boundary_slid},
                             {"kept", n.kept},          {"folded", n.folded}};
         if (s.metrics) {
           const TriangleMesh level = lifted.level_mesh(static_cast<int>(k + 1));
