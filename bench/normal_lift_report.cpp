@@ -1,7 +1,8 @@
 // Normal lifting (lift/normal_lift.h) against the paper's remesh, each
 // against draco_encoder on itself, per disk of the shared corpus:
 //
-//   normal_lift_report [--levels N] [--bits 11,14] [--max-slide S] [MESH ...]
+//   normal_lift_report [--levels N] [--bits 11,14] [--tangent-shift 2] [--max-slide S] [--max-offset K]
+//                      [--max-turn DEG] [--first-level L] [MESH ...]
 //
 // For each mesh and bit count: the default .scm of the remesh (butterfly,
 // local frames) and draco_encoder -qp N on its finest level; then the same
@@ -10,7 +11,10 @@
 // prefix (every level a reader needs for the finest mesh) over Draco's
 // file; distances are to the input surface, so that both remeshes are
 // judged by the same reference; quality is the 5th percentile of the
-// triangles' smallest angle.
+// triangles' smallest angle. The last columns put the lifted level beside
+// the default's next coarser one, and time decoding both files. The options
+// set NormalLiftOptions and the lifted file's tangent shift (defaults: what
+// scm-remesh --normal-lift uses). Without meshes, every shared corpus disk.
 #include "bench_common.h"
 #include "scm/core/error.h"
 #include "scm/format/scm_file.h"
@@ -135,7 +139,8 @@ int main(int argc, char** argv) {
     else if (a == "--first-level" && i + 1 < argc) args.first_level = std::atoi(argv[++i]);
     else if (a == "--max-offset" && i + 1 < argc) args.max_offset = std::atof(argv[++i]);
     else if (a == "--help" || a == "-h") {
-      std::printf("usage: normal_lift_report [--levels N] [--bits 11,14] [--max-slide S] [MESH ...]\n");
+      std::printf("usage: normal_lift_report [--levels N] [--bits 11,14] [--tangent-shift T] [--max-slide S] "
+                  "[--max-offset K] [--max-turn DEG] [--first-level L] [MESH ...]\n");
       return 0;
     } else args.meshes.push_back(a);
   }
