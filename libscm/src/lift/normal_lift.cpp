@@ -89,9 +89,45 @@ std::optional<Vec3> NormalLift::slide_along_boundary(const Vec3& guide, const Ve
 NormalLift::~NormalLift() = default;
 
 ScmVertexPlacement NormalLift::placement() {
-  levels_.clear();
-  moved_.clear();
   return [this](const ScmNewVertices& level, std::vector<Vec3>& targets) { place(level, targets); };
+}
+
+SurfaceSample NormalLift::sample_at(int triangle, const Vec3& q) const {
+  const Triangle& f = surface_.triangles[triangle];
+  return {triangle, barycentric(q, surface_.points[f[0]], surface_.points[f[1]], surface_.points[f[2]])};
+}
+
+SurfaceSample NormalLift::nearest_sample(const Vec3& x, Vec3& nearest) const {
+  int triangle = -1;
+  index_.distance(x, &triangle, &nearest);
+  return sample_at(triangle, nearest);
+}
+
+std::optional<SurfaceSample> NormalLift::pierce(const Vec3& p, const Vec3& n, double t, double tolerance,
+                                                 double& offset) const {
+  // Newton on the signed distance along the line p + t n: the nearest
+  // surface point's triangle is the local plane the line is intersected
+  // with (exact on a plane in one step).
+  for (int it = 0; it < options_.max_iterations; ++it) {
+    const Vec3 x = p + t * n;
+    int triangle = -1;
+    Vec3 q;
+    index_.distance(x, &triangle, &q);
+    const Vec3 off = x - q;
+    if (off.norm() <= tolerance) {
+      offset = t;
+      return sample_at(triangle, q);
+    }
+    const Triangle& f = surface_.triangles[triangle];
+    const Vec3 m = triangle_normal(surface_.points[f[0]], surface_.points[f[1]], surface_.points[f[2]]);
+    const double length = m.norm();
+    const double cosine = length > 0.0 ? OpenMesh::dot(m, n) / length : 0.0;
+    // Where the line crosses that plane; if it runs nearly parallel to it,
+    // the foot of the nearest point instead, which converges more slowly
+    // but does not overshoot.
+    t = std::abs(cosine) > 0.2 ? t - OpenMesh::dot(off, m) / (length * cosine) : OpenMesh::dot(q - p, n);
+  }
+  return std::nullopt;
 }
 
 void NormalLift::place(const ScmNewVertices& level, std::vector<Vec3>& targets) {
@@ -105,97 +141,73 @@ void NormalLift::place(const ScmNewVertices& level, std::vector<Vec3>& targets) 
   }
   NormalLiftLevel stats;
   stats.new_vertices = level.count;
-  const double tolerance = options_.surface_tolerance_steps * level.step;
-  // Off the normal line, a vertex goes to the surface point nearest the
-  // remesh's vertex carried along with its parent edge's ends (which may
-  // have moved): where the paper's sampling puts it, relative to them.
-  std::vector<Vec3> nearest = targets;
-  std::vector<SurfaceSample> nearest_sample(level.count);
-  std::vector<char> placed(level.count, 0), slid(level.count, 0);
+  if (level.level < options_.first_level) {
+    stats.kept = level.count;
+    levels_.push_back(stats);
+    return;
+  }
   const std::vector<Vec3> unmoved(targets);  // the remesh's positions
+  // Each interior vertex's guide: the remesh's vertex carried along with
+  // its parent edge's ends (which may have moved). Off its normal line a
+  // vertex goes to the input point nearest the guide, found when needed.
+  std::vector<Vec3> guides(level.count);
+  enum class Place : char { Remesh, OnLine, Nearest, Slid };
+  std::vector<Place> where(level.count, Place::Remesh);
+  auto to_nearest = [&](std::size_t i) {
+    where[i] = Place::Nearest;
+    moved_[L.first_new_vertex + i] = nearest_sample(guides[i], targets[i]);
+  };
 
   for (std::size_t i = 0; i < level.count; ++i) {
     const std::size_t v = L.first_new_vertex + i;
-    if (level.level < options_.first_level) {
-      ++stats.kept;
-      continue;
-    }
+    const int a = L.parent_edge[i][0], b = L.parent_edge[i][1];
+    const double edge = (decoded[b] - decoded[a]).norm();
+    const Vec3& p = level.predictions[i];
     if (h.on_boundary[v]) {
-      ++stats.boundary;
       // The remesh's vertex is on the input's boundary already, as are its
       // parent edge's ends (boundary vertices do not move otherwise).
-      const Vec3 e = decoded[L.parent_edge[i][1]] - decoded[L.parent_edge[i][0]];
-      const std::optional<Vec3> x =
-          slide_along_boundary(targets[i], level.predictions[i], level.frames[i][0], options_.max_slide * e.norm(),
-                               options_.boundary_tolerance_steps * level.step);
-      if (x) {
-        targets[i] = *x;
-        slid[i] = 1;
-        int triangle = -1;
-        Vec3 q;
-        index_.distance(*x, &triangle, &q);
-        const Triangle& f = surface_.triangles[triangle];
-        moved_[v] = {triangle, barycentric(q, surface_.points[f[0]], surface_.points[f[1]], surface_.points[f[2]])};
-      }
+      ++stats.boundary;
+      const std::optional<Vec3> x = slide_along_boundary(targets[i], p, level.frames[i][0], options_.max_slide * edge,
+                                                         options_.boundary_tolerance_steps * level.step);
+      if (!x) continue;
+      where[i] = Place::Slid;
+      Vec3 q;
+      moved_[v] = nearest_sample(*x, q);
+      targets[i] = *x;
       continue;
     }
-    const Vec3& p = level.predictions[i];
+    guides[i] = targets[i] + 0.5 * ((decoded[a] - h.positions[a]) + (decoded[b] - h.positions[b]));
     const Vec3& n = level.frames[i][2];
-    const int a = L.parent_edge[i][0], b = L.parent_edge[i][1];
-    const Vec3 guide = targets[i] + 0.5 * ((decoded[a] - h.positions[a]) + (decoded[b] - h.positions[b]));
-    // Newton on the signed distance along the line, from the guide's foot:
-    // the nearest surface point's triangle is the local plane the line is
-    // intersected with (exact on a plane in one step).
-    double t = OpenMesh::dot(guide - p, n);
-    bool hit = false;
-    Vec3 x, q;
-    int triangle = -1;
-    for (int it = 0; it < options_.max_iterations; ++it) {
-      x = p + t * n;
-      index_.distance(x, &triangle, &q);
-      const Triangle& f = surface_.triangles[triangle];
-      Vec3 m = triangle_normal(surface_.points[f[0]], surface_.points[f[1]], surface_.points[f[2]]);
-      const double length = m.norm();
-      const Vec3 off = x - q;
-      if (off.norm() <= tolerance) {
-        hit = true;
-        break;
-      }
-      const double cosine = length > 0.0 ? OpenMesh::dot(m, n) / length : 0.0;
-      // Where the line crosses the nearest triangle's plane; if it runs
-      // nearly parallel to it, the foot of the nearest point instead,
-      // which converges more slowly but does not overshoot.
-      t = std::abs(cosine) > 0.2 ? t - OpenMesh::dot(off, m) / (length * cosine) : OpenMesh::dot(q - p, n);
-    }
-    {
-      int nearest_triangle = -1;
-      index_.distance(guide, &nearest_triangle, &nearest[i]);
-      const Triangle& f = surface_.triangles[nearest_triangle];
-      nearest_sample[i] = {nearest_triangle,
-                           barycentric(nearest[i], surface_.points[f[0]], surface_.points[f[1]], surface_.points[f[2]])};
-    }
-    const Vec3 e = decoded[L.parent_edge[i][1]] - decoded[L.parent_edge[i][0]];
-    const double length = e.norm();
-    if (hit && (x - guide).norm() <= options_.max_slide * length && std::abs(t) <= options_.max_offset * length) {
-      targets[i] = p + t * n;
-      placed[i] = 1;
-      const Triangle& f = surface_.triangles[triangle];
-      moved_[v] = {triangle, barycentric(q, surface_.points[f[0]], surface_.points[f[1]], surface_.points[f[2]])};
+    double t = 0.0;
+    const std::optional<SurfaceSample> hit =
+        pierce(p, n, OpenMesh::dot(guides[i] - p, n), options_.surface_tolerance_steps * level.step, t);
+    const Vec3 x = p + t * n;
+    if (hit && (x - guides[i]).norm() <= options_.max_slide * edge && std::abs(t) <= options_.max_offset * edge) {
+      where[i] = Place::OnLine;
+      targets[i] = x;
+      moved_[v] = *hit;
     } else {
       hit ? ++stats.too_far : ++stats.no_hit;
-      targets[i] = nearest[i];
-      moved_[v] = nearest_sample[i];
+      to_nearest(i);
     }
   }
 
   // Folds: a triangle of this level whose normal turned too far from its
-  // parent's, or over against the remesh's own triangle, takes its vertices
-  // off their normal lines; that can fold a
-  // neighbour in turn, so repeat until none changes (each round moves at
-  // least one vertex off for good).
+  // parent's, or over against the remesh's own triangle, takes its
+  // vertices off their normal lines (and slid boundary vertices back);
+  // that can fold a neighbour in turn, so repeat until none changes (each
+  // round moves at least one vertex back for good). The two reference
+  // normals do not change from round to round.
   const double min_cosine = std::cos(options_.max_normal_turn_degrees * M_PI / 180.0);
   const std::vector<int> parents = parent_triangles(h, level.level);
   const std::vector<Triangle>& coarse = h.levels[level.level - 1].triangles;
+  std::vector<Vec3> parent_normal(L.triangles.size()), remesh_normal(L.triangles.size());
+  for (std::size_t k = 0; k < L.triangles.size(); ++k) {
+    const Triangle& t = L.triangles[k];
+    const Triangle& c = coarse[parents[k]];
+    parent_normal[k] = triangle_normal(decoded[c[0]], decoded[c[1]], decoded[c[2]]);
+    remesh_normal[k] = triangle_normal(h.positions[t[0]], h.positions[t[1]], h.positions[t[2]]);
+  }
   auto position = [&](int v) -> const Vec3& {
     return static_cast<std::size_t>(v) < L.first_new_vertex ? decoded[v] : targets[v - L.first_new_vertex];
   };
@@ -203,32 +215,28 @@ void NormalLift::place(const ScmNewVertices& level, std::vector<Vec3>& targets) 
     changed = false;
     for (std::size_t k = 0; k < L.triangles.size(); ++k) {
       const Triangle& t = L.triangles[k];
-      const Triangle& c = coarse[parents[k]];
       const Vec3 now = triangle_normal(position(t[0]), position(t[1]), position(t[2]));
-      const Vec3 was = triangle_normal(decoded[c[0]], decoded[c[1]], decoded[c[2]]);
-      const Vec3 remesh = triangle_normal(h.positions[t[0]], h.positions[t[1]], h.positions[t[2]]);
-      const double lengths = now.norm() * was.norm();
-      if (lengths > 0.0 && OpenMesh::dot(now, was) >= min_cosine * lengths && (OpenMesh::dot(now, remesh) > 0.0)) continue;
-      for (int j = 0; j < 3; ++j) {
-        if (static_cast<std::size_t>(t[j]) < L.first_new_vertex) continue;
-        const std::size_t i = t[j] - L.first_new_vertex;
-        if (slid[i]) {
-          slid[i] = 0;
+      const double lengths = now.norm() * parent_normal[k].norm();
+      const bool kept_shape = lengths > 0.0 && OpenMesh::dot(now, parent_normal[k]) >= min_cosine * lengths &&
+                              OpenMesh::dot(now, remesh_normal[k]) > 0.0;
+      if (kept_shape) continue;
+      for (const int v : t) {
+        if (static_cast<std::size_t>(v) < L.first_new_vertex) continue;
+        const std::size_t i = v - L.first_new_vertex;
+        if (where[i] == Place::Slid) {
+          where[i] = Place::Remesh;
           targets[i] = unmoved[i];
-          moved_[t[j]] = SurfaceSample{};
+          moved_[v] = SurfaceSample{};
           changed = true;
-          continue;
+        } else if (where[i] == Place::OnLine) {
+          to_nearest(i);
+          ++stats.folded;
+          changed = true;
         }
-        if (!placed[i]) continue;
-        placed[i] = 0;
-        targets[i] = nearest[i];
-        moved_[t[j]] = nearest_sample[i];
-        ++stats.folded;
-        changed = true;
       }
     }
   }
-  for (std::size_t i = 0; i < level.count; ++i) stats.on_normal_line += placed[i], stats.boundary_slid += slid[i];
+  for (const Place w : where) stats.on_normal_line += w == Place::OnLine, stats.boundary_slid += w == Place::Slid;
   levels_.push_back(stats);
 }
 

@@ -87,7 +87,8 @@ class NormalLift {
   NormalLift& operator=(const NormalLift&) = delete;
 
   /// For ScmEncodeOptions::place_new_vertices. Each call of the placement
-  /// records its level's figures (levels(): the latest encode's).
+  /// records its level's figures; an encode's level 1 starts them afresh
+  /// (levels(): the latest encode's).
   ScmVertexPlacement placement();
   const std::vector<NormalLiftLevel>& levels() const { return levels_; }
   /// Per vertex of the last hierarchy placed: where it ended on the input
@@ -98,6 +99,12 @@ class NormalLift {
 
  private:
   void place(const ScmNewVertices& level, std::vector<Vec3>& targets);
+  /// Where the line p + t n, from t, meets the surface within `tolerance`
+  /// (offset gets that t); nullopt if Newton's steps do not get there.
+  std::optional<SurfaceSample> pierce(const Vec3& p, const Vec3& n, double t, double tolerance, double& offset) const;
+  SurfaceSample sample_at(int triangle, const Vec3& q) const;
+  /// The input point nearest x (into `nearest`) and where it lies.
+  SurfaceSample nearest_sample(const Vec3& x, Vec3& nearest) const;
   /// The point of the boundary loop within `radius` of `guide` nearest it
   /// where the plane through `prediction` with normal `along` crosses it.
   std::optional<Vec3> slide_along_boundary(const Vec3& guide, const Vec3& prediction, const Vec3& along,
