@@ -407,9 +407,10 @@ int run(const Settings& s) {
                    r.remesh.over_bound_at_max_level, ro.max_level, 100.0 * r.remesh.error_bound / diagonal);
   }
 
-  // With --normal-lift, the levels the file holds (decoded) and what the
-  // lifting did per level, for --stats: they are not the remesh's.
-  ScmHierarchy lifted;
+  // A quantized .scm's levels as a reader decodes them, and with
+  // --normal-lift what the lifting did per level, for --stats: the lifted
+  // levels are not the remesh's.
+  ScmHierarchy decoded;
   std::vector<NormalLiftLevel> lift_levels;
   try {
     if (file_extension(s.output) == "scm") {
@@ -432,7 +433,6 @@ int run(const Settings& s) {
       // Quantized, the errors are those of the decoded levels. Their
       // positions do not depend on deflate, so this pass stores the chunks
       // as they are instead of trying every deflate strategy twice.
-      ScmHierarchy decoded;
       if (so.quantization_bits > 0) {
         ScmEncodeOptions stored = so;
         stored.zlib_level = 0;
@@ -446,7 +446,6 @@ int run(const Settings& s) {
         // moved is what the file will hold. Moved vertices take the
         // attributes of where they now lie on the input.
         lift_levels = lift->levels();
-        lifted = decoded;
         std::size_t moved = 0, all = 0;
         for (const NormalLiftLevel& l : lift_levels) moved += l.on_normal_line, all += l.new_vertices;
         if (!s.quiet)
@@ -595,7 +594,7 @@ int run(const Settings& s) {
                             {"boundary_slid", n.boundary_slid},
                             {"kept", n.kept},          {"folded", n.folded}};
         if (s.metrics) {
-          const TriangleMesh level = lifted.level_mesh(static_cast<int>(k + 1));
+          const TriangleMesh level = decoded.level_mesh(static_cast<int>(k + 1));
           const SurfaceDistance d = reference->compare(level);
           e["distance"] = {{"hausdorff", d.hausdorff},
                            {"rms", d.rms},
