@@ -32,8 +32,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -62,25 +60,6 @@ std::vector<int> parse_ints(const std::string& list) {
     start = comma + 1;
   }
   return out;
-}
-
-std::vector<std::uint8_t> read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-bool run_quiet(const std::string& command) { return std::system((command + " >/dev/null 2>&1").c_str()) == 0; }
-
-/// draco_encoder -qp bits on `mesh`: its file size, 0 if it failed.
-std::size_t draco_bytes(const scm::TriangleMesh& mesh, int bits, const fs::path& dir) {
-  const fs::path obj = dir / "mesh.obj", drc = dir / "mesh.drc";
-  scm::write_mesh(obj.string(), mesh);
-  const bool ok = run_quiet("draco_encoder -i '" + obj.string() + "' -o '" + drc.string() + "' -qp " +
-                            std::to_string(bits));
-  const std::size_t n = ok ? read_bytes(drc).size() : 0;
-  fs::remove(obj);
-  fs::remove(drc);
-  return n;
 }
 
 struct Coded {
@@ -183,21 +162,15 @@ int main(int argc, char** argv) {
       const Coded normal = encode_and_decode(h, o);
       std::size_t moved = 0, all = 0;
       for (const scm::NormalLiftLevel& l : lift.levels()) moved += l.on_normal_line, all += l.new_vertices;
-      const double d_plain = static_cast<double>(draco_bytes(finest, bits, dir));
-      const double d_normal = static_cast<double>(draco_bytes(normal.finest, bits, dir));
+      const double d_plain = static_cast<double>(scm::bench::draco_round_trip(finest, bits, dir, false).bytes);
+      // Draco on the lifted mesh, and what its quantization adds, against the input.
+      const scm::bench::DracoRoundTrip draco_normal = scm::bench::draco_round_trip(normal.finest, bits, dir, true);
+      const double d_normal = static_cast<double>(draco_normal.bytes);
       const scm::SurfaceDistance e_plain = reference.compare(plain.finest);
       const scm::SurfaceDistance e_normal = reference.compare(normal.finest);
-      // What Draco's quantization adds to the normal mesh, against the input.
-      const fs::path obj = dir / "n.obj", drc = dir / "n.drc", back = dir / "n.back.obj";
-      scm::write_mesh(obj.string(), normal.finest);
       double e_draco_rms = -1.0, e_draco_max = -1.0;
-      if (run_quiet("draco_encoder -i '" + obj.string() + "' -o '" + drc.string() + "' -qp " + std::to_string(bits)) &&
-          run_quiet("draco_decoder -i '" + drc.string() + "' -o '" + back.string() + "'")) {
-        const scm::RawMesh raw = scm::read_raw_mesh(back.string());
-        scm::TriangleMesh m;
-        m.points = raw.points;
-        for (const std::vector<int>& f : raw.faces) m.triangles.push_back({f[0], f[1], f[2]});
-        const scm::SurfaceDistance e = reference.compare(m);
+      if (draco_normal.decoded) {
+        const scm::SurfaceDistance e = reference.compare(*draco_normal.decoded);
         e_draco_rms = e.rms / normal.step;
         e_draco_max = e.hausdorff / normal.step;
       }

@@ -74,6 +74,11 @@
 
 namespace {
 
+using scm::bench::quoted;
+using scm::bench::read_bytes;
+using scm::bench::run_quiet;
+using scm::bench::triangles_of;
+
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
@@ -183,16 +188,6 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
-
-std::vector<std::uint8_t> read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-/// Runs a command with its output discarded; true on exit status 0.
-bool run_quiet(const std::string& command) { return std::system((command + " >/dev/null 2>&1").c_str()) == 0; }
-
-std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 
 /// What the .scm file of one hierarchy and bit count holds, per level.
 struct ScmSize {
@@ -518,16 +513,6 @@ std::string ms_cell(double seconds) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3f", seconds * 1e3);
   return buf;
-}
-
-/// A triangle mesh as it was read (Draco's decoded OBJ), without the checks
-/// of require_disk: only its surface is measured.
-scm::TriangleMesh triangles_of(const scm::RawMesh& raw) {
-  scm::TriangleMesh m;
-  m.points = raw.points;
-  for (const std::vector<int>& f : raw.faces)
-    if (f.size() == 3) m.triangles.push_back({f[0], f[1], f[2]});
-  return m;
 }
 
 /// The grid step of N bits over the largest bounding-box extent of `m`
