@@ -132,19 +132,29 @@ TEST_CASE("scm-remesh --quantization-bits writes a smaller .scm within the quant
     CHECK(std::abs(qf.level_error[k] - l.level_error[k]) <= 2 * qf.level_step[0]);
 }
 
-TEST_CASE("Texture coordinates of the input go through scm-remesh, the .scm and scm-extract-lod", "[tools][format]") {
-  const test::TempDir scratch("scm_attribute_tools_");
-  const fs::path& dir = scratch.path();
-  // A bumpy grid whose texture coordinates are its x and y: interpolated at
-  // any point of the surface they stay the point's x and y.
+namespace {
+
+// A bumpy grid whose texture coordinates are its x and y, written to
+// dir/grid_uv.obj: interpolated at any point of the surface they stay the
+// point's x and y.
+fs::path write_bumpy_grid_with_uv(const fs::path& dir) {
   TriangleMesh grid = test::grid_mesh(12, 9, 2.0, 1.5);
   VertexAttributes uv;
   for (Vec3& p : grid.points) {
     p[2] = 0.1 * std::sin(3.0 * p[0]) * std::cos(2.0 * p[1]);
     uv.texcoords.push_back(Vec2(p[0], p[1]));
   }
-  const fs::path input = dir / "grid_uv.obj", scm = dir / "grid_uv.scm", level = dir / "level.obj";
-  write_mesh(input.string(), grid, uv);
+  const fs::path path = dir / "grid_uv.obj";
+  write_mesh(path.string(), grid, uv);
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("Texture coordinates of the input go through scm-remesh, the .scm and scm-extract-lod", "[tools][format]") {
+  const test::TempDir scratch("scm_attribute_tools_");
+  const fs::path& dir = scratch.path();
+  const fs::path input = write_bumpy_grid_with_uv(dir), scm = dir / "grid_uv.scm", level = dir / "level.obj";
   REQUIRE(run("scm-remesh", q(input) + " -o " + q(scm) + " --levels 3 -q") == 0);
   const ScmFile f = read_scm(scm.string());
   REQUIRE(f.status == ScmDecoder::Status::Complete);
@@ -179,14 +189,7 @@ TEST_CASE("scm-remesh --normal-lift writes a smaller file whose moved vertices k
           "[tools][format][lift]") {
   const test::TempDir scratch("scm_normal_lift_tool_");
   const fs::path& dir = scratch.path();
-  TriangleMesh grid = test::grid_mesh(12, 9, 2.0, 1.5);
-  VertexAttributes uv;
-  for (Vec3& p : grid.points) {
-    p[2] = 0.1 * std::sin(3.0 * p[0]) * std::cos(2.0 * p[1]);
-    uv.texcoords.push_back(Vec2(p[0], p[1]));
-  }
-  const fs::path input = dir / "grid_uv.obj", plain = dir / "plain.scm", lifted = dir / "lifted.scm";
-  write_mesh(input.string(), grid, uv);
+  const fs::path input = write_bumpy_grid_with_uv(dir), plain = dir / "plain.scm", lifted = dir / "lifted.scm";
   REQUIRE(run("scm-remesh", q(input) + " -o " + q(plain) + " --levels 4 -q --quantization-bits 12 --tangent-shift 2 "
                             "--texcoord-bits 16") == 0);
   const fs::path stats = dir / "lifted.json";
