@@ -2,7 +2,7 @@ file(GLOB SCM_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 foreach(src ${SCM_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE scm::scm)
+  target_link_libraries(${name} PRIVATE scm_internal)
   target_compile_definitions(${name} PRIVATE SCM_SHARED_CORPUS="${SCM_SHARED_CORPUS}")
 endforeach()
 

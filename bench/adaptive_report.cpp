@@ -24,7 +24,7 @@
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
 #include "scm/refine/refine.h"
-#include "scm/refine/uniform_equivalent.h"
+#include "refine/uniform_equivalent.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
 

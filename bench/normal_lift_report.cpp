@@ -1,4 +1,4 @@
-// Normal lifting (lift/normal_lift.h) against the paper's remesh, each
+// Normal lifting (format/normal_lift.h) against the paper's remesh, each
 // against draco_encoder on itself, per disk of the shared corpus:
 //
 //   normal_lift_report [--levels N] [--bits 11,14] [--tangent-shift 2] [--max-slide S] [--max-offset K]
@@ -19,7 +19,7 @@
 #include "scm/core/error.h"
 #include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
-#include "scm/lift/normal_lift.h"
+#include "scm/format/normal_lift.h"
 #include "scm/metrics/distance.h"
 #include "scm/metrics/quality.h"
 #include "scm/remesh.h"

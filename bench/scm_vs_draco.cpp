@@ -27,7 +27,7 @@
 //                            [--levels 5] [--max-error E] [--repeat 5] [--normal-lift] [MESH ...]
 //
 // --normal-lift writes every frame coding with normal lifting
-// (lift/normal_lift.h; give --tangent-shifts 2 for what scm-remesh does),
+// (format/normal_lift.h; give --tangent-shifts 2 for what scm-remesh does),
 // and gives Draco, per bit count, the finest level that lifted file
 // decodes to (the first frame coding's): the mesh it ships. Its geometry
 // table then measures against that mesh; bench/normal_lift_report compares
@@ -41,7 +41,7 @@
 #include "scm/core/error.h"
 #include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
-#include "scm/lift/normal_lift.h"
+#include "scm/format/normal_lift.h"
 #include "scm/metrics/distance.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"

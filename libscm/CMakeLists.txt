@@ -5,6 +5,12 @@ add_library(scm::scm ALIAS scm)
 target_include_directories(scm PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+# Internal headers live beside their sources (src/<module>/*.h) and are not
+# installed; in-tree tests, benches and tools reach them through scm_internal.
+target_include_directories(scm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+add_library(scm_internal INTERFACE)
+target_include_directories(scm_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(scm_internal INTERFACE scm)
 target_link_libraries(scm PUBLIC OpenMeshCore Eigen3::Eigen PRIVATE ZLIB::ZLIB PkgConfig::LIBDEFLATE draco::draco)
 target_compile_definitions(scm PUBLIC _USE_MATH_DEFINES)
 target_compile_options(scm PRIVATE -Wall -Wextra -Wpedantic)

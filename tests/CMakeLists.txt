@@ -9,7 +9,7 @@ file(GLOB_RECURSE SCM_TEST_SOURCES CONFIGURE_DEPENDS
 add_executable(scm_tests support/main.cpp support/test_meshes.cpp support/scm_checks.cpp ${SCM_TEST_SOURCES})
 target_include_directories(scm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # draco: format/draco_base_test.cpp writes Draco streams of its own.
-target_link_libraries(scm_tests PRIVATE scm::scm Catch2::Catch2 nlohmann_json::nlohmann_json ZLIB::ZLIB draco::draco)
+target_link_libraries(scm_tests PRIVATE scm_internal Catch2::Catch2 nlohmann_json::nlohmann_json ZLIB::ZLIB draco::draco)
 target_compile_definitions(scm_tests PRIVATE
   SCM_SHARED_CORPUS="${SCM_SHARED_CORPUS}"
   SCM_PROJECT_CORPUS="${PROJECT_SOURCE_DIR}/corpus"

@@ -5,7 +5,7 @@ file(GLOB SCM_TOOL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/scm-*.
 foreach(src ${SCM_TOOL_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE scm::scm nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE scm_internal nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endforeach()

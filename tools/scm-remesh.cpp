@@ -5,10 +5,10 @@
 #include "scm/io/mesh_io.h"
 #include "scm/io/svg.h"
 #include "scm/lift/attributes.h"
-#include "scm/lift/normal_lift.h"
+#include "scm/format/normal_lift.h"
 #include "scm/metrics/distance.h"
 #include "scm/metrics/quality.h"
-#include "scm/refine/uniform_equivalent.h"
+#include "refine/uniform_equivalent.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
 

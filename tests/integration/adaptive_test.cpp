@@ -5,7 +5,7 @@
 #include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
-#include "scm/refine/uniform_equivalent.h"
+#include "refine/uniform_equivalent.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
 #include "support/scm_checks.h"

@@ -9,7 +9,7 @@
 #include "scm/base/base_mesh.h"
 #include "scm/core/mesh.h"
 #include "scm/core/progress.h"
-#include "scm/lift/param_domain.h"
+#include "scm/param/param_domain.h"
 #include "scm/param/parametrize.h"
 #include "scm/refine/refine.h"
 

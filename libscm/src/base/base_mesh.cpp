@@ -19,7 +19,7 @@
 #include "scm/core/geometry.h"
 
 #include "scm/base/corners.h"
-#include "scm/base/polygon.h"
+#include "base/polygon.h"
 #include "scm/core/error.h"
 
 #include <algorithm>

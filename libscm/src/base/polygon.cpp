@@ -1,4 +1,4 @@
-#include "scm/base/polygon.h"
+#include "base/polygon.h"
 
 #include "scm/core/error.h"
 

@@ -1,4 +1,4 @@
-#include "scm/core/triangle_grid.h"
+#include "core/triangle_grid.h"
 
 #include <cmath>
 #include <cstddef>

@@ -2,9 +2,9 @@
 #include "scm/format/scm_file.h"
 
 #include "scm/core/error.h"
+#include "scm/core/files.h"
 #include "scm/format/draco_base.h"
 #include "scm/format/prediction.h"
-#include "scm/io/mesh_io.h"
 
 #include <libdeflate.h>
 #include <zlib.h>
@@ -558,13 +558,7 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
 
 void write_scm(const std::string& path, const ScmHierarchy& h, const ScmEncodeOptions& options,
                const VertexAttributes& attributes) {
-  const std::vector<std::uint8_t> bytes = encode_scm(h, options, attributes);
-  write_file_atomically(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) throw Error(ErrorCode::Io, "cannot write " + tmp);
-  });
+  write_file_atomically(path, encode_scm(h, options, attributes));
 }
 
 // ---------------------------------------------------------------------------

@@ -7,9 +7,9 @@
 
 #include "readers.h"
 #include "scm/core/error.h"
+#include "scm/core/files.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -22,13 +22,6 @@
 #include <limits>
 #include <type_traits>
 
-#if defined(_WIN32)
-#include <process.h>
-#define SCM_GETPID _getpid
-#else
-#include <unistd.h>
-#define SCM_GETPID getpid
-#endif
 
 namespace scm {
 
@@ -304,13 +297,6 @@ void write_stl(const std::string& file, const std::string& shown, const Triangle
 
 // ---------------------------------------------------------------------------
 
-std::string file_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  if (!ext.empty() && ext.front() == '.') ext.erase(0, 1);
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
 RawMesh read_raw_mesh(const std::string& path) {
   const std::string ext = file_extension(path);
   const bool known = ext == "obj" || ext == "off" || ext == "ply" || ext == "stl";
@@ -324,33 +310,6 @@ RawMesh read_raw_mesh(const std::string& path) {
   if (ext == "off") return io_detail::parse_off(bytes, path);
   if (ext == "stl") return io_detail::parse_stl(bytes, path);
   return io_detail::read_ply_with_openmesh(bytes, path);
-}
-
-void write_file_atomically(const std::string& path,
-                           const std::function<void(const std::string& temporary_path)>& write) {
-  const fs::path target(path);
-  if (target.filename().empty()) throw_io(path, "not a file name");
-  // Beside the target, so the final rename stays within one file system
-  // (and is atomic there); hidden, and unique per process and call.
-  static std::atomic<unsigned long> counter{0};
-  const fs::path temporary =
-      target.parent_path() / ("." + target.filename().string() + ".tmp." + std::to_string(SCM_GETPID()) + "." +
-                              std::to_string(counter.fetch_add(1)));
-  const std::string temporary_path = temporary.string();
-  try {
-    write(temporary_path);
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-    throw;
-  }
-  std::error_code ec;
-  fs::rename(temporary, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-    throw_io(path, "cannot move the written file into place: " + ec.message());
-  }
 }
 
 void write_mesh(const std::string& path, const TriangleMesh& mesh) { write_mesh(path, mesh, VertexAttributes{}); }

@@ -1,7 +1,7 @@
 #include "scm/io/svg.h"
 
 #include "scm/core/error.h"
-#include "scm/io/mesh_io.h"
+#include "scm/core/files.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -2,7 +2,7 @@
 
 #include "scm/core/error.h"
 #include "scm/core/geometry.h"
-#include "scm/core/triangle_grid.h"
+#include "core/triangle_grid.h"
 #include "scm/metrics/distance.h"
 
 #include <algorithm>

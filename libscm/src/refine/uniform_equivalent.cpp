@@ -1,4 +1,4 @@
-#include "scm/refine/uniform_equivalent.h"
+#include "refine/uniform_equivalent.h"
 
 #include "scm/refine/uniform_refine.h"
 

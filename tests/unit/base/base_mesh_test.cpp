@@ -3,7 +3,7 @@
 // disks of the shared corpus.
 #include "scm/base/base_mesh.h"
 #include "scm/base/corners.h"
-#include "scm/base/polygon.h"
+#include "base/polygon.h"
 #include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
 #include "scm/param/parametrize.h"

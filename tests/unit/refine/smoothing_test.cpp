@@ -1,4 +1,4 @@
-#include "scm/lift/param_domain.h"
+#include "scm/param/param_domain.h"
 #include "scm/refine/smoothing.h"
 #include "support/test_meshes.h"
 

@@ -1,6 +1,6 @@
 #include "scm/base/base_mesh.h"
 #include "scm/core/error.h"
-#include "scm/lift/param_domain.h"
+#include "scm/param/param_domain.h"
 #include "scm/refine/uniform_refine.h"
 #include "support/test_meshes.h"
 

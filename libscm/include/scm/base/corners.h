@@ -6,7 +6,7 @@
 // every edge, followed by non-maximum suppression and a spread-out selection.
 #pragma once
 
-#include "scm/lift/param_domain.h"
+#include "scm/param/param_domain.h"
 
 #include <cstddef>
 #include <vector>

@@ -1,13 +1,14 @@
-// The two mesh representations libscm works with.
+// The mesh types libscm works with: plain arrays, no halfedge structure.
 //
-//  * RawMesh  - a triangle soup exactly as a file stores it (no welding, no
-//               repair). Validation runs on this, because OpenMesh's add_face
-//               silently drops faces that would make the mesh non-manifold.
-//  * Mesh     - an OpenMesh halfedge mesh with double precision points, built
-//               only from a RawMesh that passed validation.
+//  * RawMesh      - a polygon soup exactly as a file stores it (no welding,
+//                   no repair): validation runs on this and names what is wrong.
+//  * TriangleMesh - indexed triangles: what passed validation, what every
+//                   stage exchanges, and what a hierarchy level is.
+// Points are OpenMesh's vectors (dot, cross, norm), so the PLY reader's
+// values need no conversion.
 #pragma once
 
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/Geometry/VectorT.hh>
 
 #include <array>
 #include <cstdint>
@@ -15,15 +16,6 @@
 #include <vector>
 
 namespace scm {
-
-struct MeshTraits : public OpenMesh::DefaultTraits {
-  using Point = OpenMesh::Vec3d;
-  using Normal = OpenMesh::Vec3d;
-  using TexCoord2D = OpenMesh::Vec2d;
-};
-
-/// The halfedge mesh used throughout the library.
-using Mesh = OpenMesh::TriMesh_ArrayKernelT<MeshTraits>;
 
 using Vec3 = OpenMesh::Vec3d;
 using Vec2 = OpenMesh::Vec2d;
@@ -61,12 +53,5 @@ struct TriangleMesh {
   std::vector<Vec3> points;
   std::vector<Triangle> triangles;
 };
-
-/// Converts a triangle soup into an OpenMesh mesh. Precondition: the soup
-/// passed validate_disk()/validate_manifold() (asserted only in debug builds).
-Mesh to_openmesh(const TriangleMesh& soup);
-
-/// The indexed triangles of an OpenMesh mesh, vertex indices = handle indices.
-TriangleMesh to_triangle_mesh(const Mesh& mesh);
 
 }  // namespace scm

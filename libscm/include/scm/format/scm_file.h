@@ -84,7 +84,7 @@ struct ScmNewVertices {
 /// Moves new vertices before they are coded: `targets` holds the
 /// hierarchy's positions of the level's new vertices and gets the ones to
 /// code. A target on the normal line of its prediction (prediction + t f[2])
-/// codes with both tangential residuals zero: a normal mesh (lift/normal_lift.h).
+/// codes with both tangential residuals zero: a normal mesh (format/normal_lift.h).
 using ScmVertexPlacement = std::function<void(const ScmNewVertices& level, std::vector<Vec3>& targets)>;
 
 struct ScmEncodeOptions {

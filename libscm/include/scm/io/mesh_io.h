@@ -4,6 +4,7 @@
 // its duplicated seam vertices kept apart.
 #pragma once
 
+#include "scm/core/files.h"
 #include "scm/core/mesh.h"
 
 #include <functional>
@@ -65,14 +66,5 @@ void write_mesh(const std::string& path, const TriangleMesh& mesh, const VertexA
 /// to export a parametrization. Atomic like write_mesh. Throws Error(Io).
 void write_obj_with_uv(const std::string& path, const TriangleMesh& mesh,
                        const std::vector<Vec2>& uv);
-
-/// Runs `write(temporary_path)` and renames the temporary file onto `path`
-/// on success; removes it on any exception and rethrows. The shared
-/// mechanism behind every writer of the project.
-void write_file_atomically(const std::string& path,
-                           const std::function<void(const std::string& temporary_path)>& write);
-
-/// Lower-case extension of a path without the dot ("" if none).
-std::string file_extension(const std::string& path);
 
 }  // namespace scm

@@ -1,6 +1,6 @@
 // Per-vertex attributes of the input (texture coordinates, normals) carried
 // onto the remesh. Every remesh vertex has a Location on the input (an input
-// triangle and barycentric coordinates, lift/param_domain.h): its attributes
+// triangle and barycentric coordinates, param/param_domain.h): its attributes
 // are the barycentric interpolation of that triangle's corner values, the
 // same linear map F that lifts its position (paper, Sec. 5.3). So an
 // attribute that is a linear function of the input positions comes out as
@@ -8,7 +8,7 @@
 #pragma once
 
 #include "scm/core/mesh.h"
-#include "scm/lift/param_domain.h"
+#include "scm/param/param_domain.h"
 
 #include <cstddef>
 #include <vector>

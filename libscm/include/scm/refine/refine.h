@@ -7,7 +7,7 @@
 
 #include "scm/base/base_mesh.h"
 #include "scm/core/progress.h"
-#include "scm/lift/param_domain.h"
+#include "scm/param/param_domain.h"
 #include "scm/refine/hierarchy.h"
 #include "scm/refine/smoothing.h"
 

@@ -12,7 +12,7 @@
 #pragma once
 
 #include "scm/core/mesh.h"
-#include "scm/lift/param_domain.h"
+#include "scm/param/param_domain.h"
 
 #include <cstddef>
 #include <vector>

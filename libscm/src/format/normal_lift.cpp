@@ -1,4 +1,4 @@
-#include "scm/lift/normal_lift.h"
+#include "scm/format/normal_lift.h"
 
 #include "scm/core/error.h"
 #include "scm/topology/boundary.h"

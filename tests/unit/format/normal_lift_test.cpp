@@ -3,7 +3,7 @@
 #include "scm/core/error.h"
 #include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
-#include "scm/lift/normal_lift.h"
+#include "scm/format/normal_lift.h"
 #include "scm/metrics/distance.h"
 #include "scm/remesh.h"
 #include "scm/topology/boundary.h"

@@ -1,5 +1,5 @@
 #include "scm/core/error.h"
-#include "scm/lift/param_domain.h"
+#include "scm/param/param_domain.h"
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>

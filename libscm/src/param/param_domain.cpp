@@ -1,4 +1,4 @@
-#include "scm/lift/param_domain.h"
+#include "scm/param/param_domain.h"
 #include "scm/core/geometry.h"
 #include "scm/topology/boundary.h"
 

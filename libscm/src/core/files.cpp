@@ -1,0 +1,65 @@
+#include "scm/core/files.h"
+
+#include "scm/core/error.h"
+
+#include <atomic>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+
+#if defined(_WIN32)
+#include <process.h>
+#define SCM_GETPID _getpid
+#else
+#include <unistd.h>
+#define SCM_GETPID getpid
+#endif
+
+namespace scm {
+
+namespace fs = std::filesystem;
+
+void write_file_atomically(const std::string& path,
+                           const std::function<void(const std::string& temporary_path)>& write) {
+  const fs::path target(path);
+  if (target.filename().empty()) throw Error(ErrorCode::Io, path + ": not a file name");
+  // Beside the target, so the final rename stays within one file system
+  // (and is atomic there); hidden, and unique per process and call.
+  static std::atomic<unsigned long> counter{0};
+  const fs::path temporary =
+      target.parent_path() / ("." + target.filename().string() + ".tmp." + std::to_string(SCM_GETPID()) + "." +
+                              std::to_string(counter.fetch_add(1)));
+  const std::string temporary_path = temporary.string();
+  try {
+    write(temporary_path);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw;
+  }
+  std::error_code ec;
+  fs::rename(temporary, target, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw Error(ErrorCode::Io, path + ": cannot move the written file into place: " + ec.message());
+  }
+}
+
+void write_file_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  write_file_atomically(path, [&](const std::string& temporary) {
+    std::ofstream out(temporary, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.close();  // the last flush happens here: check after it
+    if (!out) throw Error(ErrorCode::Io, "cannot write " + temporary);
+  });
+}
+
+std::string file_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  if (!ext.empty() && ext.front() == '.') ext.erase(0, 1);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+}  // namespace scm
