@@ -1,35 +1,52 @@
 cmake_minimum_required(VERSION 3.20)
 project(libscm VERSION 0.1.0 LANGUAGES CXX)
 
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   # The remesher is numeric code: an unoptimised build is 10-50x slower.
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+set(CMAKE_CXX_EXTENSIONS OFF)
 
-option(SCM_BUILD_TESTS "Build the Catch2 test suite" ON)
-option(SCM_BUILD_TOOLS "Build the command-line tools" ON)
-option(SCM_BUILD_BENCH "Build the benchmarks" ON)
+# Tools, tests and benches are for libscm's own checkout; a project that adds
+# libscm as a subdirectory gets the libraries only, unless it asks.
+string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" SCM_IS_TOP_LEVEL)
+option(SCM_BUILD_TOOLS "Build the command-line tools" ${SCM_IS_TOP_LEVEL})
+option(SCM_BUILD_TESTS "Build the Catch2 test suite (needs the tools)" ${SCM_IS_TOP_LEVEL})
+option(SCM_BUILD_BENCH "Build the benchmarks" ${SCM_IS_TOP_LEVEL})
 option(SCM_BUILD_FUZZ "Build the libFuzzer target (needs clang)" OFF)
+option(SCM_WITH_DRACO "Draco coding of the .scm base mesh (Debian: libdraco-dev)" ON)
+option(SCM_INSTALL "Generate the install rules and the scm CMake package" ${SCM_IS_TOP_LEVEL})
 
-# Every dependency comes from a Debian package (see README: scripts/setup.sh).
+include(GNUInstallDirs)
+
+# Every dependency comes from a Debian package (README: scripts/setup.sh).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)
 find_package(ZLIB REQUIRED)
-find_package(draco CONFIG REQUIRED)  # libdraco-dev: the optional Draco coding of the base mesh
 # libdeflate-dev (no CMake config in Debian's 1.14: pkg-config): inflates the
 # chunks two to three times as fast as zlib; zlib still writes them.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+if(SCM_WITH_DRACO)
+  find_package(draco CONFIG QUIET)
+  if(NOT TARGET draco::draco)
+    message(FATAL_ERROR "SCM_WITH_DRACO is ON but Draco was not found: install libdraco-dev "
+                        "(or configure with -DSCM_WITH_DRACO=OFF: .scm files with a Draco base mesh then "
+                        "cannot be read or written)")
+  endif()
+endif()
+if(SCM_BUILD_TESTS AND NOT SCM_BUILD_TOOLS)
+  message(FATAL_ERROR "SCM_BUILD_TESTS needs SCM_BUILD_TOOLS: the command-line tests run the tools")
+endif()
 
 # Where the shared, externally sourced corpus lives (never copied into the tree).
 set(SCM_SHARED_CORPUS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/corpus" CACHE PATH
     "Directory of the shared real-mesh corpus; tests that need it skip when it is absent")
 
 add_subdirectory(libscm)
-add_subdirectory(corpus)
+if(SCM_IS_TOP_LEVEL)
+  add_subdirectory(corpus)
+endif()
 if(SCM_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()
@@ -43,3 +60,4 @@ endif()
 if(SCM_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)  # scripts/fuzz.sh: clang, libFuzzer, ASan, UBSan
 endif()
+

@@ -6,10 +6,17 @@ include(Catch)
 file(GLOB_RECURSE SCM_TEST_SOURCES CONFIGURE_DEPENDS
      "${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp")
+if(NOT SCM_WITH_DRACO)
+  list(FILTER SCM_TEST_SOURCES EXCLUDE REGEX "/draco_[^/]*_test\\.cpp$")
+endif()
 add_executable(scm_tests support/main.cpp support/test_meshes.cpp support/scm_checks.cpp ${SCM_TEST_SOURCES})
 target_include_directories(scm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-# draco: format/draco_base_test.cpp writes Draco streams of its own.
-target_link_libraries(scm_tests PRIVATE scm_internal Catch2::Catch2 nlohmann_json::nlohmann_json ZLIB::ZLIB draco::draco)
+target_link_libraries(scm_tests PRIVATE scm_internal Catch2::Catch2 nlohmann_json::nlohmann_json ZLIB::ZLIB)
+target_compile_definitions(scm_tests PRIVATE _USE_MATH_DEFINES)
+if(SCM_WITH_DRACO)
+  # format/draco_base_test.cpp writes Draco streams of its own.
+  target_link_libraries(scm_tests PRIVATE draco::draco)
+endif()
 target_compile_definitions(scm_tests PRIVATE
   SCM_SHARED_CORPUS="${SCM_SHARED_CORPUS}"
   SCM_PROJECT_CORPUS="${PROJECT_SOURCE_DIR}/corpus"
@@ -29,6 +36,19 @@ if(Python3_Interpreter_FOUND)
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_independent_decoder.py
                    ${PROJECT_SOURCE_DIR}/scripts/decode_scm.py ${CMAKE_CURRENT_SOURCE_DIR}/data/scm
                    ${CMAKE_CURRENT_BINARY_DIR}/independent_decoder)
+  add_test(NAME "layers: libscm's include graph has no back-edge between modules and no cycle"
+           COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/include_graph.py --check)
 else()
   message(STATUS "python3 not found: the independent-decoder test of format-spec/ is skipped")
+endif()
+
+# A user's project: install into a temporary prefix, find_package(scm), build
+# and run a consumer that remeshes, writes, streams back and checks levels.
+if(SCM_INSTALL)
+  add_test(NAME "package: an installed libscm builds and runs a find_package(scm) consumer project"
+           COMMAND ${CMAKE_COMMAND} -DSCM_BUILD_DIR=${PROJECT_BINARY_DIR} -DSCM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
+  set_tests_properties("package: an installed libscm builds and runs a find_package(scm) consumer project"
+                       PROPERTIES TIMEOUT 600)
 endif()

@@ -14,13 +14,15 @@ set(SCM_FUZZ_SANITIZERS address,undefined)
 # a failure: every report must abort. Frame pointers give whole stack traces.
 set(SCM_FUZZ_FLAGS -fno-sanitize-recover=all -fno-omit-frame-pointer)
 
-target_compile_options(scm PRIVATE -fsanitize=fuzzer-no-link,${SCM_FUZZ_SANITIZERS} ${SCM_FUZZ_FLAGS})
-# Anything that links the instrumented library needs the sanitizer runtimes.
-target_link_options(scm INTERFACE -fsanitize=${SCM_FUZZ_SANITIZERS})
+foreach(library scm_core scm_codec)
+  target_compile_options(${library} PRIVATE -fsanitize=fuzzer-no-link,${SCM_FUZZ_SANITIZERS} ${SCM_FUZZ_FLAGS})
+  # Anything that links the instrumented library needs the sanitizer runtimes.
+  target_link_options(${library} INTERFACE -fsanitize=${SCM_FUZZ_SANITIZERS})
+endforeach()
 
 add_executable(scm_decoder_fuzz scm_decoder_fuzz.cpp)
 # zlib: the harness's mutator inflates and deflates chunks.
-target_link_libraries(scm_decoder_fuzz PRIVATE scm::scm ZLIB::ZLIB)
+target_link_libraries(scm_decoder_fuzz PRIVATE scm_internal ZLIB::ZLIB)
 target_compile_options(scm_decoder_fuzz PRIVATE -fsanitize=fuzzer,${SCM_FUZZ_SANITIZERS} ${SCM_FUZZ_FLAGS}
                        -Wall -Wextra -Wpedantic)
 target_link_options(scm_decoder_fuzz PRIVATE -fsanitize=fuzzer,${SCM_FUZZ_SANITIZERS})
