@@ -116,9 +116,10 @@ write_file() {
     echo "seeds). Times are not: they depend on the machine and on what else runs"
     echo "on it. The benches therefore time competing decoders in the same process,"
     echo "interleaved, and report medians of repeated runs and ratios; quote those,"
-    echo "not absolute times. On a busy machine (see each section's load average;"
-    echo "the machine has as many cores as it says) the ratios come out lower and"
-    echo "spread wider: re-measure speed on a quiet machine with \`--only\`."
+    echo "not absolute times. Each section gives the load average when it started:"
+    echo "above the number of cores, other jobs competed, and speed ratios come out"
+    echo "lower and spread wider. Re-measure speed on a quiet machine with, e.g.,"
+    echo "\`bash scripts/make_results.sh --only remesh-speed,draco,draco-lift,draco-adaptive\`."
     echo
     echo "Sections:"
     echo
