@@ -16,10 +16,10 @@
 #
 # Sections not run keep what FILE already has for them, so
 # `--only draco` re-measures one section of an existing file. A whole run
-# takes about an hour on a 2-core machine; the slowest sections are adaptive
-# (uniform comparisons up to 2M triangles), the draco ones and normal-lift:
-# --skip them for a quicker run. FILE is rewritten after every section, so an
-# interrupted run leaves the sections done so far.
+# took 23 minutes on a busy 2-core machine: adaptive 14 (uniform comparisons
+# up to 2.9M triangles; `--skip adaptive` for a quick run), draco 3, every
+# other section at most about one. FILE is rewritten after every section, so
+# an interrupted run leaves the sections done so far.
 # Exit status: 0 every section ran, 1 a bench failed (its section says so),
 # 2 usage.
 set -uo pipefail
