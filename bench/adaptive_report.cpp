@@ -1,4 +1,4 @@
-// The figures of adaptive refinement (issue 3), per disk of the shared
+// The figures of adaptive refinement, per disk of the shared
 // corpus and per error bound E (relative to the bounding-box diagonal):
 //
 //   1. the adaptive remesh: its triangle count against the input's, its

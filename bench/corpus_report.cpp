@@ -1,4 +1,4 @@
-// The figures of the issue-2 closing note, per disk of the shared corpus:
+// Remesh quality per disk of the shared corpus:
 // base mesh size, MIPS energy and sweeps, and per level the symmetric
 // Hausdorff and RMS distance to the input (relative to the bounding-box
 // diagonal) and the largest distance of a remesh vertex from the input.

@@ -3,8 +3,8 @@
 //
 //   build/bench/remesh_bench [MESH] [--levels N] [--repeat K]
 //
-// Prints one line per stage and repetition, then the medians; the target of
-// issue 2 is the whole run under 10 s for a 100k-triangle input on 2 cores.
+// Prints one line per stage and repetition, then the medians; the target is
+// the whole run under 10 s for a 100k-triangle input on 2 cores.
 #include "scm/io/mesh_io.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"

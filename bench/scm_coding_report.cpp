@@ -1,4 +1,4 @@
-// Which position coding of the .scm format to use, by measurement (issue 4):
+// Which position coding of the .scm format to use, by measurement:
 // per disk of the shared corpus, a uniform remesh (or an adaptive one with
 // --max-error) written with every coding: lossless (XOR against the
 // prediction), quantized in x, y, z, and quantized in the local frame of the

@@ -1,4 +1,4 @@
-// The .scm file against Draco (issue 4), per disk of the shared corpus and
+// The .scm file against Draco, per disk of the shared corpus and
 // per quantization bit count N, on the same remesh:
 //
 //   1. size: the .scm with quantization_bits = N, in each quantized
@@ -82,7 +82,7 @@ using scm::bench::triangles_of;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-/// The targets of issue 4.
+/// The targets the format aims for.
 constexpr double kSizeTarget = 0.5;   // scm finest prefix / draco bytes, at most
 constexpr double kSpeedTarget = 3.0;  // draco ns per triangle / scm ns per triangle, at least
 

@@ -1,4 +1,4 @@
-// End-to-end properties of adaptive red-green refinement (issue 3): crack-free
+// End-to-end properties of adaptive red-green refinement: crack-free
 // and balanced meshes that rebuild from their masks, the error bound measured
 // by the metrics module, fewer triangles than uniform refinement, and no
 // refinement where the surface is flat.

@@ -1,4 +1,4 @@
-// End-to-end properties of the remesher (issue 2), on the project's own
+// End-to-end properties of the remesher, on the project's own
 // disks and on every disk of the shared corpus.
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
