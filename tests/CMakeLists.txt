@@ -6,12 +6,14 @@ include(Catch)
 file(GLOB_RECURSE SCM_TEST_SOURCES CONFIGURE_DEPENDS
      "${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp")
-add_executable(scm_tests support/main.cpp support/test_meshes.cpp support/scm_checks.cpp ${SCM_TEST_SOURCES})
+include(${CMAKE_CURRENT_SOURCE_DIR}/support/corpus_registry.cmake)  # scm_corpus_registry, shared with bench/
+add_executable(scm_tests support/main.cpp support/test_meshes.cpp support/scm_checks.cpp
+                         support/corpus_registry_test.cpp ${SCM_TEST_SOURCES})
 target_include_directories(scm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # draco: format/draco_base_test.cpp writes Draco streams of its own.
-target_link_libraries(scm_tests PRIVATE scm::scm Catch2::Catch2 nlohmann_json::nlohmann_json ZLIB::ZLIB draco::draco)
+target_link_libraries(scm_tests PRIVATE scm::scm scm_corpus_registry Catch2::Catch2 nlohmann_json::nlohmann_json
+                                        ZLIB::ZLIB draco::draco)
 target_compile_definitions(scm_tests PRIVATE
-  SCM_SHARED_CORPUS="${SCM_SHARED_CORPUS}"
   SCM_PROJECT_CORPUS="${PROJECT_SOURCE_DIR}/corpus"
   SCM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SCM_TOOLS_DIR="$<TARGET_FILE_DIR:scm_tests>/../tools")

@@ -1,13 +1,18 @@
 #include "support/test_meshes.h"
 
+#include "support/corpus_registry.h"
+
 #include <filesystem>
+#include <stdexcept>
 
 namespace scm::test {
 
 std::optional<std::string> shared_corpus_file(const std::string& relative) {
-  std::filesystem::path p = std::filesystem::path(SCM_SHARED_CORPUS) / relative;
+  if (!corpus::find(relative) || relative != corpus::find(relative)->file)
+    throw std::logic_error("'" + relative + "' is not a file of the corpus registry (support/corpus_registry.cpp)");
+  const std::string p = corpus::path(relative);
   if (!std::filesystem::exists(p)) return std::nullopt;
-  return p.string();
+  return p;
 }
 
 std::string project_corpus_file(const std::string& relative) {
@@ -15,10 +20,11 @@ std::string project_corpus_file(const std::string& relative) {
 }
 
 const std::vector<std::string>& shared_disk_meshes() {
-  static const std::vector<std::string> meshes = {
-      "disk/hand_lowres.obj",  "disk/camel_b.obj",  "disk/inspired_mesh.obj",
-      "disk/alligator.obj",    "disk/demosthenes-low-res.obj", "disk/camelhead.off",
-      "disk/mountain.obj",     "disk/face.obj",     "disk/igea_front.ply"};
+  static const std::vector<std::string> meshes = [] {
+    std::vector<std::string> files;
+    for (const corpus::Entry& e : corpus::with_tags(corpus::kDisk)) files.push_back(e.file);
+    return files;
+  }();
   return meshes;
 }
 

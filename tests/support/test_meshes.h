@@ -2,6 +2,7 @@
 #pragma once
 
 #include "scm/core/mesh.h"
+#include "support/corpus_registry.h"
 
 #include <optional>
 #include <string>
@@ -9,17 +10,20 @@
 
 namespace scm::test {
 
-/// Path of a file of the shared real-mesh corpus (../shared/corpus), or
-/// nullopt when the corpus or the file is absent. Tests that need it call
-/// SKIP_WITHOUT_SHARED_CORPUS so a missing corpus says so instead of passing
-/// silently.
+/// Path of a file of the shared real-mesh corpus (../shared/corpus, see
+/// support/corpus_registry.h), or nullopt when the corpus or the file is
+/// absent. Tests that need it call SKIP_WITHOUT_SHARED_CORPUS so a missing
+/// corpus says so instead of passing silently.
+/// Throws std::logic_error for a file the registry does not list (a typo
+/// would otherwise be a test skipped for ever).
 std::optional<std::string> shared_corpus_file(const std::string& relative);
 
 /// Path of a file of the project's own corpus/ folder (always present).
 std::string project_corpus_file(const std::string& relative);
 
 /// The topological disks of the shared corpus in the order of Fig. 10 of the
-/// paper's discussion (smallest first), relative to the corpus root.
+/// paper's discussion (smallest first), relative to the corpus root: the
+/// registry's entries tagged disk.
 const std::vector<std::string>& shared_disk_meshes();
 
 /// A regular triangulated grid of (nx x ny) quads on [0,w]x[0,h] (z = 0),
@@ -31,6 +35,6 @@ TriangleMesh grid_mesh(int nx, int ny, double w = 1.0, double h = 1.0);
 #define SKIP_WITHOUT_SHARED_CORPUS(path_optional, relative)                           \
   if (!(path_optional)) {                                                             \
     WARN("SKIPPED: shared corpus file " << (relative) << " not found under "          \
-                                        << SCM_SHARED_CORPUS);                        \
+                                        << scm::corpus::root());                      \
     return;                                                                           \
   }

@@ -523,7 +523,7 @@ namespace {
 /// per level, which this relies on).
 std::optional<double> corpus_stat(const std::string& file, const std::string& key) {
   static const std::string json = [] {
-    std::ifstream in(std::string(SCM_SHARED_CORPUS) + "/stats.json");
+    std::ifstream in(scm::corpus::path("stats.json"));
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
