@@ -1,9 +1,10 @@
+# The shared corpus' files: the registry the tests use (no Catch2).
+include(${PROJECT_SOURCE_DIR}/tests/support/corpus_registry.cmake)
 file(GLOB SCM_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 foreach(src ${SCM_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE scm::scm)
-  target_compile_definitions(${name} PRIVATE SCM_SHARED_CORPUS="${SCM_SHARED_CORPUS}")
+  target_link_libraries(${name} PRIVATE scm::scm scm_corpus_registry)
 endforeach()
 
 # scm_vs_draco decodes Draco files in-process when the Draco library is

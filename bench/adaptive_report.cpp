@@ -42,10 +42,9 @@
 
 namespace {
 
-/// The reference point of table 2: the bound and the meshes the paper's
-/// head scan is best compared with.
+/// The reference point of table 2: the bound, and the meshes the paper's
+/// head scan is best compared with: the disks of the registry tagged head.
 constexpr double kPaperBound = 0.001;
-const char* const kPaperMeshes[] = {"camelhead.off", "face.obj", "demosthenes-low-res.obj", "igea_front.ply"};
 /// The uniform comparison stops here (level 10 of a 4-triangle base is 4M
 /// triangles; uniform_equivalent's own triangle cap may stop it earlier).
 constexpr int kUniformMaxLevel = 10;
@@ -105,7 +104,9 @@ std::string file_name(const std::string& path) { return std::filesystem::path(pa
 
 bool is_paper_mesh(const std::string& path) {
   const std::string name = file_name(path);
-  return std::any_of(std::begin(kPaperMeshes), std::end(kPaperMeshes), [&](const char* m) { return name == m; });
+  const std::vector<scm::corpus::Entry> heads = scm::corpus::with_tags(scm::corpus::kDisk | scm::corpus::kHead);
+  return std::any_of(heads.begin(), heads.end(),
+                     [&](const scm::corpus::Entry& e) { return name == file_name(e.file); });
 }
 
 /// What tables 2 and 3 need of one adaptive remesh, kept so that no remesh

@@ -4,6 +4,7 @@
 
 #include "scm/core/mesh.h"
 #include "scm/io/mesh_io.h"
+#include "support/corpus_registry.h"  // tests/support: the shared corpus' files
 
 #include <cstdint>
 #include <cstdlib>
@@ -16,12 +17,11 @@
 
 namespace scm::bench {
 
-/// The disks of the shared corpus in the order of Fig. 10's discussion.
+/// The paths of the disks of the shared corpus in the order of Fig. 10's
+/// discussion: the registry's entries tagged disk.
 inline std::vector<std::string> shared_disks() {
   std::vector<std::string> paths;
-  for (const char* m : {"hand_lowres.obj", "camel_b.obj", "inspired_mesh.obj", "alligator.obj",
-                        "demosthenes-low-res.obj", "camelhead.off", "mountain.obj", "face.obj", "igea_front.ply"})
-    paths.push_back(std::string(SCM_SHARED_CORPUS) + "/disk/" + m);
+  for (const corpus::Entry& e : corpus::with_tags(corpus::kDisk)) paths.push_back(corpus::path(e));
   return paths;
 }
 

@@ -8,6 +8,7 @@
 #include "scm/io/mesh_io.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
+#include "support/corpus_registry.h"
 
 #include <sys/resource.h>
 
@@ -35,7 +36,7 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string path = std::string(SCM_SHARED_CORPUS) + "/disk/igea_front.ply";
+  std::string path = scm::corpus::path(*scm::corpus::find("igea_front"));  // the largest disk
   int levels = 6, repeat = 3;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
