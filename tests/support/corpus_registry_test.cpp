@@ -89,7 +89,9 @@ TEST_CASE("the corpus registry: unique names and files, disk/ tagged disk, the t
 TEST_CASE("the corpus registry lists every file of stats.json with its tags, disks fewest triangles first",
           "[registry][corpus]") {
   if (!corpus::present()) {
-    WARN("SKIPPED: the shared corpus is absent (" << corpus::root() << "): the registry's tags not checked");
+    const std::string why = "the shared corpus is absent (" + corpus::root() + "): the registry's tags not checked";
+    scm::test::record_skip(why);
+    WARN("SKIPPED: " << why);
     return;
   }
   std::ifstream in(corpus::path("stats.json"));

@@ -15,6 +15,12 @@ std::optional<std::string> shared_corpus_file(const std::string& relative) {
   return p;
 }
 
+std::string shared_corpus_missing(const std::string& relative) {
+  if (!corpus::present())
+    return "the shared corpus is absent (" + corpus::root() + "): " + relative + " not checked";
+  return "shared corpus file " + relative + " not found under " + corpus::root();
+}
+
 std::string project_corpus_file(const std::string& relative) {
   return (std::filesystem::path(SCM_PROJECT_CORPUS) / relative).string();
 }

@@ -3,6 +3,7 @@
 
 #include "scm/core/mesh.h"
 #include "support/corpus_registry.h"
+#include "support/skip.h"
 
 #include <optional>
 #include <string>
@@ -12,11 +13,14 @@ namespace scm::test {
 
 /// Path of a file of the shared real-mesh corpus (../shared/corpus, see
 /// support/corpus_registry.h), or nullopt when the corpus or the file is
-/// absent. Tests that need it call SKIP_WITHOUT_SHARED_CORPUS so a missing
-/// corpus says so instead of passing silently.
+/// absent. Tests that need it call SKIP_WITHOUT_SHARED_CORPUS, which reports
+/// the test case as skipped (support/skip.h) instead of passing silently.
 /// Throws std::logic_error for a file the registry does not list (a typo
 /// would otherwise be a test skipped for ever).
 std::optional<std::string> shared_corpus_file(const std::string& relative);
+
+/// Why a shared corpus file is not there, for the skip report.
+std::string shared_corpus_missing(const std::string& relative);
 
 /// Path of a file of the project's own corpus/ folder (always present).
 std::string project_corpus_file(const std::string& relative);
@@ -32,9 +36,12 @@ TriangleMesh grid_mesh(int nx, int ny, double w = 1.0, double h = 1.0);
 
 }  // namespace scm::test
 
-#define SKIP_WITHOUT_SHARED_CORPUS(path_optional, relative)                           \
-  if (!(path_optional)) {                                                             \
-    WARN("SKIPPED: shared corpus file " << (relative) << " not found under "          \
-                                        << scm::corpus::root());                      \
-    return;                                                                           \
+/// Returns from the enclosing function, the test case recorded as skipped,
+/// when the shared corpus file is absent.
+#define SKIP_WITHOUT_SHARED_CORPUS(path_optional, relative)                       \
+  if (!(path_optional)) {                                                         \
+    const std::string scm_skip_why_ = scm::test::shared_corpus_missing(relative); \
+    scm::test::record_skip(scm_skip_why_);                                        \
+    WARN("SKIPPED: " << scm_skip_why_);                                           \
+    return;                                                                       \
   }

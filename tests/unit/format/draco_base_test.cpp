@@ -402,8 +402,10 @@ TEST_CASE("Sizes of Draco base meshes", "[.][draco-size]") {
   std::vector<std::pair<std::string, std::string>> files;  // name, path
   for (const char* name : {"heightfield_corners.obj", "hemisphere_cap.obj", "cone_patch.obj"})
     files.emplace_back(name, test::project_corpus_file(name));
-  for (const std::string& name : test::shared_disk_meshes())
+  for (const std::string& name : test::shared_disk_meshes()) {
     if (const auto path = test::shared_corpus_file(name)) files.emplace_back(name, *path);
+    else test::record_skip(test::shared_corpus_missing(name));
+  }
   for (const auto& [name, path] : files) {
     const TriangleMesh input = require_disk(read_raw_mesh(path));
     RemeshOptions o;
