@@ -1,14 +1,59 @@
 #!/usr/bin/env bash
-# Set-up plus the test suite (Catch2 through CTest). Tests that need the
-# shared real-mesh corpus (../shared/corpus) say SKIPPED when it is absent.
+# Set-up plus the test suite (Catch2 through CTest), then a short fuzz run.
+# A test that cannot check what it is about (the shared real-mesh corpus,
+# ../shared/corpus, is absent; python3 is missing) is reported by CTest as
+# skipped, never as passed; the summary below counts them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-if [ ! -d ../shared/corpus ]; then
-  echo "test: ../shared/corpus not found: the tests on real meshes are SKIPPED (they pass without checking)"
+
+# The corpus the build was configured with (SCM_SHARED_CORPUS, CMake cache);
+# an SCM_SHARED_CORPUS in the environment overrides it, as in the tests.
+corpus=$(sed -n 's/^SCM_SHARED_CORPUS:[A-Z]*=//p' build/CMakeCache.txt)
+corpus=${SCM_SHARED_CORPUS:-${corpus:-../shared/corpus}}
+if [ ! -d "$corpus" ]; then
+  echo "test: the shared corpus is not found at $corpus: the tests on real meshes will be SKIPPED (not checked)"
 fi
+
 jobs=$(nproc 2>/dev/null || echo 2)
-ctest --test-dir build --output-on-failure -j "$jobs"
+junit=build/ctest-results.xml
+log=build/ctest-output.log
+rm -f "$junit"
+set +e
+ctest --test-dir build --output-on-failure -j "$jobs" --output-junit "$PWD/$junit" 2>&1 | tee "$log"
+status=${PIPESTATUS[0]}
+set -e
+
+# The counts, from CTest's JUnit file (its <testsuite> element), else from
+# its output.
+count() {  # count ATTRIBUTE: the value of ATTRIBUTE="N" of <testsuite>
+  [ -f "$junit" ] && tr '\n\t' '  ' <"$junit" | grep -o "<testsuite [^>]*" | grep -o " $1=\"[0-9]*\"" |
+    grep -o "[0-9]*" | head -n 1
+}
+total=$(count tests || true)
+failed=$(count failures || true)
+skipped=$(count skipped || true)
+disabled=$(count disabled || true)
+if [ -z "$total" ]; then
+  total=$(sed -n 's/.* tests failed out of \([0-9]*\).*/\1/p' "$log" | tail -n 1)
+  failed=$(sed -n 's/.*, \([0-9]*\) tests failed out of.*/\1/p' "$log" | tail -n 1)
+  skipped=$(grep -c '(Skipped)$' "$log" || true)
+  disabled=$(grep -c '(Disabled)$' "$log" || true)
+fi
+total=${total:-0} failed=${failed:-0} skipped=${skipped:-0} disabled=${disabled:-0}
+passed=$((total - failed - skipped - disabled))
+summary="test: $total tests: $passed passed, $skipped skipped, $failed failed"
+[ "$disabled" -eq 0 ] || summary+=", $disabled disabled"
+echo "$summary"
+if [ "$skipped" -gt 0 ]; then
+  if [ ! -d "$corpus" ]; then
+    echo "test: the shared corpus is absent ($corpus): $skipped tests were SKIPPED, their real meshes not checked (see 'did not run' above)"
+  else
+    echo "test: $skipped tests were SKIPPED (see 'did not run' above)"
+  fi
+fi
+[ "$status" -eq 0 ] || exit "$status"
+
 # A short fuzz run of the .scm decoder (libFuzzer, ASan, UBSan): a crash,
 # leak or sanitizer report fails the test command.
 bash scripts/fuzz.sh 60
