@@ -212,6 +212,7 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   {
     ScmEncodeOptions o;
     o.quantization_bits = 12;
+    o.local_frame = false;
     o.zlib_level = 0;  // stored chunks: the payload is at hand
     const Bytes quantized = encode_scm(h, o);
     const std::vector<std::size_t> q_ends = chunk_ends(quantized);
@@ -495,6 +496,7 @@ TEST_CASE("Every disk of the shared corpus round-trips through .scm, uniform and
       check_same_levels(h, lossless.hierarchy(), h.finest_level());
       ScmEncodeOptions q;
       q.quantization_bits = 14;
+      q.local_frame = false;  // x, y, z: each coordinate within half a step
       ScmDecoder quantized;
       const Bytes qfile = encode_scm(h, q);
       REQUIRE(decode(qfile, quantized) == ScmDecoder::Status::Complete);
@@ -542,6 +544,7 @@ TEST_CASE("Per-vertex attributes come back with their levels, exact or within ha
     // Quantized: within half of each attribute's step, per component.
     ScmEncodeOptions o;
     o.quantization_bits = 12;
+    o.local_frame = false;
     o.texcoord_bits = 10;
     o.normal_bits = 8;
     ScmDecoder quantized;
@@ -593,6 +596,7 @@ TEST_CASE("Every single flipped bit of a file with attributes is detected", "[fo
   const ScmHierarchy h = remesh_of("tiny_square.obj", false);
   ScmEncodeOptions o;
   o.quantization_bits = 10;
+  o.local_frame = false;
   const Bytes file = encode_scm(h, o, attributes_of(h));
   ScmDecoder whole;
   REQUIRE(decode(file, whole) == ScmDecoder::Status::Complete);
@@ -612,6 +616,7 @@ TEST_CASE("A Draco-coded base mesh decodes to the same hierarchy as the plain on
     const ScmHierarchy h = remesh_of(name, true);
     ScmEncodeOptions plain, draco, smallest;
     plain.quantization_bits = draco.quantization_bits = smallest.quantization_bits = 12;
+    plain.local_frame = draco.local_frame = smallest.local_frame = false;
     plain.base_coding = ScmBaseCoding::Plain;
     draco.base_coding = ScmBaseCoding::Draco;
     const Bytes a = encode_scm(h, plain), b = encode_scm(h, draco), c = encode_scm(h, smallest);

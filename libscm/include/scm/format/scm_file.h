@@ -100,9 +100,10 @@ struct ScmEncodeOptions {
   int quantization_bits = 0;
   /// Quantized only: code each residual in the local frame of its parent
   /// edge (along it, across it, along the coarser normal) instead of x, y,
-  /// z (position coding 2). Each frame coordinate is then within half a
-  /// step, so each position within sqrt(3)/2 steps.
-  bool local_frame = false;
+  /// z (position coding 2; up to 13% smaller on the corpus, the default).
+  /// Each frame coordinate is then within half a step, so each position
+  /// within sqrt(3)/2 steps. false: x, y, z (position coding 1).
+  bool local_frame = true;
   /// Local frame only: the residuals along and across the parent edge on a
   /// grid 2^tangent_shift times coarser than the normal one (0 ..
   /// ScmHeader::kMaxTangentShift). A tangential error moves a vertex along
