@@ -1,0 +1,131 @@
+// A triangle-mesh disk as read to the bytes of its .scm file: the file
+// scm-remesh writes, with the same options, byte for byte. remesh() makes the
+// hierarchy; this adds what makes the file useful to a reader: the input's
+// texture coordinates and normals carried onto the remesh, optionally normal
+// lifting (format/normal_lift.h), and every level's error bound, measured on
+// the levels as a reader decodes them.
+//
+//   scm::RemeshToScmOptions o;
+//   o.encode.quantization_bits = 12;
+//   const scm::RemeshToScmResult r = scm::remesh_to_scm(scm::read_raw_mesh("in.obj"), o);
+//   scm::write_file_atomically("out.scm", r.bytes);  // scm/core/files.h
+#pragma once
+
+#include "scm/core/mesh.h"
+#include "scm/core/error.h"
+#include "scm/format/normal_lift.h"
+#include "scm/format/scm_file.h"
+#include "scm/remesh.h"
+#include "scm/topology/validate.h"
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+namespace scm {
+
+struct RemeshToScmOptions {
+  /// The remesh (remesh.h); its progress callback also gets the stages
+  /// after it ("level errors").
+  RemeshOptions remesh;
+  /// How the file codes the hierarchy. level_error and place_new_vertices
+  /// are remesh_to_scm's to fill: leave them empty. tangent_shift: see
+  /// tangent_shift below.
+  ScmEncodeOptions encode;
+  /// Carry the input's texture coordinates and normals, where it has them,
+  /// onto the remesh (lift/attributes.h) and into the file.
+  bool attributes = true;
+  /// Normal lifting (format/normal_lift.h): new vertices from level 2 on
+  /// move to where the normal line of their prediction meets the input.
+  /// Needs quantized positions in local frames and uniform refinement.
+  bool normal_lift = false;
+  NormalLiftOptions normal_lift_options;
+  /// Replaces encode.tangent_shift when set. Unset: 2 with normal_lift (a
+  /// lifted vertex has slid along the surface by far more than a tangential
+  /// step, so the residuals of those it could not move need no finer grid),
+  /// else encode.tangent_shift.
+  std::optional<int> tangent_shift;
+  /// > 0: adaptive refinement (remesh.refine.adaptive) to an error bound of
+  /// this fraction of the input's bounding-box diagonal, which replaces
+  /// remesh.refine.max_error; in (0, 1]. 0: remesh.refine as given.
+  double max_error_relative = 0.0;
+  /// Called once the input has passed require_disk, before the remesh: lets
+  /// a caller report the input before the long work.
+  std::function<void(const TopologyReport&)> validated;
+};
+
+struct RemeshToScmResult {
+  /// The complete .scm file.
+  std::vector<std::uint8_t> bytes;
+  /// The input after require_disk (unreferenced vertices dropped) and what
+  /// validation found.
+  TriangleMesh input;
+  TopologyReport report;
+  /// The remesh as remesh() returned it (its hierarchy is the paper's, not
+  /// the lifted one the file holds with normal_lift).
+  RemeshResult remesh;
+  /// The options the remesh ran with (max_error_relative resolved to an
+  /// absolute remesh.refine.max_error).
+  RemeshOptions remesh_options;
+  /// Per remesh vertex, the input's attributes (empty without them, or with
+  /// attributes = false); the file holds these, re-interpolated where
+  /// normal lifting moved a vertex.
+  VertexAttributes attributes;
+  /// Per level, base first: the largest distance of the input from the level
+  /// as the file holds it (decoded when quantized), absolute; in the file.
+  std::vector<double> level_error;
+  /// Quantized files only: the hierarchy as a reader decodes it (with
+  /// normal_lift: the lifted levels); else empty.
+  ScmHierarchy decoded;
+  /// normal_lift only: what the lifting did on each level from level 1 on.
+  std::vector<NormalLiftLevel> normal_lift;
+  /// The tangent shift the file was coded with.
+  int tangent_shift = 0;
+};
+
+/// Where remesh_to_scm failed; RemeshToScmError::stage() tells.
+enum class RemeshToScmStage {
+  Options,     ///< the options: Error(InvalidArgument)
+  Input,       ///< require_disk refused the input: Error(InvalidTopology or InvalidGeometry)
+  Remesh,      ///< remesh() failed: Error(NumericalFailure, or InvalidArgument for options out of range)
+  Attributes,  ///< the attributes could not be carried onto the remesh
+  Encode,      ///< normal lifting, measuring or encoding the file
+};
+
+/// An Error (code and message as the failing step raised it) that also
+/// says at which stage it was raised.
+class RemeshToScmError : public Error {
+ public:
+  RemeshToScmError(RemeshToScmStage stage, const Error& e) : Error(e), stage_(stage) {}
+  RemeshToScmStage stage() const { return stage_; }
+
+ private:
+  RemeshToScmStage stage_;
+};
+
+/// Throws Error(InvalidArgument) saying what to change when the options do
+/// not go together: normal_lift needs quantized positions
+/// (encode.quantization_bits > 0) in local frames and uniform refinement; a
+/// tangent shift (0-8) needs quantized local frames; a Draco-coded base
+/// needs quantized positions; max_error_relative is in [0, 1]; level_error
+/// and place_new_vertices are left empty. The ranges remesh() and
+/// encode_scm() check themselves are checked when they run.
+void check_remesh_to_scm_options(const RemeshToScmOptions& options);
+
+/// Validates `input` (require_disk), remeshes it, carries its attributes
+/// onto the remesh, and, with normal_lift, lifts the new vertices; measures
+/// every level's error (one_sided_distance from the input, on the levels as
+/// decoded when quantized) and encodes the file. Deterministic: the same
+/// input and options give the same bytes.
+/// Throws RemeshToScmError (an Error) naming the stage; options are checked
+/// first (check_remesh_to_scm_options), before any work.
+RemeshToScmResult remesh_to_scm(const RawMesh& input, const RemeshToScmOptions& options = {});
+
+/// The first half of remesh_to_scm, for callers that want meshes rather
+/// than a file: validates, remeshes and carries the attributes; bytes,
+/// level_error, decoded and normal_lift stay empty. The options are checked
+/// as remesh_to_scm checks them.
+RemeshToScmResult remesh_disk(const RawMesh& input, const RemeshToScmOptions& options = {});
+
+}  // namespace scm

@@ -1,0 +1,150 @@
+#include "scm/remesh_to_scm.h"
+
+#include "scm/lift/attributes.h"
+#include "scm/metrics/distance.h"
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <utility>
+
+namespace scm {
+
+namespace {
+
+[[noreturn]] void refuse(const std::string& why) {
+  throw RemeshToScmError(RemeshToScmStage::Options, Error(ErrorCode::InvalidArgument, why));
+}
+
+// Runs one stage, tagging the Error it raises with the stage.
+template <class F>
+auto at_stage(RemeshToScmStage stage, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const RemeshToScmError&) {
+    throw;
+  } catch (const Error& e) {
+    throw RemeshToScmError(stage, e);
+  }
+}
+
+int effective_tangent_shift(const RemeshToScmOptions& o) {
+  if (o.tangent_shift) return *o.tangent_shift;
+  return o.normal_lift ? 2 : o.encode.tangent_shift;
+}
+
+}  // namespace
+
+void check_remesh_to_scm_options(const RemeshToScmOptions& o) {
+  const bool quantized = o.encode.quantization_bits > 0;
+  const bool adaptive = o.remesh.refine.adaptive || o.max_error_relative > 0.0;
+  if (!(o.max_error_relative >= 0.0 && o.max_error_relative <= 1.0))
+    refuse("the relative error bound must be in (0, 1] (a fraction of the bounding-box diagonal), or 0 for none");
+  if (!o.encode.level_error.empty() || o.encode.place_new_vertices)
+    refuse("level errors and vertex placement are remesh_to_scm's to fill: leave encode.level_error and "
+           "encode.place_new_vertices empty");
+  if (o.normal_lift && (!quantized || !o.encode.local_frame))
+    refuse("normal lifting needs quantized positions (quantization bits) coded in local frames");
+  // Adaptive refinement checked the paper's vertices against the bound;
+  // moved ones can miss it (face.obj at 0.2%: 1.45% after lifting).
+  if (o.normal_lift && adaptive)
+    refuse("normal lifting moves the vertices that the error bound was checked on, so the bound would not hold: "
+           "use it with uniform refinement");
+  const int shift = effective_tangent_shift(o);
+  if (shift < 0 || shift > ScmHeader::kMaxTangentShift)
+    refuse("the tangent shift must be in [0, " + std::to_string(ScmHeader::kMaxTangentShift) + "], got " +
+           std::to_string(shift));
+  if (shift > 0 && (!quantized || !o.encode.local_frame))
+    refuse("a tangent shift needs quantized positions (quantization bits) coded in local frames");
+  if (o.encode.base_coding == ScmBaseCoding::Draco && !quantized)
+    refuse("a Draco-coded base mesh needs quantized positions (quantization bits): Draco codes grid coordinates, "
+           "not doubles");
+}
+
+namespace {
+
+// remesh_disk, also handing out the input's attributes (for normal lifting,
+// which interpolates them again where it moved vertices).
+RemeshToScmResult remesh_disk(const RawMesh& raw, const RemeshToScmOptions& options,
+                              VertexAttributes& input_attributes) {
+  check_remesh_to_scm_options(options);
+  RemeshToScmResult out;
+  at_stage(RemeshToScmStage::Input, [&] {
+    out.input = require_disk(raw, {}, &out.report);
+    if (options.attributes) input_attributes = disk_attributes(raw);
+  });
+  if (options.validated) options.validated(out.report);
+
+  out.remesh_options = options.remesh;
+  if (options.max_error_relative > 0.0) {
+    out.remesh_options.refine.adaptive = true;
+    out.remesh_options.refine.max_error = options.max_error_relative * out.report.bbox_diagonal;
+  }
+  out.remesh = at_stage(RemeshToScmStage::Remesh, [&] { return remesh(out.input, out.remesh_options); });
+  // The input's texture coordinates and normals, interpolated where each
+  // remesh vertex lies on it (empty when the input has none).
+  out.attributes = at_stage(RemeshToScmStage::Attributes, [&] {
+    return lift_attributes(input_attributes, out.input, out.remesh.remesh.locations);
+  });
+  out.tangent_shift = effective_tangent_shift(options);
+  return out;
+}
+
+}  // namespace
+
+RemeshToScmResult remesh_disk(const RawMesh& raw, const RemeshToScmOptions& options) {
+  VertexAttributes input_attributes;
+  return remesh_disk(raw, options, input_attributes);
+}
+
+RemeshToScmResult remesh_to_scm(const RawMesh& raw, const RemeshToScmOptions& options) {
+  VertexAttributes input_attributes;
+  RemeshToScmResult out = remesh_disk(raw, options, input_attributes);
+  const ScmHierarchy& h = out.remesh.remesh.hierarchy;
+  const ProgressCallback& progress = options.remesh.progress;
+  at_stage(RemeshToScmStage::Encode, [&] {
+    ScmEncodeOptions so = options.encode;
+    so.tangent_shift = out.tangent_shift;
+    std::unique_ptr<NormalLift> lift;
+    if (options.normal_lift) {
+      lift = std::make_unique<NormalLift>(out.input, options.normal_lift_options);
+      so.place_new_vertices = lift->placement();
+    }
+    // Quantized, the errors are those of the decoded levels. Their
+    // positions do not depend on deflate, so this pass stores the chunks
+    // as they are instead of trying every deflate strategy twice.
+    if (so.quantization_bits > 0) {
+      ScmEncodeOptions stored = so;
+      stored.zlib_level = 0;
+      ScmDecoder d;
+      d.feed(encode_scm(h, stored));
+      out.decoded = d.take_hierarchy();
+    }
+    VertexAttributes file_attributes = out.attributes;
+    if (lift) {
+      // The placement decides the same on every pass: what this one moved
+      // is what the file will hold. Moved vertices take the attributes of
+      // where they now lie on the input.
+      out.normal_lift = lift->levels();
+      if (!out.attributes.empty()) {
+        std::vector<Location> locations = out.remesh.remesh.locations;
+        for (std::size_t v = 0; v < locations.size() && v < lift->moved().size(); ++v)
+          if (lift->moved()[v].triangle >= 0) locations[v] = {lift->moved()[v].triangle, lift->moved()[v].weight};
+        file_attributes = lift_attributes(input_attributes, out.input, locations);
+      }
+    }
+    // Every level's error, as the metrics module measures it (input to
+    // level, on the refinement's samples), so that a reader can stop at the
+    // level that is accurate enough.
+    const ScmHierarchy& measured = so.quantization_bits > 0 ? out.decoded : h;
+    for (int l = 0; l <= h.finest_level(); ++l) {
+      report(progress, "level errors", static_cast<double>(l) / (h.finest_level() + 1));
+      out.level_error.push_back(one_sided_distance(out.input, measured.level_mesh(l)).max);
+    }
+    so.level_error = out.level_error;
+    out.bytes = encode_scm(h, so, file_attributes);
+  });
+  return out;
+}
+
+}  // namespace scm
