@@ -1,11 +1,14 @@
-# Thin command-line front ends: parse into a settings struct, call the
-# library, map each failing stage to its own exit code (cli_common.h).
+# Thin command-line front ends: parse (CLI11) into a settings struct that
+# embeds the library's option structs, call the library, map each failing
+# stage to its own exit code (cli_common.h).
 find_package(nlohmann_json 3 REQUIRED)
+# CLI11 (header-only): each tool's options, their range checks and --help.
+find_package(CLI11 CONFIG REQUIRED)
 file(GLOB SCM_TOOL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/scm-*.cpp")
 foreach(src ${SCM_TOOL_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE scm_internal nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE scm_internal nlohmann_json::nlohmann_json CLI11::CLI11)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endforeach()

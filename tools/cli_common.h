@@ -1,8 +1,11 @@
 // Shared plumbing of the thin command-line tools: exit codes per failing
-// stage, a rate-limited progress printer, and strict number parsing.
+// stage, a rate-limited progress printer, and the CLI11 validators and
+// parse step every tool uses.
 #pragma once
 
 #include "scm/core/error.h"
+
+#include <CLI/CLI.hpp>
 
 #include <unistd.h>
 
@@ -12,6 +15,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <iostream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -100,6 +104,136 @@ inline std::uint64_t parse_count(const std::string& flag, const std::string& tex
   if (errno == ERANGE || v > max)
     throw UsageError(flag + " must be at most " + std::to_string(max) + ", got " + text);
   return v;
+}
+
+/// A finite number in [lo, hi] (in (lo, hi] with lo_open); CLI11 names the
+/// flag before the message.
+inline CLI::Validator number_in(double lo, double hi, bool lo_open = false) {
+  const std::string range = (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) + "]";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(v)) return "expects a number, got '" + text + "'";
+        if (lo_open && !(v > lo)) return "must be > " + format_number(lo) + ", got " + text;
+        if (v < lo || v > hi) return "must be in " + range + ", got " + text;
+        return "";
+      },
+      range);
+}
+
+/// An integer in [lo, hi] (no silent truncation of large values).
+inline CLI::Validator integer_in(long long lo, long long hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const long long v = std::strtoll(text.c_str(), &end, 10);
+        if (text.empty() || *end != '\0' || errno == ERANGE) return "expects an integer, got '" + text + "'";
+        if (v < lo || v > hi) return "must be in " + range + ", got " + text;
+        return "";
+      },
+      range);
+}
+
+/// A non-negative integer up to `max` (for counts and seeds up to 2^64 - 1):
+/// digits only, so "-1" does not wrap and "12abc" is refused.
+inline CLI::Validator count_up_to(std::uint64_t max = ~std::uint64_t{0}) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos)
+          return "expects a non-negative integer, got '" + text + "'";
+        errno = 0;
+        const unsigned long long v = std::strtoull(text.c_str(), nullptr, 10);
+        if (errno == ERANGE || v > max) return "must be at most " + std::to_string(max) + ", got " + text;
+        return "";
+      },
+      "<= " + std::to_string(max));
+}
+
+/// An option that takes one of the named values of `target`, e.g.
+/// add_choice(app, "--predictor", o.predictor, {{"butterfly", Butterfly},
+/// {"midpoint", Midpoint}}, "..."): the error lists the names, and --help
+/// shows the name of target's value as the default.
+template <class T>
+CLI::Option* add_choice(CLI::App& app, const std::string& flag, T& target,
+                        const std::vector<std::pair<std::string, T>>& choices, const std::string& description) {
+  std::string names, current;
+  for (const auto& [name, value] : choices) {
+    names += (names.empty() ? "" : ", ") + name;
+    if (value == target && current.empty()) current = name;
+  }
+  CLI::Option* o = app.add_option_function<std::string>(
+      flag,
+      [&target, choices](const std::string& text) {
+        for (const auto& [name, value] : choices)
+          if (name == text) target = value;
+      },
+      description);
+  o->check(CLI::Validator(
+      [choices, names](std::string& text) -> std::string {
+        for (const auto& choice : choices)
+          if (choice.first == text) return "";
+        return "is one of " + names + ", not '" + text + "'";
+      },
+      "{" + names + "}"));
+  o->default_str(current);
+  return o;
+}
+
+/// A new App for `tool` with the settings every tool shares: "-h, --help"
+/// prints the generated help; a repeated option takes its last value, as
+/// the hand-written parsers did; defaults shown in --help are the values
+/// the options are bound to when they are added (the library's).
+inline void configure(CLI::App& app) {
+  app.set_help_flag("-h,--help", "this text");
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast)->always_capture_default();
+  app.get_formatter()->column_width(30);
+}
+
+/// `text` with its lines broken at spaces to at most `width` characters.
+inline std::string wrap(const std::string& text, std::size_t width) {
+  std::string out, line, word;
+  auto flush_word = [&] {
+    if (word.empty()) return;
+    if (!line.empty() && line.size() + 1 + word.size() > width) out += line + "\n", line.clear();
+    line += (line.empty() ? "" : " ") + word;
+    word.clear();
+  };
+  for (const char c : text) {
+    if (c == ' ') flush_word();
+    else if (c == '\n') flush_word(), out += line + "\n", line.clear();
+    else word += c;
+  }
+  flush_word();
+  return out + line;
+}
+
+/// Parses argv into the options of `app`, then runs `check` (which throws
+/// UsageError). Returns -1 to go on, else the exit code: 0 after --help
+/// (printed on stdout), kUsage after "tool: what\ntry 'tool --help'" on
+/// stderr.
+template <class Check>
+int parse(CLI::App& app, int argc, char** argv, Check&& check) {
+  const std::string tool = app.get_name();
+  // CLI11 indents the lines of a description under its first: break them
+  // to fit beside the option column in 80.
+  for (CLI::Option* o : app.get_options()) o->description(wrap(o->get_description(), 48));
+  try {
+    app.parse(argc, argv);
+    check();
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return kOk;
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "%s: %s\ntry '%s --help'\n", tool.c_str(), e.what(), tool.c_str());
+    return kUsage;
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "%s: %s\ntry '%s --help'\n", tool.c_str(), e.what(), tool.c_str());
+    return kUsage;
+  }
+  return -1;
 }
 
 /// Empty when `path` can be written (its folder exists and is writable),

@@ -8,36 +8,22 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <iostream>
 #include <string>
+#include <vector>
 
 namespace {
 
 using namespace scm;
 
-const char* kUsage = R"(usage: scm-extract-lod IN.scm -o OUT [which] [-q]
-
-Writes levels of a subdivision-connectivity hierarchy (made by scm-remesh -o
+const char* kDescription = R"(Writes levels of a subdivision-connectivity hierarchy (made by scm-remesh -o
 FILE.scm) as meshes: OBJ, PLY, OFF or STL by the extension of OUT. Every
-level is crack-free.
+level is crack-free. Which level: one of --level, --max-error,
+--max-error-abs, --triangles, --all; default: the finest in the file.)";
 
-Which level (one of; default: the finest in the file):
-  --level N          level N (0 = the base mesh)
-  --max-error E      the coarsest level whose error bound, as the file states
-                     it, is at most E times the bounding-box diagonal
-  --max-error-abs D  the same with D in the mesh's units
-  --triangles N      the level whose triangle count is closest to N (the
-                     coarser one on a tie)
-  --all              every level, as OUT_STEM_level<k>.EXT
-
-  -q, --quiet        no report on stderr
-  -h, --help         this text
-
-A truncated file gives its complete levels: the finest of them by default,
+const char* kFooter = R"(A truncated file gives its complete levels: the finest of them by default,
 with a warning. Exit codes: 0 ok, 2 usage, 3 unreadable, 4 not a valid .scm
 file (or it lacks the level asked for), 5 no level meets the bound asked for,
-6 output not writable.
-)";
+6 output not writable.)";
 
 struct Settings {
   std::string input, output;
@@ -47,33 +33,41 @@ struct Settings {
   bool all = false, quiet = false;
 };
 
-Settings parse(int argc, char** argv) {
-  Settings s;
-  int which = 0;
-  auto value = [&](int& i) { return cli::option_value(argc, argv, i); };
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::cout << kUsage;
-      std::exit(cli::kOk);
-    } else if (a == "-o" || a == "--output") s.output = value(i);
-    else if (a == "--level") s.level = static_cast<int>(cli::parse_int(a, value(i), 0, 64)), ++which;
-    else if (a == "--max-error") s.max_error_rel = cli::parse_double(a, value(i), 0, 1), ++which;
-    else if (a == "--max-error-abs") s.max_error_abs = cli::parse_double(a, value(i), 0, 1e300), ++which;
-    else if (a == "--triangles") s.triangles = cli::parse_int(a, value(i), 1, 1ll << 40), ++which;
-    else if (a == "--all") s.all = true, ++which;
-    else if (a == "-q" || a == "--quiet") s.quiet = true;
-    else if (!a.empty() && a[0] == '-') throw cli::UsageError("unknown option " + a + " (see --help)");
-    else if (s.input.empty()) s.input = a;
-    else throw cli::UsageError("more than one input given");
-  }
-  if (s.input.empty()) throw cli::UsageError("no input .scm given");
-  if (s.output.empty()) throw cli::UsageError("no output given (-o FILE)");
-  if (which > 1) throw cli::UsageError("choose one of --level, --max-error, --max-error-abs, --triangles, --all");
-  const std::string ext = file_extension(s.output);
-  if (ext != "obj" && ext != "ply" && ext != "off" && ext != "stl")
-    throw cli::UsageError("unknown output format '." + ext + "': use .obj, .ply, .off or .stl");
-  return s;
+int parse(int argc, char** argv, Settings& s) {
+  std::vector<std::string> inputs;
+  CLI::App app{kDescription, "scm-extract-lod"};
+  cli::configure(app);
+  app.footer(kFooter);
+  app.add_option("IN.scm", inputs, "the .scm file")->type_name("")->default_str("");
+  app.add_option("-o,--output", s.output, "the mesh (OBJ, PLY, OFF or STL), or the stem of the levels with --all")
+      ->type_name("OUT");
+  const char* which = "Which level (one of; default: the finest in the file)";
+  CLI::Option* choices[] = {
+      app.add_option("--level", s.level, "level N (0 = the base mesh)")
+          ->type_name("N")->check(cli::integer_in(0, 64))->group(which)->default_str(""),
+      app.add_option("--max-error", s.max_error_rel,
+                     "the coarsest level whose error bound, as the file states it, is at most E times the "
+                     "bounding-box diagonal")
+          ->type_name("E")->check(cli::number_in(0, 1))->group(which)->default_str(""),
+      app.add_option("--max-error-abs", s.max_error_abs, "the same with D in the mesh's units")
+          ->type_name("D")->check(cli::number_in(0, 1e300))->group(which)->default_str(""),
+      app.add_option("--triangles", s.triangles,
+                     "the level whose triangle count is closest to N (the coarser one on a tie)")
+          ->type_name("N")->check(cli::integer_in(1, 1ll << 40))->group(which)->default_str(""),
+      app.add_flag("--all", s.all, "every level, as OUT_STEM_level<k>.EXT")->group(which)};
+  app.add_flag("-q,--quiet", s.quiet, "no report on stderr");
+  return cli::parse(app, argc, argv, [&] {
+    if (inputs.empty()) throw cli::UsageError("no input .scm given");
+    if (inputs.size() > 1) throw cli::UsageError("more than one input given");
+    s.input = inputs[0];
+    if (s.output.empty()) throw cli::UsageError("no output given (-o FILE)");
+    int given = 0;
+    for (const CLI::Option* o : choices) given += o->count() > 0 ? 1 : 0;
+    if (given > 1) throw cli::UsageError("choose one of --level, --max-error, --max-error-abs, --triangles, --all");
+    const std::string ext = file_extension(s.output);
+    if (ext != "obj" && ext != "ply" && ext != "off" && ext != "stl")
+      throw cli::UsageError("unknown output format '." + ext + "': use .obj, .ply, .off or .stl");
+  });
 }
 
 int run(const Settings& s) {
@@ -162,12 +156,7 @@ int run(const Settings& s) {
 
 int main(int argc, char** argv) {
   Settings s;
-  try {
-    s = parse(argc, argv);
-  } catch (const cli::UsageError& e) {
-    std::fprintf(stderr, "scm-extract-lod: %s\ntry 'scm-extract-lod --help'\n", e.what());
-    return cli::kUsage;
-  }
+  if (const int code = parse(argc, argv, s); code >= 0) return code;
   try {
     return run(s);
   } catch (const std::exception& e) {

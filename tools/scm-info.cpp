@@ -6,29 +6,23 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <string>
+#include <vector>
 
 namespace {
 
 using namespace scm;
 
-const char* kUsage = R"(usage: scm-info FILE.scm [-q]
-
-Validates a .scm file (magic, version, every chunk's CRC-32 and sizes, the
+const char* kDescription = R"(Validates a .scm file (magic, version, every chunk's CRC-32 and sizes, the
 adaptivity masks) and prints its header and, per level: triangles of the
 level mesh, vertices, red triangles refined into the next level, the bytes of
 the level's chunk and of the file up to it (a reader that stops there has a
 complete mesh of that level), and the level's error bound as the file states
 it (the largest distance of the input from the level, absolute and relative
-to the bounding-box diagonal).
+to the bounding-box diagonal).)";
 
-  -q, --quiet   print nothing; only the exit code tells
-  -h, --help    this text
-
-Exit codes: 0 a valid, complete file; 2 usage; 3 unreadable; 4 not a valid
-.scm file, or truncated (the complete levels are still listed).
-)";
+const char* kFooter = R"(Exit codes: 0 a valid, complete file; 2 usage; 3 unreadable; 4 not a valid
+.scm file, or truncated (the complete levels are still listed).)";
 
 std::string error_text(double e, double diagonal) {
   if (std::isnan(e)) return "unknown";
@@ -40,29 +34,20 @@ std::string error_text(double e, double diagonal) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string path;
+  std::vector<std::string> paths;
   bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::cout << kUsage;
-      return cli::kOk;
-    } else if (a == "-q" || a == "--quiet") {
-      quiet = true;
-    } else if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "scm-info: unknown option %s\ntry 'scm-info --help'\n", a.c_str());
-      return cli::kUsage;
-    } else if (path.empty()) {
-      path = a;
-    } else {
-      std::fprintf(stderr, "scm-info: one file at a time\n");
-      return cli::kUsage;
-    }
-  }
-  if (path.empty()) {
-    std::fprintf(stderr, "scm-info: no file given\ntry 'scm-info --help'\n");
-    return cli::kUsage;
-  }
+  CLI::App app{kDescription, "scm-info"};
+  cli::configure(app);
+  app.footer(kFooter);
+  app.add_option("FILE", paths, "the .scm file")->type_name("")->default_str("");
+  app.add_flag("-q,--quiet", quiet, "print nothing; only the exit code tells");
+  if (const int code = cli::parse(app, argc, argv, [&] {
+        if (paths.empty()) throw cli::UsageError("no file given");
+        if (paths.size() > 1) throw cli::UsageError("one file at a time");
+      });
+      code >= 0)
+    return code;
+  const std::string& path = paths[0];
   ScmFile f;
   try {
     f = read_scm(path);

@@ -33,80 +33,61 @@ namespace {
 // likely than a wish.
 constexpr std::uint64_t kMaxSamples = 100000000;
 
-const char* const kUsageText =
-    "usage: scm-metrics REFERENCE OTHER [--samples N] [--seed S] [--no-vertices] [--json FILE]\n"
-    "       scm-metrics --quality-only MESH [--json FILE]\n"
-    "\n"
+const char* const kDescription =
     "Distances between two triangle meshes (OBJ, PLY, OFF, STL) measured on\n"
     "area-uniform random samples plus the vertices of each, in both directions:\n"
     "symmetric Hausdorff, mean and RMS distance, absolute and relative to the\n"
     "bounding-box diagonal of REFERENCE; then the triangle quality of OTHER.\n"
     "\n"
-    "  --samples N       random samples per surface (default 100000)\n"
-    "  --seed S          seed of the sampler (default 1); same seed, same figures\n"
-    "  --no-vertices     measure at the random samples only\n"
-    "  --json FILE       also write every figure to FILE as JSON\n"
-    "  --quality-only M  only the triangle quality of mesh M\n"
-    "  -h, --help        this text\n"
-    "\n"
+    "  scm-metrics REFERENCE OTHER [--samples N] [--seed S] [--no-vertices] [--json FILE]\n"
+    "  scm-metrics --quality-only MESH [--json FILE]";
+
+const char* const kFooter =
     "exit codes: 0 ok, 2 usage, 3 input unreadable, 4 input not a usable triangle\n"
-    "mesh, 5 unexpected failure, 6 JSON not writable\n";
+    "mesh, 5 unexpected failure, 6 JSON not writable";
 
 struct Settings {
   std::string reference;
   std::string other;
   std::string quality_only;  // non-empty: quality of this mesh only
   std::string json;          // non-empty: write JSON here
-  scm::DistanceOptions distance;
-  bool help = false;
+  scm::DistanceOptions distance;  // the metrics' defaults
 };
 
-// Digits only: std::stoull would accept "-1" (and wrap) or "12abc".
-
-Settings parse(int argc, char** argv) {
-  Settings s = {};
+int parse(int argc, char** argv, Settings& s) {
   std::vector<std::string> positional;
-  bool distance_flags = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&]() { return scm::cli::option_value(argc, argv, i); };
-    if (arg == "-h" || arg == "--help") {
-      s.help = true;
-    } else if (arg == "--samples") {
-      const std::uint64_t n = scm::cli::parse_count(arg, value());
-      if (n > kMaxSamples) throw scm::cli::UsageError("--samples is limited to " + std::to_string(kMaxSamples));
-      s.distance.samples = static_cast<std::size_t>(n);
-      distance_flags = true;
-    } else if (arg == "--seed") {
-      s.distance.seed = scm::cli::parse_count(arg, value());
-      distance_flags = true;
-    } else if (arg == "--no-vertices") {
-      s.distance.include_vertices = false;
-      distance_flags = true;
-    } else if (arg == "--json") {
-      s.json = value();
-      if (s.json.empty()) throw scm::cli::UsageError("--json needs a file name");
-    } else if (arg == "--quality-only") {
-      if (!s.quality_only.empty()) throw scm::cli::UsageError("--quality-only given twice");
-      s.quality_only = value();
+  CLI::App app{kDescription, "scm-metrics"};
+  scm::cli::configure(app);
+  app.footer(kFooter);
+  app.add_option("MESHES", positional, "REFERENCE and OTHER, the two meshes to compare")->type_name("")->default_str("");
+  CLI::Option* distance_flags[] = {
+      app.add_option("--samples", s.distance.samples, "random samples per surface")
+          ->type_name("N")->check(scm::cli::count_up_to(kMaxSamples)),
+      app.add_option("--seed", s.distance.seed, "seed of the sampler; same seed, same figures")
+          ->type_name("S")->check(scm::cli::count_up_to()),
+      app.add_flag_callback("--no-vertices", [&] { s.distance.include_vertices = false; },
+                            "measure at the random samples only")};
+  app.add_option("--json", s.json, "also write every figure to FILE as JSON")->type_name("FILE");
+  CLI::Option* quality = app.add_option("--quality-only", s.quality_only, "only the triangle quality of mesh M")
+                             ->type_name("M");
+  return scm::cli::parse(app, argc, argv, [&] {
+    if (quality->count() > 1) throw scm::cli::UsageError("--quality-only given twice");
+    if (app.count("--json") > 0 && s.json.empty()) throw scm::cli::UsageError("--json needs a file name");
+    if (quality->count() > 0) {
       if (s.quality_only.empty()) throw scm::cli::UsageError("--quality-only needs a file name");
-    } else if (arg.size() > 1 && arg[0] == '-') {
-      throw scm::cli::UsageError("unknown option " + arg);
-    } else {
-      positional.push_back(arg);
+      if (!positional.empty())
+        throw scm::cli::UsageError("--quality-only takes one mesh; no REFERENCE/OTHER with it");
+      for (const CLI::Option* o : distance_flags)
+        if (o->count() > 0)
+          throw scm::cli::UsageError("--samples, --seed and --no-vertices have no effect with --quality-only");
+      return;
     }
-  }
-  if (s.help) return s;
-  if (!s.quality_only.empty()) {
-    if (!positional.empty()) throw scm::cli::UsageError("--quality-only takes one mesh; no REFERENCE/OTHER with it");
-    if (distance_flags) throw scm::cli::UsageError("--samples, --seed and --no-vertices have no effect with --quality-only");
-    return s;
-  }
-  if (positional.size() != 2)
-    throw scm::cli::UsageError("expected REFERENCE and OTHER, got " + std::to_string(positional.size()) + " file(s)");
-  s.reference = positional[0];
-  s.other = positional[1];
-  return s;
+    if (positional.size() != 2)
+      throw scm::cli::UsageError("expected REFERENCE and OTHER, got " + std::to_string(positional.size()) +
+                                 " file(s)");
+    s.reference = positional[0];
+    s.other = positional[1];
+  });
 }
 
 // A loaded mesh and what the report says about it.
@@ -336,16 +317,7 @@ int run(const Settings& s) {
 
 int main(int argc, char** argv) {
   Settings settings;
-  try {
-    settings = parse(argc, argv);
-  } catch (const scm::cli::UsageError& e) {
-    std::cerr << "scm-metrics: " << e.what() << "\ntry 'scm-metrics --help'\n";
-    return scm::cli::kUsage;
-  }
-  if (settings.help) {
-    std::cout << kUsageText;
-    return scm::cli::kOk;
-  }
+  if (const int code = parse(argc, argv, settings); code >= 0) return code;
   try {
     return run(settings);
   } catch (const std::exception& e) {  // e.g. bad_alloc for a huge mesh
