@@ -50,62 +50,6 @@ inline std::string format_number(double v) {
   return buf;
 }
 
-/// A finite number in [lo, hi]; anything else is a usage error that names
-/// the flag and the range.
-inline double parse_double(const std::string& flag, const std::string& text, double lo, double hi) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v))
-    throw UsageError(flag + " expects a number, got '" + text + "'");
-  if (v < lo || v > hi)
-    throw UsageError(flag + " must be in [" + format_number(lo) + ", " + format_number(hi) + "], got " + text);
-  return v;
-}
-
-/// An integer in [lo, hi] (no silent truncation of large values).
-inline long long parse_int(const std::string& flag, const std::string& text, long long lo, long long hi) {
-  char* end = nullptr;
-  errno = 0;
-  const long long v = std::strtoll(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno == ERANGE)
-    throw UsageError(flag + " expects an integer, got '" + text + "'");
-  if (v < lo || v > hi)
-    throw UsageError(flag + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + text);
-  return v;
-}
-
-/// The value after option argv[i], advancing i past it.
-inline std::string option_value(int argc, char** argv, int& i) {
-  if (i + 1 >= argc) throw UsageError(std::string(argv[i]) + " needs a value");
-  return argv[++i];
-}
-
-/// One of the named values of an option, e.g. parse_choice("--predictor",
-/// text, {{"butterfly", Butterfly}, {"midpoint", Midpoint}}); the error
-/// lists the names.
-template <class T>
-T parse_choice(const std::string& flag, const std::string& text,
-               const std::vector<std::pair<std::string, T>>& choices) {
-  std::string names;
-  for (const auto& [name, value] : choices) {
-    if (name == text) return value;
-    names += (names.empty() ? "" : ", ") + name;
-  }
-  throw UsageError(flag + " is one of " + names + ", not '" + text + "'");
-}
-
-/// A non-negative integer up to `max` (for counts and seeds up to 2^64 - 1).
-inline std::uint64_t parse_count(const std::string& flag, const std::string& text,
-                                 std::uint64_t max = ~std::uint64_t{0}) {
-  if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos)
-    throw UsageError(flag + " expects a non-negative integer, got '" + text + "'");
-  errno = 0;
-  const unsigned long long v = std::strtoull(text.c_str(), nullptr, 10);
-  if (errno == ERANGE || v > max)
-    throw UsageError(flag + " must be at most " + std::to_string(max) + ", got " + text);
-  return v;
-}
-
 /// A finite number in [lo, hi] (in (lo, hi] with lo_open); CLI11 names the
 /// flag before the message.
 inline CLI::Validator number_in(double lo, double hi, bool lo_open = false) {

@@ -1,15 +1,17 @@
 // scm-remesh: a triangle-mesh disk in, a subdivision-connectivity remesh out.
+// Parses the command line into the library's options (remesh_to_scm.h) and
+// writes and reports what the library made.
 #include "cli_common.h"
 
+#include "scm/core/files.h"
 #include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
 #include "scm/io/svg.h"
 #include "scm/lift/attributes.h"
-#include "scm/format/normal_lift.h"
 #include "scm/metrics/distance.h"
 #include "scm/metrics/quality.h"
 #include "refine/uniform_equivalent.h"
-#include "scm/remesh.h"
+#include "scm/remesh_to_scm.h"
 #include "scm/topology/validate.h"
 
 #include <nlohmann/json.hpp>
@@ -26,9 +28,7 @@ namespace {
 
 using namespace scm;
 
-const char* kUsage = R"(usage: scm-remesh INPUT -o OUTPUT [options]
-
-Remeshes a triangle mesh that is a topological disk (one boundary loop) into a
+const char* kDescription = R"(Remeshes a triangle mesh that is a topological disk (one boundary loop) into a
 subdivision-connectivity mesh: a small base mesh refined by 1-to-4 splits,
 every vertex on the input surface (Labsik, Hormann, Greiner: MIPS remeshing).
 Refinement is uniform (--levels) or adaptive to an error bound (--max-error):
@@ -38,226 +38,199 @@ mesh stays crack-free (red-green closure) and balanced.
 Input:  OBJ, PLY, OFF or STL (read as stored: vertices are never welded).
 Output: by the extension of OUTPUT: .scm (the whole hierarchy, every level
         with its error bound, losslessly: see scm-info and scm-extract-lod),
-        or the finest level as OBJ, PLY, OFF or STL.
+        or the finest level as OBJ, PLY, OFF or STL.)";
 
-Options:
-  -o, --output FILE        the hierarchy (.scm) or the finest level (required)
-  --levels N               uniform: 1-to-4 levels above the base (default 4)
-  --max-error E            adaptive: every input vertex and surface sample within
-                           E times the bounding-box diagonal of the remesh
-                           (0.001 = 0.1%)
-  --max-error-abs D        adaptive, the bound as a distance in input units
-  --max-level L            adaptive: refine no triangle beyond level L (default 16);
-                           where that is not enough, a warning says so
-  --error-check WHERE      adaptive: where the bound is checked: vertices (the
-                           input's, eq. 3 of the paper), samples (also area
-                           samples) or crossings (also where input and remesh
-                           edges cross, which bounds the distance between the
-                           points too; the default)
-  --error-samples N        adaptive: surface samples the bound is checked at, on
-                           top of the input vertices (default 100000; the same
-                           generator and seed as the metrics, so --stats
-                           distances with as many or fewer samples are bounded)
-  --all-levels             also write every level k as OUTPUT_STEM_level<k>.EXT
-  --quantization-bits N    .scm: positions on a grid of 2^N - 1 steps over the
-                           largest extent (as Draco's -qp), 1-30; default lossless
-  --coefficient-frame F    .scm, quantized: local (residuals along the parent
-                           edge, across it and along the normal; the default,
-                           up to 13% smaller on the corpus) or xyz
-  --tangent-shift T        .scm, local frames: residuals along and across the
-                           parent edge on a step 2^T times coarser (0-8; default
-                           0). Vertices slide along the surface by up to ~2^T
-                           steps; on the corpus T = 1 makes files 10-24% smaller
-                           for -2% to +11% surface RMS error (format-spec)
-  --normal-lift            .scm, quantized, local frames, uniform (--levels):
-                           move each new vertex (from level 2 on) to where
-                           the normal line of its prediction meets the input,
-                           near the remesh's vertex, as normal meshes do: it
-                           then costs one residual instead of three (boundary
-                           vertices slide along the boundary instead).
-                           Implies --tangent-shift 2 unless given.
-                           On the corpus the files are 26-58% of the
-                           default's, for 0.94-1.89x its RMS distance to the
-                           input (format-spec, "Normal lifting")
-  --texcoord-bits N        .scm, quantized: texture coordinates on 2^N - 1 steps
-                           over their largest extent (default 12)
-  --normal-bits N          .scm, quantized: normal components on 2^N - 1 steps
-                           over [-1, 1] (default 10)
-  --no-attributes          drop the input's texture coordinates and normals
-                           (by default they are interpolated onto the remesh
-                           and written to .scm, OBJ and PLY outputs)
-  --base-coding C          .scm, quantized: smallest (default: Draco's coding of
-                           the base mesh where it is smaller), plain or draco
-  --predictor P            .scm: butterfly (new vertices predicted by the
-                           butterfly stencil where it is complete; the
-                           default) or midpoint (by their parent edge's midpoint)
-  --param METHOD           mips | harmonic | uniform (default mips)
-  --base-triangles N       target base mesh size (default 8; corners may add more)
-  --corner-angle DEG       boundary corner threshold in degrees (default 120)
-  --corner-scale F         corner angles are measured F * boundary length apart (default 0.01)
-  --max-corners N          keep at most N corners (default 8)
-  --max-chord-deviation F  split a base boundary chord whose boundary arc strays
-                           more than F times its length from it (default 0.5)
-  --max-chord-outside-deviation F  the same where the chord leaves the
-                           domain, a concave stretch of boundary (default 0.15)
-  --mips-tolerance T       stop MIPS on the finest level when a sweep gains less
-                           than T relative (default 1e-6)
-  --mips-max-sweeps N      cap on MIPS sweeps on the finest level (default 20000)
-  --mips-time-limit S      stop MIPS after S seconds, all levels together
-                           (default: none); the result stays a valid embedding
-  --smoothing-iterations N cap per level of the density-weighted umbrella (default 40)
-  --smoothing-omega W      relaxation factor w of eq. (2), in (0, 1] (default 1)
-  --no-smoothing           skip the density-weighted smoothing (for comparison)
-  --param-obj FILE         write the input with its parametrization as OBJ (vt)
-  --param-svg FILE         draw the parameter domain with the base mesh and
-                           level 2 on it (an adaptive remesh: its finest level)
-  --base-obj FILE          write the base mesh lifted to 3D
-  --stats FILE.json        counts, timings, MIPS energy, distances, quality
-  --no-metrics             leave distances and quality out of --stats (faster)
-  --metric-samples N       surface samples per mesh for distances (default 50000)
-  --no-uniform-comparison  adaptive --stats: skip finding the uniform level that
-                           reaches the same error (it costs a uniform remesh)
-  -q, --quiet              no progress on stderr
-  -h, --help               this text
-
-Exit codes: 0 ok, 2 usage, 3 input unreadable, 4 input not a usable disk,
-            5 remeshing failed, 6 output not writable.
-)";
+const char* kFooter = R"(Exit codes: 0 ok, 2 usage, 3 input unreadable, 4 input not a usable disk,
+            5 remeshing failed, 6 output not writable.)";
 
 struct Settings {
   std::string input, output, param_obj, param_svg, base_obj, stats;
   bool all_levels = false, quiet = false, metrics = true, uniform_comparison = true;
-  bool levels_given = false;
-  int quantization_bits = 0;
-  bool local_frame = true;
-  int tangent_shift = 0;
-  bool tangent_shift_given = false, normal_lift = false;
-  ScmPredictor predictor = ScmPredictor::Butterfly;
-  int texcoord_bits = 12, normal_bits = 10;
-  bool no_attributes = false;
-  ScmBaseCoding base_coding = ScmBaseCoding::Smallest;
-  double max_error_relative = -1.0, max_error_absolute = -1.0;
-  int max_level = -1;
-  std::size_t metric_samples = 50000;
-  RemeshOptions remesh;
+  std::size_t metric_samples = 50000;  // --stats only: a quicker figure than the metrics' default
+  RemeshToScmOptions options;          // every default of the remesh and the file: the library's
 };
 
-Settings parse(int argc, char** argv) {
-  Settings s;
-  auto value = [&](int& i) { return cli::option_value(argc, argv, i); };
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
-      std::cout << kUsage;
-      std::exit(cli::kOk);
-    } else if (a == "-o" || a == "--output") s.output = value(i);
-    else if (a == "--levels") {
-      s.remesh.refine.levels = static_cast<int>(cli::parse_int(a, value(i), 0, 10));
-      s.levels_given = true;
-    } else if (a == "--max-error" || a == "--max-error-abs") {
-      // 0 would ask for the input itself: refinement until no triangle
-      // holds an input point, millions of triangles later.
-      const double e = cli::parse_double(a, value(i), 0, a == "--max-error" ? 1.0 : 1e300);
-      if (!(e > 0.0)) throw cli::UsageError(a + " must be > 0");
-      (a == "--max-error" ? s.max_error_relative : s.max_error_absolute) = e;
+template <class E>
+std::vector<std::pair<std::string, E>> named(std::initializer_list<E> values) {
+  std::vector<std::pair<std::string, E>> out;
+  for (E v : values) out.emplace_back(to_string(v), v);
+  return out;
+}
+
+int parse(int argc, char** argv, Settings& s) {
+  RemeshOptions& ro = s.options.remesh;
+  ScmEncodeOptions& eo = s.options.encode;
+  CLI::App app{kDescription, "scm-remesh"};
+  cli::configure(app);
+  app.footer(kFooter);
+  std::vector<std::string> inputs;
+  app.add_option("INPUT", inputs, "the disk to remesh (OBJ, PLY, OFF or STL)")->type_name("")->default_str("");
+  app.add_option("-o,--output", s.output, "the hierarchy (.scm) or the finest level (required)")->type_name("FILE");
+
+  const char* refinement = "Refinement";
+  CLI::Option* levels = app.add_option("--levels", ro.refine.levels, "uniform: 1-to-4 levels above the base")
+                            ->type_name("N")->check(cli::integer_in(0, 10))->group(refinement);
+  CLI::Option* max_error =
+      app.add_option_function<double>(
+             "--max-error", [&](double e) { s.options.max_error_relative = e; },
+             "adaptive: every input vertex and surface sample within E times the bounding-box diagonal of the "
+             "remesh (0.001 = 0.1%)")
+          ->type_name("E")->check(cli::number_in(0, 1, true))->group(refinement);
+  // 0 would ask for the input itself: refinement until no triangle holds
+  // an input point, millions of triangles later.
+  CLI::Option* max_error_abs =
+      app.add_option_function<double>(
+             "--max-error-abs",
+             [&](double d) {
+               ro.refine.adaptive = true;
+               ro.refine.max_error = d;
+             },
+             "adaptive, the bound as a distance in input units")
+          ->type_name("D")->check(cli::number_in(0, 1e300, true))->group(refinement);
+  CLI::Option* max_level =
+      app.add_option("--max-level", ro.refine.max_level,
+                     "adaptive: refine no triangle beyond level L; where that is not enough, a warning says so")
+          ->type_name("L")->check(cli::integer_in(0, 20))->group(refinement);
+  cli::add_choice(app, "--error-check", ro.refine.error_check,
+                  named({ErrorCheck::Vertices, ErrorCheck::Samples, ErrorCheck::Crossings}),
+                  "adaptive: where the bound is checked: vertices (the input's, eq. 3 of the paper), samples (also "
+                  "area samples) or crossings (also where input and remesh edges cross, which bounds the distance "
+                  "between the points too)")
+      ->type_name("WHERE")->group(refinement);
+  app.add_option("--error-samples", ro.refine.error_samples,
+                 "adaptive: surface samples the bound is checked at, on top of the input vertices (the same "
+                 "generator and seed as the metrics, so --stats distances with as many or fewer samples are bounded)")
+      ->type_name("N")->check(cli::integer_in(0, 100000000))->group(refinement);
+  app.add_flag("--all-levels", s.all_levels, "also write every level k as OUTPUT_STEM_level<k>.EXT")->group(refinement);
+
+  const char* coding = ".scm coding";
+  app.add_option("--quantization-bits", eo.quantization_bits,
+                 "positions on a grid of 2^N - 1 steps over the largest extent (as Draco's -qp), 1-30; 0, the "
+                 "default, is lossless")
+      ->type_name("N")->check(cli::integer_in(1, 30))->group(coding);
+  cli::add_choice(app, "--coefficient-frame", eo.local_frame, {{"local", true}, {"xyz", false}},
+                  "quantized: local (residuals along the parent edge, across it and along the normal; up to 13% "
+                  "smaller on the corpus) or xyz")
+      ->type_name("F")->group(coding);
+  CLI::Option* tangent_shift =
+      app.add_option("--tangent-shift", eo.tangent_shift,
+                     "local frames: residuals along and across the parent edge on a step 2^T times coarser. Vertices "
+                     "slide along the surface by up to ~2^T steps; on the corpus T = 1 makes files 10-24% smaller "
+                     "for -2% to +11% surface RMS error (format-spec)")
+          ->type_name("T")->check(cli::integer_in(0, ScmHeader::kMaxTangentShift))->group(coding);
+  app.add_flag("--normal-lift", s.options.normal_lift,
+               "quantized, local frames, uniform (--levels): move each new vertex (from level 2 on) to where the "
+               "normal line of its prediction meets the input, near the remesh's vertex, as normal meshes do: it "
+               "then costs one residual instead of three (boundary vertices slide along the boundary instead). "
+               "Implies --tangent-shift 2 unless given. On the corpus the files are 26-58% of the default's, for "
+               "0.94-1.89x its RMS distance to the input (format-spec, \"Normal lifting\")")
+      ->group(coding);
+  app.add_option("--texcoord-bits", eo.texcoord_bits,
+                 "quantized: texture coordinates on 2^N - 1 steps over their largest extent")
+      ->type_name("N")->check(cli::integer_in(1, 30))->group(coding);
+  app.add_option("--normal-bits", eo.normal_bits, "quantized: normal components on 2^N - 1 steps over [-1, 1]")
+      ->type_name("N")->check(cli::integer_in(1, 30))->group(coding);
+  app.add_flag_callback("--no-attributes", [&] { s.options.attributes = false; },
+                        "drop the input's texture coordinates and normals (by default they are interpolated onto "
+                        "the remesh and written to .scm, OBJ and PLY outputs)")
+      ->group(coding);
+  cli::add_choice(app, "--base-coding", eo.base_coding,
+                  {{"smallest", ScmBaseCoding::Smallest}, {"plain", ScmBaseCoding::Plain},
+                   {"draco", ScmBaseCoding::Draco}},
+                  "quantized: smallest (Draco's coding of the base mesh where it is smaller), plain or draco")
+      ->type_name("C")->group(coding);
+  cli::add_choice(app, "--predictor", eo.predictor,
+                  {{"butterfly", ScmPredictor::Butterfly}, {"midpoint", ScmPredictor::Midpoint}},
+                  "butterfly (new vertices predicted by the butterfly stencil where it is complete) or midpoint (by "
+                  "their parent edge's midpoint)")
+      ->type_name("P")->group(coding);
+
+  const char* base = "Parametrization and base mesh";
+  cli::add_choice(app, "--param", ro.param.method,
+                  named({ParamMethod::Mips, ParamMethod::Harmonic, ParamMethod::Uniform}), "the parametrization")
+      ->type_name("METHOD")->group(base);
+  app.add_option("--base-triangles", ro.base.target_triangles, "target base mesh size (corners may add more)")
+      ->type_name("N")->check(cli::integer_in(1, 1000))->group(base);
+  app.add_option("--corner-angle", ro.base.corner_angle_deg, "boundary corner threshold in degrees")
+      ->type_name("DEG")->check(cli::number_in(0, 180))->group(base);
+  app.add_option("--corner-scale", ro.base.corner_scale, "corner angles are measured F * boundary length apart")
+      ->type_name("F")->check(cli::number_in(0, 0.25))->group(base);
+  app.add_option("--max-corners", ro.base.max_corners, "keep at most N corners")
+      ->type_name("N")->check(cli::integer_in(0, 1000))->group(base);
+  app.add_option("--max-chord-deviation", ro.base.max_chord_deviation,
+                 "split a base boundary chord whose boundary arc strays more than F times its length from it")
+      ->type_name("F")->check(cli::number_in(1e-3, 1e3))->group(base);
+  app.add_option("--max-chord-outside-deviation", ro.base.max_chord_outside_deviation,
+                 "the same where the chord leaves the domain, a concave stretch of boundary")
+      ->type_name("F")->check(cli::number_in(1e-3, 1e3))->group(base);
+  app.add_option("--mips-tolerance", ro.param.mips.relative_tolerance,
+                 "stop MIPS on the finest level when a sweep gains less than T relative")
+      ->type_name("T")->check(cli::number_in(0, 1))->group(base);
+  app.add_option("--mips-max-sweeps", ro.param.mips.max_sweeps, "cap on MIPS sweeps on the finest level")
+      ->type_name("N")->check(cli::integer_in(0, 10000000))->group(base);
+  app.add_option("--mips-time-limit", ro.param.mips.time_limit_seconds,
+                 "stop MIPS after S seconds, all levels together (0: none); the result stays a valid embedding")
+      ->type_name("S")->check(cli::number_in(0, 1e6))->group(base);
+
+  const char* smoothing = "Smoothing";
+  app.add_option("--smoothing-iterations", ro.refine.smoothing.max_iterations,
+                 "cap per level of the density-weighted umbrella")
+      ->type_name("N")->check(cli::integer_in(0, 100000))->group(smoothing);
+  app.add_option("--smoothing-omega", ro.refine.smoothing.omega, "relaxation factor w of eq. (2), in (0, 1]")
+      ->type_name("W")->check(cli::number_in(1e-3, 1))->group(smoothing);
+  app.add_flag_callback("--no-smoothing", [&] { ro.refine.smooth = false; },
+                        "skip the density-weighted smoothing (for comparison)")
+      ->group(smoothing);
+
+  const char* extra = "Other outputs";
+  app.add_option("--param-obj", s.param_obj, "write the input with its parametrization as OBJ (vt)")
+      ->type_name("FILE")->group(extra);
+  app.add_option("--param-svg", s.param_svg,
+                 "draw the parameter domain with the base mesh and level 2 on it (an adaptive remesh: its finest "
+                 "level)")
+      ->type_name("FILE")->group(extra);
+  app.add_option("--base-obj", s.base_obj, "write the base mesh lifted to 3D")->type_name("FILE")->group(extra);
+  app.add_option("--stats", s.stats, "counts, timings, MIPS energy, distances, quality")
+      ->type_name("FILE.json")->group(extra);
+  app.add_flag_callback("--no-metrics", [&] { s.metrics = false; },
+                        "leave distances and quality out of --stats (faster)")
+      ->group(extra);
+  app.add_option("--metric-samples", s.metric_samples, "surface samples per mesh for distances")
+      ->type_name("N")->check(cli::integer_in(1, 100000000))->group(extra);
+  app.add_flag_callback("--no-uniform-comparison", [&] { s.uniform_comparison = false; },
+                        "adaptive --stats: skip finding the uniform level that reaches the same error (it costs a "
+                        "uniform remesh)")
+      ->group(extra);
+  app.add_flag("-q,--quiet", s.quiet, "no progress on stderr");
+
+  return cli::parse(app, argc, argv, [&] {
+    if (inputs.empty()) throw cli::UsageError("no input mesh given");
+    if (inputs.size() > 1)
+      throw cli::UsageError("more than one input given: '" + inputs[0] + "' and '" + inputs[1] + "'");
+    s.input = inputs[0];
+    if (max_error->count() > 0 && max_error_abs->count() > 0)
+      throw cli::UsageError("give the bound once: --max-error (relative) or --max-error-abs (absolute)");
+    const bool adaptive = max_error->count() > 0 || max_error_abs->count() > 0;
+    if (adaptive && levels->count() > 0)
+      throw cli::UsageError("--levels is for uniform refinement; with --max-error cap the depth with --max-level");
+    if (!adaptive && max_level->count() > 0)
+      throw cli::UsageError("--max-level caps adaptive refinement: give --max-error too (or use --levels)");
+    if (s.output.empty()) throw cli::UsageError("no output given (-o FILE)");
+    const std::string ext = file_extension(s.output);
+    if (ext != "scm" && ext != "obj" && ext != "ply" && ext != "off" && ext != "stl")
+      throw cli::UsageError("unknown output format '." + ext + "': use .scm, .obj, .ply, .off or .stl");
+    if (ext == "scm" && s.all_levels)
+      throw cli::UsageError("--all-levels writes meshes; a .scm file holds every level already");
+    if (ext != "scm" && eo.quantization_bits > 0) throw cli::UsageError("--quantization-bits is for .scm output");
+    if (ext != "scm" && s.options.normal_lift) throw cli::UsageError("--normal-lift is for .scm output");
+    if (tangent_shift->count() > 0) s.options.tangent_shift = eo.tangent_shift;
+    // The rules between the file's options are the library's.
+    try {
+      check_remesh_to_scm_options(s.options);
+    } catch (const Error& e) {
+      throw cli::UsageError(e.what());
     }
-    else if (a == "--max-level") s.max_level = static_cast<int>(cli::parse_int(a, value(i), 0, 20));
-    else if (a == "--error-samples")
-      s.remesh.refine.error_samples = static_cast<std::size_t>(cli::parse_int(a, value(i), 0, 100000000));
-    else if (a == "--no-uniform-comparison") s.uniform_comparison = false;
-    else if (a == "--error-check") {
-      try {
-        s.remesh.refine.error_check = parse_error_check(value(i));
-      } catch (const Error& e) {
-        throw cli::UsageError(e.what());
-      }
-    }
-    else if (a == "--all-levels") s.all_levels = true;
-    else if (a == "--quantization-bits") s.quantization_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
-    else if (a == "--coefficient-frame")
-      s.local_frame = cli::parse_choice<bool>(a, value(i), {{"local", true}, {"xyz", false}});
-    else if (a == "--tangent-shift") {
-      s.tangent_shift = static_cast<int>(cli::parse_int(a, value(i), 0, ScmHeader::kMaxTangentShift));
-      s.tangent_shift_given = true;
-    }
-    else if (a == "--normal-lift") s.normal_lift = true;
-    else if (a == "--texcoord-bits") s.texcoord_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
-    else if (a == "--normal-bits") s.normal_bits = static_cast<int>(cli::parse_int(a, value(i), 1, 30));
-    else if (a == "--no-attributes") s.no_attributes = true;
-    else if (a == "--base-coding")
-      s.base_coding = cli::parse_choice<ScmBaseCoding>(
-          a, value(i),
-          {{"smallest", ScmBaseCoding::Smallest}, {"plain", ScmBaseCoding::Plain}, {"draco", ScmBaseCoding::Draco}});
-    else if (a == "--predictor")
-      s.predictor = cli::parse_choice<ScmPredictor>(
-          a, value(i), {{"butterfly", ScmPredictor::Butterfly}, {"midpoint", ScmPredictor::Midpoint}});
-    else if (a == "--param") {
-      try {
-        s.remesh.param.method = parse_param_method(value(i));
-      } catch (const Error& e) {
-        throw cli::UsageError(e.what());
-      }
-    } else if (a == "--base-triangles")
-      s.remesh.base.target_triangles = static_cast<int>(cli::parse_int(a, value(i), 1, 1000));
-    else if (a == "--corner-angle") s.remesh.base.corner_angle_deg = cli::parse_double(a, value(i), 0, 180);
-    else if (a == "--corner-scale") s.remesh.base.corner_scale = cli::parse_double(a, value(i), 0, 0.25);
-    else if (a == "--max-chord-deviation")
-      s.remesh.base.max_chord_deviation = cli::parse_double(a, value(i), 1e-3, 1e3);
-    else if (a == "--max-chord-outside-deviation")
-      s.remesh.base.max_chord_outside_deviation = cli::parse_double(a, value(i), 1e-3, 1e3);
-    else if (a == "--max-corners") s.remesh.base.max_corners = static_cast<int>(cli::parse_int(a, value(i), 0, 1000));
-    else if (a == "--mips-tolerance") s.remesh.param.mips.relative_tolerance = cli::parse_double(a, value(i), 0, 1);
-    else if (a == "--mips-max-sweeps")
-      s.remesh.param.mips.max_sweeps = static_cast<int>(cli::parse_int(a, value(i), 0, 10000000));
-    else if (a == "--mips-time-limit") s.remesh.param.mips.time_limit_seconds = cli::parse_double(a, value(i), 0, 1e6);
-    else if (a == "--smoothing-iterations")
-      s.remesh.refine.smoothing.max_iterations = static_cast<int>(cli::parse_int(a, value(i), 0, 100000));
-    else if (a == "--no-smoothing") s.remesh.refine.smooth = false;
-    else if (a == "--smoothing-omega") s.remesh.refine.smoothing.omega = cli::parse_double(a, value(i), 1e-3, 1);
-    else if (a == "--param-obj") s.param_obj = value(i);
-    else if (a == "--param-svg") s.param_svg = value(i);
-    else if (a == "--base-obj") s.base_obj = value(i);
-    else if (a == "--stats") s.stats = value(i);
-    else if (a == "--no-metrics") s.metrics = false;
-    else if (a == "--metric-samples") s.metric_samples = static_cast<std::size_t>(cli::parse_int(a, value(i), 1, 100000000));
-    else if (a == "-q" || a == "--quiet") s.quiet = true;
-    else if (!a.empty() && a[0] == '-') throw cli::UsageError("unknown option " + a + " (see --help)");
-    else if (s.input.empty()) s.input = a;
-    else throw cli::UsageError("more than one input given: '" + s.input + "' and '" + a + "'");
-  }
-  if (s.input.empty()) throw cli::UsageError("no input mesh given");
-  if (s.max_error_relative >= 0.0 && s.max_error_absolute >= 0.0)
-    throw cli::UsageError("give the bound once: --max-error (relative) or --max-error-abs (absolute)");
-  s.remesh.refine.adaptive = s.max_error_relative >= 0.0 || s.max_error_absolute >= 0.0;
-  if (s.remesh.refine.adaptive && s.levels_given)
-    throw cli::UsageError("--levels is for uniform refinement; with --max-error cap the depth with --max-level");
-  if (!s.remesh.refine.adaptive && s.max_level >= 0)
-    throw cli::UsageError("--max-level caps adaptive refinement: give --max-error too (or use --levels)");
-  if (s.max_level >= 0) s.remesh.refine.max_level = s.max_level;
-  if (s.output.empty()) throw cli::UsageError("no output given (-o FILE)");
-  const std::string ext = file_extension(s.output);
-  if (ext != "scm" && ext != "obj" && ext != "ply" && ext != "off" && ext != "stl")
-    throw cli::UsageError("unknown output format '." + ext + "': use .scm, .obj, .ply, .off or .stl");
-  if (ext == "scm" && s.all_levels)
-    throw cli::UsageError("--all-levels writes meshes; a .scm file holds every level already");
-  if (ext != "scm" && s.quantization_bits > 0)
-    throw cli::UsageError("--quantization-bits is for .scm output");
-  if (s.normal_lift && (ext != "scm" || s.quantization_bits == 0 || !s.local_frame))
-    throw cli::UsageError("--normal-lift is for .scm output with --quantization-bits and local frames");
-  // Adaptive refinement checked the paper's vertices against the bound;
-  // moved ones can miss it (face.obj at 0.2%: 1.45% after lifting).
-  if (s.normal_lift && s.remesh.refine.adaptive)
-    throw cli::UsageError("--normal-lift moves the vertices that --max-error was checked on, so the bound would not "
-                          "hold: use it with --levels");
-  // A vertex moved along the surface by normal lifting has slid far more
-  // than a tangential step: the tangential residuals of the vertices it
-  // could not move need no finer grid than that.
-  if (s.normal_lift && !s.tangent_shift_given) s.tangent_shift = 2;
-  if (s.tangent_shift > 0 && (s.quantization_bits == 0 || !s.local_frame))
-    throw cli::UsageError("--tangent-shift needs --quantization-bits and local frames (--coefficient-frame local)");
-  if (s.base_coding == ScmBaseCoding::Draco && s.quantization_bits == 0)
-    throw cli::UsageError("--base-coding draco needs --quantization-bits: Draco codes grid coordinates, not doubles");
-  return s;
+  });
 }
 
 nlohmann::json quality_json(const TriangleQuality& q) {
@@ -323,7 +296,7 @@ void write_param_svg(const std::string& path, const RemeshResult& r, const Trian
             "parameter domain (grey), base mesh (red), level " + std::to_string(shown) + " (blue)");
 }
 
-int run(const Settings& s) {
+int run(Settings& s) {
   // Every output is checked before the work, so a typo in a path does not
   // cost a remesh (and leave the outputs written before it behind).
   for (const std::string* path : {&s.output, &s.param_obj, &s.param_svg, &s.base_obj, &s.stats}) {
@@ -335,48 +308,58 @@ int run(const Settings& s) {
     }
   }
   cli::ProgressPrinter progress("scm-remesh", !s.quiet);
-  RemeshOptions options = s.remesh;
-  options.progress = [&](const std::string& stage, double f) { progress(stage, f); };
+  RemeshToScmOptions& options = s.options;
+  options.remesh.progress = [&](const std::string& stage, double f) { progress(stage, f); };
+  options.validated = [&](const TopologyReport& report) {
+    for (const std::string& w : report.warnings) std::fprintf(stderr, "scm-remesh: warning: %s\n", w.c_str());
+    if (!s.quiet) std::fprintf(stderr, "scm-remesh: %s: %s\n", s.input.c_str(), summary(report).c_str());
+  };
 
-  TriangleMesh input;
-  TopologyReport report;
-  VertexAttributes input_attributes;
+  RawMesh raw;
   try {
-    const RawMesh raw = read_raw_mesh(s.input);
-    input = require_disk(raw, {}, &report);
-    for (const std::string& w : raw.warnings) std::fprintf(stderr, "scm-remesh: warning: %s\n", w.c_str());
-    if (!s.no_attributes) input_attributes = disk_attributes(raw);
+    raw = read_raw_mesh(s.input);
   } catch (const Error& e) {
-    // Reader errors name the file themselves; validation errors do not.
+    // Reader errors name the file themselves.
     if (e.code() == ErrorCode::Io) std::fprintf(stderr, "scm-remesh: %s\n", e.what());
     else std::fprintf(stderr, "scm-remesh: %s: %s\n", s.input.c_str(), e.what());
     return cli::exit_code_for_input(e);
   }
-  for (const std::string& w : report.warnings) std::fprintf(stderr, "scm-remesh: warning: %s\n", w.c_str());
-  if (!s.quiet) std::fprintf(stderr, "scm-remesh: %s: %s\n", s.input.c_str(), summary(report).c_str());
+  for (const std::string& w : raw.warnings) std::fprintf(stderr, "scm-remesh: warning: %s\n", w.c_str());
 
-  if (options.refine.adaptive)
-    options.refine.max_error =
-        s.max_error_absolute >= 0.0 ? s.max_error_absolute : s.max_error_relative * report.bbox_diagonal;
+  const bool scm_output = file_extension(s.output) == "scm";
+  RemeshToScmResult result;
+  try {
+    result = scm_output ? remesh_to_scm(raw, options) : remesh_disk(raw, options);
+  } catch (const RemeshToScmError& e) {
+    switch (e.stage()) {
+      case RemeshToScmStage::Options:
+        std::fprintf(stderr, "scm-remesh: %s\ntry 'scm-remesh --help'\n", e.what());
+        return cli::kUsage;
+      case RemeshToScmStage::Input:
+        // Validation errors do not name the file.
+        std::fprintf(stderr, "scm-remesh: %s: %s\n", s.input.c_str(), e.what());
+        return cli::exit_code_for_input(e);
+      case RemeshToScmStage::Remesh:
+        std::fprintf(stderr, "scm-remesh: remeshing failed: %s\n", e.what());
+        return e.code() == ErrorCode::InvalidArgument ? cli::kUsage : cli::kProcessing;
+      case RemeshToScmStage::Attributes:
+        std::fprintf(stderr, "scm-remesh: attributes: %s\n", e.what());
+        return cli::kProcessing;
+      case RemeshToScmStage::Encode:
+      default:
+        std::fprintf(stderr, "scm-remesh: %s\n", e.what());
+        return cli::kOutputWrite;
+    }
+  }
+  const TriangleMesh& input = result.input;
+  const TopologyReport& report = result.report;
+  const RemeshResult& r = result.remesh;
+  const ScmHierarchy& h = r.remesh.hierarchy;
+  const VertexAttributes& attributes = result.attributes;
+  const ScmHierarchy& decoded = result.decoded;
+  const std::vector<NormalLiftLevel>& lift_levels = result.normal_lift;
   const double diagonal = report.bbox_diagonal > 0.0 ? report.bbox_diagonal : 1.0;
 
-  RemeshResult r;
-  try {
-    r = remesh(input, options);
-  } catch (const Error& e) {
-    std::fprintf(stderr, "scm-remesh: remeshing failed: %s\n", e.what());
-    return e.code() == ErrorCode::InvalidArgument ? cli::kUsage : cli::kProcessing;
-  }
-  const ScmHierarchy& h = r.remesh.hierarchy;
-  // The input's texture coordinates and normals, interpolated where each
-  // remesh vertex lies on it (empty when the input has none).
-  VertexAttributes attributes;
-  try {
-    attributes = lift_attributes(input_attributes, input, r.remesh.locations);
-  } catch (const Error& e) {
-    std::fprintf(stderr, "scm-remesh: attributes: %s\n", e.what());
-    return cli::kProcessing;
-  }
   if (!s.quiet && !attributes.empty())
     std::fprintf(stderr, "scm-remesh: carrying %s%s%s onto the remesh\n",
                  attributes.texcoords.empty() ? "" : "texture coordinates",
@@ -391,7 +374,7 @@ int run(const Settings& s) {
                  to_string(r.param.method), r.param.mean_energy, r.param.levels, r.param.sweeps,
                  r.param.full_sweep_equivalents, r.param.seconds,
                  r.base.triangles.size(), r.base.uv.size(), h.finest_level(), r.remesh.levels.back().n_triangles);
-  const RefineOptions& ro = options.refine;
+  const RefineOptions& ro = result.remesh_options.refine;
   if (ro.adaptive) {
     if (!s.quiet)
       std::fprintf(stderr,
@@ -406,67 +389,16 @@ int run(const Settings& s) {
                    "%.4g%% of the diagonal from the input; raise --max-level or --max-error\n",
                    r.remesh.over_bound_at_max_level, ro.max_level, 100.0 * r.remesh.error_bound / diagonal);
   }
+  if (!s.quiet && options.normal_lift) {
+    std::size_t moved = 0, all = 0;
+    for (const NormalLiftLevel& l : lift_levels) moved += l.on_normal_line, all += l.new_vertices;
+    std::fprintf(stderr, "scm-remesh: normal lift: %zu of %zu new vertices on their normal lines (%.1f%%)\n", moved,
+                 all, all ? 100.0 * static_cast<double>(moved) / static_cast<double>(all) : 0.0);
+  }
 
-  // A quantized .scm's levels as a reader decodes them, and with
-  // --normal-lift what the lifting did per level, for --stats: the lifted
-  // levels are not the remesh's.
-  ScmHierarchy decoded;
-  std::vector<NormalLiftLevel> lift_levels;
   try {
-    if (file_extension(s.output) == "scm") {
-      // Every level's error, as the metrics module measures it (input to
-      // level, on the refinement's samples), so that a reader can stop at
-      // the level that is accurate enough.
-      ScmEncodeOptions so;
-      so.quantization_bits = s.quantization_bits;
-      so.local_frame = s.local_frame;
-      so.tangent_shift = s.tangent_shift;
-      so.predictor = s.predictor;
-      so.texcoord_bits = s.texcoord_bits;
-      so.normal_bits = s.normal_bits;
-      so.base_coding = s.base_coding;
-      std::unique_ptr<NormalLift> lift;
-      if (s.normal_lift) {
-        lift = std::make_unique<NormalLift>(input);
-        so.place_new_vertices = lift->placement();
-      }
-      // Quantized, the errors are those of the decoded levels. Their
-      // positions do not depend on deflate, so this pass stores the chunks
-      // as they are instead of trying every deflate strategy twice.
-      if (so.quantization_bits > 0) {
-        ScmEncodeOptions stored = so;
-        stored.zlib_level = 0;
-        ScmDecoder d;
-        d.feed(encode_scm(h, stored));
-        decoded = d.take_hierarchy();
-      }
-      VertexAttributes file_attributes = attributes;
-      if (lift) {
-        // The placement decides the same on every pass: what this one
-        // moved is what the file will hold. Moved vertices take the
-        // attributes of where they now lie on the input.
-        lift_levels = lift->levels();
-        std::size_t moved = 0, all = 0;
-        for (const NormalLiftLevel& l : lift_levels) moved += l.on_normal_line, all += l.new_vertices;
-        if (!s.quiet)
-          std::fprintf(stderr, "scm-remesh: normal lift: %zu of %zu new vertices on their normal lines (%.1f%%)\n",
-                       moved, all, all ? 100.0 * static_cast<double>(moved) / static_cast<double>(all) : 0.0);
-        if (!attributes.empty()) {
-          std::vector<Location> locations = r.remesh.locations;
-          for (std::size_t v = 0; v < locations.size() && v < lift->moved().size(); ++v)
-            if (lift->moved()[v].triangle >= 0) locations[v] = {lift->moved()[v].triangle, lift->moved()[v].weight};
-          file_attributes = lift_attributes(input_attributes, input, locations);
-        }
-      }
-      const ScmHierarchy& measured = so.quantization_bits > 0 ? decoded : h;
-      for (int l = 0; l <= h.finest_level(); ++l) {
-        if (!s.quiet) progress("level errors", static_cast<double>(l) / (h.finest_level() + 1));
-        so.level_error.push_back(one_sided_distance(input, measured.level_mesh(l)).max);
-      }
-      write_scm(s.output, h, so, file_attributes);
-    } else {
-      write_mesh(s.output, h.level_mesh(h.finest_level()), attributes);
-    }
+    if (scm_output) write_file_atomically(s.output, result.bytes);
+    else write_mesh(s.output, h.level_mesh(h.finest_level()), attributes);
     if (s.all_levels)
       for (int l = 0; l <= h.finest_level(); ++l)
         write_mesh(cli::level_path(s.output, l), h.level_mesh(l), level_attributes(l));
@@ -604,7 +536,7 @@ int run(const Settings& s) {
         }
         lj.push_back(e);
       }
-      j["normal_lift"] = {{"tangent_shift", s.tangent_shift}, {"levels", lj}};
+      j["normal_lift"] = {{"tangent_shift", result.tangent_shift}, {"levels", lj}};
     }
     j["timings_seconds"] = {{"parametrize", r.timings.parametrize},
                             {"base_mesh", r.timings.base_mesh},
@@ -631,12 +563,7 @@ int run(const Settings& s) {
 
 int main(int argc, char** argv) {
   Settings s;
-  try {
-    s = parse(argc, argv);
-  } catch (const cli::UsageError& e) {
-    std::fprintf(stderr, "scm-remesh: %s\n%s", e.what(), "try 'scm-remesh --help'\n");
-    return cli::kUsage;
-  }
+  if (const int code = parse(argc, argv, s); code >= 0) return code;
   try {
     return run(s);
   } catch (const std::exception& e) {
