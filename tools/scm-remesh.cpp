@@ -296,6 +296,221 @@ void write_param_svg(const std::string& path, const RemeshResult& r, const Trian
             "parameter domain (grey), base mesh (red), level " + std::to_string(shown) + " (blue)");
 }
 
+// The --stats report: counts, timings, MIPS energy, refinement figures and,
+// unless --no-metrics, distances and quality of every level.
+nlohmann::json stats_json(const Settings& s, const RemeshToScmResult& result, cli::ProgressPrinter& progress) {
+  const TriangleMesh& input = result.input;
+  const TopologyReport& report = result.report;
+  const RemeshResult& r = result.remesh;
+  const ScmHierarchy& h = r.remesh.hierarchy;
+  const ScmHierarchy& decoded = result.decoded;
+  const std::vector<NormalLiftLevel>& lift_levels = result.normal_lift;
+  const RefineOptions& ro = result.remesh_options.refine;
+  const double diagonal = report.bbox_diagonal > 0.0 ? report.bbox_diagonal : 1.0;
+
+  nlohmann::json j;
+  j["input"] = {{"path", s.input},
+                {"vertices", input.points.size()},
+                {"triangles", input.triangles.size()},
+                {"boundary_edges", report.n_boundary_edges},
+                {"bbox_diagonal", report.bbox_diagonal},
+                {"warnings", report.warnings}};
+  j["parametrization"] = {{"method", to_string(r.param.method)},
+                          {"mean_energy", r.param.mean_energy},
+                          {"initial_mean_energy", r.param.initial_mean_energy},
+                          {"sweeps", r.param.sweeps},
+                          {"hierarchy_levels", r.param.levels},
+                          {"full_sweep_equivalents", r.param.full_sweep_equivalents},
+                          {"converged", r.param.converged},
+                          {"seconds", r.param.seconds},
+                          {"flipped_triangles", r.param.flipped_triangles},
+                          {"boundary_crossings", r.param.boundary_crossings}};
+  std::size_t corners = 0, boundary_vertices = 0;
+  for (std::size_t v = 0; v < r.base.uv.size(); ++v) {
+    corners += r.base.is_corner[v] ? 1 : 0;
+    boundary_vertices += r.base.boundary_s[v] >= 0.0 ? 1 : 0;
+  }
+  j["base_mesh"] = {{"vertices", r.base.uv.size()},
+                    {"triangles", r.base.triangles.size()},
+                    {"boundary_vertices", boundary_vertices},
+                    {"corners", corners},
+                    {"corners_found", r.base.n_corners_found}};
+  nlohmann::json levels = nlohmann::json::array();
+  const auto metrics_start = std::chrono::steady_clock::now();
+  DistanceOptions dopt;
+  dopt.samples = s.metric_samples;
+  const std::size_t final_triangles = r.remesh.levels.back().n_triangles;
+  nlohmann::json refinement = {{"mode", ro.adaptive ? "adaptive" : "uniform"},
+                               {"finest_level", h.finest_level()},
+                               {"triangles", final_triangles},
+                               {"triangles_per_input_triangle",
+                                static_cast<double>(final_triangles) / static_cast<double>(input.triangles.size())}};
+  if (ro.adaptive) {
+    refinement["max_error"] = ro.max_error;
+    refinement["max_error_relative"] = ro.max_error / diagonal;
+    refinement["max_level"] = ro.max_level;
+    refinement["error_bound"] = r.remesh.error_bound;
+    refinement["error_bound_relative"] = r.remesh.error_bound / diagonal;
+    refinement["error_check"] = to_string(ro.error_check);
+    refinement["checked_points"] = r.remesh.error_samples;
+    refinement["checked_crossings"] = r.remesh.error_crossings;
+    refinement["over_bound_at_max_level"] = r.remesh.over_bound_at_max_level;
+    refinement["bound_met"] = r.remesh.over_bound_at_max_level == 0;
+    if (s.metrics) {
+      // The metrics module's own figure, independent of the refinement's
+      // bookkeeping: nearest point of the whole remesh, not of one triangle.
+      const double measured = one_sided_distance(input, h.level_mesh(h.finest_level()), dopt).max;
+      refinement["input_to_remesh_hausdorff"] = measured;
+      refinement["input_to_remesh_hausdorff_relative"] = measured / diagonal;
+      if (s.uniform_comparison) {
+        if (!s.quiet) progress("uniform comparison", 0.0);
+        const UniformEquivalent u =
+            uniform_equivalent(*r.domain, r.base, ro, measured, dopt, std::max(ro.max_level, h.finest_level()));
+        nlohmann::json uj = {{"reached", u.level >= 0},
+                             {"level", u.level},
+                             {"last_level_tried", u.last_level_tried},
+                             {"triangles", u.triangles},
+                             {"input_to_remesh_hausdorff_relative", u.input_to_remesh / diagonal}};
+        if (u.level >= 0)
+          uj["adaptive_to_uniform_triangle_ratio"] =
+              static_cast<double>(final_triangles) / static_cast<double>(u.triangles);
+        refinement["uniform_equivalent"] = uj;
+      }
+    }
+  }
+  j["refinement"] = refinement;
+  // The input's tree and samples once, not once per level.
+  std::unique_ptr<DistanceReference> reference;
+  if (s.metrics) reference = std::make_unique<DistanceReference>(input, dopt);
+  for (int l = 0; l <= h.finest_level(); ++l) {
+    if (!s.quiet) progress("metrics", static_cast<double>(l) / (h.finest_level() + 1));
+    const RefineLevelStats& ls = r.remesh.levels[l];
+    nlohmann::json lj = {{"level", l},
+                         {"vertices", ls.n_vertices},
+                         {"triangles", ls.n_triangles},
+                         {"red_triangles", ls.n_red},
+                         {"refined", ls.n_refined},
+                         {"green_split", ls.n_green},
+                         {"smoothing_iterations", ls.smoothing.iterations},
+                         {"smoothing_last_max_move", ls.smoothing.last_max_move},
+                         {"smoothing_rejected_moves", ls.smoothing.rejected_moves},
+                         {"smoothing_clamped_moves", ls.smoothing.clamped_moves},
+                         {"seconds", ls.seconds}};
+    if (s.metrics) {
+      const TriangleMesh level = h.level_mesh(l);
+      const SurfaceDistance d = reference->compare(level);
+      lj["distance"] = {{"hausdorff", d.hausdorff},
+                        {"mean", d.mean},
+                        {"rms", d.rms},
+                        {"input_to_remesh_max", d.a_to_b.max},
+                        {"remesh_to_input_max", d.b_to_a.max},
+                        {"hausdorff_relative", d.hausdorff / d.diagonal},
+                        {"rms_relative", d.rms / d.diagonal}};
+      lj["vertex_on_surface_max_relative"] = reference->max_vertex_distance(level) / d.diagonal;
+      lj["quality"] = quality_json(triangle_quality(level));
+    }
+    levels.push_back(lj);
+  }
+  j["levels"] = levels;
+  if (!lift_levels.empty()) {
+    // "levels" above describe the paper's remesh; the file holds these.
+    nlohmann::json lj = nlohmann::json::array();
+    for (std::size_t k = 0; k < lift_levels.size(); ++k) {
+      const NormalLiftLevel& n = lift_levels[k];
+      nlohmann::json e = {{"level", k + 1},          {"new_vertices", n.new_vertices},
+                          {"on_normal_line", n.on_normal_line}, {"no_hit", n.no_hit},
+                          {"too_far", n.too_far},    {"boundary", n.boundary},
+                          {"boundary_slid", n.boundary_slid},
+                          {"kept", n.kept},          {"folded", n.folded}};
+      if (s.metrics) {
+        const TriangleMesh level = decoded.level_mesh(static_cast<int>(k + 1));
+        const SurfaceDistance d = reference->compare(level);
+        e["distance"] = {{"hausdorff", d.hausdorff},
+                         {"rms", d.rms},
+                         {"hausdorff_relative", d.hausdorff / d.diagonal},
+                         {"rms_relative", d.rms / d.diagonal}};
+        e["quality"] = quality_json(triangle_quality(level));
+      }
+      lj.push_back(e);
+    }
+    j["normal_lift"] = {{"tangent_shift", result.tangent_shift}, {"levels", lj}};
+  }
+  j["timings_seconds"] = {{"parametrize", r.timings.parametrize},
+                          {"base_mesh", r.timings.base_mesh},
+                          {"refine_and_lift", r.timings.refine},
+                          {"remesh_total", r.timings.total},
+                          {"metrics", std::chrono::duration<double>(std::chrono::steady_clock::now() - metrics_start).count()}};
+  if (s.metrics) j["input_quality"] = quality_json(triangle_quality(input));
+  return j;
+}
+
+// Prints why remesh_to_scm failed; the exit code of the stage it failed at.
+int exit_code_for(const RemeshToScmError& e, const Settings& s) {
+  switch (e.stage()) {
+    case RemeshToScmStage::Options:
+      std::fprintf(stderr, "scm-remesh: %s\ntry 'scm-remesh --help'\n", e.what());
+      return cli::kUsage;
+    case RemeshToScmStage::Input:
+      // Validation errors do not name the file.
+      std::fprintf(stderr, "scm-remesh: %s: %s\n", s.input.c_str(), e.what());
+      return cli::exit_code_for_input(e);
+    case RemeshToScmStage::Remesh:
+      std::fprintf(stderr, "scm-remesh: remeshing failed: %s\n", e.what());
+      return e.code() == ErrorCode::InvalidArgument ? cli::kUsage : cli::kProcessing;
+    case RemeshToScmStage::Attributes:
+      std::fprintf(stderr, "scm-remesh: attributes: %s\n", e.what());
+      return cli::kProcessing;
+    case RemeshToScmStage::Encode:
+    default:
+      std::fprintf(stderr, "scm-remesh: %s\n", e.what());
+      return cli::kOutputWrite;
+  }
+}
+
+// The stderr report of a remesh: attributes, parametrization, the
+// adaptive bound (and a warning where it is not met), normal lifting.
+void report_remesh(const Settings& s, const RemeshToScmResult& result) {
+  const RemeshResult& r = result.remesh;
+  const ScmHierarchy& h = r.remesh.hierarchy;
+  const VertexAttributes& attributes = result.attributes;
+  const double diagonal = result.report.bbox_diagonal > 0.0 ? result.report.bbox_diagonal : 1.0;
+
+  if (!s.quiet && !attributes.empty())
+    std::fprintf(stderr, "scm-remesh: carrying %s%s%s onto the remesh\n",
+                 attributes.texcoords.empty() ? "" : "texture coordinates",
+                 !attributes.texcoords.empty() && !attributes.normals.empty() ? " and " : "",
+                 attributes.normals.empty() ? "" : "normals");
+  if (!s.quiet)
+    std::fprintf(stderr,
+                 "scm-remesh: %s parametrization: mean energy %.6f (2 = isometric), %d levels, %d sweeps on the finest "
+                 "(%.0f full-mesh sweeps of work), %.2f s; "
+                 "base mesh %zu triangles (%zu vertices); level %d: %zu triangles\n",
+                 to_string(r.param.method), r.param.mean_energy, r.param.levels, r.param.sweeps,
+                 r.param.full_sweep_equivalents, r.param.seconds,
+                 r.base.triangles.size(), r.base.uv.size(), h.finest_level(), r.remesh.levels.back().n_triangles);
+  const RefineOptions& ro = result.remesh_options.refine;
+  if (ro.adaptive) {
+    if (!s.quiet)
+      std::fprintf(stderr,
+                   "scm-remesh: adaptive: bound %.6g (%.4g%% of the diagonal), reached %.6g (%.4g%%) over %zu input "
+                   "points; %zu triangles, finest level %d\n",
+                   ro.max_error, 100.0 * ro.max_error / diagonal, r.remesh.error_bound,
+                   100.0 * r.remesh.error_bound / diagonal, r.remesh.error_samples, r.remesh.levels.back().n_triangles,
+                   h.finest_level());
+    if (r.remesh.over_bound_at_max_level > 0)
+      std::fprintf(stderr,
+                   "scm-remesh: warning: the bound is not met: %zu triangle(s) of level %d (--max-level) are still "
+                   "%.4g%% of the diagonal from the input; raise --max-level or --max-error\n",
+                   r.remesh.over_bound_at_max_level, ro.max_level, 100.0 * r.remesh.error_bound / diagonal);
+  }
+  if (!s.quiet && s.options.normal_lift) {
+    std::size_t moved = 0, all = 0;
+    for (const NormalLiftLevel& l : result.normal_lift) moved += l.on_normal_line, all += l.new_vertices;
+    std::fprintf(stderr, "scm-remesh: normal lift: %zu of %zu new vertices on their normal lines (%.1f%%)\n", moved,
+                 all, all ? 100.0 * static_cast<double>(moved) / static_cast<double>(all) : 0.0);
+  }
+}
+
 int run(Settings& s) {
   // Every output is checked before the work, so a typo in a path does not
   // cost a remesh (and leave the outputs written before it behind).
@@ -331,79 +546,21 @@ int run(Settings& s) {
   try {
     result = scm_output ? remesh_to_scm(raw, options) : remesh_disk(raw, options);
   } catch (const RemeshToScmError& e) {
-    switch (e.stage()) {
-      case RemeshToScmStage::Options:
-        std::fprintf(stderr, "scm-remesh: %s\ntry 'scm-remesh --help'\n", e.what());
-        return cli::kUsage;
-      case RemeshToScmStage::Input:
-        // Validation errors do not name the file.
-        std::fprintf(stderr, "scm-remesh: %s: %s\n", s.input.c_str(), e.what());
-        return cli::exit_code_for_input(e);
-      case RemeshToScmStage::Remesh:
-        std::fprintf(stderr, "scm-remesh: remeshing failed: %s\n", e.what());
-        return e.code() == ErrorCode::InvalidArgument ? cli::kUsage : cli::kProcessing;
-      case RemeshToScmStage::Attributes:
-        std::fprintf(stderr, "scm-remesh: attributes: %s\n", e.what());
-        return cli::kProcessing;
-      case RemeshToScmStage::Encode:
-      default:
-        std::fprintf(stderr, "scm-remesh: %s\n", e.what());
-        return cli::kOutputWrite;
-    }
+    return exit_code_for(e, s);
   }
-  const TriangleMesh& input = result.input;
-  const TopologyReport& report = result.report;
+  report_remesh(s, result);
   const RemeshResult& r = result.remesh;
   const ScmHierarchy& h = r.remesh.hierarchy;
-  const VertexAttributes& attributes = result.attributes;
-  const ScmHierarchy& decoded = result.decoded;
-  const std::vector<NormalLiftLevel>& lift_levels = result.normal_lift;
-  const double diagonal = report.bbox_diagonal > 0.0 ? report.bbox_diagonal : 1.0;
-
-  if (!s.quiet && !attributes.empty())
-    std::fprintf(stderr, "scm-remesh: carrying %s%s%s onto the remesh\n",
-                 attributes.texcoords.empty() ? "" : "texture coordinates",
-                 !attributes.texcoords.empty() && !attributes.normals.empty() ? " and " : "",
-                 attributes.normals.empty() ? "" : "normals");
-  auto level_attributes = [&](int l) { return first_vertices(attributes, h.levels[l].n_vertices); };
-  if (!s.quiet)
-    std::fprintf(stderr,
-                 "scm-remesh: %s parametrization: mean energy %.6f (2 = isometric), %d levels, %d sweeps on the finest "
-                 "(%.0f full-mesh sweeps of work), %.2f s; "
-                 "base mesh %zu triangles (%zu vertices); level %d: %zu triangles\n",
-                 to_string(r.param.method), r.param.mean_energy, r.param.levels, r.param.sweeps,
-                 r.param.full_sweep_equivalents, r.param.seconds,
-                 r.base.triangles.size(), r.base.uv.size(), h.finest_level(), r.remesh.levels.back().n_triangles);
-  const RefineOptions& ro = result.remesh_options.refine;
-  if (ro.adaptive) {
-    if (!s.quiet)
-      std::fprintf(stderr,
-                   "scm-remesh: adaptive: bound %.6g (%.4g%% of the diagonal), reached %.6g (%.4g%%) over %zu input "
-                   "points; %zu triangles, finest level %d\n",
-                   ro.max_error, 100.0 * ro.max_error / diagonal, r.remesh.error_bound,
-                   100.0 * r.remesh.error_bound / diagonal, r.remesh.error_samples, r.remesh.levels.back().n_triangles,
-                   h.finest_level());
-    if (r.remesh.over_bound_at_max_level > 0)
-      std::fprintf(stderr,
-                   "scm-remesh: warning: the bound is not met: %zu triangle(s) of level %d (--max-level) are still "
-                   "%.4g%% of the diagonal from the input; raise --max-level or --max-error\n",
-                   r.remesh.over_bound_at_max_level, ro.max_level, 100.0 * r.remesh.error_bound / diagonal);
-  }
-  if (!s.quiet && options.normal_lift) {
-    std::size_t moved = 0, all = 0;
-    for (const NormalLiftLevel& l : lift_levels) moved += l.on_normal_line, all += l.new_vertices;
-    std::fprintf(stderr, "scm-remesh: normal lift: %zu of %zu new vertices on their normal lines (%.1f%%)\n", moved,
-                 all, all ? 100.0 * static_cast<double>(moved) / static_cast<double>(all) : 0.0);
-  }
+  auto level_attributes = [&](int l) { return first_vertices(result.attributes, h.levels[l].n_vertices); };
 
   try {
     if (scm_output) write_file_atomically(s.output, result.bytes);
-    else write_mesh(s.output, h.level_mesh(h.finest_level()), attributes);
+    else write_mesh(s.output, h.level_mesh(h.finest_level()), result.attributes);
     if (s.all_levels)
       for (int l = 0; l <= h.finest_level(); ++l)
         write_mesh(cli::level_path(s.output, l), h.level_mesh(l), level_attributes(l));
-    if (!s.param_obj.empty()) write_obj_with_uv(s.param_obj, input, r.param.uv);
-    if (!s.param_svg.empty()) write_param_svg(s.param_svg, r, input);
+    if (!s.param_obj.empty()) write_obj_with_uv(s.param_obj, result.input, r.param.uv);
+    if (!s.param_svg.empty()) write_param_svg(s.param_svg, r, result.input);
     if (!s.base_obj.empty()) write_mesh(s.base_obj, h.level_mesh(0));
   } catch (const Error& e) {
     std::fprintf(stderr, "scm-remesh: %s\n", e.what());
@@ -411,139 +568,7 @@ int run(Settings& s) {
   }
 
   if (!s.stats.empty()) {
-    nlohmann::json j;
-    j["input"] = {{"path", s.input},
-                  {"vertices", input.points.size()},
-                  {"triangles", input.triangles.size()},
-                  {"boundary_edges", report.n_boundary_edges},
-                  {"bbox_diagonal", report.bbox_diagonal},
-                  {"warnings", report.warnings}};
-    j["parametrization"] = {{"method", to_string(r.param.method)},
-                            {"mean_energy", r.param.mean_energy},
-                            {"initial_mean_energy", r.param.initial_mean_energy},
-                            {"sweeps", r.param.sweeps},
-                            {"hierarchy_levels", r.param.levels},
-                            {"full_sweep_equivalents", r.param.full_sweep_equivalents},
-                            {"converged", r.param.converged},
-                            {"seconds", r.param.seconds},
-                            {"flipped_triangles", r.param.flipped_triangles},
-                            {"boundary_crossings", r.param.boundary_crossings}};
-    std::size_t corners = 0, boundary_vertices = 0;
-    for (std::size_t v = 0; v < r.base.uv.size(); ++v) {
-      corners += r.base.is_corner[v] ? 1 : 0;
-      boundary_vertices += r.base.boundary_s[v] >= 0.0 ? 1 : 0;
-    }
-    j["base_mesh"] = {{"vertices", r.base.uv.size()},
-                      {"triangles", r.base.triangles.size()},
-                      {"boundary_vertices", boundary_vertices},
-                      {"corners", corners},
-                      {"corners_found", r.base.n_corners_found}};
-    nlohmann::json levels = nlohmann::json::array();
-    const auto metrics_start = std::chrono::steady_clock::now();
-    DistanceOptions dopt;
-    dopt.samples = s.metric_samples;
-    const std::size_t final_triangles = r.remesh.levels.back().n_triangles;
-    nlohmann::json refinement = {{"mode", ro.adaptive ? "adaptive" : "uniform"},
-                                 {"finest_level", h.finest_level()},
-                                 {"triangles", final_triangles},
-                                 {"triangles_per_input_triangle",
-                                  static_cast<double>(final_triangles) / static_cast<double>(input.triangles.size())}};
-    if (ro.adaptive) {
-      refinement["max_error"] = ro.max_error;
-      refinement["max_error_relative"] = ro.max_error / diagonal;
-      refinement["max_level"] = ro.max_level;
-      refinement["error_bound"] = r.remesh.error_bound;
-      refinement["error_bound_relative"] = r.remesh.error_bound / diagonal;
-      refinement["error_check"] = to_string(ro.error_check);
-      refinement["checked_points"] = r.remesh.error_samples;
-      refinement["checked_crossings"] = r.remesh.error_crossings;
-      refinement["over_bound_at_max_level"] = r.remesh.over_bound_at_max_level;
-      refinement["bound_met"] = r.remesh.over_bound_at_max_level == 0;
-      if (s.metrics) {
-        // The metrics module's own figure, independent of the refinement's
-        // bookkeeping: nearest point of the whole remesh, not of one triangle.
-        const double measured = one_sided_distance(input, h.level_mesh(h.finest_level()), dopt).max;
-        refinement["input_to_remesh_hausdorff"] = measured;
-        refinement["input_to_remesh_hausdorff_relative"] = measured / diagonal;
-        if (s.uniform_comparison) {
-          if (!s.quiet) progress("uniform comparison", 0.0);
-          const UniformEquivalent u =
-              uniform_equivalent(*r.domain, r.base, ro, measured, dopt, std::max(ro.max_level, h.finest_level()));
-          nlohmann::json uj = {{"reached", u.level >= 0},
-                               {"level", u.level},
-                               {"last_level_tried", u.last_level_tried},
-                               {"triangles", u.triangles},
-                               {"input_to_remesh_hausdorff_relative", u.input_to_remesh / diagonal}};
-          if (u.level >= 0)
-            uj["adaptive_to_uniform_triangle_ratio"] =
-                static_cast<double>(final_triangles) / static_cast<double>(u.triangles);
-          refinement["uniform_equivalent"] = uj;
-        }
-      }
-    }
-    j["refinement"] = refinement;
-    // The input's tree and samples once, not once per level.
-    std::unique_ptr<DistanceReference> reference;
-    if (s.metrics) reference = std::make_unique<DistanceReference>(input, dopt);
-    for (int l = 0; l <= h.finest_level(); ++l) {
-      if (!s.quiet) progress("metrics", static_cast<double>(l) / (h.finest_level() + 1));
-      const RefineLevelStats& ls = r.remesh.levels[l];
-      nlohmann::json lj = {{"level", l},
-                           {"vertices", ls.n_vertices},
-                           {"triangles", ls.n_triangles},
-                           {"red_triangles", ls.n_red},
-                           {"refined", ls.n_refined},
-                           {"green_split", ls.n_green},
-                           {"smoothing_iterations", ls.smoothing.iterations},
-                           {"smoothing_last_max_move", ls.smoothing.last_max_move},
-                           {"smoothing_rejected_moves", ls.smoothing.rejected_moves},
-                           {"smoothing_clamped_moves", ls.smoothing.clamped_moves},
-                           {"seconds", ls.seconds}};
-      if (s.metrics) {
-        const TriangleMesh level = h.level_mesh(l);
-        const SurfaceDistance d = reference->compare(level);
-        lj["distance"] = {{"hausdorff", d.hausdorff},
-                          {"mean", d.mean},
-                          {"rms", d.rms},
-                          {"input_to_remesh_max", d.a_to_b.max},
-                          {"remesh_to_input_max", d.b_to_a.max},
-                          {"hausdorff_relative", d.hausdorff / d.diagonal},
-                          {"rms_relative", d.rms / d.diagonal}};
-        lj["vertex_on_surface_max_relative"] = reference->max_vertex_distance(level) / d.diagonal;
-        lj["quality"] = quality_json(triangle_quality(level));
-      }
-      levels.push_back(lj);
-    }
-    j["levels"] = levels;
-    if (!lift_levels.empty()) {
-      // "levels" above describe the paper's remesh; the file holds these.
-      nlohmann::json lj = nlohmann::json::array();
-      for (std::size_t k = 0; k < lift_levels.size(); ++k) {
-        const NormalLiftLevel& n = lift_levels[k];
-        nlohmann::json e = {{"level", k + 1},          {"new_vertices", n.new_vertices},
-                            {"on_normal_line", n.on_normal_line}, {"no_hit", n.no_hit},
-                            {"too_far", n.too_far},    {"boundary", n.boundary},
-                            {"boundary_slid", n.boundary_slid},
-                            {"kept", n.kept},          {"folded", n.folded}};
-        if (s.metrics) {
-          const TriangleMesh level = decoded.level_mesh(static_cast<int>(k + 1));
-          const SurfaceDistance d = reference->compare(level);
-          e["distance"] = {{"hausdorff", d.hausdorff},
-                           {"rms", d.rms},
-                           {"hausdorff_relative", d.hausdorff / d.diagonal},
-                           {"rms_relative", d.rms / d.diagonal}};
-          e["quality"] = quality_json(triangle_quality(level));
-        }
-        lj.push_back(e);
-      }
-      j["normal_lift"] = {{"tangent_shift", result.tangent_shift}, {"levels", lj}};
-    }
-    j["timings_seconds"] = {{"parametrize", r.timings.parametrize},
-                            {"base_mesh", r.timings.base_mesh},
-                            {"refine_and_lift", r.timings.refine},
-                            {"remesh_total", r.timings.total},
-                            {"metrics", std::chrono::duration<double>(std::chrono::steady_clock::now() - metrics_start).count()}};
-    if (s.metrics) j["input_quality"] = quality_json(triangle_quality(input));
+    const nlohmann::json j = stats_json(s, result, progress);
     try {
       write_file_atomically(s.stats, [&](const std::string& tmp) {
         std::ofstream out(tmp);
