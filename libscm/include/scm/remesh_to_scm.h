@@ -87,7 +87,8 @@ struct RemeshToScmResult {
 /// Where remesh_to_scm failed; RemeshToScmError::stage() tells.
 enum class RemeshToScmStage {
   Options,     ///< the options: Error(InvalidArgument)
-  Input,       ///< require_disk refused the input: Error(InvalidTopology or InvalidGeometry)
+  Input,       ///< require_disk refused the input (InvalidTopology, InvalidGeometry), or its
+               ///< attributes do not match its points (InvalidArgument, disk_attributes)
   Remesh,      ///< remesh() failed: Error(NumericalFailure, or InvalidArgument for options out of range)
   Attributes,  ///< the attributes could not be carried onto the remesh
   Encode,      ///< normal lifting, measuring or encoding the file
