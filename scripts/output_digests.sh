@@ -10,13 +10,16 @@
 # --stats files hold timings, so they are compared with every "seconds" and
 # "timings_seconds" entry removed (python3).
 set -euo pipefail
-build="${1:-build}"
-corpus="${2:-$(dirname "$0")/../../shared/corpus}"
+build=$(realpath "${1:-build}")
+corpus=$(realpath "${2:-$(dirname "$0")/../../shared/corpus}")
 tools="$build/tools"
 [ -x "$tools/scm-remesh" ] || { echo "output_digests: no $tools/scm-remesh: build first" >&2; exit 2; }
 [ -d "$corpus/disk" ] || { echo "output_digests: no $corpus/disk" >&2; exit 2; }
+# Outputs are made in a temporary folder under relative names: scm-info and
+# scm-metrics print the paths they were given.
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+cd "$work"
 
 strip_timings() {
   python3 -c '
@@ -44,7 +47,7 @@ for mesh in "$corpus"/disk/*; do
   for config in "${configs[@]}"; do
     tag=${config%%|*}
     read -r -a opts <<< "${config#*|}"
-    out="$work/$name.$tag"
+    out="$name.$tag"
     "$tools/scm-remesh" "$mesh" -o "$out.scm" "${opts[@]}" --stats "$out.json" -q --metric-samples 5000
     echo "$(sha256sum < "$out.scm" | cut -c1-16)  $name $tag .scm"
     echo "$(strip_timings "$out.json" | sha256sum | cut -c1-16)  $name $tag stats"
@@ -53,10 +56,10 @@ for mesh in "$corpus"/disk/*; do
     "$tools/scm-extract-lod" "$out.scm" -o "$out.obj" --all -q
     echo "$(cat "$out"_level*.obj | sha256sum | cut -c1-16)  $name $tag extract-lod --all"
   done
-  "$tools/scm-remesh" "$mesh" -o "$work/$name.obj" --levels 3 --all-levels -q \
-    --param-obj "$work/$name.param.obj" --param-svg "$work/$name.svg" --base-obj "$work/$name.base.obj"
-  echo "$(cat "$work/$name".obj "$work/$name"_level*.obj "$work/$name".param.obj "$work/$name".svg \
-          "$work/$name".base.obj | sha256sum | cut -c1-16)  $name obj outputs"
-  "$tools/scm-metrics" "$mesh" "$work/$name.obj" --samples 5000 --json "$work/$name.metrics.json" > /dev/null
-  echo "$(sha256sum < "$work/$name.metrics.json" | cut -c1-16)  $name scm-metrics"
+  "$tools/scm-remesh" "$mesh" -o "$name.obj" --levels 3 --all-levels -q \
+    --param-obj "$name.param.obj" --param-svg "$name.svg" --base-obj "$name.base.obj"
+  echo "$(cat "$name".obj "$name"_level*.obj "$name".param.obj "$name".svg \
+          "$name".base.obj | sha256sum | cut -c1-16)  $name obj outputs"
+  "$tools/scm-metrics" "$mesh" "$name.obj" --samples 5000 --json "$name.metrics.json" > /dev/null
+  echo "$(sha256sum < "$name.metrics.json" | cut -c1-16)  $name scm-metrics"
 done
