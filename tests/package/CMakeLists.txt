@@ -11,6 +11,10 @@ find_package(scm CONFIG REQUIRED)
 add_executable(consumer consumer.cpp)
 target_link_libraries(consumer PRIVATE scm::scm)
 
+# The C++ example of README.md, kept identical to it.
+add_executable(quickstart quickstart.cpp)
+target_link_libraries(quickstart PRIVATE scm::scm)
+
 # The decoder alone: scm::codec, without the facade.
 add_executable(codec_only codec_only.cpp)
 target_link_libraries(codec_only PRIVATE scm::codec)

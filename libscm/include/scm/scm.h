@@ -41,3 +41,4 @@
 #include "scm/format/scm_file.h"
 
 #include "scm/remesh.h"
+#include "scm/remesh_to_scm.h"
