@@ -1,6 +1,7 @@
 #include "scm/param/param_domain.h"
 #include "scm/core/geometry.h"
 #include "scm/topology/boundary.h"
+#include "topology/adjacency.h"
 
 #include "scm/core/error.h"
 
@@ -8,7 +9,6 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <unordered_map>
 
 namespace scm {
 
@@ -160,32 +160,24 @@ ParamDomain::ParamDomain(const TriangleMesh& surface, std::vector<Vec2> uv) : im
                     std::to_string(first_flipped) + "): it cannot be used for lifting");
 
   // Face adjacency and the boundary, from directed edges.
-  std::unordered_map<std::uint64_t, std::pair<int, int>> directed;  // (a,b) -> (triangle, corner of a)
-  directed.reserve(nt * 3 * 2);
+  const Csr outgoing = outgoing_halfedges(nv, d.surface.triangles);
+  const std::vector<std::array<int, 3>> across = triangle_neighbors(halfedge_twins(d.surface.triangles, outgoing));
+  d.neighbors.resize(nt);
   for (std::size_t t = 0; t < nt; ++t)
-    for (int k = 0; k < 3; ++k) {
-      const Triangle& tri = d.surface.triangles[t];
-      directed[directed_edge_key(tri[k], tri[(k + 1) % 3])] = {static_cast<int>(t), k};
-    }
-  d.neighbors.assign(nt, {-1, -1, -1});
+    for (int k = 0; k < 3; ++k) d.neighbors[t][(k + 2) % 3] = across[t][k];  // edge k is opposite corner k+2
   d.vertex_corner.assign(nv, {-1, -1});
-  for (std::size_t t = 0; t < nt; ++t) {
-    const Triangle& tri = d.surface.triangles[t];
-    for (int k = 0; k < 3; ++k) {
-      const int a = tri[k], b = tri[(k + 1) % 3];
-      if (d.vertex_corner[a].first < 0) d.vertex_corner[a] = {static_cast<int>(t), k};
-      auto it = directed.find(directed_edge_key(b, a));
-      // The edge a->b is opposite corner k+2.
-      if (it != directed.end()) d.neighbors[t][(k + 2) % 3] = it->second.first;
+  for (std::size_t v = 0; v < nv; ++v)
+    if (outgoing.row_size(v) > 0) {
+      const int h = *outgoing.row_begin(v);  // its first corner, in triangle order
+      d.vertex_corner[v] = {halfedge_triangle(h), halfedge_edge(h)};
     }
-  }
   // The one loop order of the library (topology/boundary.h), with the
   // triangle and corner of each boundary edge loop[i] -> loop[i+1].
   d.loop = scm::boundary_loop(d.surface);
   for (std::size_t i = 0; i < d.loop.size(); ++i) {
-    const auto& [t, k] = directed.at(directed_edge_key(d.loop[i], d.loop[(i + 1) % d.loop.size()]));
-    d.loop_triangle.push_back(t);
-    d.loop_corner.push_back(k);
+    const int h = find_halfedge(d.surface.triangles, outgoing, d.loop[i], d.loop[(i + 1) % d.loop.size()]);
+    d.loop_triangle.push_back(halfedge_triangle(h));
+    d.loop_corner.push_back(halfedge_edge(h));
   }
   d.arclength.assign(d.loop.size() + 1, 0.0);
   for (std::size_t i = 0; i < d.loop.size(); ++i) {

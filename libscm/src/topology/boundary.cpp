@@ -1,10 +1,7 @@
 #include "scm/topology/boundary.h"
 
 #include "scm/core/error.h"
-#include "scm/core/geometry.h"
-
-#include <algorithm>
-#include <unordered_map>
+#include "topology/adjacency.h"
 
 namespace scm {
 
@@ -12,29 +9,33 @@ std::vector<int> boundary_loop(const TriangleMesh& disk) {
   // A directed edge a->b whose reverse no face uses is a boundary edge; in a
   // consistently oriented disk they chain into one loop with the surface on
   // the left.
-  std::unordered_map<std::uint64_t, char> directed;
-  directed.reserve(disk.triangles.size() * 3);
-  for (const Triangle& t : disk.triangles)
-    for (int k = 0; k < 3; ++k) directed[directed_edge_key(t[k], t[(k + 1) % 3])] = 1;
-  std::unordered_map<int, int> next;
-  for (const Triangle& t : disk.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const int a = t[k], b = t[(k + 1) % 3];
-      if (!directed.count(directed_edge_key(b, a))) next[a] = b;
+  const std::size_t nv = vertex_count(disk.triangles);
+  const std::vector<int> twins = halfedge_twins(disk.triangles, outgoing_halfedges(nv, disk.triangles));
+  // next[a] = b for the boundary edge a->b; where a has several (not a
+  // disk), the last in halfedge order.
+  std::vector<int> next(nv, -1);
+  std::size_t n_starts = 0;  // vertices with a boundary edge leaving them
+  int start = -1;
+  for (int h : boundary_halfedges(twins)) {
+    const Triangle& t = disk.triangles[halfedge_triangle(h)];
+    const int k = halfedge_edge(h);
+    const int a = t[k];
+    if (next[a] < 0) {
+      ++n_starts;
+      if (start < 0 || a < start) start = a;
     }
-  if (next.empty()) throw Error(ErrorCode::InvalidTopology, "the surface has no boundary");
-  int start = next.begin()->first;
-  for (const auto& kv : next) start = std::min(start, kv.first);
+    next[a] = t[(k + 1) % 3];
+  }
+  if (n_starts == 0) throw Error(ErrorCode::InvalidTopology, "the surface has no boundary");
   std::vector<int> loop;
   int v = start;
   do {
     loop.push_back(v);
-    auto it = next.find(v);
-    if (it == next.end() || loop.size() > next.size())
+    if (next[v] < 0 || loop.size() > n_starts)
       throw Error(ErrorCode::InvalidTopology, "the boundary is not a single simple loop");
-    v = it->second;
+    v = next[v];
   } while (v != start);
-  if (loop.size() != next.size())
+  if (loop.size() != n_starts)
     throw Error(ErrorCode::InvalidTopology, "the surface has more than one boundary loop");
   return loop;
 }
