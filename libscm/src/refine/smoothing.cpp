@@ -1,44 +1,11 @@
 #include "scm/refine/smoothing.h"
 #include "scm/core/geometry.h"
+#include "topology/adjacency.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace scm {
-
-namespace {
-
-/// Compressed adjacency: for each vertex, its neighbours and its triangles.
-struct Adjacency {
-  std::vector<int> nbr_offset, nbr, tri_offset, tri;
-};
-
-Adjacency build_adjacency(std::size_t nv, const std::vector<Triangle>& triangles) {
-  Adjacency a;
-  a.tri_offset.assign(nv + 1, 0);
-  for (const Triangle& t : triangles)
-    for (int v : t) ++a.tri_offset[v + 1];
-  for (std::size_t v = 0; v < nv; ++v) a.tri_offset[v + 1] += a.tri_offset[v];
-  a.tri.resize(a.tri_offset.back());
-  std::vector<int> fill(a.tri_offset.begin(), a.tri_offset.end() - 1);
-  for (std::size_t t = 0; t < triangles.size(); ++t)
-    for (int v : triangles[t]) a.tri[fill[v]++] = static_cast<int>(t);
-  a.nbr_offset.assign(nv + 1, 0);
-  std::vector<int> ring;
-  for (std::size_t v = 0; v < nv; ++v) {
-    ring.clear();
-    for (int i = a.tri_offset[v]; i < a.tri_offset[v + 1]; ++i)
-      for (int w : triangles[a.tri[i]])
-        if (w != static_cast<int>(v)) ring.push_back(w);
-    std::sort(ring.begin(), ring.end());
-    ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
-    a.nbr.insert(a.nbr.end(), ring.begin(), ring.end());
-    a.nbr_offset[v + 1] = static_cast<int>(a.nbr.size());
-  }
-  return a;
-}
-
-}  // namespace
 
 SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vector<Triangle>& triangles,
                                        std::vector<Location>& locations, const std::vector<char>& movable,
@@ -46,7 +13,10 @@ SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vec
                                        const std::vector<double>& density_scale) {
   SmoothingStats stats;
   const std::size_t nv = locations.size();
-  const Adjacency adj = build_adjacency(nv, triangles);
+  // Each vertex's triangles in triangle order, its neighbours in vertex
+  // order: the order of the weighted sums below.
+  const Csr star = vertex_triangles(nv, triangles);
+  const Csr ring = vertex_neighbors(triangles, star);
   std::vector<Vec2> uv(nv);
   std::vector<Vec3> pos(nv);
   for (std::size_t v = 0; v < nv; ++v) {
@@ -62,8 +32,8 @@ SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vec
   // Triangles around v that are not counter-clockwise with v at p.
   auto star_inverted = [&](int v, const Vec2& p) {
     int inverted = 0;
-    for (int i = adj.tri_offset[v]; i < adj.tri_offset[v + 1]; ++i) {
-      const Triangle& t = triangles[adj.tri[i]];
+    for (const int* f = star.row_begin(v); f != star.row_end(v); ++f) {
+      const Triangle& t = triangles[*f];
       Vec2 q[3];
       for (int k = 0; k < 3; ++k) q[k] = t[k] == v ? p : uv[t[k]];
       if (!(cross2(q[1] - q[0], q[2] - q[0]) > 0.0)) ++inverted;
@@ -86,8 +56,8 @@ SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vec
       if (!movable[v]) continue;
       Vec2 target(0, 0);
       double wsum = 0.0;
-      for (int i = adj.nbr_offset[v]; i < adj.nbr_offset[v + 1]; ++i) {
-        const int j = adj.nbr[i];
+      for (const int* n = ring.row_begin(v); n != ring.row_end(v); ++n) {
+        const int j = *n;
         target += uv[j] * density[j];
         wsum += density[j];
       }
