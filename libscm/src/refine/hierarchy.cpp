@@ -2,6 +2,7 @@
 
 #include "scm/core/error.h"
 #include "scm/core/geometry.h"
+#include "topology/adjacency.h"
 
 #include <algorithm>
 #include <cassert>
@@ -9,7 +10,6 @@
 #include <memory>
 #include <string>
 #include <unordered_map>
-#include <unordered_set>
 
 namespace scm {
 
@@ -138,14 +138,9 @@ void check_base(const TriangleMesh& base) {
 }  // namespace
 
 std::vector<unsigned char> boundary_edges(const std::vector<Triangle>& triangles) {
-  std::unordered_set<std::uint64_t> directed;
-  directed.reserve(triangles.size() * 3);
-  for (const Triangle& t : triangles)
-    for (int k = 0; k < 3; ++k) directed.insert(directed_edge_key(t[k], t[(k + 1) % 3]));
+  const std::vector<int> twins = halfedge_twins(triangles, outgoing_halfedges(vertex_count(triangles), triangles));
   std::vector<unsigned char> bits(triangles.size(), 0);
-  for (std::size_t f = 0; f < triangles.size(); ++f)
-    for (int k = 0; k < 3; ++k)
-      if (!directed.count(directed_edge_key(triangles[f][(k + 1) % 3], triangles[f][k]))) bits[f] |= 1u << k;
+  for (int h : boundary_halfedges(twins)) bits[halfedge_triangle(h)] |= 1u << halfedge_edge(h);
   return bits;
 }
 
@@ -269,28 +264,26 @@ void split_finest_level(ScmHierarchy& h) {
 
 HierarchyBuilder::HierarchyBuilder(const TriangleMesh& base) {
   check_base(base);
-  bits_ = boundary_edges(base.triangles);
+  // The only lookup: who is across each base edge (no one: a boundary
+  // edge). Every finer level's neighbours follow from its parents'
+  // (add_level).
+  const std::vector<int> twins =
+      halfedge_twins(base.triangles, outgoing_halfedges(base.points.size(), base.triangles));
+  bits_.assign(base.triangles.size(), 0);
+  for (int h : boundary_halfedges(twins)) bits_[halfedge_triangle(h)] |= 1u << halfedge_edge(h);
   std::vector<char> on_boundary(base.points.size(), 0);
   for (std::size_t f = 0; f < base.triangles.size(); ++f)
     for (int k = 0; k < 3; ++k)
       if (bits_[f] & (1u << k)) on_boundary[base.triangles[f][k]] = on_boundary[base.triangles[f][(k + 1) % 3]] = 1;
   h_ = make_hierarchy(base, on_boundary);
-  // The only hashing: who is across each base edge. Every finer level's
-  // neighbours follow from its parents' (add_level).
-  std::unordered_map<std::uint64_t, int> by_edge;
-  by_edge.reserve(3 * base.triangles.size());
-  for (std::size_t t = 0; t < base.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k)
-      by_edge.emplace(directed_edge_key(base.triangles[t][k], base.triangles[t][(k + 1) % 3]),
-                      static_cast<int>(3 * t + k));
   twin_.assign(base.triangles.size(), {-1, -1, -1});
   twin_edge_.assign(base.triangles.size(), {-1, -1, -1});
   for (std::size_t t = 0; t < base.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) {
-      const auto it = by_edge.find(directed_edge_key(base.triangles[t][(k + 1) % 3], base.triangles[t][k]));
-      if (it == by_edge.end()) continue;
-      twin_[t][k] = it->second / 3;
-      twin_edge_[t][k] = static_cast<signed char>(it->second % 3);
+      const int h = twins[3 * t + k];
+      if (h < 0) continue;
+      twin_[t][k] = halfedge_triangle(h);
+      twin_edge_[t][k] = static_cast<signed char>(halfedge_edge(h));
     }
 }
 
