@@ -3,6 +3,7 @@
 
 #include "scm/core/error.h"
 #include "scm/param/fixed_boundary.h"
+#include "topology/adjacency.h"
 
 #include <algorithm>
 #include <chrono>
@@ -203,22 +204,21 @@ MipsResult mips_optimize(const TriangleMesh& disk, std::vector<Vec2>& uv, const 
                                                  " triangle(s) of the initial embedding are flipped or degenerate");
   const auto cot = triangle_cotangents(disk);
 
-  // Wedges of every vertex, in CSR order.
-  std::vector<int> offset(nv + 1, 0);
-  for (const Triangle& t : disk.triangles)
-    for (int v : t) ++offset[v + 1];
-  for (std::size_t v = 0; v < nv; ++v) offset[v + 1] += offset[v];
-  std::vector<Wedge> wedges(offset.back());
-  {
-    std::vector<int> fill(offset.begin(), offset.end() - 1);
-    for (std::size_t t = 0; t < nt; ++t) {
+  // Wedges of every vertex, in the order of its triangles (vertex_triangles:
+  // ascending triangle index); the start check above rules out a triangle
+  // naming a vertex twice, so each has one corner at v.
+  const Csr star = vertex_triangles(nv, disk.triangles);
+  const std::vector<int>& offset = star.offset;
+  std::vector<Wedge> wedges;
+  wedges.reserve(star.items.size());
+  for (std::size_t v = 0; v < nv; ++v)
+    for (const int* f = star.row_begin(v); f != star.row_end(v); ++f) {
+      const int t = *f;
       const Triangle& tri = disk.triangles[t];
-      for (int k = 0; k < 3; ++k) {
-        const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
-        wedges[fill[tri[k]]++] = Wedge{tri[k1], tri[k2], cot[t][k], cot[t][k1], cot[t][k2]};
-      }
+      const int k = tri[0] == static_cast<int>(v) ? 0 : tri[1] == static_cast<int>(v) ? 1 : 2;
+      const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+      wedges.push_back(Wedge{tri[k1], tri[k2], cot[t][k], cot[t][k1], cot[t][k2]});
     }
-  }
   std::vector<char> movable(nv, 1);
   if (!options.free_boundary)
     for (int v : boundary_loop(disk)) movable[v] = 0;
