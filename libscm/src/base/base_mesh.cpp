@@ -20,6 +20,7 @@
 
 #include "scm/base/corners.h"
 #include "base/polygon.h"
+#include "topology/adjacency.h"
 #include "scm/core/error.h"
 
 #include <algorithm>
@@ -758,13 +759,16 @@ void BaseMeshBuilder::optimize() {
 
   for (int sweep = 0; sweep < 20; ++sweep) {
     bool improved = false;
-    std::vector<std::vector<int>> ring_tris(nv);
-    for (std::size_t t = 0; t < tris_.size(); ++t)
-      for (int k = 0; k < 3; ++k) ring_tris[tris_[t][k]].push_back(static_cast<int>(t));
+    // The moves below change no triangle: one adjacency serves the sweep's
+    // vertex loop (triangles of a vertex in triangle order, its neighbours
+    // in vertex order).
+    const Csr star = vertex_triangles(static_cast<std::size_t>(nv), tris_);
+    const Csr one_ring = vertex_neighbors(tris_, star);
 
     for (int v = nb_; v < nv; ++v) {
-      const std::vector<int>& ring = ring_tris[v];
-      std::vector<int> nbrs, ring_samples;
+      const std::vector<int> ring(star.row_begin(v), star.row_end(v));
+      const std::vector<int> nbrs(one_ring.row_begin(v), one_ring.row_end(v));
+      std::vector<int> ring_samples;
       double min_uv_angle = kPi, min_3d_angle = kPi, energy = 0.0;
       for (int t : ring) {
         const Triangle& tri = tris_[t];
@@ -772,11 +776,7 @@ void BaseMeshBuilder::optimize() {
         min_3d_angle = std::min(min_3d_angle, tri_min_angle(tri[0], tri[1], tri[2]));
         energy += energy_of(t);
         ring_samples.insert(ring_samples.end(), tri_samples[t].begin(), tri_samples[t].end());
-        for (int k = 0; k < 3; ++k)
-          if (tri[k] != v) nbrs.push_back(tri[k]);
       }
-      std::sort(nbrs.begin(), nbrs.end());
-      nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
       const double floor_uv = std::min(min_uv_angle, 1.0 * kDegree);
       const double floor_3d = std::min(min_3d_angle, kAngleFloor);
       double radius = 0.0;
@@ -834,7 +834,7 @@ void BaseMeshBuilder::optimize() {
         double wsum = 0.0;
         for (int j : nbrs) {
           double d = 0.0;
-          for (int t : ring_tris[j]) d += area[t];
+          for (const int* t = star.row_begin(j); t != star.row_end(j); ++t) d += area[*t];
           sum += uv_[j] * d;
           wsum += d;
         }
