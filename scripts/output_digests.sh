@@ -8,7 +8,9 @@
 #   bash scripts/output_digests.sh build > after.txt && diff before.txt after.txt
 #
 # --stats files hold timings, so they are compared with every "seconds" and
-# "timings_seconds" entry removed (python3).
+# "timings_seconds" entry removed (python3). scm-info and scm-metrics name
+# their files, so the temporary directory's (random) name is cut from
+# their output before hashing.
 set -euo pipefail
 build="${1:-build}"
 corpus="${2:-$(dirname "$0")/../../shared/corpus}"
@@ -48,7 +50,7 @@ for mesh in "$corpus"/disk/*; do
     "$tools/scm-remesh" "$mesh" -o "$out.scm" "${opts[@]}" --stats "$out.json" -q --metric-samples 5000
     echo "$(sha256sum < "$out.scm" | cut -c1-16)  $name $tag .scm"
     echo "$(strip_timings "$out.json" | sha256sum | cut -c1-16)  $name $tag stats"
-    "$tools/scm-info" "$out.scm" > "$out.info"
+    "$tools/scm-info" "$out.scm" | sed "s|$work/||g" > "$out.info"
     echo "$(sha256sum < "$out.info" | cut -c1-16)  $name $tag scm-info"
     "$tools/scm-extract-lod" "$out.scm" -o "$out.obj" --all -q
     echo "$(cat "$out"_level*.obj | sha256sum | cut -c1-16)  $name $tag extract-lod --all"
@@ -58,5 +60,5 @@ for mesh in "$corpus"/disk/*; do
   echo "$(cat "$work/$name".obj "$work/$name"_level*.obj "$work/$name".param.obj "$work/$name".svg \
           "$work/$name".base.obj | sha256sum | cut -c1-16)  $name obj outputs"
   "$tools/scm-metrics" "$mesh" "$work/$name.obj" --samples 5000 --json "$work/$name.metrics.json" > /dev/null
-  echo "$(sha256sum < "$work/$name.metrics.json" | cut -c1-16)  $name scm-metrics"
+  echo "$(sed "s|$work/||g" "$work/$name.metrics.json" | sha256sum | cut -c1-16)  $name scm-metrics"
 done
