@@ -13,6 +13,9 @@ target_include_directories(scm_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/sr
 target_link_libraries(scm_internal INTERFACE scm)
 target_link_libraries(scm PUBLIC OpenMeshCore Eigen3::Eigen PRIVATE ZLIB::ZLIB PkgConfig::LIBDEFLATE draco::draco)
 target_compile_definitions(scm PUBLIC _USE_MATH_DEFINES)
+# 1: the Draco coding of base meshes (format/draco_base.cpp) is compiled in;
+# 0: encode_scm writes plain bases and the decoder refuses Draco ones.
+target_compile_definitions(scm PRIVATE SCM_WITH_DRACO=$<TARGET_EXISTS:draco::draco>)
 target_compile_options(scm PRIVATE -Wall -Wextra -Wpedantic)
 # sqrt without errno: the library never reads errno, and it lets the
 # compiler inline and vectorize square roots (format/prediction.cpp). It

@@ -1,7 +1,10 @@
 // Draco coding of the base mesh: a fixed Draco sequential stream, its layout
 // checked here before libdraco parses it, and Draco's result checked again.
-#include "scm/format/draco_base.h"
+#include "format/draco_base.h"
 
+#if SCM_WITH_DRACO  // else a library without Draco: nothing here (scm_encoder.cpp, scm_decoder.cpp)
+
+#include "format/decode_failure.h"
 #include "scm/core/error.h"
 
 #include <draco/compression/config/compression_shared.h>
@@ -55,7 +58,7 @@ constexpr std::uint8_t kPositionCoder = draco::SEQUENTIAL_ATTRIBUTE_ENCODER_INTE
 constexpr const char* kPositionName = "3 x INT32 (grid positions)";
 
 [[noreturn]] void bad(const std::string& what) {
-  throw Error(ErrorCode::InvalidGeometry, "Draco base mesh: " + what);
+  decode_failure(ScmDecodeError::CorruptChunk, "BASE: Draco base mesh: " + what);
 }
 
 std::string num(std::uint64_t v) { return std::to_string(v); }
@@ -310,7 +313,7 @@ std::vector<std::uint8_t> encode_base_draco(const std::vector<GridPoint>& grid_p
   try {
     back = decode_base_draco(bytes.data(), bytes.size(), static_cast<std::uint32_t>(grid_points.size()),
                              static_cast<std::uint32_t>(triangles.size()));
-  } catch (const Error& e) {
+  } catch (const ScmDecodeFailure& e) {
     round_trip_failed(e.what());
   }
   if (back.triangles != triangles) round_trip_failed("the triangles differ");
@@ -329,3 +332,5 @@ DracoGridBase decode_base_draco(const std::uint8_t* data, std::size_t size, std:
 }
 
 }  // namespace scm
+
+#endif  // SCM_WITH_DRACO

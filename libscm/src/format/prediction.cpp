@@ -1,5 +1,5 @@
 // Prediction of new vertices and coefficient frames of the .scm file.
-#include "scm/format/prediction.h"
+#include "format/prediction.h"
 
 #include <algorithm>
 #include <cmath>

@@ -3,7 +3,8 @@
 // directly (independently of the encoder's choices) that the decoder must
 // read or refuse; truncated, corrupted and hostile bytes.
 #include "scm/core/error.h"
-#include "scm/format/draco_base.h"
+#include "format/decode_failure.h"
+#include "format/draco_base.h"
 #include "scm/io/mesh_io.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
@@ -102,15 +103,16 @@ void check_round_trip(const GridMesh& m) {
   CHECK(back.triangles == m.triangles);
 }
 
-// Decoding throws scm::Error(InvalidGeometry) whose message contains `why`.
+// Decoding throws ScmDecodeFailure(CorruptChunk) (the BASE chunk's bytes
+// are not a base mesh) whose message names the fault, `why`.
 template <typename Decode>
 void refused(Decode decode, const std::string& why) {
   INFO("expected: " << why);
   try {
     decode();
     FAIL("decoded without an error");
-  } catch (const Error& e) {
-    CHECK(e.code() == ErrorCode::InvalidGeometry);
+  } catch (const ScmDecodeFailure& e) {
+    CHECK(e.code() == ScmDecodeError::CorruptChunk);
     CHECK_THAT(e.what(), Catch::Contains(why));
   }
 }
@@ -329,7 +331,7 @@ TEST_CASE("Every truncation and appended byte of a small stream is refused", "[f
   refused(longer, v, f, "1 bytes follow the Draco mesh");
 }
 
-TEST_CASE("Corrupted streams decode to a well-formed base or throw scm::Error", "[format][draco]") {
+TEST_CASE("Corrupted streams decode to a well-formed base or throw a CorruptChunk failure", "[format][draco]") {
   // The stream has no checksum of its own (the .scm chunk's CRC-32 comes
   // first): a flipped index byte can decode to another valid base. What
   // must hold: no crash, and any result has the expected counts, every
@@ -352,8 +354,8 @@ TEST_CASE("Corrupted streams decode to a well-formed base or throw scm::Error", 
           for (int i : tri) in_range = in_range && i >= 0 && static_cast<std::uint32_t>(i) < v;
         REQUIRE(in_range);
         ++decoded;
-      } catch (const Error& e) {
-        CHECK(e.code() == ErrorCode::InvalidGeometry);
+      } catch (const ScmDecodeFailure& e) {
+        CHECK(e.code() == ScmDecodeError::CorruptChunk);
         ++errors;
       }
     }

@@ -1,5 +1,6 @@
 // Normal lifting, and the writer's vertex placement it plugs into: moved
 // vertices lie on the input, coded by their normal offset alone.
+#include "format/prediction.h"
 #include "scm/core/error.h"
 #include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"

@@ -1,5 +1,5 @@
 // The predictors of the .scm format on surfaces where the answer is known.
-#include "scm/format/prediction.h"
+#include "format/prediction.h"
 #include "scm/refine/hierarchy.h"
 #include "support/test_meshes.h"
 

@@ -7,6 +7,7 @@
 #include "scm/metrics/distance.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
+#include "support/temp_files.h"
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>
@@ -14,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -83,6 +85,18 @@ Bytes splice(const Bytes& file, std::size_t at, const Bytes& insert) {
   return out;
 }
 
+// The code of the scm::Error that `f` throws.
+template <class F>
+ErrorCode error_code_of(F f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.code();
+  }
+  FAIL("no scm::Error thrown");
+  return ErrorCode::Io;
+}
+
 }  // namespace
 
 TEST_CASE("A .scm file reproduces every level exactly, uniform and adaptive", "[format]") {
@@ -138,6 +152,7 @@ TEST_CASE("Every prefix of a file decodes to its last complete level and says it
     const ScmDecoder::Status s = d.feed(file.data(), n);
     INFO("prefix of " << n << " bytes");
     REQUIRE(s == ScmDecoder::Status::NeedMore);
+    REQUIRE(d.error_code() == ScmDecodeError::None);  // a valid prefix is no error
     int complete = -1;  // chunks wholly inside the prefix: HEAD, BASE (level 0), LEVL...
     for (std::size_t c = 0; c < ends.size(); ++c)
       if (ends[c] <= n && c >= 1) complete = static_cast<int>(c) - 1;
@@ -150,6 +165,16 @@ TEST_CASE("Every single flipped bit of a file is detected", "[format]") {
   const ScmHierarchy h = remesh_of("cone_patch.obj", true);
   const Bytes file = encode_scm(h);
   REQUIRE(file.size() < 40000);
+  const std::vector<std::size_t> ends = chunk_ends(file);
+  // Where byte i is: the magic, a chunk's 16-byte header, or its payload or CRC.
+  auto in_chunk_header = [&](std::size_t i) {
+    std::size_t start = 8;
+    for (const std::size_t end : ends) {
+      if (i < end) return i < start + 16;
+      start = end;
+    }
+    return false;
+  };
   std::size_t failed = 0, truncated = 0;
   for (std::size_t i = 0; i < file.size(); ++i)
     for (int bit = 0; bit < 8; ++bit) {
@@ -157,10 +182,17 @@ TEST_CASE("Every single flipped bit of a file is detected", "[format]") {
       bad[i] ^= static_cast<std::uint8_t>(1u << bit);
       ScmDecoder d;
       const ScmDecoder::Status s = decode(bad, d);
+      INFO("bit " << bit << " of byte " << i << ": " << d.error());
       // Never accepted as complete; a flip that makes a chunk look longer
       // leaves the decoder waiting for bytes that never come (truncated).
       REQUIRE(s != ScmDecoder::Status::Complete);
       (s == ScmDecoder::Status::Failed ? failed : truncated) += 1;
+      // A flip in the magic is a bad magic; in a payload or a CRC, a CRC
+      // mismatch; in a chunk header (tag, codec, sizes), any refusal or a
+      // wait for more bytes, but never no error at all.
+      if (i < 8) CHECK(d.error_code() == ScmDecodeError::BadMagic);
+      else if (!in_chunk_header(i)) CHECK(d.error_code() == ScmDecodeError::CorruptChunk);
+      else CHECK((s == ScmDecoder::Status::NeedMore) == (d.error_code() == ScmDecodeError::None));
       // What it did decode is the true levels, never garbage.
       if (d.levels_decoded() >= 0) check_same_levels(h, d.hierarchy(), d.levels_decoded());
     }
@@ -172,13 +204,17 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   const ScmHierarchy h = remesh_of("heightfield_corners.obj", false);
   const Bytes file = encode_scm(h);
   const std::vector<std::size_t> ends = chunk_ends(file);
-  auto refused = [](const Bytes& bytes, const std::string& why) {
-    ScmDecoder d;
-    INFO("expected: " << why);
-    CHECK(d.feed(bytes.data(), bytes.size()) == ScmDecoder::Status::Failed);
-    CHECK_THAT(d.error(), Catch::Contains(why));
+  // Refused with `code`; the message names the chunk or field (`names`).
+  auto refused = [](const Bytes& bytes, ScmDecodeError code, const std::string& names = "",
+                    const ScmLimits& limits = {}) {
+    ScmDecoder d(limits);
+    const ScmDecoder::Status s = d.feed(bytes.data(), bytes.size());
+    INFO("expected " << to_string(code) << ", got " << to_string(d.error_code()) << ": " << d.error());
+    CHECK(s == ScmDecoder::Status::Failed);
+    CHECK(d.error_code() == code);
+    if (!names.empty()) CHECK_THAT(d.error(), Catch::Contains(names));
   };
-  refused(Bytes{'P', 'L', 'Y', '\n'}, "bad magic");
+  refused(Bytes{'P', 'L', 'Y', '\n'}, ScmDecodeError::BadMagic);
   // A HEAD announcing a huge base mesh.
   Bytes head(file.begin() + 8 + 16, file.begin() + static_cast<std::ptrdiff_t>(ends[0]) - 4);
   Bytes huge = head;
@@ -187,7 +223,7 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   Bytes f1 = magic;
   const Bytes c1 = make_chunk("HEAD", huge, static_cast<std::uint32_t>(huge.size()));
   f1.insert(f1.end(), c1.begin(), c1.end());
-  refused(f1, "beyond the limits");
+  refused(f1, ScmDecodeError::LimitExceeded, "HEAD");
   // Version 4.0: an unknown major version.
   Bytes v2 = head;
   v2[0] = 4;
@@ -195,7 +231,7 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   Bytes f2 = magic;
   const Bytes c2 = make_chunk("HEAD", v2, static_cast<std::uint32_t>(v2.size()));
   f2.insert(f2.end(), c2.begin(), c2.end());
-  refused(f2, "version 4.0");
+  refused(f2, ScmDecodeError::UnsupportedVersion, "version 4.0");
   // Byte 71, the tangent shift: only with position coding 2, at most 8.
   // (This file is lossless, coding 0.)
   auto with_head_byte = [&](std::size_t at, std::uint8_t value) {
@@ -206,7 +242,7 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
     f.insert(f.end(), c.begin(), c.end());
     return f;
   };
-  refused(with_head_byte(71, 1), "tangent shift (byte 71) without position coding 2");
+  refused(with_head_byte(71, 1), ScmDecodeError::BadHeader, "tangent shift");
   // A quantized level's bytes per coefficient: 1 to 4. (Byte 20 of a LEVL
   // payload: after level, error and step.)
   {
@@ -222,7 +258,7 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
       Bytes f(quantized.begin(), quantized.begin() + static_cast<std::ptrdiff_t>(q_ends[1]));
       const Bytes c = make_chunk("LEVL", payload, static_cast<std::uint32_t>(payload.size()));
       f.insert(f.end(), c.begin(), c.end());
-      refused(f, std::to_string(k) + " bytes per coefficient (1 to 4 allowed)");
+      refused(f, ScmDecodeError::CorruptChunk, "LEVL 1");
     }
   }
   {
@@ -232,19 +268,19 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
     Bytes f = magic;
     const Bytes c = make_chunk("HEAD", coding2, static_cast<std::uint32_t>(coding2.size()));
     f.insert(f.end(), c.begin(), c.end());
-    refused(f, "tangent shift 9 (0 to 8 allowed)");
+    refused(f, ScmDecodeError::BadHeader, "tangent shift");
   }
   // A decompression bomb: a LEVL claiming 4 GB of raw data.
   Bytes bomb(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[1]));
   const Bytes c3 = make_chunk("LEVL", Bytes(100, 0), 0xffffffffu, 1);
   bomb.insert(bomb.end(), c3.begin(), c3.end());
-  refused(bomb, "cannot be level 1");
+  refused(bomb, ScmDecodeError::CorruptChunk, "LEVL");
   // A CRC mismatch.
   Bytes crc = file;
   crc[ends[1] - 1] ^= 0x40;
-  refused(crc, "CRC-32 mismatch");
+  refused(crc, ScmDecodeError::CorruptChunk, "CRC-32");
   // An unknown critical chunk; an unknown ancillary one is skipped.
-  refused(splice(file, ends[1], make_chunk("XTRA", Bytes(5, 1), 5)), "unknown critical chunk");
+  refused(splice(file, ends[1], make_chunk("XTRA", Bytes(5, 1), 5)), ScmDecodeError::Unsupported, "XTRA");
   {
     ScmDecoder d;
     const Bytes with_note = splice(file, ends[1], make_chunk("note", Bytes(5, 1), 5));
@@ -268,12 +304,12 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   // Bytes after END.
   Bytes tail = file;
   tail.push_back(0);
-  refused(tail, "after the END chunk");
+  refused(tail, ScmDecodeError::TrailingBytes);
   // Rules an independent decoder written from the spec asked to be stated:
   // a tag must start with a letter; an ancillary chunk is not inflated (so
   // bad zlib inside it is no error); nothing may follow a zlib stream in
   // its payload; a stated error is NaN or a distance >= 0.
-  refused(splice(file, ends[1], make_chunk(" ote", Bytes(5, 1), 5)), "not a chunk tag");
+  refused(splice(file, ends[1], make_chunk(" ote", Bytes(5, 1), 5)), ScmDecodeError::CorruptChunk);
   {
     ScmDecoder d;
     const Bytes odd = splice(file, ends[1], make_chunk("note", Bytes(5, 1), 50, 1));
@@ -294,14 +330,14 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
     Bytes trailing(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[0]));
     const Bytes c = make_chunk("BASE", z, static_cast<std::uint32_t>(raw.size()), 1);
     trailing.insert(trailing.end(), c.begin(), c.end());
-    refused(trailing, "1 bytes after the end of the zlib stream");
+    refused(trailing, ScmDecodeError::CorruptChunk, "BASE");
     // The same payload with a negative error bound (its first 8 bytes).
     const double minus_one = -1.0;
     std::memcpy(raw.data(), &minus_one, 8);
     Bytes negative(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[0]));
     const Bytes c5 = make_chunk("BASE", raw, static_cast<std::uint32_t>(raw.size()));
     negative.insert(negative.end(), c5.begin(), c5.end());
-    refused(negative, "neither unknown (NaN) nor a distance >= 0");
+    refused(negative, ScmDecodeError::InvalidValue, "BASE");
   }
   // An inconsistent mask: level 1 of a base mesh with one refined triangle
   // is fine, but refining two neighbours of an unrefined one is not. Level
@@ -323,11 +359,75 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   ScmDecoder d;
   CHECK(d.feed(f4.data(), f4.size()) == ScmDecoder::Status::Failed);
   // Either the mask breaks the closure rule, or it is fine and the chunk
-  // lacks its coefficients: both are named.
-  const bool named = d.error().find("inconsistent adaptivity mask") != std::string::npos ||
-                     d.error().find("its mask needs") != std::string::npos;
-  CHECK(named);
+  // lacks its coefficients.
+  CHECK((d.error_code() == ScmDecodeError::MalformedHierarchy || d.error_code() == ScmDecodeError::CorruptChunk));
   CHECK(d.levels_decoded() == 0);  // the base is still there
+
+  // Counts beyond the limits: in HEAD, and a level that refines more than
+  // a reader allows (which keeps the levels before it).
+  refused(with_head_byte(8, 22), ScmDecodeError::LimitExceeded, "22 levels");
+  refused(with_head_byte(8, 0), ScmDecodeError::BadHeader, "0 levels");
+  {
+    ScmLimits few;
+    few.max_base_triangles = 4;
+    refused(file, ScmDecodeError::LimitExceeded, "HEAD", few);
+    ScmLimits small;
+    small.max_triangles_per_level = 4 * h.levels[0].triangles.size() - 1;
+    ScmDecoder limited(small);
+    CHECK(limited.feed(file) == ScmDecoder::Status::Failed);
+    CHECK(limited.error_code() == ScmDecodeError::LimitExceeded);
+    CHECK(limited.levels_decoded() == 0);
+  }
+  // Chunks out of order: a second BASE, END too early.
+  {
+    const Bytes base(file.begin() + static_cast<std::ptrdiff_t>(ends[0]), file.begin() + static_cast<std::ptrdiff_t>(ends[1]));
+    refused(splice(file, ends[1], base), ScmDecodeError::MalformedHierarchy, "BASE");
+    Bytes early(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[1]));
+    const Bytes end = make_chunk("END ", {}, 0);
+    early.insert(early.end(), end.begin(), end.end());
+    refused(early, ScmDecodeError::MalformedHierarchy, "END");
+  }
+}
+
+TEST_CASE("read_scm reports each class of fault in its code", "[format]") {
+  const ScmHierarchy h = remesh_of("heightfield_corners.obj", true);
+  const Bytes file = encode_scm(h);
+  const std::vector<std::size_t> ends = chunk_ends(file);
+  const test::TempDir scratch("scm_codes_");
+  const std::string path = scratch.file("f.scm");
+  auto read_bytes = [&](const Bytes& bytes) {
+    std::FILE* out = std::fopen(path.c_str(), "wb");
+    REQUIRE(out);
+    REQUIRE(std::fwrite(bytes.data(), 1, bytes.size(), out) == bytes.size());
+    std::fclose(out);
+    return read_scm(path);
+  };
+  const ScmFile whole = read_bytes(file);
+  CHECK(whole.status == ScmDecoder::Status::Complete);
+  CHECK(whole.error_code == ScmDecodeError::None);
+  // Every prefix: Truncated, with the levels it holds.
+  for (std::size_t n = 0; n < file.size(); n += 7) {
+    INFO("prefix of " << n << " bytes");
+    const ScmFile f = read_bytes(Bytes(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(n)));
+    CHECK(f.status == ScmDecoder::Status::NeedMore);
+    CHECK(f.error_code == ScmDecodeError::Truncated);
+  }
+  const ScmFile cut = read_bytes(Bytes(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[2])));
+  CHECK(cut.error_code == ScmDecodeError::Truncated);
+  CHECK(cut.hierarchy.finest_level() == 1);
+  Bytes extra = file;
+  extra.push_back(0);
+  const ScmFile trailing = read_bytes(extra);
+  CHECK(trailing.status == ScmDecoder::Status::Failed);
+  CHECK(trailing.error_code == ScmDecodeError::TrailingBytes);
+  CHECK(trailing.hierarchy.finest_level() == h.finest_level());  // every level is still there
+  Bytes flipped = file;
+  flipped[ends[3] - 9] ^= 1;  // in the payload of LEVL 2
+  const ScmFile corrupt = read_bytes(flipped);
+  CHECK(corrupt.error_code == ScmDecodeError::CorruptChunk);
+  CHECK(corrupt.hierarchy.finest_level() == 1);
+  CHECK_THAT(corrupt.error, Catch::Contains("LEVL"));
+  CHECK(read_bytes(Bytes{'P', 'L', 'Y'}).error_code == ScmDecodeError::BadMagic);
 }
 
 TEST_CASE("The reference files in tests/data decode to their expected meshes", "[format]") {
@@ -583,10 +683,10 @@ TEST_CASE("Attributes that do not fit the hierarchy are refused before anything 
   const ScmHierarchy h = remesh_of("heightfield_corners.obj", false);
   VertexAttributes a = attributes_of(h);
   a.texcoords.pop_back();
-  CHECK_THROWS_WITH(encode_scm(h, {}, a), Catch::Contains("one value per vertex"));
+  CHECK(error_code_of([&] { encode_scm(h, {}, a); }) == ErrorCode::InvalidArgument);
   a = attributes_of(h);
   a.normals[3][1] = std::nan("");
-  CHECK_THROWS_WITH(encode_scm(h, {}, a), Catch::Contains("normal is not finite"));
+  CHECK(error_code_of([&] { encode_scm(h, {}, a); }) == ErrorCode::InvalidArgument);
 }
 
 TEST_CASE("Every single flipped bit of a file with attributes is detected", "[format]") {
@@ -607,6 +707,17 @@ TEST_CASE("Every single flipped bit of a file with attributes is detected", "[fo
 }
 
 TEST_CASE("A Draco-coded base mesh decodes to the same hierarchy as the plain one", "[format]") {
+  if (!scm_draco_available()) {
+    // A library built without Draco: Smallest is Plain, Draco is refused.
+    const ScmHierarchy h = remesh_of("heightfield_corners.obj", true);
+    ScmEncodeOptions plain, draco, smallest;
+    plain.quantization_bits = draco.quantization_bits = smallest.quantization_bits = 12;
+    plain.base_coding = ScmBaseCoding::Plain;
+    draco.base_coding = ScmBaseCoding::Draco;
+    CHECK(encode_scm(h, smallest) == encode_scm(h, plain));
+    CHECK(error_code_of([&] { encode_scm(h, draco); }) == ErrorCode::InvalidArgument);
+    return;
+  }
   for (const char* name : {"heightfield_corners.obj", "cone_patch.obj"}) {
     INFO(name);
     const ScmHierarchy h = remesh_of(name, true);
@@ -636,10 +747,13 @@ TEST_CASE("A Draco-coded base mesh decodes to the same hierarchy as the plain on
       flipped[bit / 8] ^= static_cast<std::uint8_t>(1u << (bit % 8));
       ScmDecoder d;
       if (decode(flipped, d) != ScmDecoder::Status::Failed) ++complete;
+      // Past the chunk header, only the CRC-32 can tell.
+      if (bit >= 8 * (ends[0] + 16)) CHECK(d.error_code() == ScmDecodeError::CorruptChunk);
     }
     CHECK(complete == 0);
   }
   ScmEncodeOptions lossless;
   lossless.base_coding = ScmBaseCoding::Draco;
-  CHECK_THROWS_WITH(encode_scm(remesh_of("tiny_square.obj", false), lossless), Catch::Contains("quantized"));
+  CHECK(error_code_of([&] { encode_scm(remesh_of("tiny_square.obj", false), lossless); }) ==
+        ErrorCode::InvalidArgument);
 }

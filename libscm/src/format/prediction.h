@@ -1,11 +1,13 @@
-// How the .scm file predicts a new vertex from the coarser levels, and the
-// local frame its residual may be coded in (format-spec/README.md, "Predicting
-// new vertices"). The encoder and the decoder call the same functions on the
-// same decoded positions, so a lossless file round-trips bit for bit: the
-// order of every floating-point operation below is part of the format.
+// Internal. How the .scm file predicts a new vertex from the coarser
+// levels, and the local frame its residual may be coded in
+// (format-spec/README.md, "Predicting new vertices"). The encoder and the
+// decoder call the same functions on the same decoded positions, so a
+// lossless file round-trips bit for bit: the order of every floating-point
+// operation below is part of the format.
 #pragma once
 
 #include "scm/core/mesh.h"
+#include "scm/format/scm_encode.h"  // ScmPredictor, CoefficientFrame
 #include "scm/refine/hierarchy.h"
 
 #include <array>
@@ -13,19 +15,6 @@
 #include <vector>
 
 namespace scm {
-
-/// How a new vertex is predicted (its coefficient is the difference).
-enum class ScmPredictor {
-  /// The midpoint of its parent edge (a, b): exact for planes.
-  Midpoint,
-  /// The interpolating butterfly of Dyn, Levin and Gregory (w = 1/16),
-  ///   (a + b)/2 + (c + d)/8 - (e1 + e2 + e3 + e4)/16,
-  /// where its whole stencil (HierarchyBuilder::new_vertex_stencil) is at
-  /// the coarser level, the midpoint elsewhere: exact for cubic surfaces
-  /// over a regular grid, so on smooth surfaces the residuals shrink by
-  /// about 8 per level instead of 4.
-  Butterfly,
-};
 
 /// The prediction of the new vertex on `parent_edge` with butterfly stencil
 /// `stencil` ({c, d, e1, e2, e3, e4}, -1 where absent), from `positions`
@@ -39,9 +28,6 @@ Vec3 predict_new_vertex(const std::vector<Vec3>& positions, const std::array<int
 void predict_new_vertices(const std::vector<Vec3>& positions, std::size_t count,
                           const std::array<int, 2>* parent_edges, const NewVertexNeighbours* neighbours,
                           ScmPredictor predictor, Vec3* predictions);
-
-/// Three orthonormal axes: along the parent edge, across it, along the normal.
-using CoefficientFrame = std::array<Vec3, 3>;
 
 /// The local frame of a new vertex (position coding 2): t1 along its parent
 /// edge (a, b), n the normal of the coarser triangles on both sides of it

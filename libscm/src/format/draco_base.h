@@ -1,4 +1,4 @@
-// Draco coding of a .scm base mesh (the optional compressed form of the
+// Internal. Draco coding of a .scm base mesh (the optional compressed form of the
 // BASE chunk, format-spec/README.md Part 1): positions and triangles as one
 // Draco mesh that decodes to the same vertex order, the same triangle order
 // and the same corner order in every triangle as were encoded, because the
@@ -12,7 +12,9 @@
 // renumbers points and faces and rotates corners, so it is never used.
 // Every encode decodes its own output and compares before returning.
 //
-// No Draco type appears here; the stream is opaque bytes.
+// No Draco type appears here; the stream is opaque bytes. In a library
+// built without Draco (SCM_WITH_DRACO 0 or undefined) these functions do
+// not exist: their callers check SCM_WITH_DRACO.
 #pragma once
 
 #include "scm/core/mesh.h"
@@ -61,7 +63,7 @@ std::vector<std::uint8_t> encode_base_draco(const std::vector<GridPoint>& grid_p
 /// libdraco parses it, so what Draco allocates is a small multiple of
 /// `size` (its own guards then hold: F <= size / 3, V <= 3 F), and Draco's
 /// result is checked again (counts, attribute, every index < V, no trailing
-/// bytes). Throws Error(InvalidGeometry) naming the first fault: not a
+/// bytes). Throws ScmDecodeFailure(CorruptChunk) naming the first fault: not a
 /// Draco stream, an unsupported Draco version, geometry type, method or
 /// flags, counts other than expected, truncation, an index out of range, an
 /// attribute other than 3 x INT32 positions, Draco's own decoding failure,

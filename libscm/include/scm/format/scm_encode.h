@@ -1,0 +1,123 @@
+// Writing a .scm file (format/scm_file.h tells what the file is): the
+// options, the hook that lets a writer move new vertices before they are
+// coded, and encode_scm / write_scm.
+#pragma once
+
+#include "scm/core/mesh.h"
+#include "scm/format/scm_header.h"
+#include "scm/refine/hierarchy.h"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace scm {
+
+/// How a new vertex is predicted (its coefficient is the difference).
+enum class ScmPredictor {
+  /// The midpoint of its parent edge (a, b): exact for planes.
+  Midpoint,
+  /// The interpolating butterfly of Dyn, Levin and Gregory (w = 1/16),
+  ///   (a + b)/2 + (c + d)/8 - (e1 + e2 + e3 + e4)/16,
+  /// where its whole stencil (HierarchyBuilder::new_vertex_stencil) is at
+  /// the coarser level, the midpoint elsewhere: exact for cubic surfaces
+  /// over a regular grid, so on smooth surfaces the residuals shrink by
+  /// about 8 per level instead of 4.
+  Butterfly,
+};
+
+/// The local frame of a new vertex's residual (position coding 2): three
+/// orthonormal axes, along the parent edge, across it, along the normal.
+using CoefficientFrame = std::array<Vec3, 3>;
+
+/// How BASE stores the base mesh: grid coordinates and indices as they are,
+/// or (quantized files only) as a Draco stream of the same, in the same
+/// order; Smallest takes whichever deflates smaller. A library built
+/// without Draco (scm_draco_available() false) writes Smallest as Plain and
+/// refuses Draco with Error(InvalidArgument).
+enum class ScmBaseCoding { Smallest, Plain, Draco };
+
+/// One level's new vertices as the writer is about to code them in local
+/// frames (ScmEncodeOptions::place_new_vertices): new vertex i is vertex
+/// hierarchy->levels[level].first_new_vertex + i.
+struct ScmNewVertices {
+  int level = 0;
+  const ScmHierarchy* hierarchy = nullptr;
+  /// What a reader will have decoded: final for every vertex of the coarser
+  /// levels; the new vertices' entries are not yet meaningful.
+  const std::vector<Vec3>* decoded = nullptr;
+  std::size_t count = 0;
+  const Vec3* predictions = nullptr;           ///< from `decoded`, per new vertex
+  const CoefficientFrame* frames = nullptr;    ///< per new vertex; f[2] is the unit normal
+  double step = 0.0;                           ///< the grid step of the normal residual
+};
+
+/// Moves new vertices before they are coded: `targets` holds the
+/// hierarchy's positions of the level's new vertices and gets the ones to
+/// code. A target on the normal line of its prediction (prediction + t f[2])
+/// codes with both tangential residuals zero: a normal mesh (format/normal_lift.h).
+using ScmVertexPlacement = std::function<void(const ScmNewVertices& level, std::vector<Vec3>& targets)>;
+
+struct ScmEncodeOptions {
+  /// zlib level of every compressed chunk (0-9).
+  int zlib_level = 9;
+  /// Per level (base first): the largest distance of the input from that
+  /// level's mesh, absolute; NaN or missing entries are written as unknown.
+  std::vector<double> level_error;
+  std::uint8_t units = 0;
+  /// 0: lossless. 1-30: quantized on a grid of 2^bits - 1 steps over the
+  /// largest extent of the bounding box (what Draco's -qp means), the same
+  /// step on every level; each coordinate is then within half a step.
+  int quantization_bits = 0;
+  /// Quantized only: code each residual in the local frame of its parent
+  /// edge (along it, across it, along the coarser normal) instead of x, y,
+  /// z (position coding 2). Each frame coordinate is then within half a
+  /// step, so each position within sqrt(3)/2 steps.
+  bool local_frame = false;
+  /// Local frame only: the residuals along and across the parent edge on a
+  /// grid 2^tangent_shift times coarser than the normal one (0 ..
+  /// ScmHeader::kMaxTangentShift). A tangential error moves a vertex along
+  /// the surface rather than off it, so it costs little distance to the
+  /// surface and saves about tangent_shift bits per tangential residual
+  /// (the normal-mesh idea; MPEG V-DMC quantizes its displacements'
+  /// tangential components coarser for the same reason). Each position is
+  /// then within sqrt(2 * 4^tangent_shift + 1)/2 steps of the original.
+  int tangent_shift = 0;
+  /// Quantized only: texture coordinates on a grid of 2^bits - 1 steps over
+  /// their largest extent, normals' components on one of 2^bits - 1 steps
+  /// over [-1, 1] (Draco's defaults are 10 and 8; ours err on the fine side).
+  int texcoord_bits = 12;
+  int normal_bits = 10;
+  ScmBaseCoding base_coding = ScmBaseCoding::Smallest;
+  /// Butterfly: 3-31% smaller than the midpoint on the corpus (format-spec).
+  ScmPredictor predictor = ScmPredictor::Butterfly;
+  /// Local frames only: where set, called once per level before its new
+  /// vertices are coded, with the predictions and frames from the decoded
+  /// coarser levels (closed loop). The file then holds the moved vertices;
+  /// the hierarchy is left as it was.
+  ScmVertexPlacement place_new_vertices;
+};
+
+/// The complete file for `h`. Throws Error(InvalidArgument) for a hierarchy
+/// beyond the limits of ScmLimits{} or with non-finite positions, or for
+/// options outside their ranges; Error(NumericalFailure) if zlib, libdeflate
+/// or libdraco fails.
+/// `attributes`, when not empty, are per vertex of `h` (finest numbering) and
+/// are stored level by level beside the positions, predicted by the midpoint
+/// of the parent edge and coded as the positions are (lossless, or quantized
+/// with their own steps).
+std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptions& options = {},
+                                     const VertexAttributes& attributes = {});
+
+/// encode_scm, written atomically (temporary file, then rename).
+void write_scm(const std::string& path, const ScmHierarchy& h, const ScmEncodeOptions& options = {},
+               const VertexAttributes& attributes = {});
+
+/// Whether this build of the library codes base meshes with Draco
+/// (ScmBaseCoding::Draco, and reading files whose BASE is a Draco stream).
+bool scm_draco_available();
+
+}  // namespace scm
