@@ -1,5 +1,6 @@
 // scm-extract-lod: one level, or the whole chain, of a .scm file as meshes.
 #include "cli_common.h"
+#include "scm_decode_exit.h"
 
 #include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
@@ -36,7 +37,8 @@ Which level (one of; default: the finest in the file):
 A truncated file gives its complete levels: the finest of them by default,
 with a warning. Exit codes: 0 ok, 2 usage, 3 unreadable, 4 not a valid .scm
 file (or it lacks the level asked for), 5 no level meets the bound asked for,
-6 output not writable.
+6 output not writable, 7 truncated before its base mesh was complete, 8 a
+version or feature this build does not read.
 )";
 
 struct Settings {
@@ -76,6 +78,24 @@ Settings parse(int argc, char** argv) {
   return s;
 }
 
+// What read_scm found, as this tool takes it: kOk to go on (a complete
+// file, or a truncated one with a complete level: a warning), else the exit
+// code (scm_decode_exit.h) after the message.
+int decode_outcome(const std::string& input, const ScmFile& f) {
+  const int finest = f.hierarchy.finest_level();
+  if (f.status == ScmDecoder::Status::Complete) return cli::kOk;
+  if (f.status == ScmDecoder::Status::NeedMore && finest >= 0) {
+    std::fprintf(stderr, "scm-extract-lod: warning: %s: %s; using the levels 0-%d it has\n", input.c_str(),
+                 f.error.c_str(), finest);
+    return cli::kOk;
+  }
+  if (f.status == ScmDecoder::Status::NeedMore)
+    std::fprintf(stderr, "scm-extract-lod: %s: %s: no complete level\n", input.c_str(), f.error.c_str());
+  else
+    std::fprintf(stderr, "scm-extract-lod: %s: %s\n", input.c_str(), cli::decode_fault(f).c_str());
+  return cli::exit_code_for(f);
+}
+
 int run(const Settings& s) {
   const std::string why = cli::why_not_writable(s.output);
   if (!why.empty()) {
@@ -90,22 +110,7 @@ int run(const Settings& s) {
     return cli::kInputRead;
   }
   const ScmHierarchy& h = f.hierarchy;
-  if (f.status == ScmDecoder::Status::Failed && h.finest_level() < 0) {
-    std::fprintf(stderr, "scm-extract-lod: %s: %s\n", s.input.c_str(), f.error.c_str());
-    return cli::kInputInvalid;
-  }
-  if (f.status != ScmDecoder::Status::Complete) {
-    if (f.status == ScmDecoder::Status::Failed) {
-      std::fprintf(stderr, "scm-extract-lod: %s: invalid: %s\n", s.input.c_str(), f.error.c_str());
-      return cli::kInputInvalid;
-    }
-    if (h.finest_level() < 0) {
-      std::fprintf(stderr, "scm-extract-lod: %s: %s: no complete level\n", s.input.c_str(), f.error.c_str());
-      return cli::kInputInvalid;
-    }
-    std::fprintf(stderr, "scm-extract-lod: warning: %s: %s; using the levels 0-%d it has\n", s.input.c_str(),
-                 f.error.c_str(), h.finest_level());
-  }
+  if (const int code = decode_outcome(s.input, f); code != cli::kOk) return code;
 
   int level = h.finest_level();
   if (s.level >= 0) {

@@ -1,5 +1,6 @@
 // scm-info: what a .scm file holds, level by level, and whether it is valid.
 #include "cli_common.h"
+#include "scm_decode_exit.h"
 
 #include "scm/format/scm_file.h"
 
@@ -27,7 +28,10 @@ to the bounding-box diagonal).
   -h, --help    this text
 
 Exit codes: 0 a valid, complete file; 2 usage; 3 unreadable; 4 not a valid
-.scm file, or truncated (the complete levels are still listed).
+.scm file (bad magic, header, chunk CRC or sizes, limits, masks, values, or
+bytes after END); 7 truncated: a valid prefix that ends before END (the
+complete levels are still listed); 8 a version or feature this build does
+not read (another major version, a Draco base without Draco).
 )";
 
 std::string error_text(double e, double diagonal) {
@@ -35,6 +39,22 @@ std::string error_text(double e, double diagonal) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.6g (%.4g%%)", e, diagonal > 0.0 ? 100.0 * e / diagonal : 0.0);
   return buf;
+}
+
+// The exit code for what read_scm found (scm_decode_exit.h), and the line
+// that says so.
+int report(const std::string& path, const ScmFile& f, bool quiet) {
+  const int code = cli::exit_code_for(f);
+  const int finest = f.hierarchy.finest_level();
+  if (code == cli::kOk) {
+    if (!quiet) std::printf("valid, complete\n");
+  } else if (f.status == ScmDecoder::Status::Failed && finest >= 0) {
+    std::fprintf(stderr, "scm-info: %s: %s (levels 0-%d before it are intact)\n", path.c_str(),
+                 cli::decode_fault(f).c_str(), finest);
+  } else {
+    std::fprintf(stderr, "scm-info: %s: %s\n", path.c_str(), cli::decode_fault(f).c_str());
+  }
+  return code;
 }
 
 }  // namespace
@@ -118,20 +138,5 @@ int main(int argc, char** argv) {
       }
     }
   }
-  switch (f.status) {
-    case ScmDecoder::Status::Complete:
-      if (!quiet) std::printf("valid, complete\n");
-      return cli::kOk;
-    case ScmDecoder::Status::NeedMore:
-      std::fprintf(stderr, "scm-info: %s: %s\n", path.c_str(), f.error.c_str());
-      return cli::kInputInvalid;
-    case ScmDecoder::Status::Failed:
-    default:
-      if (h.finest_level() >= 0)
-        std::fprintf(stderr, "scm-info: %s: invalid: %s (levels 0-%d before it are intact)\n", path.c_str(),
-                     f.error.c_str(), h.finest_level());
-      else
-        std::fprintf(stderr, "scm-info: %s: invalid: %s\n", path.c_str(), f.error.c_str());
-      return cli::kInputInvalid;
-  }
+  return report(path, f, quiet);
 }

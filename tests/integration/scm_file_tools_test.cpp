@@ -9,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include <zlib.h>
 
 
 #include <algorithm>
@@ -74,22 +75,45 @@ TEST_CASE("scm-remesh writes a .scm that scm-info validates and scm-extract-lod 
   CHECK(read_raw_mesh((dir / "l0.ply").string()).faces.size() == h.levels[0].triangles.size());
   CHECK(run("scm-extract-lod", q(scm) + " -o " + q(dir / "x.obj") + " --level 20 -q") == 4);
 
-  // A truncated copy: scm-info says so (4); scm-extract-lod still gives the
-  // last complete level, with a warning.
+  // A truncated copy: scm-info says so (7, a valid prefix); scm-extract-lod
+  // still gives the last complete level, with a warning, and refuses a copy
+  // cut before its base mesh is complete (7).
   std::vector<char> b = bytes_of(scm);
   const std::size_t cut = f.chunks[2].offset + f.chunks[2].file_bytes + 10;  // inside level 2's chunk
   write_bytes(dir / "cut.scm", std::vector<char>(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(cut)));
-  CHECK(run("scm-info", q(dir / "cut.scm") + " -q") == 4);
+  CHECK(run("scm-info", q(dir / "cut.scm") + " -q") == 7);
   REQUIRE(run("scm-extract-lod", q(dir / "cut.scm") + " -o " + q(dir / "cut.obj") + " -q") == 0);
   CHECK(read_raw_mesh((dir / "cut.obj").string()).faces.size() == h.level_mesh(1).triangles.size());
+  write_bytes(dir / "head.scm", std::vector<char>(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(f.chunks[1].offset)));
+  CHECK(run("scm-info", q(dir / "head.scm") + " -q") == 7);
+  CHECK(run("scm-extract-lod", q(dir / "head.scm") + " -o " + q(dir / "head.obj") + " -q") == 7);
+  // One byte after END: not a valid file (4), though every level is there.
+  std::vector<char> longer = b;
+  longer.push_back(0);
+  write_bytes(dir / "long.scm", longer);
+  CHECK(run("scm-info", q(dir / "long.scm") + " -q") == 4);
+  // Another major version: unsupported (8). HEAD's payload starts at byte
+  // 24 (magic, chunk header); its CRC is made right again.
+  std::vector<char> v4 = b;
+  v4[24] = 4;
+  const std::size_t head_end = f.chunks[0].offset + f.chunks[0].file_bytes;
+  const std::uint32_t crc = static_cast<std::uint32_t>(
+      crc32(0L, reinterpret_cast<const Bytef*>(v4.data() + 8), static_cast<uInt>(head_end - 4 - 8)));
+  for (int i = 0; i < 4; ++i) v4[head_end - 4 + i] = static_cast<char>(crc >> (8 * i));
+  write_bytes(dir / "v4.scm", v4);
+  CHECK(run("scm-info", q(dir / "v4.scm") + " -q") == 8);
+  CHECK(run("scm-extract-lod", q(dir / "v4.scm") + " -o " + q(dir / "v4.obj") + " -q") == 8);
+  CHECK(read_scm((dir / "v4.scm").string()).error_code == ScmDecodeError::UnsupportedVersion);
   // A flipped bit: both refuse it.
   b[b.size() / 2] ^= 4;
   write_bytes(dir / "bad.scm", b);
   CHECK(run("scm-info", q(dir / "bad.scm") + " -q") == 4);
   CHECK(run("scm-extract-lod", q(dir / "bad.scm") + " -o " + q(dir / "bad.obj") + " -q") == 4);
   CHECK(!fs::exists(dir / "bad.obj"));
+  CHECK(read_scm((dir / "bad.scm").string()).error_code == ScmDecodeError::CorruptChunk);
   // Not a .scm at all; missing; usage.
   CHECK(run("scm-info", "'" + input + "' -q") == 4);
+  CHECK(read_scm(input).error_code == ScmDecodeError::BadMagic);
   CHECK(run("scm-info", q(dir / "missing.scm")) == 3);
   CHECK(run("scm-info", "") == 2);
   CHECK(run("scm-extract-lod", q(scm) + " -o " + q(dir / "x.obj") + " --level 1 --all") == 2);
