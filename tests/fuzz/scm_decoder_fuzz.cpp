@@ -5,8 +5,8 @@
 // then checked against the invariants the format promises (format-spec/
 // README.md, Part 2) and written back with encode_scm, which must give the
 // same hierarchy. A violated invariant is __builtin_trap(), so libFuzzer
-// reports it like a crash; so is any exception other than scm::Error, which
-// the decoder turns into Status::Failed itself.
+// reports it like a crash; so is any exception, since the decoder turns
+// every fault into Status::Failed with its class (ScmDecodeError) itself.
 //
 // Every chunk of a .scm file has a CRC-32 and most payloads are deflated, so
 // plain byte mutations almost never get past the CRC check or inflate: the
@@ -97,6 +97,7 @@ ScmDecoder decode_in_pieces(const std::uint8_t* data, std::size_t size) {
 // state however the file arrives.
 void check_same_outcome(const ScmDecoder& a, const ScmDecoder& b) {
   require(a.status() == b.status());
+  require(a.error_code() == b.error_code());
   require(a.error() == b.error());
   require(a.levels_decoded() == b.levels_decoded());
   require(a.chunks().size() == b.chunks().size());
@@ -109,7 +110,11 @@ void check_state(const ScmDecoder& d) {
   const scm::ScmLimits limits = fuzz_limits();
   require(d.hierarchy().finest_level() == n);
   require(d.level_error().size() == static_cast<std::size_t>(n + 1));
-  if (d.status() == Status::Failed) require(!d.error().empty());
+  // A failure has a class and a message; a valid prefix or file neither.
+  if (d.status() == Status::Failed) require(!d.error().empty() && d.error_code() != scm::ScmDecodeError::None);
+  else require(d.error_code() == scm::ScmDecodeError::None && d.error().empty());
+  // The decoder never reports what only read_scm knows, nor its own spent state.
+  require(d.error_code() != scm::ScmDecodeError::Truncated && d.error_code() != scm::ScmDecodeError::Spent);
   if (n >= 0) require(d.has_header());
   if (d.has_header()) {
     require(d.header().level_count >= 1 && d.header().level_count <= limits.max_levels);
@@ -220,6 +225,7 @@ void check_after_end(ScmDecoder& d) {
   require(d.feed(nullptr, 0) == Status::Complete);
   const std::uint8_t extra = 0;
   require(d.feed(&extra, 1) == Status::Failed);
+  require(d.error_code() == scm::ScmDecodeError::TrailingBytes);
   require(d.levels_decoded() == n && !d.error().empty());
 }
 
