@@ -116,14 +116,14 @@ int parse(int argc, char** argv, Settings& s) {
       app.add_option("--tangent-shift", eo.tangent_shift,
                      "local frames: residuals along and across the parent edge on a step 2^T times coarser. Vertices "
                      "slide along the surface by up to ~2^T steps; on the corpus T = 1 makes files 10-24% smaller "
-                     "for -2% to +11% surface RMS error (format-spec)")
+                     "for -2% to +11% surface RMS error (docs/design/tangent_shift.md)")
           ->type_name("T")->check(cli::integer_in(0, ScmHeader::kMaxTangentShift))->group(coding);
   app.add_flag("--normal-lift", s.options.normal_lift,
                "quantized, local frames, uniform (--levels): move each new vertex (from level 2 on) to where the "
                "normal line of its prediction meets the input, near the remesh's vertex, as normal meshes do: it "
                "then costs one residual instead of three (boundary vertices slide along the boundary instead). "
                "Implies --tangent-shift 2 unless given. On the corpus the files are 26-58% of the default's, for "
-               "0.94-1.89x its RMS distance to the input (format-spec, \"Normal lifting\")")
+               "0.94-1.89x its RMS distance to the input (docs/design/normal_lifting.md)")
       ->group(coding);
   app.add_option("--texcoord-bits", eo.texcoord_bits,
                  "quantized: texture coordinates on 2^N - 1 steps over their largest extent")

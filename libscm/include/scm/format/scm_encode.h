@@ -93,7 +93,7 @@ struct ScmEncodeOptions {
   int texcoord_bits = 12;
   int normal_bits = 10;
   ScmBaseCoding base_coding = ScmBaseCoding::Smallest;
-  /// Butterfly: 3-31% smaller than the midpoint on the corpus (format-spec).
+  /// Butterfly: 3-31% smaller than the midpoint on the corpus (docs/design/prediction.md).
   ScmPredictor predictor = ScmPredictor::Butterfly;
   /// Local frames only: where set, called once per level before its new
   /// vertices are coded, with the predictions and frames from the decoded
