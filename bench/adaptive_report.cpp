@@ -20,11 +20,11 @@
 // tables go to stdout as Markdown, one progress line per remesh to stderr.
 // Figures are deterministic (fixed seeds) except the seconds.
 #include "bench_common.h"
+#include "refine/uniform_equivalent.h"
 #include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
 #include "scm/refine/refine.h"
-#include "refine/uniform_equivalent.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
 
@@ -160,8 +160,7 @@ std::string red_per_level(const scm::RefinedRemesh& r) {
   return s;
 }
 
-void progress(const std::string& name, double e, scm::ErrorCheck check, const Outcome& o,
-              const scm::RemeshResult& r) {
+void progress(const std::string& name, double e, scm::ErrorCheck check, const Outcome& o, const scm::RemeshResult& r) {
   if (!o.ok)
     std::fprintf(stderr, "adaptive_report: %s E=%g %s: failed: %s\n", name.c_str(), e, scm::to_string(check),
                  o.error.c_str());
@@ -211,8 +210,9 @@ void table_adaptive(const Args& args, std::map<Key, Outcome>& outcomes, std::vec
               args.uniform ? " The uniform remesh is the coarsest uniform level of the same base mesh whose "
                              "input->remesh distance is at most the adaptive remesh's measured one."
                            : "");
-  std::printf("| mesh | F in | E | error check | F out | F out / F in | finest level | measured input->remesh (rel) "
-              "| unseen samples (rel) | bound met | uniform level | uniform F | adaptive/uniform | remesh s |\n");
+  std::printf(
+      "| mesh | F in | E | error check | F out | F out / F in | finest level | measured input->remesh (rel) "
+      "| unseen samples (rel) | bound met | uniform level | uniform F | adaptive/uniform | remesh s |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
   const scm::ErrorCheck check = scm::ErrorCheck::Crossings;
@@ -266,12 +266,14 @@ void table_paper_reference(const Args& args, const std::vector<std::string>& rea
   if (args.meshes_given && meshes.empty()) return;  // none of the four asked for
   const scm::ErrorCheck checks[] = {scm::ErrorCheck::Vertices, scm::ErrorCheck::Samples, scm::ErrorCheck::Crossings};
   std::printf("\n## The paper's reference point: E = %g\n\n", kPaperBound);
-  std::printf("F out / F in per error check (vertices = eq. 3 of the paper, samples, crossings), each with its "
-              "measured one-sided Hausdorff distance input->remesh relative to the diagonal (100000 samples, "
-              "seed 1); a distance above %g is a bound the check missed.\n\n",
-              kPaperBound);
-  std::printf("| mesh | F in | base F | vertices F out / F in | vertices input->remesh | samples F out / F in | "
-              "samples input->remesh | crossings F out / F in | crossings input->remesh |\n");
+  std::printf(
+      "F out / F in per error check (vertices = eq. 3 of the paper, samples, crossings), each with its "
+      "measured one-sided Hausdorff distance input->remesh relative to the diagonal (100000 samples, "
+      "seed 1); a distance above %g is a bound the check missed.\n\n",
+      kPaperBound);
+  std::printf(
+      "| mesh | F in | base F | vertices F out / F in | vertices input->remesh | samples F out / F in | "
+      "samples input->remesh | crossings F out / F in | crossings input->remesh |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   // The paper reports one head scan, checked at its vertices (eq. 3).
   std::printf("| head scan (paper) | 21680 | 4 | %.2f (30530) | - | - | - | - | - |\n", 30530.0 / 21680.0);

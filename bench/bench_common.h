@@ -41,9 +41,7 @@ inline std::vector<std::uint8_t> read_bytes(const std::filesystem::path& p) {
 }
 
 /// Runs a command with its output discarded; true on exit status 0.
-inline bool run_quiet(const std::string& command) {
-  return std::system((command + " >/dev/null 2>&1").c_str()) == 0;
-}
+inline bool run_quiet(const std::string& command) { return std::system((command + " >/dev/null 2>&1").c_str()) == 0; }
 
 inline std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 

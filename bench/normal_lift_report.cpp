@@ -17,9 +17,9 @@
 // scm-remesh --normal-lift uses). Without meshes, every shared corpus disk.
 #include "bench_common.h"
 #include "scm/core/error.h"
+#include "scm/format/normal_lift.h"
 #include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
-#include "scm/format/normal_lift.h"
 #include "scm/metrics/distance.h"
 #include "scm/metrics/quality.h"
 #include "scm/remesh.h"
@@ -118,8 +118,9 @@ int main(int argc, char** argv) {
     else if (a == "--first-level" && i + 1 < argc) args.first_level = std::atoi(argv[++i]);
     else if (a == "--max-offset" && i + 1 < argc) args.max_offset = std::atof(argv[++i]);
     else if (a == "--help" || a == "-h") {
-      std::printf("usage: normal_lift_report [--levels N] [--bits 11,14] [--tangent-shift T] [--max-slide S] "
-                  "[--max-offset K] [--max-turn DEG] [--first-level L] [MESH ...]\n");
+      std::printf(
+          "usage: normal_lift_report [--levels N] [--bits 11,14] [--tangent-shift T] [--max-slide S] "
+          "[--max-offset K] [--max-turn DEG] [--first-level L] [MESH ...]\n");
       return 0;
     } else args.meshes.push_back(a);
   }
@@ -129,9 +130,11 @@ int main(int argc, char** argv) {
 
   std::printf("## Normal lifting against the paper's remesh (uniform level %d, max slide %.2f)\n\n", args.levels,
               args.max_slide);
-  std::printf("| mesh | N | moved % | prefix / draco (remesh) | prefix / draco (normal) | normal prefix / remesh "
-              "prefix | RMS to input, steps (remesh, normal, draco of normal) | max to input, steps (same) | "
-              "min angle p05 (remesh, normal) | decode time normal / remesh | remesh one level coarser: prefix / normal prefix, RMS |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| mesh | N | moved % | prefix / draco (remesh) | prefix / draco (normal) | normal prefix / remesh "
+      "prefix | RMS to input, steps (remesh, normal, draco of normal) | max to input, steps (same) | "
+      "min angle p05 (remesh, normal) | decode time normal / remesh | remesh one level coarser: prefix / normal "
+      "prefix, RMS |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& path : args.meshes) {
     if (!fs::exists(path)) {
       std::printf("SKIPPED: %s not found (the shared corpus is absent)\n", path.c_str());
@@ -180,14 +183,15 @@ int main(int argc, char** argv) {
       for (int k = 0; k < 5; ++k) ratios.push_back(decode_seconds(normal.bytes, 5) / decode_seconds(plain.bytes, 5));
       std::sort(ratios.begin(), ratios.end());
       const scm::SurfaceDistance e_coarser = reference.compare(plain.coarser);
-      std::printf("| %s | %d | %.1f | %.3f | %.3f | %.3f | %.3f, %.3f, %.3f | %.2f, %.2f, %.2f | %.1f, %.1f | %.2f | %.3f, %.3f |\n",
-                  fs::path(path).filename().c_str(), bits, 100.0 * static_cast<double>(moved) / static_cast<double>(all),
-                  static_cast<double>(plain.prefix) / d_plain, static_cast<double>(normal.prefix) / d_normal,
-                  static_cast<double>(normal.prefix) / static_cast<double>(plain.prefix), e_plain.rms / s,
-                  e_normal.rms / s, e_draco_rms, e_plain.hausdorff / s, e_normal.hausdorff / s, e_draco_max,
-                  scm::triangle_quality(plain.finest).min_angle_p05_deg,
-                  scm::triangle_quality(normal.finest).min_angle_p05_deg, ratios[2],
-                  static_cast<double>(plain.coarser_prefix) / static_cast<double>(normal.prefix), e_coarser.rms / s);
+      std::printf(
+          "| %s | %d | %.1f | %.3f | %.3f | %.3f | %.3f, %.3f, %.3f | %.2f, %.2f, %.2f | %.1f, %.1f | %.2f | %.3f, "
+          "%.3f |\n",
+          fs::path(path).filename().c_str(), bits, 100.0 * static_cast<double>(moved) / static_cast<double>(all),
+          static_cast<double>(plain.prefix) / d_plain, static_cast<double>(normal.prefix) / d_normal,
+          static_cast<double>(normal.prefix) / static_cast<double>(plain.prefix), e_plain.rms / s, e_normal.rms / s,
+          e_draco_rms, e_plain.hausdorff / s, e_normal.hausdorff / s, e_draco_max,
+          scm::triangle_quality(plain.finest).min_angle_p05_deg, scm::triangle_quality(normal.finest).min_angle_p05_deg,
+          ratios[2], static_cast<double>(plain.coarser_prefix) / static_cast<double>(normal.prefix), e_coarser.rms / s);
       std::fflush(stdout);
     }
   }

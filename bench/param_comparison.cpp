@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
   int levels = 5;
   std::vector<std::string> meshes;
   scm::bench::parse_levels_and_meshes(argc, argv, levels, meshes);
-  std::printf("| mesh | method | MIPS energy | flipped | base F | p05 min angle | area cv | Hausdorff | RMS | order holds |\n");
+  std::printf(
+      "| mesh | method | MIPS energy | flipped | base F | p05 min angle | area cv | Hausdorff | RMS | order holds |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& path : meshes) {
     if (!std::filesystem::exists(path)) {
@@ -53,8 +54,8 @@ int main(int argc, char** argv) {
         cv[i] = q.area_cv;
         ok[i] = true;
         const bool last = m == scm::ParamMethod::Mips;
-        const bool order = ok[0] && ok[1] && ok[2] && p05[2] > p05[1] && p05[1] > p05[0] && cv[2] < cv[1] &&
-                           cv[1] < cv[0];
+        const bool order =
+            ok[0] && ok[1] && ok[2] && p05[2] > p05[1] && p05[1] > p05[0] && cv[2] < cv[1] && cv[1] < cv[0];
         std::printf("| %s | %s | %.4f | %zu | %zu | %.2f | %.3f | %.5f | %.6f | %s |\n", name.c_str(),
                     scm::to_string(m), r.param.mean_energy, r.param.flipped_triangles, r.base.triangles.size(),
                     q.min_angle_p05_deg, q.area_cv, d.hausdorff / d.diagonal, d.rms / d.diagonal,

@@ -71,16 +71,17 @@ int main(int argc, char** argv) {
     base_triangles = result.base.triangles.size();
     sweeps = result.param.sweeps;
     energy = result.param.mean_energy;
-    std::printf("run %d: read+validate %.2f s, parametrize %.2f s (%d sweeps, energy %.5f), base %.3f s, "
-                "refine+lift %.2f s, total %.2f s\n",
-                r + 1, read, result.timings.parametrize, sweeps, energy, result.timings.base_mesh,
-                result.timings.refine, total);
+    std::printf(
+        "run %d: read+validate %.2f s, parametrize %.2f s (%d sweeps, energy %.5f), base %.3f s, "
+        "refine+lift %.2f s, total %.2f s\n",
+        r + 1, read, result.timings.parametrize, sweeps, energy, result.timings.base_mesh, result.timings.refine,
+        total);
   }
   std::printf("\n%s: %zu triangles in, base %zu, level %d: %zu triangles out\n", path.c_str(), triangles_in,
               base_triangles, levels, triangles_out);
-  std::printf("median of %d: read+validate %.2f s | parametrize %.2f s | base mesh %.3f s | refine+lift %.2f s | "
-              "total %.2f s | peak RSS %.0f MiB\n",
-              repeat, median(t_read), median(t_param), median(t_base), median(t_refine), median(t_total),
-              peak_rss_mib());
+  std::printf(
+      "median of %d: read+validate %.2f s | parametrize %.2f s | base mesh %.3f s | refine+lift %.2f s | "
+      "total %.2f s | peak RSS %.0f MiB\n",
+      repeat, median(t_read), median(t_param), median(t_base), median(t_refine), median(t_total), peak_rss_mib());
   return 0;
 }

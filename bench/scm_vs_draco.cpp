@@ -39,9 +39,9 @@
 // file goes to one temporary directory, removed at the end.
 #include "bench_common.h"
 #include "scm/core/error.h"
+#include "scm/format/normal_lift.h"
 #include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
-#include "scm/format/normal_lift.h"
 #include "scm/metrics/distance.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
@@ -137,9 +137,10 @@ std::vector<Coding> parse_codings(const std::string& list) {
   std::stringstream in(list);
   std::string item;
   while (std::getline(in, item, ',')) {
-    const auto it = std::find_if(std::begin(kCodings), std::end(kCodings),
-                                 [&](const Coding& c) { return item == c.name; });
-    if (it == std::end(kCodings)) usage("bad coding '" + item + "' (midpoint-xyz, midpoint-frame, butterfly-xyz or butterfly-frame)");
+    const auto it =
+        std::find_if(std::begin(kCodings), std::end(kCodings), [&](const Coding& c) { return item == c.name; });
+    if (it == std::end(kCodings))
+      usage("bad coding '" + item + "' (midpoint-xyz, midpoint-frame, butterfly-xyz or butterfly-frame)");
     codings.push_back(*it);
   }
   if (codings.empty()) usage("--coding needs at least one value");
@@ -242,7 +243,7 @@ std::vector<std::int32_t> level_coefficients(const std::vector<std::uint8_t>& fi
     std::copy(stored, stored + stored_size, raw.begin());
   }
   if (raw.size() < 21 || n_new == 0) return {};
-  const int k = raw[20];                                             // bytes per coefficient
+  const int k = raw[20];                                           // bytes per coefficient
   const std::size_t planes = 4 + 8 + 8 + 1 + (n_parents + 7) / 8;  // level, error, step, k, mask
   if (raw.size() != planes + 3 * k * n_new) return {};
   std::vector<std::int32_t> r(3 * n_new);
@@ -288,7 +289,8 @@ void coefficient_stats(const std::vector<std::uint8_t>& file, const scm::ScmDeco
     if (chunk == d.chunks().size()) return;
     const scm::ScmLevel& L = h.levels[l];
     const std::size_t n = L.n_vertices - L.first_new_vertex;
-    const std::vector<std::int32_t> r = level_coefficients(file, d.chunks()[chunk], h.levels[l - 1].triangles.size(), n);
+    const std::vector<std::int32_t> r =
+        level_coefficients(file, d.chunks()[chunk], h.levels[l - 1].triangles.size(), n);
     if (r.empty()) return;
     std::vector<int> parents(n), none(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
@@ -438,8 +440,8 @@ struct Row {
   std::size_t draco_connectivity_bytes = 0;
   std::size_t finest_triangles = 0, all_triangles = 0;
   double scm_s = 0.0, draco_lib_s = -1.0, draco_cli_s = -1.0;  ///< medians; < 0: not measured
-  double scm_feed_s = 0.0, scm_meshes_s = 0.0;                  ///< medians of the two parts of scm_s
-  double scm_copies_s = 0.0;  ///< median of feed + level_mesh copies of every level
+  double scm_feed_s = 0.0, scm_meshes_s = 0.0;                 ///< medians of the two parts of scm_s
+  double scm_copies_s = 0.0;                                   ///< median of feed + level_mesh copies of every level
   std::size_t draco_faces = 0;
   std::size_t new_vertices_finest = 0;
   double draco_surface_rms_steps = -1.0, draco_surface_max_steps = -1.0;  ///< < 0: not measured
@@ -605,8 +607,8 @@ std::vector<Row> measure_mesh(const std::string& path, const Args& args, const f
         r.f_in = input.triangles.size();
         r.draco_surface_rms_steps = draco_rms;
         r.draco_surface_max_steps = draco_max;
-        r.scm = measure_scm(h, finest, bits, coding, tangent_shift,
-                            lift ? lift->placement() : scm::ScmVertexPlacement{});
+        r.scm =
+            measure_scm(h, finest, bits, coding, tangent_shift, lift ? lift->placement() : scm::ScmVertexPlacement{});
         r.finest_triangles = finest.triangles.size();
         r.new_vertices_finest = h.levels.back().parent_edge.size();
         r.draco_bytes = drc_bytes.size();
@@ -627,18 +629,20 @@ std::vector<Row> measure_mesh(const std::string& path, const Args& args, const f
 
 void table_size(const std::vector<Row>& rows) {
   std::printf("## Size: .scm against draco_encoder -qp N on the finest level\n\n");
-  std::printf("Both on the same remesh and the same grid (2^N - 1 steps over the largest bbox extent). "
-              "*finest chunk* is the finest level's LEVL chunk alone (not decodable without the coarser ones); "
-              "*finest prefix* is the file up to the end of that chunk, i.e. the whole chain of levels 0..L that "
-              "a reader needs for the finest mesh; *total* adds the END chunk. Draco stores the single finest "
-              "level. Target: finest prefix / draco <= %.1f. Coding *xyz* (1) rounds each coordinate to Draco's "
-              "grid; *frame* (2) rounds along/across the parent edge and along the normal with the same step, so "
-              "a coordinate may be off by up to sqrt(3)/2 steps, not 1/2 as Draco's. *max err* is the largest "
-              "decoded .scm coordinate error in grid steps.\n\n",
-              kSizeTarget);
-  std::printf("| mesh | N | coding | F finest | scm finest chunk B | scm finest prefix B | scm total B | draco B | "
-              "scm B/F | draco B/F | finest chunk / draco | finest prefix / draco | total / draco | target met | "
-              "scm max err (steps) |\n");
+  std::printf(
+      "Both on the same remesh and the same grid (2^N - 1 steps over the largest bbox extent). "
+      "*finest chunk* is the finest level's LEVL chunk alone (not decodable without the coarser ones); "
+      "*finest prefix* is the file up to the end of that chunk, i.e. the whole chain of levels 0..L that "
+      "a reader needs for the finest mesh; *total* adds the END chunk. Draco stores the single finest "
+      "level. Target: finest prefix / draco <= %.1f. Coding *xyz* (1) rounds each coordinate to Draco's "
+      "grid; *frame* (2) rounds along/across the parent edge and along the normal with the same step, so "
+      "a coordinate may be off by up to sqrt(3)/2 steps, not 1/2 as Draco's. *max err* is the largest "
+      "decoded .scm coordinate error in grid steps.\n\n",
+      kSizeTarget);
+  std::printf(
+      "| mesh | N | coding | F finest | scm finest chunk B | scm finest prefix B | scm total B | draco B | "
+      "scm B/F | draco B/F | finest chunk / draco | finest prefix / draco | total / draco | target met | "
+      "scm max err (steps) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
     const double prefix = static_cast<double>(r.scm.prefix_bytes.back());
@@ -646,8 +650,8 @@ void table_size(const std::vector<Row>& rows) {
     const double f = static_cast<double>(r.finest_triangles);
     const std::string met = r.draco_bytes == 0 ? "-" : prefix / draco <= kSizeTarget ? "yes" : "NO";
     std::printf("| %s | %d | %s | %zu | %zu | %zu | %zu | %zu | %.3f | %s | %s | %s | %s | %s | %.3f |\n",
-                r.mesh.c_str(), r.bits, r.coding_name().c_str(), r.finest_triangles, r.scm.level_bytes.back(), r.scm.prefix_bytes.back(),
-                r.scm.bytes.size(), r.draco_bytes, prefix / f, ratio_cell(draco, f).c_str(),
+                r.mesh.c_str(), r.bits, r.coding_name().c_str(), r.finest_triangles, r.scm.level_bytes.back(),
+                r.scm.prefix_bytes.back(), r.scm.bytes.size(), r.draco_bytes, prefix / f, ratio_cell(draco, f).c_str(),
                 ratio_cell(static_cast<double>(r.scm.level_bytes.back()), draco).c_str(),
                 ratio_cell(prefix, draco).c_str(), ratio_cell(static_cast<double>(r.scm.bytes.size()), draco).c_str(),
                 met.c_str(), r.scm.max_error_steps);
@@ -659,13 +663,15 @@ void table_size(const std::vector<Row>& rows) {
 /// surface, which a tangential step does little of, against Draco's.
 void table_geometry(const std::vector<Row>& rows) {
   std::printf("## Geometric error of the decoded finest level\n\n");
-  std::printf("The decoded finest level against the unquantized remesh, as surfaces (area-uniform samples and "
-              "vertices of both, both directions), in grid steps of N bits; Draco's decoded .drc against the same "
-              "reference on the same step. *coord err* is the largest error of a decoded .scm coordinate (a "
-              "vertex may slide along the surface by up to this much). *-tN* codings put the tangential frame "
-              "residuals on a step 2^N times coarser.\n\n");
-  std::printf("| mesh | N | coding | scm coord err max | scm surface RMS | scm surface max | draco surface RMS | "
-              "draco surface max | RMS scm / draco | finest chunk / draco | finest prefix / draco |\n");
+  std::printf(
+      "The decoded finest level against the unquantized remesh, as surfaces (area-uniform samples and "
+      "vertices of both, both directions), in grid steps of N bits; Draco's decoded .drc against the same "
+      "reference on the same step. *coord err* is the largest error of a decoded .scm coordinate (a "
+      "vertex may slide along the surface by up to this much). *-tN* codings put the tangential frame "
+      "residuals on a step 2^N times coarser.\n\n");
+  std::printf(
+      "| mesh | N | coding | scm coord err max | scm surface RMS | scm surface max | draco surface RMS | "
+      "draco surface max | RMS scm / draco | finest chunk / draco | finest prefix / draco |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
     const double draco = static_cast<double>(r.draco_bytes);
@@ -683,20 +689,21 @@ void table_geometry(const std::vector<Row>& rows) {
 /// what an ideal order-0 coder of them would take, beside Draco's whole file.
 void table_residuals(const std::vector<Row>& rows) {
   std::printf("## The finest level's residuals\n\n");
-  std::printf("Per new vertex of the finest level, its three stored coefficients (grid residuals against the "
-              "prediction, in x, y, z or in the local frame), read back from the file. *order-0 entropy B*: "
-              "their empirical entropy per component, i.e. what an entropy coder taking one coefficient at a "
-              "time would need at best (the chunk also holds the mask and a 20-byte header + 4-byte CRC).\n\n");
-  std::printf("| mesh | N | coding | new vertices | mean abs coefficient (steps) | order-0 entropy B | finest chunk B | "
-              "chunk / entropy | draco B |\n");
+  std::printf(
+      "Per new vertex of the finest level, its three stored coefficients (grid residuals against the "
+      "prediction, in x, y, z or in the local frame), read back from the file. *order-0 entropy B*: "
+      "their empirical entropy per component, i.e. what an entropy coder taking one coefficient at a "
+      "time would need at best (the chunk also holds the mask and a 20-byte header + 4-byte CRC).\n\n");
+  std::printf(
+      "| mesh | N | coding | new vertices | mean abs coefficient (steps) | order-0 entropy B | finest chunk B | "
+      "chunk / entropy | draco B |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
     const std::size_t new_vertices = r.new_vertices_finest;
-    std::printf("| %s | %d | %s | %zu | %.2f | %.0f | %zu | %s | %zu |\n", r.mesh.c_str(), r.bits, r.coding_name().c_str(),
-                new_vertices,
-                r.scm.finest_mean_abs_residual, r.scm.finest_entropy_bytes, r.scm.level_bytes.back(),
-                ratio_cell(static_cast<double>(r.scm.level_bytes.back()), r.scm.finest_entropy_bytes).c_str(),
-                r.draco_bytes);
+    std::printf(
+        "| %s | %d | %s | %zu | %.2f | %.0f | %zu | %s | %zu |\n", r.mesh.c_str(), r.bits, r.coding_name().c_str(),
+        new_vertices, r.scm.finest_mean_abs_residual, r.scm.finest_entropy_bytes, r.scm.level_bytes.back(),
+        ratio_cell(static_cast<double>(r.scm.level_bytes.back()), r.scm.finest_entropy_bytes).c_str(), r.draco_bytes);
   }
   std::printf("\n");
 }
@@ -705,17 +712,19 @@ void table_residuals(const std::vector<Row>& rows) {
 /// what the target's premise (connectivity is what .scm saves) is worth.
 void table_bound(const std::vector<Row>& rows) {
   std::printf("## How small the finest prefix could be\n\n");
-  std::printf("*draco connectivity B*: draco_encoder -qp 1 on the same mesh (positions on a 1-step grid cost "
-              "next to nothing), an upper bound on what Draco spends on connectivity and header, which is all the "
-              ".scm saves by construction. *entropy bound B*: level 0 as stored plus, for every level and "
-              "component, the empirical entropy of its stored coefficients given the size of the parent edge's "
-              "coefficients: the prefix an ideal entropy coder of these coefficients would write, with no mask, "
-              "header, CRC or code table. *normal only*: the same with "
-              "the normal coefficients alone, i.e. a normal mesh of the same levels (tangential coefficients all "
-              "zero, which a different remesh would be). *tangential share*: of the finest level's entropy.\n\n");
-  std::printf("| mesh | N | coding | draco B | draco connectivity B | connectivity / draco | finest prefix B | "
-              "entropy bound B | bound / draco | prefix / bound | normal only B | normal only / draco | "
-              "tangential share |\n");
+  std::printf(
+      "*draco connectivity B*: draco_encoder -qp 1 on the same mesh (positions on a 1-step grid cost "
+      "next to nothing), an upper bound on what Draco spends on connectivity and header, which is all the "
+      ".scm saves by construction. *entropy bound B*: level 0 as stored plus, for every level and "
+      "component, the empirical entropy of its stored coefficients given the size of the parent edge's "
+      "coefficients: the prefix an ideal entropy coder of these coefficients would write, with no mask, "
+      "header, CRC or code table. *normal only*: the same with "
+      "the normal coefficients alone, i.e. a normal mesh of the same levels (tangential coefficients all "
+      "zero, which a different remesh would be). *tangential share*: of the finest level's entropy.\n\n");
+  std::printf(
+      "| mesh | N | coding | draco B | draco connectivity B | connectivity / draco | finest prefix B | "
+      "entropy bound B | bound / draco | prefix / bound | normal only B | normal only / draco | "
+      "tangential share |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
     const double draco = static_cast<double>(r.draco_bytes), bound = r.scm.prefix_bound_bytes();
@@ -739,16 +748,18 @@ void table_bound(const std::vector<Row>& rows) {
 
 void table_levels(const std::vector<Row>& rows) {
   std::printf("## Size per level of the .scm\n\n");
-  std::printf("Level bytes: that level's chunk (level 0: magic + HEAD + BASE). Prefix: the file up to and "
-              "including it, what a progressive reader has downloaded to show that level.\n\n");
-  std::printf("| mesh | N | coding | level | F of level mesh | level B | prefix B | level B / new F | prefix / draco |\n");
+  std::printf(
+      "Level bytes: that level's chunk (level 0: magic + HEAD + BASE). Prefix: the file up to and "
+      "including it, what a progressive reader has downloaded to show that level.\n\n");
+  std::printf(
+      "| mesh | N | coding | level | F of level mesh | level B | prefix B | level B / new F | prefix / draco |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows)
     for (std::size_t l = 0; l < r.scm.level_bytes.size(); ++l) {
       const std::size_t f_prev = l == 0 ? 0 : r.scm.level_triangles[l - 1];
       const double new_f = static_cast<double>(r.scm.level_triangles[l]) - static_cast<double>(f_prev);
-      std::printf("| %s | %d | %s | %zu | %zu | %zu | %zu | %s | %s |\n", r.mesh.c_str(), r.bits, r.coding_name().c_str(), l,
-                  r.scm.level_triangles[l], r.scm.level_bytes[l], r.scm.prefix_bytes[l],
+      std::printf("| %s | %d | %s | %zu | %zu | %zu | %zu | %s | %s |\n", r.mesh.c_str(), r.bits,
+                  r.coding_name().c_str(), l, r.scm.level_triangles[l], r.scm.level_bytes[l], r.scm.prefix_bytes[l],
                   ratio_cell(static_cast<double>(r.scm.level_bytes[l]), new_f).c_str(),
                   ratio_cell(static_cast<double>(r.scm.prefix_bytes[l]), static_cast<double>(r.draco_bytes)).c_str());
     }
@@ -757,28 +768,31 @@ void table_levels(const std::vector<Row>& rows) {
 
 void table_speed(const std::vector<Row>& rows, int repeat) {
   std::printf("## Decoding speed: all .scm levels against Draco's finest level\n\n");
-  std::printf("Medians of %d runs; scm and draco lib interleaved in one process, taking turns at going first, "
-              "draco CLI in a loop of its own (its fork would leave copy-on-write faults to the next decoder). "
-              "*scm* = ScmDecoder fed the whole file from memory "
-              "+ every level's mesh as the hierarchy holds it (level_view: positions[0, n_l) and the level's "
-              "triangles, no copy; level_mesh where a level has no view, i.e. adaptive ones); *with copies* "
-              "takes level_mesh (an owning copy) of every level instead. ns/F *all* divides by the triangles of "
-              "all level meshes, *finest* "
-              "by the finest level's only (the same time). *draco lib* = draco::Decoder::DecodeMeshFromBuffer in "
-              "memory, per finest triangle%s. *draco CLI* = wall time of `draco_decoder -i F.drc -o OUT.ply`, "
-              "which includes process start-up and writing the PLY: not a decoder figure. Speed-up = draco ns/F "
-              "over scm ns/F; target >= %.0f.\n\n",
-              repeat,
+  std::printf(
+      "Medians of %d runs; scm and draco lib interleaved in one process, taking turns at going first, "
+      "draco CLI in a loop of its own (its fork would leave copy-on-write faults to the next decoder). "
+      "*scm* = ScmDecoder fed the whole file from memory "
+      "+ every level's mesh as the hierarchy holds it (level_view: positions[0, n_l) and the level's "
+      "triangles, no copy; level_mesh where a level has no view, i.e. adaptive ones); *with copies* "
+      "takes level_mesh (an owning copy) of every level instead. ns/F *all* divides by the triangles of "
+      "all level meshes, *finest* "
+      "by the finest level's only (the same time). *draco lib* = draco::Decoder::DecodeMeshFromBuffer in "
+      "memory, per finest triangle%s. *draco CLI* = wall time of `draco_decoder -i F.drc -o OUT.ply`, "
+      "which includes process start-up and writing the PLY: not a decoder figure. Speed-up = draco ns/F "
+      "over scm ns/F; target >= %.0f.\n\n",
+      repeat,
 #if defined(SCM_DRACO_LIB)
-              "",
+      "",
 #else
-              " (not measured: the build did not find the Draco library)",
+      " (not measured: the build did not find the Draco library)",
 #endif
-              kSpeedTarget);
-  std::printf("| mesh | N | coding | F finest | F all levels | scm ms | scm feed ms | scm level meshes ms | scm ns/F all | scm ns/F finest | draco lib ms | "
-              "draco lib ns/F | draco CLI ms | draco CLI ns/F | speed-up lib / scm all | speed-up lib / scm finest | "
-              "target met (lib / scm all) | scm with copies ms | speed-up lib / scm all with copies | "
-              "speed-up CLI / scm all |\n");
+      kSpeedTarget);
+  std::printf(
+      "| mesh | N | coding | F finest | F all levels | scm ms | scm feed ms | scm level meshes ms | scm ns/F all | scm "
+      "ns/F finest | draco lib ms | "
+      "draco lib ns/F | draco CLI ms | draco CLI ns/F | speed-up lib / scm all | speed-up lib / scm finest | "
+      "target met (lib / scm all) | scm with copies ms | speed-up lib / scm all with copies | "
+      "speed-up CLI / scm all |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
     const double scm_all = r.scm_s * 1e9 / static_cast<double>(r.all_triangles);
@@ -787,13 +801,14 @@ void table_speed(const std::vector<Row>& rows, int repeat) {
     const double cli = r.draco_cli_s < 0.0 ? -1.0 : r.draco_cli_s * 1e9 / static_cast<double>(r.finest_triangles);
     const std::string met = lib < 0.0 ? "-" : lib / scm_all >= kSpeedTarget ? "yes" : "NO";
     const double copies = r.scm_copies_s * 1e9 / static_cast<double>(r.all_triangles);
-    std::printf("| %s | %d | %s | %zu | %zu | %s | %s | %s | %.1f | %.1f | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
-                r.mesh.c_str(), r.bits, r.coding_name().c_str(), r.finest_triangles, r.all_triangles, ms_cell(r.scm_s).c_str(),
-                ms_cell(r.scm_feed_s).c_str(), ms_cell(r.scm_meshes_s).c_str(), scm_all,
-                scm_finest, ms_cell(r.draco_lib_s).c_str(), ns_cell(r.draco_lib_s, r.finest_triangles).c_str(),
-                ms_cell(r.draco_cli_s).c_str(), ns_cell(r.draco_cli_s, r.finest_triangles).c_str(),
-                ratio_cell(lib, scm_all).c_str(), ratio_cell(lib, scm_finest).c_str(), met.c_str(),
-                ms_cell(r.scm_copies_s).c_str(), ratio_cell(lib, copies).c_str(), ratio_cell(cli, scm_all).c_str());
+    std::printf(
+        "| %s | %d | %s | %zu | %zu | %s | %s | %s | %.1f | %.1f | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
+        r.mesh.c_str(), r.bits, r.coding_name().c_str(), r.finest_triangles, r.all_triangles, ms_cell(r.scm_s).c_str(),
+        ms_cell(r.scm_feed_s).c_str(), ms_cell(r.scm_meshes_s).c_str(), scm_all, scm_finest,
+        ms_cell(r.draco_lib_s).c_str(), ns_cell(r.draco_lib_s, r.finest_triangles).c_str(),
+        ms_cell(r.draco_cli_s).c_str(), ns_cell(r.draco_cli_s, r.finest_triangles).c_str(),
+        ratio_cell(lib, scm_all).c_str(), ratio_cell(lib, scm_finest).c_str(), met.c_str(),
+        ms_cell(r.scm_copies_s).c_str(), ratio_cell(lib, copies).c_str(), ratio_cell(cli, scm_all).c_str());
   }
   std::printf("\n");
 }
@@ -803,8 +818,8 @@ void table_speed(const std::vector<Row>& rows, int repeat) {
 void check_face_counts(const std::vector<Row>& rows) {
   for (const Row& r : rows)
     if (r.draco_bytes > 0 && r.draco_lib_s >= 0.0 && r.draco_faces != r.finest_triangles)
-      std::printf("WARNING: %s -qp %d: Draco decoded %zu faces, the finest level has %zu\n", r.mesh.c_str(),
-                  r.bits, r.draco_faces, r.finest_triangles);
+      std::printf("WARNING: %s -qp %d: Draco decoded %zu faces, the finest level has %zu\n", r.mesh.c_str(), r.bits,
+                  r.draco_faces, r.finest_triangles);
 }
 
 }  // namespace
@@ -817,8 +832,7 @@ int main(int argc, char** argv) {
   fs::create_directories(dir);
   if (args.max_error > 0.0)
     std::printf("# .scm against Draco (adaptive remesh, E = %g x diagonal)\n\n", args.max_error);
-  else
-    std::printf("# .scm against Draco (uniform remesh, %d levels)\n\n", args.levels);
+  else std::printf("# .scm against Draco (uniform remesh, %d levels)\n\n", args.levels);
   std::fflush(stdout);
   std::vector<Row> rows;
   for (const std::string& path : args.meshes) {

@@ -26,17 +26,15 @@ namespace scm::cli {
 /// One exit code per failing stage, the same in every tool.
 enum Exit : int {
   kOk = 0,
-  kUsage = 2,          ///< bad command line
-  kInputRead = 3,      ///< input missing, unreadable or malformed
-  kInputInvalid = 4,   ///< input read but not what the tool takes (topology, NaN, ...)
-  kProcessing = 5,     ///< the algorithm failed (numerical failure)
-  kOutputWrite = 6     ///< an output could not be written
+  kUsage = 2,         ///< bad command line
+  kInputRead = 3,     ///< input missing, unreadable or malformed
+  kInputInvalid = 4,  ///< input read but not what the tool takes (topology, NaN, ...)
+  kProcessing = 5,    ///< the algorithm failed (numerical failure)
+  kOutputWrite = 6    ///< an output could not be written
 };
 
 /// Maps a library error raised while reading input to an exit code.
-inline int exit_code_for_input(const Error& e) {
-  return e.code() == ErrorCode::Io ? kInputRead : kInputInvalid;
-}
+inline int exit_code_for_input(const Error& e) { return e.code() == ErrorCode::Io ? kInputRead : kInputInvalid; }
 
 class UsageError : public std::runtime_error {
  public:

@@ -46,16 +46,28 @@ int parse(int argc, char** argv, Settings& s) {
   const char* which = "Which level (one of; default: the finest in the file)";
   CLI::Option* choices[] = {
       app.add_option("--level", s.level, "level N (0 = the base mesh)")
-          ->type_name("N")->check(cli::integer_in(0, 64))->group(which)->default_str(""),
+          ->type_name("N")
+          ->check(cli::integer_in(0, 64))
+          ->group(which)
+          ->default_str(""),
       app.add_option("--max-error", s.max_error_rel,
                      "the coarsest level whose error bound, as the file states it, is at most E times the "
                      "bounding-box diagonal")
-          ->type_name("E")->check(cli::number_in(0, 1))->group(which)->default_str(""),
+          ->type_name("E")
+          ->check(cli::number_in(0, 1))
+          ->group(which)
+          ->default_str(""),
       app.add_option("--max-error-abs", s.max_error_abs, "the same with D in the mesh's units")
-          ->type_name("D")->check(cli::number_in(0, 1e300))->group(which)->default_str(""),
+          ->type_name("D")
+          ->check(cli::number_in(0, 1e300))
+          ->group(which)
+          ->default_str(""),
       app.add_option("--triangles", s.triangles,
                      "the level whose triangle count is closest to N (the coarser one on a tie)")
-          ->type_name("N")->check(cli::integer_in(1, 1ll << 40))->group(which)->default_str(""),
+          ->type_name("N")
+          ->check(cli::integer_in(1, 1ll << 40))
+          ->group(which)
+          ->default_str(""),
       app.add_flag("--all", s.all, "every level, as OUT_STEM_level<k>.EXT")->group(which)};
   app.add_flag("-q,--quiet", s.quiet, "no report on stderr");
   return cli::parse(app, argc, argv, [&] {
@@ -85,8 +97,7 @@ int decode_outcome(const std::string& input, const ScmFile& f) {
   }
   if (f.status == ScmDecoder::Status::NeedMore)
     std::fprintf(stderr, "scm-extract-lod: %s: %s: no complete level\n", input.c_str(), f.error.c_str());
-  else
-    std::fprintf(stderr, "scm-extract-lod: %s: %s\n", input.c_str(), cli::decode_fault(f).c_str());
+  else std::fprintf(stderr, "scm-extract-lod: %s: %s\n", input.c_str(), cli::decode_fault(f).c_str());
   return cli::exit_code_for(f);
 }
 
@@ -109,8 +120,7 @@ int run(const Settings& s) {
   int level = h.finest_level();
   if (s.level >= 0) {
     if (s.level > h.finest_level()) {
-      std::fprintf(stderr, "scm-extract-lod: %s has levels 0-%d, not %d\n", s.input.c_str(), h.finest_level(),
-                   s.level);
+      std::fprintf(stderr, "scm-extract-lod: %s has levels 0-%d, not %d\n", s.input.c_str(), h.finest_level(), s.level);
       return cli::kInputInvalid;
     }
     level = s.level;
@@ -120,8 +130,8 @@ int run(const Settings& s) {
     for (int l = 0; l <= h.finest_level() && level < 0; ++l)
       if (f.level_error[l] <= bound) level = l;  // NaN (unknown) never qualifies
     if (level < 0) {
-      std::fprintf(stderr, "scm-extract-lod: no level of %s is within %g (the finest, %d, is at %g)\n",
-                   s.input.c_str(), bound, h.finest_level(), f.level_error[h.finest_level()]);
+      std::fprintf(stderr, "scm-extract-lod: no level of %s is within %g (the finest, %d, is at %g)\n", s.input.c_str(),
+                   bound, h.finest_level(), f.level_error[h.finest_level()]);
       return cli::kProcessing;
     }
   } else if (s.triangles > 0) {
@@ -148,8 +158,7 @@ int run(const Settings& s) {
     return cli::kOutputWrite;
   }
   if (!s.quiet) {
-    if (s.all)
-      std::fprintf(stderr, "scm-extract-lod: wrote levels 0-%d\n", h.finest_level());
+    if (s.all) std::fprintf(stderr, "scm-extract-lod: wrote levels 0-%d\n", h.finest_level());
     else
       std::fprintf(stderr, "scm-extract-lod: level %d: %zu triangles, error bound %g\n", level,
                    h.leaf_triangles(level).size(), f.level_error[level]);

@@ -61,10 +61,11 @@ int main(int argc, char** argv) {
   app.footer(kFooter);
   app.add_option("FILE", paths, "the .scm file")->type_name("")->default_str("");
   app.add_flag("-q,--quiet", quiet, "print nothing; only the exit code tells");
-  if (const int code = cli::parse(app, argc, argv, [&] {
-        if (paths.empty()) throw cli::UsageError("no file given");
-        if (paths.size() > 1) throw cli::UsageError("one file at a time");
-      });
+  if (const int code = cli::parse(app, argc, argv,
+                                  [&] {
+                                    if (paths.empty()) throw cli::UsageError("no file given");
+                                    if (paths.size() > 1) throw cli::UsageError("one file at a time");
+                                  });
       code >= 0)
     return code;
   const std::string& path = paths[0];
@@ -91,20 +92,19 @@ int main(int argc, char** argv) {
                   hd.bbox_min[2], hd.bbox_max[0], hd.bbox_max[1], hd.bbox_max[2], hd.diagonal());
       const char* predictor = hd.predictor == 1 ? "butterfly" : "edge midpoint";
       if (hd.position_coding == 1 && !f.level_step.empty())
-        std::printf("positions quantized in x, y, z, predicted by %s: step %g (each coordinate within %g)\n",
-                    predictor, f.level_step[0], 0.5 * f.level_step[0]);
+        std::printf("positions quantized in x, y, z, predicted by %s: step %g (each coordinate within %g)\n", predictor,
+                    f.level_step[0], 0.5 * f.level_step[0]);
       else if (hd.position_coding == 2 && !f.level_step.empty() && hd.tangent_shift == 0)
         std::printf("positions quantized in local frames, predicted by %s: step %g (each position within %g)\n",
                     predictor, f.level_step[0], 0.5 * std::sqrt(3.0) * f.level_step[0]);
       else if (hd.position_coding == 2 && !f.level_step.empty()) {
         const double tangential = std::ldexp(f.level_step[0], hd.tangent_shift);
-        std::printf("positions quantized in local frames, predicted by %s: step %g along the normal, %g along the "
-                    "surface (tangent shift %d; each position within %g)\n",
-                    predictor, f.level_step[0], tangential, hd.tangent_shift,
-                    0.5 * std::sqrt(2.0 * tangential * tangential + f.level_step[0] * f.level_step[0]));
-      }
-      else
-        std::printf("positions lossless, predicted by %s\n", predictor);
+        std::printf(
+            "positions quantized in local frames, predicted by %s: step %g along the normal, %g along the "
+            "surface (tangent shift %d; each position within %g)\n",
+            predictor, f.level_step[0], tangential, hd.tangent_shift,
+            0.5 * std::sqrt(2.0 * tangential * tangential + f.level_step[0] * f.level_step[0]));
+      } else std::printf("positions lossless, predicted by %s\n", predictor);
       std::printf("%5s %10s %10s %10s %10s %12s  %s\n", "level", "triangles", "vertices", "refined", "bytes",
                   "bytes so far", "error bound");
       std::size_t so_far = 8;  // the magic

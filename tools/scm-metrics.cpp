@@ -49,8 +49,8 @@ const char* const kFooter =
 struct Settings {
   std::string reference;
   std::string other;
-  std::string quality_only;  // non-empty: quality of this mesh only
-  std::string json;          // non-empty: write JSON here
+  std::string quality_only;       // non-empty: quality of this mesh only
+  std::string json;               // non-empty: write JSON here
   scm::DistanceOptions distance;  // the metrics' defaults
 };
 
@@ -59,32 +59,34 @@ int parse(int argc, char** argv, Settings& s) {
   CLI::App app{kDescription, "scm-metrics"};
   scm::cli::configure(app);
   app.footer(kFooter);
-  app.add_option("MESHES", positional, "REFERENCE and OTHER, the two meshes to compare")->type_name("")->default_str("");
+  app.add_option("MESHES", positional, "REFERENCE and OTHER, the two meshes to compare")
+      ->type_name("")
+      ->default_str("");
   CLI::Option* distance_flags[] = {
       app.add_option("--samples", s.distance.samples, "random samples per surface")
-          ->type_name("N")->check(scm::cli::count_up_to(kMaxSamples)),
+          ->type_name("N")
+          ->check(scm::cli::count_up_to(kMaxSamples)),
       app.add_option("--seed", s.distance.seed, "seed of the sampler; same seed, same figures")
-          ->type_name("S")->check(scm::cli::count_up_to()),
-      app.add_flag_callback("--no-vertices", [&] { s.distance.include_vertices = false; },
-                            "measure at the random samples only")};
+          ->type_name("S")
+          ->check(scm::cli::count_up_to()),
+      app.add_flag_callback(
+          "--no-vertices", [&] { s.distance.include_vertices = false; }, "measure at the random samples only")};
   app.add_option("--json", s.json, "also write every figure to FILE as JSON")->type_name("FILE");
-  CLI::Option* quality = app.add_option("--quality-only", s.quality_only, "only the triangle quality of mesh M")
-                             ->type_name("M");
+  CLI::Option* quality =
+      app.add_option("--quality-only", s.quality_only, "only the triangle quality of mesh M")->type_name("M");
   return scm::cli::parse(app, argc, argv, [&] {
     if (quality->count() > 1) throw scm::cli::UsageError("--quality-only given twice");
     if (app.count("--json") > 0 && s.json.empty()) throw scm::cli::UsageError("--json needs a file name");
     if (quality->count() > 0) {
       if (s.quality_only.empty()) throw scm::cli::UsageError("--quality-only needs a file name");
-      if (!positional.empty())
-        throw scm::cli::UsageError("--quality-only takes one mesh; no REFERENCE/OTHER with it");
+      if (!positional.empty()) throw scm::cli::UsageError("--quality-only takes one mesh; no REFERENCE/OTHER with it");
       for (const CLI::Option* o : distance_flags)
         if (o->count() > 0)
           throw scm::cli::UsageError("--samples, --seed and --no-vertices have no effect with --quality-only");
       return;
     }
     if (positional.size() != 2)
-      throw scm::cli::UsageError("expected REFERENCE and OTHER, got " + std::to_string(positional.size()) +
-                                 " file(s)");
+      throw scm::cli::UsageError("expected REFERENCE and OTHER, got " + std::to_string(positional.size()) + " file(s)");
     s.reference = positional[0];
     s.other = positional[1];
   });
@@ -107,14 +109,14 @@ Input load(const std::string& path) {
   for (std::size_t f = 0; f < raw.faces.size(); ++f) {
     const std::vector<int>& face = raw.faces[f];
     if (face.size() != 3)
-      throw scm::Error(scm::ErrorCode::InvalidTopology,
-                       path + ": face " + std::to_string(f) + " has " + std::to_string(face.size()) +
-                           " corners; scm-metrics measures triangle meshes only");
+      throw scm::Error(scm::ErrorCode::InvalidTopology, path + ": face " + std::to_string(f) + " has " +
+                                                            std::to_string(face.size()) +
+                                                            " corners; scm-metrics measures triangle meshes only");
     for (int v : face)
       if (v < 0 || static_cast<std::size_t>(v) >= raw.points.size())
-        throw scm::Error(scm::ErrorCode::InvalidTopology,
-                         path + ": face " + std::to_string(f) + " names vertex " + std::to_string(v) +
-                             ", but the file has " + std::to_string(raw.points.size()) + " vertices");
+        throw scm::Error(scm::ErrorCode::InvalidTopology, path + ": face " + std::to_string(f) + " names vertex " +
+                                                              std::to_string(v) + ", but the file has " +
+                                                              std::to_string(raw.points.size()) + " vertices");
     in.mesh.triangles.push_back({face[0], face[1], face[2]});
   }
   for (std::size_t v = 0; v < raw.points.size(); ++v)
@@ -122,8 +124,7 @@ Input load(const std::string& path) {
       if (!std::isfinite(raw.points[v][k]))
         throw scm::Error(scm::ErrorCode::InvalidGeometry,
                          path + ": vertex " + std::to_string(v) + " has a non-finite coordinate");
-  if (in.mesh.triangles.empty())
-    throw scm::Error(scm::ErrorCode::InvalidTopology, path + ": no triangles");
+  if (in.mesh.triangles.empty()) throw scm::Error(scm::ErrorCode::InvalidTopology, path + ": no triangles");
   return in;
 }
 
@@ -171,13 +172,13 @@ void print_quality(const std::string& title, const scm::TriangleQuality& q) {
 
 void print_one_sided(const char* label, const scm::OneSidedDistance& d, double diagonal) {
   std::cout << label << "max " << fmt("%.6e", d.max) << " (" << relative(d.max, diagonal) << ")   mean "
-            << fmt("%.6e", d.mean) << " (" << relative(d.mean, diagonal) << ")   rms " << fmt("%.6e", d.rms)
-            << " (" << relative(d.rms, diagonal) << ")   " << d.n_samples << " points\n";
+            << fmt("%.6e", d.mean) << " (" << relative(d.mean, diagonal) << ")   rms " << fmt("%.6e", d.rms) << " ("
+            << relative(d.rms, diagonal) << ")   " << d.n_samples << " points\n";
 }
 
 void print_distance(const scm::SurfaceDistance& d, const Settings& s) {
-  std::cout << "samples: " << s.distance.samples << " per surface"
-            << (s.distance.include_vertices ? " + vertices" : "") << ", seed " << s.distance.seed << "\n\n"
+  std::cout << "samples: " << s.distance.samples << " per surface" << (s.distance.include_vertices ? " + vertices" : "")
+            << ", seed " << s.distance.seed << "\n\n"
             << "distance           absolute        relative to reference diagonal\n"
             << "  hausdorff        " << fmt("%.6e", d.hausdorff) << "    " << relative(d.hausdorff, d.diagonal) << "\n"
             << "  mean             " << fmt("%.6e", d.mean) << "    " << relative(d.mean, d.diagonal) << "\n"

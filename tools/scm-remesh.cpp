@@ -3,6 +3,7 @@
 // writes and reports what the library made.
 #include "cli_common.h"
 
+#include "refine/uniform_equivalent.h"
 #include "scm/core/files.h"
 #include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
@@ -10,7 +11,6 @@
 #include "scm/lift/attributes.h"
 #include "scm/metrics/distance.h"
 #include "scm/metrics/quality.h"
-#include "refine/uniform_equivalent.h"
 #include "scm/remesh_to_scm.h"
 #include "scm/topology/validate.h"
 
@@ -69,55 +69,70 @@ int parse(int argc, char** argv, Settings& s) {
 
   const char* refinement = "Refinement";
   CLI::Option* levels = app.add_option("--levels", ro.refine.levels, "uniform: 1-to-4 levels above the base")
-                            ->type_name("N")->check(cli::integer_in(0, 10))->group(refinement);
+                            ->type_name("N")
+                            ->check(cli::integer_in(0, 10))
+                            ->group(refinement);
   CLI::Option* max_error =
       app.add_option_function<double>(
              "--max-error", [&](double e) { s.options.max_error_relative = e; },
              "adaptive: every input vertex and surface sample within E times the bounding-box diagonal of the "
              "remesh (0.001 = 0.1%)")
-          ->type_name("E")->check(cli::number_in(0, 1, true))->group(refinement);
+          ->type_name("E")
+          ->check(cli::number_in(0, 1, true))
+          ->group(refinement);
   // 0 would ask for the input itself: refinement until no triangle holds
   // an input point, millions of triangles later.
-  CLI::Option* max_error_abs =
-      app.add_option_function<double>(
-             "--max-error-abs",
-             [&](double d) {
-               ro.refine.adaptive = true;
-               ro.refine.max_error = d;
-             },
-             "adaptive, the bound as a distance in input units")
-          ->type_name("D")->check(cli::number_in(0, 1e300, true))->group(refinement);
+  CLI::Option* max_error_abs = app.add_option_function<double>(
+                                      "--max-error-abs",
+                                      [&](double d) {
+                                        ro.refine.adaptive = true;
+                                        ro.refine.max_error = d;
+                                      },
+                                      "adaptive, the bound as a distance in input units")
+                                   ->type_name("D")
+                                   ->check(cli::number_in(0, 1e300, true))
+                                   ->group(refinement);
   CLI::Option* max_level =
       app.add_option("--max-level", ro.refine.max_level,
                      "adaptive: refine no triangle beyond level L; where that is not enough, a warning says so")
-          ->type_name("L")->check(cli::integer_in(0, 20))->group(refinement);
+          ->type_name("L")
+          ->check(cli::integer_in(0, 20))
+          ->group(refinement);
   cli::add_choice(app, "--error-check", ro.refine.error_check,
                   named({ErrorCheck::Vertices, ErrorCheck::Samples, ErrorCheck::Crossings}),
                   "adaptive: where the bound is checked: vertices (the input's, eq. 3 of the paper), samples (also "
                   "area samples) or crossings (also where input and remesh edges cross, which bounds the distance "
                   "between the points too)")
-      ->type_name("WHERE")->group(refinement);
+      ->type_name("WHERE")
+      ->group(refinement);
   app.add_option("--error-samples", ro.refine.error_samples,
                  "adaptive: surface samples the bound is checked at, on top of the input vertices (the same "
                  "generator and seed as the metrics, so --stats distances with as many or fewer samples are bounded)")
-      ->type_name("N")->check(cli::integer_in(0, 100000000))->group(refinement);
+      ->type_name("N")
+      ->check(cli::integer_in(0, 100000000))
+      ->group(refinement);
   app.add_flag("--all-levels", s.all_levels, "also write every level k as OUTPUT_STEM_level<k>.EXT")->group(refinement);
 
   const char* coding = ".scm coding";
   app.add_option("--quantization-bits", eo.quantization_bits,
                  "positions on a grid of 2^N - 1 steps over the largest extent (as Draco's -qp), 1-30; 0, the "
                  "default, is lossless")
-      ->type_name("N")->check(cli::integer_in(1, 30))->group(coding);
+      ->type_name("N")
+      ->check(cli::integer_in(1, 30))
+      ->group(coding);
   cli::add_choice(app, "--coefficient-frame", eo.local_frame, {{"local", true}, {"xyz", false}},
                   "quantized: local (residuals along the parent edge, across it and along the normal; up to 13% "
                   "smaller on the corpus) or xyz")
-      ->type_name("F")->group(coding);
+      ->type_name("F")
+      ->group(coding);
   CLI::Option* tangent_shift =
       app.add_option("--tangent-shift", eo.tangent_shift,
                      "local frames: residuals along and across the parent edge on a step 2^T times coarser. Vertices "
                      "slide along the surface by up to ~2^T steps; on the corpus T = 1 makes files 10-24% smaller "
                      "for -2% to +11% surface RMS error (docs/design/tangent_shift.md)")
-          ->type_name("T")->check(cli::integer_in(0, ScmHeader::kMaxTangentShift))->group(coding);
+          ->type_name("T")
+          ->check(cli::integer_in(0, ScmHeader::kMaxTangentShift))
+          ->group(coding);
   app.add_flag("--normal-lift", s.options.normal_lift,
                "quantized, local frames, uniform (--levels): move each new vertex (from level 2 on) to where the "
                "normal line of its prediction meets the input, near the remesh's vertex, as normal meshes do: it "
@@ -127,79 +142,115 @@ int parse(int argc, char** argv, Settings& s) {
       ->group(coding);
   app.add_option("--texcoord-bits", eo.texcoord_bits,
                  "quantized: texture coordinates on 2^N - 1 steps over their largest extent")
-      ->type_name("N")->check(cli::integer_in(1, 30))->group(coding);
-  app.add_option("--normal-bits", eo.normal_bits, "quantized: normal components on 2^N - 1 steps over [-1, 1]")
-      ->type_name("N")->check(cli::integer_in(1, 30))->group(coding);
-  app.add_flag_callback("--no-attributes", [&] { s.options.attributes = false; },
-                        "drop the input's texture coordinates and normals (by default they are interpolated onto "
-                        "the remesh and written to .scm, OBJ and PLY outputs)")
+      ->type_name("N")
+      ->check(cli::integer_in(1, 30))
       ->group(coding);
-  cli::add_choice(app, "--base-coding", eo.base_coding,
-                  {{"smallest", ScmBaseCoding::Smallest}, {"plain", ScmBaseCoding::Plain},
-                   {"draco", ScmBaseCoding::Draco}},
-                  "quantized: smallest (Draco's coding of the base mesh where it is smaller), plain or draco")
-      ->type_name("C")->group(coding);
+  app.add_option("--normal-bits", eo.normal_bits, "quantized: normal components on 2^N - 1 steps over [-1, 1]")
+      ->type_name("N")
+      ->check(cli::integer_in(1, 30))
+      ->group(coding);
+  app.add_flag_callback(
+         "--no-attributes", [&] { s.options.attributes = false; },
+         "drop the input's texture coordinates and normals (by default they are interpolated onto "
+         "the remesh and written to .scm, OBJ and PLY outputs)")
+      ->group(coding);
+  cli::add_choice(
+      app, "--base-coding", eo.base_coding,
+      {{"smallest", ScmBaseCoding::Smallest}, {"plain", ScmBaseCoding::Plain}, {"draco", ScmBaseCoding::Draco}},
+      "quantized: smallest (Draco's coding of the base mesh where it is smaller), plain or draco")
+      ->type_name("C")
+      ->group(coding);
   cli::add_choice(app, "--predictor", eo.predictor,
                   {{"butterfly", ScmPredictor::Butterfly}, {"midpoint", ScmPredictor::Midpoint}},
                   "butterfly (new vertices predicted by the butterfly stencil where it is complete) or midpoint (by "
                   "their parent edge's midpoint)")
-      ->type_name("P")->group(coding);
+      ->type_name("P")
+      ->group(coding);
 
   const char* base = "Parametrization and base mesh";
   cli::add_choice(app, "--param", ro.param.method,
                   named({ParamMethod::Mips, ParamMethod::Harmonic, ParamMethod::Uniform}), "the parametrization")
-      ->type_name("METHOD")->group(base);
+      ->type_name("METHOD")
+      ->group(base);
   app.add_option("--base-triangles", ro.base.target_triangles, "target base mesh size (corners may add more)")
-      ->type_name("N")->check(cli::integer_in(1, 1000))->group(base);
+      ->type_name("N")
+      ->check(cli::integer_in(1, 1000))
+      ->group(base);
   app.add_option("--corner-angle", ro.base.corner_angle_deg, "boundary corner threshold in degrees")
-      ->type_name("DEG")->check(cli::number_in(0, 180))->group(base);
+      ->type_name("DEG")
+      ->check(cli::number_in(0, 180))
+      ->group(base);
   app.add_option("--corner-scale", ro.base.corner_scale, "corner angles are measured F * boundary length apart")
-      ->type_name("F")->check(cli::number_in(0, 0.25))->group(base);
+      ->type_name("F")
+      ->check(cli::number_in(0, 0.25))
+      ->group(base);
   app.add_option("--max-corners", ro.base.max_corners, "keep at most N corners")
-      ->type_name("N")->check(cli::integer_in(0, 1000))->group(base);
+      ->type_name("N")
+      ->check(cli::integer_in(0, 1000))
+      ->group(base);
   app.add_option("--max-chord-deviation", ro.base.max_chord_deviation,
                  "split a base boundary chord whose boundary arc strays more than F times its length from it")
-      ->type_name("F")->check(cli::number_in(1e-3, 1e3))->group(base);
+      ->type_name("F")
+      ->check(cli::number_in(1e-3, 1e3))
+      ->group(base);
   app.add_option("--max-chord-outside-deviation", ro.base.max_chord_outside_deviation,
                  "the same where the chord leaves the domain, a concave stretch of boundary")
-      ->type_name("F")->check(cli::number_in(1e-3, 1e3))->group(base);
+      ->type_name("F")
+      ->check(cli::number_in(1e-3, 1e3))
+      ->group(base);
   app.add_option("--mips-tolerance", ro.param.mips.relative_tolerance,
                  "stop MIPS on the finest level when a sweep gains less than T relative")
-      ->type_name("T")->check(cli::number_in(0, 1))->group(base);
+      ->type_name("T")
+      ->check(cli::number_in(0, 1))
+      ->group(base);
   app.add_option("--mips-max-sweeps", ro.param.mips.max_sweeps, "cap on MIPS sweeps on the finest level")
-      ->type_name("N")->check(cli::integer_in(0, 10000000))->group(base);
+      ->type_name("N")
+      ->check(cli::integer_in(0, 10000000))
+      ->group(base);
   app.add_option("--mips-time-limit", ro.param.mips.time_limit_seconds,
                  "stop MIPS after S seconds, all levels together (0: none); the result stays a valid embedding")
-      ->type_name("S")->check(cli::number_in(0, 1e6))->group(base);
+      ->type_name("S")
+      ->check(cli::number_in(0, 1e6))
+      ->group(base);
 
   const char* smoothing = "Smoothing";
   app.add_option("--smoothing-iterations", ro.refine.smoothing.max_iterations,
                  "cap per level of the density-weighted umbrella")
-      ->type_name("N")->check(cli::integer_in(0, 100000))->group(smoothing);
+      ->type_name("N")
+      ->check(cli::integer_in(0, 100000))
+      ->group(smoothing);
   app.add_option("--smoothing-omega", ro.refine.smoothing.omega, "relaxation factor w of eq. (2), in (0, 1]")
-      ->type_name("W")->check(cli::number_in(1e-3, 1))->group(smoothing);
-  app.add_flag_callback("--no-smoothing", [&] { ro.refine.smooth = false; },
-                        "skip the density-weighted smoothing (for comparison)")
+      ->type_name("W")
+      ->check(cli::number_in(1e-3, 1))
+      ->group(smoothing);
+  app.add_flag_callback(
+         "--no-smoothing", [&] { ro.refine.smooth = false; }, "skip the density-weighted smoothing (for comparison)")
       ->group(smoothing);
 
   const char* extra = "Other outputs";
   app.add_option("--param-obj", s.param_obj, "write the input with its parametrization as OBJ (vt)")
-      ->type_name("FILE")->group(extra);
+      ->type_name("FILE")
+      ->group(extra);
   app.add_option("--param-svg", s.param_svg,
                  "draw the parameter domain with the base mesh and level 2 on it (an adaptive remesh: its finest "
                  "level)")
-      ->type_name("FILE")->group(extra);
+      ->type_name("FILE")
+      ->group(extra);
   app.add_option("--base-obj", s.base_obj, "write the base mesh lifted to 3D")->type_name("FILE")->group(extra);
   app.add_option("--stats", s.stats, "counts, timings, MIPS energy, distances, quality")
-      ->type_name("FILE.json")->group(extra);
-  app.add_flag_callback("--no-metrics", [&] { s.metrics = false; },
-                        "leave distances and quality out of --stats (faster)")
+      ->type_name("FILE.json")
+      ->group(extra);
+  app.add_flag_callback(
+         "--no-metrics", [&] { s.metrics = false; }, "leave distances and quality out of --stats (faster)")
       ->group(extra);
   app.add_option("--metric-samples", s.metric_samples, "surface samples per mesh for distances")
-      ->type_name("N")->check(cli::integer_in(1, 100000000))->group(extra);
-  app.add_flag_callback("--no-uniform-comparison", [&] { s.uniform_comparison = false; },
-                        "adaptive --stats: skip finding the uniform level that reaches the same error (it costs a "
-                        "uniform remesh)")
+      ->type_name("N")
+      ->check(cli::integer_in(1, 100000000))
+      ->group(extra);
+  app.add_flag_callback(
+         "--no-uniform-comparison", [&] { s.uniform_comparison = false; },
+         "adaptive --stats: skip finding the uniform level that reaches the same error (it costs a "
+         "uniform remesh)")
       ->group(extra);
   app.add_flag("-q,--quiet", s.quiet, "no progress on stderr");
 
@@ -417,11 +468,15 @@ nlohmann::json stats_json(const Settings& s, const RemeshToScmResult& result, cl
     nlohmann::json lj = nlohmann::json::array();
     for (std::size_t k = 0; k < lift_levels.size(); ++k) {
       const NormalLiftLevel& n = lift_levels[k];
-      nlohmann::json e = {{"level", k + 1},          {"new_vertices", n.new_vertices},
-                          {"on_normal_line", n.on_normal_line}, {"no_hit", n.no_hit},
-                          {"too_far", n.too_far},    {"boundary", n.boundary},
+      nlohmann::json e = {{"level", k + 1},
+                          {"new_vertices", n.new_vertices},
+                          {"on_normal_line", n.on_normal_line},
+                          {"no_hit", n.no_hit},
+                          {"too_far", n.too_far},
+                          {"boundary", n.boundary},
                           {"boundary_slid", n.boundary_slid},
-                          {"kept", n.kept},          {"folded", n.folded}};
+                          {"kept", n.kept},
+                          {"folded", n.folded}};
       if (s.metrics) {
         const TriangleMesh level = decoded.level_mesh(static_cast<int>(k + 1));
         const SurfaceDistance d = reference->compare(level);
@@ -435,11 +490,12 @@ nlohmann::json stats_json(const Settings& s, const RemeshToScmResult& result, cl
     }
     j["normal_lift"] = {{"tangent_shift", result.tangent_shift}, {"levels", lj}};
   }
-  j["timings_seconds"] = {{"parametrize", r.timings.parametrize},
-                          {"base_mesh", r.timings.base_mesh},
-                          {"refine_and_lift", r.timings.refine},
-                          {"remesh_total", r.timings.total},
-                          {"metrics", std::chrono::duration<double>(std::chrono::steady_clock::now() - metrics_start).count()}};
+  j["timings_seconds"] = {
+      {"parametrize", r.timings.parametrize},
+      {"base_mesh", r.timings.base_mesh},
+      {"refine_and_lift", r.timings.refine},
+      {"remesh_total", r.timings.total},
+      {"metrics", std::chrono::duration<double>(std::chrono::steady_clock::now() - metrics_start).count()}};
   if (s.metrics) j["input_quality"] = quality_json(triangle_quality(input));
   return j;
 }
@@ -461,9 +517,7 @@ int exit_code_for(const RemeshToScmError& e, const Settings& s) {
       std::fprintf(stderr, "scm-remesh: attributes: %s\n", e.what());
       return cli::kProcessing;
     case RemeshToScmStage::Encode:
-    default:
-      std::fprintf(stderr, "scm-remesh: %s\n", e.what());
-      return cli::kOutputWrite;
+    default: std::fprintf(stderr, "scm-remesh: %s\n", e.what()); return cli::kOutputWrite;
   }
 }
 
@@ -486,8 +540,8 @@ void report_remesh(const Settings& s, const RemeshToScmResult& result) {
                  "(%.0f full-mesh sweeps of work), %.2f s; "
                  "base mesh %zu triangles (%zu vertices); level %d: %zu triangles\n",
                  to_string(r.param.method), r.param.mean_energy, r.param.levels, r.param.sweeps,
-                 r.param.full_sweep_equivalents, r.param.seconds,
-                 r.base.triangles.size(), r.base.uv.size(), h.finest_level(), r.remesh.levels.back().n_triangles);
+                 r.param.full_sweep_equivalents, r.param.seconds, r.base.triangles.size(), r.base.uv.size(),
+                 h.finest_level(), r.remesh.levels.back().n_triangles);
   const RefineOptions& ro = result.remesh_options.refine;
   if (ro.adaptive) {
     if (!s.quiet)

@@ -38,7 +38,9 @@ inline std::string decode_fault(const ScmFile& f) {
     case ScmDecodeError::UnsupportedVersion: what = "unsupported version (a newer libscm may read it)"; break;
     case ScmDecodeError::Unsupported: what = "unsupported feature"; break;
     case ScmDecodeError::BadHeader: what = "bad header"; break;
-    case ScmDecodeError::CorruptChunk: what = "corrupt (damaged in transfer or storage: fetch or write it again)"; break;
+    case ScmDecodeError::CorruptChunk:
+      what = "corrupt (damaged in transfer or storage: fetch or write it again)";
+      break;
     case ScmDecodeError::None:
     case ScmDecodeError::Truncated: return f.error;  // "truncated: ..."
     case ScmDecodeError::LimitExceeded: what = "beyond the reader's limits"; break;

@@ -333,8 +333,7 @@ void smooth(Mesh2& m, double lambda) {
 /// `jitter`*h. Lattice points closer than 0.6 h to the outline are dropped:
 /// no point then lies in the diametral circle of an outline edge, so every
 /// outline edge is a Delaunay edge (checked at the end).
-Mesh2 mesh_polygon(const std::vector<V2>& outline, double h, double jitter, int relax_rounds,
-                   SplitMix64& rng) {
+Mesh2 mesh_polygon(const std::vector<V2>& outline, double h, double jitter, int relax_rounds, SplitMix64& rng) {
   V2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
   for (const V2& q : outline) {
     lo = {std::min(lo.x, q.x), std::min(lo.y, q.y)};
@@ -480,9 +479,7 @@ int random_strip_flips(Mesh3& m, const std::vector<int>& ruling_of, double proba
     return std::min(
         {angle_between(pb - pa, pc - pa), angle_between(pc - pb, pa - pb), angle_between(pa - pc, pb - pc)});
   };
-  auto normal = [&](int a, int b, int c) {
-    return cross(m.points[b] - m.points[a], m.points[c] - m.points[a]);
-  };
+  auto normal = [&](int a, int b, int c) { return cross(m.points[b] - m.points[a], m.points[c] - m.points[a]); };
   std::map<std::uint64_t, int> corner_of;
   for (std::size_t t = 0; t < m.tris.size(); ++t)
     for (int i = 0; i < 3; ++i) corner_of[edge_key(m.tris[t][i], m.tris[t][(i + 1) % 3])] = int(3 * t) + i;
@@ -513,8 +510,7 @@ int random_strip_flips(Mesh3& m, const std::vector<int>& ruling_of, double proba
 
 /// Parameters along one ruling: both ends exactly, interior ones near
 /// (k + offset) * step with jitter, none closer than 0.4 step to an end.
-std::vector<double> ruling_parameters(double lo, double hi, int steps, double offset, double jitter,
-                                      SplitMix64& rng) {
+std::vector<double> ruling_parameters(double lo, double hi, int steps, double offset, double jitter, SplitMix64& rng) {
   const double step = (hi - lo) / steps;
   std::vector<double> t = {lo};
   for (int k = 0; k <= steps; ++k) {
@@ -731,8 +727,7 @@ std::string obj_text(const Mesh3& m, const std::vector<std::string>& comments) {
   for (const V3& p : m.points)
     s += "v " + format_number(p.x) + " " + format_number(p.y) + " " + format_number(p.z) + "\n";
   for (const Tri& t : m.tris)
-    s += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) +
-         "\n";
+    s += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
   return s;
 }
 
@@ -1199,13 +1194,10 @@ void write_corpus(const std::filesystem::path& dir) {
 
   const std::filesystem::path bad_dir = dir / "bad";
   std::filesystem::create_directories(bad_dir);
-  auto bad = [&](const std::string& file, const std::string& bytes) -> Row& {
-    return record(bad_dir, file, bytes);
-  };
+  auto bad = [&](const std::string& file, const std::string& bytes) -> Row& { return record(bad_dir, file, bytes); };
   {
     const Analysis& a = bad("closed_octahedron.obj", kClosedOctahedron).a;
-    expect(a.boundary_loops == 0 && a.chi == 2 && a.genus == 0, "closed_octahedron.obj",
-           "not closed genus 0");
+    expect(a.boundary_loops == 0 && a.chi == 2 && a.genus == 0, "closed_octahedron.obj", "not closed genus 0");
   }
   {
     const Analysis& a = bad("annulus_hole.obj", kAnnulusHole).a;
@@ -1222,13 +1214,13 @@ void write_corpus(const std::filesystem::path& dir) {
   }
   {
     const Mesh3 m = make_flipped_face();
-    const Analysis& a = bad("flipped_face.obj",
-                            obj_text(m, {"flipped_face.obj - libscm corpus, bad input: 3 x 3 squares, face 8 "
-                                         "(vertices 5 10 6, 0-based)",
-                                         "is reversed, so its three edges are each used twice in the same "
-                                         "direction.",
-                                         tail}))
-                            .a;
+    const Analysis& a =
+        bad("flipped_face.obj", obj_text(m, {"flipped_face.obj - libscm corpus, bad input: 3 x 3 squares, face 8 "
+                                             "(vertices 5 10 6, 0-based)",
+                                             "is reversed, so its three edges are each used twice in the same "
+                                             "direction.",
+                                             tail}))
+            .a;
     expect(a.misoriented_edges == 3 && a.nonmanifold_edges == 0 && a.chi == 1, "flipped_face.obj",
            "not exactly one flipped face");
   }
@@ -1254,8 +1246,8 @@ void write_corpus(const std::filesystem::path& dir) {
   }
   {
     const Analysis& a = bad("degenerate_face.obj", kDegenerateFace).a;
-    expect(a.degenerate == 1 && a.boundary_loops == 1 && a.chi == 1 && a.misoriented_edges == 0,
-           "degenerate_face.obj", "not a disk with one degenerate face");
+    expect(a.degenerate == 1 && a.boundary_loops == 1 && a.chi == 1 && a.misoriented_edges == 0, "degenerate_face.obj",
+           "not a disk with one degenerate face");
   }
   {
     const Analysis& a = bad("bad_index.obj", kBadIndex).a;
@@ -1265,9 +1257,8 @@ void write_corpus(const std::filesystem::path& dir) {
     const Mesh3 m = make_torus_with_hole();
     const Analysis& a =
         bad("genus_one_with_boundary.obj",
-            obj_text(m,
-                     {"genus_one_with_boundary.obj - libscm corpus, bad input: a torus (R 2, r 0.75, 12 x 6",
-                      "quads) with one quad removed: one boundary loop, but chi -1 and genus 1.", tail}))
+            obj_text(m, {"genus_one_with_boundary.obj - libscm corpus, bad input: a torus (R 2, r 0.75, 12 x 6",
+                         "quads) with one quad removed: one boundary loop, but chi -1 and genus 1.", tail}))
             .a;
     expect(a.boundary_loops == 1 && a.chi == -1 && a.genus == 1 && a.misoriented_edges == 0,
            "genus_one_with_boundary.obj", "not genus 1 with one boundary loop");
@@ -1285,9 +1276,8 @@ std::string fixed(double v, int digits) {
 
 /// The results as a Markdown table (pasted into corpus/README.md).
 void print_table() {
-  const std::vector<std::string> header = {"file",       "V",     "F",      "E",         "loops",
-                                           "chi",        "genus", "comp.",  "min angle", "max angle",
-                                           "max defect", "bytes", "fnv1a64"};
+  const std::vector<std::string> header = {"file",  "V",         "F",         "E",          "loops", "chi",    "genus",
+                                           "comp.", "min angle", "max angle", "max defect", "bytes", "fnv1a64"};
   auto print_row = [](const std::vector<std::string>& cells) {
     std::string line = "|";
     for (const std::string& c : cells) line += " " + c + " |";
@@ -1307,8 +1297,8 @@ void print_table() {
                : a.boundary_loops < 0 ? "n/a"
                                       : std::to_string(a.boundary_loops),
                count(a.chi), r.parsed && a.genus >= 0 ? std::to_string(a.genus) : "-", count(a.components),
-               angles ? fixed(a.min_angle, 1) : "-", angles ? fixed(a.max_angle, 1) : "-",
-               angles ? defect : "-", std::to_string(r.bytes), hash});
+               angles ? fixed(a.min_angle, 1) : "-", angles ? fixed(a.max_angle, 1) : "-", angles ? defect : "-",
+               std::to_string(r.bytes), hash});
   }
 }
 
@@ -1335,8 +1325,7 @@ int main(int argc, char** argv) {
   }
   print_table();
   if (!g_failures.empty()) {
-    for (const std::string& f : g_failures)
-      std::fprintf(stderr, "scm-make-corpus: check failed: %s\n", f.c_str());
+    for (const std::string& f : g_failures) std::fprintf(stderr, "scm-make-corpus: check failed: %s\n", f.c_str());
     return 3;
   }
   std::printf("\nall %zu files written and checked\n", g_rows.size());

@@ -41,15 +41,17 @@ void check_remesh_to_scm_options(const RemeshToScmOptions& o) {
   if (!(o.max_error_relative >= 0.0 && o.max_error_relative <= 1.0))
     refuse("the relative error bound must be in (0, 1] (a fraction of the bounding-box diagonal), or 0 for none");
   if (!o.encode.level_error.empty() || o.encode.place_new_vertices)
-    refuse("level errors and vertex placement are remesh_to_scm's to fill: leave encode.level_error and "
-           "encode.place_new_vertices empty");
+    refuse(
+        "level errors and vertex placement are remesh_to_scm's to fill: leave encode.level_error and "
+        "encode.place_new_vertices empty");
   if (o.normal_lift && (!quantized || !o.encode.local_frame))
     refuse("normal lifting needs quantized positions (quantization bits) coded in local frames");
   // Adaptive refinement checked the paper's vertices against the bound;
   // moved ones can miss it (face.obj at 0.2%: 1.45% after lifting).
   if (o.normal_lift && adaptive)
-    refuse("normal lifting moves the vertices that the error bound was checked on, so the bound would not hold: "
-           "use it with uniform refinement");
+    refuse(
+        "normal lifting moves the vertices that the error bound was checked on, so the bound would not hold: "
+        "use it with uniform refinement");
   const int shift = effective_tangent_shift(o);
   if (shift < 0 || shift > ScmHeader::kMaxTangentShift)
     refuse("the tangent shift must be in [0, " + std::to_string(ScmHeader::kMaxTangentShift) + "], got " +
@@ -57,8 +59,9 @@ void check_remesh_to_scm_options(const RemeshToScmOptions& o) {
   if (shift > 0 && (!quantized || !o.encode.local_frame))
     refuse("a tangent shift needs quantized positions (quantization bits) coded in local frames");
   if (o.encode.base_coding == ScmBaseCoding::Draco && !quantized)
-    refuse("a Draco-coded base mesh needs quantized positions (quantization bits): Draco codes grid coordinates, "
-           "not doubles");
+    refuse(
+        "a Draco-coded base mesh needs quantized positions (quantization bits): Draco codes grid coordinates, "
+        "not doubles");
 }
 
 namespace {
@@ -83,9 +86,8 @@ RemeshToScmResult remesh_disk(const RawMesh& raw, const RemeshToScmOptions& opti
   out.remesh = at_stage(RemeshToScmStage::Remesh, [&] { return remesh(out.input, out.remesh_options); });
   // The input's texture coordinates and normals, interpolated where each
   // remesh vertex lies on it (empty when the input has none).
-  out.attributes = at_stage(RemeshToScmStage::Attributes, [&] {
-    return lift_attributes(input_attributes, out.input, out.remesh.remesh.locations);
-  });
+  out.attributes = at_stage(RemeshToScmStage::Attributes,
+                            [&] { return lift_attributes(input_attributes, out.input, out.remesh.remesh.locations); });
   out.tangent_shift = effective_tangent_shift(options);
   return out;
 }

@@ -214,8 +214,7 @@ void check_round_trip(const ScmDecoder& d) {
   require(again.status() == Status::Complete);
   require(again.levels_decoded() == d.levels_decoded());
   require(same_bits(again.hierarchy().positions, h.positions));
-  for (int l = 0; l <= h.finest_level(); ++l)
-    require(again.hierarchy().levels[l].triangles == h.levels[l].triangles);
+  for (int l = 0; l <= h.finest_level(); ++l) require(again.hierarchy().levels[l].triangles == h.levels[l].triangles);
 }
 
 // After END nothing may follow, and a failed decoder keeps what it had.
@@ -252,7 +251,7 @@ namespace {
 constexpr std::size_t kMagicBytes = 8, kChunkHeaderBytes = 16, kCrcBytes = 4;
 constexpr std::uint8_t kCodecZlib = 1;
 constexpr std::uint32_t kMaxInflated = 1u << 22;  // larger payloads are mutated as stored bytes
-constexpr unsigned kRawOneIn = 4;  // one mutation in 4 is libFuzzer's own, on the bytes as they are
+constexpr unsigned kRawOneIn = 4;                 // one mutation in 4 is libFuzzer's own, on the bytes as they are
 
 std::uint32_t get_u32(const std::uint8_t* p) {
   return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |

@@ -2,10 +2,10 @@
 // and balanced meshes that rebuild from their masks, the error bound measured
 // by the metrics module, fewer triangles than uniform refinement, and no
 // refinement where the surface is flat.
+#include "refine/uniform_equivalent.h"
 #include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
-#include "refine/uniform_equivalent.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
 #include "support/scm_checks.h"
@@ -20,7 +20,8 @@ using namespace scm;
 
 namespace {
 
-RemeshResult remesh_adaptive(const TriangleMesh& input, double relative_error, int max_level = RefineOptions{}.max_level) {
+RemeshResult remesh_adaptive(const TriangleMesh& input, double relative_error,
+                             int max_level = RefineOptions{}.max_level) {
   RemeshOptions o;
   o.refine.adaptive = true;
   o.refine.max_error = relative_error * bbox_diagonal(input);
@@ -57,15 +58,13 @@ std::size_t check_adaptive(const std::string& name, const TriangleMesh& input, d
   CHECK(unseen <= bound);
   // Every vertex on the input surface.
   CHECK(max_vertex_distance(finest, input) <= 1e-9 * diag);
-  WARN(name << " at " << relative_error << ": " << triangle_count(r) << " triangles (input "
-            << input.triangles.size() << "), levels 0-" << h.finest_level() << ", Hausdorff input->remesh "
-            << own / diag << " (unseen samples " << unseen / diag << ")");
+  WARN(name << " at " << relative_error << ": " << triangle_count(r) << " triangles (input " << input.triangles.size()
+            << "), levels 0-" << h.finest_level() << ", Hausdorff input->remesh " << own / diag << " (unseen samples "
+            << unseen / diag << ")");
   return triangle_count(r);
 }
 
-TriangleMesh project_disk(const char* name) {
-  return require_disk(read_raw_mesh(test::project_corpus_file(name)));
-}
+TriangleMesh project_disk(const char* name) { return require_disk(read_raw_mesh(test::project_corpus_file(name))); }
 
 void check_shared_corpus(double relative_error) {
   for (const std::string& name : test::shared_disk_meshes()) {
@@ -125,7 +124,8 @@ TEST_CASE("Refining everywhere gives the uniform hierarchy", "[adaptive]") {
   // Gauss-Seidel sweeps may differ.
   REQUIRE(ha.positions.size() == hu.positions.size());
   double worst = 0.0;
-  for (std::size_t v = 0; v < ha.positions.size(); ++v) worst = std::max(worst, (ha.positions[v] - hu.positions[v]).norm());
+  for (std::size_t v = 0; v < ha.positions.size(); ++v)
+    worst = std::max(worst, (ha.positions[v] - hu.positions[v]).norm());
   CHECK(worst <= 1e-3 * bbox_diagonal(input));
 }
 

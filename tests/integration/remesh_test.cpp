@@ -1,9 +1,9 @@
 // End-to-end properties of the remesher, on the project's own
 // disks and on every disk of the shared corpus.
+#include "scm/remesh.h"
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
 #include "scm/metrics/quality.h"
-#include "scm/remesh.h"
 #include "scm/topology/validate.h"
 #include "support/test_meshes.h"
 
@@ -45,8 +45,8 @@ void check_subdivision_connectivity(const ScmHierarchy& h) {
       manifold = manifold && (n == 1 || n == 2);
     }
     CHECK(manifold);
-    const long chi = static_cast<long>(L.n_vertices) - static_cast<long>(uses.size()) +
-                     static_cast<long>(L.triangles.size());
+    const long chi =
+        static_cast<long>(L.n_vertices) - static_cast<long>(uses.size()) + static_cast<long>(L.triangles.size());
     CHECK(chi == 1);
     std::size_t bad_valence = 0, boundary_vertices = 0;
     for (std::size_t v = 0; v < L.n_vertices; ++v) {
@@ -107,15 +107,15 @@ void check_remesh(const std::string& name, const TriangleMesh& input, int levels
   const double exact = 1e-12;
   for (std::size_t l = 1; l < d.size(); ++l) CHECK((d[l].rms < d[l - 1].rms || d[l].rms < exact));
   CHECK((d.back().hausdorff < d.front().hausdorff || d.back().hausdorff < exact));
-  WARN(name << ": base " << r.base.triangles.size() << " triangles, MIPS energy " << r.param.mean_energy
-            << ", level " << levels << " Hausdorff " << d.back().hausdorff << " RMS " << d.back().rms);
+  WARN(name << ": base " << r.base.triangles.size() << " triangles, MIPS energy " << r.param.mean_energy << ", level "
+            << levels << " Hausdorff " << d.back().hausdorff << " RMS " << d.back().rms);
 }
 
 }  // namespace
 
 TEST_CASE("Remeshing the project's disks gives subdivision connectivity on the surface", "[remesh]") {
-  for (const char* name : {"heightfield_corners.obj", "cylinder_patch.obj", "cone_patch.obj", "hemisphere_cap.obj",
-                           "tiny_square.obj"}) {
+  for (const char* name :
+       {"heightfield_corners.obj", "cylinder_patch.obj", "cone_patch.obj", "hemisphere_cap.obj", "tiny_square.obj"}) {
     const TriangleMesh input = require_disk(read_raw_mesh(test::project_corpus_file(name)));
     check_remesh(name, input, 4);
   }
@@ -149,8 +149,8 @@ TEST_CASE("Fig. 10: MIPS beats harmonic and harmonic beats uniform in triangle q
       cv[i] = q.area_cv;
       ++i;
     }
-    INFO("p05 min angle " << p05[0] << " " << p05[1] << " " << p05[2] << ", area cv " << cv[0] << " " << cv[1]
-                          << " " << cv[2]);
+    INFO("p05 min angle " << p05[0] << " " << p05[1] << " " << p05[2] << ", area cv " << cv[0] << " " << cv[1] << " "
+                          << cv[2]);
     CHECK(p05[2] > p05[1]);
     CHECK(p05[1] > p05[0]);
     CHECK(cv[2] < cv[1]);

@@ -1,7 +1,7 @@
 // remesh_to_scm: the library call makes the very file scm-remesh writes, and
 // refuses options that do not go together before any work.
-#include "scm/io/mesh_io.h"
 #include "scm/remesh_to_scm.h"
+#include "scm/io/mesh_io.h"
 #include "support/run_tool.h"
 #include "support/temp_files.h"
 #include "support/test_meshes.h"
@@ -81,8 +81,9 @@ TEST_CASE("remesh_to_scm makes the file scm-remesh writes, with finite non-incre
   cases[2].options.encode.quantization_bits = 11;
   cases[2].options.normal_lift = true;
   cases[3].name = "adaptive, relative bound, xyz, midpoint, no attributes";
-  cases[3].flags = "--max-error 0.01 --quantization-bits 12 --coefficient-frame xyz --predictor midpoint "
-                   "--no-attributes";
+  cases[3].flags =
+      "--max-error 0.01 --quantization-bits 12 --coefficient-frame xyz --predictor midpoint "
+      "--no-attributes";
   cases[3].options.max_error_relative = 0.01;
   cases[3].options.encode.quantization_bits = 12;
   cases[3].options.encode.local_frame = false;

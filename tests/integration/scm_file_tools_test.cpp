@@ -7,9 +7,9 @@
 #include "support/temp_files.h"
 #include "support/test_meshes.h"
 
+#include <zlib.h>
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
-#include <zlib.h>
 
 
 #include <algorithm>
@@ -64,8 +64,8 @@ TEST_CASE("scm-remesh writes a .scm that scm-info validates and scm-extract-lod 
   // --max-error: the coarsest level within the bound.
   const double diag = f.header.diagonal();
   const double wanted = f.level_error[1] / diag * 1.0001;
-  REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(dir / "e.obj") + " --max-error " + std::to_string(wanted) +
-                                     " -q") == 0);
+  REQUIRE(run("scm-extract-lod",
+              q(scm) + " -o " + q(dir / "e.obj") + " --max-error " + std::to_string(wanted) + " -q") == 0);
   CHECK(read_raw_mesh((dir / "e.obj").string()).faces.size() == h.level_mesh(1).triangles.size());
   CHECK(run("scm-extract-lod", q(scm) + " -o " + q(dir / "x.obj") + " --max-error 0.000001 -q") == 5);
   // --triangles: the level closest in count; --level.
@@ -84,7 +84,8 @@ TEST_CASE("scm-remesh writes a .scm that scm-info validates and scm-extract-lod 
   CHECK(run("scm-info", q(dir / "cut.scm") + " -q") == 7);
   REQUIRE(run("scm-extract-lod", q(dir / "cut.scm") + " -o " + q(dir / "cut.obj") + " -q") == 0);
   CHECK(read_raw_mesh((dir / "cut.obj").string()).faces.size() == h.level_mesh(1).triangles.size());
-  write_bytes(dir / "head.scm", std::vector<char>(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(f.chunks[1].offset)));
+  write_bytes(dir / "head.scm",
+              std::vector<char>(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(f.chunks[1].offset)));
   CHECK(run("scm-info", q(dir / "head.scm") + " -q") == 7);
   CHECK(run("scm-extract-lod", q(dir / "head.scm") + " -o " + q(dir / "head.obj") + " -q") == 7);
   // One byte after END: not a valid file (4), though every level is there.
@@ -190,8 +191,8 @@ TEST_CASE("Texture coordinates of the input go through scm-remesh, the .scm and 
   CHECK(got.points.size() == f.hierarchy.levels[2].n_vertices);
   double worst = 0.0;
   for (std::size_t v = 0; v < got.points.size(); ++v)
-    worst = std::max({worst, std::abs(got.texcoords[v][0] - got.points[v][0]),
-                      std::abs(got.texcoords[v][1] - got.points[v][1])});
+    worst = std::max(
+        {worst, std::abs(got.texcoords[v][0] - got.points[v][0]), std::abs(got.texcoords[v][1] - got.points[v][1])});
   CHECK(worst < 1e-9);
   // Dropped on request, and quantized on a grid of their own.
   const fs::path bare = dir / "bare.scm", small = dir / "small.scm";
@@ -214,11 +215,14 @@ TEST_CASE("scm-remesh --normal-lift writes a smaller file whose moved vertices k
   const test::TempDir scratch("scm_normal_lift_tool_");
   const fs::path& dir = scratch.path();
   const fs::path input = write_bumpy_grid_with_uv(dir), plain = dir / "plain.scm", lifted = dir / "lifted.scm";
-  REQUIRE(run("scm-remesh", q(input) + " -o " + q(plain) + " --levels 4 -q --quantization-bits 12 --tangent-shift 2 "
-                            "--texcoord-bits 16") == 0);
+  REQUIRE(run("scm-remesh", q(input) + " -o " + q(plain) +
+                                " --levels 4 -q --quantization-bits 12 --tangent-shift 2 "
+                                "--texcoord-bits 16") == 0);
   const fs::path stats = dir / "lifted.json";
-  REQUIRE(run("scm-remesh", q(input) + " -o " + q(lifted) + " --levels 4 -q --quantization-bits 12 --normal-lift "
-                            "--texcoord-bits 16 --stats " + q(stats)) == 0);
+  REQUIRE(run("scm-remesh", q(input) + " -o " + q(lifted) +
+                                " --levels 4 -q --quantization-bits 12 --normal-lift "
+                                "--texcoord-bits 16 --stats " +
+                                q(stats)) == 0);
   const ScmFile p = read_scm(plain.string()), f = read_scm(lifted.string());
   REQUIRE(f.status == ScmDecoder::Status::Complete);
   CHECK(f.header.tangent_shift == 2);  // implied by --normal-lift
@@ -263,7 +267,7 @@ TEST_CASE("scm-remesh --normal-lift writes a smaller file whose moved vertices k
                               " --levels 3 --quantization-bits 12 --coefficient-frame xyz --normal-lift") == 2);
   CHECK(run("scm-remesh", q(input) + " -o " + q(dir / "x.obj") + " --levels 3 --normal-lift") == 2);
   // Nor with an error bound: the bound was checked on the unmoved vertices.
-  CHECK(run("scm-remesh", q(input) + " -o " + q(dir / "x.scm") +
-                              " --max-error 0.01 --quantization-bits 12 --normal-lift") == 2);
+  CHECK(run("scm-remesh",
+            q(input) + " -o " + q(dir / "x.scm") + " --max-error 0.01 --quantization-bits 12 --normal-lift") == 2);
   CHECK_FALSE(fs::exists(dir / "x.scm"));
 }

@@ -33,13 +33,14 @@ TEST_CASE("scm-remesh refuses bad inputs with the input's exit code and writes n
   const fs::path& dir = scratch.path();
   const fs::path out = dir / "out.obj";
   // Unreadable or malformed files: 3. Read but not a usable disk: 4.
-  const std::pair<const char*, int> cases[] = {
-      {"truncated.ply", 3},        {"truncated_binary.ply", 3},  {"garbage.off", 3},
-      {"closed_octahedron.obj", 4}, {"annulus_hole.obj", 4},      {"nonmanifold_edge.obj", 4},
-      {"bowtie_vertex.obj", 4},     {"flipped_face.obj", 4},      {"two_components.obj", 4},
-      {"nan_vertex.obj", 4},        {"inf_vertex.obj", 4},        {"empty.obj", 4},
-      {"quad_face.obj", 4},         {"degenerate_face.obj", 4},   {"bad_index.obj", 4},
-      {"genus_one_with_boundary.obj", 4}};
+  const std::pair<const char*, int> cases[] = {{"truncated.ply", 3},      {"truncated_binary.ply", 3},
+                                               {"garbage.off", 3},        {"closed_octahedron.obj", 4},
+                                               {"annulus_hole.obj", 4},   {"nonmanifold_edge.obj", 4},
+                                               {"bowtie_vertex.obj", 4},  {"flipped_face.obj", 4},
+                                               {"two_components.obj", 4}, {"nan_vertex.obj", 4},
+                                               {"inf_vertex.obj", 4},     {"empty.obj", 4},
+                                               {"quad_face.obj", 4},      {"degenerate_face.obj", 4},
+                                               {"bad_index.obj", 4},      {"genus_one_with_boundary.obj", 4}};
   for (const auto& [file, code] : cases) {
     INFO(file);
     CHECK(remesh("'" + test::project_corpus_file(std::string("bad/") + file) + "' -o '" + out.string() +
@@ -56,21 +57,21 @@ TEST_CASE("scm-remesh usage errors exit 2", "[tools]") {
   const std::string square = test::project_corpus_file("tiny_square.obj");
   CHECK(remesh("--help") == 0);
   CHECK(remesh("") == 2);
-  CHECK(remesh("'" + square + "'") == 2);                          // no -o
+  CHECK(remesh("'" + square + "'") == 2);                             // no -o
   CHECK(remesh("'" + square + "' -o /tmp/x.scm --all-levels") == 2);  // a .scm has every level
   CHECK(remesh("'" + square + "' -o /tmp/x.xyz") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --levels 11") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --levels two") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --param lscm") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --bogus") == 2);
-  CHECK(remesh("'" + square + "' -o /tmp/x.obj --base-triangles 0") == 2);  // out of range
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --base-triangles 0") == 2);   // out of range
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --levels 4294967300") == 2);  // no silent truncation
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --smoothing-omega 5") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --mips-tolerance nan") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --metric-samples -1") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --corner-scale 0.5") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0.01 --levels 3") == 2);  // adaptive or uniform
-  CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-level 5") == 2);               // needs --max-error
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-level 5") == 2);                // needs --max-error
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0.01 --max-error-abs 1") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error -0.1") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0") == 2);
@@ -90,9 +91,8 @@ TEST_CASE("scm-remesh writes the levels, the parametrization and the statistics"
   const std::string input = test::project_corpus_file("heightfield_corners.obj");
   const fs::path out = dir / "remesh.ply";
   REQUIRE(remesh("'" + input + "' -o '" + out.string() + "' --levels 3 --all-levels -q --param-obj '" +
-                 (dir / "param.obj").string() + "' --param-svg '" + (dir / "param.svg").string() +
-                 "' --base-obj '" + (dir / "base.obj").string() + "' --stats '" + (dir / "stats.json").string() +
-                 "'") == 0);
+                 (dir / "param.obj").string() + "' --param-svg '" + (dir / "param.svg").string() + "' --base-obj '" +
+                 (dir / "base.obj").string() + "' --stats '" + (dir / "stats.json").string() + "'") == 0);
   const RawMesh base = read_raw_mesh((dir / "base.obj").string());
   const RawMesh finest = read_raw_mesh(out.string());
   CHECK(finest.faces.size() == base.faces.size() * 64);
@@ -136,7 +136,8 @@ TEST_CASE("scm-remesh --max-error refines adaptively and reports the bound it re
   const nlohmann::json& u = r.at("uniform_equivalent");
   REQUIRE(u.at("reached") == true);
   CHECK(r.at("triangles").get<std::size_t>() < u.at("triangles").get<std::size_t>());
-  CHECK(u.at("input_to_remesh_hausdorff_relative").get<double>() <= r.at("input_to_remesh_hausdorff_relative").get<double>());
+  CHECK(u.at("input_to_remesh_hausdorff_relative").get<double>() <=
+        r.at("input_to_remesh_hausdorff_relative").get<double>());
   // Triangles per level, as written: the finest level is the output.
   const nlohmann::json& levels = j.at("levels");
   REQUIRE(levels.size() == static_cast<std::size_t>(finest + 1));

@@ -5,7 +5,7 @@
 
 int main(int argc, char** argv) {
   if (argc != 3) return 2;
-  scm::RemeshToScmOptions options;        // scm-remesh's defaults
+  scm::RemeshToScmOptions options;  // scm-remesh's defaults
   options.remesh.refine.levels = 5;
   options.encode.quantization_bits = 11;  // as draco_encoder -qp 11
   const scm::RemeshToScmResult file = scm::remesh_to_scm(scm::read_raw_mesh(argv[1]), options);

@@ -6,8 +6,8 @@ namespace {
 
 struct State {
   SkipTally tally;
-  std::string current;   ///< the running test case
-  std::string reason;    ///< its first skip, or empty
+  std::string current;  ///< the running test case
+  std::string reason;   ///< its first skip, or empty
   bool skipped = false;
 };
 

@@ -21,7 +21,7 @@ void record_skip(const std::string& why);
 
 /// The tally that main.cpp's listener keeps.
 struct SkipTally {
-  std::size_t test_cases = 0;  ///< test cases started
+  std::size_t test_cases = 0;                                ///< test cases started
   std::vector<std::pair<std::string, std::string>> skipped;  ///< test case, first reason
 };
 const SkipTally& skip_tally();

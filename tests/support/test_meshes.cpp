@@ -16,8 +16,7 @@ std::optional<std::string> shared_corpus_file(const std::string& relative) {
 }
 
 std::string shared_corpus_missing(const std::string& relative) {
-  if (!corpus::present())
-    return "the shared corpus is absent (" + corpus::root() + "): " + relative + " not checked";
+  if (!corpus::present()) return "the shared corpus is absent (" + corpus::root() + "): " + relative + " not checked";
   return "shared corpus file " + relative + " not found under " + corpus::root();
 }
 

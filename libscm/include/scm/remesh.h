@@ -30,10 +30,10 @@ struct RemeshTimings {
 };
 
 struct RemeshResult {
-  Parametrization param;        ///< the parametrization of the input (uv per input vertex)
-  BaseMesh base;                ///< S^0 in the parameter domain as built; smoothing later moves its
-                                ///< interior vertices (remesh.locations has where they end up)
-  RefinedRemesh remesh;         ///< the hierarchy and where each vertex lies in the input
+  Parametrization param;                ///< the parametrization of the input (uv per input vertex)
+  BaseMesh base;                        ///< S^0 in the parameter domain as built; smoothing later moves its
+                                        ///< interior vertices (remesh.locations has where they end up)
+  RefinedRemesh remesh;                 ///< the hierarchy and where each vertex lies in the input
   std::unique_ptr<ParamDomain> domain;  ///< M_Omega, for lifting further points
   RemeshTimings timings;
 };

@@ -11,8 +11,8 @@
 //   scm::write_file_atomically("out.scm", r.bytes);  // scm/core/files.h
 #pragma once
 
-#include "scm/core/mesh.h"
 #include "scm/core/error.h"
+#include "scm/core/mesh.h"
 #include "scm/format/normal_lift.h"
 #include "scm/format/scm_file.h"
 #include "scm/remesh.h"

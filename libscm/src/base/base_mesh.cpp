@@ -18,10 +18,10 @@
 #include "scm/base/base_mesh.h"
 #include "scm/core/geometry.h"
 
-#include "scm/base/corners.h"
 #include "base/polygon.h"
-#include "topology/adjacency.h"
+#include "scm/base/corners.h"
 #include "scm/core/error.h"
+#include "topology/adjacency.h"
 
 #include <algorithm>
 #include <cmath>
@@ -83,8 +83,8 @@ template <typename T>
 void check_range(const char* name, T value, T lo, T hi, const char* why) {
   if (!(value >= lo && value <= hi)) {
     std::ostringstream msg;
-    msg << "BaseMeshOptions::" << name << " = " << value << " is outside the valid range [" << lo << ", " << hi
-        << "]" << (why[0] ? " (" : "") << why << (why[0] ? ")" : "");
+    msg << "BaseMeshOptions::" << name << " = " << value << " is outside the valid range [" << lo << ", " << hi << "]"
+        << (why[0] ? " (" : "") << why << (why[0] ? ")" : "");
     throw Error(ErrorCode::InvalidArgument, msg.str());
   }
 }
@@ -109,18 +109,17 @@ double arc_of_chord(const std::vector<double>& s, std::size_t i, double L) {
 /// The stateful worker behind build_base_mesh().
 class BaseMeshBuilder {
  public:
-  BaseMeshBuilder(const ParamDomain& domain, const BaseMeshOptions& options)
-      : domain_(domain), options_(options) {}
+  BaseMeshBuilder(const ParamDomain& domain, const BaseMeshOptions& options) : domain_(domain), options_(options) {}
 
   BaseMesh run();
 
  private:
   struct Sample {
     Vec2 uv;
-    double weight;   // 3D area of the input triangle(s) it stands for
+    double weight;      // 3D area of the input triangle(s) it stands for
     double cvt_weight;  // weight * (3D area / parameter area): see place_steiner_points
-    int triangle;    // input triangle, to start walks in the right sheet
-    int base = -1;   // cached base triangle containing it
+    int triangle;       // input triangle, to start walks in the right sheet
+    int base = -1;      // cached base triangle containing it
   };
 
   // ---- steps ----
@@ -163,17 +162,17 @@ class BaseMeshBuilder {
   std::vector<BoundaryCorner> corners_;
   int n_found_ = 0;
 
-  std::vector<double> bs_;     // boundary arc lengths, increasing
-  std::vector<int> bcorner_;   // per entry of bs_: loop index of its corner vertex, or -1
-  std::vector<Vec2> poly_;     // chord polygon (uv of bs_)
-  double diag_ = 1.0;          // diagonal of the parameter bounding box
-  double area_tol2_ = 0.0;     // twice-area below which a parameter triangle is degenerate
-  double len_tol_ = 0.0;       // distance below which parameter points coincide
-  double h_plan_uv_ = 1.0;     // planned base edge length, from the parameter area and target
-  double h_uv_ = 1.0;          // the same from the chord polygon and the final counts
+  std::vector<double> bs_;    // boundary arc lengths, increasing
+  std::vector<int> bcorner_;  // per entry of bs_: loop index of its corner vertex, or -1
+  std::vector<Vec2> poly_;    // chord polygon (uv of bs_)
+  double diag_ = 1.0;         // diagonal of the parameter bounding box
+  double area_tol2_ = 0.0;    // twice-area below which a parameter triangle is degenerate
+  double len_tol_ = 0.0;      // distance below which parameter points coincide
+  double h_plan_uv_ = 1.0;    // planned base edge length, from the parameter area and target
+  double h_uv_ = 1.0;         // the same from the chord polygon and the final counts
 
   std::vector<Sample> samples_;
-  double mean_area_ = 1.0;     // mean input area per base triangle
+  double mean_area_ = 1.0;  // mean input area per base triangle
 
   std::vector<Vec2> uv_;
   std::vector<Location> loc_;
@@ -209,8 +208,7 @@ void BaseMeshBuilder::choose_counts() {
 void BaseMeshBuilder::pick_corners() {
   const double delta = options_.corner_scale * L_;
   std::vector<BoundaryCorner> candidates;
-  if (options_.corner_angle_deg > 0.0)
-    candidates = corner_candidates(domain_, options_.corner_angle_deg, delta, delta);
+  if (options_.corner_angle_deg > 0.0) candidates = corner_candidates(domain_, options_.corner_angle_deg, delta, delta);
   n_found_ = static_cast<int>(candidates.size());
   // Corners closer than half the planned boundary spacing would make the
   // shortest base edges; they are left to border adaption.
@@ -606,9 +604,8 @@ void BaseMeshBuilder::triangulate(const std::vector<std::pair<Vec2, Location>>& 
   try {
     tris_ = ear_clip(poly_, quality, area_tol2_);
   } catch (const Error& e) {
-    throw Error(ErrorCode::NumericalFailure,
-                std::string("base mesh: could not triangulate the boundary polygon of ") +
-                    std::to_string(poly_.size()) + " vertices: " + e.what());
+    throw Error(ErrorCode::NumericalFailure, std::string("base mesh: could not triangulate the boundary polygon of ") +
+                                                 std::to_string(poly_.size()) + " vertices: " + e.what());
   }
   // A point that cannot be inserted (on an edge, or outside every triangle
   // after round-off) is skipped: the base mesh has one Steiner point fewer,
@@ -620,8 +617,8 @@ std::vector<BaseMeshBuilder::FlippableEdge> BaseMeshBuilder::flippable_edges() c
   std::unordered_map<std::uint64_t, std::pair<int, int>> edge_tris;  // edge -> (t1, t2)
   for (std::size_t t = 0; t < tris_.size(); ++t)
     for (int k = 0; k < 3; ++k) {
-      auto [it, fresh] = edge_tris.try_emplace(undirected_edge_key(tris_[t][k], tris_[t][(k + 1) % 3]),
-                                               static_cast<int>(t), -1);
+      auto [it, fresh] =
+          edge_tris.try_emplace(undirected_edge_key(tris_[t][k], tris_[t][(k + 1) % 3]), static_cast<int>(t), -1);
       if (!fresh) it->second.second = static_cast<int>(t);
     }
   std::vector<FlippableEdge> out;
@@ -960,8 +957,7 @@ void BaseMeshBuilder::refine_bad_triangles() {
         start_triangle = smp.triangle;
       }
     const Vec2 p = wsum > 0.0 ? sum / wsum : (uv_[tri[0]] + uv_[tri[1]] + uv_[tri[2]]) / 3.0;
-    const Location start = start_triangle >= 0 ? Location{start_triangle, {{1.0 / 3, 1.0 / 3, 1.0 / 3}}}
-                                               : loc_[tri[0]];
+    const Location start = start_triangle >= 0 ? Location{start_triangle, {{1.0 / 3, 1.0 / 3, 1.0 / 3}}} : loc_[tri[0]];
     bool clamped = false;
     const Location loc = domain_.walk(p, start, &clamped);
     if (clamped) continue;
@@ -1020,7 +1016,8 @@ void BaseMeshBuilder::verify() const {
   std::unordered_map<std::uint64_t, int> directed;
   for (const Triangle& tri : tris_)
     for (int k = 0; k < 3; ++k) {
-      const std::uint64_t key = (static_cast<std::uint64_t>(tri[k]) << 32) | static_cast<std::uint32_t>(tri[(k + 1) % 3]);
+      const std::uint64_t key =
+          (static_cast<std::uint64_t>(tri[k]) << 32) | static_cast<std::uint32_t>(tri[(k + 1) % 3]);
       if (++directed[key] > 1)
         throw Error(ErrorCode::NumericalFailure, "base mesh: an edge is used twice in the same direction");
     }

@@ -71,8 +71,8 @@ std::vector<BoundaryCorner> corner_candidates(const ParamDomain& domain, double 
   return kept;
 }
 
-std::vector<BoundaryCorner> select_corners(const std::vector<BoundaryCorner>& candidates, int max_count,
-                                           double min_gap, double boundary_length) {
+std::vector<BoundaryCorner> select_corners(const std::vector<BoundaryCorner>& candidates, int max_count, double min_gap,
+                                           double boundary_length) {
   std::vector<BoundaryCorner> sorted = candidates;
   std::stable_sort(sorted.begin(), sorted.end(),
                    [](const BoundaryCorner& a, const BoundaryCorner& b) { return a.angle_deg < b.angle_deg; });

@@ -38,12 +38,12 @@ double segment_segment_distance(const Vec2& a, const Vec2& b, const Vec2& c, con
   const double o3 = orient2d(c, d, a), o4 = orient2d(c, d, b);
   if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)))
     return 0.0;  // proper crossing
-  return std::min({point_segment_distance(a, c, d), point_segment_distance(b, c, d),
-                   point_segment_distance(c, a, b), point_segment_distance(d, a, b)});
+  return std::min({point_segment_distance(a, c, d), point_segment_distance(b, c, d), point_segment_distance(c, a, b),
+                   point_segment_distance(d, a, b)});
 }
 
-std::vector<std::pair<int, int>> polygon_self_intersections(const std::vector<Vec2>& poly,
-                                                            double tolerance, std::size_t max_pairs) {
+std::vector<std::pair<int, int>> polygon_self_intersections(const std::vector<Vec2>& poly, double tolerance,
+                                                            std::size_t max_pairs) {
   std::vector<std::pair<int, int>> out;
   const int n = static_cast<int>(poly.size());
   if (n < 3) return {{0, 0}};
@@ -61,8 +61,8 @@ std::vector<std::pair<int, int>> polygon_self_intersections(const std::vector<Ve
   for (int i = 0; i < n; ++i) {
     const Vec2& a = poly[i];
     const Vec2& b = poly[(i + 1) % n];
-    box[i] = {std::min(a[0], b[0]) - tolerance, std::max(a[0], b[0]) + tolerance,
-              std::min(a[1], b[1]) - tolerance, std::max(a[1], b[1]) + tolerance};
+    box[i] = {std::min(a[0], b[0]) - tolerance, std::max(a[0], b[0]) + tolerance, std::min(a[1], b[1]) - tolerance,
+              std::max(a[1], b[1]) + tolerance};
   }
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -126,8 +126,8 @@ double planar_min_angle(const Vec2& a, const Vec2& b, const Vec2& c) {
 
 }  // namespace
 
-std::vector<Triangle> ear_clip(const std::vector<Vec2>& poly,
-                               const std::function<double(int, int, int)>& ear_quality, double min_area2) {
+std::vector<Triangle> ear_clip(const std::vector<Vec2>& poly, const std::function<double(int, int, int)>& ear_quality,
+                               double min_area2) {
   const int n = static_cast<int>(poly.size());
   if (n < 3)
     throw Error(ErrorCode::NumericalFailure, "ear_clip: a polygon needs at least 3 vertices, got " + std::to_string(n));
@@ -180,9 +180,8 @@ std::vector<Triangle> ear_clip(const std::vector<Vec2>& poly,
       if (best < 0 && pass == 0) rescore_all(start);
     }
     if (best < 0)
-      throw Error(ErrorCode::NumericalFailure,
-                  "ear_clip: no ear left with " + std::to_string(remaining) +
-                      " vertices: the polygon is not simple or is numerically degenerate");
+      throw Error(ErrorCode::NumericalFailure, "ear_clip: no ear left with " + std::to_string(remaining) +
+                                                   " vertices: the polygon is not simple or is numerically degenerate");
     const int a = prev[best], c = next[best];
     out.push_back({a, best, c});
     next[a] = c;

@@ -30,8 +30,7 @@ double segment_segment_distance(const Vec2& a, const Vec2& b, const Vec2& c, con
 /// other). At most `max_pairs` pairs are returned. A polygon with fewer than
 /// three vertices or a zero-length edge is reported as the pair (0, 0).
 /// Sweeps the edges sorted by x, so it is fast when few edges overlap.
-std::vector<std::pair<int, int>> polygon_self_intersections(const std::vector<Vec2>& poly,
-                                                            double tolerance = 0.0,
+std::vector<std::pair<int, int>> polygon_self_intersections(const std::vector<Vec2>& poly, double tolerance = 0.0,
                                                             std::size_t max_pairs = 1 << 20);
 
 /// Point in polygon by the crossing number (points on an edge may go either way).
@@ -49,7 +48,6 @@ double distance_to_polygon(const std::vector<Vec2>& poly, const Vec2& p);
 /// closed triangle. Throws Error(NumericalFailure) when no ear is left, which
 /// only happens when the polygon is not simple or is numerically degenerate.
 std::vector<Triangle> ear_clip(const std::vector<Vec2>& poly,
-                               const std::function<double(int, int, int)>& ear_quality = {},
-                               double min_area2 = 0.0);
+                               const std::function<double(int, int, int)>& ear_quality = {}, double min_area2 = 0.0);
 
 }  // namespace scm

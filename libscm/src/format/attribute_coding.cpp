@@ -113,11 +113,11 @@ void read_attribute_level(Reader& r, std::vector<V>& out, const ScmLevel& L, boo
   }
 }
 
-#define SCM_ATTRIBUTE_CODING(V)                                                                                  \
-  template void write_attribute_base<V>(Writer&, const std::vector<V>&, std::vector<V>&, std::size_t, double);  \
-  template void write_attribute_level<V>(Writer&, const std::vector<V>&, std::vector<V>&, const ScmLevel&,      \
-                                         double, std::vector<std::size_t>&);                                    \
-  template void read_attribute_base<V>(Reader&, std::vector<V>&, std::size_t, bool, const char*);              \
+#define SCM_ATTRIBUTE_CODING(V)                                                                                    \
+  template void write_attribute_base<V>(Writer&, const std::vector<V>&, std::vector<V>&, std::size_t, double);     \
+  template void write_attribute_level<V>(Writer&, const std::vector<V>&, std::vector<V>&, const ScmLevel&, double, \
+                                         std::vector<std::size_t>&);                                               \
+  template void read_attribute_base<V>(Reader&, std::vector<V>&, std::size_t, bool, const char*);                  \
   template void read_attribute_level<V>(Reader&, std::vector<V>&, const ScmLevel&, bool, const char*);
 SCM_ATTRIBUTE_CODING(Vec2)
 SCM_ATTRIBUTE_CODING(Vec3)

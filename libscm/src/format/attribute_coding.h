@@ -23,8 +23,7 @@ std::size_t attribute_section_bytes(const ScmHeader& h, std::size_t n);
 // step and the grid coordinates round(value / step). Throws
 // Error(InvalidArgument) for a value beyond the grid.
 template <class V>
-void write_attribute_base(Writer& w, const std::vector<V>& values, std::vector<V>& decoded, std::size_t n,
-                          double step);
+void write_attribute_base(Writer& w, const std::vector<V>& values, std::vector<V>& decoded, std::size_t n, double step);
 
 // Writes one attribute of the new vertices of `L`: residuals against the
 // midpoint of the parent edge's decoded values, in byte planes as the

@@ -10,9 +10,9 @@
 namespace scm {
 
 void Reader::overrun(std::size_t n) const {
-  decode_failure(ScmDecodeError::CorruptChunk,
-                 what_ + ": a read of " + std::to_string(n) + " bytes at byte " + std::to_string(at_) +
-                     " of its " + std::to_string(size_) + "-byte payload overruns it (the file is corrupt)");
+  decode_failure(ScmDecodeError::CorruptChunk, what_ + ": a read of " + std::to_string(n) + " bytes at byte " +
+                                                   std::to_string(at_) + " of its " + std::to_string(size_) +
+                                                   "-byte payload overruns it (the file is corrupt)");
 }
 
 std::uint32_t crc_of(const std::uint8_t* data, std::size_t n) {
@@ -38,8 +38,7 @@ bool chunk_crc_matches(const std::uint8_t* data, const ChunkHeader& header) {
 
 void append_framed_chunk(std::vector<std::uint8_t>& file, const char tag[4], std::uint8_t codec,
                          const std::vector<std::uint8_t>& stored, std::size_t raw_size) {
-  if (stored.size() > std::numeric_limits<std::uint32_t>::max() ||
-      raw_size > std::numeric_limits<std::uint32_t>::max())
+  if (stored.size() > std::numeric_limits<std::uint32_t>::max() || raw_size > std::numeric_limits<std::uint32_t>::max())
     throw Error(ErrorCode::InvalidArgument, std::string("chunk ") + std::string(tag, 4) + " exceeds 4 GiB");
   Writer w;
   for (int i = 0; i < 4; ++i) w.u8(static_cast<std::uint8_t>(tag[i]));

@@ -19,7 +19,7 @@ namespace scm {
 constexpr std::uint8_t kMagic[8] = {0x89, 'S', 'C', 'M', '\r', '\n', 0x1a, '\n'};
 constexpr std::size_t kChunkHeaderBytes = 16;  // tag, codec, 3 reserved, stored size, raw size
 constexpr std::size_t kCrcBytes = 4;
-constexpr std::size_t kHeadBytes = 72;         // the HEAD payload of version 2.0
+constexpr std::size_t kHeadBytes = 72;  // the HEAD payload of version 2.0
 constexpr std::uint8_t kCodecStored = 0, kCodecZlib = 1;
 constexpr std::uint8_t kPositionsLosslessXor = 0;
 constexpr std::uint8_t kPositionsQuantizedXyz = 1;
@@ -52,9 +52,15 @@ inline double double_of(std::uint64_t v) {
 struct Writer {
   std::vector<std::uint8_t> bytes;
   void u8(std::uint8_t v) { bytes.push_back(v); }
-  void u16(std::uint16_t v) { for (int i = 0; i < 2; ++i) bytes.push_back(static_cast<std::uint8_t>(v >> (8 * i))); }
-  void u32(std::uint32_t v) { for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<std::uint8_t>(v >> (8 * i))); }
-  void u64(std::uint64_t v) { for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<std::uint8_t>(v >> (8 * i))); }
+  void u16(std::uint16_t v) {
+    for (int i = 0; i < 2; ++i) bytes.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
+  void u32(std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
+  void u64(std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
   void f64(double d) { u64(bits_of(d)); }
 };
 

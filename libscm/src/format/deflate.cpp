@@ -54,8 +54,8 @@ std::vector<std::uint8_t> smallest_deflate(const std::vector<std::uint8_t>& raw,
   return best;
 }
 
-InflateResult inflate_zlib(const std::uint8_t* stored, std::size_t stored_size, std::uint8_t* out,
-                           std::size_t raw_size, std::size_t& unused) {
+InflateResult inflate_zlib(const std::uint8_t* stored, std::size_t stored_size, std::uint8_t* out, std::size_t raw_size,
+                           std::size_t& unused) {
   const std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> inflater(
       libdeflate_alloc_decompressor(), libdeflate_free_decompressor);
   if (!inflater) throw std::bad_alloc();

@@ -23,9 +23,9 @@ std::vector<std::uint8_t> smallest_deflate(const std::vector<std::uint8_t>& raw,
                                            const std::vector<std::size_t>& block_starts);
 
 enum class InflateResult {
-  Ok,           // exactly raw_size bytes, the stream ending at the last stored byte
-  BadStream,    // not a zlib stream, a bad Adler-32, or not raw_size bytes inflated
-  BytesAfter,   // the stream ended before the last stored byte
+  Ok,          // exactly raw_size bytes, the stream ending at the last stored byte
+  BadStream,   // not a zlib stream, a bad Adler-32, or not raw_size bytes inflated
+  BytesAfter,  // the stream ended before the last stored byte
 };
 
 // Inflates the zlib stream [stored, stored + stored_size) into exactly
@@ -33,7 +33,7 @@ enum class InflateResult {
 // the stream. libdeflate: the same RFC 1950 checks as zlib's inflate
 // (header, window, no preset dictionary, Adler-32), two to three times as
 // fast. Throws std::bad_alloc if libdeflate cannot start.
-InflateResult inflate_zlib(const std::uint8_t* stored, std::size_t stored_size, std::uint8_t* out,
-                           std::size_t raw_size, std::size_t& unused);
+InflateResult inflate_zlib(const std::uint8_t* stored, std::size_t stored_size, std::uint8_t* out, std::size_t raw_size,
+                           std::size_t& unused);
 
 }  // namespace scm

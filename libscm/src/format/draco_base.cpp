@@ -103,14 +103,13 @@ class Cursor {
 
 void check_index(std::int64_t index, std::uint32_t vertices, std::size_t corner) {
   if (index < 0 || index >= static_cast<std::int64_t>(vertices))
-    bad("triangle " + num(corner / 3) + " corner " + num(corner % 3) + " has vertex index " +
-        std::to_string(index) + ", the base has " + num(vertices) + " vertices");
+    bad("triangle " + num(corner / 3) + " corner " + num(corner % 3) + " has vertex index " + std::to_string(index) +
+        ", the base has " + num(vertices) + " vertices");
 }
 
 // Checks the stream up to the attribute data against the layout above and
 // the expected counts, before libdraco parses anything.
-void check_layout(const std::uint8_t* data, std::size_t size, std::uint32_t vertices,
-                  std::uint32_t triangles) {
+void check_layout(const std::uint8_t* data, std::size_t size, std::uint32_t vertices, std::uint32_t triangles) {
   if (vertices == 0 || triangles == 0)
     bad("expected " + num(vertices) + " vertices and " + num(triangles) + " triangles: both must be at least 1");
   if (static_cast<std::uint64_t>(vertices) > 3ull * triangles)
@@ -125,8 +124,8 @@ void check_layout(const std::uint8_t* data, std::size_t size, std::uint32_t vert
   const std::uint8_t geometry = c.u8("geometry type");  // point clouds have versions of their own
   if (geometry != kGeometryMesh) bad("Draco geometry type " + num(geometry) + " is not a triangle mesh (1)");
   if (major != kDracoMajor || minor != kDracoMinor)
-    bad("Draco bitstream version " + num(major) + "." + num(minor) + ", this reader takes " + num(kDracoMajor) +
-        "." + num(kDracoMinor) + " only");
+    bad("Draco bitstream version " + num(major) + "." + num(minor) + ", this reader takes " + num(kDracoMajor) + "." +
+        num(kDracoMinor) + " only");
   const std::uint8_t method = c.u8("encoding method");
   if (method != draco::MESH_SEQUENTIAL_ENCODING)
     bad("Draco encoding method " + num(method) +
@@ -283,7 +282,8 @@ std::vector<std::uint8_t> encode_smallest(const draco::Mesh& mesh, bool unpredic
       }
       draco::EncoderBuffer out;
       const draco::Status s = encoder.EncodeToBuffer(&out);
-      if (!s.ok()) throw Error(ErrorCode::NumericalFailure, "libdraco cannot encode the base mesh: " + s.error_msg_string());
+      if (!s.ok())
+        throw Error(ErrorCode::NumericalFailure, "libdraco cannot encode the base mesh: " + s.error_msg_string());
       if (best.empty() || out.size() < best.size()) best.assign(out.data(), out.data() + out.size());
     }
   }

@@ -70,7 +70,7 @@ std::vector<std::uint8_t> encode_base_draco(const std::vector<GridPoint>& grid_p
 /// trailing bytes. The triangles are not validated further (degenerate,
 /// duplicate or non-manifold triangles come back as stored): the caller
 /// checks the base as it checks a raw BASE.
-DracoGridBase decode_base_draco(const std::uint8_t* data, std::size_t size,
-                                std::uint32_t expected_vertices, std::uint32_t expected_triangles);
+DracoGridBase decode_base_draco(const std::uint8_t* data, std::size_t size, std::uint32_t expected_vertices,
+                                std::uint32_t expected_triangles);
 
 }  // namespace scm

@@ -36,7 +36,8 @@ double deviation_from_slide(const Vec3& c, const Vec3& a, const Vec3& b) {
 
 NormalLift::NormalLift(const TriangleMesh& surface, NormalLiftOptions options)
     : surface_(surface), index_(surface), options_(options) {
-  if (surface.triangles.empty()) throw Error(ErrorCode::InvalidArgument, "normal lifting needs a surface with triangles");
+  if (surface.triangles.empty())
+    throw Error(ErrorCode::InvalidArgument, "normal lifting needs a surface with triangles");
   try {
     loop_ = boundary_loop(surface_);
   } catch (const Error&) {
@@ -104,7 +105,7 @@ SurfaceSample NormalLift::nearest_sample(const Vec3& x, Vec3& nearest) const {
 }
 
 std::optional<SurfaceSample> NormalLift::pierce(const Vec3& p, const Vec3& n, double t, double tolerance,
-                                                 double& offset) const {
+                                                double& offset) const {
   // Newton on the signed distance along the line p + t n: the nearest
   // surface point's triangle is the local plane the line is intersected
   // with (exact on a plane in one step).

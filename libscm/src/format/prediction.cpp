@@ -37,9 +37,8 @@ Vec3 predict_new_vertex(const std::vector<Vec3>& p, const std::array<int, 2>& pa
   return prediction_arithmetic(p.data(), parent_edge[0], parent_edge[1], butterfly_stencil(stencil, predictor));
 }
 
-void predict_new_vertices(const std::vector<Vec3>& positions, std::size_t count,
-                          const std::array<int, 2>* parent_edges, const NewVertexNeighbours* neighbours,
-                          ScmPredictor predictor, Vec3* predictions) {
+void predict_new_vertices(const std::vector<Vec3>& positions, std::size_t count, const std::array<int, 2>* parent_edges,
+                          const NewVertexNeighbours* neighbours, ScmPredictor predictor, Vec3* predictions) {
   const Vec3* p = positions.data();
   for (std::size_t i = 0; i < count; ++i)
     predictions[i] = prediction_arithmetic(p, parent_edges[i][0], parent_edges[i][1],
@@ -53,8 +52,8 @@ namespace {
 // vectorizes: from the summed side normal n and the edge e, the axes f0,
 // f1, f2 into f[0..8], and the lengths |n| and |e - n (e . n)| that decide
 // whether the frame is degenerate (a zero or NaN length).
-inline void frame_arithmetic(double nx, double ny, double nz, double ex, double ey, double ez, double* f,
-                             double& n_len, double& t_len) {
+inline void frame_arithmetic(double nx, double ny, double nz, double ex, double ey, double ez, double* f, double& n_len,
+                             double& t_len) {
   n_len = std::sqrt((nx * nx + ny * ny) + nz * nz);
   const double inv_n = 1.0 / n_len;
   const double ux = nx * inv_n, uy = ny * inv_n, uz = nz * inv_n;
@@ -71,7 +70,8 @@ inline void frame_arithmetic(double nx, double ny, double nz, double ex, double 
 const CoefficientFrame kGlobalAxes{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
 
 // Step 1: the sum of the cross products of the (up to two) side triangles.
-inline Vec3 summed_normal(const std::vector<Vec3>& p, const std::vector<Triangle>& coarse, const std::array<int, 2>& sides) {
+inline Vec3 summed_normal(const std::vector<Vec3>& p, const std::vector<Triangle>& coarse,
+                          const std::array<int, 2>& sides) {
   Vec3 n(0, 0, 0);
   for (const int side : sides) {
     if (side < 0) continue;

@@ -25,9 +25,8 @@ Vec3 predict_new_vertex(const std::vector<Vec3>& positions, const std::array<int
 /// predict_new_vertex for `count` new vertices at once (`parent_edges` and
 /// `neighbours` per vertex, `predictions` out): the same doubles, bit for
 /// bit, in one loop without a call per vertex (what a decoder runs).
-void predict_new_vertices(const std::vector<Vec3>& positions, std::size_t count,
-                          const std::array<int, 2>* parent_edges, const NewVertexNeighbours* neighbours,
-                          ScmPredictor predictor, Vec3* predictions);
+void predict_new_vertices(const std::vector<Vec3>& positions, std::size_t count, const std::array<int, 2>* parent_edges,
+                          const NewVertexNeighbours* neighbours, ScmPredictor predictor, Vec3* predictions);
 
 /// The local frame of a new vertex (position coding 2): t1 along its parent
 /// edge (a, b), n the normal of the coarser triangles on both sides of it

@@ -71,8 +71,7 @@ ScmHeader decode_header(const std::uint8_t* data, std::size_t size, const ScmLim
   for (int k = 0; k < 3; ++k) h.bbox_max[k] = r.f64();
   h.units = r.u8();
   const std::uint8_t coding = r.u8();
-  if (coding != kPositionsLosslessXor && coding != kPositionsQuantizedXyz &&
-      coding != kPositionsQuantizedLocalFrame)
+  if (coding != kPositionsLosslessXor && coding != kPositionsQuantizedXyz && coding != kPositionsQuantizedLocalFrame)
     decode_failure(E::BadHeader, "HEAD: unknown position coding " + std::to_string(coding));
   h.position_coding = coding;
   h.predictor = r.u8();
@@ -85,9 +84,9 @@ ScmHeader decode_header(const std::uint8_t* data, std::size_t size, const ScmLim
     decode_failure(E::BadHeader, "HEAD: tangent shift " + std::to_string(h.tangent_shift) + " (0 to " +
                                      std::to_string(ScmHeader::kMaxTangentShift) + " allowed)");
   if (h.level_count < 1 || h.level_count > limits.max_levels)
-    decode_failure(h.level_count < 1 ? E::BadHeader : E::LimitExceeded,
-                   "HEAD: " + std::to_string(h.level_count) + " levels (1 to " +
-                       std::to_string(limits.max_levels) + " allowed)");
+    decode_failure(
+        h.level_count < 1 ? E::BadHeader : E::LimitExceeded,
+        "HEAD: " + std::to_string(h.level_count) + " levels (1 to " + std::to_string(limits.max_levels) + " allowed)");
   if (h.base_vertices < 3 || h.base_vertices > limits.max_base_vertices || h.base_triangles < 1 ||
       h.base_triangles > limits.max_base_triangles)
     decode_failure(h.base_vertices < 3 || h.base_triangles < 1 ? E::BadHeader : E::LimitExceeded,
@@ -142,8 +141,8 @@ void ScmDecoder::fail(ScmDecodeError code, const std::string& why) {
 ScmDecoder::Status ScmDecoder::feed(const std::uint8_t* data, std::size_t size) {
   if (status_ != Status::NeedMore) {
     if (status_ == Status::Complete && size > 0)
-      fail(E::TrailingBytes, "bytes after the END chunk at offset " + std::to_string(consumed_) +
-                                 " (nothing may follow END)");
+      fail(E::TrailingBytes,
+           "bytes after the END chunk at offset " + std::to_string(consumed_) + " (nothing may follow END)");
     return status_;
   }
   // Whole chunks are decoded straight from the caller's bytes; only the
@@ -182,8 +181,8 @@ ScmDecoder::Status ScmDecoder::feed(const std::uint8_t* data, std::size_t size) 
     fail(E::MalformedHierarchy, e.what());
   }
   if (status_ == Status::Complete && n > 0)
-    fail(E::TrailingBytes, "bytes after the END chunk at offset " + std::to_string(consumed_) +
-                               " (nothing may follow END)");
+    fail(E::TrailingBytes,
+         "bytes after the END chunk at offset " + std::to_string(consumed_) + " (nothing may follow END)");
   if (status_ == Status::NeedMore) keep_rest();
   else buffer_.clear();
   return status_;
@@ -220,9 +219,8 @@ std::size_t ScmDecoder::parse_chunk(const std::uint8_t* data, std::size_t size) 
     if (levels_decoded() >= 0) decode_failure(E::MalformedHierarchy, where + ": a second BASE");
     const bool quantized = header_.position_coding != kPositionsLosslessXor;
     const std::uint64_t attributes = attribute_section_bytes(header_, header_.base_vertices);
-    const std::uint64_t expect =
-        (quantized ? 16 + 12ull * header_.base_vertices : 8 + 24ull * header_.base_vertices) +
-        12ull * header_.base_triangles + attributes;
+    const std::uint64_t expect = (quantized ? 16 + 12ull * header_.base_vertices : 8 + 24ull * header_.base_vertices) +
+                                 12ull * header_.base_triangles + attributes;
     // A Draco stream of the base: its own length is checked once read;
     // here, that it is no longer than the plain coding plus Draco's headers.
     if (header_.draco_base()) {
@@ -249,8 +247,9 @@ std::size_t ScmDecoder::parse_chunk(const std::uint8_t* data, std::size_t size) 
     if (raw_size != 0) decode_failure(E::CorruptChunk, where + ": END must be empty");
   } else if (critical) {
     decode_failure(E::Unsupported,
-                   where + ": unknown critical chunk (a reader of version 3.0 cannot skip chunks whose tag starts "
-                           "with a capital letter; a newer reader may read this file)");
+                   where +
+                       ": unknown critical chunk (a reader of version 3.0 cannot skip chunks whose tag starts "
+                       "with a capital letter; a newer reader may read this file)");
   }
   if (raw_size > max_raw || stored_size > max_raw + max_raw / 16 + 1024)
     decode_failure(raw_size > limits_.max_chunk_bytes ? E::LimitExceeded : E::CorruptChunk,
@@ -279,7 +278,8 @@ std::size_t ScmDecoder::parse_chunk(const std::uint8_t* data, std::size_t size) 
       case InflateResult::BadStream:
         decode_failure(E::CorruptChunk, where + ": the zlib data does not inflate to its stated size");
       case InflateResult::BytesAfter:
-        decode_failure(E::CorruptChunk, where + ": " + std::to_string(unused) + " bytes after the end of the zlib stream");
+        decode_failure(E::CorruptChunk,
+                       where + ": " + std::to_string(unused) + " bytes after the end of the zlib stream");
     }
   }
 
@@ -294,8 +294,7 @@ std::size_t ScmDecoder::parse_chunk(const std::uint8_t* data, std::size_t size) 
   } else if (tag == "END ") {
     if (levels_decoded() + 1 != static_cast<int>(header_.level_count))
       decode_failure(E::MalformedHierarchy, where + ": END after " + std::to_string(levels_decoded() + 1) +
-                                                " levels, the header announces " +
-                                                std::to_string(header_.level_count));
+                                                " levels, the header announces " + std::to_string(header_.level_count));
     status_ = Status::Complete;
   }
   chunks_.push_back(info);
@@ -328,15 +327,16 @@ void ScmDecoder::decode_base(Payload raw) {
       decode_failure(E::CorruptChunk, "BASE: " + std::to_string(raw.size()) + " bytes, the Draco stream and " +
                                           "attributes need " + std::to_string(r.position() + attributes));
 #else
-    decode_failure(E::Unsupported, "BASE: the base mesh is a Draco stream, and this libscm was built without Draco "
-                                   "(rebuild it with Draco to read this file)");
+    decode_failure(E::Unsupported,
+                   "BASE: the base mesh is a Draco stream, and this libscm was built without Draco "
+                   "(rebuild it with Draco to read this file)");
 #endif
   } else {
     base.points.resize(header_.base_vertices);  // the chunk's size was checked against the counts
     for (Vec3& p : base.points)
       for (int k = 0; k < 3; ++k) {
-        p[k] = quantized ? header_.bbox_min[k] + static_cast<double>(static_cast<std::int32_t>(r.u32())) * step
-                         : r.f64();
+        p[k] =
+            quantized ? header_.bbox_min[k] + static_cast<double>(static_cast<std::int32_t>(r.u32())) * step : r.f64();
         if (!std::isfinite(p[k])) decode_failure(E::InvalidValue, "BASE: a vertex position is not finite");
       }
     base.triangles.resize(header_.base_triangles);
@@ -349,7 +349,8 @@ void ScmDecoder::decode_base(Payload raw) {
         t[k] = static_cast<int>(v);
       }
   }
-  if (header_.has_texcoords()) read_attribute_base(r, attributes_.texcoords, base.points.size(), quantized, "texture coordinate");
+  if (header_.has_texcoords())
+    read_attribute_base(r, attributes_.texcoords, base.points.size(), quantized, "texture coordinate");
   if (header_.has_normals()) read_attribute_base(r, attributes_.normals, base.points.size(), quantized, "normal");
   try {
     builder_ = std::make_unique<HierarchyBuilder>(base);  // checks it is manifold and oriented
@@ -375,8 +376,8 @@ void ScmDecoder::decode_level(Payload raw) {
   const double step = quantized ? checked_step(r.f64(), name) : 0.0;
   const int coefficient_bytes = quantized ? r.u8() : 8;  // lossless: the 8 bytes of an XOR
   if (coefficient_bytes < 1 || coefficient_bytes > (quantized ? 4 : 8))
-    decode_failure(E::CorruptChunk, name + ": " + std::to_string(coefficient_bytes) +
-                                        " bytes per coefficient (1 to 4 allowed)");
+    decode_failure(E::CorruptChunk,
+                   name + ": " + std::to_string(coefficient_bytes) + " bytes per coefficient (1 to 4 allowed)");
   const std::size_t n_red = hierarchy().levels.back().triangles.size();
   const std::uint8_t* bits = r.take((n_red + 7) / 8);
   std::vector<unsigned char> mask(n_red);
@@ -427,8 +428,8 @@ void ScmDecoder::decode_positions(Payload raw, std::size_t at, double step, int 
   Reader r{raw.data(), raw.size(), name, at};
   const std::size_t expect = r.position() + 3 * bytes_per * n_new + attribute_section_bytes(header_, n_new);
   if (raw.size() != expect)
-    decode_failure(E::CorruptChunk, name + ": " + std::to_string(raw.size()) + " bytes, its mask needs " +
-                                        std::to_string(expect));
+    decode_failure(E::CorruptChunk,
+                   name + ": " + std::to_string(raw.size()) + " bytes, its mask needs " + std::to_string(expect));
   std::vector<Vec3>& positions = next.positions;
   const std::vector<Triangle>& coarse = next.levels[l - 1].triangles;
   const std::uint8_t* planes = r.take(3 * bytes_per * n_new);
@@ -459,8 +460,8 @@ void ScmDecoder::decode_positions(Payload raw, std::size_t at, double step, int 
     } else if (quantized) {
       for (std::size_t j = 0; j < count; ++j)
         for (int k = 0; k < 3; ++k)
-          out[j][k] = predictions[j][k] +
-                      static_cast<double>(unzigzag(static_cast<std::uint32_t>(coefficient(j, k)))) * step;
+          out[j][k] =
+              predictions[j][k] + static_cast<double>(unzigzag(static_cast<std::uint32_t>(coefficient(j, k)))) * step;
     } else {
       for (std::size_t j = 0; j < count; ++j)
         for (int k = 0; k < 3; ++k) out[j][k] = double_of(bits_of(predictions[j][k]) ^ coefficient(j, k));

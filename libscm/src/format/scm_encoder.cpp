@@ -99,12 +99,11 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   if (options.quantization_bits < 0 || options.quantization_bits > 30)
     throw Error(ErrorCode::InvalidArgument, "quantization bits must be in [0, 30]");
   head.u8(options.units);
-  head.u8(local_frame ? kPositionsQuantizedLocalFrame
-                      : quantized ? kPositionsQuantizedXyz : kPositionsLosslessXor);
+  head.u8(local_frame ? kPositionsQuantizedLocalFrame : quantized ? kPositionsQuantizedXyz : kPositionsLosslessXor);
   head.u8(options.predictor == ScmPredictor::Butterfly ? kPredictorButterfly : kPredictorMidpoint);
   if (options.tangent_shift < 0 || options.tangent_shift > ScmHeader::kMaxTangentShift)
-    throw Error(ErrorCode::InvalidArgument, "the tangent shift must be in [0, " +
-                                                std::to_string(ScmHeader::kMaxTangentShift) + "]");
+    throw Error(ErrorCode::InvalidArgument,
+                "the tangent shift must be in [0, " + std::to_string(ScmHeader::kMaxTangentShift) + "]");
   const int tangent_shift = local_frame ? options.tangent_shift : 0;
   head.u8(static_cast<std::uint8_t>(tangent_shift));
 
@@ -171,8 +170,8 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   append_chunk(file, "HEAD", head.bytes, 0);
   // Attributes on grids of their own: texture coordinates 2^bits - 1 steps
   // over their largest extent, unit normals' components over [-1, 1].
-  if (options.quantization_bits > 0 && (options.texcoord_bits < 1 || options.texcoord_bits > 30 ||
-                                        options.normal_bits < 1 || options.normal_bits > 30))
+  if (options.quantization_bits > 0 &&
+      (options.texcoord_bits < 1 || options.texcoord_bits > 30 || options.normal_bits < 1 || options.normal_bits > 30))
     throw Error(ErrorCode::InvalidArgument, "texture coordinate and normal bits must be in [1, 30]");
   double uv_step = 0.0, normal_step = 0.0;
   if (quantized && has_texcoords) {
@@ -185,7 +184,8 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   VertexAttributes decoded_attributes = attributes;
   if (has_texcoords)
     write_attribute_base(b, attributes.texcoords, decoded_attributes.texcoords, base.n_vertices, uv_step);
-  if (has_normals) write_attribute_base(b, attributes.normals, decoded_attributes.normals, base.n_vertices, normal_step);
+  if (has_normals)
+    write_attribute_base(b, attributes.normals, decoded_attributes.normals, base.n_vertices, normal_step);
   append_chunk(file, "BASE", b.bytes, zl);
 
   for (int l = 1; l <= h.finest_level(); ++l) {
@@ -213,7 +213,8 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     if (options.place_new_vertices) {
       const ScmNewVertices level{l, &h, &decoded, n_new, predictions.data(), frames.data(), step};
       options.place_new_vertices(level, targets);
-      if (targets.size() != n_new) throw Error(ErrorCode::InvalidArgument, "the vertex placement changed the vertex count");
+      if (targets.size() != n_new)
+        throw Error(ErrorCode::InvalidArgument, "the vertex placement changed the vertex count");
       for (const Vec3& t : targets)
         if (!std::isfinite(t[0]) || !std::isfinite(t[1]) || !std::isfinite(t[2]))
           throw Error(ErrorCode::InvalidArgument, "the vertex placement gave a non-finite position");
@@ -266,8 +267,7 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     w.bytes.insert(w.bytes.end(), mask.begin(), mask.end());
     std::vector<std::size_t> planes;
     append_planes(w, x, 3, n_new, bytes_per, planes);
-    if (has_texcoords)
-      write_attribute_level(w, attributes.texcoords, decoded_attributes.texcoords, L, uv_step, planes);
+    if (has_texcoords) write_attribute_level(w, attributes.texcoords, decoded_attributes.texcoords, L, uv_step, planes);
     if (has_normals) write_attribute_level(w, attributes.normals, decoded_attributes.normals, L, normal_step, planes);
     append_chunk(file, "LEVL", w.bytes, zl, planes);
   }

@@ -27,9 +27,7 @@ namespace scm {
 
 namespace io_detail {
 
-void throw_io(const std::string& path, const std::string& what) {
-  throw Error(ErrorCode::Io, path + ": " + what);
-}
+void throw_io(const std::string& path, const std::string& what) { throw Error(ErrorCode::Io, path + ": " + what); }
 
 }  // namespace io_detail
 
@@ -126,8 +124,8 @@ void append_le(std::string& out, T value) {
   // Through the unsigned integer of the same size, so the bytes come out
   // little-endian whatever the host order is.
   using Bits = std::conditional_t<sizeof(T) == 1, std::uint8_t,
-               std::conditional_t<sizeof(T) == 2, std::uint16_t,
-               std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>>>;
+                                  std::conditional_t<sizeof(T) == 2, std::uint16_t,
+                                                     std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>>>;
   static_assert(sizeof(Bits) == sizeof(T) && std::is_trivially_copyable_v<T>);
   Bits bits;
   std::memcpy(&bits, &value, sizeof bits);
@@ -140,16 +138,15 @@ void check_triangles(const TriangleMesh& mesh, const char* who) {
     for (int v : mesh.triangles[t])
       if (v < 0 || v >= n)
         throw Error(ErrorCode::InvalidArgument, std::string(who) + ": triangle " + std::to_string(t) +
-                                                    " references vertex " + std::to_string(v) +
-                                                    ", but the mesh has " + std::to_string(n) + " vertices");
+                                                    " references vertex " + std::to_string(v) + ", but the mesh has " +
+                                                    std::to_string(n) + " vertices");
 }
 
 /// An attribute is either absent or one value per point.
 void check_attribute_count(std::size_t n_values, std::size_t n_points, const char* what, const char* who) {
   if (n_values != 0 && n_values != n_points)
-    throw Error(ErrorCode::InvalidArgument, std::string(who) + ": " + std::to_string(n_values) + " " + what +
-                                                " for " + std::to_string(n_points) +
-                                                " vertices (give one per vertex, or none)");
+    throw Error(ErrorCode::InvalidArgument, std::string(who) + ": " + std::to_string(n_values) + " " + what + " for " +
+                                                std::to_string(n_points) + " vertices (give one per vertex, or none)");
 }
 
 /// " x y z\n" (each coordinate preceded by a space), shortest round-trip decimals.
@@ -163,8 +160,8 @@ void append_coordinates(std::string& out, const double* c, int n) {
 
 /// `uv` and `normals` are null or hold one value per point; a face corner
 /// then references the vt / vn of the same number as its vertex.
-void write_obj(const std::string& file, const std::string& shown, const TriangleMesh& mesh,
-               const std::vector<Vec2>* uv, const std::vector<Vec3>* normals) {
+void write_obj(const std::string& file, const std::string& shown, const TriangleMesh& mesh, const std::vector<Vec2>* uv,
+               const std::vector<Vec3>* normals) {
   FileSink sink(file, shown);
   std::string& out = sink.buffer();
   out += "# written by libscm: ";
@@ -331,8 +328,7 @@ void write_mesh(const std::string& path, const TriangleMesh& mesh, const VertexA
 }
 
 void write_obj_with_uv(const std::string& path, const TriangleMesh& mesh, const std::vector<Vec2>& uv) {
-  if (file_extension(path) != "obj")
-    throw_io(path, "write_obj_with_uv writes OBJ: give the file the extension .obj");
+  if (file_extension(path) != "obj") throw_io(path, "write_obj_with_uv writes OBJ: give the file the extension .obj");
   if (uv.size() != mesh.points.size())
     throw Error(ErrorCode::InvalidArgument, "write_obj_with_uv: " + std::to_string(uv.size()) +
                                                 " texture coordinates for " + std::to_string(mesh.points.size()) +

@@ -159,9 +159,9 @@ class MemoryBuffer : public std::streambuf {
 /// Bytes per PLY scalar type, for every type name the format defines.
 int scalar_size(std::string_view type) {
   static const std::pair<std::string_view, int> kSizes[] = {
-      {"char", 1},   {"uchar", 1},  {"int8", 1},  {"uint8", 1},  {"short", 2},  {"ushort", 2},
-      {"int16", 2},  {"uint16", 2}, {"int", 4},   {"uint", 4},   {"int32", 4},  {"uint32", 4},
-      {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   for (const auto& [name, size] : kSizes)
     if (name == type) return size;
   return 0;
@@ -187,8 +187,8 @@ struct PlyHeader {
   std::size_t body_offset = 0;  // first byte after the end_header line
   long long n_vertices = -1;    // -1: no vertex element
   long long n_faces = 0;
-  bool has_normals = false;     // nx ny nz handed to OpenMesh
-  bool has_texcoords = false;   // a texture coordinate pair handed to OpenMesh (as u v)
+  bool has_normals = false;           // nx ny nz handed to OpenMesh
+  bool has_texcoords = false;         // a texture coordinate pair handed to OpenMesh (as u v)
   std::vector<std::string> warnings;  // vertex attributes left out, and why
 };
 
@@ -300,15 +300,17 @@ std::vector<std::string> vertex_attribute_names(const PlyElement& vertex, PlyHea
     names[n[0]] = "nx", names[n[1]] = "ny", names[n[2]] = "nz";
     header.has_normals = true;
   } else if (n_found == 3) {
-    const int bad = !is_float_type(vertex.properties[n[0]].type) ? n[0]
-                    : !is_float_type(vertex.properties[n[1]].type) ? n[1] : n[2];
+    const int bad = !is_float_type(vertex.properties[n[0]].type)   ? n[0]
+                    : !is_float_type(vertex.properties[n[1]].type) ? n[1]
+                                                                   : n[2];
     header.warnings.push_back("normals dropped: PLY normals of type '" + vertex.properties[bad].type +
                               "' are not read, only float or double; the remesh has none");
   } else if (n_found > 0) {
     header.warnings.push_back("normals dropped: the PLY vertex element lacks one of nx, ny, nz; the remesh has none");
   }
 
-  static const char* const kPairs[][2] = {{"u", "v"}, {"s", "t"}, {"texture_u", "texture_v"}, {"texture_s", "texture_t"}};
+  static const char* const kPairs[][2] = {
+      {"u", "v"}, {"s", "t"}, {"texture_u", "texture_v"}, {"texture_s", "texture_t"}};
   std::string problem;
   for (const auto& pair : kPairs) {
     const int a = find(pair[0]), b = find(pair[1]);
@@ -464,8 +466,8 @@ RawMesh read_ply_with_openmesh(std::string_view bytes, const std::string& path) 
 
   const auto counts = [&]() {
     return "the header declares " + std::to_string(header.n_vertices) + " vertices and " +
-           std::to_string(header.n_faces) + " faces, the reader got " + std::to_string(mesh.points.size()) +
-           " and " + std::to_string(mesh.faces.size());
+           std::to_string(header.n_faces) + " faces, the reader got " + std::to_string(mesh.points.size()) + " and " +
+           std::to_string(mesh.faces.size());
   };
   if (static_cast<long long>(mesh.points.size()) < header.n_vertices ||
       static_cast<long long>(mesh.faces.size()) < header.n_faces)

@@ -31,9 +31,10 @@ void write_svg(const std::string& path, const std::vector<SvgLayer>& layers, dou
     std::ofstream out(tmp);
     if (!out) throw Error(ErrorCode::Io, "cannot write " + tmp);
     char buf[256];
-    std::snprintf(buf, sizeof buf,
-                  "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.2f %.2f\">\n",
-                  page_w, height_px, page_w, height_px);
+    std::snprintf(
+        buf, sizeof buf,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.2f %.2f\">\n", page_w,
+        height_px, page_w, height_px);
     out << buf << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
     if (!title.empty()) out << "<title>" << title << "</title>\n";
     auto X = [&](const Vec2& p) { return margin + (p[0] - lo[0]) * scale; };
@@ -43,8 +44,7 @@ void write_svg(const std::string& path, const std::vector<SvgLayer>& layers, dou
         out << "<g fill=\"" << l.fill << "\" stroke=\"none\" opacity=\"" << l.opacity << "\">\n";
         for (const Triangle& t : l.triangles) {
           std::snprintf(buf, sizeof buf, "<path d=\"M%.2f %.2fL%.2f %.2fL%.2f %.2fZ\"/>\n", X(l.points[t[0]]),
-                        Y(l.points[t[0]]), X(l.points[t[1]]), Y(l.points[t[1]]), X(l.points[t[2]]),
-                        Y(l.points[t[2]]));
+                        Y(l.points[t[0]]), X(l.points[t[1]]), Y(l.points[t[1]]), X(l.points[t[2]]), Y(l.points[t[2]]));
           out << buf;
         }
         out << "</g>\n";

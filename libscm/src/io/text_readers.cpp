@@ -185,8 +185,7 @@ bool obj_corner(std::string_view token, std::size_t n_points, std::size_t n_texc
     return false;
   }
   // One attribute reference: parsed, then checked against the lines read so far.
-  auto reference = [&](std::string_view text, std::size_t n_read, const char* what, const char* keyword,
-                       int& out) {
+  auto reference = [&](std::string_view text, std::size_t n_read, const char* what, const char* keyword, int& out) {
     long long i = 0;
     if (!obj_index(text, static_cast<long long>(n_read), i)) {
       problem = "cannot parse the " + std::string(what) + " index of face corner " + quoted(token) +
@@ -201,8 +200,7 @@ bool obj_corner(std::string_view token, std::size_t n_points, std::size_t n_texc
     out = static_cast<int>(i);
     return true;
   };
-  if (!vt_text.empty() && !reference(vt_text, n_texcoords, "texture coordinate", "vt", corner.texcoord))
-    return false;
+  if (!vt_text.empty() && !reference(vt_text, n_texcoords, "texture coordinate", "vt", corner.texcoord)) return false;
   if (!vn_text.empty() && !reference(vn_text, n_normals, "normal", "vn", corner.normal)) return false;
   return true;
 }
@@ -247,8 +245,8 @@ std::vector<V> per_vertex_values(const RawMesh& mesh, const std::vector<int>& re
   }
   if (given == 0) {
     if (!values.empty())
-      warnings.push_back(std::to_string(values.size()) + " '" + keyword + "' lines are not used by any face: " +
-                         noun + " ignored; the remesh has none");
+      warnings.push_back(std::to_string(values.size()) + " '" + keyword + "' lines are not used by any face: " + noun +
+                         " ignored; the remesh has none");
     return {};
   }
   if (missing) {
@@ -278,9 +276,8 @@ std::vector<V> per_vertex_values(const RawMesh& mesh, const std::vector<int>& re
             for (const V& x : distinct) seen = seen || same_value(x, values[s]);
             if (!seen) distinct.push_back(values[s]);
           }
-        warnings.push_back(noun + " dropped: vertex " + std::to_string(v) + " has " +
-                           std::to_string(distinct.size()) + " different ones (" + split_reason +
-                           "); the remesh has none");
+        warnings.push_back(noun + " dropped: vertex " + std::to_string(v) + " has " + std::to_string(distinct.size()) +
+                           " different ones (" + split_reason + "); the remesh has none");
         return {};
       }
     }
@@ -358,16 +355,15 @@ RawMesh parse_obj(std::string_view bytes, const std::string& path) {
       }
       if (face.size() < 3)
         throw_io(path, where() + "face " + std::to_string(mesh.faces.size()) + " has only " +
-                           std::to_string(face.size()) +
-                           " corners (the file is truncated or malformed)");
+                           std::to_string(face.size()) + " corners (the file is truncated or malformed)");
       mesh.faces.push_back(std::move(face));
     }
     // Everything else (vp, g, o, s, usemtl, mtllib, l, p, ...) does not
     // change the surface and is skipped.
   }
   mesh.texcoords = per_vertex_values(mesh, corner_vt, vt, "texture coordinates", "vt", "a UV seam", mesh.warnings);
-  mesh.normals = per_vertex_values(mesh, corner_vn, vn, "normals", "vn", "split normals, e.g. at a hard edge",
-                                   mesh.warnings);
+  mesh.normals =
+      per_vertex_values(mesh, corner_vn, vn, "normals", "vn", "split normals, e.g. at a hard edge", mesh.warnings);
   return mesh;
 }
 
@@ -426,8 +422,8 @@ RawMesh parse_off(std::string_view bytes, const std::string& path) {
   auto truncated = [&]() {
     throw_io(path, "truncated: the header declares " + std::to_string(counts[0]) + " vertices and " +
                        std::to_string(counts[1]) + " faces, but the file ends after " +
-                       std::to_string(mesh.points.size()) + " vertices and " +
-                       std::to_string(mesh.faces.size()) + " faces");
+                       std::to_string(mesh.points.size()) + " vertices and " + std::to_string(mesh.faces.size()) +
+                       " faces");
   };
 
   while (static_cast<long long>(mesh.points.size()) < counts[0]) {
@@ -447,11 +443,9 @@ RawMesh parse_off(std::string_view bytes, const std::string& path) {
     for (long long k = 0; k < n; ++k) {
       long long index = 0;
       if (!next_token(r, tok))
-        throw_io(path, where() + "face " + std::to_string(mesh.faces.size()) + " declares " +
-                           std::to_string(n) + " corners but lists " + std::to_string(k) +
-                           " (the file is truncated or malformed)");
-      if (!parse_int(tok, index) || index < std::numeric_limits<int>::min() ||
-          index > std::numeric_limits<int>::max())
+        throw_io(path, where() + "face " + std::to_string(mesh.faces.size()) + " declares " + std::to_string(n) +
+                           " corners but lists " + std::to_string(k) + " (the file is truncated or malformed)");
+      if (!parse_int(tok, index) || index < std::numeric_limits<int>::min() || index > std::numeric_limits<int>::max())
         throw_io(path, where() + "cannot parse " + quoted(tok) + " as a vertex index");
       face.push_back(static_cast<int>(index));  // range checked by validation
     }
@@ -468,8 +462,7 @@ namespace {
 
 std::uint32_t le_u32(const char* p) {
   const auto* u = reinterpret_cast<const unsigned char*>(p);
-  return std::uint32_t(u[0]) | (std::uint32_t(u[1]) << 8) | (std::uint32_t(u[2]) << 16) |
-         (std::uint32_t(u[3]) << 24);
+  return std::uint32_t(u[0]) | (std::uint32_t(u[1]) << 8) | (std::uint32_t(u[2]) << 16) | (std::uint32_t(u[3]) << 24);
 }
 
 float le_f32(const char* p) {
@@ -542,15 +535,12 @@ RawMesh parse_stl_ascii(std::string_view text, const std::string& path) {
   };
   auto facet_where = [&]() { return "facet " + std::to_string(mesh.faces.size()) + ": "; };
   auto expect = [&](std::string_view word) {
-    if (!next_token(text, tok))
-      throw_io(path, facet_where() + "the file ends inside the facet (truncated)");
-    if (tok != word)
-      throw_io(path, facet_where() + "expected '" + std::string(word) + "', found " + quoted(tok));
+    if (!next_token(text, tok)) throw_io(path, facet_where() + "the file ends inside the facet (truncated)");
+    if (tok != word) throw_io(path, facet_where() + "expected '" + std::string(word) + "', found " + quoted(tok));
   };
   auto number = [&]() {
     double v = 0.0;
-    if (!next_token(text, tok))
-      throw_io(path, facet_where() + "the file ends inside the facet (truncated)");
+    if (!next_token(text, tok)) throw_io(path, facet_where() + "the file ends inside the facet (truncated)");
     if (!parse_double(tok, v)) throw_io(path, facet_where() + "cannot parse " + quoted(tok) + " as a number");
     return v;
   };
@@ -560,8 +550,8 @@ RawMesh parse_stl_ascii(std::string_view text, const std::string& path) {
   skip_line();  // the solid's name may contain anything
   while (true) {
     if (!next_token(text, tok))
-      throw_io(path, "truncated: the file ends after " + std::to_string(mesh.faces.size()) +
-                         " facets without 'endsolid'");
+      throw_io(path,
+               "truncated: the file ends after " + std::to_string(mesh.faces.size()) + " facets without 'endsolid'");
     if (tok == "endsolid") {
       skip_line();
       // Some exporters write several solids into one file.
@@ -570,16 +560,14 @@ RawMesh parse_stl_ascii(std::string_view text, const std::string& path) {
       skip_line();
       continue;
     }
-    if (tok != "facet")
-      throw_io(path, facet_where() + "expected 'facet' or 'endsolid', found " + quoted(tok));
+    if (tok != "facet") throw_io(path, facet_where() + "expected 'facet' or 'endsolid', found " + quoted(tok));
     expect("normal");
     for (int k = 0; k < 3; ++k) number();  // the stored normal is not needed
     expect("outer");
     expect("loop");
     std::vector<int> face;
     while (true) {
-      if (!next_token(text, tok))
-        throw_io(path, facet_where() + "the file ends inside the facet (truncated)");
+      if (!next_token(text, tok)) throw_io(path, facet_where() + "the file ends inside the facet (truncated)");
       if (tok == "endloop") break;
       if (tok != "vertex") throw_io(path, facet_where() + "expected 'vertex' or 'endloop', found " + quoted(tok));
       double x = number(), y = number(), z = number();

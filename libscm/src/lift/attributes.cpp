@@ -32,8 +32,8 @@ const Triangle& checked_triangle(const Location& l, std::size_t v, const Triangl
   const Triangle& t = mesh.triangles[l.triangle];
   for (int c : t)
     if (c < 0 || static_cast<std::size_t>(c) >= mesh.points.size())
-      fail("lies in input triangle " + std::to_string(l.triangle) + ", which references vertex " +
-           std::to_string(c) + " of " + std::to_string(mesh.points.size()));
+      fail("lies in input triangle " + std::to_string(l.triangle) + ", which references vertex " + std::to_string(c) +
+           " of " + std::to_string(mesh.points.size()));
   return t;
 }
 
@@ -85,8 +85,9 @@ VertexAttributes first_vertices(const VertexAttributes& attributes, std::size_t 
     using Values = std::decay_t<decltype(values)>;
     if (values.empty()) return Values{};
     if (values.size() < n)
-      throw Error(ErrorCode::InvalidArgument, "first_vertices: " + std::to_string(n) + " vertices asked for, but only " +
-                                                  std::to_string(values.size()) + " " + what + " are given");
+      throw Error(ErrorCode::InvalidArgument, "first_vertices: " + std::to_string(n) +
+                                                  " vertices asked for, but only " + std::to_string(values.size()) +
+                                                  " " + what + " are given");
     return Values(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(n));
   };
   VertexAttributes out;

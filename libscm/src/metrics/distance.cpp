@@ -135,8 +135,8 @@ std::vector<int> checked_vertices(const TriangleMesh& mesh, const std::string& w
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
     for (int v : mesh.triangles[f]) {
       if (v < 0 || static_cast<std::size_t>(v) >= mesh.points.size())
-        throw Error(ErrorCode::InvalidTopology, what + ": triangle " + std::to_string(f) +
-                                                    " names vertex " + std::to_string(v) + ", but there are " +
+        throw Error(ErrorCode::InvalidTopology, what + ": triangle " + std::to_string(f) + " names vertex " +
+                                                    std::to_string(v) + ", but there are " +
                                                     std::to_string(mesh.points.size()) + " vertices");
       used[v] = 1;
     }
@@ -146,8 +146,7 @@ std::vector<int> checked_vertices(const TriangleMesh& mesh, const std::string& w
     const Vec3& p = mesh.points[v];
     // NaN would break nth_element's ordering and every box test after it.
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-      throw Error(ErrorCode::InvalidGeometry,
-                  what + ": vertex " + std::to_string(v) + " has a non-finite coordinate");
+      throw Error(ErrorCode::InvalidGeometry, what + ": vertex " + std::to_string(v) + " has a non-finite coordinate");
     out.push_back(static_cast<int>(v));
   }
   return out;
@@ -199,8 +198,8 @@ struct TriangleDistanceIndex::Impl {
   std::vector<StoredTriangle> triangles;  // in tree (leaf) order
   std::vector<Node> nodes;
 
-  void build(std::vector<int>& order, const std::vector<Vec3>& centroids,
-             const std::vector<Box>& boxes, int begin, int end);
+  void build(std::vector<int>& order, const std::vector<Vec3>& centroids, const std::vector<Box>& boxes, int begin,
+             int end);
 };
 
 // Median split along the longest axis of the centroids' box: balanced depth
@@ -337,10 +336,8 @@ struct Sum {
   double sum = 0.0, compensation = 0.0;
   void add(double x) {
     const double t = sum + x;
-    if (std::abs(sum) >= std::abs(x))
-      compensation += (sum - t) + x;
-    else
-      compensation += (x - t) + sum;
+    if (std::abs(sum) >= std::abs(x)) compensation += (sum - t) + x;
+    else compensation += (x - t) + sum;
     sum = t;
   }
   double value() const { return sum + compensation; }
@@ -451,8 +448,7 @@ void require_triangles(const TriangleMesh& mesh, const char* what) {
 
 }  // namespace
 
-OneSidedDistance one_sided_distance(const TriangleMesh& from, const TriangleMesh& to,
-                                    const DistanceOptions& options) {
+OneSidedDistance one_sided_distance(const TriangleMesh& from, const TriangleMesh& to, const DistanceOptions& options) {
   require_triangles(to, "one_sided_distance: target mesh");
   const TriangleDistanceIndex index(to);
   return finish(measure(from, index, options));
@@ -513,8 +509,7 @@ double bbox_diagonal(const TriangleMesh& mesh) {
 // `samples` area-uniform points of `mesh` (none if its area is zero): a
 // triangle with probability proportional to its area, then a uniform point
 // in it by the square-root warp of two uniforms.
-std::vector<SurfaceSample> sample_surface_locations(const TriangleMesh& mesh, std::size_t samples,
-                                                    std::uint64_t seed) {
+std::vector<SurfaceSample> sample_surface_locations(const TriangleMesh& mesh, std::size_t samples, std::uint64_t seed) {
   std::vector<double> cumulative(mesh.triangles.size());
   double total = 0.0;
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {

@@ -77,9 +77,8 @@ TriangleQuality triangle_quality(const TriangleMesh& mesh) {
   for (std::size_t f = 0; f < n; ++f)
     for (int v : mesh.triangles[f])
       if (v < 0 || static_cast<std::size_t>(v) >= mesh.points.size())
-        throw Error(ErrorCode::InvalidTopology, "triangle_quality: triangle " + std::to_string(f) +
-                                                    " names vertex " + std::to_string(v) +
-                                                    ", but there are " +
+        throw Error(ErrorCode::InvalidTopology, "triangle_quality: triangle " + std::to_string(f) + " names vertex " +
+                                                    std::to_string(v) + ", but there are " +
                                                     std::to_string(mesh.points.size()) + " vertices");
   if (n == 0) return out;
 

@@ -2,9 +2,9 @@
 
 #include "scm/core/error.h"
 
+#include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
-#include <Eigen/Sparse>
 
 #include <algorithm>
 #include <cmath>

@@ -181,8 +181,7 @@ std::size_t count_boundary_crossings(const TriangleMesh& disk, const std::vector
       if (j == (i + 1) % n || i == (j + 1) % n || i == j) continue;  // neighbours share a vertex
       const Vec2 &c = uv[loop[j]], &d = uv[loop[(j + 1) % n]];
       const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
-      if (((o1 > 0) != (o2 > 0)) && ((o3 > 0) != (o4 > 0)) && o1 != 0 && o2 != 0 && o3 != 0 && o4 != 0)
-        ++crossings;
+      if (((o1 > 0) != (o2 > 0)) && ((o3 > 0) != (o4 > 0)) && o1 != 0 && o2 != 0 && o3 != 0 && o4 != 0) ++crossings;
     }
   }
   return crossings;

@@ -387,7 +387,8 @@ MipsResult mips_optimize_multilevel(const TriangleMesh& disk, std::vector<Vec2>&
     bool placed = k < n_levels - 1;
     if (placed) {
       // Prolongation: every removed vertex into the kernel of its star.
-      for (std::size_t i = 0; i < level.collapses.size(); ++i) removed_index[level.collapses[i].first] = static_cast<int>(i);
+      for (std::size_t i = 0; i < level.collapses.size(); ++i)
+        removed_index[level.collapses[i].first] = static_cast<int>(i);
       std::vector<std::vector<Triangle>> stars(level.collapses.size());
       for (const Triangle& t : level.triangles)
         for (int w : t)
@@ -416,8 +417,8 @@ MipsResult mips_optimize_multilevel(const TriangleMesh& disk, std::vector<Vec2>&
     if (options.finest.time_limit_seconds > 0.0) {
       // One deadline for the whole hierarchy: each level gets what is left
       // (none left: the level is only prolonged, which keeps it valid).
-      const double left = options.finest.time_limit_seconds -
-                          std::chrono::duration<double>(Clock::now() - start).count();
+      const double left =
+          options.finest.time_limit_seconds - std::chrono::duration<double>(Clock::now() - start).count();
       if (left <= 0.0) o.max_sweeps = 0;
       else o.time_limit_seconds = left;
     }

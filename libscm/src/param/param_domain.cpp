@@ -27,12 +27,12 @@ double closest_on_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
 struct ParamDomain::Impl {
   TriangleMesh surface;
   std::vector<Vec2> uv;
-  std::vector<std::array<int, 3>> neighbors;  // across the edge opposite corner k
+  std::vector<std::array<int, 3>> neighbors;       // across the edge opposite corner k
   std::vector<std::pair<int, int>> vertex_corner;  // (triangle, corner) of each vertex
-  std::vector<int> loop;                       // boundary vertices, domain on the left
-  std::vector<int> loop_triangle;              // triangle of boundary edge loop[i] -> loop[i+1]
-  std::vector<int> loop_corner;                // corner of loop[i] in that triangle
-  std::vector<double> arclength;               // cumulative, size loop.size() + 1
+  std::vector<int> loop;                           // boundary vertices, domain on the left
+  std::vector<int> loop_triangle;                  // triangle of boundary edge loop[i] -> loop[i+1]
+  std::vector<int> loop_corner;                    // corner of loop[i] in that triangle
+  std::vector<double> arclength;                   // cumulative, size loop.size() + 1
   double area3d = 0.0;
   double area_param = 0.0;
 
@@ -100,7 +100,8 @@ struct ParamDomain::Impl {
       sum += x;
     }
     if (!(sum > 0.0)) w = {1.0 / 3, 1.0 / 3, 1.0 / 3};
-    else for (double& x : w) x /= sum;
+    else
+      for (double& x : w) x /= sum;
     Location l;
     l.triangle = t;
     l.bary = w;
@@ -156,7 +157,8 @@ ParamDomain::ParamDomain(const TriangleMesh& surface, std::vector<Vec2> uv) : im
   }
   if (flipped > 0)
     throw Error(ErrorCode::NumericalFailure,
-                std::to_string(flipped) + " triangle(s) of the parametrization are flipped or degenerate (first: triangle " +
+                std::to_string(flipped) +
+                    " triangle(s) of the parametrization are flipped or degenerate (first: triangle " +
                     std::to_string(first_flipped) + "): it cannot be used for lifting");
 
   // Face adjacency and the boundary, from directed edges.
@@ -199,8 +201,8 @@ int ParamDomain::neighbor(int t, int k) const { return impl_->neighbors[t][k]; }
 Location ParamDomain::locate(const Vec2& p) const {
   const Impl& d = *impl_;
   const int c = d.cell_y(p[1]) * d.grid_nx + d.cell_x(p[0]);
-  const bool inside_box = p[0] >= d.grid_min[0] && p[1] >= d.grid_min[1] && p[0] <= d.grid_max[0] &&
-                          p[1] <= d.grid_max[1];
+  const bool inside_box =
+      p[0] >= d.grid_min[0] && p[1] >= d.grid_min[1] && p[0] <= d.grid_max[0] && p[1] <= d.grid_max[1];
   if (inside_box) {
     int best = -1;
     double best_min = -std::numeric_limits<double>::infinity();
@@ -231,7 +233,8 @@ Location ParamDomain::walk(const Vec2& p, const Location& start, bool* clamped) 
   int previous = -1;
   // A visibility walk can cycle on non-Delaunay meshes; a bound on the steps
   // with a fall-back to the grid keeps it total.
-  const std::size_t max_steps = 64 + 8 * static_cast<std::size_t>(std::sqrt(static_cast<double>(d.surface.triangles.size())));
+  const std::size_t max_steps =
+      64 + 8 * static_cast<std::size_t>(std::sqrt(static_cast<double>(d.surface.triangles.size())));
   for (std::size_t step = 0; step < max_steps; ++step) {
     const auto w = d.barycentric(t, p);
     if (std::min({w[0], w[1], w[2]}) >= -1e-12) return d.make_location(t, w);

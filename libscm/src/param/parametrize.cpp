@@ -22,8 +22,7 @@ ParamMethod parse_param_method(const std::string& name) {
   if (name == "uniform") return ParamMethod::Uniform;
   if (name == "harmonic") return ParamMethod::Harmonic;
   if (name == "mips") return ParamMethod::Mips;
-  throw Error(ErrorCode::InvalidArgument,
-              "unknown parametrization '" + name + "': use uniform, harmonic or mips");
+  throw Error(ErrorCode::InvalidArgument, "unknown parametrization '" + name + "': use uniform, harmonic or mips");
 }
 
 namespace {
@@ -55,12 +54,8 @@ Parametrization parametrize(const TriangleMesh& disk, const ParametrizeOptions& 
   Parametrization result;
   result.method = options.method;
   switch (options.method) {
-    case ParamMethod::Uniform:
-      result.uv = fixed_boundary_embedding(disk, EmbeddingWeights::Uniform);
-      break;
-    case ParamMethod::Harmonic:
-      result.uv = fixed_boundary_embedding(disk, EmbeddingWeights::Cotangent);
-      break;
+    case ParamMethod::Uniform: result.uv = fixed_boundary_embedding(disk, EmbeddingWeights::Uniform); break;
+    case ParamMethod::Harmonic: result.uv = fixed_boundary_embedding(disk, EmbeddingWeights::Cotangent); break;
     case ParamMethod::Mips: {
       if (options.multilevel) {
         MipsMultilevelOptions ml;

@@ -1,8 +1,8 @@
 #include "scm/refine/adaptive_refine.h"
 
+#include "core/triangle_grid.h"
 #include "scm/core/error.h"
 #include "scm/core/geometry.h"
-#include "core/triangle_grid.h"
 #include "scm/metrics/distance.h"
 
 #include <algorithm>
@@ -28,8 +28,8 @@ struct Forest {
     Triangle v;
     int level = 0;
     int parent = -1;
-    int first_child = -1;          // its four children are consecutive; -1: a leaf
-    unsigned char boundary = 0;    // bit k: edge (v[k], v[k+1]) on the surface boundary
+    int first_child = -1;        // its four children are consecutive; -1: a leaf
+    unsigned char boundary = 0;  // bit k: edge (v[k], v[k+1]) on the surface boundary
   };
   std::vector<Red> red;
   std::unordered_map<std::uint64_t, int> owner;     // directed edge -> the red triangle that has it
@@ -105,9 +105,8 @@ struct Forest {
   // The red split of leaf t, its neighbours on t's level must exist.
   void split_now(int t) {
     if (red.size() + kChildrenPerTriangle > max_triangles)
-      throw Error(ErrorCode::InvalidArgument,
-                  "adaptive refinement needs more than " + std::to_string(max_triangles) +
-                      " triangles: raise the error bound or lower the maximum level");
+      throw Error(ErrorCode::InvalidArgument, "adaptive refinement needs more than " + std::to_string(max_triangles) +
+                                                  " triangles: raise the error bound or lower the maximum level");
     const int ab = make_midpoint(t, 0), bc = make_midpoint(t, 1), ca = make_midpoint(t, 2);
     const auto [a, b, c] = red[t].v;
     const Triangle children[kChildrenPerTriangle] = {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};
@@ -236,8 +235,7 @@ void for_each_input_edge_crossing(const ParamDomain& domain, const Location& fro
       w[j] = j == exit ? 0.0 : std::max(0.0, w0[j] + lambda * (w1[j] - w0[j]));
       sum += w[j];
     }
-    if (sum > 0.0)
-      f((input.points[tri[0]] * w[0] + input.points[tri[1]] * w[1] + input.points[tri[2]] * w[2]) / sum);
+    if (sum > 0.0) f((input.points[tri[0]] * w[0] + input.points[tri[1]] * w[1] + input.points[tri[2]] * w[2]) / sum);
     const int next = domain.neighbor(t, exit);
     if (next < 0) return;  // the segment leaves the domain
     entered_through = -1;
@@ -511,8 +509,7 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
   f.n_base = static_cast<int>(base.triangles.size());
 
   report(options.progress, "adaptive refinement: sampling the input", 0.0);
-  BoundCheck check(domain, options.error_check == ErrorCheck::Vertices ? 0 : options.error_samples,
-                   options.error_seed);
+  BoundCheck check(domain, options.error_check == ErrorCheck::Vertices ? 0 : options.error_samples, options.error_seed);
   std::vector<SmoothingStats> smoothing(options.max_level + 1);
   std::vector<double> level_seconds(options.max_level + 1, 0.0);
 

@@ -52,8 +52,7 @@ void append_level(ScmHierarchy& h, std::vector<EdgeBits>& bits) {
   fine.first_new_vertex = coarse.n_vertices;
   std::vector<EdgeBits> fine_bits;
   MidpointMap midpoint;
-  const std::size_t n_refined =
-      static_cast<std::size_t>(std::count(coarse.refined.begin(), coarse.refined.end(), 1));
+  const std::size_t n_refined = static_cast<std::size_t>(std::count(coarse.refined.begin(), coarse.refined.end(), 1));
   midpoint.reserve(3 * n_refined);  // at most three new vertices per refined triangle
   h.positions.reserve(h.positions.size() + 3 * n_refined);
   h.on_boundary.reserve(h.on_boundary.size() + 3 * n_refined);
@@ -111,8 +110,8 @@ void check_base(const TriangleMesh& base) {
     for (int k = 0; k < 3; ++k)
       if (t[k] < 0 || static_cast<std::size_t>(t[k]) >= nv)
         throw Error(ErrorCode::InvalidTopology, "base triangle " + std::to_string(f) + " names vertex " +
-                                                    std::to_string(t[k]) + ", but there are " +
-                                                    std::to_string(nv) + " base vertices");
+                                                    std::to_string(t[k]) + ", but there are " + std::to_string(nv) +
+                                                    " base vertices");
     if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0])
       throw Error(ErrorCode::InvalidTopology, "base triangle " + std::to_string(f) + " repeats a vertex");
     // Two triangles on the same three vertices (a two-triangle "pillow")
@@ -267,8 +266,7 @@ HierarchyBuilder::HierarchyBuilder(const TriangleMesh& base) {
   // The only lookup: who is across each base edge (no one: a boundary
   // edge). Every finer level's neighbours follow from its parents'
   // (add_level).
-  const std::vector<int> twins =
-      halfedge_twins(base.triangles, outgoing_halfedges(base.points.size(), base.triangles));
+  const std::vector<int> twins = halfedge_twins(base.triangles, outgoing_halfedges(base.points.size(), base.triangles));
   bits_.assign(base.triangles.size(), 0);
   for (int h : boundary_halfedges(twins)) bits_[halfedge_triangle(h)] |= 1u << halfedge_edge(h);
   std::vector<char> on_boundary(base.points.size(), 0);
@@ -415,7 +413,8 @@ void HierarchyBuilder::add_level(const std::vector<unsigned char>& mask) {
     if (mask[t]) continue;
     for (int k = 0; k < 3; ++k) {
       const int q = twin_[t][k];
-      if (q >= 0 && mask[q]) greens.push_back({static_cast<int>(t), k, midpoint_of(q, twin_edge(static_cast<int>(t), k))});
+      if (q >= 0 && mask[q])
+        greens.push_back({static_cast<int>(t), k, midpoint_of(q, twin_edge(static_cast<int>(t), k))});
     }
   }
   fine.refined.assign(n_fine, 0);
@@ -539,9 +538,8 @@ void check_balanced(const ScmHierarchy& h) {
                           "triangles may differ by one level only)");
       }
       if (n_split > 1)
-        throw Error(ErrorCode::InvalidTopology,
-                    where(k, t) + " is not refined but " + std::to_string(n_split) +
-                        " of its edges are split: the closure rule needs it refined");
+        throw Error(ErrorCode::InvalidTopology, where(k, t) + " is not refined but " + std::to_string(n_split) +
+                                                    " of its edges are split: the closure rule needs it refined");
     }
   }
 }

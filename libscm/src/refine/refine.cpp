@@ -28,8 +28,7 @@ ErrorCheck parse_error_check(const std::string& name) {
 void check_refine_options(const RefineOptions& options, std::size_t base_triangles) {
   if (options.adaptive) {
     if (options.max_level < 0 || options.max_level > 20)
-      throw Error(ErrorCode::InvalidArgument,
-                  "max level must be in [0, 20], got " + std::to_string(options.max_level));
+      throw Error(ErrorCode::InvalidArgument, "max level must be in [0, 20], got " + std::to_string(options.max_level));
     if (!(options.max_error >= 0.0) || !std::isfinite(options.max_error))
       throw Error(ErrorCode::InvalidArgument, "max error must be a finite distance >= 0");
     if (options.max_triangles > (std::size_t{1} << 30))
@@ -41,9 +40,9 @@ void check_refine_options(const RefineOptions& options, std::size_t base_triangl
                       std::to_string(options.levels));
     // Vertex and triangle indices are int: F0 * 4^m triangles must fit.
     if ((static_cast<std::uint64_t>(base_triangles) << (2 * options.levels)) > (1ull << 30))
-      throw Error(ErrorCode::InvalidArgument,
-                  std::to_string(base_triangles) + " base triangles refined to level " +
-                      std::to_string(options.levels) + " exceed 2^30 triangles: use fewer levels");
+      throw Error(ErrorCode::InvalidArgument, std::to_string(base_triangles) + " base triangles refined to level " +
+                                                  std::to_string(options.levels) +
+                                                  " exceed 2^30 triangles: use fewer levels");
   }
   const SmoothingOptions& s = options.smoothing;
   if (!(s.omega > 0.0 && s.omega <= 1.0) || s.max_iterations < 0 || !(s.tolerance >= 0.0))

@@ -9,8 +9,7 @@ namespace scm {
 
 SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vector<Triangle>& triangles,
                                        std::vector<Location>& locations, const std::vector<char>& movable,
-                                       const SmoothingOptions& options,
-                                       const std::vector<double>& density_scale) {
+                                       const SmoothingOptions& options, const std::vector<double>& density_scale) {
   SmoothingStats stats;
   const std::size_t nv = locations.size();
   // Each vertex's triangles in triangle order, its neighbours in vertex

@@ -35,8 +35,7 @@ std::vector<int> boundary_loop(const TriangleMesh& disk) {
       throw Error(ErrorCode::InvalidTopology, "the boundary is not a single simple loop");
     v = next[v];
   } while (v != start);
-  if (loop.size() != n_starts)
-    throw Error(ErrorCode::InvalidTopology, "the surface has more than one boundary loop");
+  if (loop.size() != n_starts) throw Error(ErrorCode::InvalidTopology, "the surface has more than one boundary loop");
   return loop;
 }
 

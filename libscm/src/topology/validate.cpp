@@ -29,9 +29,7 @@ namespace {
 /// Union-find with path halving and union by size.
 class DisjointSets {
  public:
-  explicit DisjointSets(std::size_t n) : parent_(n), size_(n, 1) {
-    std::iota(parent_.begin(), parent_.end(), 0);
-  }
+  explicit DisjointSets(std::size_t n) : parent_(n), size_(n, 1) { std::iota(parent_.begin(), parent_.end(), 0); }
   int find(int x) {
     while (parent_[x] != x) {
       parent_[x] = parent_[parent_[x]];
@@ -194,10 +192,10 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
 
   // --- Index errors, in the order of how basic they are -----------------------
   if (first_bad >= 0)
-    a.error(ErrorCode::InvalidTopology,
-            "face " + std::to_string(first_bad) + " references vertex " + std::to_string(bad_value) +
-                ", but there are only " + std::to_string(n_points) + " vertices (indices are 0-based; " +
-                plural(r.n_bad_indices, "bad corner", "bad corners") + " in total)");
+    a.error(ErrorCode::InvalidTopology, "face " + std::to_string(first_bad) + " references vertex " +
+                                            std::to_string(bad_value) + ", but there are only " +
+                                            std::to_string(n_points) + " vertices (indices are 0-based; " +
+                                            plural(r.n_bad_indices, "bad corner", "bad corners") + " in total)");
   if (first_polygon >= 0)
     a.error(ErrorCode::InvalidTopology,
             "face " + std::to_string(first_polygon) + " has " + std::to_string(raw.faces[first_polygon].size()) +
@@ -205,9 +203,8 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
                 plural(r.n_non_triangles, "such face", "such faces") + "; triangulate the mesh first)");
   if (first_repeated >= 0)
     a.error(ErrorCode::InvalidTopology,
-            "face " + std::to_string(first_repeated) + " names vertex " + std::to_string(repeated_value) +
-                " twice (" + plural(r.n_repeated_index_faces, "such face", "such faces") +
-                "; delete these collapsed faces)");
+            "face " + std::to_string(first_repeated) + " names vertex " + std::to_string(repeated_value) + " twice (" +
+                plural(r.n_repeated_index_faces, "such face", "such faces") + "; delete these collapsed faces)");
 
   // Vertices of the analysed faces; bounding box of the referenced, finite ones.
   std::vector<char> in_topology(n_points, 0);
@@ -232,8 +229,7 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
     }
     r.bbox_diagonal = any ? (hi - lo).norm() : 0.0;
   }
-  if (n_faces == 0)
-    a.error(ErrorCode::InvalidTopology, "no faces: there is no surface to remesh (a point cloud?)");
+  if (n_faces == 0) a.error(ErrorCode::InvalidTopology, "no faces: there is no surface to remesh (a point cloud?)");
 
   // --- Duplicate faces (same vertex set) -------------------------------------
   {
@@ -306,8 +302,8 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
       }
     }
   }
-  std::vector<std::size_t> boundary;           // halfedge positions of boundary edges
-  std::vector<std::pair<int, int>> edge_runs;  // [begin, end) of each edge's halfedges
+  std::vector<std::size_t> boundary;                                 // halfedge positions of boundary edges
+  std::vector<std::pair<int, int>> edge_runs;                        // [begin, end) of each edge's halfedges
   std::vector<std::pair<int, int>> consistent_pairs, flipped_pairs;  // interior edges' faces
   long nm_edge = -1, mis_edge = -1;
   for (std::size_t b = 0; b < halfedges.size();) {
@@ -347,8 +343,7 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
     a.error(ErrorCode::InvalidTopology,
             "non-manifold edge between vertices " + std::to_string(h.lo) + " and " + std::to_string(h.hi) +
                 " (used by " + std::to_string(faces.size()) + " faces: " + face_list(faces) + "; " +
-                plural(r.n_nonmanifold_edges, "such edge", "such edges") +
-                "): every edge must be in one or two faces");
+                plural(r.n_nonmanifold_edges, "such edge", "such edges") + "): every edge must be in one or two faces");
   }
 
   // --- Fans around each vertex ------------------------------------------------
@@ -377,11 +372,11 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
       i = j;
     }
     if (example >= 0)
-      a.error(ErrorCode::InvalidTopology,
-              "non-manifold vertex " + std::to_string(example) + ": its faces form " + std::to_string(example_fans) +
-                  " separate fans (parts of the surface touch at a single vertex; " +
-                  plural(r.n_nonmanifold_vertices, "such vertex", "such vertices") +
-                  "): split the vertex or delete the faces of all but one fan");
+      a.error(ErrorCode::InvalidTopology, "non-manifold vertex " + std::to_string(example) + ": its faces form " +
+                                              std::to_string(example_fans) +
+                                              " separate fans (parts of the surface touch at a single vertex; " +
+                                              plural(r.n_nonmanifold_vertices, "such vertex", "such vertices") +
+                                              "): split the vertex or delete the faces of all but one fan");
   }
 
   // --- Orientation: can the faces be oriented consistently, and which are off -
@@ -499,8 +494,8 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
   // --- Euler characteristic and genus -----------------------------------------
   std::size_t n_used_vertices = 0;
   for (std::size_t v = 0; v < n_points; ++v) n_used_vertices += in_topology[v];
-  r.euler_characteristic = static_cast<long>(n_used_vertices) - static_cast<long>(r.n_edges) +
-                           static_cast<long>(n_used_faces);
+  r.euler_characteristic =
+      static_cast<long>(n_used_vertices) - static_cast<long>(r.n_edges) + static_cast<long>(n_used_faces);
   if (r.is_manifold() && r.orientable && r.n_boundary_loops >= 0 && n_used_faces > 0) {
     // chi = 2 - 2g - b per component.
     std::vector<long> chi(r.n_components, 0), loops_in(r.n_components, 0);
@@ -548,10 +543,11 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
     if (order.size() > 6) sizes += ", ...";
     a.error(ErrorCode::InvalidTopology, std::to_string(r.n_boundary_loops) +
                                             " boundary loops: holes are not supported yet (fill them or cut the mesh "
-                                            "into a disk); loop lengths in edges: " + sizes);
+                                            "into a disk); loop lengths in edges: " +
+                                            sizes);
   } else if (r.n_boundary_loops == 1 && r.genus > 0) {
-    a.error(ErrorCode::InvalidTopology, "genus " + std::to_string(r.genus) +
-                                            " with one boundary loop: not a disk (cut its handles open first)");
+    a.error(ErrorCode::InvalidTopology,
+            "genus " + std::to_string(r.genus) + " with one boundary loop: not a disk (cut its handles open first)");
   }
 
   // --- Degenerate faces ----------------------------------------------------------
@@ -586,10 +582,8 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
                                                  short_number(options.degenerate_area_relative) +
                                                  " x the squared bounding-box diagonal") +
                       "; " + plural(r.n_degenerate_faces, "degenerate face", "degenerate faces") + ")";
-      if (options.reject_degenerate)
-        a.error(ErrorCode::InvalidGeometry, m + ": collapse or delete them");
-      else
-        a.warning(m);
+      if (options.reject_degenerate) a.error(ErrorCode::InvalidGeometry, m + ": collapse or delete them");
+      else a.warning(m);
     }
   }
 
@@ -695,8 +689,8 @@ VertexAttributes disk_attributes(const RawMesh& raw) {
 }
 
 std::string summary(const TopologyReport& r) {
-  std::string s = std::to_string(r.n_points - r.n_unreferenced_points) + " vertices, " +
-                  plural(r.n_faces, "face", "faces") + ", ";
+  std::string s =
+      std::to_string(r.n_points - r.n_unreferenced_points) + " vertices, " + plural(r.n_faces, "face", "faces") + ", ";
   s += r.n_boundary_loops >= 0 ? plural(static_cast<std::size_t>(r.n_boundary_loops), "boundary loop", "boundary loops")
                                : std::string("boundary loops n/a");
   s += ", chi " + std::to_string(r.euler_characteristic);

@@ -2,8 +2,8 @@
 // fields whose parametrization is uv = (x, y), then a sweep over the real
 // disks of the shared corpus.
 #include "scm/base/base_mesh.h"
-#include "scm/base/corners.h"
 #include "base/polygon.h"
+#include "scm/base/corners.h"
 #include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
 #include "scm/param/parametrize.h"
@@ -137,9 +137,9 @@ Summary check_base_mesh(const ParamDomain& domain, const BaseMesh& base) {
       ++used[t[k]];
     }
     REQUIRE(orient2d(base.uv[t[0]], base.uv[t[1]], base.uv[t[2]]) > 0.0);
-    sum.min_angle_deg = std::min(sum.min_angle_deg, min_angle_3d(domain.lift(base.location[t[0]]),
-                                                                 domain.lift(base.location[t[1]]),
-                                                                 domain.lift(base.location[t[2]])));
+    sum.min_angle_deg =
+        std::min(sum.min_angle_deg, min_angle_3d(domain.lift(base.location[t[0]]), domain.lift(base.location[t[1]]),
+                                                 domain.lift(base.location[t[2]])));
   }
   for (std::size_t v = 0; v < nv; ++v) CHECK(used[v] > 0);
 
@@ -198,7 +198,8 @@ Summary check_base_mesh(const ParamDomain& domain, const BaseMesh& base) {
     if (!base.is_corner[c]) continue;
     bool found = false;
     for (std::size_t i = 0; i < loop.size() && !found; ++i)
-      found = domain.uv()[loop[i]] == base.uv[c] && std::abs(domain.boundary_arclength(i) - base.boundary_s[c]) < 1e-12 * L;
+      found =
+          domain.uv()[loop[i]] == base.uv[c] && std::abs(domain.boundary_arclength(i) - base.boundary_s[c]) < 1e-12 * L;
     CHECK(found);
   }
 
@@ -237,8 +238,7 @@ TEST_CASE("an L-shaped domain keeps its six corners, the reflex one included", "
   const BaseMesh base = build_base_mesh(domain);
   const Summary s = check_base_mesh(domain, base);
   CHECK(base.n_corners_found == 6);
-  CHECK(corner_points(base) ==
-        std::set<std::pair<double, double>>{{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}});
+  CHECK(corner_points(base) == std::set<std::pair<double, double>>{{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}});
   CHECK(s.corners == 6);
   CHECK(base.triangles.size() >= 6);
   CHECK(base.triangles.size() <= 12);
@@ -290,9 +290,8 @@ TEST_CASE("target_triangles is roughly honoured on a curved height field", "[bas
 TEST_CASE("the base triangles cover about equal surface area", "[base]") {
   // A bump in one corner of the square: uniform parameter triangles would
   // cover very different 3D areas there.
-  const TriangleMesh hf = height_field(40, [](double x, double y) {
-    return 0.6 * std::exp(-((x - 0.3) * (x - 0.3) + (y - 0.3) * (y - 0.3)) / 0.02);
-  });
+  const TriangleMesh hf = height_field(
+      40, [](double x, double y) { return 0.6 * std::exp(-((x - 0.3) * (x - 0.3) + (y - 0.3) * (y - 0.3)) / 0.02); });
   const ParamDomain domain(hf, planar_uv(hf));
   BaseMeshOptions o;
   o.target_triangles = 24;
@@ -449,7 +448,7 @@ TEST_CASE("polygon helpers: simplicity and ear clipping", "[base]") {
   CHECK(!point_in_polygon(square, Vec2(1.5, 0.5)));
 
   // A comb: non-convex, with collinear vertices along the bottom.
-  const std::vector<Vec2> comb{{0, 0}, {1, 0}, {2, 0}, {3, 0}, {3, 2}, {2.5, 2}, {2.5, 0.5},
+  const std::vector<Vec2> comb{{0, 0},   {1, 0}, {2, 0}, {3, 0},   {3, 2},     {2.5, 2}, {2.5, 0.5},
                                {2, 0.5}, {2, 2}, {1, 2}, {1, 0.5}, {0.5, 0.5}, {0.5, 2}, {0, 2}};
   REQUIRE(polygon_self_intersections(comb).empty());
   const std::vector<Triangle> tris = ear_clip(comb);
@@ -519,8 +518,9 @@ TEST_CASE("base meshes of the real corpus disks are small and valid", "[base][co
     // whole camel cut open, legs and all), needs 39 to keep its chords inside.
     CHECK(base.triangles.size() <= 40);
     CHECK(s.corners <= BaseMeshOptions{}.max_corners);
-    table << "\n" << relative << " | " << base.triangles.size() << " | " << s.nb << " | " << s.ni << " | "
-          << s.corners << " / " << base.n_corners_found << " | " << s.min_angle_deg;
+    table << "\n"
+          << relative << " | " << base.triangles.size() << " | " << s.nb << " | " << s.ni << " | " << s.corners << " / "
+          << base.n_corners_found << " | " << s.min_angle_deg;
   }
   WARN(table.str());
 }

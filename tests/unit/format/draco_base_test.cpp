@@ -2,20 +2,20 @@
 // vertex, triangle and corner order; streams written here with libdraco
 // directly (independently of the encoder's choices) that the decoder must
 // read or refuse; truncated, corrupted and hostile bytes.
-#include "scm/core/error.h"
-#include "format/decode_failure.h"
 #include "format/draco_base.h"
+#include "format/decode_failure.h"
+#include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
 #include "support/test_meshes.h"
 
-#include <catch2/catch.hpp>
 #include <draco/compression/config/compression_shared.h>
 #include <draco/compression/expert_encode.h>
 #include <draco/mesh/mesh.h>
 #include <draco/metadata/geometry_metadata.h>
 #include <zlib.h>
+#include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -148,7 +148,7 @@ Bytes draco_stream(const GridMesh& m, const DracoShape& s) {
       const std::int32_t q = k < 3 ? m.points[i][static_cast<std::size_t>(k)] : 0;
       const double d = q;
       const float f = static_cast<float>(q);
-      const void* from = s.type == draco::DT_FLOAT64 ? static_cast<const void*>(&d)
+      const void* from = s.type == draco::DT_FLOAT64   ? static_cast<const void*>(&d)
                          : s.type == draco::DT_FLOAT32 ? static_cast<const void*>(&f)
                                                        : static_cast<const void*>(&q);
       std::memcpy(value.data() + k * bytes, from, static_cast<std::size_t>(bytes));
@@ -170,7 +170,8 @@ Bytes draco_stream(const GridMesh& m, const DracoShape& s) {
     mesh.AddMetadata(std::move(md));
   }
   for (const Triangle& t : m.triangles)
-    mesh.AddFace({draco::PointIndex(static_cast<std::uint32_t>(t[0])), draco::PointIndex(static_cast<std::uint32_t>(t[1])),
+    mesh.AddFace({draco::PointIndex(static_cast<std::uint32_t>(t[0])),
+                  draco::PointIndex(static_cast<std::uint32_t>(t[1])),
                   draco::PointIndex(static_cast<std::uint32_t>(t[2]))});
   draco::EncoderBuffer out;
   if (s.point_cloud) {
@@ -263,7 +264,8 @@ TEST_CASE("Streams written by libdraco directly decode in order, all index width
   for (std::uint32_t i = 0; i + 2 < v; i += 3) soup.triangles.push_back({order[i], order[i + 1], order[i + 2]});
   soup.triangles.push_back({order[v - 2], order[v - 1], order[0]});
   const Bytes b = draco_stream(soup, DracoShape{});
-  const DracoGridBase back = decode_base_draco(b.data(), b.size(), v, static_cast<std::uint32_t>(soup.triangles.size()));
+  const DracoGridBase back =
+      decode_base_draco(b.data(), b.size(), v, static_cast<std::uint32_t>(soup.triangles.size()));
   CHECK(back.grid_points == soup.points);
   CHECK(back.triangles == soup.triangles);
   check_round_trip(soup);
@@ -420,7 +422,8 @@ TEST_CASE("Sizes of Draco base meshes", "[.][draco-size]") {
     GridMesh m;
     for (const Vec3& q : base.points) {
       GridPoint g;
-      for (int k = 0; k < 3; ++k) g[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(std::lround((q[k] - lo[k]) / step));
+      for (int k = 0; k < 3; ++k)
+        g[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(std::lround((q[k] - lo[k]) / step));
       m.points.push_back(g);
     }
     m.triangles = base.triangles;

@@ -1,10 +1,10 @@
 // Normal lifting, and the writer's vertex placement it plugs into: moved
 // vertices lie on the input, coded by their normal offset alone.
+#include "scm/format/normal_lift.h"
 #include "format/prediction.h"
 #include "scm/core/error.h"
 #include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
-#include "scm/format/normal_lift.h"
 #include "scm/metrics/distance.h"
 #include "scm/remesh.h"
 #include "scm/topology/boundary.h"
@@ -66,7 +66,8 @@ TEST_CASE("A vertex placement sees the decoder's predictions and frames, and its
     s.first = level.hierarchy->levels[level.level].first_new_vertex;
     s.step = level.step;
     for (std::size_t i = 0; i < level.count; ++i) {
-      const double k = std::nearbyint(OpenMesh::dot(targets[i] - level.predictions[i], level.frames[i][2]) / level.step);
+      const double k =
+          std::nearbyint(OpenMesh::dot(targets[i] - level.predictions[i], level.frames[i][2]) / level.step);
       targets[i] = level.predictions[i] + (k * level.step) * level.frames[i][2];
       s.predictions.push_back(level.predictions[i]);
       s.frames.push_back(level.frames[i]);
@@ -243,7 +244,8 @@ TEST_CASE("Normal lifting on every disk of the shared corpus: on the input, smal
     }
     WARN(name << ": " << on_line << " of " << all << " on their normal lines, " << lifted.size() << " bytes against "
               << plain.size() << ", worst off-surface " << worst / step << " steps, " << turned << " of "
-              << a.triangles.size() << " triangles turned over (" << turned_not_sliver << " not slivers of the remesh)");
+              << a.triangles.size() << " triangles turned over (" << turned_not_sliver
+              << " not slivers of the remesh)");
     CHECK(worst <= std::sqrt(33.0) / 2.0 * step * (1 + 1e-9));
     CHECK(static_cast<double>(on_line) >= 0.7 * static_cast<double>(all));
     CHECK(static_cast<double>(lifted.size()) <= 0.75 * static_cast<double>(plain.size()));

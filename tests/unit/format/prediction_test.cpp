@@ -121,7 +121,7 @@ TEST_CASE("Predictions computed in bulk are the single-vertex predictions bit fo
   builder.new_vertex_neighbours(0, nb.size(), nb.data());
   std::size_t complete = 0;
   for (const NewVertexNeighbours& n : nb) complete += *std::min_element(n.stencil.begin(), n.stencil.end()) >= 0;
-  CHECK(complete > 0);                  // butterflies inside,
+  CHECK(complete > 0);                     // butterflies inside,
   CHECK(complete < L.parent_edge.size());  // midpoints at the boundary
   for (ScmPredictor predictor : {ScmPredictor::Butterfly, ScmPredictor::Midpoint}) {
     std::vector<Vec3> bulk(nb.size());

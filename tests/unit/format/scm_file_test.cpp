@@ -1,8 +1,8 @@
 // The .scm format: lossless round trips, progressive prefixes, corruption
 // and hostile files. The chunk builder below is written from
 // format-spec/README.md, independently of the encoder.
-#include "scm/core/error.h"
 #include "scm/format/scm_file.h"
+#include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
 #include "scm/remesh.h"
@@ -10,8 +10,8 @@
 #include "support/temp_files.h"
 #include "support/test_meshes.h"
 
-#include <catch2/catch.hpp>
 #include <zlib.h>
+#include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -102,23 +102,23 @@ ErrorCode error_code_of(F f) {
 TEST_CASE("A .scm file reproduces every level exactly, uniform and adaptive", "[format]") {
   for (const char* name : {"heightfield_corners.obj", "hemisphere_cap.obj", "cone_patch.obj"})
     for (bool adaptive : {false, true})
-    for (ScmPredictor predictor : {ScmPredictor::Butterfly, ScmPredictor::Midpoint}) {
-      INFO(name << (adaptive ? " adaptive" : " uniform")
-                << (predictor == ScmPredictor::Butterfly ? ", butterfly" : ", midpoint"));
-      const ScmHierarchy h = remesh_of(name, adaptive);
-      ScmEncodeOptions o;
-      o.predictor = predictor;
-      for (int l = 0; l <= h.finest_level(); ++l) o.level_error.push_back(1.0 / (l + 1));
-      const Bytes file = encode_scm(h, o);
-      ScmDecoder d;
-      REQUIRE(decode(file, d) == ScmDecoder::Status::Complete);
-      CHECK(d.header().level_count == static_cast<std::uint32_t>(h.finest_level() + 1));
-      check_same_levels(h, d.hierarchy(), h.finest_level());
-      CHECK(d.hierarchy().on_boundary == h.on_boundary);
-      CHECK(adaptivity_masks(d.hierarchy()) == adaptivity_masks(h));
-      CHECK(d.level_error() == o.level_error);
-      CHECK(d.header().predictor == (predictor == ScmPredictor::Butterfly ? 1 : 0));
-    }
+      for (ScmPredictor predictor : {ScmPredictor::Butterfly, ScmPredictor::Midpoint}) {
+        INFO(name << (adaptive ? " adaptive" : " uniform")
+                  << (predictor == ScmPredictor::Butterfly ? ", butterfly" : ", midpoint"));
+        const ScmHierarchy h = remesh_of(name, adaptive);
+        ScmEncodeOptions o;
+        o.predictor = predictor;
+        for (int l = 0; l <= h.finest_level(); ++l) o.level_error.push_back(1.0 / (l + 1));
+        const Bytes file = encode_scm(h, o);
+        ScmDecoder d;
+        REQUIRE(decode(file, d) == ScmDecoder::Status::Complete);
+        CHECK(d.header().level_count == static_cast<std::uint32_t>(h.finest_level() + 1));
+        check_same_levels(h, d.hierarchy(), h.finest_level());
+        CHECK(d.hierarchy().on_boundary == h.on_boundary);
+        CHECK(adaptivity_masks(d.hierarchy()) == adaptivity_masks(h));
+        CHECK(d.level_error() == o.level_error);
+        CHECK(d.header().predictor == (predictor == ScmPredictor::Butterfly ? 1 : 0));
+      }
 }
 
 TEST_CASE("Fed byte by byte, the decoder shows each level as soon as its chunk is in", "[format]") {
@@ -153,7 +153,7 @@ TEST_CASE("Every prefix of a file decodes to its last complete level and says it
     INFO("prefix of " << n << " bytes");
     REQUIRE(s == ScmDecoder::Status::NeedMore);
     REQUIRE(d.error_code() == ScmDecodeError::None);  // a valid prefix is no error
-    int complete = -1;  // chunks wholly inside the prefix: HEAD, BASE (level 0), LEVL...
+    int complete = -1;                                // chunks wholly inside the prefix: HEAD, BASE (level 0), LEVL...
     for (std::size_t c = 0; c < ends.size(); ++c)
       if (ends[c] <= n && c >= 1) complete = static_cast<int>(c) - 1;
     REQUIRE(d.levels_decoded() == std::min(complete, h.finest_level()));
@@ -320,7 +320,8 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
     // The BASE payload re-deflated with a byte after the stream.
     Bytes raw(1000);
     uLongf n = static_cast<uLongf>(raw.size());
-    const Bytes base(file.begin() + static_cast<std::ptrdiff_t>(ends[0]) + 16, file.begin() + static_cast<std::ptrdiff_t>(ends[1]) - 4);
+    const Bytes base(file.begin() + static_cast<std::ptrdiff_t>(ends[0]) + 16,
+                     file.begin() + static_cast<std::ptrdiff_t>(ends[1]) - 4);
     REQUIRE(uncompress(raw.data(), &n, base.data(), static_cast<uLong>(base.size())) == Z_OK);
     raw.resize(n);
     Bytes z(compressBound(static_cast<uLong>(raw.size())));
@@ -381,7 +382,8 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   }
   // Chunks out of order: a second BASE, END too early.
   {
-    const Bytes base(file.begin() + static_cast<std::ptrdiff_t>(ends[0]), file.begin() + static_cast<std::ptrdiff_t>(ends[1]));
+    const Bytes base(file.begin() + static_cast<std::ptrdiff_t>(ends[0]),
+                     file.begin() + static_cast<std::ptrdiff_t>(ends[1]));
     refused(splice(file, ends[1], base), ScmDecodeError::MalformedHierarchy, "BASE");
     Bytes early(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[1]));
     const Bytes end = make_chunk("END ", {}, 0);
@@ -453,54 +455,55 @@ TEST_CASE("The reference files in tests/data decode to their expected meshes", "
 TEST_CASE("A quantized .scm file keeps every coordinate within half a step", "[format]") {
   for (bool adaptive : {false, true})
     for (bool local_frame : {false, true})
-    for (ScmPredictor predictor : {ScmPredictor::Butterfly, ScmPredictor::Midpoint})
-    for (int bits : {8, 12, 16}) {
-      INFO((adaptive ? "adaptive" : "uniform") << ", " << bits << " bits" << (local_frame ? ", local frame" : "")
-                                               << (predictor == ScmPredictor::Butterfly ? ", butterfly" : ", midpoint"));
-      const ScmHierarchy h = remesh_of("heightfield_corners.obj", adaptive);
-      ScmEncodeOptions o;
-      o.quantization_bits = bits;
-      o.local_frame = local_frame;
-      o.predictor = predictor;
-      const Bytes file = encode_scm(h, o);
-      ScmDecoder d;
-      REQUIRE(decode(file, d) == ScmDecoder::Status::Complete);
-      const ScmHierarchy& q = d.hierarchy();
-      REQUIRE(q.finest_level() == h.finest_level());
-      CHECK(adaptivity_masks(q) == adaptivity_masks(h));
-      for (int l = 0; l <= h.finest_level(); ++l) CHECK(q.level_mesh(l).triangles == h.level_mesh(l).triangles);
-      // The step: the largest extent over 2^bits - 1, the same on every level.
-      const double step = d.level_step()[0];
-      double largest = 0.0;
-      for (int k = 0; k < 3; ++k) largest = std::max(largest, d.header().bbox_max[k] - d.header().bbox_min[k]);
-      CHECK(step == Approx(largest / ((1 << bits) - 1)));
-      // Half a step per coordinate of the frame: in x, y, z directly; in a
-      // local frame, sqrt(3)/2 steps in length.
-      double worst = 0.0, worst_length = 0.0;
-      for (std::size_t v = 0; v < h.positions.size(); ++v) {
-        worst_length = std::max(worst_length, (q.positions[v] - h.positions[v]).norm());
-        for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(q.positions[v][k] - h.positions[v][k]));
-      }
-      if (local_frame) CHECK(worst_length <= std::sqrt(0.75) * step * (1 + 1e-9));
-      else CHECK(worst <= 0.5 * step * (1 + 1e-9));
-      CHECK(worst > 0.0);
-      CHECK(d.header().position_coding == (local_frame ? 2 : 1));
-      // Fewer bits, fewer bytes than lossless.
-      CHECK(file.size() < encode_scm(h).size());
-      // Each level stores as few byte planes as its residuals need: its raw
-      // size is 21 + mask + 3 k N with k the bytes of its largest zigzag
-      // value, and the finest level's are a few steps, so k < 4 there.
-      for (const ScmChunkInfo& c : d.chunks()) {
-        if (c.tag != "LEVL") continue;
-        const ScmLevel& L = q.levels[c.level];
-        const std::size_t n_new = L.n_vertices - L.first_new_vertex;
-        const std::size_t mask = (q.levels[c.level - 1].triangles.size() + 7) / 8;
-        const std::size_t k = (c.raw_bytes - 21 - mask) / (3 * n_new);
-        CHECK(c.raw_bytes == 21 + mask + 3 * k * n_new);
-        CHECK((k >= 1 && k <= 4));
-        if (c.level == q.finest_level() && bits <= 12) CHECK(k < 4);
-      }
-    }
+      for (ScmPredictor predictor : {ScmPredictor::Butterfly, ScmPredictor::Midpoint})
+        for (int bits : {8, 12, 16}) {
+          INFO((adaptive ? "adaptive" : "uniform")
+               << ", " << bits << " bits" << (local_frame ? ", local frame" : "")
+               << (predictor == ScmPredictor::Butterfly ? ", butterfly" : ", midpoint"));
+          const ScmHierarchy h = remesh_of("heightfield_corners.obj", adaptive);
+          ScmEncodeOptions o;
+          o.quantization_bits = bits;
+          o.local_frame = local_frame;
+          o.predictor = predictor;
+          const Bytes file = encode_scm(h, o);
+          ScmDecoder d;
+          REQUIRE(decode(file, d) == ScmDecoder::Status::Complete);
+          const ScmHierarchy& q = d.hierarchy();
+          REQUIRE(q.finest_level() == h.finest_level());
+          CHECK(adaptivity_masks(q) == adaptivity_masks(h));
+          for (int l = 0; l <= h.finest_level(); ++l) CHECK(q.level_mesh(l).triangles == h.level_mesh(l).triangles);
+          // The step: the largest extent over 2^bits - 1, the same on every level.
+          const double step = d.level_step()[0];
+          double largest = 0.0;
+          for (int k = 0; k < 3; ++k) largest = std::max(largest, d.header().bbox_max[k] - d.header().bbox_min[k]);
+          CHECK(step == Approx(largest / ((1 << bits) - 1)));
+          // Half a step per coordinate of the frame: in x, y, z directly; in a
+          // local frame, sqrt(3)/2 steps in length.
+          double worst = 0.0, worst_length = 0.0;
+          for (std::size_t v = 0; v < h.positions.size(); ++v) {
+            worst_length = std::max(worst_length, (q.positions[v] - h.positions[v]).norm());
+            for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(q.positions[v][k] - h.positions[v][k]));
+          }
+          if (local_frame) CHECK(worst_length <= std::sqrt(0.75) * step * (1 + 1e-9));
+          else CHECK(worst <= 0.5 * step * (1 + 1e-9));
+          CHECK(worst > 0.0);
+          CHECK(d.header().position_coding == (local_frame ? 2 : 1));
+          // Fewer bits, fewer bytes than lossless.
+          CHECK(file.size() < encode_scm(h).size());
+          // Each level stores as few byte planes as its residuals need: its raw
+          // size is 21 + mask + 3 k N with k the bytes of its largest zigzag
+          // value, and the finest level's are a few steps, so k < 4 there.
+          for (const ScmChunkInfo& c : d.chunks()) {
+            if (c.tag != "LEVL") continue;
+            const ScmLevel& L = q.levels[c.level];
+            const std::size_t n_new = L.n_vertices - L.first_new_vertex;
+            const std::size_t mask = (q.levels[c.level - 1].triangles.size() + 7) / 8;
+            const std::size_t k = (c.raw_bytes - 21 - mask) / (3 * n_new);
+            CHECK(c.raw_bytes == 21 + mask + 3 * k * n_new);
+            CHECK((k >= 1 && k <= 4));
+            if (c.level == q.finest_level() && bits <= 12) CHECK(k < 4);
+          }
+        }
 }
 
 TEST_CASE("Every deflated chunk is a zlib stream zlib inflates, no longer than zlib's own level 9", "[format]") {
@@ -606,8 +609,8 @@ TEST_CASE("Every disk of the shared corpus round-trips through .scm, uniform and
         for (int k = 0; k < 3; ++k)
           worst = std::max(worst, std::abs(quantized.hierarchy().positions[v][k] - h.positions[v][k]));
       CHECK(worst <= 0.5 * step * (1 + 1e-9));
-      WARN(name << (adaptive ? " adaptive" : " uniform") << ": " << h.positions.size() << " vertices, "
-                << file.size() << " bytes lossless, " << qfile.size() << " bytes at 14 bits");
+      WARN(name << (adaptive ? " adaptive" : " uniform") << ": " << h.positions.size() << " vertices, " << file.size()
+                << " bytes lossless, " << qfile.size() << " bytes at 14 bits");
     }
   }
 }
@@ -739,7 +742,8 @@ TEST_CASE("A Draco-coded base mesh decodes to the same hierarchy as the plain on
     CHECK(db.header().draco_base());
     CHECK(db.hierarchy().positions == da.hierarchy().positions);
     CHECK(adaptivity_masks(db.hierarchy()) == adaptivity_masks(da.hierarchy()));
-    for (int l = 0; l <= h.finest_level(); ++l) CHECK(db.hierarchy().level_mesh(l).triangles == h.level_mesh(l).triangles);
+    for (int l = 0; l <= h.finest_level(); ++l)
+      CHECK(db.hierarchy().level_mesh(l).triangles == h.level_mesh(l).triangles);
     // Smallest is the smaller of the two.
     CHECK(c.size() == std::min(a.size(), b.size()));
     // Only the base differs: every later chunk is the same bytes.

@@ -101,15 +101,17 @@ struct PlyProperty {
 /// every other listed property, value(v, property index).
 std::string ply_with(bool ascii, const std::vector<PlyProperty>& properties, const Vec3 (&points)[4],
                      double (*value)(int v, int k)) {
-  std::string out = std::string("ply\nformat ") + (ascii ? "ascii" : "binary_little_endian") +
-                    " 1.0\nelement vertex 4\n";
+  std::string out =
+      std::string("ply\nformat ") + (ascii ? "ascii" : "binary_little_endian") + " 1.0\nelement vertex 4\n";
   for (const PlyProperty& p : properties) out += "property " + p.type + " " + p.name + "\n";
   out += "element face 2\nproperty list uchar int vertex_indices\nend_header\n";
   for (int v = 0; v < 4; ++v) {
     for (std::size_t k = 0; k < properties.size(); ++k) {
       const std::string& name = properties[k].name;
-      const double x = name == "x" ? points[v][0] : name == "y" ? points[v][1] : name == "z" ? points[v][2]
-                                                                                            : value(v, static_cast<int>(k));
+      const double x = name == "x"   ? points[v][0]
+                       : name == "y" ? points[v][1]
+                       : name == "z" ? points[v][2]
+                                     : value(v, static_cast<int>(k));
       put_ply(out, ascii, properties[k].type, x);
     }
     if (ascii) out += "\n";
@@ -208,8 +210,7 @@ TEST_CASE("binary PLY round trip: double properties written, float precision rea
   CHECK(n.normals.size() == m.mesh.points.size());
 }
 
-TEST_CASE("PLY texture coordinates under every name, normals, ascii and binary, float and double",
-          "[io][attributes]") {
+TEST_CASE("PLY texture coordinates under every name, normals, ascii and binary, float and double", "[io][attributes]") {
   // OpenMesh recognises u/v and s/t; texture_u/texture_v and
   // texture_s/texture_t are renamed for it. Properties it does not know sit
   // between them to check that everything stays aligned.
@@ -219,9 +220,9 @@ TEST_CASE("PLY texture coordinates under every name, normals, ascii and binary, 
     for (const char* type : {"float", "double"})
       for (const auto& pair : kPairs) {
         INFO((ascii ? "ascii" : "binary") << ", " << type << ", " << pair[0] << " " << pair[1]);
-        const std::vector<PlyProperty> props = {{"float", "x"},  {type, pair[0]}, {"uchar", "red"}, {"double", "y"},
-                                                {type, "nx"},    {"float", "z"},  {type, "ny"},     {"short", "quality"},
-                                                {type, pair[1]}, {type, "nz"}};
+        const std::vector<PlyProperty> props = {
+            {"float", "x"}, {type, pair[0]}, {"uchar", "red"},     {"double", "y"}, {type, "nx"},
+            {"float", "z"}, {type, "ny"},    {"short", "quality"}, {type, pair[1]}, {type, "nz"}};
         const std::string path = dir.file("a.ply");
         write_bytes(path, ply_with(ascii, props, kQuad, odd_value));
         const RawMesh raw = scm::read_raw_mesh(path);
@@ -251,13 +252,21 @@ TEST_CASE("PLY attributes OpenMesh cannot read are dropped with a warning, the g
     const char* warning;
   };
   const Case cases[] = {
-      {{{"short", "nx"}, {"short", "ny"}, {"short", "nz"}, {"float", "u"}, {"float", "v"}}, true, false,
+      {{{"short", "nx"}, {"short", "ny"}, {"short", "nz"}, {"float", "u"}, {"float", "v"}},
+       true,
+       false,
        "normals dropped: PLY normals of type 'short'"},
-      {{{"float", "nx"}, {"float", "ny"}, {"float", "s"}, {"float", "t"}}, true, false,
+      {{{"float", "nx"}, {"float", "ny"}, {"float", "s"}, {"float", "t"}},
+       true,
+       false,
        "normals dropped: the PLY vertex element lacks one of nx, ny, nz"},
-      {{{"float", "nx"}, {"float", "ny"}, {"float", "nz"}, {"uchar", "s"}, {"uchar", "t"}}, false, true,
+      {{{"float", "nx"}, {"float", "ny"}, {"float", "nz"}, {"uchar", "s"}, {"uchar", "t"}},
+       false,
+       true,
        "texture coordinates dropped: PLY texture coordinates 's', 't' of type 'uchar'"},
-      {{{"float", "texture_u"}}, false, false,
+      {{{"float", "texture_u"}},
+       false,
+       false,
        "texture coordinates dropped: the PLY vertex element has only one of 'texture_u', 'texture_v'"},
   };
   for (bool ascii : {true, false})
@@ -384,7 +393,8 @@ TEST_CASE("OBJ vt / vn indices naming no earlier line are Error(Io) with the lin
   scm::test::check_read_errors(
       dir, "bad.obj", head,
       {
-          {"f 1/1 2/2 3/3\n", "line 7: face corner '3/3' references texture coordinate 3, but 2 'vt' lines come before"},
+          {"f 1/1 2/2 3/3\n",
+           "line 7: face corner '3/3' references texture coordinate 3, but 2 'vt' lines come before"},
           {"f 1/1 2/2 3/-3\n", "line 7: face corner '3/-3' references texture coordinate -3"},
           {"f 1//1 2//1 3//2\n", "line 7: face corner '3//2' references normal 2, but 1 'vn' lines come before"},
           {"f 1/0 2/1 3/1\n", "cannot parse the texture coordinate index of face corner '1/0'"},
@@ -396,7 +406,8 @@ TEST_CASE("OBJ vt / vn indices naming no earlier line are Error(Io) with the lin
       });
   // A vt defined only after the face that uses it is out of range too.
   write_bytes(dir.file("late.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2/1 3/1\nvt 0 0\n");
-  CHECK(contains(read_error_message(dir.file("late.obj")), "line 4: face corner '1/1' references texture coordinate 1"));
+  CHECK(
+      contains(read_error_message(dir.file("late.obj")), "line 4: face corner '1/1' references texture coordinate 1"));
 }
 
 // ---------------------------------------------------------------------------

@@ -104,8 +104,7 @@ TEST_CASE("PLY round trip keeps counts and faces; positions come back at float p
   const RawMesh back = scm::read_raw_mesh(path);
   REQUIRE(back.points.size() == mesh.points.size());
   for (std::size_t v = 0; v < mesh.points.size(); ++v)
-    for (int k = 0; k < 3; ++k)
-      CHECK(back.points[v][k] == static_cast<double>(static_cast<float>(mesh.points[v][k])));
+    for (int k = 0; k < 3; ++k) CHECK(back.points[v][k] == static_cast<double>(static_cast<float>(mesh.points[v][k])));
   CHECK(back.faces == as_faces(mesh));
 }
 
@@ -142,7 +141,8 @@ TEST_CASE("ASCII STL is read, including several solids and a binary header start
       "    endloop\n  endfacet\n"
       "endsolid first part\n"
       "solid second\n"
-      "  facet normal 0 0 1\n    outer loop\n      vertex 1 0 0\n      vertex 1 1 0\n      vertex 0 1 0.3333333333333333\n"
+      "  facet normal 0 0 1\n    outer loop\n      vertex 1 0 0\n      vertex 1 1 0\n      vertex 0 1 "
+      "0.3333333333333333\n"
       "    endloop\n  endfacet\n"
       "endsolid second\n";
   write_bytes(dir.file("a.stl"), ascii);
@@ -177,7 +177,7 @@ TEST_CASE("write_obj_with_uv writes one vt per vertex and a/a face corners", "[i
   std::size_t vt = 0;
   for (std::size_t at = text.find("\nvt "); at != std::string::npos; at = text.find("\nvt ", at + 1)) ++vt;
   CHECK(vt == mesh.points.size());
-  CHECK(text.find("\nf 1/1 2/2 5/5\n") != std::string::npos);  // grid_mesh's first triangle is (0, 1, 4)
+  CHECK(text.find("\nf 1/1 2/2 5/5\n") != std::string::npos);             // grid_mesh's first triangle is (0, 1, 4)
   CHECK(text.find("\nvt 0.16666666666666666 0\n") != std::string::npos);  // (1/2)/3 at full precision
   const RawMesh back = scm::read_raw_mesh(path);
   CHECK(back.points.size() == mesh.points.size());
@@ -215,21 +215,20 @@ TEST_CASE("OBJ reader keeps every face as written and resolves all index forms",
               "# comment line\r\n"
               "mtllib x.mtl\n"
               "v 0 0 0\n"
-              "v +1 0 0 1.0\n"          // optional w, leading '+'
-              "v 0 1 0 0.5 0.5 0.5\n"   // vertex colour
+              "v +1 0 0 1.0\n"         // optional w, leading '+'
+              "v 0 1 0 0.5 0.5 0.5\n"  // vertex colour
               "vt 0 0\nvn 0 0 1\n"
               "g group\ns 1\nusemtl m\n"
               "v 1 1 1e-3 # trailing comment\n"
-              "f 1/1/1 2//1 3/1\n"      // all corner forms
-              "f -3 -2 -1\n"            // relative indices
-              "f 1 2 2\n"               // repeated index: kept for validation
-              "f 1 2 3 \\\n 4\n"        // continued line: one quad
-              "f 1 2 9\n");             // out of range: kept for validation
+              "f 1/1/1 2//1 3/1\n"  // all corner forms
+              "f -3 -2 -1\n"        // relative indices
+              "f 1 2 2\n"           // repeated index: kept for validation
+              "f 1 2 3 \\\n 4\n"    // continued line: one quad
+              "f 1 2 9\n");         // out of range: kept for validation
   const RawMesh raw = scm::read_raw_mesh(path);
   REQUIRE(raw.points.size() == 4);
   CHECK(raw.points[3] == Vec3(1, 1, 1e-3));
-  CHECK(raw.faces ==
-        std::vector<std::vector<int>>{{0, 1, 2}, {1, 2, 3}, {0, 1, 1}, {0, 1, 2, 3}, {0, 1, 8}});
+  CHECK(raw.faces == std::vector<std::vector<int>>{{0, 1, 2}, {1, 2, 3}, {0, 1, 1}, {0, 1, 2, 3}, {0, 1, 8}});
   const scm::TopologyReport report = scm::analyze_mesh(raw);
   CHECK(report.n_repeated_index_faces == 1);
   CHECK(report.n_bad_indices == 1);
@@ -392,8 +391,8 @@ void put_ply_value(std::string& out, const std::string& format, const std::strin
   for (int i = 0; i < size; ++i) out.push_back(static_cast<char>(bytes[host_little == want_little ? i : size - 1 - i]));
 }
 
-const char* const kPlyTypes[] = {"char",  "uchar", "int8",  "uint8", "short", "ushort", "int16",   "uint16",
-                                 "int",   "uint",  "int32", "uint32", "float", "float32", "double", "float64"};
+const char* const kPlyTypes[] = {"char", "uchar", "int8",  "uint8",  "short", "ushort",  "int16",  "uint16",
+                                 "int",  "uint",  "int32", "uint32", "float", "float32", "double", "float64"};
 const char* const kPlyFormats[] = {"ascii", "binary_little_endian", "binary_big_endian"};
 
 /// Two triangles on four points, with `extra` scalar properties of type
@@ -402,8 +401,8 @@ const char* const kPlyFormats[] = {"ascii", "binary_little_endian", "binary_big_
 std::string ply_file(const std::string& format, const std::string& extra_type, const std::string& count_type,
                      const std::string& index_type, const Vec3 (&points)[4]) {
   std::string out = "ply\r\nformat " + format + " 1.0\ncomment  odd   spacing, CRLF and a trailing space \n" +
-                    "element vertex 4\nproperty " + extra_type + " quality\nproperty float x\nproperty " +
-                    extra_type + " s\nproperty double y\nproperty float z \nproperty " + extra_type +
+                    "element vertex 4\nproperty " + extra_type + " quality\nproperty float x\nproperty " + extra_type +
+                    " s\nproperty double y\nproperty float z \nproperty " + extra_type +
                     " red\nelement face 2\nproperty list " + count_type + " " + index_type +
                     " vertex_indices\nproperty " + extra_type + " flags\nend_header\n";
   for (const Vec3& p : points) {
@@ -445,8 +444,8 @@ TEST_CASE("PLY layouts OpenMesh reads correctly come back exactly, in ascii and 
       CHECK(raw.faces == faces);
     }
     for (const char* count : {"uchar", "uint8", "char", "int8", "int", "uint", "int32", "uint32"})
-      for (const char* index : {"char", "uchar", "int8", "uint8", "short", "ushort", "int16", "uint16", "int", "uint",
-                                "int32", "uint32"}) {
+      for (const char* index :
+           {"char", "uchar", "int8", "uint8", "short", "ushort", "int16", "uint16", "int", "uint", "int32", "uint32"}) {
         INFO(format << ", face list " << count << " " << index);
         write_bytes(path, ply_file(format, "uchar", count, index, points));
         const RawMesh raw = scm::read_raw_mesh(path);
@@ -472,8 +471,9 @@ TEST_CASE("PLY layouts OpenMesh would misread are refused with Error(Io)", "[io]
        "coordinates of type 'short' are not supported"},
       {start + "element vertex 1\n" + xyz + "property list uchar float texcoord\nend_header\n",
        "list property 'texcoord'"},
-      {start + "element vertex 1\n" + xyz + "element face 1\nproperty uchar flags\n"
-                                             "property list uchar int vertex_indices\nend_header\n",
+      {start + "element vertex 1\n" + xyz +
+           "element face 1\nproperty uchar flags\n"
+           "property list uchar int vertex_indices\nend_header\n",
        "must start with the list property 'vertex_indices'"},
       {start + "element vertex 1\n" + xyz + "element face 1\nproperty list ushort int vertex_indices\nend_header\n",
        "count type 'ushort' is not supported"},

@@ -293,10 +293,8 @@ TriangleMesh read_triangles(const std::string& path) {
   m.points = raw.points;
   std::size_t non_triangles = 0;
   for (const std::vector<int>& f : raw.faces) {
-    if (f.size() == 3)
-      m.triangles.push_back({f[0], f[1], f[2]});
-    else
-      ++non_triangles;
+    if (f.size() == 3) m.triangles.push_back({f[0], f[1], f[2]});
+    else ++non_triangles;
   }
   REQUIRE(non_triangles == 0);
   return m;

@@ -63,8 +63,7 @@ TEST_CASE("grid_mesh valence histogram is exact", "[metrics]") {
   const scm::TriangleQuality q = scm::triangle_quality(scm::test::grid_mesh(nx, ny));
   CHECK(q.n_triangles == 2 * nx * ny);
   CHECK(q.interior_valence == std::map<int, std::size_t>{{6, (nx - 1) * (ny - 1)}});
-  CHECK(q.boundary_valence ==
-        std::map<int, std::size_t>{{2, 2}, {3, 2}, {4, 2 * (nx - 1) + 2 * (ny - 1)}});
+  CHECK(q.boundary_valence == std::map<int, std::size_t>{{2, 2}, {3, 2}, {4, 2 * (nx - 1) + 2 * (ny - 1)}});
 }
 
 TEST_CASE("a uniform grid has area cv 0 and right isosceles triangles", "[metrics]") {

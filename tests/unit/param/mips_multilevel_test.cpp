@@ -215,7 +215,7 @@ TEST_CASE("the MIPS hierarchy keeps manifold disks, the boundary and independent
       for (const Edge& e : boundary) boundary_vertices.insert(e.first);
       std::set<int> removed;
       for (const auto& [v, u] : level.collapses) {
-        CHECK(boundary_vertices.count(v) == 0);  // only interior vertices go
+        CHECK(boundary_vertices.count(v) == 0);                // only interior vertices go
         CHECK(edges.count({v, u}) + edges.count({u, v}) > 0);  // onto a ring neighbour
         removed.insert(v);
       }

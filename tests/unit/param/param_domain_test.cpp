@@ -1,5 +1,5 @@
-#include "scm/core/error.h"
 #include "scm/param/param_domain.h"
+#include "scm/core/error.h"
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>
@@ -132,7 +132,7 @@ TEST_CASE("Walking keeps a point on its sheet where the parameter domain overlap
   // A global query at the same parameter position cannot know the sheet:
   // both answers are points of the surface, 2 pi * pitch apart in z.
   const double z_global = d.lift(d.locate(Vec2(0.0, r)))[2];
-  const bool on_a_sheet = std::abs(z_global - pitch * 0.5 * M_PI) < 0.01 ||
-                          std::abs(z_global - pitch * 2.5 * M_PI) < 0.01;
+  const bool on_a_sheet =
+      std::abs(z_global - pitch * 0.5 * M_PI) < 0.01 || std::abs(z_global - pitch * 2.5 * M_PI) < 0.01;
   CHECK(on_a_sheet);
 }

@@ -1,8 +1,8 @@
+#include "scm/param/parametrize.h"
 #include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
 #include "scm/param/fixed_boundary.h"
 #include "scm/param/mips.h"
-#include "scm/param/parametrize.h"
 #include "scm/topology/validate.h"
 #include "support/test_meshes.h"
 

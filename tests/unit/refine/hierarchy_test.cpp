@@ -1,14 +1,14 @@
 #include "scm/refine/hierarchy.h"
+#include "scm/core/error.h"
 #include "support/scm_checks.h"
 #include "support/test_meshes.h"
-#include "scm/core/error.h"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <map>
-#include <string>
 #include <set>
+#include <string>
 
 using namespace scm;
 
@@ -73,8 +73,8 @@ TEST_CASE("Every interior vertex not from the base mesh has valence 6", "[refine
     if (!on_boundary[v]) CHECK(ring[v].size() == 6u);
   }
   // Euler characteristic of a disk is kept.
-  const long chi = static_cast<long>(fine.n_vertices) - static_cast<long>(uses.size()) +
-                   static_cast<long>(fine.triangles.size());
+  const long chi =
+      static_cast<long>(fine.n_vertices) - static_cast<long>(uses.size()) + static_cast<long>(fine.triangles.size());
   CHECK(chi == 1);
   // level_mesh(l) uses exactly the vertices of that level.
   for (int l = 0; l <= h.finest_level(); ++l) {
@@ -181,8 +181,8 @@ TEST_CASE("Masks that are not balanced and closed are refused with the reason", 
   };
   std::vector<unsigned char> one(n, 0);
   one[t] = 1;
-  refused_because({std::vector<unsigned char>(n - 1, 1)}, "entries");           // wrong length
-  refused_because({std::vector<unsigned char>(n, 0)}, "refines no triangle");     // an empty level
+  refused_because({std::vector<unsigned char>(n - 1, 1)}, "entries");          // wrong length
+  refused_because({std::vector<unsigned char>(n, 0)}, "refines no triangle");  // an empty level
   std::vector<unsigned char> two = one;
   two[t] = 2;
   refused_because({two}, "not 0 or 1");

@@ -1,5 +1,5 @@
-#include "scm/param/param_domain.h"
 #include "scm/refine/smoothing.h"
+#include "scm/param/param_domain.h"
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>

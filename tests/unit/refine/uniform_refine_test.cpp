@@ -1,7 +1,7 @@
+#include "scm/refine/uniform_refine.h"
 #include "scm/base/base_mesh.h"
 #include "scm/core/error.h"
 #include "scm/param/param_domain.h"
-#include "scm/refine/uniform_refine.h"
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>

@@ -1,6 +1,6 @@
+#include "topology/adjacency.h"
 #include "scm/core/error.h"
 #include "scm/topology/boundary.h"
-#include "topology/adjacency.h"
 
 #include <catch2/catch.hpp>
 
@@ -92,8 +92,8 @@ TEST_CASE("adjacency: a 3x3-vertex grid and its boundary loop", "[topology][adja
   const Csr out = outgoing_halfedges(9, tris);
   CHECK(row(out, 4) == std::vector<int>{2, 4, 11, 13, 18, 21});
   const std::vector<int> twins = halfedge_twins(tris, out);
-  CHECK(twins == std::vector<int>{-1, 11, 3, 2, 12, -1, -1, -1, 9, 8, 18, 1,
-                                  4, 23, 15, 14, -1, -1, 10, -1, 21, 20, -1, 13});
+  CHECK(twins ==
+        std::vector<int>{-1, 11, 3, 2, 12, -1, -1, -1, 9, 8, 18, 1, 4, 23, 15, 14, -1, -1, 10, -1, 21, 20, -1, 13});
   CHECK(triangle_neighbors(twins) ==
         Neighbors{{-1, 3, 1}, {0, 4, -1}, {-1, -1, 3}, {2, 6, 0}, {1, 7, 5}, {4, -1, -1}, {3, -1, 7}, {6, -1, 4}});
   CHECK(boundary_halfedges(twins) == std::vector<int>{0, 5, 6, 7, 16, 17, 19, 22});

@@ -1,5 +1,5 @@
-#include "scm/core/error.h"
 #include "scm/topology/boundary.h"
+#include "scm/core/error.h"
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>

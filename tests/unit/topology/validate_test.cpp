@@ -152,7 +152,8 @@ TEST_CASE("closed surfaces are refused: tetrahedron, octahedron (genus 0), torus
     long chi;
     int genus;
   };
-  const Case cases[] = {{tetrahedron(), 4, 6, 4, 2, 0}, {octahedron(), 6, 12, 8, 2, 0}, {torus(6, 4), 24, 72, 48, 0, 1}};
+  const Case cases[] = {
+      {tetrahedron(), 4, 6, 4, 2, 0}, {octahedron(), 6, 12, 8, 2, 0}, {torus(6, 4), 24, 72, 48, 0, 1}};
   for (const Case& c : cases) {
     const TopologyReport r = scm::analyze_mesh(c.mesh);
     CHECK(r.n_points == c.v);
@@ -165,8 +166,8 @@ TEST_CASE("closed surfaces are refused: tetrahedron, octahedron (genus 0), torus
     CHECK(r.is_manifold());
     CHECK(r.n_misoriented_edges == 0);
     REQUIRE(r.errors.size() == 1);
-    CHECK(r.errors[0] == "closed surface (no boundary): cut it open into a disk first (genus " +
-                             std::to_string(c.genus) + ")");
+    CHECK(r.errors[0] ==
+          "closed surface (no boundary): cut it open into a disk first (genus " + std::to_string(c.genus) + ")");
     CHECK(require_disk_error(c.mesh) == ErrorCode::InvalidTopology);
   }
 }
@@ -344,7 +345,8 @@ TEST_CASE("a quad face: only triangle meshes are supported", "[topology]") {
   CHECK(r.n_boundary_loops == 1);
   CHECK(r.euler_characteristic == 1);
   REQUIRE(r.errors.size() == 1);
-  CHECK(r.errors[0] == "face 0 has 4 corners: only triangle meshes are supported (1 such face; triangulate the mesh first)");
+  CHECK(r.errors[0] ==
+        "face 0 has 4 corners: only triangle meshes are supported (1 such face; triangulate the mesh first)");
   CHECK(require_disk_error(m) == ErrorCode::InvalidTopology);
 }
 
@@ -448,8 +450,7 @@ TEST_CASE("unreferenced vertices are dropped with the order of the others kept",
   CHECK(scm::summary(r) == "6 vertices, 4 faces, 1 boundary loop, chi 1, genus 0");
 }
 
-TEST_CASE("disk_attributes drops the attributes of unreferenced vertices like require_disk drops them",
-          "[topology]") {
+TEST_CASE("disk_attributes drops the attributes of unreferenced vertices like require_disk drops them", "[topology]") {
   RawMesh m = grid_with_unreferenced_vertices();
   // Attributes that encode each raw point, so alignment is visible.
   for (const Vec3& p : m.points) {
@@ -584,10 +585,14 @@ struct DiskRow {
 // The disk/ table of ../shared/corpus/README.md: every row has bd 1, chi 1,
 // genus 0, one component.
 const DiskRow kDiskTable[] = {
-    {"disk/camelhead.off", 11381, 22704},   {"disk/face.obj", 25905, 51712},
-    {"disk/demosthenes-low-res.obj", 8394, 16719}, {"disk/mountain.obj", 25600, 50562},
-    {"disk/inspired_mesh.obj", 2244, 4288}, {"disk/hand_lowres.obj", 810, 1602},
-    {"disk/alligator.obj", 3208, 5981},     {"disk/camel_b.obj", 2032, 3576},
+    {"disk/camelhead.off", 11381, 22704},
+    {"disk/face.obj", 25905, 51712},
+    {"disk/demosthenes-low-res.obj", 8394, 16719},
+    {"disk/mountain.obj", 25600, 50562},
+    {"disk/inspired_mesh.obj", 2244, 4288},
+    {"disk/hand_lowres.obj", 810, 1602},
+    {"disk/alligator.obj", 3208, 5981},
+    {"disk/camel_b.obj", 2032, 3576},
     {"disk/igea_front.ply", 99819, 199054},
 };
 
@@ -607,8 +612,8 @@ void check_disk(const DiskRow& row) {
   CHECK(r.genus == 0);
   CHECK(r.n_components == 1);
   CHECK(r.errors.empty());
-  CHECK(scm::summary(r) == std::to_string(row.v) + " vertices, " + std::to_string(row.f) +
-                               " faces, 1 boundary loop, chi 1, genus 0");
+  CHECK(scm::summary(r) ==
+        std::to_string(row.v) + " vertices, " + std::to_string(row.f) + " faces, 1 boundary loop, chi 1, genus 0");
   check_against_stats(relative, r);
 }
 

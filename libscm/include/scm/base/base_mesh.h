@@ -58,13 +58,13 @@ struct BaseMeshOptions {
 };
 
 struct BaseMesh {
-  std::vector<Vec2> uv;               ///< parameter positions of the base vertices
-  std::vector<Location> location;     ///< the same points located in the input
-  std::vector<Triangle> triangles;    ///< counter-clockwise in the parameter domain
+  std::vector<Vec2> uv;             ///< parameter positions of the base vertices
+  std::vector<Location> location;   ///< the same points located in the input
+  std::vector<Triangle> triangles;  ///< counter-clockwise in the parameter domain
   /// Per vertex: arc length of the boundary point it sits on, or -1 for an
   /// interior (Steiner) vertex.
   std::vector<double> boundary_s;
-  std::vector<char> is_corner;        ///< per vertex: chosen as a corner
+  std::vector<char> is_corner;  ///< per vertex: chosen as a corner
   /// Corners found (after the suppression within corner_scale), before
   /// max_corners and the spacing trimmed them.
   int n_corners_found = 0;

@@ -36,7 +36,7 @@ std::vector<BoundaryCorner> corner_candidates(const ParamDomain& domain, double 
 /// At most `max_count` of the candidates, taken sharpest first and skipping any
 /// candidate closer than `min_gap` (arc length, around a loop of length
 /// `boundary_length`) to one already taken. Sorted by arc length.
-std::vector<BoundaryCorner> select_corners(const std::vector<BoundaryCorner>& candidates, int max_count,
-                                           double min_gap, double boundary_length);
+std::vector<BoundaryCorner> select_corners(const std::vector<BoundaryCorner>& candidates, int max_count, double min_gap,
+                                           double boundary_length);
 
 }  // namespace scm

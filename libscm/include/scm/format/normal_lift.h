@@ -71,8 +71,8 @@ struct NormalLiftLevel {
   /// the prediction across the parent edge meets it (no residual along the
   /// edge then).
   std::size_t boundary_slid = 0;
-  std::size_t kept = 0;            ///< below first_level: kept
-  std::size_t folded = 0;          ///< taken off the line because a triangle folded
+  std::size_t kept = 0;    ///< below first_level: kept
+  std::size_t folded = 0;  ///< taken off the line because a triangle folded
 };
 
 /// Holds the input surface (a nearest-point index over it) for the
@@ -107,8 +107,8 @@ class NormalLift {
   SurfaceSample nearest_sample(const Vec3& x, Vec3& nearest) const;
   /// The point of the boundary loop within `radius` of `guide` nearest it
   /// where the plane through `prediction` with normal `along` crosses it.
-  std::optional<Vec3> slide_along_boundary(const Vec3& guide, const Vec3& prediction, const Vec3& along,
-                                           double radius, double tolerance) const;
+  std::optional<Vec3> slide_along_boundary(const Vec3& guide, const Vec3& prediction, const Vec3& along, double radius,
+                                           double tolerance) const;
 
   TriangleMesh surface_;
   TriangleDistanceIndex index_;

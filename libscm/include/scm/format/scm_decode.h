@@ -45,10 +45,10 @@ const char* to_string(ScmDecodeError code);
 /// What a file has told so far.
 struct ScmChunkInfo {
   std::string tag;
-  std::size_t offset = 0;       ///< of the chunk's first byte in the file
-  std::size_t file_bytes = 0;   ///< header + payload + CRC
-  std::size_t raw_bytes = 0;    ///< payload after inflating
-  int level = -1;               ///< the level it completes, -1 for none
+  std::size_t offset = 0;      ///< of the chunk's first byte in the file
+  std::size_t file_bytes = 0;  ///< header + payload + CRC
+  std::size_t raw_bytes = 0;   ///< payload after inflating
+  int level = -1;              ///< the level it completes, -1 for none
 };
 
 /// A streaming decoder: feed it bytes as they arrive; after each call the

@@ -50,9 +50,9 @@ struct ScmNewVertices {
   /// levels; the new vertices' entries are not yet meaningful.
   const std::vector<Vec3>* decoded = nullptr;
   std::size_t count = 0;
-  const Vec3* predictions = nullptr;           ///< from `decoded`, per new vertex
-  const CoefficientFrame* frames = nullptr;    ///< per new vertex; f[2] is the unit normal
-  double step = 0.0;                           ///< the grid step of the normal residual
+  const Vec3* predictions = nullptr;         ///< from `decoded`, per new vertex
+  const CoefficientFrame* frames = nullptr;  ///< per new vertex; f[2] is the unit normal
+  double step = 0.0;                         ///< the grid step of the normal residual
 };
 
 /// Moves new vertices before they are coded: `targets` holds the

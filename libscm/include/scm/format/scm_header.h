@@ -12,11 +12,11 @@ constexpr std::uint16_t kScmVersionMinor = 0;
 
 /// Limits every reader enforces before it allocates (format-spec/README.md).
 struct ScmLimits {
-  std::uint32_t max_levels = 21;                  ///< levels including the base
+  std::uint32_t max_levels = 21;  ///< levels including the base
   std::uint32_t max_base_vertices = 1u << 24;
   std::uint32_t max_base_triangles = 1u << 25;
   std::uint64_t max_triangles_per_level = 1u << 24;  // 16.7M: above what scm-remesh makes (8.4M)
-  std::uint64_t max_chunk_bytes = 1ull << 32;     ///< raw (inflated) size of one chunk
+  std::uint64_t max_chunk_bytes = 1ull << 32;        ///< raw (inflated) size of one chunk
 };
 
 /// The HEAD chunk.
@@ -28,13 +28,13 @@ struct ScmHeader {
   bool has_texcoords() const { return (flags & kTexcoords) != 0; }
   bool has_normals() const { return (flags & kNormals) != 0; }
   bool draco_base() const { return (flags & kDracoBase) != 0; }
-  std::uint32_t level_count = 0;      ///< levels in the complete file, base included
+  std::uint32_t level_count = 0;  ///< levels in the complete file, base included
   std::uint32_t base_vertices = 0;
   std::uint32_t base_triangles = 0;
   std::array<double, 3> bbox_min{}, bbox_max{};  ///< of the finest level's vertices
-  std::uint8_t units = 0;             ///< 0 unknown, 1 metre, 2 centimetre, 3 millimetre, 4 inch
-  std::uint8_t position_coding = 0;   ///< 0 lossless, 1 quantized, 2 quantized in local frames
-  std::uint8_t predictor = 0;         ///< 0 edge midpoint, 1 butterfly
+  std::uint8_t units = 0;                        ///< 0 unknown, 1 metre, 2 centimetre, 3 millimetre, 4 inch
+  std::uint8_t position_coding = 0;              ///< 0 lossless, 1 quantized, 2 quantized in local frames
+  std::uint8_t predictor = 0;                    ///< 0 edge midpoint, 1 butterfly
   /// Position coding 2: the two tangential frame residuals are on a step
   /// 2^tangent_shift times the level's (0 .. kMaxTangentShift); else 0.
   std::uint8_t tangent_shift = 0;

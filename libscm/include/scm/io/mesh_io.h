@@ -64,7 +64,6 @@ void write_mesh(const std::string& path, const TriangleMesh& mesh, const VertexA
 /// Writes an OBJ whose `vt` lines are per-vertex texture coordinates (one per
 /// point, same order) and whose faces reference them (`f a/a b/b c/c`). Used
 /// to export a parametrization. Atomic like write_mesh. Throws Error(Io).
-void write_obj_with_uv(const std::string& path, const TriangleMesh& mesh,
-                       const std::vector<Vec2>& uv);
+void write_obj_with_uv(const std::string& path, const TriangleMesh& mesh, const std::vector<Vec2>& uv);
 
 }  // namespace scm

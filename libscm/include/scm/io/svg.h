@@ -11,11 +11,11 @@ namespace scm {
 
 struct SvgLayer {
   std::vector<Vec2> points;
-  std::vector<Triangle> triangles;   ///< drawn as edges (each shared edge once)
-  std::vector<int> loop;             ///< a closed polygon through these points, filled and stroked
+  std::vector<Triangle> triangles;  ///< drawn as edges (each shared edge once)
+  std::vector<int> loop;            ///< a closed polygon through these points, filled and stroked
   std::string stroke = "#000000";
-  double stroke_width = 1.0;         ///< in pixels of the page
-  std::string fill = "none";         ///< fill of the triangles, e.g. "#eef"
+  double stroke_width = 1.0;  ///< in pixels of the page
+  std::string fill = "none";  ///< fill of the triangles, e.g. "#eef"
   double opacity = 1.0;
 };
 

@@ -4,9 +4,9 @@
 
 #include "scm/core/mesh.h"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
-#include <array>
 #include <memory>
 #include <vector>
 
@@ -49,7 +49,7 @@ struct DistanceOptions {
 
 /// Distances measured from the samples of one surface to the other surface.
 struct OneSidedDistance {
-  double max = 0.0;   ///< one-sided Hausdorff distance
+  double max = 0.0;  ///< one-sided Hausdorff distance
   double mean = 0.0;
   double rms = 0.0;
   std::size_t n_samples = 0;
@@ -73,8 +73,7 @@ OneSidedDistance one_sided_distance(const TriangleMesh& from, const TriangleMesh
 
 /// Symmetric distance between `a` (the reference, e.g. the input) and `b`.
 /// Throws Error(InvalidArgument) if either has no triangles.
-SurfaceDistance surface_distance(const TriangleMesh& a, const TriangleMesh& b,
-                                 const DistanceOptions& options = {});
+SurfaceDistance surface_distance(const TriangleMesh& a, const TriangleMesh& b, const DistanceOptions& options = {});
 
 /// Largest distance from any vertex of `from` to the surface `to`, e.g. to
 /// check that every remesh vertex lies on the input surface. Only vertices
@@ -123,8 +122,7 @@ struct SurfaceSample {
 /// options.samples and options.seed, as triangle + weights (vertices not
 /// included). surface_sample_point turns one into the very point the
 /// distances measure from.
-std::vector<SurfaceSample> sample_surface_locations(const TriangleMesh& mesh, std::size_t samples,
-                                                    std::uint64_t seed);
+std::vector<SurfaceSample> sample_surface_locations(const TriangleMesh& mesh, std::size_t samples, std::uint64_t seed);
 Vec3 surface_sample_point(const TriangleMesh& mesh, const SurfaceSample& s);
 
 }  // namespace scm

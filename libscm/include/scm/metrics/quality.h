@@ -11,18 +11,18 @@ namespace scm {
 
 struct TriangleQuality {
   std::size_t n_triangles = 0;
-  double min_angle_deg = 0.0;      ///< smallest angle over all triangles
+  double min_angle_deg = 0.0;  ///< smallest angle over all triangles
   /// 5th percentile of the per-triangle smallest angle (linear interpolation
   /// between order statistics at rank 0.05 (n - 1)).
   double min_angle_p05_deg = 0.0;
-  double min_angle_mean_deg = 0.0; ///< mean of the per-triangle smallest angle
-  double max_angle_deg = 0.0;      ///< largest angle over all triangles
+  double min_angle_mean_deg = 0.0;  ///< mean of the per-triangle smallest angle
+  double max_angle_deg = 0.0;       ///< largest angle over all triangles
   /// Aspect ratio = longest edge / (2 sqrt(3) inradius): 1 for equilateral.
   double aspect_ratio_mean = 0.0;
   double aspect_ratio_max = 0.0;
   double area_mean = 0.0;
-  double area_std = 0.0;           ///< population standard deviation (over n)
-  double area_cv = 0.0;            ///< area_std / area_mean (0 = all equal)
+  double area_std = 0.0;  ///< population standard deviation (over n)
+  double area_cv = 0.0;   ///< area_std / area_mean (0 = all equal)
   /// Valence -> number of vertices, interior and boundary vertices apart.
   std::map<int, std::size_t> interior_valence;
   std::map<int, std::size_t> boundary_valence;

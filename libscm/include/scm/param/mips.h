@@ -48,13 +48,13 @@ struct MipsResult {
   double initial_mean_energy = 0.0;  ///< mean eq. (1) per triangle before
   double mean_energy = 0.0;          ///< after; 2 for an isometry (up to scale)
   int sweeps = 0;
-  bool converged = false;            ///< relative_tolerance reached
+  bool converged = false;  ///< relative_tolerance reached
   double seconds = 0.0;
   /// Multiresolution runs only (mips_multilevel.h); a single-level run leaves
   /// levels = 1 and the vectors empty.
-  int levels = 1;                    ///< hierarchy levels, finest included
-  std::vector<int> level_sweeps;     ///< sweeps per level, [0] = finest
-  std::vector<int> level_vertices;   ///< vertices per level, [0] = finest
+  int levels = 1;                   ///< hierarchy levels, finest included
+  std::vector<int> level_sweeps;    ///< sweeps per level, [0] = finest
+  std::vector<int> level_vertices;  ///< vertices per level, [0] = finest
 };
 
 /// Runs MIPS on `uv` in place. Precondition: `uv` is a valid embedding (no

@@ -32,10 +32,10 @@ struct Location {
 
 /// A point on the input's boundary loop, by 3D arc length.
 struct BoundaryPoint {
-  double s = 0.0;       ///< arc length from boundary_loop()[0], in [0, boundary_length())
-  int segment = 0;      ///< boundary edge loop[segment] -> loop[segment+1]
-  double t = 0.0;       ///< position along that edge, in [0, 1]
-  Location location;    ///< the same point as a Location (in the edge's triangle)
+  double s = 0.0;     ///< arc length from boundary_loop()[0], in [0, boundary_length())
+  int segment = 0;    ///< boundary edge loop[segment] -> loop[segment+1]
+  double t = 0.0;     ///< position along that edge, in [0, 1]
+  Location location;  ///< the same point as a Location (in the edge's triangle)
   Vec2 uv;
   Vec3 position;
 };
@@ -70,15 +70,15 @@ class ParamDomain {
   /// non-finite p returns `start` unchanged.
   Location walk(const Vec2& p, const Location& start, bool* clamped = nullptr) const;
 
-  Vec2 uv(const Location& l) const;        ///< parameter position
-  Vec3 lift(const Location& l) const;      ///< F: the surface point
+  Vec2 uv(const Location& l) const;    ///< parameter position
+  Vec3 lift(const Location& l) const;  ///< F: the surface point
 
   /// Vertex v of the input as a Location (in one of its triangles).
   Location vertex_location(int v) const;
 
   // ---- boundary polygon (oriented so the domain lies to its left) ----
   const std::vector<int>& boundary_loop() const;
-  double boundary_length() const;          ///< total 3D arc length
+  double boundary_length() const;  ///< total 3D arc length
   /// Arc length at boundary_loop()[i].
   double boundary_arclength(std::size_t loop_index) const;
   /// The boundary point at arc length s (taken modulo the length).
@@ -86,8 +86,8 @@ class ParamDomain {
   /// Arc length from a to b going forward along the loop, in [0, L).
   double boundary_forward_distance(double a, double b) const;
 
-  double surface_area() const;             ///< 3D area of the input
-  double param_area() const;               ///< signed area of the parameter mesh
+  double surface_area() const;  ///< 3D area of the input
+  double param_area() const;    ///< signed area of the parameter mesh
 
  private:
   struct Impl;

@@ -34,12 +34,12 @@ struct ParametrizeOptions {
 };
 
 struct Parametrization {
-  std::vector<Vec2> uv;            ///< per vertex; scaled so that its area equals the 3D area
+  std::vector<Vec2> uv;  ///< per vertex; scaled so that its area equals the 3D area
   ParamMethod method = ParamMethod::Mips;
-  double mean_energy = 0.0;        ///< eq. (1) per triangle; 2 = isometric up to scale
-  double initial_mean_energy = 0.0;///< of the start embedding (MIPS only)
-  int sweeps = 0;                  ///< MIPS Gauss-Seidel sweeps (on the finest level if multilevel)
-  int levels = 1;                  ///< MIPS hierarchy levels (1 = single level)
+  double mean_energy = 0.0;          ///< eq. (1) per triangle; 2 = isometric up to scale
+  double initial_mean_energy = 0.0;  ///< of the start embedding (MIPS only)
+  int sweeps = 0;                    ///< MIPS Gauss-Seidel sweeps (on the finest level if multilevel)
+  int levels = 1;                    ///< MIPS hierarchy levels (1 = single level)
   /// Work of all levels in sweeps of the full mesh: sum over levels of
   /// sweeps * level vertices / input vertices (= sweeps if single level).
   double full_sweep_equivalents = 0.0;

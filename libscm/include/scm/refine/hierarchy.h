@@ -61,8 +61,8 @@ namespace scm {
 constexpr int kChildrenPerTriangle = 4;
 
 struct ScmLevel {
-  std::size_t n_vertices = 0;                ///< vertices [0, n_vertices) exist on this level
-  std::size_t first_new_vertex = 0;          ///< vertices [first_new_vertex, n_vertices) are new here
+  std::size_t n_vertices = 0;        ///< vertices [0, n_vertices) exist on this level
+  std::size_t first_new_vertex = 0;  ///< vertices [first_new_vertex, n_vertices) are new here
   /// The red triangles of this level (the base mesh on level 0).
   std::vector<Triangle> triangles;
   /// The adaptivity mask: per triangle, 1 if it is red-split into four
@@ -99,9 +99,9 @@ struct LevelMeshView {
 };
 
 struct ScmHierarchy {
-  std::vector<Vec3> positions;               ///< final position of every vertex of the finest level
-  std::vector<ScmLevel> levels;              ///< levels[0] is the base mesh S^0
-  std::vector<char> on_boundary;             ///< per vertex: on the boundary of the surface
+  std::vector<Vec3> positions;    ///< final position of every vertex of the finest level
+  std::vector<ScmLevel> levels;   ///< levels[0] is the base mesh S^0
+  std::vector<char> on_boundary;  ///< per vertex: on the boundary of the surface
 
   int finest_level() const { return static_cast<int>(levels.size()) - 1; }
   /// True when every triangle of every level but the finest is refined.

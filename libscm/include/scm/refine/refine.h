@@ -89,9 +89,9 @@ struct RefineLevelStats {
 
 /// The remesh in the parameter domain and on the surface.
 struct RefinedRemesh {
-  ScmHierarchy hierarchy;            ///< positions = lifted 3D points of the finest level
-  std::vector<Location> locations;   ///< per vertex: where it lies in the input
-  std::vector<double> boundary_s;    ///< per vertex: arc length on the input boundary, or -1
+  ScmHierarchy hierarchy;                ///< positions = lifted 3D points of the finest level
+  std::vector<Location> locations;       ///< per vertex: where it lies in the input
+  std::vector<double> boundary_s;        ///< per vertex: arc length on the input boundary, or -1
   std::vector<RefineLevelStats> levels;  ///< per level, levels[0] = base
 
   // Adaptive refinement only (error_samples == 0 for uniform):
@@ -99,8 +99,8 @@ struct RefinedRemesh {
   /// the remesh triangle it lies in: an upper bound of the one-sided
   /// Hausdorff distance input -> remesh over those points.
   double error_bound = 0.0;
-  std::size_t error_samples = 0;      ///< points checked (input vertices + samples)
-  std::size_t error_crossings = 0;    ///< edge crossings checked (ErrorCheck::Crossings) on the final mesh
+  std::size_t error_samples = 0;    ///< points checked (input vertices + samples)
+  std::size_t error_crossings = 0;  ///< edge crossings checked (ErrorCheck::Crossings) on the final mesh
   /// Red triangles left above the bound because they reached max_level.
   std::size_t over_bound_at_max_level = 0;
 };

@@ -21,31 +21,31 @@ struct TopologyReport {
   std::size_t n_points = 0;               ///< vertices in the file
   std::size_t n_unreferenced_points = 0;  ///< vertices no face uses
   std::size_t n_faces = 0;
-  std::size_t n_non_triangles = 0;        ///< faces with other than 3 corners
-  std::size_t n_nonfinite_points = 0;     ///< NaN or Inf coordinates (referenced or not)
-  std::size_t n_bad_indices = 0;          ///< face corners outside [0, n_points)
-  std::size_t n_repeated_index_faces = 0; ///< a face naming one vertex twice
-  std::size_t n_degenerate_faces = 0;     ///< area <= degenerate threshold (see DiskCheckOptions)
-  std::size_t n_duplicate_faces = 0;      ///< same vertex set as an earlier face
-  std::size_t n_duplicate_positions = 0;  ///< referenced vertices whose position equals an earlier one
+  std::size_t n_non_triangles = 0;         ///< faces with other than 3 corners
+  std::size_t n_nonfinite_points = 0;      ///< NaN or Inf coordinates (referenced or not)
+  std::size_t n_bad_indices = 0;           ///< face corners outside [0, n_points)
+  std::size_t n_repeated_index_faces = 0;  ///< a face naming one vertex twice
+  std::size_t n_degenerate_faces = 0;      ///< area <= degenerate threshold (see DiskCheckOptions)
+  std::size_t n_duplicate_faces = 0;       ///< same vertex set as an earlier face
+  std::size_t n_duplicate_positions = 0;   ///< referenced vertices whose position equals an earlier one
   std::size_t n_edges = 0;
   std::size_t n_boundary_edges = 0;
-  std::size_t n_nonmanifold_edges = 0;    ///< edges in three or more faces
-  std::size_t n_misoriented_edges = 0;    ///< interior edges used twice in the same direction
-  std::size_t n_nonmanifold_vertices = 0; ///< vertices whose faces form several fans
+  std::size_t n_nonmanifold_edges = 0;     ///< edges in three or more faces
+  std::size_t n_misoriented_edges = 0;     ///< interior edges used twice in the same direction
+  std::size_t n_nonmanifold_vertices = 0;  ///< vertices whose faces form several fans
   /// Counted on the vertex fans: two loops that touch at a vertex count as
   /// two (as after splitting that vertex). -1 when some edge is in three or
   /// more faces (loops are not defined then).
   int n_boundary_loops = 0;
-  int n_components = 0;                   ///< connected components (faces sharing a vertex are connected)
-  long euler_characteristic = 0;          ///< V - E + F over referenced vertices
-  int genus = -1;                         ///< sum over components; -1 unless manifold and orientable
-  bool orientable = true;                 ///< a consistent orientation exists (false: Moebius-like)
-  double bbox_diagonal = 0.0;             ///< over referenced, finite vertices
+  int n_components = 0;           ///< connected components (faces sharing a vertex are connected)
+  long euler_characteristic = 0;  ///< V - E + F over referenced vertices
+  int genus = -1;                 ///< sum over components; -1 unless manifold and orientable
+  bool orientable = true;         ///< a consistent orientation exists (false: Moebius-like)
+  double bbox_diagonal = 0.0;     ///< over referenced, finite vertices
   /// Human-readable findings, each naming an example (vertex/face indices,
   /// 0-based), e.g. "non-manifold edge between vertices 12 and 40 (3 faces)".
-  std::vector<std::string> errors;        ///< reasons the mesh is not a usable disk
-  std::vector<std::string> warnings;      ///< things reported but tolerated
+  std::vector<std::string> errors;    ///< reasons the mesh is not a usable disk
+  std::vector<std::string> warnings;  ///< things reported but tolerated
 
   bool is_manifold() const { return n_nonmanifold_edges == 0 && n_nonmanifold_vertices == 0; }
   bool is_disk() const { return errors.empty(); }
@@ -75,8 +75,7 @@ TopologyReport analyze_mesh(const RawMesh& raw, const DiskCheckOptions& options 
 /// yet", "closed surface (no boundary): cut it open into a disk first",
 /// "non-manifold edge between vertices 12 and 40". `report`, when given,
 /// receives the full analysis even when the function throws.
-TriangleMesh require_disk(const RawMesh& raw, const DiskCheckOptions& options = {},
-                          TopologyReport* report = nullptr);
+TriangleMesh require_disk(const RawMesh& raw, const DiskCheckOptions& options = {}, TopologyReport* report = nullptr);
 
 /// The per-vertex attributes of `raw` aligned with the points of
 /// require_disk(raw): require_disk drops unreferenced vertices (and keeps
