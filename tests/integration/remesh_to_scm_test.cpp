@@ -20,17 +20,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A bumpy grid with texture coordinates (its x and y), as an OBJ file: the
-// tool and the library read the same bytes.
 fs::path write_bumpy_grid(const fs::path& dir) {
-  TriangleMesh grid = test::grid_mesh(12, 9, 2.0, 1.5);
-  VertexAttributes uv;
-  for (Vec3& p : grid.points) {
-    p[2] = 0.1 * std::sin(3.0 * p[0]) * std::cos(2.0 * p[1]);
-    uv.texcoords.push_back(Vec2(p[0], p[1]));
-  }
   const fs::path path = dir / "grid.obj";
-  write_mesh(path.string(), grid, uv);
+  test::write_bumpy_grid_with_uv(path.string());
   return path;
 }
 

@@ -159,18 +159,9 @@ TEST_CASE("scm-remesh --quantization-bits writes a smaller .scm within the quant
 
 namespace {
 
-// A bumpy grid whose texture coordinates are its x and y, written to
-// dir/grid_uv.obj: interpolated at any point of the surface they stay the
-// point's x and y.
 fs::path write_bumpy_grid_with_uv(const fs::path& dir) {
-  TriangleMesh grid = test::grid_mesh(12, 9, 2.0, 1.5);
-  VertexAttributes uv;
-  for (Vec3& p : grid.points) {
-    p[2] = 0.1 * std::sin(3.0 * p[0]) * std::cos(2.0 * p[1]);
-    uv.texcoords.push_back(Vec2(p[0], p[1]));
-  }
   const fs::path path = dir / "grid_uv.obj";
-  write_mesh(path.string(), grid, uv);
+  test::write_bumpy_grid_with_uv(path.string());
   return path;
 }
 

@@ -1,7 +1,9 @@
 #include "support/test_meshes.h"
 
+#include "scm/io/mesh_io.h"
 #include "support/corpus_registry.h"
 
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -44,6 +46,16 @@ TriangleMesh grid_mesh(int nx, int ny, double w, double h) {
       m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
     }
   return m;
+}
+
+void write_bumpy_grid_with_uv(const std::string& path) {
+  TriangleMesh grid = grid_mesh(12, 9, 2.0, 1.5);
+  VertexAttributes uv;
+  for (Vec3& p : grid.points) {
+    p[2] = 0.1 * std::sin(3.0 * p[0]) * std::cos(2.0 * p[1]);
+    uv.texcoords.push_back(Vec2(p[0], p[1]));
+  }
+  write_mesh(path, grid, uv);
 }
 
 }  // namespace scm::test

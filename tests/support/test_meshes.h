@@ -34,6 +34,12 @@ const std::vector<std::string>& shared_disk_meshes();
 /// each quad split along its diagonal: a planar disk with exact counts.
 TriangleMesh grid_mesh(int nx, int ny, double w = 1.0, double h = 1.0);
 
+/// grid_mesh(12, 9, 2, 1.5) bent into a gentle bump, written as OBJ to
+/// `path` with texture coordinates equal to each point's x and y (so that,
+/// interpolated at any point of the surface, they stay its x and y). The
+/// tool tests and the library tests read the same bytes from it.
+void write_bumpy_grid_with_uv(const std::string& path);
+
 }  // namespace scm::test
 
 /// Returns from the enclosing function, the test case recorded as skipped,
