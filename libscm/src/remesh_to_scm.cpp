@@ -62,6 +62,9 @@ void check_remesh_to_scm_options(const RemeshToScmOptions& o) {
     refuse(
         "a Draco-coded base mesh needs quantized positions (quantization bits): Draco codes grid coordinates, "
         "not doubles");
+  if (o.encode.base_coding == ScmBaseCoding::Draco && !scm_draco_available())
+    refuse("a Draco-coded base mesh needs a libscm built with Draco (SCM_WITH_DRACO=ON); choose the plain or "
+           "smallest base coding");
 }
 
 namespace {

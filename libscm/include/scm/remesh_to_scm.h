@@ -109,7 +109,7 @@ class RemeshToScmError : public Error {
 /// not go together: normal_lift needs quantized positions
 /// (encode.quantization_bits > 0) in local frames and uniform refinement; a
 /// tangent shift (0-8) needs quantized local frames; a Draco-coded base
-/// needs quantized positions; max_error_relative is in [0, 1]; level_error
+/// needs quantized positions and a build with Draco; max_error_relative is in [0, 1]; level_error
 /// and place_new_vertices are left empty. The ranges remesh() and
 /// encode_scm() check themselves are checked when they run.
 void check_remesh_to_scm_options(const RemeshToScmOptions& options);
