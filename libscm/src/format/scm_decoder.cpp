@@ -498,11 +498,18 @@ ScmFile read_scm(const std::string& path, const ScmLimits& limits) {
   out.status = d.status();
   out.error_code = d.error_code();
   out.error = d.error();
-  if (out.status == ScmDecoder::Status::NeedMore) {
+  if (out.status == ScmDecoder::Status::NeedMore && out.file_bytes == 0) {
+    // Not a prefix of anything: no byte says this was meant to be a .scm file.
+    out.status = ScmDecoder::Status::Failed;
+    out.error_code = ScmDecodeError::BadMagic;
+    out.error = "the file is empty (0 bytes)";
+  } else if (out.status == ScmDecoder::Status::NeedMore) {
     out.error_code = ScmDecodeError::Truncated;
-    out.error = "truncated: the file ends after level " + std::to_string(d.levels_decoded()) +
-                (d.has_header() ? " of " + std::to_string(d.header().level_count - 1) : std::string(" (no header)")) +
-                "; the levels before are complete";
+    out.error = d.levels_decoded() < 0
+                    ? "truncated: the file ends after " + std::to_string(out.file_bytes) +
+                          " bytes, before its base mesh is complete"
+                    : "truncated: the file ends after level " + std::to_string(d.levels_decoded()) + " of " +
+                          std::to_string(d.header().level_count - 1) + "; the levels before are complete";
   }
   out.header = d.header();
   out.hierarchy = d.take_hierarchy();

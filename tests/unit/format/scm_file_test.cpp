@@ -408,8 +408,12 @@ TEST_CASE("read_scm reports each class of fault in its code", "[format]") {
   const ScmFile whole = read_bytes(file);
   CHECK(whole.status == ScmDecoder::Status::Complete);
   CHECK(whole.error_code == ScmDecodeError::None);
-  // Every prefix: Truncated, with the levels it holds.
-  for (std::size_t n = 0; n < file.size(); n += 7) {
+  // An empty file is no prefix of a .scm file: bad magic, not truncated.
+  const ScmFile empty = read_bytes(Bytes{});
+  CHECK(empty.status == ScmDecoder::Status::Failed);
+  CHECK(empty.error_code == ScmDecodeError::BadMagic);
+  // Every other prefix: Truncated, with the levels it holds.
+  for (std::size_t n = 1; n < file.size(); n += 7) {
     INFO("prefix of " << n << " bytes");
     const ScmFile f = read_bytes(Bytes(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(n)));
     CHECK(f.status == ScmDecoder::Status::NeedMore);

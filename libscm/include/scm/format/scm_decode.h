@@ -130,7 +130,9 @@ class ScmDecoder {
 
 /// Reads a whole file. The result's status says whether it was complete;
 /// a truncated file gives its complete levels, Status::NeedMore and
-/// ScmDecodeError::Truncated. Throws Error(Io) when the file cannot be read.
+/// ScmDecodeError::Truncated; an empty file is Failed with BadMagic (no
+/// byte says it was meant to be a .scm file). Throws Error(Io) when the file
+/// cannot be read.
 struct ScmFile {
   ScmDecoder::Status status = ScmDecoder::Status::NeedMore;
   /// None for a complete file, Truncated for NeedMore, the decoder's for Failed.
