@@ -76,6 +76,7 @@ if(SCM_INSTALL)
   add_test(NAME "package: an installed libscm builds and runs a find_package(scm) consumer project"
            COMMAND ${CMAKE_COMMAND} -DSCM_BUILD_DIR=${PROJECT_BINARY_DIR} -DSCM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
+                   -DSCM_INSTALL_LIBDIR=${CMAKE_INSTALL_LIBDIR} "-DSCM_GENERATOR=${CMAKE_GENERATOR}"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
   set_tests_properties("package: an installed libscm builds and runs a find_package(scm) consumer project"
                        PROPERTIES TIMEOUT 600)

@@ -1,7 +1,8 @@
-# cmake -DSCM_BUILD_DIR=... -DSCM_SOURCE_DIR=... -DWORK_DIR=... -P run_package_test.cmake
+# cmake -DSCM_BUILD_DIR=... -DSCM_SOURCE_DIR=... -DWORK_DIR=... -DSCM_INSTALL_LIBDIR=lib
+#       -DSCM_GENERATOR=Ninja -P run_package_test.cmake
 # Installs the built libscm into WORK_DIR/prefix, builds tests/package
 # against it with find_package(scm CONFIG REQUIRED) and runs its programs.
-foreach(var SCM_BUILD_DIR SCM_SOURCE_DIR WORK_DIR)
+foreach(var SCM_BUILD_DIR SCM_SOURCE_DIR WORK_DIR SCM_INSTALL_LIBDIR SCM_GENERATOR)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "run_package_test.cmake: -D${var}=... is required")
   endif()
@@ -19,15 +20,20 @@ function(run what)
 endfunction()
 
 run("install into ${prefix}" ${CMAKE_COMMAND} --install "${SCM_BUILD_DIR}" --prefix "${prefix}")
-if(NOT EXISTS "${prefix}/lib/cmake/scm/scmConfig.cmake" OR NOT EXISTS "${prefix}/lib/cmake/scm/scmConfigVersion.cmake")
-  message(FATAL_ERROR "package test: the install has no lib/cmake/scm/scmConfig.cmake and scmConfigVersion.cmake")
+set(config_dir "${prefix}/${SCM_INSTALL_LIBDIR}/cmake/scm")
+if(NOT EXISTS "${config_dir}/scmConfig.cmake" OR NOT EXISTS "${config_dir}/scmConfigVersion.cmake")
+  message(FATAL_ERROR "package test: the install has no ${config_dir}/scmConfig.cmake and scmConfigVersion.cmake")
 endif()
-file(GLOB_RECURSE internal RELATIVE "${prefix}" "${prefix}/include/scm/*/detail/*" "${prefix}/include/*/prediction.h")
-if(internal)
-  message(FATAL_ERROR "package test: internal headers were installed: ${internal}")
+# The installed headers are exactly the public ones: libscm/include, nothing of libscm/src.
+file(GLOB_RECURSE installed RELATIVE "${prefix}/include" "${prefix}/include/*")
+file(GLOB_RECURSE public RELATIVE "${SCM_SOURCE_DIR}/libscm/include" "${SCM_SOURCE_DIR}/libscm/include/*.h")
+list(SORT installed)
+list(SORT public)
+if(NOT installed STREQUAL public)
+  message(FATAL_ERROR "package test: installed headers differ from libscm/include:\n${installed}\n${public}")
 endif()
 run("configure the consumer project" ${CMAKE_COMMAND} -S "${SCM_SOURCE_DIR}/tests/package" -B "${WORK_DIR}/build"
-    -G Ninja -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}")
+    -G "${SCM_GENERATOR}" -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}")
 run("build the consumer project" ${CMAKE_COMMAND} --build "${WORK_DIR}/build")
 run("remesh, write, stream back" "${WORK_DIR}/build/consumer" "${WORK_DIR}/consumer.scm")
 message(STATUS "${last_output}")
