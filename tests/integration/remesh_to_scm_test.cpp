@@ -108,6 +108,21 @@ TEST_CASE("remesh_to_scm makes the file scm-remesh writes, with finite non-incre
   }
 }
 
+TEST_CASE("remesh_to_scm reproduces a reference file written by an earlier scm-remesh, byte for byte", "[format]") {
+  // tests/data/scm/heightfield_corners_q11_t1.scm: scripts/make_reference_scm.sh,
+  // scm-remesh corpus/heightfield_corners.obj --levels 3 --quantization-bits 11 --tangent-shift 1.
+  RemeshToScmOptions options;
+  options.remesh.refine.levels = 3;
+  options.encode.quantization_bits = 11;
+  options.tangent_shift = 1;
+  const RemeshToScmResult r =
+      remesh_to_scm(read_raw_mesh(test::project_corpus_file("heightfield_corners.obj")), options);
+  const std::vector<std::uint8_t> reference =
+      bytes_of(fs::path(SCM_TEST_DATA) / "scm" / "heightfield_corners_q11_t1.scm");
+  REQUIRE(reference.size() > 100);
+  CHECK(r.bytes == reference);
+}
+
 TEST_CASE("remesh_to_scm refuses options that do not go together, before any work", "[format]") {
   RemeshToScmOptions lift_lossless;
   lift_lossless.normal_lift = true;
