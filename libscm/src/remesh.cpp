@@ -1,7 +1,9 @@
 #include "scm/remesh.h"
 
 #include "scm/core/error.h"
+#include "scm/io/svg.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace scm {
@@ -47,6 +49,52 @@ RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& options) {
   result.timings.refine = seconds_since(t);
   result.timings.total = seconds_since(start);
   return result;
+}
+
+void write_param_svg(const std::string& path, const RemeshResult& r, const TriangleMesh& input) {
+  const ParamDomain& d = *r.domain;
+  std::vector<SvgLayer> layers;
+  // The domain as a filled outline, with the input's edges when there are
+  // few enough to see (and to keep the file small).
+  SvgLayer outline;
+  outline.points = d.uv();
+  outline.loop = d.boundary_loop();
+  outline.fill = "#f4f4f0";
+  outline.stroke = "#808080";
+  outline.stroke_width = 0.8;
+  layers.push_back(outline);
+  if (input.triangles.size() <= 20000) {
+    SvgLayer edges;
+    edges.points = d.uv();
+    edges.triangles = input.triangles;
+    edges.stroke = "#b8b8b8";
+    edges.stroke_width = 0.3;
+    layers.push_back(edges);
+  }
+  // The remesh of level 2 (or the finest, if lower), to show how it fills
+  // the domain; an adaptive remesh in full, to show where it refined.
+  const bool adaptive = !r.remesh.hierarchy.is_uniform();
+  const int shown = adaptive ? r.remesh.hierarchy.finest_level() : std::min(2, r.remesh.hierarchy.finest_level());
+  if (shown > 0) {
+    SvgLayer level;
+    const ScmLevel& L = r.remesh.hierarchy.levels[shown];
+    for (std::size_t v = 0; v < L.n_vertices; ++v) level.points.push_back(d.uv(r.remesh.locations[v]));
+    level.triangles = r.remesh.hierarchy.level_mesh(shown).triangles;
+    level.stroke = "#3070c0";
+    level.stroke_width = adaptive ? 0.3 : 0.8;
+    layers.push_back(level);
+  }
+  // Level 0 where it ended up: smoothing moves the base mesh's interior
+  // vertices too, so r.base (as built) is not what --base-obj writes.
+  SvgLayer base;
+  const ScmLevel& L0 = r.remesh.hierarchy.levels[0];
+  for (std::size_t v = 0; v < L0.n_vertices; ++v) base.points.push_back(d.uv(r.remesh.locations[v]));
+  base.triangles = L0.triangles;
+  base.stroke = "#d03020";
+  base.stroke_width = 2.5;
+  layers.push_back(base);
+  write_svg(path, layers, 1000.0,
+            "parameter domain (grey), base mesh (red), level " + std::to_string(shown) + " (blue)");
 }
 
 }  // namespace scm

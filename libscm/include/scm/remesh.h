@@ -14,6 +14,7 @@
 #include "scm/refine/refine.h"
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace scm {
@@ -43,5 +44,12 @@ struct RemeshResult {
 /// unusable (e.g. a harmonic map with flipped triangles) and
 /// Error(InvalidArgument) for options out of range.
 RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& options = {});
+
+/// Draws the parameter domain of a remesh as SVG (io/svg.h): its outline,
+/// the input's edges when there are at most 20,000 triangles, level 2 (or
+/// the finest, if lower; an adaptive remesh: its finest) and the base mesh
+/// where smoothing left it, all in the plane. `input` is the disk that was
+/// remeshed. Throws Error(Io).
+void write_param_svg(const std::string& path, const RemeshResult& result, const TriangleMesh& input);
 
 }  // namespace scm
