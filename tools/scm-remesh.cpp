@@ -343,47 +343,8 @@ nlohmann::json stats_json(const Settings& s, const RemeshToScmResult& result, cl
   const auto metrics_start = std::chrono::steady_clock::now();
   DistanceOptions dopt;
   dopt.samples = s.metric_samples;
-  const std::size_t final_triangles = r.remesh.levels.back().n_triangles;
-  nlohmann::json refinement = {{"mode", ro.adaptive ? "adaptive" : "uniform"},
-                               {"finest_level", h.finest_level()},
-                               {"triangles", final_triangles},
-                               {"triangles_per_input_triangle",
-                                static_cast<double>(final_triangles) / static_cast<double>(input.triangles.size())}};
-  if (ro.adaptive) {
-    refinement["max_error"] = ro.max_error;
-    refinement["max_error_relative"] = ro.max_error / diagonal;
-    refinement["max_level"] = ro.max_level;
-    refinement["error_bound"] = r.remesh.error_bound;
-    refinement["error_bound_relative"] = r.remesh.error_bound / diagonal;
-    refinement["error_check"] = to_string(ro.error_check);
-    refinement["checked_points"] = r.remesh.error_samples;
-    refinement["checked_crossings"] = r.remesh.error_crossings;
-    refinement["over_bound_at_max_level"] = r.remesh.over_bound_at_max_level;
-    refinement["bound_met"] = r.remesh.over_bound_at_max_level == 0;
-    if (s.metrics) {
-      // The metrics module's own figure, independent of the refinement's
-      // bookkeeping: nearest point of the whole remesh, not of one triangle.
-      const double measured = one_sided_distance(input, h.level_mesh(h.finest_level()), dopt).max;
-      refinement["input_to_remesh_hausdorff"] = measured;
-      refinement["input_to_remesh_hausdorff_relative"] = measured / diagonal;
-      if (s.uniform_comparison) {
-        if (!s.quiet) progress("uniform comparison", 0.0);
-        const UniformEquivalent u =
-            uniform_equivalent(*r.domain, r.base, ro, measured, dopt, std::max(ro.max_level, h.finest_level()));
-        nlohmann::json uj = {{"reached", u.level >= 0},
-                             {"level", u.level},
-                             {"last_level_tried", u.last_level_tried},
-                             {"triangles", u.triangles},
-                             {"input_to_remesh_hausdorff_relative", u.input_to_remesh / diagonal}};
-        if (u.level >= 0)
-          uj["adaptive_to_uniform_triangle_ratio"] =
-              static_cast<double>(final_triangles) / static_cast<double>(u.triangles);
-        refinement["uniform_equivalent"] = uj;
-      }
-    }
-  }
-  j["refinement"] = refinement;
   // The input's tree and samples once, not once per level.
+  double finest_input_to_remesh = 0.0;
   std::unique_ptr<DistanceReference> reference;
   if (s.metrics) reference = std::make_unique<DistanceReference>(input, dopt);
   for (int l = 0; l <= h.finest_level(); ++l) {
@@ -412,10 +373,52 @@ nlohmann::json stats_json(const Settings& s, const RemeshToScmResult& result, cl
                         {"rms_relative", d.rms / d.diagonal}};
       lj["vertex_on_surface_max_relative"] = reference->max_vertex_distance(level) / d.diagonal;
       lj["quality"] = quality_json(triangle_quality(level));
+      finest_input_to_remesh = d.a_to_b.max;  // ends as the finest level's
     }
     levels.push_back(lj);
   }
   j["levels"] = levels;
+  const std::size_t final_triangles = r.remesh.levels.back().n_triangles;
+  nlohmann::json refinement = {{"mode", ro.adaptive ? "adaptive" : "uniform"},
+                               {"finest_level", h.finest_level()},
+                               {"triangles", final_triangles},
+                               {"triangles_per_input_triangle",
+                                static_cast<double>(final_triangles) / static_cast<double>(input.triangles.size())}};
+  if (ro.adaptive) {
+    refinement["max_error"] = ro.max_error;
+    refinement["max_error_relative"] = ro.max_error / diagonal;
+    refinement["max_level"] = ro.max_level;
+    refinement["error_bound"] = r.remesh.error_bound;
+    refinement["error_bound_relative"] = r.remesh.error_bound / diagonal;
+    refinement["error_check"] = to_string(ro.error_check);
+    refinement["checked_points"] = r.remesh.error_samples;
+    refinement["checked_crossings"] = r.remesh.error_crossings;
+    refinement["over_bound_at_max_level"] = r.remesh.over_bound_at_max_level;
+    refinement["bound_met"] = r.remesh.over_bound_at_max_level == 0;
+    if (s.metrics) {
+      // The metrics module's own figure, independent of the refinement's
+      // bookkeeping: nearest point of the whole remesh, not of one triangle
+      // (the finest level's input-to-remesh distance, measured above).
+      const double measured = finest_input_to_remesh;
+      refinement["input_to_remesh_hausdorff"] = measured;
+      refinement["input_to_remesh_hausdorff_relative"] = measured / diagonal;
+      if (s.uniform_comparison) {
+        if (!s.quiet) progress("uniform comparison", 0.0);
+        const UniformEquivalent u =
+            uniform_equivalent(*r.domain, r.base, ro, measured, dopt, std::max(ro.max_level, h.finest_level()));
+        nlohmann::json uj = {{"reached", u.level >= 0},
+                             {"level", u.level},
+                             {"last_level_tried", u.last_level_tried},
+                             {"triangles", u.triangles},
+                             {"input_to_remesh_hausdorff_relative", u.input_to_remesh / diagonal}};
+        if (u.level >= 0)
+          uj["adaptive_to_uniform_triangle_ratio"] =
+              static_cast<double>(final_triangles) / static_cast<double>(u.triangles);
+        refinement["uniform_equivalent"] = uj;
+      }
+    }
+  }
+  j["refinement"] = refinement;
   if (!lift_levels.empty()) {
     // "levels" above describe the paper's remesh; the file holds these.
     nlohmann::json lj = nlohmann::json::array();
