@@ -483,18 +483,14 @@ ScmFile read_scm(const std::string& path, const ScmLimits& limits) {
   ScmDecoder d(limits);
   ScmFile out;
   std::vector<std::uint8_t> block(1 << 16);
-  while (in && d.status() == ScmDecoder::Status::NeedMore) {
+  // On past END too: the decoder refuses any byte after it (TrailingBytes).
+  while (in && d.status() != ScmDecoder::Status::Failed) {
     in.read(reinterpret_cast<char*>(block.data()), static_cast<std::streamsize>(block.size()));
     const std::size_t n = static_cast<std::size_t>(in.gcount());
     out.file_bytes += n;
     d.feed(block.data(), n);
   }
   if (in.bad()) throw Error(ErrorCode::Io, "cannot read " + path);
-  // Bytes after END are reported by feed; read them to know.
-  if (d.status() == ScmDecoder::Status::Complete && in.peek() != std::char_traits<char>::eof()) {
-    const std::uint8_t extra = 0;
-    d.feed(&extra, 1);
-  }
   out.status = d.status();
   out.error_code = d.error_code();
   out.error = d.error();
