@@ -38,16 +38,6 @@ std::size_t vertex_count(const std::vector<Triangle>& triangles) {
   return static_cast<std::size_t>(top + 1);
 }
 
-Csr vertex_triangles(std::size_t n_vertices, const std::vector<Triangle>& triangles) {
-  Csr c;
-  check_and_count(n_vertices, triangles, c.offset);
-  c.items.resize(c.offset.back());
-  std::vector<int> fill(c.offset.begin(), c.offset.end() - 1);
-  for (std::size_t t = 0; t < triangles.size(); ++t)
-    for (int v : triangles[t]) c.items[fill[v]++] = static_cast<int>(t);
-  return c;
-}
-
 Csr vertex_neighbors(const std::vector<Triangle>& triangles, const Csr& vertex_tris) {
   const std::size_t nv = vertex_tris.rows();
   Csr c;
@@ -75,6 +65,14 @@ Csr outgoing_halfedges(std::size_t n_vertices, const std::vector<Triangle>& tria
   std::vector<int> fill(c.offset.begin(), c.offset.end() - 1);
   for (std::size_t t = 0; t < triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) c.items[fill[triangles[t][k]]++] = static_cast<int>(3 * t + k);
+  return c;
+}
+
+// A vertex's outgoing halfedges are its corners: halfedge 3t + k starts at
+// triangles[t][k], so the same rows with each item's triangle.
+Csr vertex_triangles(std::size_t n_vertices, const std::vector<Triangle>& triangles) {
+  Csr c = outgoing_halfedges(n_vertices, triangles);
+  for (int& h : c.items) h = halfedge_triangle(h);
   return c;
 }
 
