@@ -124,14 +124,15 @@ int parse(int argc, char** argv, Settings& s) {
                   "smaller on the corpus) or xyz")
       ->type_name("F")
       ->group(coding);
-  CLI::Option* tangent_shift =
-      app.add_option("--tangent-shift", eo.tangent_shift,
-                     "local frames: residuals along and across the parent edge on a step 2^T times coarser. Vertices "
-                     "slide along the surface by up to ~2^T steps; on the corpus T = 1 makes files 10-24% smaller "
-                     "for -2% to +11% surface RMS error (docs/design/tangent_shift.md)")
-          ->type_name("T")
-          ->check(cli::integer_in(0, ScmHeader::kMaxTangentShift))
-          ->group(coding);
+  // Into the optional: given or not decides what --normal-lift implies.
+  app.add_option_function<int>(
+         "--tangent-shift", [&](int t) { s.options.tangent_shift = t; },
+         "local frames: residuals along and across the parent edge on a step 2^T times coarser. Vertices "
+         "slide along the surface by up to ~2^T steps; on the corpus T = 1 makes files 10-24% smaller "
+         "for -2% to +11% surface RMS error (docs/design/tangent_shift.md)")
+      ->type_name("T")
+      ->check(cli::integer_in(0, ScmHeader::kMaxTangentShift))
+      ->group(coding);
   app.add_flag("--normal-lift", s.options.normal_lift,
                "quantized, local frames, uniform (--levels): move each new vertex (from level 2 on) to where the "
                "normal line of its prediction meets the input, near the remesh's vertex, as normal meshes do: it "
@@ -273,7 +274,6 @@ int parse(int argc, char** argv, Settings& s) {
       throw cli::UsageError("--all-levels writes meshes; a .scm file holds every level already");
     if (ext != "scm" && eo.quantization_bits > 0) throw cli::UsageError("--quantization-bits is for .scm output");
     if (ext != "scm" && s.options.normal_lift) throw cli::UsageError("--normal-lift is for .scm output");
-    if (tangent_shift->count() > 0) s.options.tangent_shift = eo.tangent_shift;
     // The rules between the file's options are the library's.
     try {
       check_remesh_to_scm_options(s.options);
