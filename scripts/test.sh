@@ -24,22 +24,18 @@ ctest --test-dir build --output-on-failure -j "$jobs" --output-junit "$PWD/$juni
 status=${PIPESTATUS[0]}
 set -e
 
-# The counts, from CTest's JUnit file (its <testsuite> element), else from
-# its output.
-count() {  # count ATTRIBUTE: the value of ATTRIBUTE="N" of <testsuite>
-  [ -f "$junit" ] && tr '\n\t' '  ' <"$junit" | grep -o "<testsuite [^>]*" | grep -o " $1=\"[0-9]*\"" |
-    grep -o "[0-9]*" | head -n 1
+# The counts, from CTest's JUnit file (the attributes of its <testsuite>).
+count() {  # count ATTRIBUTE: the value of ATTRIBUTE="N"
+  tr '\n\t' '  ' <"$junit" | grep -o "<testsuite [^>]*" | grep -o " $1=\"[0-9]*\"" | grep -o "[0-9]*" | head -n 1
 }
+if [ ! -f "$junit" ]; then
+  echo "test: ctest wrote no $junit (it needs CTest 3.21 or newer for --output-junit)" >&2
+  exit $((status != 0 ? status : 1))
+fi
 total=$(count tests || true)
 failed=$(count failures || true)
 skipped=$(count skipped || true)
 disabled=$(count disabled || true)
-if [ -z "$total" ]; then
-  total=$(sed -n 's/.* tests failed out of \([0-9]*\).*/\1/p' "$log" | tail -n 1)
-  failed=$(sed -n 's/.*, \([0-9]*\) tests failed out of.*/\1/p' "$log" | tail -n 1)
-  skipped=$(grep -c '(Skipped)$' "$log" || true)
-  disabled=$(grep -c '(Disabled)$' "$log" || true)
-fi
 total=${total:-0} failed=${failed:-0} skipped=${skipped:-0} disabled=${disabled:-0}
 passed=$((total - failed - skipped - disabled))
 summary="test: $total tests: $passed passed, $skipped skipped, $failed failed"
