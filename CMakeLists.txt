@@ -27,6 +27,11 @@ find_package(ZLIB REQUIRED)
 # chunks two to three times as fast as zlib; zlib still writes them.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+# tinygltf (libtinygltf-dev): glTF and GLB parsing and writing. stb
+# (libstb-dev, pkg-config): PNG and JPEG coding, the same library tinygltf
+# decodes images with.
+find_package(TinyGLTF CONFIG REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 if(SCM_WITH_DRACO)
   find_package(draco CONFIG QUIET)
   if(NOT TARGET draco::draco)

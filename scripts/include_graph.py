@@ -22,7 +22,7 @@ LAYERS = [
     ["param"],
     ["base"],
     ["refine"],
-    ["lift"],
+    ["lift", "texture"],
     ["format"],
     ["facade"],
 ]

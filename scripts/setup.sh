@@ -13,8 +13,9 @@ cd "$(dirname "$0")/.."
 # libdeflate-dev (found through pkgconf): the decoder's inflate, two to three
 # times as fast as zlib's.
 # libcli11-dev: the tools' command lines (options, range checks, --help).
+# libstb-dev: PNG and JPEG coding of textures (the library tinygltf uses).
 packages=(g++ cmake ninja-build pkgconf libopenmesh-dev libeigen3-dev libdraco-dev draco
-          libtinygltf-dev nlohmann-json3-dev libcli11-dev zlib1g-dev libdeflate-dev catch2 clang libclang-rt-dev python3)
+          libtinygltf-dev nlohmann-json3-dev libstb-dev libcli11-dev zlib1g-dev libdeflate-dev catch2 clang libclang-rt-dev python3)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

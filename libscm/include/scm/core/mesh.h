@@ -8,9 +8,12 @@
 // values need no conversion.
 #pragma once
 
+#include "scm/core/material.h"
+
 #include <OpenMesh/Core/Geometry/VectorT.hh>
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -19,6 +22,7 @@ namespace scm {
 
 using Vec3 = OpenMesh::Vec3d;
 using Vec2 = OpenMesh::Vec2d;
+using Vec4 = OpenMesh::Vec4d;  ///< an RGBA colour, linear, each component in [0, 1]
 using Triangle = std::array<int, 3>;
 
 /// A mesh as stored in a file: positions and faces by index, nothing merged.
@@ -32,10 +36,34 @@ struct RawMesh {
   std::vector<std::vector<int>> faces;
   std::vector<Vec2> texcoords;  ///< per-vertex texture coordinates, or empty
   std::vector<Vec3> normals;    ///< per-vertex normals as stored (not normalized), or empty
+
+  /// Per-corner attributes (glTF input, where vertices are welded by
+  /// position but every corner keeps its own values across UV and normal
+  /// seams). Corner k of face f is entry corner_offset(f) + k, i.e. 3 f + k
+  /// when every face is a triangle. Each is empty or has one entry per
+  /// corner. corner_texcoords[s] is the glTF set TEXCOORD_s.
+  std::vector<std::vector<Vec2>> corner_texcoords;
+  std::vector<Vec3> corner_normals;  ///< as stored (not normalized)
+  std::vector<Vec4> corner_colors;   ///< COLOR_0 as linear RGBA (RGB inputs get alpha 1)
+
+  /// Surface appearance (glTF input): the materials, the decoded images
+  /// their textures refer to, and per face the index of its material
+  /// (empty: every face uses materials[0], when there is one).
+  std::vector<Material> materials;
+  std::vector<Image> images;
+  std::vector<int> face_materials;
+
   /// What the reader left out and why (e.g. texture coordinates with a UV
   /// seam). Never a reason to refuse the file: geometry is complete.
   std::vector<std::string> warnings;
 };
+
+/// Index of the first corner of face f in RawMesh's per-corner arrays.
+inline std::size_t corner_offset(const RawMesh& raw, std::size_t f) {
+  std::size_t offset = 0;
+  for (std::size_t i = 0; i < f; ++i) offset += raw.faces[i].size();
+  return offset;
+}
 
 /// Optional per-vertex attributes carried alongside a TriangleMesh's points
 /// (kept apart from the mesh so that the geometric pipeline never sees
@@ -44,7 +72,8 @@ struct RawMesh {
 struct VertexAttributes {
   std::vector<Vec2> texcoords;
   std::vector<Vec3> normals;
-  bool empty() const { return texcoords.empty() && normals.empty(); }
+  std::vector<Vec4> colors;  ///< linear RGBA in [0, 1]
+  bool empty() const { return texcoords.empty() && normals.empty() && colors.empty(); }
 };
 
 /// A plain indexed triangle mesh: the exchange type between pipeline stages
