@@ -1,4 +1,4 @@
-// Texture coordinates and normals in .scm chunks.
+// Texture coordinates, normals and colours in .scm chunks.
 #include "format/attribute_coding.h"
 
 #include "scm/core/error.h"
@@ -13,7 +13,7 @@ std::size_t attribute_section_bytes(const ScmHeader& h, std::size_t n) {
   auto one = [&](bool present, std::size_t d) -> std::size_t {
     return !present ? 0 : quantized ? 8 + 4 * d * n : 8 * d * n;
   };
-  return one(h.has_texcoords(), 2) + one(h.has_normals(), 3);
+  return one(h.has_texcoords(), 2) + one(h.has_normals(), 3) + one(h.has_colors(), 4);
 }
 
 template <class V>
@@ -121,6 +121,7 @@ void read_attribute_level(Reader& r, std::vector<V>& out, const ScmLevel& L, boo
   template void read_attribute_level<V>(Reader&, std::vector<V>&, const ScmLevel&, bool, const char*);
 SCM_ATTRIBUTE_CODING(Vec2)
 SCM_ATTRIBUTE_CODING(Vec3)
+SCM_ATTRIBUTE_CODING(Vec4)
 #undef SCM_ATTRIBUTE_CODING
 
 }  // namespace scm

@@ -1,6 +1,6 @@
 // Internal. The per-vertex attributes of a .scm file (texture coordinates,
-// normals; format-spec/README.md, "Attributes"): their sections in BASE
-// and LEVL, written and read. V is Vec2 or Vec3.
+// normals, colours; format-spec/README.md, "Attributes"): their sections in
+// BASE and LEVL, written and read. V is Vec2, Vec3 or Vec4.
 #pragma once
 
 #include "format/byte_layout.h"

@@ -8,6 +8,7 @@
 #include "format/decode_failure.h"
 #include "format/deflate.h"
 #include "format/draco_base.h"
+#include "format/material_chunk.h"
 #include "format/prediction.h"
 #include "scm/core/error.h"
 
@@ -62,7 +63,7 @@ ScmHeader decode_header(const std::uint8_t* data, std::size_t size, const ScmLim
                                               std::to_string(h.version_minor) + ": this reader reads version " +
                                               std::to_string(kScmVersionMajor) + ".x only");
   h.flags = r.u32();
-  if (h.flags & ~(ScmHeader::kTexcoords | ScmHeader::kNormals | ScmHeader::kDracoBase))
+  if (h.flags & ~(ScmHeader::kTexcoords | ScmHeader::kNormals | ScmHeader::kDracoBase | ScmHeader::kColors))
     decode_failure(E::BadHeader, "HEAD: unknown flags " + hex(h.flags));
   h.level_count = r.u32();
   h.base_vertices = r.u32();
@@ -243,6 +244,8 @@ std::size_t ScmDecoder::parse_chunk(const std::uint8_t* data, std::size_t size) 
                                           std::to_string(levels_decoded() + 1) + " of " + std::to_string(n_red) +
                                           " parent triangles");
     max_raw = std::min<std::uint64_t>(max_raw, most);
+  } else if (tag == "mtrl") {
+    max_raw = std::min<std::uint64_t>(max_raw, kMaxMaterialChunkBytes);
   } else if (tag == "END ") {
     if (raw_size != 0) decode_failure(E::CorruptChunk, where + ": END must be empty");
   } else if (critical) {
@@ -261,7 +264,7 @@ std::size_t ScmDecoder::parse_chunk(const std::uint8_t* data, std::size_t size) 
   if (!chunk_crc_matches(data, c)) decode_failure(E::CorruptChunk, where + ": CRC-32 mismatch (the file is corrupt)");
 
   ScmChunkInfo info{tag, consumed_, total, raw_size, -1};
-  if (!critical) {  // ancillary: checked and skipped, never inflated
+  if (!critical && tag != "mtrl") {  // unknown ancillary: checked and skipped, never inflated
     chunks_.push_back(info);
     consumed_ += total;
     return total;
@@ -291,6 +294,9 @@ std::size_t ScmDecoder::parse_chunk(const std::uint8_t* data, std::size_t size) 
     decode_base(raw), info.level = 0;
   } else if (tag == "LEVL") {
     decode_level(raw), info.level = levels_decoded();
+  } else if (tag == "mtrl") {
+    if (material_) decode_failure(E::CorruptChunk, where + ": a second material chunk");
+    material_ = decode_material_chunk(raw.data(), raw.size());
   } else if (tag == "END ") {
     if (levels_decoded() + 1 != static_cast<int>(header_.level_count))
       decode_failure(E::MalformedHierarchy, where + ": END after " + std::to_string(levels_decoded() + 1) +
@@ -352,6 +358,7 @@ void ScmDecoder::decode_base(Payload raw) {
   if (header_.has_texcoords())
     read_attribute_base(r, attributes_.texcoords, base.points.size(), quantized, "texture coordinate");
   if (header_.has_normals()) read_attribute_base(r, attributes_.normals, base.points.size(), quantized, "normal");
+  if (header_.has_colors()) read_attribute_base(r, attributes_.colors, base.points.size(), quantized, "colour");
   try {
     builder_ = std::make_unique<HierarchyBuilder>(base);  // checks it is manifold and oriented
   } catch (const Error& e) {
@@ -409,6 +416,7 @@ void ScmDecoder::decode_level(Payload raw) {
     drop_finest_level(next);
     if (header_.has_texcoords()) attributes_.texcoords.resize(next.positions.size());
     if (header_.has_normals()) attributes_.normals.resize(next.positions.size());
+    if (header_.has_colors()) attributes_.colors.resize(next.positions.size());
     throw;
   }
   level_error_.push_back(error);
@@ -475,6 +483,7 @@ void ScmDecoder::decode_positions(Payload raw, std::size_t at, double step, int 
   }
   if (header_.has_texcoords()) read_attribute_level(r, attributes_.texcoords, L, quantized, "texture coordinate");
   if (header_.has_normals()) read_attribute_level(r, attributes_.normals, L, quantized, "normal");
+  if (header_.has_colors()) read_attribute_level(r, attributes_.colors, L, quantized, "colour");
 }
 
 ScmFile read_scm(const std::string& path, const ScmLimits& limits) {
@@ -512,6 +521,7 @@ ScmFile read_scm(const std::string& path, const ScmLimits& limits) {
   out.level_error = d.level_error();
   out.level_step = d.level_step();
   out.attributes = d.take_attributes();
+  out.material = d.material();
   out.chunks = d.chunks();
   return out;
 }

@@ -6,6 +6,7 @@
 #include "format/byte_layout.h"
 #include "format/deflate.h"
 #include "format/draco_base.h"
+#include "format/material_chunk.h"
 #include "format/prediction.h"
 #include "scm/core/error.h"
 #include "scm/core/files.h"
@@ -53,7 +54,7 @@ bool scm_draco_available() {
 }
 
 std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptions& options,
-                                     const VertexAttributes& attributes) {
+                                     const VertexAttributes& attributes, const ScmMaterial* material) {
   const ScmLimits limits;
   if (h.levels.empty() || h.levels.size() > limits.max_levels)
     throw Error(ErrorCode::InvalidArgument, "a .scm file holds 1 to " + std::to_string(limits.max_levels) +
@@ -65,8 +66,10 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
       throw Error(ErrorCode::InvalidArgument, "a vertex position is not finite: it cannot be written");
   const bool has_texcoords = !attributes.texcoords.empty(), has_normals = !attributes.normals.empty();
+  const bool has_colors = !attributes.colors.empty();
   if ((has_texcoords && attributes.texcoords.size() != h.positions.size()) ||
-      (has_normals && attributes.normals.size() != h.positions.size()))
+      (has_normals && attributes.normals.size() != h.positions.size()) ||
+      (has_colors && attributes.colors.size() != h.positions.size()))
     throw Error(ErrorCode::InvalidArgument, "per-vertex attributes need one value per vertex of the hierarchy");
   for (const Vec2& t : attributes.texcoords)
     if (!std::isfinite(t[0]) || !std::isfinite(t[1]))
@@ -74,6 +77,9 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   for (const Vec3& n : attributes.normals)
     if (!std::isfinite(n[0]) || !std::isfinite(n[1]) || !std::isfinite(n[2]))
       throw Error(ErrorCode::InvalidArgument, "a normal is not finite: it cannot be written");
+  for (const Vec4& c : attributes.colors)
+    if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2]) || !std::isfinite(c[3]))
+      throw Error(ErrorCode::InvalidArgument, "a colour is not finite: it cannot be written");
   // The decoder rebuilds the numbering from the masks, level by level, as
   // this builder does below: it must be the one the hierarchy has.
   HierarchyBuilder canonical(h.level_mesh(0));
@@ -83,8 +89,11 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
 
   Writer head;
   head.u16(kScmVersionMajor);
-  head.u16(kScmVersionMinor);
-  head.u32((has_texcoords ? ScmHeader::kTexcoords : 0) | (has_normals ? ScmHeader::kNormals : 0));
+  // The lowest version that holds the file, so a file without 3.1's
+  // colours and material stays readable by a 3.0 reader, byte for byte.
+  head.u16(has_colors || material ? kScmVersionMinor : 0);
+  head.u32((has_texcoords ? ScmHeader::kTexcoords : 0) | (has_normals ? ScmHeader::kNormals : 0) |
+           (has_colors ? ScmHeader::kColors : 0));
   head.u32(static_cast<std::uint32_t>(h.levels.size()));
   head.u32(static_cast<std::uint32_t>(base.n_vertices));
   head.u32(static_cast<std::uint32_t>(base.triangles.size()));
@@ -171,9 +180,10 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   // Attributes on grids of their own: texture coordinates 2^bits - 1 steps
   // over their largest extent, unit normals' components over [-1, 1].
   if (options.quantization_bits > 0 &&
-      (options.texcoord_bits < 1 || options.texcoord_bits > 30 || options.normal_bits < 1 || options.normal_bits > 30))
-    throw Error(ErrorCode::InvalidArgument, "texture coordinate and normal bits must be in [1, 30]");
-  double uv_step = 0.0, normal_step = 0.0;
+      (options.texcoord_bits < 1 || options.texcoord_bits > 30 || options.normal_bits < 1 || options.normal_bits > 30 ||
+       options.color_bits < 1 || options.color_bits > 30))
+    throw Error(ErrorCode::InvalidArgument, "texture coordinate, normal and colour bits must be in [1, 30]");
+  double uv_step = 0.0, normal_step = 0.0, color_step = 0.0;
   if (quantized && has_texcoords) {
     Vec2 uv_lo = attributes.texcoords[0], uv_hi = uv_lo;
     for (const Vec2& t : attributes.texcoords) uv_lo.minimize(t), uv_hi.maximize(t);
@@ -181,12 +191,16 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     uv_step = extent > 0.0 ? extent / static_cast<double>((1ll << options.texcoord_bits) - 1) : 1.0;
   }
   if (quantized && has_normals) normal_step = 2.0 / static_cast<double>((1ll << options.normal_bits) - 1);
+  if (quantized && has_colors) color_step = 1.0 / static_cast<double>((1ll << options.color_bits) - 1);
   VertexAttributes decoded_attributes = attributes;
   if (has_texcoords)
     write_attribute_base(b, attributes.texcoords, decoded_attributes.texcoords, base.n_vertices, uv_step);
   if (has_normals)
     write_attribute_base(b, attributes.normals, decoded_attributes.normals, base.n_vertices, normal_step);
+  if (has_colors) write_attribute_base(b, attributes.colors, decoded_attributes.colors, base.n_vertices, color_step);
   append_chunk(file, "BASE", b.bytes, zl);
+  // Stored: PNG and JPEG are compressed already.
+  if (material) append_chunk(file, "mtrl", encode_material_chunk(*material), 0);
 
   for (int l = 1; l <= h.finest_level(); ++l) {
     const ScmLevel& coarse = h.levels[l - 1];
@@ -269,6 +283,7 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     append_planes(w, x, 3, n_new, bytes_per, planes);
     if (has_texcoords) write_attribute_level(w, attributes.texcoords, decoded_attributes.texcoords, L, uv_step, planes);
     if (has_normals) write_attribute_level(w, attributes.normals, decoded_attributes.normals, L, normal_step, planes);
+    if (has_colors) write_attribute_level(w, attributes.colors, decoded_attributes.colors, L, color_step, planes);
     append_chunk(file, "LEVL", w.bytes, zl, planes);
   }
   append_chunk(file, "END ", {}, 0);
@@ -276,8 +291,8 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
 }
 
 void write_scm(const std::string& path, const ScmHierarchy& h, const ScmEncodeOptions& options,
-               const VertexAttributes& attributes) {
-  write_file_atomically(path, encode_scm(h, options, attributes));
+               const VertexAttributes& attributes, const ScmMaterial* material) {
+  write_file_atomically(path, encode_scm(h, options, attributes, material));
 }
 
 }  // namespace scm

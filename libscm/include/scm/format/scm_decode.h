@@ -5,11 +5,13 @@
 
 #include "scm/core/mesh.h"
 #include "scm/format/scm_header.h"
+#include "scm/format/scm_material.h"
 #include "scm/refine/hierarchy.h"
 
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -87,6 +89,8 @@ class ScmDecoder {
   /// The per-vertex attributes the header announces, for every vertex of
   /// the levels decoded so far (each empty when absent).
   const VertexAttributes& attributes() const { return attributes_; }
+  /// The material of the `mtrl` chunk, once read (it follows BASE).
+  const std::optional<ScmMaterial>& material() const { return material_; }
   const std::vector<ScmChunkInfo>& chunks() const { return chunks_; }
   /// Moves the decoded levels and attributes out (read_scm, without a
   /// copy); the decoder is then spent (Failed, ScmDecodeError::Spent): it
@@ -125,6 +129,7 @@ class ScmDecoder {
   std::vector<double> level_error_;
   std::vector<double> level_step_;
   VertexAttributes attributes_;
+  std::optional<ScmMaterial> material_;
   std::vector<ScmChunkInfo> chunks_;
 };
 
@@ -143,6 +148,7 @@ struct ScmFile {
   std::vector<double> level_error;
   std::vector<double> level_step;
   VertexAttributes attributes;
+  std::optional<ScmMaterial> material;
   std::vector<ScmChunkInfo> chunks;
   std::size_t file_bytes = 0;
 };

@@ -5,6 +5,7 @@
 
 #include "scm/core/mesh.h"
 #include "scm/format/scm_header.h"
+#include "scm/format/scm_material.h"
 #include "scm/refine/hierarchy.h"
 
 #include <array>
@@ -92,6 +93,9 @@ struct ScmEncodeOptions {
   /// over [-1, 1] (Draco's defaults are 10 and 8; ours err on the fine side).
   int texcoord_bits = 12;
   int normal_bits = 10;
+  /// Quantized only: colour components on a grid of 2^bits - 1 steps over
+  /// [0, 1] (8: the precision of an 8-bit colour).
+  int color_bits = 8;
   ScmBaseCoding base_coding = ScmBaseCoding::Smallest;
   /// Butterfly: 3-31% smaller than the midpoint on the corpus (docs/design/prediction.md).
   ScmPredictor predictor = ScmPredictor::Butterfly;
@@ -110,12 +114,16 @@ struct ScmEncodeOptions {
 /// are stored level by level beside the positions, predicted by the midpoint
 /// of the parent edge and coded as the positions are (lossless, or quantized
 /// with their own steps).
+/// `material`, when given, is stored in an `mtrl` chunk right after BASE (so
+/// a progressive reader has the textures before the finer levels); its
+/// texture slots use the file's texture coordinates. Throws
+/// Error(InvalidArgument) for a material the chunk cannot hold.
 std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptions& options = {},
-                                     const VertexAttributes& attributes = {});
+                                     const VertexAttributes& attributes = {}, const ScmMaterial* material = nullptr);
 
 /// encode_scm, written atomically (temporary file, then rename).
 void write_scm(const std::string& path, const ScmHierarchy& h, const ScmEncodeOptions& options = {},
-               const VertexAttributes& attributes = {});
+               const VertexAttributes& attributes = {}, const ScmMaterial* material = nullptr);
 
 /// Whether this build of the library codes base meshes with Draco
 /// (ScmBaseCoding::Draco, and reading files whose BASE is a Draco stream).

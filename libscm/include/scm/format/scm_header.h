@@ -8,7 +8,7 @@
 namespace scm {
 
 constexpr std::uint16_t kScmVersionMajor = 3;
-constexpr std::uint16_t kScmVersionMinor = 0;
+constexpr std::uint16_t kScmVersionMinor = 1;
 
 /// Limits every reader enforces before it allocates (format-spec/README.md).
 struct ScmLimits {
@@ -23,10 +23,11 @@ struct ScmLimits {
 struct ScmHeader {
   std::uint16_t version_major = kScmVersionMajor;
   std::uint16_t version_minor = kScmVersionMinor;
-  static constexpr std::uint32_t kTexcoords = 1, kNormals = 2, kDracoBase = 4;  ///< bits of flags
+  static constexpr std::uint32_t kTexcoords = 1, kNormals = 2, kDracoBase = 4, kColors = 8;  ///< bits of flags
   std::uint32_t flags = 0;
   bool has_texcoords() const { return (flags & kTexcoords) != 0; }
   bool has_normals() const { return (flags & kNormals) != 0; }
+  bool has_colors() const { return (flags & kColors) != 0; }
   bool draco_base() const { return (flags & kDracoBase) != 0; }
   std::uint32_t level_count = 0;  ///< levels in the complete file, base included
   std::uint32_t base_vertices = 0;
