@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Decodes a .scm file (format 3.0) into OBJ meshes, written from
+"""Decodes a .scm file (format 3.1, and 3.0) into OBJ meshes, written from
 format-spec/README.md alone (standard library only).
 
 Usage: decode_scm.py FILE.scm -o OUT.obj [--level N | --all]
@@ -7,11 +7,14 @@ Usage: decode_scm.py FILE.scm -o OUT.obj [--level N | --all]
 Checks the magic, every chunk header, CRC-32, size, version and flag as the
 spec states them, rebuilds every level from the masks (red triangles,
 vertex numbering, boundary flags, closure and balance), decodes positions
-(codings 0, 1, 2; predictors 0, 1) and the texture coordinates / normals.
+(codings 0, 1, 2; predictors 0, 1), the texture coordinates, normals and
+colours (written as `v x y z r g b a`), and checks the material chunk
+(`mtrl`: its description, image types and sizes; --images DIR saves them).
 --all writes OUT_level<k>.obj for every complete level. A truncated file
 gives its complete levels with a warning (exit status 0, as scm-extract-lod).
 Exit status 3 on an invalid file, 5 on a Draco-coded base (not supported)."""
 import argparse
+import json
 import math
 import os
 import struct
@@ -21,6 +24,9 @@ import zlib
 MAGIC = b"\x89SCM\r\n\x1a\n"
 MAX_LEVELS, MAX_V, MAX_F, MAX_NEW_TRI = 21, 1 << 24, 1 << 25, 1 << 24
 CRITICAL = (b"HEAD", b"BASE", b"LEVL", b"END ")
+MAX_MTRL, MAX_MTRL_JSON, MAX_IMAGES = 1 << 28, 1 << 16, 16
+SLOTS = ("baseColorTexture", "metallicRoughnessTexture", "normalTexture", "occlusionTexture",
+         "emissiveTexture")
 
 
 class Invalid(Exception):
@@ -78,7 +84,7 @@ def gather(pl, i, d, nbytes):
 
 class Scm:
     def __init__(self):
-        self.pos, self.tex, self.nrm = [], [], []
+        self.pos, self.tex, self.nrm, self.col = [], [], [], []
         self.red = []        # red[l]: red triangles of level l
         self.refined = []    # refined[l]: mask of level l (known once level l+1 is read)
         self.nverts = []     # nverts[l]: vertices of level l
@@ -88,6 +94,7 @@ class Scm:
         self.bedges = set()  # boundary edges (min, max) of the finest level read
         self.complete = False
         self.notes = []
+        self.material = None  # (description, [(mime type, bytes)]) of the mtrl chunk
 
     # ---------------------------------------------------------------- chunks
     def read(self, data):
@@ -156,9 +163,11 @@ class Scm:
                 raise Invalid(where + ": CRC mismatch")
             payload = data[at + 16: at + 16 + stored]
             at += 16 + stored + 4
-            if ancillary:
+            if ancillary and tag != b"mtrl":
                 self.notes.append("skipped ancillary %s" % where)
                 continue
+            if tag == b"mtrl" and raw > MAX_MTRL:
+                raise Invalid(where + ": raw_size %d beyond %d" % (raw, MAX_MTRL))
             body = payload if codec == 0 else self.inflate(payload, raw, where)
             if tag == b"HEAD":
                 self.parse_head(body)
@@ -168,6 +177,8 @@ class Scm:
                 seen_base = True
             elif tag == b"LEVL":
                 self.parse_levl(body, where)
+            elif tag == b"mtrl":
+                self.parse_mtrl(body, where)
             else:
                 if at != len(data):
                     raise Invalid("%d bytes follow END" % (len(data) - at))
@@ -194,6 +205,53 @@ class Scm:
                   % (where, len(d.unused_data)), file=sys.stderr)
         return out
 
+    # ------------------------------------------------------------------ mtrl
+    def parse_mtrl(self, b, where):
+        if self.material is not None:
+            raise Invalid(where + ": a second material chunk")
+        if len(b) < 4:
+            raise Invalid(where + ": shorter than its description's size")
+        (n,) = struct.unpack_from("<I", b, 0)
+        if not 1 <= n <= min(MAX_MTRL_JSON, len(b) - 4):
+            raise Invalid(where + ": a description of %d bytes" % n)
+        try:
+            desc = json.loads(b[4:4 + n].decode("utf-8"))
+        except (UnicodeDecodeError, ValueError):
+            raise Invalid(where + ": the description is not JSON")
+        if not isinstance(desc, dict) or not isinstance(desc.get("images"), list):
+            raise Invalid(where + ": the description is not an object with an images array")
+        if len(desc["images"]) > MAX_IMAGES:
+            raise Invalid(where + ": more than %d images" % MAX_IMAGES)
+        off, images = 4 + n, []
+        for im in desc["images"]:
+            size = im.get("byteLength") if isinstance(im, dict) else None
+            if not isinstance(size, int) or size < 0 or off + size > len(b):
+                raise Invalid(where + ": an image's byteLength exceeds the payload")
+            if im.get("mimeType") not in ("image/png", "image/jpeg"):
+                raise Invalid(where + ": image type %r" % im.get("mimeType"))
+            data = b[off:off + size]
+            magic = b"\x89PNG\r\n\x1a\n" if im["mimeType"] == "image/png" else b"\xff\xd8"
+            if not data.startswith(magic):
+                raise Invalid(where + ": an image is not the %s its entry says" % im["mimeType"])
+            images.append((im["mimeType"], data))
+            off += size
+        if off != len(b):
+            raise Invalid(where + ": %d bytes after the images" % (len(b) - off))
+        for key in SLOTS:
+            if key in desc:
+                i = desc[key].get("image") if isinstance(desc[key], dict) else None
+                if not isinstance(i, int) or not 0 <= i < len(images):
+                    raise Invalid(where + ": %s names no image" % key)
+        factors = desc.get("baseColorFactor", [1, 1, 1, 1])
+        if not (isinstance(factors, list) and len(factors) == 4
+                and all(isinstance(x, (int, float)) and 0 <= x <= 1 for x in factors)):
+            raise Invalid(where + ": baseColorFactor is not 4 numbers in [0, 1]")
+        for key in ("metallicFactor", "roughnessFactor"):
+            x = desc.get(key, 1)
+            if not isinstance(x, (int, float)) or not 0 <= x <= 1:
+                raise Invalid(where + ": %s outside [0, 1]" % key)
+        self.material = (desc, images)
+
     # ------------------------------------------------------------------ HEAD
     def parse_head(self, b):
         (major, minor, flags, levels, nv, nf) = struct.unpack_from("<HHIIII", b, 0)
@@ -202,7 +260,7 @@ class Scm:
         units, coding, predictor, tshift = struct.unpack_from("<BBBB", b, 68)
         if major != 3:
             raise Invalid("version %d.%d: not 3.x" % (major, minor))
-        if flags & ~7:
+        if flags & ~15:
             raise Invalid("unknown HEAD flags 0x%x" % flags)
         if not 1 <= levels <= MAX_LEVELS:
             raise Invalid("level_count %d not in 1..21" % levels)
@@ -219,7 +277,8 @@ class Scm:
         self.version = (major, minor)
         self.flags, self.level_count, self.V, self.F = flags, levels, nv, nf
         self.units, self.coding, self.predictor, self.tshift = units, coding, predictor, tshift
-        self.attrs = [d for bit, d in ((1, 2), (2, 3)) if flags & bit]  # dims, tex first
+        # dims, in file order: texture coordinates, normals, colours
+        self.attrs = [d for bit, d in ((1, 2), (2, 3), (8, 4)) if flags & bit]
 
     # ------------------------------------------------------------------ BASE
     def base_attr_size(self):
@@ -298,6 +357,7 @@ class Scm:
         it = iter(attr_vals)
         self.tex = next(it) if self.flags & 1 else []
         self.nrm = next(it) if self.flags & 2 else []
+        self.col = next(it) if self.flags & 8 else []
         self.red = [tris]
         self.nverts = [V]
         self.errors = [err]
@@ -475,6 +535,8 @@ class Scm:
             self.tex = self.tex + next(it)
         if self.flags & 2:
             self.nrm = self.nrm + next(it)
+        if self.flags & 8:
+            self.col = self.col + next(it)
         for a, bb, _ in new:  # boundary: midpoints of boundary edges
             key = (min(a, bb), max(a, bb))
             m = self.mid[key]
@@ -563,7 +625,10 @@ def write_obj(scm, l, path):
     tris = scm.level_mesh(l)
     has_t, has_n = bool(scm.flags & 1), bool(scm.flags & 2)
     lines = ["# decode_scm.py: level %d, %d vertices, %d triangles" % (l, n, len(tris))]
-    lines += ["v %r %r %r" % tuple(scm.pos[i]) for i in range(n)]
+    if scm.flags & 8:
+        lines += ["v %r %r %r %r %r %r %r" % (tuple(scm.pos[i]) + tuple(scm.col[i])) for i in range(n)]
+    else:
+        lines += ["v %r %r %r" % tuple(scm.pos[i]) for i in range(n)]
     if has_t:
         lines += ["vt %r %r" % tuple(scm.tex[i]) for i in range(n)]
     if has_n:
@@ -582,12 +647,13 @@ def write_obj(scm, l, path):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description="Decode a .scm file (format 2.0) to OBJ.")
+    ap = argparse.ArgumentParser(description="Decode a .scm file (format 3.x) to OBJ.")
     ap.add_argument("file")
     ap.add_argument("-o", "--output", required=True)
     g = ap.add_mutually_exclusive_group()
     g.add_argument("--level", type=int)
     g.add_argument("--all", action="store_true")
+    ap.add_argument("--images", metavar="DIR", help="save the material's images into DIR")
     args = ap.parse_args(argv)
     data = open(args.file, "rb").read()
     scm = Scm()
@@ -605,6 +671,16 @@ def main(argv=None):
         print("%s: no complete level" % args.file, file=sys.stderr)
         return 3
     last = len(scm.nverts) - 1
+    if scm.material is not None:
+        desc, images = scm.material
+        print("material %r: %d images, slots %s" % (desc.get("name", ""), len(images),
+              ", ".join(k for k in SLOTS if k in desc) or "none"), file=sys.stderr)
+        if args.images:
+            os.makedirs(args.images, exist_ok=True)
+            for i, (mime, data) in enumerate(images):
+                ext = ".png" if mime == "image/png" else ".jpg"
+                with open(os.path.join(args.images, "image%d%s" % (i, ext)), "wb") as f:
+                    f.write(data)
     if args.all:
         stem, ext = os.path.splitext(args.output)
         for l in range(last + 1):
