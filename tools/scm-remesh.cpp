@@ -2,6 +2,9 @@
 // Parses the command line into the library's options (remesh_to_scm.h) and
 // writes and reports what the library made.
 #include "cli_common.h"
+#include "level_output.h"
+#include "mesh_input.h"
+#include "remesh_options.h"
 
 #include "refine/uniform_equivalent.h"
 #include "scm/core/files.h"
@@ -34,10 +37,16 @@ Refinement is uniform (--levels) or adaptive to an error bound (--max-error):
 then only triangles farther than the bound from the input are split, and the
 mesh stays crack-free (red-green closure) and balanced.
 
-Input:  OBJ, PLY, OFF or STL (read as stored: vertices are never welded).
+Input:  OBJ, PLY, OFF or STL (read as stored: vertices are never welded);
+        glTF, GLB or Draco (.drc), welded by position (glTF stores vertices
+        split at UV and normal seams), with their material and textures.
 Output: by the extension of OUTPUT: .scm (the whole hierarchy, every level
-        with its error bound, losslessly: see scm-info and scm-extract-lod),
-        or the finest level as OBJ, PLY, OFF or STL.)";
+        with its error bound, losslessly, and the material: see scm-info and
+        scm-extract-lod), or the finest level as OBJ (with MTL and textures),
+        PLY, OFF, STL, glTF, GLB or Draco.
+Textures: a remesh triangle may straddle a UV seam of the input, so by
+        default the textures are baked anew over the remesh's own seamless
+        parametrization (--texture).)";
 
 const char* kFooter = R"(Exit codes: 0 ok, 2 usage, 3 input unreadable, 4 input not a usable disk,
             5 remeshing failed, 6 output not writable.)";
@@ -47,186 +56,25 @@ struct Settings {
   bool all_levels = false, quiet = false, metrics = true, uniform_comparison = true;
   std::size_t metric_samples = 50000;  // --stats only: a quicker figure than the metrics' default
   RemeshToScmOptions options;          // every default of the remesh and the file: the library's
+  cli::MeshInputOptions input_options;
+  cli::MeshOutputOptions output_options;  // glTF and Draco outputs of the finest level
 };
 
-template <class E>
-std::vector<std::pair<std::string, E>> named(std::initializer_list<E> values) {
-  std::vector<std::pair<std::string, E>> out;
-  for (E v : values) out.emplace_back(to_string(v), v);
-  return out;
-}
-
 int parse(int argc, char** argv, Settings& s) {
-  RemeshOptions& ro = s.options.remesh;
-  ScmEncodeOptions& eo = s.options.encode;
   CLI::App app{kDescription, "scm-remesh"};
   cli::configure(app);
   app.footer(kFooter);
   std::vector<std::string> inputs;
-  app.add_option("INPUT", inputs, "the disk to remesh (OBJ, PLY, OFF or STL)")->type_name("")->default_str("");
+  app.add_option("INPUT", inputs, "the disk to remesh (OBJ, PLY, OFF, STL, glTF, GLB or Draco)")
+      ->type_name("")
+      ->default_str("");
+  cli::add_mesh_input_options(app, s.input_options);
   app.add_option("-o,--output", s.output, "the hierarchy (.scm) or the finest level (required)")->type_name("FILE");
 
-  const char* refinement = "Refinement";
-  CLI::Option* levels = app.add_option("--levels", ro.refine.levels, "uniform: 1-to-4 levels above the base")
-                            ->type_name("N")
-                            ->check(cli::integer_in(0, 10))
-                            ->group(refinement);
-  CLI::Option* max_error =
-      app.add_option_function<double>(
-             "--max-error", [&](double e) { s.options.max_error_relative = e; },
-             "adaptive: every input vertex and surface sample within E times the bounding-box diagonal of the "
-             "remesh (0.001 = 0.1%)")
-          ->type_name("E")
-          ->check(cli::number_in(0, 1, true))
-          ->group(refinement);
-  // 0 would ask for the input itself: refinement until no triangle holds
-  // an input point, millions of triangles later.
-  CLI::Option* max_error_abs = app.add_option_function<double>(
-                                      "--max-error-abs",
-                                      [&](double d) {
-                                        ro.refine.adaptive = true;
-                                        ro.refine.max_error = d;
-                                      },
-                                      "adaptive, the bound as a distance in input units")
-                                   ->type_name("D")
-                                   ->check(cli::number_in(0, 1e300, true))
-                                   ->group(refinement);
-  CLI::Option* max_level =
-      app.add_option("--max-level", ro.refine.max_level,
-                     "adaptive: refine no triangle beyond level L; where that is not enough, a warning says so")
-          ->type_name("L")
-          ->check(cli::integer_in(0, 20))
-          ->group(refinement);
-  cli::add_choice(app, "--error-check", ro.refine.error_check,
-                  named({ErrorCheck::Vertices, ErrorCheck::Samples, ErrorCheck::Crossings}),
-                  "adaptive: where the bound is checked: vertices (the input's, eq. 3 of the paper), samples (also "
-                  "area samples) or crossings (also where input and remesh edges cross, which bounds the distance "
-                  "between the points too)")
-      ->type_name("WHERE")
-      ->group(refinement);
-  app.add_option("--error-samples", ro.refine.error_samples,
-                 "adaptive: surface samples the bound is checked at, on top of the input vertices (the same "
-                 "generator and seed as the metrics, so --stats distances with as many or fewer samples are bounded)")
-      ->type_name("N")
-      ->check(cli::integer_in(0, 100000000))
-      ->group(refinement);
-  app.add_flag("--all-levels", s.all_levels, "also write every level k as OUTPUT_STEM_level<k>.EXT")->group(refinement);
-
-  const char* coding = ".scm coding";
-  app.add_option("--quantization-bits", eo.quantization_bits,
-                 "positions on a grid of 2^N - 1 steps over the largest extent (as Draco's -qp), 1-30; 0, the "
-                 "default, is lossless")
-      ->type_name("N")
-      ->check(cli::integer_in(1, 30))
-      ->group(coding);
-  cli::add_choice(app, "--coefficient-frame", eo.local_frame, {{"local", true}, {"xyz", false}},
-                  "quantized: local (residuals along the parent edge, across it and along the normal; up to 13% "
-                  "smaller on the corpus) or xyz")
-      ->type_name("F")
-      ->group(coding);
-  // Into the optional: given or not decides what --normal-lift implies.
-  app.add_option_function<int>(
-         "--tangent-shift", [&](int t) { s.options.tangent_shift = t; },
-         "local frames: residuals along and across the parent edge on a step 2^T times coarser. Vertices "
-         "slide along the surface by up to ~2^T steps; on the corpus T = 1 makes files 10-24% smaller "
-         "for -2% to +11% surface RMS error (docs/design/tangent_shift.md)")
-      ->type_name("T")
-      ->check(cli::integer_in(0, ScmHeader::kMaxTangentShift))
-      ->group(coding);
-  app.add_flag("--normal-lift", s.options.normal_lift,
-               "quantized, local frames, uniform (--levels): move each new vertex (from level 2 on) to where the "
-               "normal line of its prediction meets the input, near the remesh's vertex, as normal meshes do: it "
-               "then costs one residual instead of three (boundary vertices slide along the boundary instead). "
-               "Implies --tangent-shift 2 unless given. On the corpus the files are 26-58% of the default's, for "
-               "0.94-1.89x its RMS distance to the input (docs/design/normal_lifting.md)")
-      ->group(coding);
-  app.add_option("--texcoord-bits", eo.texcoord_bits,
-                 "quantized: texture coordinates on 2^N - 1 steps over their largest extent")
-      ->type_name("N")
-      ->check(cli::integer_in(1, 30))
-      ->group(coding);
-  app.add_option("--normal-bits", eo.normal_bits, "quantized: normal components on 2^N - 1 steps over [-1, 1]")
-      ->type_name("N")
-      ->check(cli::integer_in(1, 30))
-      ->group(coding);
-  app.add_flag_callback(
-         "--no-attributes", [&] { s.options.attributes = false; },
-         "drop the input's texture coordinates and normals (by default they are interpolated onto "
-         "the remesh and written to .scm, OBJ and PLY outputs)")
-      ->group(coding);
-  cli::add_choice(
-      app, "--base-coding", eo.base_coding,
-      {{"smallest", ScmBaseCoding::Smallest}, {"plain", ScmBaseCoding::Plain}, {"draco", ScmBaseCoding::Draco}},
-      "quantized: smallest (Draco's coding of the base mesh where it is smaller), plain or draco")
-      ->type_name("C")
-      ->group(coding);
-  cli::add_choice(app, "--predictor", eo.predictor,
-                  {{"butterfly", ScmPredictor::Butterfly}, {"midpoint", ScmPredictor::Midpoint}},
-                  "butterfly (new vertices predicted by the butterfly stencil where it is complete) or midpoint (by "
-                  "their parent edge's midpoint)")
-      ->type_name("P")
-      ->group(coding);
-
-  const char* base = "Parametrization and base mesh";
-  cli::add_choice(app, "--param", ro.param.method,
-                  named({ParamMethod::Mips, ParamMethod::Harmonic, ParamMethod::Uniform}), "the parametrization")
-      ->type_name("METHOD")
-      ->group(base);
-  app.add_option("--base-triangles", ro.base.target_triangles, "target base mesh size (corners may add more)")
-      ->type_name("N")
-      ->check(cli::integer_in(1, 1000))
-      ->group(base);
-  app.add_option("--corner-angle", ro.base.corner_angle_deg, "boundary corner threshold in degrees")
-      ->type_name("DEG")
-      ->check(cli::number_in(0, 180))
-      ->group(base);
-  app.add_option("--corner-scale", ro.base.corner_scale, "corner angles are measured F * boundary length apart")
-      ->type_name("F")
-      ->check(cli::number_in(0, 0.25))
-      ->group(base);
-  app.add_option("--max-corners", ro.base.max_corners, "keep at most N corners")
-      ->type_name("N")
-      ->check(cli::integer_in(0, 1000))
-      ->group(base);
-  app.add_option("--max-chord-deviation", ro.base.max_chord_deviation,
-                 "split a base boundary chord whose boundary arc strays more than F times its length from it")
-      ->type_name("F")
-      ->check(cli::number_in(1e-3, 1e3))
-      ->group(base);
-  app.add_option("--max-chord-outside-deviation", ro.base.max_chord_outside_deviation,
-                 "the same where the chord leaves the domain, a concave stretch of boundary")
-      ->type_name("F")
-      ->check(cli::number_in(1e-3, 1e3))
-      ->group(base);
-  app.add_option("--mips-tolerance", ro.param.mips.relative_tolerance,
-                 "stop MIPS on the finest level when a sweep gains less than T relative")
-      ->type_name("T")
-      ->check(cli::number_in(0, 1))
-      ->group(base);
-  app.add_option("--mips-max-sweeps", ro.param.mips.max_sweeps, "cap on MIPS sweeps on the finest level")
-      ->type_name("N")
-      ->check(cli::integer_in(0, 10000000))
-      ->group(base);
-  app.add_option("--mips-time-limit", ro.param.mips.time_limit_seconds,
-                 "stop MIPS after S seconds, all levels together (0: none); the result stays a valid embedding")
-      ->type_name("S")
-      ->check(cli::number_in(0, 1e6))
-      ->group(base);
-
-  const char* smoothing = "Smoothing";
-  app.add_option("--smoothing-iterations", ro.refine.smoothing.max_iterations,
-                 "cap per level of the density-weighted umbrella")
-      ->type_name("N")
-      ->check(cli::integer_in(0, 100000))
-      ->group(smoothing);
-  app.add_option("--smoothing-omega", ro.refine.smoothing.omega, "relaxation factor w of eq. (2), in (0, 1]")
-      ->type_name("W")
-      ->check(cli::number_in(1e-3, 1))
-      ->group(smoothing);
-  app.add_flag_callback(
-         "--no-smoothing", [&] { ro.refine.smooth = false; }, "skip the density-weighted smoothing (for comparison)")
-      ->group(smoothing);
-
+  const cli::RemeshOptionHandles handles = cli::add_remesh_options(app, s.options, &s.output_options.gltf);
+  app.add_flag("--all-levels", s.all_levels, "also write every level k as OUTPUT_STEM_level<k>.EXT")
+      ->group("Refinement");
+  cli::add_mesh_output_options(app, s.output_options, false);
   const char* extra = "Other outputs";
   app.add_option("--param-obj", s.param_obj, "write the input with its parametrization as OBJ (vt)")
       ->type_name("FILE")
@@ -259,27 +107,16 @@ int parse(int argc, char** argv, Settings& s) {
     if (inputs.size() > 1)
       throw cli::UsageError("more than one input given: '" + inputs[0] + "' and '" + inputs[1] + "'");
     s.input = inputs[0];
-    if (max_error->count() > 0 && max_error_abs->count() > 0)
-      throw cli::UsageError("give the bound once: --max-error (relative) or --max-error-abs (absolute)");
-    const bool adaptive = max_error->count() > 0 || max_error_abs->count() > 0;
-    if (adaptive && levels->count() > 0)
-      throw cli::UsageError("--levels is for uniform refinement; with --max-error cap the depth with --max-level");
-    if (!adaptive && max_level->count() > 0)
-      throw cli::UsageError("--max-level caps adaptive refinement: give --max-error too (or use --levels)");
     if (s.output.empty()) throw cli::UsageError("no output given (-o FILE)");
     const std::string ext = file_extension(s.output);
-    if (ext != "scm" && ext != "obj" && ext != "ply" && ext != "off" && ext != "stl")
-      throw cli::UsageError("unknown output format '." + ext + "': use .scm, .obj, .ply, .off or .stl");
+    if (ext != "scm" && !cli::is_mesh_output_extension(ext))
+      throw cli::UsageError("unknown output format '." + ext +
+                            "': use .scm, .obj, .ply, .off, .stl, .gltf, .glb or .drc");
     if (ext == "scm" && s.all_levels)
       throw cli::UsageError("--all-levels writes meshes; a .scm file holds every level already");
-    if (ext != "scm" && eo.quantization_bits > 0) throw cli::UsageError("--quantization-bits is for .scm output");
-    if (ext != "scm" && s.options.normal_lift) throw cli::UsageError("--normal-lift is for .scm output");
-    // The rules between the file's options are the library's.
-    try {
-      check_remesh_to_scm_options(s.options);
-    } catch (const Error& e) {
-      throw cli::UsageError(e.what());
-    }
+    cli::check_remesh_options(handles, s.options, ext == "scm");
+    if ((s.output_options.gltf.quantize || s.output_options.gltf.draco) && ext != "gltf" && ext != "glb")
+      throw cli::UsageError("--quantize and --draco are forms of glTF output (.glb, .gltf)");
   });
 }
 
@@ -470,7 +307,11 @@ int exit_code_for(const RemeshToScmError& e, const Settings& s) {
       std::fprintf(stderr, "scm-remesh: remeshing failed: %s\n", e.what());
       return e.code() == ErrorCode::InvalidArgument ? cli::kUsage : cli::kProcessing;
     case RemeshToScmStage::Attributes:
+      // A texture request the input cannot meet is a usage error.
       std::fprintf(stderr, "scm-remesh: attributes: %s\n", e.what());
+      return e.code() == ErrorCode::InvalidArgument ? cli::kUsage : cli::kProcessing;
+    case RemeshToScmStage::Texture:
+      std::fprintf(stderr, "scm-remesh: texture baking failed: %s\n", e.what());
       return cli::kProcessing;
     case RemeshToScmStage::Encode:
     default: std::fprintf(stderr, "scm-remesh: %s\n", e.what()); return cli::kOutputWrite;
@@ -485,11 +326,22 @@ void report_remesh(const Settings& s, const RemeshToScmResult& result) {
   const VertexAttributes& attributes = result.attributes;
   const double diagonal = result.report.bbox_diagonal > 0.0 ? result.report.bbox_diagonal : 1.0;
 
-  if (!s.quiet && !attributes.empty())
-    std::fprintf(stderr, "scm-remesh: carrying %s%s%s onto the remesh\n",
-                 attributes.texcoords.empty() ? "" : "texture coordinates",
-                 !attributes.texcoords.empty() && !attributes.normals.empty() ? " and " : "",
-                 attributes.normals.empty() ? "" : "normals");
+  if (!s.quiet && !attributes.empty()) {
+    std::vector<std::string> kinds;
+    if (!attributes.texcoords.empty())
+      kinds.push_back(result.texture == TextureTransfer::Bake ? "baked texture coordinates" : "texture coordinates");
+    if (!attributes.normals.empty()) kinds.push_back("normals");
+    if (!attributes.colors.empty()) kinds.push_back("colours");
+    std::string list;
+    for (std::size_t i = 0; i < kinds.size(); ++i)
+      list += (i == 0 ? "" : i + 1 == kinds.size() ? " and " : ", ") + kinds[i];
+    std::fprintf(stderr, "scm-remesh: carrying %s onto the remesh\n", list.c_str());
+  }
+  if (!s.quiet && result.texture == TextureTransfer::Bake && !result.images.empty())
+    std::fprintf(stderr, "scm-remesh: baked %zu texture%s of %d x %d texels over the remesh's parametrization\n",
+                 result.images.size(), result.images.size() == 1 ? "" : "s", result.images[0].width,
+                 result.images[0].height);
+  for (const std::string& note : result.notes) std::fprintf(stderr, "scm-remesh: note: %s\n", note.c_str());
   if (!s.quiet)
     std::fprintf(stderr,
                  "scm-remesh: %s parametrization: mean energy %.6f (2 = isometric), %d levels, %d sweeps on the finest "
@@ -542,14 +394,13 @@ int run(Settings& s) {
 
   RawMesh raw;
   try {
-    raw = read_raw_mesh(s.input);
+    raw = cli::read_mesh_input(s.input, s.input_options, "scm-remesh", s.quiet);
   } catch (const Error& e) {
     // Reader errors name the file themselves.
     if (e.code() == ErrorCode::Io) std::fprintf(stderr, "scm-remesh: %s\n", e.what());
     else std::fprintf(stderr, "scm-remesh: %s: %s\n", s.input.c_str(), e.what());
     return cli::exit_code_for_input(e);
   }
-  for (const std::string& w : raw.warnings) std::fprintf(stderr, "scm-remesh: warning: %s\n", w.c_str());
 
   const bool scm_output = file_extension(s.output) == "scm";
   RemeshToScmResult result;
@@ -564,11 +415,13 @@ int run(Settings& s) {
   auto level_attributes = [&](int l) { return first_vertices(result.attributes, h.levels[l].n_vertices); };
 
   try {
+    const Material* material = result.material ? &*result.material : nullptr;
+    auto lod = [&](int l) { return LodMesh{h.level_mesh(l), level_attributes(l), 0.0, ""}; };
     if (scm_output) write_file_atomically(s.output, result.bytes);
-    else write_mesh(s.output, h.level_mesh(h.finest_level()), result.attributes);
+    else cli::write_mesh_output(s.output, lod(h.finest_level()), material, result.images, s.output_options);
     if (s.all_levels)
       for (int l = 0; l <= h.finest_level(); ++l)
-        write_mesh(cli::level_path(s.output, l), h.level_mesh(l), level_attributes(l));
+        cli::write_mesh_output(cli::level_path(s.output, l), lod(l), material, result.images, s.output_options);
     if (!s.param_obj.empty()) write_obj_with_uv(s.param_obj, result.input, r.param.uv);
     if (!s.param_svg.empty()) write_param_svg(s.param_svg, r, result.input);
     if (!s.base_obj.empty()) write_mesh(s.base_obj, h.level_mesh(0));

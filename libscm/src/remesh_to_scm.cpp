@@ -2,6 +2,7 @@
 
 #include "scm/lift/attributes.h"
 #include "scm/metrics/distance.h"
+#include "scm/texture/bake.h"
 
 #include <cmath>
 #include <memory>
@@ -62,12 +63,76 @@ void check_remesh_to_scm_options(const RemeshToScmOptions& o) {
     refuse(
         "a Draco-coded base mesh needs quantized positions (quantization bits): Draco codes grid coordinates, "
         "not doubles");
+  try {
+    check_bake_options(o.bake);
+  } catch (const Error& e) {
+    refuse(e.what());
+  }
   if (o.encode.base_coding == ScmBaseCoding::Draco && !scm_draco_available())
-    refuse("a Draco-coded base mesh needs a libscm built with Draco (SCM_WITH_DRACO=ON); choose the plain or "
-           "smallest base coding");
+    refuse(
+        "a Draco-coded base mesh needs a libscm built with Draco (SCM_WITH_DRACO=ON); choose the plain or "
+        "smallest base coding");
 }
 
 namespace {
+
+[[noreturn]] void refuse_texture(const std::string& why) {
+  throw RemeshToScmError(RemeshToScmStage::Attributes, Error(ErrorCode::InvalidArgument, why));
+}
+
+bool textured(const RawMesh& raw) {
+  for (const Material& m : raw.materials)
+    if (m.has_texture()) return !raw.corner_texcoords.empty() && !raw.images.empty();
+  return false;
+}
+
+// Auto resolved against the input.
+TextureTransfer texture_transfer(const RawMesh& raw, const RemeshToScmOptions& options) {
+  const bool has_uv = !raw.texcoords.empty() || !raw.corner_texcoords.empty();
+  switch (options.attributes ? options.texture : TextureTransfer::None) {
+    case TextureTransfer::Auto:
+      if (textured(raw)) return TextureTransfer::Bake;
+      return has_uv && texcoord_seam_vertices(raw) == 0 ? TextureTransfer::Interpolate : TextureTransfer::None;
+    case TextureTransfer::Bake:
+      if (!textured(raw))
+        refuse_texture(
+            "nothing to bake: the input has no material with a texture and per-corner texture coordinates "
+            "(glTF input has them; OBJ, PLY, OFF and STL do not)");
+      return TextureTransfer::Bake;
+    case TextureTransfer::Interpolate:
+      if (!has_uv) refuse_texture("the input has no texture coordinates to interpolate");
+      if (const std::size_t seams = texcoord_seam_vertices(raw))
+        refuse_texture("the input's texture coordinates have a seam (" + std::to_string(seams) +
+                       " vertices with several UVs), where interpolation mixes two islands: bake the texture "
+                       "instead");
+      return TextureTransfer::Interpolate;
+    case TextureTransfer::None: break;
+  }
+  return TextureTransfer::None;
+}
+
+// Every level's triangles: the texels under any level must be baked.
+std::vector<Triangle> all_level_triangles(const ScmHierarchy& h) {
+  std::vector<Triangle> out;
+  for (int l = 0; l <= h.finest_level(); ++l) {
+    const TriangleMesh m = h.level_mesh(l);
+    out.insert(out.end(), m.triangles.begin(), m.triangles.end());
+  }
+  return out;
+}
+
+// The input's attributes on the remesh vertices at `locations`: per-vertex
+// ones (OBJ, PLY) or per-corner ones (glTF); texture coordinates only when
+// they are interpolated.
+VertexAttributes lifted_attributes(const RawMesh& raw, const TriangleMesh& input,
+                                   const VertexAttributes& input_attributes, const std::vector<Location>& locations,
+                                   TextureTransfer texture) {
+  if (has_corner_attributes(raw))
+    return lift_corner_attributes(raw, input, locations, texture == TextureTransfer::Interpolate);
+  VertexAttributes a = lift_attributes(input_attributes, input, locations);
+  if (texture != TextureTransfer::Interpolate) a.texcoords.clear();
+  return a;
+}
 
 // remesh_disk, also handing out the input's attributes (for normal lifting,
 // which interpolates them again where it moved vertices).
@@ -86,11 +151,39 @@ RemeshToScmResult remesh_disk(const RawMesh& raw, const RemeshToScmOptions& opti
     out.remesh_options.refine.adaptive = true;
     out.remesh_options.refine.max_error = options.max_error_relative * out.report.bbox_diagonal;
   }
+  // Decided before the long work, so that a texture request the input
+  // cannot meet fails at once.
+  out.texture = texture_transfer(raw, options);
+  if (options.attributes && out.texture == TextureTransfer::None &&
+      (!raw.texcoords.empty() || !raw.corner_texcoords.empty()))
+    out.notes.push_back(texcoord_seam_vertices(raw) > 0
+                            ? "texture coordinates left out: they have a seam and there is no texture to bake"
+                            : "texture coordinates left out, as asked");
   out.remesh = at_stage(RemeshToScmStage::Remesh, [&] { return remesh(out.input, out.remesh_options); });
-  // The input's texture coordinates and normals, interpolated where each
-  // remesh vertex lies on it (empty when the input has none).
-  out.attributes = at_stage(RemeshToScmStage::Attributes,
-                            [&] { return lift_attributes(input_attributes, out.input, out.remesh.remesh.locations); });
+  // The input's attributes, interpolated where each remesh vertex lies on
+  // it (empty when the input has none).
+  out.attributes = at_stage(RemeshToScmStage::Attributes, [&] {
+    return lifted_attributes(raw, out.input, input_attributes, out.remesh.remesh.locations, out.texture);
+  });
+  if (out.texture == TextureTransfer::Bake) {
+    at_stage(RemeshToScmStage::Texture, [&] {
+      BakeChart chart;
+      chart.domain = out.remesh.domain.get();
+      chart.locations = &out.remesh.remesh.locations;
+      chart.triangles = all_level_triangles(out.remesh.remesh.hierarchy);
+      BakeOptions bo = options.bake;
+      if (!bo.progress) bo.progress = options.remesh.progress;
+      BakedTextures baked = bake_textures(raw, {chart}, bo);
+      out.attributes.texcoords = std::move(baked.texcoords[0]);
+      out.material = std::move(baked.material);
+      out.images = std::move(baked.images);
+    });
+  } else if (out.texture == TextureTransfer::Interpolate && !raw.materials.empty()) {
+    // The input's own material and images go with its coordinates.
+    out.material = raw.materials[0];
+    out.images = raw.images;
+    if (raw.materials.size() > 1) out.notes.push_back("several materials: the file keeps the first");
+  }
   out.tangent_shift = effective_tangent_shift(options);
   return out;
 }
@@ -135,7 +228,10 @@ RemeshToScmResult remesh_to_scm(const RawMesh& raw, const RemeshToScmOptions& op
         std::vector<Location> locations = out.remesh.remesh.locations;
         for (std::size_t v = 0; v < locations.size() && v < lift->moved().size(); ++v)
           if (lift->moved()[v].triangle >= 0) locations[v] = {lift->moved()[v].triangle, lift->moved()[v].weight};
-        file_attributes = lift_attributes(input_attributes, out.input, locations);
+        file_attributes = lifted_attributes(raw, out.input, input_attributes, locations, out.texture);
+        // Baked coordinates stay those of the paper's vertex: a lifted
+        // vertex slides along the surface by a fraction of an edge.
+        if (out.texture == TextureTransfer::Bake) file_attributes.texcoords = out.attributes.texcoords;
       }
     }
     // Every level's error, as the metrics module measures it (input to
@@ -147,7 +243,9 @@ RemeshToScmResult remesh_to_scm(const RawMesh& raw, const RemeshToScmOptions& op
       out.level_error.push_back(one_sided_distance(out.input, measured.level_mesh(l)).max);
     }
     so.level_error = out.level_error;
-    out.bytes = encode_scm(h, so, file_attributes);
+    std::optional<ScmMaterial> material;
+    if (out.material) material = make_scm_material(*out.material, out.images);
+    out.bytes = encode_scm(h, so, file_attributes, material ? &*material : nullptr);
   });
   return out;
 }

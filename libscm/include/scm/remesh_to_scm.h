@@ -16,14 +16,32 @@
 #include "scm/format/normal_lift.h"
 #include "scm/format/scm_file.h"
 #include "scm/remesh.h"
+#include "scm/texture/bake.h"
 #include "scm/topology/validate.h"
 
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace scm {
+
+/// How the input's texture reaches the remesh.
+enum class TextureTransfer {
+  /// Bake where the input has a textured material and per-corner texture
+  /// coordinates (glTF); else Interpolate where it has texture coordinates
+  /// without a seam; else None.
+  Auto,
+  /// Re-bake the material's textures over the remesh's own MIPS domain
+  /// (texture/bake.h): new TEXCOORD_0 and new images, seams or not.
+  Bake,
+  /// Interpolate the input's texture coordinates and keep its material and
+  /// images: refused where the coordinates have a seam.
+  Interpolate,
+  /// No texture coordinates and no material.
+  None,
+};
 
 struct RemeshToScmOptions {
   /// The remesh (remesh.h); its progress callback also gets the stages
@@ -33,9 +51,12 @@ struct RemeshToScmOptions {
   /// are remesh_to_scm's to fill: leave them empty. tangent_shift: see
   /// tangent_shift below.
   ScmEncodeOptions encode;
-  /// Carry the input's texture coordinates and normals, where it has them,
-  /// onto the remesh (lift/attributes.h) and into the file.
+  /// Carry the input's texture coordinates, normals and colours, where it
+  /// has them, onto the remesh (lift/attributes.h) and into the file.
   bool attributes = true;
+  /// Textures (with attributes on): baked, interpolated or dropped.
+  TextureTransfer texture = TextureTransfer::Auto;
+  BakeOptions bake;
   /// Normal lifting (format/normal_lift.h): new vertices from level 2 on
   /// move to where the normal line of their prediction meets the input.
   /// Needs quantized positions in local frames and uniform refinement.
@@ -82,6 +103,14 @@ struct RemeshToScmResult {
   std::vector<NormalLiftLevel> normal_lift;
   /// The tangent shift the file was coded with.
   int tangent_shift = 0;
+  /// What was done with the input's texture (never Auto), and the material
+  /// the file holds with its images (baked, or the input's), if any.
+  TextureTransfer texture = TextureTransfer::None;
+  std::optional<Material> material;
+  std::vector<Image> images;
+  /// What was left out and why (e.g. texture coordinates with a seam and no
+  /// texture to bake), for the tools to say.
+  std::vector<std::string> notes;
 };
 
 /// Where remesh_to_scm failed; RemeshToScmError::stage() tells.
@@ -90,7 +119,9 @@ enum class RemeshToScmStage {
   Input,       ///< require_disk refused the input (InvalidTopology, InvalidGeometry), or its
                ///< attributes do not match its points (InvalidArgument, disk_attributes)
   Remesh,      ///< remesh() failed: Error(NumericalFailure, or InvalidArgument for options out of range)
-  Attributes,  ///< the attributes could not be carried onto the remesh
+  Attributes,  ///< the attributes could not be carried onto the remesh, or a texture request does
+               ///< not fit the input (InvalidArgument: nothing to bake, a seam to interpolate across)
+  Texture,     ///< baking the textures failed
   Encode,      ///< normal lifting, measuring or encoding the file
 };
 
@@ -110,7 +141,7 @@ class RemeshToScmError : public Error {
 /// (encode.quantization_bits > 0) in local frames and uniform refinement; a
 /// tangent shift (0-8) needs quantized local frames; a Draco-coded base
 /// needs quantized positions and a build with Draco; max_error_relative is in [0, 1]; level_error
-/// and place_new_vertices are left empty. The ranges remesh() and
+/// and place_new_vertices are left empty; the bake options are in range. The ranges remesh() and
 /// encode_scm() check themselves are checked when they run.
 void check_remesh_to_scm_options(const RemeshToScmOptions& options);
 

@@ -67,15 +67,80 @@ VertexAttributes lift_attributes(const VertexAttributes& input, const TriangleMe
                                  const std::vector<Location>& locations) {
   check_count(input.texcoords.size(), input_mesh.points.size(), "texture coordinates");
   check_count(input.normals.size(), input_mesh.points.size(), "normals");
+  check_count(input.colors.size(), input_mesh.points.size(), "colours");
   VertexAttributes out;
   if (input.empty()) return out;
   if (!input.texcoords.empty()) out.texcoords.reserve(locations.size());
   if (!input.normals.empty()) out.normals.reserve(locations.size());
+  if (!input.colors.empty()) out.colors.reserve(locations.size());
   for (std::size_t v = 0; v < locations.size(); ++v) {
     const Location& l = locations[v];
     const Triangle& t = checked_triangle(l, v, input_mesh);
     if (!input.texcoords.empty()) out.texcoords.push_back(interpolate(input.texcoords, t, l.bary));
     if (!input.normals.empty()) out.normals.push_back(interpolated_normal(input.normals, input_mesh, t, l.bary));
+    if (!input.colors.empty()) out.colors.push_back(interpolate(input.colors, t, l.bary));
+  }
+  return out;
+}
+
+bool has_corner_attributes(const RawMesh& raw) {
+  return !raw.corner_texcoords.empty() || !raw.corner_normals.empty() || !raw.corner_colors.empty();
+}
+
+std::size_t texcoord_seam_vertices(const RawMesh& raw, int set) {
+  if (set < 0 || static_cast<std::size_t>(set) >= raw.corner_texcoords.size()) return 0;
+  const std::vector<Vec2>& uv = raw.corner_texcoords[set];
+  std::vector<int> first_corner(raw.points.size(), -1);
+  std::vector<char> seam(raw.points.size(), 0);
+  std::size_t corner = 0, seams = 0;
+  for (const std::vector<int>& face : raw.faces)
+    for (int v : face) {
+      if (v >= 0 && static_cast<std::size_t>(v) < raw.points.size() && corner < uv.size()) {
+        if (first_corner[v] < 0) first_corner[v] = static_cast<int>(corner);
+        else if (!seam[v] && uv[first_corner[v]] != uv[corner]) seam[v] = 1, ++seams;
+      }
+      ++corner;
+    }
+  return seams;
+}
+
+VertexAttributes lift_corner_attributes(const RawMesh& raw, const TriangleMesh& input_mesh,
+                                        const std::vector<Location>& locations, bool texcoords) {
+  const std::size_t corners = 3 * input_mesh.triangles.size();
+  if (raw.faces.size() != input_mesh.triangles.size())
+    throw Error(ErrorCode::InvalidArgument, "lift_corner_attributes: the raw mesh has " +
+                                                std::to_string(raw.faces.size()) + " faces, the disk " +
+                                                std::to_string(input_mesh.triangles.size()) + " triangles");
+  auto check = [&](std::size_t n, const char* what) {
+    if (n != 0 && n != corners)
+      throw Error(ErrorCode::InvalidArgument, "lift_corner_attributes: " + std::to_string(n) + " " + what + " for " +
+                                                  std::to_string(corners) + " triangle corners");
+  };
+  const std::vector<Vec2>* uv = texcoords && !raw.corner_texcoords.empty() ? &raw.corner_texcoords[0] : nullptr;
+  if (uv) check(uv->size(), "texture coordinates");
+  check(raw.corner_normals.size(), "normals");
+  check(raw.corner_colors.size(), "colours");
+  // The corner values of one triangle as a small per-vertex array, so the
+  // per-vertex interpolation (and its zero-normal fallback) applies as is.
+  VertexAttributes out;
+  for (std::size_t v = 0; v < locations.size(); ++v) {
+    const Location& l = locations[v];
+    const Triangle& t = checked_triangle(l, v, input_mesh);
+    const std::size_t c = 3 * static_cast<std::size_t>(l.triangle);
+    const Triangle local{{0, 1, 2}};
+    if (uv) {
+      const std::vector<Vec2> corner{(*uv)[c], (*uv)[c + 1], (*uv)[c + 2]};
+      out.texcoords.push_back(interpolate(corner, local, l.bary));
+    }
+    if (!raw.corner_normals.empty()) {
+      const std::vector<Vec3> corner{raw.corner_normals[c], raw.corner_normals[c + 1], raw.corner_normals[c + 2]};
+      const TriangleMesh one{{input_mesh.points[t[0]], input_mesh.points[t[1]], input_mesh.points[t[2]]}, {local}};
+      out.normals.push_back(interpolated_normal(corner, one, local, l.bary));
+    }
+    if (!raw.corner_colors.empty()) {
+      const std::vector<Vec4> corner{raw.corner_colors[c], raw.corner_colors[c + 1], raw.corner_colors[c + 2]};
+      out.colors.push_back(interpolate(corner, local, l.bary));
+    }
   }
   return out;
 }
@@ -93,6 +158,7 @@ VertexAttributes first_vertices(const VertexAttributes& attributes, std::size_t 
   VertexAttributes out;
   out.texcoords = take(attributes.texcoords, "texture coordinates");
   out.normals = take(attributes.normals, "normals");
+  out.colors = take(attributes.colors, "colours");
   return out;
 }
 

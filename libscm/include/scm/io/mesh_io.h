@@ -67,3 +67,16 @@ void write_mesh(const std::string& path, const TriangleMesh& mesh, const VertexA
 void write_obj_with_uv(const std::string& path, const TriangleMesh& mesh, const std::vector<Vec2>& uv);
 
 }  // namespace scm
+
+namespace scm {
+
+/// The faces of `raw` as indexed triangles with per-vertex attributes, for
+/// writing: polygons fanned from their first corner; where the file has
+/// per-corner attributes (glTF), a vertex is made for each distinct
+/// (position, attributes) tuple, so vertices split again exactly at the
+/// seams; per-vertex attributes (OBJ, PLY) are kept as they are. Vertices
+/// no face uses are dropped. Throws Error(InvalidArgument) for a face index
+/// outside the points or attribute arrays of the wrong size.
+TriangleMesh triangles_with_attributes(const RawMesh& raw, VertexAttributes& attributes);
+
+}  // namespace scm

@@ -1,0 +1,230 @@
+#include "level_output.h"
+
+#include "cli_common.h"
+#include "scm/core/error.h"
+#include "scm/core/files.h"
+#include "scm/io/mesh_io.h"
+#include "scm/lift/attributes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <set>
+
+namespace scm::cli {
+
+namespace {
+
+bool gltf_extension(const std::string& ext) { return ext == "gltf" || ext == "glb"; }
+
+// The coarsest level whose stated error is within `bound` (NaN never is).
+int coarsest_within(const LevelTable& t, double bound) {
+  for (std::size_t l = 0; l < t.error.size(); ++l)
+    if (t.error[l] <= bound) return static_cast<int>(l);
+  throw NoLevel("no level is within " + format_number(bound) + " (the finest, " + std::to_string(t.error.size() - 1) +
+                ", is at " + format_number(t.error.back()) + ")");
+}
+
+// The level whose triangle count is closest to n (the coarser on a tie).
+int closest_in_triangles(const LevelTable& t, long long n) {
+  int level = 0;
+  long long best = -1;
+  for (std::size_t l = 0; l < t.triangles.size(); ++l) {
+    const long long d = std::llabs(static_cast<long long>(t.triangles[l]) - n);
+    if (best < 0 || d < best) best = d, level = static_cast<int>(l);
+  }
+  return level;
+}
+
+// Finest first, each once.
+std::vector<int> finest_first(std::vector<int> levels) {
+  std::sort(levels.begin(), levels.end(), std::greater<int>());
+  levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+  return levels;
+}
+
+std::vector<scm::LodMesh> lod_meshes(const scm::ScmHierarchy& h, const scm::VertexAttributes& attributes,
+                                     const std::vector<int>& levels) {
+  std::vector<scm::LodMesh> out;
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    scm::LodMesh m;
+    m.mesh = h.level_mesh(levels[i]);
+    m.attributes = scm::first_vertices(attributes, h.levels[levels[i]].n_vertices);
+    m.name = "LOD" + std::to_string(i);
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+}  // namespace
+
+void add_level_choice_options(CLI::App& app, LevelChoice& c) {
+  const char* which = "Which levels (one of; default: the finest)";
+  app.add_option("--level", c.level, "level N (0 = the base mesh)")
+      ->type_name("N")
+      ->check(integer_in(0, 64))
+      ->group(which)
+      ->default_str("");
+  app.add_option("--levels", c.levels, "a chain of these levels (with --lod-chain or --lod-files)")
+      ->type_name("A,B,...")
+      ->delimiter(',')
+      ->check(integer_in(0, 64))
+      ->group(which);
+  app.add_option("--max-error", c.max_error,
+                 "the coarsest level whose error bound, as the file states it, is at most E times the bounding-box "
+                 "diagonal; a list picks a chain")
+      ->type_name("E[,E...]")
+      ->delimiter(',')
+      ->check(number_in(0, 1))
+      ->group(which);
+  app.add_option("--max-error-abs", c.max_error_abs, "the same with D in the mesh's units")
+      ->type_name("D")
+      ->check(number_in(0, 1e300))
+      ->group(which)
+      ->default_str("");
+  app.add_option("--triangles", c.triangles,
+                 "the level whose triangle count is closest to N (the coarser one on a tie); a list picks a chain")
+      ->type_name("N[,N...]")
+      ->delimiter(',')
+      ->check(integer_in(1, 1ll << 40))
+      ->group(which);
+  app.add_flag("--all", c.all, "every level, as OUT_STEM_level<k>.EXT")->group(which);
+  const char* chain = "Levels of detail for engines";
+  app.add_flag("--lod-chain", c.lod_chain,
+               "one .glb/.gltf whose node carries MSFT_lod: LOD0 the finest, the coarser levels as its alternates "
+               "with MSFT_screencoverage from their error bounds (viewers without the extension show LOD0); "
+               "default chain: up to 4 levels, each with at least twice the error of the one before")
+      ->group(chain);
+  app.add_flag("--lod-files", c.lod_files,
+               "the same chain as NAME_LOD0.EXT (finest) .. NAME_LODn.EXT, the names engines group on import")
+      ->group(chain);
+}
+
+void add_mesh_output_options(CLI::App& app, MeshOutputOptions& o, bool attribute_bits) {
+  const char* group = "glTF and Draco output";
+  app.add_flag("--quantize", o.gltf.quantize,
+               "glTF: KHR_mesh_quantization (16-bit positions and texture coordinates, 8-bit normals)")
+      ->group(group);
+  app.add_flag("--draco", o.gltf.draco, "glTF: KHR_draco_mesh_compression, at the bits below")->group(group);
+  app.add_option("--position-bits", o.gltf.position_bits, "Draco: position quantization bits")
+      ->type_name("N")
+      ->check(integer_in(1, 30))
+      ->group(group);
+  if (attribute_bits) {
+    app.add_option("--texcoord-bits", o.gltf.texcoord_bits, "Draco: texture coordinate quantization bits")
+        ->type_name("N")
+        ->check(integer_in(1, 30))
+        ->group(group);
+    app.add_option("--normal-bits", o.gltf.normal_bits, "Draco: normal quantization bits")
+        ->type_name("N")
+        ->check(integer_in(1, 30))
+        ->group(group);
+  }
+  app.add_option("--color-bits", o.gltf.color_bits, "Draco: colour quantization bits")
+      ->type_name("N")
+      ->check(integer_in(1, 30))
+      ->group(group);
+  app.add_option("--draco-speed", o.gltf.draco_speed, "Draco: encoding speed, 0 (smallest) to 10 (fastest)")
+      ->type_name("S")
+      ->check(integer_in(0, 10))
+      ->group(group);
+}
+
+bool is_mesh_output_extension(const std::string& ext) {
+  for (const char* e : {"obj", "ply", "off", "stl", "gltf", "glb", "drc"})
+    if (ext == e) return true;
+  return false;
+}
+
+void check_level_choice(const LevelChoice& c, const MeshOutputOptions& o, const std::string& ext) {
+  const int given = (c.level >= 0) + !c.levels.empty() + !c.max_error.empty() + (c.max_error_abs >= 0.0) +
+                    !c.triangles.empty() + c.all;
+  if (given > 1) throw UsageError("choose one of --level, --levels, --max-error, --max-error-abs, --triangles, --all");
+  if (c.lod_chain && c.lod_files) throw UsageError("choose one of --lod-chain and --lod-files");
+  if (c.lod_chain && !gltf_extension(ext))
+    throw UsageError("--lod-chain writes one glTF file: give an output ending in .glb or .gltf (or use --lod-files)");
+  if (c.chain() && (c.level >= 0 || c.max_error_abs >= 0.0 || c.all))
+    throw UsageError(
+        "a chain is chosen with --levels, --max-error or --triangles lists, not --level, "
+        "--max-error-abs or --all");
+  if (!c.chain() && (!c.levels.empty() || c.max_error.size() > 1 || c.triangles.size() > 1))
+    throw UsageError("several levels make a chain: add --lod-chain or --lod-files (or --all for every level)");
+  if (o.gltf.quantize && o.gltf.draco) throw UsageError("choose one of --quantize and --draco");
+  if ((o.gltf.quantize || o.gltf.draco) && !gltf_extension(ext))
+    throw UsageError("--quantize and --draco are forms of glTF output (.glb, .gltf); .drc is always Draco");
+  try {
+    scm::check_gltf_write_options(o.gltf);
+  } catch (const scm::Error& e) {
+    throw UsageError(e.what());
+  }
+}
+
+std::vector<int> choose_levels(const LevelChoice& c, const LevelTable& t) {
+  const int finest = static_cast<int>(t.error.size()) - 1;
+  if (c.all) {
+    std::vector<int> all;
+    for (int l = finest; l >= 0; --l) all.push_back(l);
+    return all;
+  }
+  std::vector<int> out;
+  if (c.level >= 0) out.push_back(c.level);
+  for (int l : c.levels) out.push_back(l);
+  for (int l : out)
+    if (l > finest) throw UsageError("the file has levels 0-" + std::to_string(finest) + ", not " + std::to_string(l));
+  for (double e : c.max_error) out.push_back(coarsest_within(t, e * t.diagonal));
+  if (c.max_error_abs >= 0.0) out.push_back(coarsest_within(t, c.max_error_abs));
+  for (long long n : c.triangles) out.push_back(closest_in_triangles(t, n));
+  if (!out.empty()) return finest_first(out);
+  if (!c.chain()) return {finest};
+  // The default chain: each LOD at least twice the error of the finer one.
+  out.push_back(finest);
+  for (int l = finest - 1; l >= 0 && out.size() < 4; --l) {
+    const double previous = t.error[out.back()];
+    if (!(std::isfinite(previous) && std::isfinite(t.error[l])) || t.error[l] >= 2.0 * previous) out.push_back(l);
+  }
+  return out;
+}
+
+std::string lod_path(const std::string& path, int lod) {
+  const std::size_t slash = path.find_last_of('/');
+  const std::size_t dot = path.find_last_of('.');
+  const bool has_ext = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  const std::string stem = has_ext ? path.substr(0, dot) : path;
+  return stem + "_LOD" + std::to_string(lod) + (has_ext ? path.substr(dot) : std::string());
+}
+
+void write_mesh_output(const std::string& path, const scm::LodMesh& m, const scm::Material* material,
+                       const std::vector<scm::Image>& images, const MeshOutputOptions& o) {
+  const std::string ext = scm::file_extension(path);
+  if (gltf_extension(ext)) return scm::write_gltf(path, {m}, material, images, o.gltf);
+  if (ext == "drc") return scm::write_drc(path, m, o.gltf);
+  if (ext == "obj" && material && material->has_texture() && !m.attributes.texcoords.empty())
+    return scm::write_obj_textured(path, m, *material, images);
+  scm::write_mesh(path, m.mesh, m.attributes);
+}
+
+std::vector<std::string> write_levels(const std::string& path, const scm::ScmHierarchy& h,
+                                      const scm::VertexAttributes& attributes, const std::vector<int>& levels,
+                                      const LevelChoice& c, const LevelTable& t, const scm::Material* material,
+                                      const std::vector<scm::Image>& images, const MeshOutputOptions& o) {
+  std::vector<scm::LodMesh> meshes = lod_meshes(h, attributes, levels);
+  std::vector<std::string> written;
+  if (c.lod_chain) {
+    std::vector<double> errors;
+    for (int l : levels) errors.push_back(t.error[l]);
+    const std::vector<double> coverage = scm::screen_coverage_from_errors(errors, t.diagonal);
+    for (std::size_t i = 0; i < meshes.size(); ++i) meshes[i].screen_coverage = coverage[i];
+    scm::write_gltf(path, meshes, material, images, o.gltf);
+    return {path};
+  }
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    const std::string p = c.lod_files ? lod_path(path, static_cast<int>(i))
+                          : c.all     ? level_path(path, levels[i])
+                                      : path;
+    write_mesh_output(p, meshes[i], material, images, o);
+    written.push_back(p);
+  }
+  return written;
+}
+
+}  // namespace scm::cli

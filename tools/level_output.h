@@ -1,0 +1,83 @@
+// Writing levels of a hierarchy for a tool: which levels (one, every one, or
+// a chain of levels of detail), and in which form (OBJ, PLY, OFF, STL,
+// glTF, GLB, Draco; a chain as one GLB with MSFT_lod or as NAME_LOD<n>
+// files), shared by scm-extract-lod, scm-convert and scm-remesh.
+#pragma once
+
+#include "scm/core/material.h"
+#include "scm/io/gltf_write.h"
+#include "scm/refine/hierarchy.h"
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+namespace scm::cli {
+
+struct LevelChoice {
+  int level = -1;                    ///< --level N
+  std::vector<int> levels;           ///< --levels A,B,...: a chain
+  std::vector<double> max_error;     ///< --max-error E[,E...]: relative to the diagonal
+  double max_error_abs = -1.0;       ///< --max-error-abs D
+  std::vector<long long> triangles;  ///< --triangles N[,N...]
+  bool all = false;                  ///< --all: every level, OUT_level<k>.EXT
+  bool lod_chain = false;            ///< --lod-chain: one glTF, MSFT_lod
+  bool lod_files = false;            ///< --lod-files: NAME_LOD0.EXT .. NAME_LODn.EXT
+  bool chain() const { return lod_chain || lod_files; }
+};
+
+struct MeshOutputOptions {
+  scm::GltfWriteOptions gltf;
+};
+
+/// The level options (group "Which levels").
+void add_level_choice_options(CLI::App& app, LevelChoice& choice);
+/// The output-form options (group "Output"); `attribute_bits` false leaves
+/// --texcoord-bits and --normal-bits to the caller (scm-convert shares them
+/// with the .scm coding).
+void add_mesh_output_options(CLI::App& app, MeshOutputOptions& options, bool attribute_bits = true);
+/// The rules between them for output extension `ext`; throws UsageError.
+void check_level_choice(const LevelChoice& choice, const MeshOutputOptions& options, const std::string& ext);
+
+/// Whether the tools write this extension as a mesh.
+bool is_mesh_output_extension(const std::string& ext);
+
+/// What a file or a remesh offers to choose from, per level (base first).
+struct LevelTable {
+  std::vector<double> error;  ///< as the file states it (NaN: unknown)
+  std::vector<std::size_t> triangles;
+  double diagonal = 1.0;
+};
+
+/// The levels to write, finest first for a chain, or the one level. The
+/// default: the finest level; a chain without a choice: up to 4 levels, each
+/// the finest one with at least twice the previous one's error (or, where
+/// errors are unknown, the next coarser level). Throws UsageError or
+/// std::runtime_error (no level within a bound) with the message to print.
+std::vector<int> choose_levels(const LevelChoice& choice, const LevelTable& table);
+
+/// Thrown by choose_levels when no level meets a bound (exit 5).
+class NoLevel : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Writes the chosen levels of `h` to `path` in the form the choice and the
+/// extension say. `attributes` are per vertex of the finest level (each
+/// empty when absent); `material` (may be null) and `images` go with every
+/// level. Returns the paths written. Throws scm::Error.
+std::vector<std::string> write_levels(const std::string& path, const scm::ScmHierarchy& h,
+                                      const scm::VertexAttributes& attributes, const std::vector<int>& levels,
+                                      const LevelChoice& choice, const LevelTable& table, const scm::Material* material,
+                                      const std::vector<scm::Image>& images, const MeshOutputOptions& options);
+
+/// One mesh to `path` by extension (OBJ with a textured material gets its
+/// MTL and images). Throws scm::Error.
+void write_mesh_output(const std::string& path, const scm::LodMesh& mesh, const scm::Material* material,
+                       const std::vector<scm::Image>& images, const MeshOutputOptions& options);
+
+/// NAME_LOD<n>.EXT beside `path` (NAME: its stem).
+std::string lod_path(const std::string& path, int lod);
+
+}  // namespace scm::cli
