@@ -3,6 +3,7 @@
 #include "scm_decode_exit.h"
 
 #include "scm/format/scm_file.h"
+#include "scm/io/image.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,37 @@
 namespace {
 
 using namespace scm;
+
+// "'name', base colour texture (image 0, 1024 x 1024 PNG, 812345 bytes), ..."
+std::string material_text(const ScmMaterial& sm) {
+  const Material& m = sm.material;
+  std::string s = m.name.empty() ? std::string("unnamed") : "'" + m.name + "'";
+  char factors[160];
+  std::snprintf(factors, sizeof factors, ", base colour factor (%g, %g, %g, %g), metallic %g, roughness %g",
+                m.base_color_factor[0], m.base_color_factor[1], m.base_color_factor[2], m.base_color_factor[3],
+                m.metallic_factor, m.roughness_factor);
+  s += factors;
+  const std::pair<const TextureRef*, const char*> slots[] = {{&m.base_color, "base colour"},
+                                                             {&m.metallic_roughness, "metallic-roughness"},
+                                                             {&m.normal, "normal"},
+                                                             {&m.occlusion, "occlusion"},
+                                                             {&m.emissive, "emissive"}};
+  for (const auto& [slot, name] : slots) {
+    if (!slot->present()) continue;
+    const ScmImageFile& image = sm.images[slot->image];
+    int width = 0, height = 0;
+    try {
+      const Image decoded = decode_image(image.bytes, name);
+      width = decoded.width, height = decoded.height;
+    } catch (const Error&) {
+    }
+    s += std::string(", ") + name + " texture (image " + std::to_string(slot->image) + ", " +
+         (width > 0 ? std::to_string(width) + " x " + std::to_string(height) + " " : std::string("undecodable ")) +
+         (image.mime_type == "image/png" ? "PNG" : "JPEG") + ", " + std::to_string(image.bytes.size()) + " bytes)";
+  }
+  return s;
+}
+
 
 const char* kDescription = R"(Validates a .scm file (magic, version, every chunk's CRC-32 and sizes, the
 adaptivity masks) and prints its header and, per level: triangles of the
@@ -84,9 +116,13 @@ int main(int argc, char** argv) {
       std::printf("version %u.%u, %u levels (base + %u), base mesh %u vertices / %u triangles, units %u\n",
                   hd.version_major, hd.version_minor, hd.level_count, hd.level_count - 1, hd.base_vertices,
                   hd.base_triangles, hd.units);
-      if (hd.has_texcoords() || hd.has_normals())
-        std::printf("per-vertex attributes: %s%s%s\n", hd.has_texcoords() ? "texture coordinates" : "",
-                    hd.has_texcoords() && hd.has_normals() ? ", " : "", hd.has_normals() ? "normals" : "");
+      std::string attributes;
+      for (const auto& [present, name] :
+           {std::pair{hd.has_texcoords(), "texture coordinates"}, std::pair{hd.has_normals(), "normals"},
+            std::pair{hd.has_colors(), "colours"}})
+        if (present) attributes += (attributes.empty() ? "" : ", ") + std::string(name);
+      if (!attributes.empty()) std::printf("per-vertex attributes: %s\n", attributes.c_str());
+      if (f.material) std::printf("material: %s\n", material_text(*f.material).c_str());
       if (hd.draco_base()) std::printf("base mesh Draco-coded\n");
       std::printf("bounding box (%g, %g, %g) - (%g, %g, %g), diagonal %g\n", hd.bbox_min[0], hd.bbox_min[1],
                   hd.bbox_min[2], hd.bbox_max[0], hd.bbox_max[1], hd.bbox_max[2], hd.diagonal());
