@@ -29,7 +29,7 @@ target_compile_definitions(scm_tests PRIVATE
 catch_discover_tests(scm_tests PROPERTIES SKIP_RETURN_CODE 77)
 # The CLI tests run the built tools: build them first.
 if(SCM_BUILD_TOOLS)
-  add_dependencies(scm_tests scm-remesh scm-metrics scm-info scm-extract-lod)
+  add_dependencies(scm_tests scm-remesh scm-metrics scm-info scm-extract-lod scm-convert)
 endif()
 
 # The decoder written from format-spec/README.md alone (scripts/decode_scm.py)

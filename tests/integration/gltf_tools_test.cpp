@@ -1,0 +1,197 @@
+// glTF, GLB and Draco through the tools as an asset pipeline runs them:
+// a textured glTF disk into a .scm and out as levels of detail, the Draco
+// twin of the same asset, the assets the remesher cannot take yet, and
+// scm-convert in every direction.
+#include "scm/format/scm_file.h"
+#include "scm/io/gltf_read.h"
+#include "scm/io/mesh_io.h"
+#include "scm/metrics/distance.h"
+#include "scm/remesh_to_scm.h"
+#include "scm/topology/validate.h"
+#include "support/run_tool.h"
+#include "support/temp_files.h"
+#include "support/test_meshes.h"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+using namespace scm;
+namespace fs = std::filesystem;
+
+namespace {
+
+int run(const char* tool, const std::string& arguments, const std::string& stderr_path = "") {
+  return test::run_tool(test::tool_path(tool), arguments, stderr_path);
+}
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// The triangles of a RawMesh read from a glTF or Draco file.
+TriangleMesh triangles_of(const RawMesh& raw) {
+  TriangleMesh m;
+  m.points = raw.points;
+  for (const std::vector<int>& f : raw.faces) m.triangles.push_back({f[0], f[1], f[2]});
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("A textured glTF disk remeshes into a .scm with a baked material and comes out as a LOD chain",
+          "[tools][gltf][corpus]") {
+  const auto duck = test::shared_corpus_file("gltf/Duck_front.glb");
+  SKIP_WITHOUT_SHARED_CORPUS(duck, "gltf/Duck_front.glb");
+  const test::TempDir scratch("gltf_tools_");
+  const fs::path& dir = scratch.path();
+  const fs::path scm = dir / "duck.scm";
+  REQUIRE(run("scm-remesh", q(*duck) + " -o " + q(scm) + " --levels 4 -q") == 0);
+  const ScmFile f = read_scm(scm.string());
+  REQUIRE(f.status == ScmDecoder::Status::Complete);
+  CHECK(f.header.has_texcoords());
+  CHECK(f.header.has_normals());
+  REQUIRE(f.material.has_value());
+  REQUIRE(f.material->material.base_color.present());
+  const std::vector<Image> images = decode_scm_images(*f.material);
+  REQUIRE(images.size() == 1);
+  const int size = images[0].width;
+  CHECK(images[0].height == size);
+  // Baked coordinates: one seamless atlas in [0, 1]^2.
+  for (const Vec2& t : f.attributes.texcoords) {
+    CHECK(t[0] >= 0.0);
+    CHECK(t[0] <= 1.0);
+    CHECK(t[1] >= 0.0);
+    CHECK(t[1] <= 1.0);
+  }
+  const int finest = f.hierarchy.finest_level();
+  REQUIRE(finest == 4);
+  CHECK(run("scm-info", q(scm)) == 0);
+
+  // One GLB with MSFT_lod: a reader without the extension sees LOD0.
+  const fs::path chain = dir / "chain.glb";
+  REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(chain) + " --lod-chain -q") == 0);
+  const RawMesh lod0 = read_gltf(chain.string());
+  CHECK(lod0.faces.size() == f.hierarchy.leaf_triangles(finest).size());
+  REQUIRE(lod0.materials.size() == 1);
+  CHECK(lod0.materials[0].base_color.present());
+  REQUIRE(lod0.images.size() == 1);
+  CHECK(lod0.images[0].width == size);
+  CHECK(lod0.images[0].rgba == images[0].rgba);
+
+  // NAME_LOD0 .. NAME_LODn, finest first, each coarser than the one before.
+  REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(dir / "duck.glb") + " --lod-files -q") == 0);
+  std::size_t previous = 0;
+  int lods = 0;
+  for (; fs::exists(dir / ("duck_LOD" + std::to_string(lods) + ".glb")); ++lods) {
+    const RawMesh m = read_gltf((dir / ("duck_LOD" + std::to_string(lods) + ".glb")).string());
+    if (lods > 0) CHECK(m.faces.size() < previous);
+    previous = m.faces.size();
+    CHECK(m.materials.size() == 1);
+  }
+  CHECK(lods == 4);
+
+  // A chain chosen by triangle counts, and the textured OBJ form.
+  REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(dir / "t.glb") + " --lod-files --triangles 100,1000,100000 -q") ==
+          0);
+  CHECK(fs::exists(dir / "t_LOD2.glb"));
+  CHECK_FALSE(fs::exists(dir / "t_LOD3.glb"));
+  REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(dir / "lod0.obj") + " -q") == 0);
+  CHECK(fs::exists(dir / "lod0.mtl"));
+  const RawMesh obj = read_raw_mesh((dir / "lod0.obj").string());
+  CHECK(obj.faces.size() == lod0.faces.size());
+  CHECK(obj.texcoords.size() == obj.points.size());
+
+  // Draco forms: the same triangles, positions within the quantization.
+  for (const char* name : {"draco.glb", "lod0.drc"}) {
+    INFO(name);
+    const fs::path out = dir / name;
+    const std::string extra = std::string(name) == "draco.glb" ? " --draco" : "";
+    REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(out) + extra + " --position-bits 14 -q") == 0);
+    const RawMesh d = std::string(name) == "draco.glb" ? read_gltf(out.string()) : read_drc(out.string());
+    CHECK(d.faces.size() == lod0.faces.size());
+    const TriangleMesh a = triangles_of(lod0), b = triangles_of(d);
+    const double step = bbox_diagonal(a) / ((1 << 14) - 1);
+    CHECK(one_sided_distance(a, b).max <= 2.0 * step);
+    CHECK(one_sided_distance(b, a).max <= 2.0 * step);
+  }
+}
+
+TEST_CASE("A glTF asset and its Draco twin give the same remesh within Draco's quantization", "[tools][gltf][corpus]") {
+  const auto plain = test::shared_corpus_file("gltf/Duck_front.glb");
+  SKIP_WITHOUT_SHARED_CORPUS(plain, "gltf/Duck_front.glb");
+  const auto draco = test::shared_corpus_file("gltf/Duck_front_draco.glb");
+  SKIP_WITHOUT_SHARED_CORPUS(draco, "gltf/Duck_front_draco.glb");
+  RemeshToScmOptions o;
+  o.remesh.refine.levels = 3;
+  o.texture = TextureTransfer::None;
+  const RemeshToScmResult a = remesh_disk(read_gltf(*plain), o);
+  const RemeshToScmResult b = remesh_disk(read_gltf(*draco), o);
+  const ScmHierarchy& ha = a.remesh.remesh.hierarchy;
+  const ScmHierarchy& hb = b.remesh.remesh.hierarchy;
+  // The inputs: the same surface, Draco's positions within its grid.
+  const double diagonal = a.report.bbox_diagonal;
+  CHECK(a.input.triangles.size() == b.input.triangles.size());
+  const double input_gap = surface_distance(a.input, b.input).hausdorff / diagonal;
+  CHECK(input_gap < 1e-3);
+  // The remeshes: the same base mesh size and surfaces as close as the inputs.
+  CHECK(ha.levels[0].triangles.size() == hb.levels[0].triangles.size());
+  CHECK(ha.leaf_triangles(3).size() == hb.leaf_triangles(3).size());
+  const SurfaceDistance d = surface_distance(ha.level_mesh(3), hb.level_mesh(3));
+  WARN("Duck_front vs its Draco twin: inputs " << input_gap << ", remeshes " << d.hausdorff / diagonal
+                                               << " of the diagonal (Hausdorff), RMS " << d.rms / diagonal);
+  CHECK(d.hausdorff / diagonal < 5.0 * std::max(input_gap, 1e-4));
+}
+
+TEST_CASE("Closed and multi-boundary glTF and Draco assets load, and the remesher names their topology",
+          "[tools][gltf][corpus]") {
+  const test::TempDir scratch("gltf_refused_");
+  for (const char* file : {"gltf/Duck.glb", "gltf/Box_Draco.glb", "gltf/2CylinderEngine-Draco/2CylinderEngine.gltf",
+                           "gltf/bunny_gltf.drc"}) {
+    INFO(file);
+    const auto path = test::shared_corpus_file(file);
+    SKIP_WITHOUT_SHARED_CORPUS(path, file);
+    const std::string ext = file_extension(*path);
+    const RawMesh raw = ext == "drc" ? read_drc(*path) : read_gltf(*path);
+    CHECK_FALSE(raw.faces.empty());
+    const std::string err = scratch.file("err.txt");
+    CHECK(run("scm-remesh", q(*path) + " -o " + q(scratch.file("x.scm")) + " -q", err) == 4);
+    const std::string text = test::read_bytes(err);
+    CHECK_THAT(text, Catch::Contains("boundary") || Catch::Contains("closed") || Catch::Contains("component") ||
+                         Catch::Contains("manifold"));
+    CHECK_FALSE(fs::exists(scratch.file("x.scm")));
+  }
+}
+
+TEST_CASE("scm-convert: mesh to .scm, .scm to meshes and chains, mesh to mesh", "[tools][gltf]") {
+  const test::TempDir scratch("scm_convert_");
+  const fs::path& dir = scratch.path();
+  const std::string input = test::project_corpus_file("heightfield_corners.obj");
+  // Mesh to .scm: the same bytes as scm-remesh with the same options.
+  REQUIRE(run("scm-convert", "'" + input + "' " + q(dir / "a.scm") + " --levels 2 -q") == 0);
+  REQUIRE(run("scm-remesh", "'" + input + "' -o " + q(dir / "b.scm") + " --levels 2 -q") == 0);
+  CHECK(test::read_bytes((dir / "a.scm").string()) == test::read_bytes((dir / "b.scm").string()));
+  // .scm to one level and to a chain.
+  REQUIRE(run("scm-convert", q(dir / "a.scm") + " " + q(dir / "l1.glb") + " --level 1 -q") == 0);
+  const ScmFile f = read_scm((dir / "a.scm").string());
+  CHECK(read_gltf((dir / "l1.glb").string()).faces.size() == f.hierarchy.leaf_triangles(1).size());
+  REQUIRE(run("scm-convert", q(dir / "a.scm") + " " + q(dir / "c.gltf") + " --lod-chain -q") == 0);
+  CHECK(fs::exists(dir / "c.gltf"));
+  CHECK(fs::exists(dir / "c.bin"));
+  // Mesh to mesh as it is: the same triangles and positions.
+  REQUIRE(run("scm-convert", "'" + input + "' " + q(dir / "same.glb") + " -q") == 0);
+  const RawMesh in = read_raw_mesh(input), out = read_gltf((dir / "same.glb").string());
+  CHECK(out.faces.size() == in.faces.size());
+  const TriangleMesh a = require_disk(in);
+  CHECK(one_sided_distance(a, triangles_of(out)).max <= 1e-6 * bbox_diagonal(a));
+  // Mesh to mesh through the hierarchy.
+  REQUIRE(run("scm-convert", "'" + input + "' " + q(dir / "r.glb") + " --remesh --levels 3 --lod-files -q") == 0);
+  CHECK(fs::exists(dir / "r_LOD0.glb"));
+  // What does not go together is a usage error, and nothing is written.
+  CHECK(run("scm-convert", "'" + input + "' " + q(dir / "x.glb") + " --levels 3") == 2);
+  CHECK(run("scm-convert", "'" + input + "' " + q(dir / "x.scm") + " --lod-chain") == 2);
+  CHECK(run("scm-convert", q(dir / "a.scm") + " " + q(dir / "x.obj") + " --lod-chain") == 2);
+  CHECK(run("scm-convert", q(dir / "a.scm") + " " + q(dir / "x.scm")) == 2);
+  CHECK_FALSE(fs::exists(dir / "x.glb"));
+  CHECK_FALSE(fs::exists(dir / "x.obj"));
+}
