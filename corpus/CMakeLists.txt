@@ -1,6 +1,7 @@
-# The project's own test corpus: a generator that writes corpus/*.obj and
-# corpus/bad/* (committed), and checks them. Standard library only - it does
-# not link libscm, so it builds even when the library does not.
+# The project's own test corpus: a generator that writes corpus/*.obj, the
+# textured cap (.glb, .obj, .mtl, .png) and corpus/bad/* (committed), and
+# checks them. Standard library only - it does not link libscm, so it builds
+# even when the library does not.
 #
 #   cmake --build build --target scm-make-corpus
 #   build/corpus/scm-make-corpus corpus/

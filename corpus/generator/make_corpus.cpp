@@ -2,11 +2,12 @@
 //
 //   scm-make-corpus <corpus-dir>        (from the source tree: corpus/)
 //
-// Writes the good meshes (<dir>/*.obj) and the hostile inputs (<dir>/bad/*),
-// then reads every OBJ back from disk, analyses it (counts, boundary loops,
-// Euler characteristic, manifoldness, orientation, angles, angle defects) and
-// prints a Markdown table of the results. Each file's intended property is
-// checked; any mismatch is an error.
+// Writes the good meshes (<dir>/*.obj), the textured cap (<dir>/textured_cap.glb
+// and its OBJ, MTL and PNG) and the hostile inputs (<dir>/bad/*), then reads
+// every file back from disk, analyses every OBJ and the welded GLB surface
+// (counts, boundary loops, Euler characteristic, manifoldness, orientation,
+// angles, angle defects) and prints a Markdown table of the results. Each
+// file's intended property is checked; any mismatch is an error.
 //
 // Determinism: all randomness comes from the splitmix64 generator below with
 // fixed seeds (no <random> distributions, no unordered containers in the output
@@ -30,6 +31,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -45,6 +47,9 @@ constexpr double kDeg = kPi / 180.0;
 // Limits every good mesh must meet (checked after writing).
 constexpr double kMinAngleDegrees = 15.0;
 constexpr std::uintmax_t kMaxFileBytes = 300 * 1024;
+// The textured cap's PNG is stored uncompressed (256 x 256 x 4 bytes), so it
+// and the GLB that embeds it get more room.
+constexpr std::uintmax_t kMaxTexturedBytes = 400 * 1024;
 
 // ---------------------------------------------------------------------------
 // Errors
@@ -1081,6 +1086,607 @@ std::string read_file(const std::filesystem::path& path) {
 }
 
 // ---------------------------------------------------------------------------
+// Bytes for glTF: PNG (stored deflate), base64, GLB containers, a JSON syntax
+// check. Written here rather than taken from a library so the generator keeps
+// depending on the standard library alone.
+// ---------------------------------------------------------------------------
+
+void append_be32(std::string& s, std::uint32_t v) {
+  for (int i = 3; i >= 0; --i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
+}
+std::uint32_t read_be32(const std::string& s, std::size_t at) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(s.at(at + i));
+  return v;
+}
+std::uint32_t read_le32(const std::string& s, std::size_t at) {
+  std::uint32_t v = 0;
+  for (int i = 3; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(s.at(at + i));
+  return v;
+}
+void append_f32(std::string& s, float f) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  append_le32(s, bits);
+}
+float read_f32(const std::string& s, std::size_t at) {
+  const std::uint32_t bits = read_le32(s, at);
+  float f;
+  std::memcpy(&f, &bits, sizeof f);
+  return f;
+}
+void append_le16(std::string& s, std::uint16_t v) {
+  s.push_back(static_cast<char>(v & 0xFF));
+  s.push_back(static_cast<char>(v >> 8));
+}
+void pad_to_4(std::string& s, char with) {
+  while (s.size() % 4 != 0) s.push_back(with);
+}
+
+/// %.9g: the shortest printf precision that round-trips every float.
+std::string format_float(float v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", v == 0.0f ? 0.0 : double(v));
+  return buffer;
+}
+
+/// CRC-32 (ISO 3309, reflected polynomial 0xEDB88320) as PNG chunks use it.
+std::uint32_t crc32(const std::string& bytes, std::size_t begin, std::size_t end) {
+  static const std::array<std::uint32_t, 256> table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t n = 0; n < 256; ++n) {
+      std::uint32_t c = n;
+      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[n] = c;
+    }
+    return t;
+  }();
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::size_t i = begin; i < end; ++i) c = table[(c ^ static_cast<unsigned char>(bytes[i])) & 0xFFu] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+/// Adler-32 (RFC 1950), the zlib stream's checksum of the uncompressed data.
+std::uint32_t adler32(const std::string& bytes) {
+  std::uint32_t a = 1, b = 0;
+  for (unsigned char c : bytes) {
+    a = (a + c) % 65521u;
+    b = (b + a) % 65521u;
+  }
+  return (b << 16) | a;
+}
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;  // row-major, top row first
+};
+
+void append_png_chunk(std::string& png, const char* type, const std::string& data) {
+  append_be32(png, static_cast<std::uint32_t>(data.size()));
+  const std::size_t start = png.size();
+  png += type;
+  png += data;
+  append_be32(png, crc32(png, start, png.size()));  // over type and data
+}
+
+/// An RGBA8 PNG whose zlib stream holds stored (uncompressed) deflate blocks:
+/// no compressor needed, and every decoder must accept it. Filter 0 per row.
+std::string png_bytes(const Image& img) {
+  std::string raw;
+  for (int y = 0; y < img.height; ++y) {
+    raw.push_back('\0');
+    const auto row = img.rgba.begin() + std::ptrdiff_t(4) * img.width * y;
+    raw.append(row, row + std::ptrdiff_t(4) * img.width);
+  }
+  std::string z = "\x78\x01";  // deflate, 32 KB window; 0x7801 is a multiple of 31
+  for (std::size_t at = 0;;) {
+    const std::size_t n = std::min<std::size_t>(65535, raw.size() - at);
+    const bool last = at + n == raw.size();
+    z.push_back(last ? '\x01' : '\x00');  // BFINAL, BTYPE 00; the header ends byte-aligned
+    append_le16(z, static_cast<std::uint16_t>(n));
+    append_le16(z, static_cast<std::uint16_t>(~n & 0xFFFFu));
+    z.append(raw, at, n);
+    at += n;
+    if (last) break;
+  }
+  append_be32(z, adler32(raw));
+  std::string ihdr;
+  append_be32(ihdr, static_cast<std::uint32_t>(img.width));
+  append_be32(ihdr, static_cast<std::uint32_t>(img.height));
+  ihdr += std::string("\x08\x06\x00\x00\x00", 5);  // 8 bits, RGBA, deflate, filter set 0, no interlace
+  std::string png = "\x89PNG\r\n\x1a\n";
+  append_png_chunk(png, "IHDR", ihdr);
+  append_png_chunk(png, "IDAT", z);
+  append_png_chunk(png, "IEND", "");
+  return png;
+}
+
+/// Decodes what png_bytes writes (and only that): checks the signature, every
+/// chunk's CRC, IHDR, the stored blocks' LEN/NLEN, the Adler-32 and the filter
+/// bytes. Throws CheckError.
+Image decode_stored_png(const std::string& png) {
+  if (png.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0) throw CheckError("PNG: bad signature");
+  Image img;
+  std::string z;
+  bool ended = false;
+  for (std::size_t at = 8; !ended;) {
+    const std::uint32_t n = read_be32(png, at);
+    const std::string type = png.substr(at + 4, 4);
+    if (at + 12 + n > png.size()) throw CheckError("PNG: chunk " + type + " runs past the end");
+    if (crc32(png, at + 4, at + 8 + n) != read_be32(png, at + 8 + n)) throw CheckError("PNG: CRC of " + type);
+    const std::string data = png.substr(at + 8, n);
+    if (type == "IHDR") {
+      img.width = int(read_be32(data, 0));
+      img.height = int(read_be32(data, 4));
+      if (data.substr(8) != std::string("\x08\x06\x00\x00\x00", 5)) throw CheckError("PNG: not 8-bit RGBA");
+    } else if (type == "IDAT") {
+      z += data;
+    } else if (type == "IEND") {
+      ended = true;
+      if (at + 12 != png.size()) throw CheckError("PNG: bytes after IEND");
+    }
+    at += 12 + n;
+  }
+  if (z.size() < 6 || z[0] != '\x78' || z[1] != '\x01') throw CheckError("PNG: zlib header");
+  std::string raw;
+  for (std::size_t at = 2;;) {
+    const unsigned char head = static_cast<unsigned char>(z.at(at));
+    const std::size_t n = static_cast<unsigned char>(z.at(at + 1)) | static_cast<unsigned char>(z.at(at + 2)) << 8;
+    const std::size_t nn = static_cast<unsigned char>(z.at(at + 3)) | static_cast<unsigned char>(z.at(at + 4)) << 8;
+    if ((head & 6) != 0 || (n ^ nn) != 0xFFFF) throw CheckError("PNG: not a stored deflate block");
+    raw.append(z, at + 5, n);
+    at += 5 + n;
+    if (head & 1) {
+      if (at + 4 != z.size() || read_be32(z, at) != adler32(raw)) throw CheckError("PNG: Adler-32");
+      break;
+    }
+  }
+  const std::size_t row = 1 + std::size_t(4) * img.width;
+  if (raw.size() != row * img.height) throw CheckError("PNG: wrong amount of image data");
+  for (int y = 0; y < img.height; ++y) {
+    if (raw[row * y] != '\0') throw CheckError("PNG: a row filter is not 0");
+    img.rgba.insert(img.rgba.end(), raw.begin() + std::ptrdiff_t(row * y + 1),
+                    raw.begin() + std::ptrdiff_t(row * (y + 1)));
+  }
+  return img;
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* const k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    std::uint32_t v = 0;
+    for (std::size_t j = 0; j < 3; ++j)
+      v = (v << 8) | (i + j < bytes.size() ? static_cast<unsigned char>(bytes[i + j]) : 0u);
+    for (std::size_t j = 0; j < 4; ++j) out.push_back(j <= bytes.size() - i ? k[(v >> (18 - 6 * j)) & 63] : '=');
+  }
+  return out;
+}
+
+std::string unbase64(const std::string& text) {
+  std::string out;
+  std::uint32_t v = 0;
+  int bits = 0;
+  for (char c : text) {
+    const char* p = std::strchr("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/", c);
+    if (c == '=' || c == '\0' || p == nullptr) break;
+    v = (v << 6) | std::uint32_t(p - "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/");
+    if ((bits += 6) >= 8) out.push_back(static_cast<char>((v >> (bits -= 8)) & 0xFF));
+  }
+  return out;
+}
+
+/// The buffer of a .gltf whose only buffer is a base64 data URI (for checks).
+std::string data_uri_buffer(const std::string& gltf) {
+  const std::size_t at = gltf.find(";base64,");
+  if (at == std::string::npos) throw CheckError("no data URI");
+  return unbase64(gltf.substr(at + 8, gltf.find('"', at) - at - 8));
+}
+
+/// GLB container: 12-byte header, JSON chunk padded with spaces and BIN
+/// chunk padded with zeros, each to a multiple of 4 bytes.
+std::string glb_bytes(std::string json, std::string bin) {
+  pad_to_4(json, ' ');
+  pad_to_4(bin, '\0');
+  std::string out = "glTF";
+  append_le32(out, 2);
+  append_le32(out, static_cast<std::uint32_t>(12 + 8 + json.size() + 8 + bin.size()));
+  append_le32(out, static_cast<std::uint32_t>(json.size()));
+  out += "JSON";
+  out += json;
+  append_le32(out, static_cast<std::uint32_t>(bin.size()));
+  out += std::string("BIN\0", 4);
+  out += bin;
+  return out;
+}
+
+/// Splits a GLB with a JSON and a BIN chunk, checking magic, version, the
+/// header length and both chunk lengths against the bytes present.
+std::pair<std::string, std::string> split_glb(const std::string& glb) {
+  if (glb.size() < 28 || glb.compare(0, 4, "glTF") != 0 || read_le32(glb, 4) != 2) throw CheckError("GLB: bad header");
+  if (read_le32(glb, 8) != glb.size()) throw CheckError("GLB: header length is not the file size");
+  const std::size_t json_length = read_le32(glb, 12);
+  if (glb.compare(16, 4, "JSON") != 0 || 20 + json_length + 8 > glb.size()) throw CheckError("GLB: JSON chunk");
+  const std::size_t bin_at = 20 + json_length, bin_length = read_le32(glb, bin_at);
+  if (glb.compare(bin_at + 4, 4, std::string("BIN\0", 4)) != 0 || bin_at + 8 + bin_length != glb.size())
+    throw CheckError("GLB: BIN chunk");
+  return {glb.substr(20, json_length), glb.substr(bin_at + 8)};
+}
+
+/// A structural JSON check, enough to tell the generator's .gltf texts and
+/// GLB JSON chunks from json_garbage.gltf: brackets nest and close, strings
+/// close and hold no control character, only white space after the end.
+bool json_balanced(const std::string& text) {
+  std::string open;  // the brackets still open
+  bool in_string = false, started = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (in_string) {
+      if (c < 0x20) return false;
+      if (c == '\\') ++i;
+      if (c == '"') in_string = false;
+    } else if (started && open.empty() && !std::isspace(c)) {
+      return false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '{' || c == '[') {
+      open.push_back(c == '{' ? '}' : ']');
+      started = true;
+    } else if (c == '}' || c == ']') {
+      if (open.empty() || open.back() != char(c)) return false;
+      open.pop_back();
+    }
+  }
+  return started && open.empty() && !in_string;
+}
+
+// ---------------------------------------------------------------------------
+// The textured cap: a spherical cap stored as glTF exporters store surfaces,
+// split along a UV seam into two islands.
+// ---------------------------------------------------------------------------
+
+constexpr double kCapRadius = 0.8;                 // sphere radius
+constexpr double kCapPolar = 60.0 * kDeg;          // polar angle of the rim (diagonal 2.0)
+constexpr int kTexSize = 256;                      // texture width and height
+constexpr int kIslandW = 74;                       // island width in texels (the height is 2 kIslandW)
+constexpr int kIslandPad = 4;                      // texels of dilation around each island
+const double kCapRho = std::tan(0.5 * kCapPolar);  // radius of the planar (stereographic) disk
+
+/// Inverse stereographic projection from the south pole, scaled to the
+/// sphere: conformal, so the planar triangles and UV islands keep their angles.
+V3 cap_point(V2 q) {
+  const double r2 = dot(q, q), s = 1.0 / (1.0 + r2);
+  return kCapRadius * V3{2.0 * q.x * s, 2.0 * q.y * s, (1.0 - r2) * s};
+}
+
+/// Texel coordinates (x right, y down, 0..256) of planar point q in its island.
+/// Island 0, the half x <= 0, stands upright on the left; island 1, x >= 0,
+/// is turned 90 degrees counter-clockwise and lies on the right. Both keep the
+/// orientation (no mirror), with the same scale.
+V2 island_texel(int island, V2 q) {
+  const double s = kIslandW / kCapRho;
+  if (island == 0) return {10.0 + s * (q.x + kCapRho), 54.0 + s * (kCapRho - q.y)};
+  return {100.0 + s * (kCapRho - q.y), 91.0 + s * (kCapRho - q.x)};
+}
+
+/// The inverse of island_texel.
+V2 texel_plane(int island, V2 t) {
+  const double s = kIslandW / kCapRho;
+  if (island == 0) return {(t.x - 10.0) / s - kCapRho, kCapRho - (t.y - 54.0) / s};
+  return {kCapRho - (t.y - 91.0) / s, kCapRho - (t.x - 100.0) / s};
+}
+
+/// 0.5 + 0.5 tanh(4 sin(2 pi t)): a square wave of period 1 with soft edges
+/// (about 8% of the period wide), so it has a large but finite gradient.
+double soft_square(double t) { return 0.5 + 0.5 * std::tanh(4.0 * std::sin(2.0 * kPi * t)); }
+
+/// The texture's colour at surface point p (mesh space, before the node's
+/// transform), components in [0, 1]: gradients at three scales.
+V3 texture_colour(V3 p) {
+  const double red = 0.1 + 0.8 * soft_square(p.x / 0.2);  // stripes across x, period 0.2
+  const double green = 0.1 + 0.8 * (0.5 + 0.5 * std::tanh(4.0 * std::sin(2.0 * kPi * p.y / 0.4) *
+                                                          std::sin(2.0 * kPi * p.z / 0.4)));  // checker in y, z
+  const double rings = std::sin(2.0 * kPi * std::sqrt(p.x * p.x + p.y * p.y) / 0.08);         // fine, period 0.08
+  const double blue = 0.5 + 0.3 * std::cos(2.0 * kPi * (p.x + p.y) / 1.6) + 0.15 * rings;
+  return {red, green, blue};
+}
+
+std::uint8_t unit_byte(double v) { return static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(v, 0.0, 1.0))); }
+
+/// The 256 x 256 texture: each texel whose centre maps into an island's half
+/// disk gets texture_colour of its surface point; kIslandPad rounds of
+/// dilation (mean of the filled 8-neighbours) pad the islands so bilinear
+/// filtering at their edges stays on the surface's colours; the rest is grey.
+Image make_cap_texture() {
+  Image img{kTexSize, kTexSize, std::vector<std::uint8_t>(std::size_t(4) * kTexSize * kTexSize, 0)};
+  std::vector<char> filled(std::size_t(kTexSize) * kTexSize, 0);
+  for (int y = 0; y < kTexSize; ++y)
+    for (int x = 0; x < kTexSize; ++x)
+      for (int island = 0; island < 2; ++island) {
+        const V2 q = texel_plane(island, {x + 0.5, y + 0.5});
+        if (dot(q, q) > kCapRho * kCapRho || (island == 0 ? q.x > 0.0 : q.x < 0.0)) continue;
+        const V3 c = texture_colour(cap_point(q));
+        const std::size_t k = std::size_t(y) * kTexSize + x;
+        img.rgba[4 * k] = unit_byte(c.x), img.rgba[4 * k + 1] = unit_byte(c.y), img.rgba[4 * k + 2] = unit_byte(c.z);
+        img.rgba[4 * k + 3] = 255;
+        filled[k] = 1;
+      }
+  for (int round = 0; round < kIslandPad; ++round) {
+    const std::vector<char> before = filled;
+    const std::vector<std::uint8_t> source = img.rgba;
+    for (int y = 0; y < kTexSize; ++y)
+      for (int x = 0; x < kTexSize; ++x) {
+        const std::size_t k = std::size_t(y) * kTexSize + x;
+        if (before[k]) continue;
+        int n = 0, sum[3] = {0, 0, 0};
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int u = x + dx, v = y + dy;
+            if (u < 0 || v < 0 || u >= kTexSize || v >= kTexSize || !before[std::size_t(v) * kTexSize + u]) continue;
+            for (int c = 0; c < 3; ++c) sum[c] += source[4 * (std::size_t(v) * kTexSize + u) + c];
+            ++n;
+          }
+        if (n == 0) continue;
+        for (int c = 0; c < 3; ++c) img.rgba[4 * k + c] = static_cast<std::uint8_t>((sum[c] + n / 2) / n);
+        img.rgba[4 * k + 3] = 255;
+        filled[k] = 1;
+      }
+  }
+  for (std::size_t k = 0; k < filled.size(); ++k)
+    if (!filled[k]) img.rgba[4 * k] = img.rgba[4 * k + 1] = img.rgba[4 * k + 2] = 128, img.rgba[4 * k + 3] = 255;
+  return img;
+}
+
+struct TexturedCap {
+  std::vector<std::array<float, 3>> position, normal;  // split vertices: island 0, then island 1
+  std::vector<std::array<float, 2>> uv;                // glTF convention: origin top left, v down
+  std::vector<std::array<std::uint8_t, 4>> colour;
+  std::vector<Tri> tris;
+  std::size_t seam_vertices = 0;  // on the seam x = 0, stored once per island
+};
+
+/// Two half disks of the planar disk (radius kCapRho), meshed apart with
+/// identical samples on the seam x = 0, mapped onto the sphere: the seam
+/// positions come out bit-identical in both islands, with different UVs.
+TexturedCap make_textured_cap() {
+  SplitMix64 rng(0x5445585455524544ull);  // "TEXTURED"
+  const double rho = kCapRho, h = 0.028;
+  const int n_arc = static_cast<int>(std::ceil(kPi * rho / h)), n_seam = static_cast<int>(std::ceil(2.0 * rho / h));
+  auto seam = [&](int k) { return V2{0.0, -rho + 2.0 * rho * k / n_seam}; };  // exact ends (0, -rho), (0, rho)
+  auto arc = [&](double from, int k) {
+    const double phi = from + kPi * k / n_arc;
+    return V2{rho * std::cos(phi), rho * std::sin(phi)};
+  };
+  TexturedCap cap;
+  cap.seam_vertices = std::size_t(n_seam) + 1;
+  for (int island = 0; island < 2; ++island) {
+    std::vector<V2> outline;  // counter-clockwise: seam end, arc, the other seam end, the seam
+    outline.push_back(seam(island == 0 ? n_seam : 0));
+    for (int k = 1; k < n_arc; ++k) outline.push_back(arc(island == 0 ? 0.5 * kPi : -0.5 * kPi, k));
+    outline.push_back(seam(island == 0 ? 0 : n_seam));
+    for (int k = 1; k < n_seam; ++k) outline.push_back(seam(island == 0 ? k : n_seam - k));
+    Mesh2 half = mesh_polygon(outline, h, 0.35, 2, rng);
+    canonical_face_order(half.tris);
+    const int offset = static_cast<int>(cap.position.size());
+    for (const V2& q : half.points) {
+      const V3 p = cap_point(q), n = (1.0 / kCapRadius) * p;
+      const V2 t = island_texel(island, q);
+      cap.position.push_back({float(p.x), float(p.y), float(p.z)});
+      cap.normal.push_back({float(n.x), float(n.y), float(n.z)});
+      cap.uv.push_back({float(t.x / kTexSize), float(t.y / kTexSize)});
+      cap.colour.push_back({unit_byte(0.5 + 0.5 * p.x / kCapRadius), unit_byte(0.5 + 0.5 * p.y / kCapRadius),
+                            unit_byte(p.z / kCapRadius), 255});
+    }
+    for (const Tri& t : half.tris) cap.tris.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  }
+  return cap;
+}
+
+/// Welds equal float positions (first occurrence order): `index` maps each
+/// stored vertex to its welded one. The result feeds the OBJ analysis.
+ObjData weld(const std::vector<std::array<float, 3>>& position, const std::vector<Tri>& tris,
+             std::vector<int>* index = nullptr) {
+  ObjData d;
+  std::map<std::array<float, 3>, int> first;
+  std::vector<int> to(position.size());
+  for (std::size_t v = 0; v < position.size(); ++v) {
+    const auto [it, inserted] = first.emplace(position[v], int(d.points.size()));
+    if (inserted) d.points.push_back({position[v][0], position[v][1], position[v][2]});
+    to[v] = it->second;
+  }
+  for (const Tri& t : tris) d.faces.push_back({to[t[0]], to[t[1]], to[t[2]]});
+  if (index) *index = to;
+  return d;
+}
+
+/// The node's transform: a rotation of 60 degrees about the axis (1, 2, 2) / 3
+/// (quaternion x, y, z, w = sin 30 (1/3, 2/3, 2/3), cos 30), then a translation.
+const double kCapRotation[4] = {0.5 / 3.0, 1.0 / 3.0, 1.0 / 3.0, 0.86602540378443864676};
+const double kCapTranslation[3] = {0.5, -0.25, 2.0};
+
+std::string json_numbers(const double* v, int n) {
+  std::string s = "[";
+  for (int i = 0; i < n; ++i) s += (i ? "," : "") + format_number(v[i]);
+  return s + "]";
+}
+
+/// Where textured_cap.glb keeps what in its binary chunk (one bufferView each).
+struct CapLayout {
+  std::size_t offset[6] = {}, length[6] = {};  // positions, normals, uvs, colours, indices, PNG
+};
+
+std::string cap_glb(const TexturedCap& cap, const std::string& png, CapLayout& layout) {
+  std::string bin, views;
+  auto view = [&](int k, const std::string& bytes, int target) {
+    pad_to_4(bin, '\0');
+    layout.offset[k] = bin.size(), layout.length[k] = bytes.size();
+    bin += bytes;
+    views += std::string(k ? "," : "") + "\n  {\"buffer\":0,\"byteOffset\":" + std::to_string(layout.offset[k]) +
+             ",\"byteLength\":" + std::to_string(bytes.size()) +
+             (target ? ",\"target\":" + std::to_string(target) : std::string()) + "}";
+  };
+  std::string p, n, t, c, i;
+  std::array<float, 3> lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for (std::size_t v = 0; v < cap.position.size(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      append_f32(p, cap.position[v][k]);
+      append_f32(n, cap.normal[v][k]);
+      lo[k] = std::min(lo[k], cap.position[v][k]), hi[k] = std::max(hi[k], cap.position[v][k]);
+    }
+    append_f32(t, cap.uv[v][0]), append_f32(t, cap.uv[v][1]);
+    c.append(cap.colour[v].begin(), cap.colour[v].end());
+  }
+  for (const Tri& f : cap.tris)
+    for (int v : f) append_le16(i, static_cast<std::uint16_t>(v));
+  view(0, p, 34962), view(1, n, 34962), view(2, t, 34962), view(3, c, 34962), view(4, i, 34963), view(5, png, 0);
+  const std::string nv = std::to_string(cap.position.size());
+  auto accessor = [&](int k, int type, const std::string& rest) {
+    return "\n  {\"bufferView\":" + std::to_string(k) + ",\"componentType\":" + std::to_string(type) + rest + "}";
+  };
+  const std::string json =
+      "{\"asset\":{\"version\":\"2.0\",\"generator\":\"libscm corpus generator\"},\n"
+      "\"scene\":0,\"scenes\":[{\"nodes\":[0]}],\n"
+      "\"nodes\":[{\"name\":\"textured_cap\",\"mesh\":0,\"rotation\":" +
+      json_numbers(kCapRotation, 4) + ",\"translation\":" + json_numbers(kCapTranslation, 3) +
+      "}],\n"
+      "\"meshes\":[{\"name\":\"textured_cap\",\"primitives\":[{\"attributes\":{\"POSITION\":0,\"NORMAL\":1,"
+      "\"TEXCOORD_0\":2,\"COLOR_0\":3},\"indices\":4,\"material\":0,\"mode\":4}]}],\n"
+      "\"materials\":[{\"name\":\"cap\",\"pbrMetallicRoughness\":{\"baseColorTexture\":{\"index\":0},"
+      "\"baseColorFactor\":[1,1,1,1],\"metallicFactor\":0,\"roughnessFactor\":0.8}}],\n"
+      "\"textures\":[{\"sampler\":0,\"source\":0}],\n"
+      "\"samplers\":[{\"magFilter\":9729,\"minFilter\":9729,\"wrapS\":33071,\"wrapT\":33071}],\n"
+      "\"images\":[{\"name\":\"textured_cap\",\"bufferView\":5,\"mimeType\":\"image/png\"}],\n"
+      "\"accessors\":[" +
+      accessor(0, 5126,
+               ",\"count\":" + nv + ",\"type\":\"VEC3\",\"min\":[" + format_float(lo[0]) + "," + format_float(lo[1]) +
+                   "," + format_float(lo[2]) + "],\"max\":[" + format_float(hi[0]) + "," + format_float(hi[1]) + "," +
+                   format_float(hi[2]) + "]") +
+      "," + accessor(1, 5126, ",\"count\":" + nv + ",\"type\":\"VEC3\"") + "," +
+      accessor(2, 5126, ",\"count\":" + nv + ",\"type\":\"VEC2\"") + "," +
+      accessor(3, 5121, ",\"normalized\":true,\"count\":" + nv + ",\"type\":\"VEC4\"") + "," +
+      accessor(4, 5123, ",\"count\":" + std::to_string(3 * cap.tris.size()) + ",\"type\":\"SCALAR\"") +
+      "],\n"
+      "\"bufferViews\":[" +
+      views +
+      "],\n"
+      "\"buffers\":[{\"byteLength\":" +
+      std::to_string((bin.size() + 3) / 4 * 4) + "}]}\n";
+  return glb_bytes(json, bin);
+}
+
+/// OBJ of the same surface: positions welded (one `v` per 3D point, with its
+/// `vn`), texture coordinates split (one `vt` per stored vertex, v flipped:
+/// OBJ's origin is bottom left), faces `v/vt/vn`.
+std::string cap_obj(const TexturedCap& cap, const std::string& tail) {
+  std::vector<int> to;
+  const ObjData welded = weld(cap.position, cap.tris, &to);
+  std::vector<int> first(welded.points.size(), -1);
+  for (std::size_t v = 0; v < to.size(); ++v)
+    if (first[to[v]] < 0) first[to[v]] = int(v);
+  std::string s =
+      "# textured_cap.obj - libscm corpus: the surface of textured_cap.glb (mesh space, without the\n"
+      "# node's transform) with its UV seam: positions welded, texture coordinates split.\n# " +
+      tail + "\nmtllib textured_cap.mtl\n";
+  for (const V3& p : welded.points)
+    s += "v " + format_float(float(p.x)) + " " + format_float(float(p.y)) + " " + format_float(float(p.z)) + "\n";
+  for (const auto& t : cap.uv) s += "vt " + format_float(t[0]) + " " + format_float(float(1.0 - t[1])) + "\n";
+  for (int v : first) {
+    const auto& n = cap.normal[v];
+    s += "vn " + format_float(n[0]) + " " + format_float(n[1]) + " " + format_float(n[2]) + "\n";
+  }
+  s += "usemtl cap\n";
+  for (const Tri& t : cap.tris) {
+    s += "f";
+    for (int v : t)
+      s += " " + std::to_string(to[v] + 1) + "/" + std::to_string(v + 1) + "/" + std::to_string(to[v] + 1);
+    s += "\n";
+  }
+  return s;
+}
+
+// ---------------------------------------------------------------------------
+// Hostile glTF inputs: variations of one tiny valid asset (the 2 x 2 square
+// grid of nan_vertex.obj: 9 positions, 8 triangles), one defect each.
+// ---------------------------------------------------------------------------
+
+struct TinyGltf {
+  std::vector<float> position;       // 3 per vertex
+  std::vector<std::uint16_t> index;  // empty: not indexed
+  int mode = 4;                      // TRIANGLES
+  std::uint64_t position_count = 9;  // the accessor's count (may lie)
+  std::string uri;                   // empty: the buffer is a base64 data URI (or GLB's BIN chunk)
+};
+
+TinyGltf tiny_grid() {
+  TinyGltf g;
+  for (int j = 0; j <= 2; ++j)
+    for (int i = 0; i <= 2; ++i) g.position.insert(g.position.end(), {0.5f * i, 0.5f * j, 0.0f});
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i) {
+      const std::uint16_t a = static_cast<std::uint16_t>(3 * j + i);
+      g.index.insert(g.index.end(),
+                     {a, std::uint16_t(a + 1), std::uint16_t(a + 4), a, std::uint16_t(a + 4), std::uint16_t(a + 3)});
+    }
+  return g;
+}
+
+std::string tiny_bin(const TinyGltf& g) {
+  std::string bin;
+  for (float f : g.position) append_f32(bin, f);
+  for (std::uint16_t i : g.index) append_le16(bin, i);
+  pad_to_4(bin, '\0');
+  return bin;
+}
+
+/// The asset's JSON; `glb`: the buffer is the GLB's BIN chunk (no uri).
+std::string tiny_json(const TinyGltf& g, bool glb) {
+  const std::string bin = tiny_bin(g);
+  const std::size_t pos_bytes = 4 * g.position.size(), index_bytes = 2 * g.index.size();
+  float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (std::size_t k = 0; k < g.position.size(); ++k)
+    if (std::isfinite(g.position[k]))
+      lo[k % 3] = std::min(lo[k % 3], g.position[k]), hi[k % 3] = std::max(hi[k % 3], g.position[k]);
+  std::string s =
+      "{\"asset\":{\"version\":\"2.0\",\"generator\":\"libscm corpus generator\"},\n"
+      "\"scene\":0,\"scenes\":[{\"nodes\":[0]}],\"nodes\":[{\"mesh\":0}],\n"
+      "\"meshes\":[{\"primitives\":[{\"attributes\":{\"POSITION\":0}" +
+      std::string(g.index.empty() ? "" : ",\"indices\":1") + ",\"mode\":" + std::to_string(g.mode) + "}]}],\n" +
+      "\"accessors\":[{\"bufferView\":0,\"componentType\":5126,\"count\":" + std::to_string(g.position_count) +
+      ",\"type\":\"VEC3\",\"min\":[" + format_float(lo[0]) + "," + format_float(lo[1]) + "," + format_float(lo[2]) +
+      "],\"max\":[" + format_float(hi[0]) + "," + format_float(hi[1]) + "," + format_float(hi[2]) + "]}" +
+      (g.index.empty() ? std::string()
+                       : ",\n  {\"bufferView\":1,\"componentType\":5123,\"count\":" + std::to_string(g.index.size()) +
+                             ",\"type\":\"SCALAR\"}") +
+      "],\n\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":" + std::to_string(pos_bytes) +
+      ",\"target\":34962}" +
+      (g.index.empty() ? std::string()
+                       : ",\n  {\"buffer\":0,\"byteOffset\":" + std::to_string(pos_bytes) +
+                             ",\"byteLength\":" + std::to_string(index_bytes) + ",\"target\":34963}") +
+      "],\n\"buffers\":[{\"byteLength\":" + std::to_string(bin.size());
+  if (!glb) s += ",\"uri\":\"" + (g.uri.empty() ? "data:application/octet-stream;base64," + base64(bin) : g.uri) + "\"";
+  return s + "}]}\n";
+}
+
+/// Random bytes that contain no JSON structural character or quote, so no
+/// parser can mistake them for the rest of the document.
+std::string junk(std::uint64_t seed, std::size_t n) {
+  SplitMix64 rng(seed);
+  std::string s;
+  while (s.size() < n) {
+    const char c = static_cast<char>(rng.next() >> 56);
+    if (!std::strchr("{}[]\":,", c)) s.push_back(c);
+  }
+  return s;
+}
+
+/// A plausible Draco header (the "DRACO" magic, version 2.2, a triangular
+/// mesh, edgebreaker, no flags) followed by random bytes where the
+/// connectivity should be.
+std::string draco_header_then_garbage() {
+  return std::string("DRACO\x02\x02\x01\x01\x00\x00", 11) + junk(0x445241434F21ull, 117);  // "DRACO!"
+}
+
+// ---------------------------------------------------------------------------
 // The corpus
 // ---------------------------------------------------------------------------
 
@@ -1108,7 +1714,8 @@ void expect(bool ok, const std::string& file, const std::string& what) {
   if (!ok) g_failures.push_back(file + ": " + what);
 }
 
-Row& record(const std::filesystem::path& dir, const std::string& file, const std::string& bytes) {
+Row& record(const std::filesystem::path& dir, const std::string& file, const std::string& bytes,
+            std::uintmax_t max_bytes = kMaxFileBytes) {
   write_bytes(dir / file, bytes);
   const std::string back = read_file(dir / file);
   Row row;
@@ -1116,13 +1723,194 @@ Row& record(const std::filesystem::path& dir, const std::string& file, const std
   row.bytes = std::filesystem::file_size(dir / file);
   row.hash = fnv1a64(back);
   expect(back == bytes, file, "read back differs from what was written");
-  expect(row.bytes < kMaxFileBytes, file, "larger than 300 KB");
+  expect(row.bytes < max_bytes, file, "larger than " + std::to_string(max_bytes / 1024) + " KB");
   if (file.size() > 4 && file.compare(file.size() - 4, 4, ".obj") == 0) {
     row.parsed = true;
     row.a = analyze(parse_obj(back));
   }
   g_rows.push_back(row);
   return g_rows.back();
+}
+
+/// The checks every good disk must pass (the OBJ analysis of its welded surface).
+void expect_clean_disk(const std::string& name, const Analysis& a) {
+  expect(a.referenced == a.points, name, "unreferenced vertices");
+  expect(a.non_triangles == 0 && a.bad_indices == 0 && a.nonfinite == 0 && a.degenerate == 0, name,
+         "not a clean triangle mesh");
+  expect(a.nonmanifold_edges == 0 && a.nonmanifold_vertices == 0 && a.misoriented_edges == 0, name,
+         "not an oriented manifold");
+  expect(a.components == 1 && a.boundary_loops == 1 && a.chi == 1, name, "not a topological disk");
+  expect(a.min_angle > kMinAngleDegrees, name, "smallest angle below 15 degrees");
+}
+
+/// textured_cap.glb, .obj, .mtl and .png; each read back and checked.
+void write_textured_cap(const std::filesystem::path& dir, const std::string& tail) {
+  const TexturedCap cap = make_textured_cap();
+  const Image texture = make_cap_texture();
+  const std::string png = png_bytes(texture);
+  CapLayout layout;
+  const std::string glb = cap_glb(cap, png, layout);
+  const auto outward = [](V3 p) { return p; };
+
+  // The GLB: containers, counts, the embedded PNG, then the topology of the
+  // stored vertices (two disks, one per island) and of the welded ones (one disk).
+  Row& row = record(dir, "textured_cap.glb", glb, kMaxTexturedBytes);
+  const std::string name = "textured_cap.glb";
+  const auto [json, bin] = split_glb(read_file(dir / name));
+  expect(json_balanced(json), name, "JSON chunk is not valid JSON");
+  const std::size_t nv = cap.position.size(), nt = cap.tris.size();
+  expect(nv < 65535, name, "too many vertices for uint16 indices");
+  expect(layout.length[0] == 12 * nv && layout.length[2] == 8 * nv && layout.length[3] == 4 * nv &&
+             layout.length[4] == 6 * nt && layout.offset[5] + png.size() <= bin.size(),
+         name, "bufferView sizes");
+  expect(json.find("\"count\":" + std::to_string(nv) + ",") != std::string::npos &&
+             json.find("\"count\":" + std::to_string(3 * nt) + ",") != std::string::npos,
+         name, "accessor counts");
+  const Image back = decode_stored_png(bin.substr(layout.offset[5], layout.length[5]));
+  expect(back.width == kTexSize && back.height == kTexSize && back.rgba == texture.rgba, name,
+         "embedded PNG does not decode to the texture");
+  std::vector<std::array<float, 3>> position(nv);
+  std::vector<Tri> tris(nt);
+  for (std::size_t v = 0; v < nv; ++v)
+    for (int k = 0; k < 3; ++k) position[v][k] = read_f32(bin, layout.offset[0] + 12 * v + 4 * k);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t at = layout.offset[4] + 6 * t + 2 * k;
+      tris[t][k] = static_cast<unsigned char>(bin[at]) | static_cast<unsigned char>(bin[at + 1]) << 8;
+    }
+  expect(position == cap.position && tris == cap.tris, name, "binary chunk does not read back");
+  ObjData split;
+  for (const auto& p : position) split.points.push_back({p[0], p[1], p[2]});
+  for (const Tri& t : tris) split.faces.push_back({t[0], t[1], t[2]});
+  const Analysis islands = analyze(split);
+  expect(islands.components == 2 && islands.boundary_loops == 2 && islands.chi == 2, name,
+         "stored vertices are not two disks (the UV islands)");
+  const ObjData welded = weld(position, tris);
+  row.parsed = true;
+  row.a = analyze(welded);
+  row.outward = outward_fraction(welded, outward);
+  expect_clean_disk(name, row.a);
+  expect(row.outward == 1.0, name, "some faces not oriented outwards");
+  expect(nv - welded.points.size() == cap.seam_vertices, name, "the seam is not the only split");
+  expect(nt >= 2000 && nt <= 4000, name, "not 2,000 - 4,000 triangles");
+
+  // The OBJ: the same surface, positions welded; its own analysis must agree.
+  Row& obj = record(dir, "textured_cap.obj", cap_obj(cap, tail));
+  expect_clean_disk("textured_cap.obj", obj.a);
+  expect(obj.a.points == row.a.points && obj.a.faces == row.a.faces && obj.a.edges == row.a.edges, "textured_cap.obj",
+         "differs from the welded GLB");
+  obj.outward = outward_fraction(parse_obj(read_file(dir / "textured_cap.obj")), outward);
+  expect(obj.outward == 1.0, "textured_cap.obj", "some faces not oriented outwards");
+  record(dir, "textured_cap.mtl",
+         "# textured_cap.mtl - libscm corpus: the material of textured_cap.obj\n# " + tail +
+             "\nnewmtl cap\nKa 0 0 0\nKd 1 1 1\nKs 0 0 0\nd 1\nillum 1\nmap_Kd textured_cap.png\n");
+  record(dir, "textured_cap.png", png, kMaxTexturedBytes);
+  const Image file_png = decode_stored_png(read_file(dir / "textured_cap.png"));
+  expect(file_png.rgba == texture.rgba, "textured_cap.png", "does not decode to the texture");
+}
+
+/// The hostile glTF, GLB and Draco inputs, each checked for its one defect.
+void write_bad_gltf(const std::filesystem::path& bad_dir) {
+  const TinyGltf grid = tiny_grid();
+  const std::string valid_json = tiny_json(grid, false), glb_json = tiny_json(grid, true);
+  const std::string glb = glb_bytes(glb_json, tiny_bin(grid));
+  expect(json_balanced(valid_json) && split_glb(glb).second == tiny_bin(grid), "tiny grid", "base asset invalid");
+  const std::size_t bin_at = 20 + (glb_json.size() + 3) / 4 * 4;  // the BIN chunk's header
+
+  auto file = [&](const std::string& name, const std::string& bytes) {
+    record(bad_dir, name, bytes);
+    return read_file(bad_dir / name);
+  };
+  auto gltf = [&](const std::string& name, const TinyGltf& g) {
+    const std::string text = file(name, tiny_json(g, false));
+    expect(json_balanced(text), name, "not valid JSON");
+    return text;
+  };
+  {
+    const std::string back = file("truncated.glb", glb.substr(0, bin_at + 8 + tiny_bin(grid).size() / 2));
+    expect(back.size() > bin_at + 8 && back.size() < glb.size() && read_le32(back, 8) == glb.size(), "truncated.glb",
+           "not cut inside the BIN chunk");
+  }
+  {
+    const std::string back = file("bad_magic.glb", "GLTF" + glb.substr(4));
+    expect(back.compare(0, 4, "glTF") != 0 && back.substr(4) == glb.substr(4), "bad_magic.glb", "not only the magic");
+  }
+  {
+    std::string length, lie = glb;
+    append_le32(length, static_cast<std::uint32_t>(glb.size() + 4096));
+    lie.replace(8, 4, length);
+    const std::string back = file("glb_length_lies.glb", lie);
+    expect(read_le32(back, 8) > back.size() && back.substr(12) == glb.substr(12), "glb_length_lies.glb",
+           "header length is not the only lie");
+  }
+  {
+    const std::string back = file("json_garbage.gltf", valid_json.substr(0, valid_json.size() / 2) +
+                                                           junk(0x4A534F4E4A554E4Bull, 48));  // "JSONJUNK"
+    expect(!json_balanced(back), "json_garbage.gltf", "parses as JSON");
+  }
+  {
+    TinyGltf g = grid;
+    g.uri = "missing_buffer.bin";
+    gltf("missing_buffer.gltf", g);
+    expect(!std::filesystem::exists(bad_dir / g.uri), "missing_buffer.gltf", "the buffer exists");
+  }
+  {
+    TinyGltf g = grid;
+    g.position_count = 12;  // 12 x 12 bytes from a bufferView of 108
+    const std::string text = gltf("accessor_out_of_range.gltf", g);
+    expect(data_uri_buffer(text) == tiny_bin(grid) && 12 * g.position_count > 4 * g.position.size(),
+           "accessor_out_of_range.gltf", "accessor within its bufferView");
+  }
+  {
+    TinyGltf g = grid;
+    g.position_count = 2000000000;
+    const std::string text = gltf("huge_count.gltf", g);
+    expect(text.find("\"count\":2000000000,") != std::string::npos && data_uri_buffer(text).size() < 1024,
+           "huge_count.gltf", "no huge count on a small buffer");
+  }
+  {
+    TinyGltf g = grid;
+    g.index.back() = 12;  // 9 vertices
+    const std::string text = gltf("index_out_of_range.gltf", g);
+    const std::string bin = data_uri_buffer(text);
+    expect(static_cast<unsigned char>(bin[4 * 27 + 2 * 23]) == 12, "index_out_of_range.gltf", "no index 12");
+  }
+  {
+    TinyGltf g = grid;
+    g.position[3 * 4 + 1] = std::numeric_limits<float>::quiet_NaN();
+    const std::string text = gltf("nan_position.gltf", g);
+    expect(std::isnan(read_f32(data_uri_buffer(text), 4 * (3 * 4 + 1))), "nan_position.gltf", "no NaN");
+  }
+  {
+    TinyGltf g = grid;
+    g.mode = 1;  // LINES: the 12 edges of the four squares
+    g.index.clear();
+    for (int j = 0; j <= 2; ++j)
+      for (int i = 0; i < 2; ++i)
+        g.index.insert(g.index.end(), {std::uint16_t(3 * j + i), std::uint16_t(3 * j + i + 1), std::uint16_t(3 * i + j),
+                                       std::uint16_t(3 * i + j + 3)});
+    const std::string text = gltf("lines.gltf", g);
+    expect(text.find("\"mode\":1}") != std::string::npos && data_uri_buffer(text) == tiny_bin(g), "lines.gltf",
+           "not a LINES primitive");
+  }
+  {
+    TinyGltf g = grid;
+    g.mode = 0;
+    g.index.clear();
+    const std::string text = gltf("points.gltf", g);
+    expect(text.find("\"mode\":0}") != std::string::npos && data_uri_buffer(text) == tiny_bin(g), "points.gltf",
+           "not a POINTS primitive");
+  }
+  {
+    std::string bytes = junk(0x4E4F5444524143ull, 128);  // "NOTDRAC"
+    if (bytes[0] == 'D') bytes[0] = 'd';
+    const std::string back = file("not_draco.drc", bytes);
+    expect(back.compare(0, 5, "DRACO") != 0, "not_draco.drc", "starts like Draco");
+  }
+  {
+    const std::string back = file("garbage_after_header.drc", draco_header_then_garbage());
+    expect(back.compare(0, 5, "DRACO") == 0 && back.size() == 128, "garbage_after_header.drc", "no Draco header");
+  }
 }
 
 void write_good(const std::filesystem::path& dir, const GoodMesh& g) {
@@ -1136,13 +1924,7 @@ void write_good(const std::filesystem::path& dir, const GoodMesh& g) {
   expect(same, g.name, "coordinates do not round-trip through %.17g");
   row.outward = outward_fraction(back, g.outward);
   const Analysis& a = row.a;
-  expect(a.referenced == a.points, g.name, "unreferenced vertices");
-  expect(a.non_triangles == 0 && a.bad_indices == 0 && a.nonfinite == 0 && a.degenerate == 0, g.name,
-         "not a clean triangle mesh");
-  expect(a.nonmanifold_edges == 0 && a.nonmanifold_vertices == 0 && a.misoriented_edges == 0, g.name,
-         "not an oriented manifold");
-  expect(a.components == 1 && a.boundary_loops == 1 && a.chi == 1, g.name, "not a topological disk");
-  expect(a.min_angle > kMinAngleDegrees, g.name, "smallest angle below 15 degrees");
+  expect_clean_disk(g.name, a);
   expect(row.outward == 1.0, g.name, "some faces not oriented outwards / upwards");
   if (g.developable) expect(a.max_interior_defect < 1e-12, g.name, "not developable: angle sum != 2 pi");
 }
@@ -1191,6 +1973,7 @@ void write_corpus(const std::filesystem::path& dir) {
                   up,
                   false});
   for (const GoodMesh& g : good) write_good(dir, g);
+  write_textured_cap(dir, tail);
 
   const std::filesystem::path bad_dir = dir / "bad";
   std::filesystem::create_directories(bad_dir);
@@ -1266,6 +2049,7 @@ void write_corpus(const std::filesystem::path& dir) {
   bad("truncated.ply", kTruncatedPly);
   bad("truncated_binary.ply", truncated_binary_ply(150));
   bad("garbage.off", garbage_off());
+  write_bad_gltf(bad_dir);
 }
 
 std::string fixed(double v, int digits) {
