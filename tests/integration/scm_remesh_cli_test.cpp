@@ -33,14 +33,38 @@ TEST_CASE("scm-remesh refuses bad inputs with the input's exit code and writes n
   const fs::path& dir = scratch.path();
   const fs::path out = dir / "out.obj";
   // Unreadable or malformed files: 3. Read but not a usable disk: 4.
-  const std::pair<const char*, int> cases[] = {{"truncated.ply", 3},      {"truncated_binary.ply", 3},
-                                               {"garbage.off", 3},        {"closed_octahedron.obj", 4},
-                                               {"annulus_hole.obj", 4},   {"nonmanifold_edge.obj", 4},
-                                               {"bowtie_vertex.obj", 4},  {"flipped_face.obj", 4},
-                                               {"two_components.obj", 4}, {"nan_vertex.obj", 4},
-                                               {"inf_vertex.obj", 4},     {"empty.obj", 4},
-                                               {"quad_face.obj", 4},      {"degenerate_face.obj", 4},
-                                               {"bad_index.obj", 4},      {"genus_one_with_boundary.obj", 4}};
+  const std::pair<const char*, int> cases[] = {{"truncated.ply", 3},
+                                               {"truncated_binary.ply", 3},
+                                               {"garbage.off", 3},
+                                               {"closed_octahedron.obj", 4},
+                                               {"annulus_hole.obj", 4},
+                                               {"nonmanifold_edge.obj", 4},
+                                               {"bowtie_vertex.obj", 4},
+                                               {"flipped_face.obj", 4},
+                                               {"two_components.obj", 4},
+                                               {"nan_vertex.obj", 4},
+                                               {"inf_vertex.obj", 4},
+                                               {"empty.obj", 4},
+                                               {"quad_face.obj", 4},
+                                               {"degenerate_face.obj", 4},
+                                               {"bad_index.obj", 4},
+                                               {"genus_one_with_boundary.obj", 4},
+                                               // glTF, GLB and Draco: every fault of the file is 3; a NaN
+                                               // position is read and refused by validation (4); points
+                                               // and lines are refused by name when read (3).
+                                               {"truncated.glb", 3},
+                                               {"bad_magic.glb", 3},
+                                               {"glb_length_lies.glb", 3},
+                                               {"json_garbage.gltf", 3},
+                                               {"missing_buffer.gltf", 3},
+                                               {"accessor_out_of_range.gltf", 3},
+                                               {"huge_count.gltf", 3},
+                                               {"index_out_of_range.gltf", 3},
+                                               {"nan_position.gltf", 4},
+                                               {"lines.gltf", 3},
+                                               {"points.gltf", 3},
+                                               {"not_draco.drc", 3},
+                                               {"garbage_after_header.drc", 3}};
   for (const auto& [file, code] : cases) {
     INFO(file);
     CHECK(remesh("'" + test::project_corpus_file(std::string("bad/") + file) + "' -o '" + out.string() +
