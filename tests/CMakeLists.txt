@@ -13,7 +13,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/support/corpus_registry.cmake)  # scm_corpus
 add_executable(scm_tests support/main.cpp support/skip.cpp support/skip_selftest.cpp support/test_meshes.cpp
                          support/scm_checks.cpp support/corpus_registry_test.cpp ${SCM_TEST_SOURCES})
 target_include_directories(scm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(scm_tests PRIVATE scm_internal scm_corpus_registry Catch2::Catch2 nlohmann_json::nlohmann_json
+target_link_libraries(scm_tests PRIVATE scm_internal scm_corpus_registry Catch2::Catch2 nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF
                                         ZLIB::ZLIB)
 target_compile_definitions(scm_tests PRIVATE _USE_MATH_DEFINES)
 if(SCM_WITH_DRACO)

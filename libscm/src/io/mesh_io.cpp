@@ -8,6 +8,7 @@
 #include "readers.h"
 #include "scm/core/error.h"
 #include "scm/core/files.h"
+#include "scm/io/gltf_read.h"
 
 #include <algorithm>
 #include <cctype>
@@ -29,22 +30,17 @@ namespace io_detail {
 
 void throw_io(const std::string& path, const std::string& what) { throw Error(ErrorCode::Io, path + ": " + what); }
 
-}  // namespace io_detail
-
 namespace {
-
-namespace fs = std::filesystem;
-using io_detail::throw_io;
-
 /// Files above this are refused before any allocation: indices are int, and
 /// no mesh the remesher can handle comes near it.
 constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t(2) << 30;  // 2 GiB
+}  // namespace
 
-std::string load_file(const std::string& path) {
+std::string load_mesh_file(const std::string& path) {
   std::error_code ec;
   std::ifstream in(path, std::ios::binary);
   if (!in) throw_io(path, std::string("cannot open the file: ") + std::strerror(errno));
-  std::uintmax_t size = fs::file_size(path, ec);
+  std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec) throw_io(path, "cannot determine the file size: " + ec.message());
   if (size > kMaxFileBytes)
     throw_io(path, "the file has " + std::to_string(size) + " bytes, more than the 2 GiB limit");
@@ -56,10 +52,17 @@ std::string load_file(const std::string& path) {
   return bytes;
 }
 
+}  // namespace io_detail
+
+namespace {
+
+namespace fs = std::filesystem;
+using io_detail::throw_io;
+
 [[noreturn]] void throw_unknown_format(const std::string& path) {
   std::string ext = file_extension(path);
   throw_io(path, (ext.empty() ? std::string("no file extension") : "unknown mesh format '." + ext + "'") +
-                     ": use .obj, .ply, .off or .stl");
+                     ": use .obj, .ply, .off, .stl, .gltf, .glb or .drc");
 }
 
 // ---------------------------------------------------------------------------
@@ -296,13 +299,16 @@ void write_stl(const std::string& file, const std::string& shown, const Triangle
 
 RawMesh read_raw_mesh(const std::string& path) {
   const std::string ext = file_extension(path);
-  const bool known = ext == "obj" || ext == "off" || ext == "ply" || ext == "stl";
+  const bool gltf = ext == "gltf" || ext == "glb";
+  const bool known = ext == "obj" || ext == "off" || ext == "ply" || ext == "stl" || gltf || ext == "drc";
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
   if (ec || !fs::exists(status)) throw_io(path, "no such file");
   if (fs::is_directory(status)) throw_io(path, "is a directory, not a mesh file");
   if (!known) throw_unknown_format(path);
-  const std::string bytes = load_file(path);
+  if (gltf) return read_gltf(path);
+  if (ext == "drc") return read_drc(path);
+  const std::string bytes = io_detail::load_mesh_file(path);
   if (ext == "obj") return io_detail::parse_obj(bytes, path);
   if (ext == "off") return io_detail::parse_off(bytes, path);
   if (ext == "stl") return io_detail::parse_stl(bytes, path);

@@ -30,6 +30,10 @@ RawMesh parse_stl(std::string_view bytes, const std::string& path);
 /// connectivity built); the reader parses `bytes` from memory.
 RawMesh read_ply_with_openmesh(std::string_view bytes, const std::string& path);
 
+/// The whole file, refused (Error(Io) naming it) when it cannot be read,
+/// is empty or is larger than 2 GiB.
+std::string load_mesh_file(const std::string& path);
+
 /// Error(Io) with the message "<path>: <what>".
 [[noreturn]] void throw_io(const std::string& path, const std::string& what);
 

@@ -538,7 +538,7 @@ TEST_CASE("missing files, directories, empty files and unknown extensions are Er
 
   write_bytes(dir.file("mesh.xyz"), "v 0 0 0\n");
   CHECK(read_error_message(dir.file("mesh.xyz")) ==
-        dir.file("mesh.xyz") + ": unknown mesh format '.xyz': use .obj, .ply, .off or .stl");
+        dir.file("mesh.xyz") + ": unknown mesh format '.xyz': use .obj, .ply, .off, .stl, .gltf, .glb or .drc");
   write_bytes(dir.file("noext"), "v 0 0 0\n");
   CHECK(read_error_message(dir.file("noext")).find("no file extension") != std::string::npos);
 

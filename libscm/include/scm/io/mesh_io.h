@@ -14,14 +14,17 @@
 namespace scm {
 
 /// Reads OBJ, PLY (ASCII or binary), OFF or STL, chosen by extension
-/// (case-insensitive). Vertices keep the file's order, faces keep their order,
+/// (case-insensitive); .gltf, .glb and .drc go to read_gltf and read_drc
+/// (io/gltf_read.h) with their default options: the default scene in world
+/// space, welded by position, attributes per corner (see there; what follows
+/// is about the other formats). Vertices keep the file's order, faces keep their order,
 /// orientation and corner count (also faces with a repeated or out-of-range
 /// index: validation reports them).
 /// Precision: OBJ, OFF and ASCII STL are parsed as double, exactly; PLY goes
 /// through OpenMesh's reader, which rounds coordinates to float; binary STL
 /// is float by definition.
 /// STL stores no indices: its corners are merged where positions are exactly
-/// equal (the only welding done anywhere), in order of first appearance.
+/// equal, in order of first appearance (glTF input is welded the same way).
 /// Per-vertex attributes (RawMesh::texcoords, normals; empty when absent):
 ///  * OBJ: `vt` and `vn` lines referenced by face corners (v/vt, v//vn,
 ///    v/vt/vn), exact doubles. An attribute is kept only when it is
