@@ -18,7 +18,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <map>
+#include <random>
 #include <set>
 #include <string>
 #include <tuple>
@@ -285,4 +287,756 @@ TEST_CASE("gltf_read: Duck_front.glb welds into a textured topological disk", "[
   CHECK(pieces.n_boundary_loops == 11);
   CHECK(pieces.n_components == 8);
   CHECK(pieces.euler_characteristic == 5);
+}
+
+// ---------------------------------------------------------------------------
+// Index types, strips, fans, sparse and quantized attributes
+
+TEST_CASE("gltf_read: indices as unsigned byte, short and int, and no indices at all, give the same triangles",
+          "[io][gltf]") {
+  TempDir dir;
+  for (int type : {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, -1}) {
+    INFO("component type " << type);
+    ModelBuilder b;
+    int indices = -1;
+    int position = b.vec3(kSquare);
+    if (type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE)
+      indices = b.data(std::vector<std::uint8_t>{0, 1, 2, 0, 2, 3}, type, TINYGLTF_TYPE_SCALAR);
+    else if (type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) indices = b.indices16(kSquareTriangles);
+    else if (type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+      indices = b.data(std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}, type, TINYGLTF_TYPE_SCALAR);
+    else  // non-indexed: the corners are stored one by one, 6 vertices
+      position = b.vec3({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 1, 1, 0, 0, 1, 0});
+    b.mesh({b.primitive(position, indices)});
+    b.scene_of_all_meshes();
+    b.write(dir.file("square.glb"));
+    GltfReadReport report;
+    const RawMesh m = scm::read_gltf(dir.file("square.glb"), {}, &report);
+    CHECK(report.stored_vertices == (type == -1 ? 6u : 4u));
+    REQUIRE(m.points.size() == 4);
+    CHECK(m.faces == std::vector<std::vector<int>>{{0, 1, 2}, {0, 2, 3}});
+    CHECK(m.points[3] == Vec3(0, 1, 0));
+    GltfReadOptions apart;
+    apart.weld = false;
+    CHECK(scm::read_gltf(dir.file("square.glb"), apart).points.size() == (type == -1 ? 6u : 4u));
+  }
+}
+
+TEST_CASE("gltf_read: a triangle strip alternates winding and a fan turns about its first vertex", "[io][gltf]") {
+  TempDir dir;
+  ModelBuilder b;
+  // A zigzag strip 0-1-2-3-4 over two rows, and a fan about (0, 0, 1).
+  const int strip_points = b.vec3({0, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0, 2, 0, 0});
+  const int fan_points = b.vec3({0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1, -1, 1, 1});
+  b.mesh({b.primitive(strip_points, -1, TINYGLTF_MODE_TRIANGLE_STRIP)}, "strip");
+  // The fan indexed, with a repeated index making a degenerate joint.
+  b.mesh({b.primitive(fan_points, b.indices16({0, 1, 2, 3, 3, 4}), TINYGLTF_MODE_TRIANGLE_FAN)}, "fan");
+  b.scene_of_all_meshes();
+  b.write(dir.file("strips.gltf"));
+  GltfReadOptions options;
+  options.weld = false;
+  options.mesh = "strip";
+  const RawMesh strip = scm::read_gltf(dir.file("strips.gltf"), options);
+  CHECK(strip.faces == std::vector<std::vector<int>>{{0, 1, 2}, {1, 3, 2}, {2, 3, 4}});
+  scm::TopologyReport t = scm::analyze_mesh(strip);
+  CHECK(t.n_misoriented_edges == 0);
+  CHECK(t.n_boundary_loops == 1);
+  options.mesh = "fan";
+  const RawMesh fan = scm::read_gltf(dir.file("strips.gltf"), options);
+  // (1 2 0), (2 3 0), (3 3 0) dropped, (3 4 0).
+  CHECK(fan.faces == std::vector<std::vector<int>>{{1, 2, 0}, {2, 3, 0}, {3, 4, 0}});
+  t = scm::analyze_mesh(fan);
+  CHECK(t.n_misoriented_edges == 0);
+  CHECK(t.euler_characteristic == 1);
+  // Every fan triangle faces +z (counter-clockwise seen from above).
+  for (const auto& f : face_positions(fan)) CHECK(OpenMesh::cross(f[1] - f[0], f[2] - f[0])[2] > 0);
+}
+
+TEST_CASE("gltf_read: a sparse accessor replaces the elements it names", "[io][gltf]") {
+  TempDir dir;
+  ModelBuilder b;
+  const int position = b.vec3(kSquare);
+  // Vertex 2 moves to (2, 2, 0).
+  tinygltf::Accessor& a = b.model.accessors[position];
+  a.sparse.isSparse = true;
+  a.sparse.count = 1;
+  a.sparse.indices.bufferView = b.view(std::vector<std::uint16_t>{2, 0});  // padded to 4 bytes
+  a.sparse.indices.byteOffset = 0;
+  a.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+  a.sparse.values.bufferView = b.view(std::vector<float>{2, 2, 0});
+  a.sparse.values.byteOffset = 0;
+  tinygltf::Primitive p = b.primitive(position, b.indices16(kSquareTriangles));
+  // Texture coordinates with no bufferView at all: zeros, then the sparse values.
+  const int uv = b.accessor(-1, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, 4);
+  tinygltf::Accessor& u = b.model.accessors[uv];
+  u.sparse.isSparse = true;
+  u.sparse.count = 2;
+  u.sparse.indices.bufferView = b.view(std::vector<std::uint8_t>{1, 3, 0, 0});
+  u.sparse.indices.byteOffset = 0;
+  u.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+  u.sparse.values.bufferView = b.view(std::vector<float>{0.25f, 0.5f, 0.75f, 1.0f});
+  u.sparse.values.byteOffset = 0;
+  p.attributes["TEXCOORD_0"] = uv;
+  b.mesh({p});
+  b.scene_of_all_meshes();
+  b.write(dir.file("sparse.glb"));
+  const RawMesh m = scm::read_gltf(dir.file("sparse.glb"));
+  REQUIRE(m.points.size() == 4);
+  CHECK(m.points[0] == Vec3(0, 0, 0));
+  CHECK(m.points[1] == Vec3(1, 0, 0));
+  CHECK(m.points[2] == Vec3(2, 2, 0));
+  CHECK(m.points[3] == Vec3(0, 1, 0));
+  REQUIRE(m.corner_texcoords.size() == 1);
+  // Corners: 0 1 2, 0 2 3.
+  const std::vector<Vec2> expected = {{0, 0}, {0.25, 0.5}, {0, 0}, {0, 0}, {0, 0}, {0.75, 1.0}};
+  CHECK(m.corner_texcoords[0] == expected);
+}
+
+TEST_CASE("gltf_read: KHR_mesh_quantization normalized shorts, interleaved, dequantized by the node transform",
+          "[io][gltf][transform]") {
+  TempDir dir;
+  ModelBuilder b;
+  // One interleaved bufferView, 16 bytes per vertex: position as 3 normalized
+  // shorts + 2 bytes padding, normal as 3 normalized bytes + 1 padding, uv as
+  // 2 normalized unsigned shorts.
+  struct Vertex {
+    std::int16_t position[3], pad;
+    std::int8_t normal[3], pad2;
+    std::uint16_t uv[2];
+  };
+  static_assert(sizeof(Vertex) == 16, "packed as glTF needs it");
+  const std::vector<Vertex> vertices = {{{0, 0, 0}, 0, {0, 0, 127}, 0, {0, 0}},
+                                        {{32767, 0, 0}, 0, {0, 0, 127}, 0, {65535, 0}},
+                                        {{32767, 32767, 0}, 0, {0, 0, 127}, 0, {65535, 65535}},
+                                        {{-32767, 32767, -32768}, 0, {-128, 0, 0}, 0, {0, 32768}}};
+  const int view = b.view(vertices, sizeof(Vertex));
+  tinygltf::Primitive p = b.primitive(b.accessor(view, TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_TYPE_VEC3, 4, true, 0),
+                                      b.indices16(kSquareTriangles));
+  p.attributes["NORMAL"] = b.accessor(view, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_TYPE_VEC3, 4, true, 8);
+  p.attributes["TEXCOORD_0"] =
+      b.accessor(view, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC2, 4, true, 12);
+  b.mesh({p});
+  // The dequantizing node: scale 10, then translate by (5, 0, 0).
+  const int node = b.node(0);
+  b.model.nodes[node].scale = {10, 10, 10};
+  b.model.nodes[node].translation = {5, 0, 0};
+  b.scene({node});
+  b.model.extensionsUsed = {"KHR_mesh_quantization"};
+  b.model.extensionsRequired = {"KHR_mesh_quantization"};
+  b.write(dir.file("quantized.glb"));
+  const RawMesh m = scm::read_gltf(dir.file("quantized.glb"));
+  CHECK(m.warnings.empty());
+  REQUIRE(m.points.size() == 4);
+  CHECK(m.points[0] == Vec3(5, 0, 0));
+  CHECK(m.points[1] == Vec3(15, 0, 0));
+  CHECK(m.points[2] == Vec3(15, 10, 0));
+  CHECK(m.points[3] == Vec3(-5, 10, -10));  // -32768 clamps to -1
+  REQUIRE(m.corner_normals.size() == 6);
+  CHECK(m.corner_normals[0] == Vec3(0, 0, 1));
+  CHECK(m.corner_normals[5] == Vec3(-1, 0, 0));  // corner 2 of face 1 is vertex 3
+  REQUIRE(m.corner_texcoords.size() == 1);
+  CHECK(m.corner_texcoords[0][2] == Vec2(1, 1));
+  CHECK(m.corner_texcoords[0][5][1] == Approx(32768.0 / 65535.0));
+  // Without transforms: mesh space, the quantized values normalized.
+  GltfReadOptions local;
+  local.apply_transforms = false;
+  const RawMesh raw = scm::read_gltf(dir.file("quantized.glb"), local);
+  CHECK(raw.points[1] == Vec3(1, 0, 0));
+  CHECK(raw.points[3] == Vec3(-1, 1, -1));
+}
+
+// ---------------------------------------------------------------------------
+// Node transforms
+
+TEST_CASE("gltf_read: a node hierarchy with rotation and non-uniform scale gives world positions and normals",
+          "[io][gltf][transform]") {
+  TempDir dir;
+  ModelBuilder b;
+  tinygltf::Primitive p = b.primitive(b.vec3({1, 1, 1, 2, 1, 1, 1, 2, 1}));
+  const double r = 1.0 / std::sqrt(2.0);
+  p.attributes["NORMAL"] = b.vec3({float(r), float(r), 0, 1, 0, 0, 0, 0, 1});
+  b.mesh({p}, "tri");
+  // parent: translate (1, 2, 3) after a rotation by 90 degrees about z;
+  // child: scale (2, 3, 4), the mesh. A second, mirrored instance beside it.
+  const int child = b.node(0);
+  b.model.nodes[child].scale = {2, 3, 4};
+  const int parent = b.node(-1, {child});
+  b.model.nodes[parent].translation = {1, 2, 3};
+  b.model.nodes[parent].rotation = {0, 0, std::sin(M_PI / 4), std::cos(M_PI / 4)};
+  const int mirror = b.node(0);
+  b.model.nodes[mirror].matrix = {-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 10, 0, 0, 1};
+  b.scene({parent, mirror});
+  b.write(dir.file("hierarchy.gltf"));
+
+  GltfReadReport report;
+  const RawMesh m = scm::read_gltf(dir.file("hierarchy.gltf"), {}, &report);
+  REQUIRE(m.faces.size() == 2);
+  REQUIRE(m.points.size() == 6);
+  REQUIRE(report.taken.size() == 2);
+  CHECK(contains(report.taken[0], "node 0"));
+  CHECK(contains(report.taken[1], "node 2"));
+  // (x, y, z) -> scale (2x, 3y, 4z) -> rotate (-3y, 2x, 4z) -> + (1, 2, 3).
+  auto world = [](double x, double y, double z) { return Vec3(-3 * y + 1, 2 * x + 2, 4 * z + 3); };
+  const Vec3 expected[3] = {world(1, 1, 1), world(2, 1, 1), world(1, 2, 1)};
+  for (int k = 0; k < 3; ++k) CHECK((m.points[m.faces[0][k]] - expected[k]).norm() < 1e-12);
+  // Normals: inverse transpose of R S, renormalized. (1, 1, 0) / sqrt 2
+  // -> S^-1: (1/2, 1/3, 0) -> R: (-1/3, 1/2, 0).
+  const Vec3 n0 = Vec3(-1.0 / 3, 0.5, 0).normalized();
+  CHECK((m.corner_normals[0] - n0).norm() < 1e-12);
+  CHECK((m.corner_normals[1] - Vec3(0, 1, 0)).norm() < 1e-12);
+  CHECK((m.corner_normals[2] - Vec3(0, 0, 1)).norm() < 1e-12);
+  // The mirrored instance: positions x -> 10 - x, winding flipped so that
+  // the face's geometric normal still agrees with its (mirrored) normals.
+  const auto mirrored = face_positions(m)[1];
+  CHECK(mirrored[0] == Vec3(9, 1, 1));
+  CHECK(mirrored[1] == Vec3(9, 2, 1));  // corners 1 and 2 swapped
+  CHECK(mirrored[2] == Vec3(8, 1, 1));
+  const Vec3 geometric = OpenMesh::cross(mirrored[1] - mirrored[0], mirrored[2] - mirrored[0]);
+  CHECK(geometric[2] > 0);                                           // as the original (1,1,1),(2,1,1),(1,2,1) faces +z
+  CHECK((m.corner_normals[3 + 2] - Vec3(-1, 0, 0)).norm() < 1e-12);  // (1,0,0) mirrored, on the swapped corner
+
+  // Mesh space: one copy, untransformed.
+  GltfReadOptions local;
+  local.apply_transforms = false;
+  const RawMesh raw = scm::read_gltf(dir.file("hierarchy.gltf"), local);
+  REQUIRE(raw.faces.size() == 1);
+  CHECK(raw.points[0] == Vec3(1, 1, 1));
+  CHECK(raw.corner_normals[0] == Vec3(float(r), float(r), 0));
+}
+
+TEST_CASE("gltf_read: a cycle in the node hierarchy is refused", "[io][gltf][errors]") {
+  TempDir dir;
+  ModelBuilder b;
+  b.mesh({b.primitive(b.vec3(kSquare), b.indices16(kSquareTriangles))});
+  const int a = b.node(0);
+  const int c = b.node(-1, {a});
+  b.model.nodes[a].children = {c};
+  b.scene({a});
+  b.write(dir.file("cycle.gltf"));
+  CHECK(contains(read_error(dir.file("cycle.gltf")), "cycle"));
+}
+
+// ---------------------------------------------------------------------------
+// Buffers, meshes and primitives
+
+TEST_CASE("gltf_read: a .gltf with its buffer embedded as a base64 data URI", "[io][gltf]") {
+  TempDir dir;
+  ModelBuilder b;
+  b.mesh({b.primitive(b.vec3(kSquare), b.indices16(kSquareTriangles))});
+  b.scene_of_all_meshes();
+  b.write(dir.file("embedded.gltf"), true);
+  REQUIRE(contains(scm::test::read_bytes(dir.file("embedded.gltf")), "data:application/octet-stream;base64,"));
+  REQUIRE(dir.entries().size() == 1);  // no .bin beside it
+  const RawMesh m = scm::read_gltf(dir.file("embedded.gltf"));
+  CHECK(m.points.size() == 4);
+  CHECK(m.faces.size() == 2);
+  CHECK(m.points[1] == Vec3(1, 0, 0));
+}
+
+TEST_CASE("gltf_read: several meshes and primitives are merged, or one is selected by name, index or primitive",
+          "[io][gltf]") {
+  TempDir dir;
+  ModelBuilder b;
+  tinygltf::Material red, blue;
+  red.name = "red";
+  red.pbrMetallicRoughness.baseColorFactor = {1, 0, 0, 1};
+  blue.name = "blue";
+  b.model.materials = {red, blue};
+  tinygltf::Primitive square = b.primitive(b.vec3(kSquare), b.indices16(kSquareTriangles));
+  square.material = 0;
+  tinygltf::Primitive triangle = b.primitive(b.vec3({1, 0, 0, 2, 0, 0, 1, 1, 0}));
+  triangle.material = 1;
+  tinygltf::Primitive far = b.primitive(b.vec3({0, 0, 5, 1, 0, 5, 0, 1, 5}));  // no material
+  b.mesh({square, triangle}, "two");
+  b.mesh({far}, "far");
+  b.scene_of_all_meshes();
+  b.write(dir.file("several.glb"));
+
+  GltfReadReport report;
+  const RawMesh all = scm::read_gltf(dir.file("several.glb"), {}, &report);
+  CHECK(all.faces.size() == 4);
+  CHECK(all.points.size() == 8);       // (1,0,0) and (1,1,0) shared by square and triangle
+  REQUIRE(all.materials.size() == 3);  // red, blue, and the default one for "far"
+  CHECK(all.materials[0].base_color_factor == std::array<double, 4>{1, 0, 0, 1});
+  CHECK(all.materials[2].name == "default");
+  CHECK(all.face_materials == std::vector<int>{0, 0, 1, 2});
+  REQUIRE(report.taken.size() == 3);
+  CHECK(report.taken[0] == "primitive 0 of mesh 0 'two': 2 triangles, material 0 'red', node 0");
+  CHECK(report.taken[1] == "primitive 1 of mesh 0 'two': 1 triangles, material 1 'blue', node 0");
+  CHECK(report.taken[2] == "primitive 0 of mesh 1 'far': 1 triangles, material 2 (default), node 1");
+  CHECK(scm::analyze_mesh(all).n_components == 2);
+
+  GltfReadOptions one;
+  one.mesh = "two";
+  one.primitive = 1;
+  const RawMesh triangle_only = scm::read_gltf(dir.file("several.glb"), one, &report);
+  REQUIRE(triangle_only.faces.size() == 1);
+  CHECK(triangle_only.points[0] == Vec3(1, 0, 0));
+  CHECK(triangle_only.face_materials == std::vector<int>{1});
+  CHECK(triangle_only.materials.size() == 2);  // no default needed
+  CHECK(report.taken.size() == 1);
+
+  one.mesh = "1";  // by index
+  one.primitive = -1;
+  CHECK(scm::read_gltf(dir.file("several.glb"), one).points[0] == Vec3(0, 0, 5));
+  one.mesh = "two";
+  CHECK(scm::read_gltf(dir.file("several.glb"), one).faces.size() == 3);
+
+  one.mesh = "three";
+  CHECK(contains(read_error(dir.file("several.glb"), one), "no mesh named 'three'"));
+  one.mesh = "two";
+  one.primitive = 2;
+  CHECK(contains(read_error(dir.file("several.glb"), one), "no selected mesh has a primitive 2"));
+}
+
+TEST_CASE("gltf_read: points and lines are refused by name", "[io][gltf][errors]") {
+  TempDir dir;
+  ModelBuilder b;
+  b.mesh({b.primitive(b.vec3(kSquare), b.indices16({0, 1, 1, 2}), TINYGLTF_MODE_LINE)}, "x");
+  b.scene_of_all_meshes();
+  b.write(dir.file("lines.glb"));
+  const std::string message = read_error(dir.file("lines.glb"));
+  CHECK(message == dir.file("lines.glb") + ": primitive 0 of mesh 0 'x' is LINES: only triangles can be remeshed");
+
+  // Beside a triangle primitive, merged: left out with a warning.
+  ModelBuilder mixed;
+  mixed.mesh({mixed.primitive(mixed.vec3(kSquare), -1, TINYGLTF_MODE_POINTS),
+              mixed.primitive(mixed.vec3(kSquare), mixed.indices16(kSquareTriangles))},
+             "mixed");
+  mixed.scene_of_all_meshes();
+  mixed.write(dir.file("mixed.glb"));
+  const RawMesh m = scm::read_gltf(dir.file("mixed.glb"));
+  CHECK(m.faces.size() == 2);
+  CHECK(std::any_of(m.warnings.begin(), m.warnings.end(), [](const std::string& w) {
+    return contains(w, "primitive 0 of mesh 0 'mixed' is POINTS: only triangles can be remeshed");
+  }));
+  // Selected by itself, the points primitive is refused.
+  GltfReadOptions points;
+  points.primitive = 0;
+  CHECK(contains(read_error(dir.file("mixed.glb"), points), "is POINTS: only triangles can be remeshed"));
+}
+
+// ---------------------------------------------------------------------------
+// Materials, images and colours
+
+namespace {
+
+/// A w x h RGBA image whose texel (x, y) is (x, y, 7, 255 - x).
+tinygltf::Image test_image(int w, int h, const std::string& name) {
+  tinygltf::Image image;
+  image.name = name;
+  image.width = w;
+  image.height = h;
+  image.component = 4;
+  image.bits = 8;
+  image.pixel_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+  image.mimeType = "image/png";
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int v : {x, y, 7, 255 - x}) image.image.push_back(static_cast<unsigned char>(v));
+  return image;
+}
+
+}  // namespace
+
+TEST_CASE("gltf_read: materials keep their factors, textures, texture sets, samplers and alpha; images decode",
+          "[io][gltf][material]") {
+  TempDir dir;
+  ModelBuilder b;
+  b.model.images = {test_image(3, 2, "albedo"), test_image(2, 2, "other")};
+  tinygltf::Sampler sampler;
+  sampler.wrapS = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+  sampler.wrapT = TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT;
+  b.model.samplers = {sampler};
+  tinygltf::Texture albedo, other;
+  albedo.source = 0;
+  albedo.sampler = 0;
+  other.source = 1;
+  b.model.textures = {albedo, other};
+  tinygltf::Material m;
+  m.name = "painted";
+  m.pbrMetallicRoughness.baseColorFactor = {0.5, 0.25, 1, 0.75};
+  m.pbrMetallicRoughness.metallicFactor = 0.1;
+  m.pbrMetallicRoughness.roughnessFactor = 0.6;
+  m.pbrMetallicRoughness.baseColorTexture.index = 0;
+  m.pbrMetallicRoughness.metallicRoughnessTexture.index = 1;
+  m.normalTexture.index = 1;
+  m.normalTexture.scale = 0.5;
+  m.occlusionTexture.index = 1;
+  m.occlusionTexture.strength = 0.25;
+  m.emissiveTexture.index = 0;
+  m.emissiveTexture.texCoord = 1;
+  m.emissiveFactor = {1, 0.5, 0};
+  m.alphaMode = "MASK";
+  m.alphaCutoff = 0.3;
+  m.doubleSided = true;
+  b.model.materials = {m};
+  tinygltf::Primitive p = b.primitive(b.vec3(kSquare), b.indices16(kSquareTriangles));
+  p.material = 0;
+  p.attributes["TEXCOORD_0"] = b.vec2({0, 0, 1, 0, 1, 1, 0, 1});
+  p.attributes["TEXCOORD_1"] = b.vec2({0, 1, 1, 1, 1, 0, 0, 0});
+  // COLOR_0 as normalized unsigned bytes, RGB: alpha 1.
+  p.attributes["COLOR_0"] = b.data(std::vector<std::uint8_t>{255, 0, 51, 0, 255, 0, 0, 0, 255, 255, 255, 255},
+                                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC3, true);
+  b.mesh({p});
+  b.scene_of_all_meshes();
+  b.write(dir.file("painted.glb"));
+
+  const RawMesh mesh = scm::read_gltf(dir.file("painted.glb"));
+  CHECK(mesh.warnings.empty());
+  REQUIRE(mesh.materials.size() == 1);
+  const scm::Material& out = mesh.materials[0];
+  CHECK(out.name == "painted");
+  CHECK(out.base_color_factor == std::array<double, 4>{0.5, 0.25, 1, 0.75});
+  CHECK(out.metallic_factor == 0.1);
+  CHECK(out.roughness_factor == 0.6);
+  CHECK(out.emissive_factor == std::array<double, 3>{1, 0.5, 0});
+  CHECK(out.alpha_mode == scm::AlphaMode::Mask);
+  CHECK(out.alpha_cutoff == 0.3);
+  CHECK(out.double_sided);
+  REQUIRE(out.base_color.present());
+  CHECK(out.base_color.wrap_s == scm::TextureWrap::ClampToEdge);
+  CHECK(out.base_color.wrap_t == scm::TextureWrap::MirroredRepeat);
+  CHECK(out.metallic_roughness.wrap_s == scm::TextureWrap::Repeat);  // no sampler: repeat
+  CHECK(out.normal.scale == 0.5);
+  CHECK(out.occlusion.scale == 0.25);
+  CHECK(out.emissive.texcoord == 1);
+  CHECK(out.emissive.image == out.base_color.image);  // one image, decoded once
+  REQUIRE(mesh.images.size() == 2);
+  const scm::Image& albedo_image = mesh.images[out.base_color.image];
+  CHECK(albedo_image.name == "albedo");
+  REQUIRE(albedo_image.width == 3);
+  REQUIRE(albedo_image.height == 2);
+  const std::vector<std::uint8_t> texel_2_1(albedo_image.rgba.begin() + (1 * 3 + 2) * 4,
+                                            albedo_image.rgba.begin() + (1 * 3 + 2) * 4 + 4);
+  CHECK(texel_2_1 == std::vector<std::uint8_t>{2, 1, 7, 253});
+  CHECK(mesh.images[out.normal.image].width == 2);
+  REQUIRE(mesh.corner_texcoords.size() == 2);
+  CHECK(mesh.corner_texcoords[1][1] == Vec2(1, 1));
+  REQUIRE(mesh.corner_colors.size() == 6);
+  CHECK(mesh.corner_colors[0] == scm::Vec4(1, 0, 0.2, 1));
+  CHECK(mesh.corner_colors[5] == scm::Vec4(1, 1, 1, 1));
+}
+
+TEST_CASE("gltf_read: COLOR_0 as RGBA unsigned shorts; primitives without it get white", "[io][gltf][material]") {
+  TempDir dir;
+  ModelBuilder b;
+  tinygltf::Primitive coloured = b.primitive(b.vec3({0, 0, 0, 1, 0, 0, 0, 1, 0}));
+  coloured.attributes["COLOR_0"] =
+      b.data(std::vector<std::uint16_t>{65535, 0, 0, 32768, 0, 65535, 0, 65535, 0, 0, 65535, 0},
+             TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, true);
+  b.mesh({coloured, b.primitive(b.vec3({0, 0, 1, 1, 0, 1, 0, 1, 1}))});
+  b.scene_of_all_meshes();
+  b.write(dir.file("colours.glb"));
+  const RawMesh m = scm::read_gltf(dir.file("colours.glb"));
+  REQUIRE(m.corner_colors.size() == 6);
+  CHECK(m.corner_colors[0][0] == 1.0);
+  CHECK(m.corner_colors[0][3] == Approx(32768.0 / 65535.0));
+  CHECK(m.corner_colors[2] == scm::Vec4(0, 0, 1, 0));
+  CHECK(m.corner_colors[3] == scm::Vec4(1, 1, 1, 1));
+  CHECK(std::any_of(m.warnings.begin(), m.warnings.end(), [](const std::string& w) { return contains(w, "COLOR_0"); }));
+}
+
+TEST_CASE("gltf_read: an unsupported optional extension is a warning, an unsupported required one an error",
+          "[io][gltf][errors]") {
+  TempDir dir;
+  ModelBuilder b;
+  b.model.images = {test_image(2, 2, "albedo")};
+  tinygltf::Texture texture;
+  texture.source = 0;
+  b.model.textures = {texture};
+  tinygltf::Material m;
+  m.pbrMetallicRoughness.baseColorTexture.index = 0;
+  tinygltf::Value::Object transform;
+  transform["scale"] = tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(2.0), tinygltf::Value(2.0)});
+  m.pbrMetallicRoughness.baseColorTexture.extensions["KHR_texture_transform"] = tinygltf::Value(transform);
+  b.model.materials = {m};
+  tinygltf::Primitive p = b.primitive(b.vec3(kSquare), b.indices16(kSquareTriangles));
+  p.material = 0;
+  p.attributes["TEXCOORD_0"] = b.vec2({0, 0, 1, 0, 1, 1, 0, 1});
+  b.mesh({p});
+  b.scene_of_all_meshes();
+  b.model.extensionsUsed = {"KHR_texture_transform"};
+  b.write(dir.file("transform.glb"));
+  const RawMesh mesh = scm::read_gltf(dir.file("transform.glb"));
+  CHECK(mesh.faces.size() == 2);
+  CHECK(mesh.materials[0].base_color.present());
+  CHECK(std::any_of(mesh.warnings.begin(), mesh.warnings.end(), [](const std::string& w) {
+    return contains(w, "KHR_texture_transform is not supported: ignored");
+  }));
+
+  b.model.extensionsUsed = {"KHR_texture_transform", "EXT_unknown_thing"};
+  b.model.extensionsRequired = {"KHR_texture_transform", "EXT_unknown_thing"};
+  b.write(dir.file("required.glb"));
+  CHECK(read_error(dir.file("required.glb")) ==
+        dir.file("required.glb") +
+            ": requires extensions this reader does not support: KHR_texture_transform, EXT_unknown_thing");
+}
+
+// ---------------------------------------------------------------------------
+// Bad files
+
+TEST_CASE("gltf_read: missing, foreign, truncated and inconsistent files give Error(Io) naming file and problem",
+          "[io][gltf][errors]") {
+  TempDir dir;
+  const std::string missing = dir.file("missing.glb");
+  CHECK(contains(read_error(missing), missing + ": "));
+
+  scm::test::write_bytes(dir.file("text.gltf"), "solid cube\nfacet normal 0 0 1\n");
+  CHECK(read_error(dir.file("text.gltf")) ==
+        dir.file("text.gltf") + ": not a glTF file: neither binary glTF (no 'glTF' magic) nor JSON");
+  scm::test::write_bytes(dir.file("object.gltf"), "{\"hello\": 1}");
+  const std::string no_asset = read_error(dir.file("object.gltf"));
+  CHECK(contains(no_asset, dir.file("object.gltf") + ": not a valid glTF file: tinygltf says: "));
+
+  ModelBuilder b;
+  b.mesh({b.primitive(b.vec3(kSquare), b.indices16(kSquareTriangles))});
+  b.scene_of_all_meshes();
+  b.write(dir.file("good.glb"));
+  const std::string glb = scm::test::read_bytes(dir.file("good.glb"));
+  scm::test::write_bytes(dir.file("cut.glb"), glb.substr(0, glb.size() - 10));
+  CHECK(contains(read_error(dir.file("cut.glb")), dir.file("cut.glb") + ": truncated GLB: its header declares " +
+                                                      std::to_string(glb.size()) + " bytes, the file has " +
+                                                      std::to_string(glb.size() - 10)));
+
+  b.write(dir.file("split.gltf"));
+  std::filesystem::remove(dir.file("split.bin"));
+  const std::string no_bin = read_error(dir.file("split.gltf"));
+  CHECK(contains(no_bin, dir.file("split.gltf") + ": not a valid glTF file: tinygltf says: "));
+  CHECK(contains(no_bin, "split.bin"));
+
+  // An accessor reaching past its bufferView.
+  ModelBuilder overrun;
+  const int position = overrun.vec3(kSquare);
+  overrun.model.accessors[position].count = 5;
+  overrun.mesh({overrun.primitive(position)});
+  overrun.scene_of_all_meshes();
+  overrun.write(dir.file("overrun.glb"));
+  CHECK(contains(read_error(dir.file("overrun.glb")),
+                 dir.file("overrun.glb") + ": accessor 0 (POSITION of primitive 0 of mesh 0): needs bytes 0 .. 60"));
+  // A huge count is refused before anything is allocated.
+  overrun.model.accessors[position].count = std::size_t(1) << 40;
+  overrun.write(dir.file("huge.glb"));
+  CHECK(contains(read_error(dir.file("huge.glb")),
+                 "accessor 0 (POSITION of primitive 0 of mesh 0): 1099511627776 "
+                 "elements, more than the limit"));
+  // An index naming no vertex, and an accessor that does not exist.
+  ModelBuilder bad_index;
+  bad_index.mesh({bad_index.primitive(bad_index.vec3(kSquare), bad_index.indices16({0, 1, 4}))});
+  bad_index.scene_of_all_meshes();
+  bad_index.write(dir.file("index.glb"));
+  CHECK(contains(read_error(dir.file("index.glb")), "holds index 4, but the primitive has 4 vertices"));
+  bad_index.model.meshes[0].primitives[0].attributes["NORMAL"] = 17;
+  bad_index.write(dir.file("accessor.glb"));
+  CHECK(contains(read_error(dir.file("accessor.glb")),
+                 "accessor 17 (NORMAL of primitive 0 of mesh 0): there is no "
+                 "such accessor"));
+  // A bufferView reaching past its buffer.
+  ModelBuilder view;
+  view.mesh({view.primitive(view.vec3(kSquare))});
+  view.scene_of_all_meshes();
+  view.model.bufferViews[0].byteOffset = 40;
+  view.write(dir.file("view.glb"));
+  CHECK(contains(read_error(dir.file("view.glb")), "reaches past the end of buffer 0"));
+}
+
+TEST_CASE("gltf_read: every prefix and many corruptions of a GLB are refused or read, never a crash",
+          "[io][gltf][errors]") {
+  TempDir dir;
+  ModelBuilder b;
+  b.model.images = {test_image(2, 2, "albedo")};
+  tinygltf::Texture texture;
+  texture.source = 0;
+  b.model.textures = {texture};
+  tinygltf::Material m;
+  m.pbrMetallicRoughness.baseColorTexture.index = 0;
+  b.model.materials = {m};
+  tinygltf::Primitive p = b.primitive(b.vec3(kSquare), b.indices16(kSquareTriangles));
+  p.material = 0;
+  p.attributes["TEXCOORD_0"] = b.vec2({0, 0, 1, 0, 1, 1, 0, 1});
+  b.mesh({p});
+  b.scene_of_all_meshes();
+  b.write(dir.file("good.glb"));
+  const std::string glb = scm::test::read_bytes(dir.file("good.glb"));
+  const std::string path = dir.file("bad.glb");
+  std::size_t refused = 0;
+  for (std::size_t n = 0; n < glb.size(); ++n) {
+    scm::test::write_bytes(path, glb.substr(0, n));
+    try {
+      scm::read_gltf(path);
+    } catch (const scm::Error& e) {
+      ++refused;
+      REQUIRE(contains(e.what(), path));
+    }
+  }
+  CHECK(refused == glb.size());  // a GLB without its end is never complete
+  std::mt19937 random(7);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::string bytes = glb;
+    for (int k = 0; k < 3; ++k) bytes[random() % bytes.size()] = static_cast<char>(random());
+    scm::test::write_bytes(path, bytes);
+    try {
+      const RawMesh mesh = scm::read_gltf(path);
+      for (const auto& f : mesh.faces)
+        for (int v : f) REQUIRE((v >= 0 && static_cast<std::size_t>(v) < mesh.points.size()));
+    } catch (const scm::Error& e) {
+      REQUIRE(e.code() == scm::ErrorCode::Io);
+    }
+  }
+}
+
+TEST_CASE("gltf_read: Duck_front_draco.glb decodes to the surface of Duck_front.glb within Draco's quantization",
+          "[io][gltf][draco][corpus]") {
+  const std::string plain_file = "gltf/Duck_front.glb", draco_file = "gltf/Duck_front_draco.glb";
+  const auto plain_path = scm::test::shared_corpus_file(plain_file);
+  const auto draco_path = scm::test::shared_corpus_file(draco_file);
+  SKIP_WITHOUT_SHARED_CORPUS(plain_path, plain_file);
+  SKIP_WITHOUT_SHARED_CORPUS(draco_path, draco_file);
+#if !SCM_WITH_DRACO
+  CHECK(contains(read_error(*draco_path), "no Draco decoder"));
+  return;
+#endif
+  GltfReadReport report;
+  const RawMesh plain = scm::read_gltf(*plain_path);
+  const RawMesh draco = scm::read_gltf(*draco_path, {}, &report);
+  REQUIRE(report.taken.size() == 1);
+  CHECK(contains(report.taken[0], "2720 triangles, material 0 'blinn3-fx', Draco"));
+  CHECK(report.stored_vertices == 1615);
+  REQUIRE(draco.faces.size() == plain.faces.size());
+  REQUIRE(draco.points.size() == 1404);
+  scm::TopologyReport topology;
+  CHECK_NOTHROW(scm::require_disk(draco, {}, &topology));
+  CHECK(topology.n_boundary_loops == 1);
+  CHECK(topology.euler_characteristic == 1);
+  // Each decoded vertex lies within half a quantization step (README: 0.0047
+  // per axis in mesh units, times the node's 0.01) of exactly one plain one.
+  const double step = 0.0047 * 0.01 * 1.01;
+  std::vector<int> match(draco.points.size(), -1);
+  std::set<int> matched;
+  for (std::size_t i = 0; i < draco.points.size(); ++i) {
+    for (std::size_t j = 0; j < plain.points.size(); ++j) {
+      const Vec3 d = draco.points[i] - plain.points[j];
+      if (std::abs(d[0]) <= step && std::abs(d[1]) <= step && std::abs(d[2]) <= step) {
+        REQUIRE(match[i] == -1);  // never two candidates
+        match[i] = static_cast<int>(j);
+      }
+    }
+    REQUIRE(match[i] >= 0);
+    matched.insert(match[i]);
+  }
+  CHECK(matched.size() == plain.points.size());
+  // The same triangles, same orientation, and per corner the same texture
+  // coordinates (within 1e-4) and normals (within 0.23 degrees).
+  std::map<std::array<int, 3>, std::size_t> plain_faces;  // rotated to start at the smallest index
+  auto canonical = [](std::array<int, 3> t) {
+    std::size_t k = std::min_element(t.begin(), t.end()) - t.begin();
+    return std::array<int, 3>{t[k], t[(k + 1) % 3], t[(k + 2) % 3]};
+  };
+  for (std::size_t f = 0; f < plain.faces.size(); ++f)
+    plain_faces[canonical({plain.faces[f][0], plain.faces[f][1], plain.faces[f][2]})] = f;
+  const double cos_limit = std::cos(0.23 * M_PI / 180.0);
+  for (std::size_t f = 0; f < draco.faces.size(); ++f) {
+    const std::array<int, 3> mapped = {match[draco.faces[f][0]], match[draco.faces[f][1]], match[draco.faces[f][2]]};
+    const auto found = plain_faces.find(canonical(mapped));
+    REQUIRE(found != plain_faces.end());
+    for (int k = 0; k < 3; ++k) {
+      int kp = 0;
+      while (plain.faces[found->second][kp] != mapped[k]) ++kp;
+      const std::size_t cd = 3 * f + k, cp = 3 * found->second + kp;
+      REQUIRE((draco.corner_texcoords[0][cd] - plain.corner_texcoords[0][cp]).norm() < 1e-4 * std::sqrt(2.0));
+      REQUIRE(OpenMesh::dot(draco.corner_normals[cd], plain.corner_normals[cp]) >= cos_limit);
+    }
+  }
+  REQUIRE(draco.images.size() == 1);
+  CHECK(draco.images[0].width == 512);
+}
+
+TEST_CASE("gltf_read: the corpus's other glTF and Draco assets load with their documented topology",
+          "[io][gltf][draco][corpus]") {
+  // Welded figures of README.md / stats.json ("welded"), node transforms applied.
+  struct Expected {
+    const char* file;
+    std::size_t stored, vertices, faces;
+    int boundary_loops;
+    long chi;
+    int components;
+    bool draco;
+  };
+  const std::vector<Expected> assets = {
+      {"gltf/Duck.glb", 2399, 2108, 4212, 0, 2, 1, false},
+      {"gltf/Duck/Duck.gltf", 2399, 2108, 4212, 0, 2, 1, false},
+      {"gltf/Box_Draco.glb", 24, 8, 12, 0, 2, 1, true},
+      // stats.json counts 770 loops and chi -846 with its 10 collapsed faces
+      // (a corner welded onto another) as faces; analyze_mesh leaves them out
+      // of the edge analysis: chi 57384 - 168566 + 110326 and 706 loops.
+      {"gltf/2CylinderEngine-Draco/2CylinderEngine.gltf", 84716, 57384, 110336, 706, -856, 132, true},
+  };
+  for (const Expected& e : assets) {
+    INFO(e.file);
+    const auto path = scm::test::shared_corpus_file(e.file);
+    SKIP_WITHOUT_SHARED_CORPUS(path, e.file);
+    if (e.draco && !SCM_WITH_DRACO) {
+      CHECK(contains(read_error(*path), "no Draco decoder"));
+      continue;
+    }
+    GltfReadReport report;
+    const RawMesh m = scm::read_gltf(*path, {}, &report);
+    CHECK(report.stored_vertices == e.stored);
+    CHECK(report.welded_vertices == e.vertices);
+    CHECK(m.points.size() == e.vertices);
+    CHECK(m.faces.size() == e.faces);
+    const scm::TopologyReport t = scm::analyze_mesh(m);
+    CHECK(t.n_boundary_loops == e.boundary_loops);
+    CHECK(t.euler_characteristic == e.chi);
+    CHECK(t.n_components == e.components);
+    CHECK(m.face_materials.size() == e.faces);
+    CHECK(m.corner_normals.size() == 3 * e.faces);
+  }
+  // The Duck as .gltf: its .bin and PNG are separate files.
+  const auto duck = scm::test::shared_corpus_file("gltf/Duck/Duck.gltf");
+  SKIP_WITHOUT_SHARED_CORPUS(duck, "gltf/Duck/Duck.gltf");
+  const RawMesh m = scm::read_gltf(*duck);
+  REQUIRE(m.images.size() == 1);
+  CHECK(m.images[0].width == 512);
+  CHECK(m.images[0].name == "DuckCM.png");
+  // The engine: 29 meshes (34 primitives) placed 67 times, 115 primitives in all.
+  const auto engine = scm::test::shared_corpus_file("gltf/2CylinderEngine-Draco/2CylinderEngine.gltf");
+  if (engine && SCM_WITH_DRACO) {
+    GltfReadReport report;
+    const RawMesh e = scm::read_gltf(*engine, {}, &report);
+    CHECK(report.taken.size() == 115);
+    CHECK(e.materials.size() == 34);
+    CHECK(scm::analyze_mesh(e).n_repeated_index_faces == 10);
+    GltfReadOptions local;
+    local.apply_transforms = false;  // each of the 29 meshes once
+    CHECK(scm::read_gltf(*engine, local, &report).faces.size() < e.faces.size());
+    CHECK(report.taken.size() == 34);
+  }
+}
+
+TEST_CASE("gltf_read: bunny_gltf.drc is the bunny of bun_zipper.ply without its unreferenced vertices",
+          "[io][draco][corpus]") {
+  const std::string relative = "gltf/bunny_gltf.drc";
+  const auto path = scm::test::shared_corpus_file(relative);
+  SKIP_WITHOUT_SHARED_CORPUS(path, relative);
+#if !SCM_WITH_DRACO
+  CHECK_THROWS_AS(scm::read_drc(*path), scm::Error);
+  return;
+#endif
+  GltfReadReport report;
+  const RawMesh m = scm::read_drc(*path, true, &report);
+  CHECK(report.stored_vertices == 34834);
+  CHECK(m.points.size() == 34834);
+  CHECK(m.faces.size() == 69451);
+  const scm::TopologyReport t = scm::analyze_mesh(m);
+  CHECK(t.n_boundary_loops == 5);
+  CHECK(t.euler_characteristic == -3);
+  CHECK(t.n_components == 1);
+  CHECK(t.genus == 0);
+  CHECK(t.bbox_diagonal == Approx(0.2502).epsilon(1e-3));
+  CHECK(m.materials.empty());
+  CHECK(m.face_materials.empty());
+  // read_raw_mesh takes .drc too.
+  CHECK(scm::read_raw_mesh(*path).faces.size() == 69451);
 }
