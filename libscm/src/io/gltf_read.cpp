@@ -327,7 +327,7 @@ std::vector<Selected> select_primitives(const tinygltf::Model& model, const Gltf
 }
 
 std::string node_label(const tinygltf::Model& model, int node) {
-  if (node < 0) return "no node";
+  if (node < 0) return "in mesh space";
   const std::string& name = model.nodes[node].name;
   return name.empty() ? "node " + std::to_string(node) : "node '" + name + "'";
 }
@@ -374,7 +374,9 @@ RawMesh read_gltf(const std::string& path, const GltfReadOptions& options, GltfR
       default_used = true;
     }
     stored_vertices += part.geometry.positions.size();
-    std::string line = label + ": " + std::to_string(part.geometry.triangles.size()) + " triangles, material " +
+    std::string line = mesh_label(model, s.mesh) + " primitive " + std::to_string(s.primitive) + ": " +
+                       std::to_string(part.geometry.triangles.size()) +
+                       (part.geometry.triangles.size() == 1 ? " triangle" : " triangles") + ", material " +
                        std::to_string(part.material);
     if (part.material < default_material && !model.materials[part.material].name.empty())
       line += " '" + model.materials[part.material].name + "'";

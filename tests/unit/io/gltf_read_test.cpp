@@ -14,6 +14,12 @@
 
 #include <tiny_gltf.h>
 
+#if SCM_WITH_DRACO
+#include <draco/compression/encode.h>
+#include <draco/mesh/triangle_soup_mesh_builder.h>
+#include <draco/point_cloud/point_cloud_builder.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -188,7 +194,7 @@ TEST_CASE("gltf_read: an indexed quad in .gltf + .bin and .glb loads as 4 vertic
     REQUIRE(m.materials.size() == 1);
     CHECK(m.face_materials == std::vector<int>{0, 0});
     REQUIRE(report.taken.size() == 1);
-    CHECK(contains(report.taken[0], "primitive 0 of mesh 0 'square': 2 triangles"));
+    CHECK(contains(report.taken[0], "mesh 0 'square' primitive 0: 2 triangles"));
     CHECK(report.stored_vertices == 4);
     CHECK(report.welded_vertices == 4);
     // read_raw_mesh dispatches both extensions here.
@@ -276,7 +282,7 @@ TEST_CASE("gltf_read: Duck_front.glb welds into a textured topological disk", "[
   CHECK(image.rgba.size() == 512u * 512u * 4u);
   CHECK(m.face_materials == std::vector<int>(2720, 0));
   REQUIRE(report.taken.size() == 1);
-  CHECK(report.taken[0] == "primitive 0 of mesh 0 'LOD3spShape': 2720 triangles, material 0 'blinn3-fx', node 2");
+  CHECK(report.taken[0] == "mesh 0 'LOD3spShape' primitive 0: 2720 triangles, material 0 'blinn3-fx', node 2");
 
   // As stored: 8 pieces with 11 boundary loops (README).
   GltfReadOptions apart;
@@ -562,9 +568,9 @@ TEST_CASE("gltf_read: several meshes and primitives are merged, or one is select
   CHECK(all.materials[2].name == "default");
   CHECK(all.face_materials == std::vector<int>{0, 0, 1, 2});
   REQUIRE(report.taken.size() == 3);
-  CHECK(report.taken[0] == "primitive 0 of mesh 0 'two': 2 triangles, material 0 'red', node 0");
-  CHECK(report.taken[1] == "primitive 1 of mesh 0 'two': 1 triangles, material 1 'blue', node 0");
-  CHECK(report.taken[2] == "primitive 0 of mesh 1 'far': 1 triangles, material 2 (default), node 1");
+  CHECK(report.taken[0] == "mesh 0 'two' primitive 0: 2 triangles, material 0 'red', node 0");
+  CHECK(report.taken[1] == "mesh 0 'two' primitive 1: 1 triangle, material 1 'blue', node 0");
+  CHECK(report.taken[2] == "mesh 1 'far' primitive 0: 1 triangle, material 2 (default), node 1");
   CHECK(scm::analyze_mesh(all).n_components == 2);
 
   GltfReadOptions one;
@@ -1040,3 +1046,168 @@ TEST_CASE("gltf_read: bunny_gltf.drc is the bunny of bun_zipper.ply without its 
   // read_raw_mesh takes .drc too.
   CHECK(scm::read_raw_mesh(*path).faces.size() == 69451);
 }
+
+// ---------------------------------------------------------------------------
+// Draco streams made here
+
+#if SCM_WITH_DRACO
+namespace {
+
+/// The seam quad of the welding test as one Draco mesh: 2 triangles, the
+/// second one's UVs shifted by 0.5; attributes added in the order normal,
+/// position, uv, colour (so unique ids differ from any glTF order).
+struct DracoQuad {
+  std::string bytes;
+  int normal_id = -1, position_id = -1, uv_id = -1, color_id = -1;
+};
+
+DracoQuad encode_draco_quad() {
+  draco::TriangleSoupMeshBuilder builder;
+  builder.Start(2);
+  const int normal = builder.AddAttribute(draco::GeometryAttribute::NORMAL, 3, draco::DT_FLOAT32);
+  const int position = builder.AddAttribute(draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32);
+  const int uv = builder.AddAttribute(draco::GeometryAttribute::TEX_COORD, 2, draco::DT_FLOAT32);
+  const int color = builder.AddAttribute(draco::GeometryAttribute::COLOR, 4, draco::DT_UINT8);
+  const float p[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  const float n[3] = {0, 0, 1};
+  const float uv0[3][2] = {{0, 0}, {1, 0}, {1, 1}}, uv1[3][2] = {{0.5, 0}, {1.5, 1}, {0.5, 1}};
+  const std::uint8_t c[4] = {255, 0, 0, 255}, d[4] = {0, 0, 255, 255};
+  builder.SetAttributeValuesForFace(position, draco::FaceIndex(0), p[0], p[1], p[2]);
+  builder.SetAttributeValuesForFace(position, draco::FaceIndex(1), p[0], p[2], p[3]);
+  for (int f = 0; f < 2; ++f) builder.SetAttributeValuesForFace(normal, draco::FaceIndex(f), n, n, n);
+  builder.SetAttributeValuesForFace(uv, draco::FaceIndex(0), uv0[0], uv0[1], uv0[2]);
+  builder.SetAttributeValuesForFace(uv, draco::FaceIndex(1), uv1[0], uv1[1], uv1[2]);
+  builder.SetAttributeValuesForFace(color, draco::FaceIndex(0), c, c, c);
+  builder.SetAttributeValuesForFace(color, draco::FaceIndex(1), d, d, d);
+  std::unique_ptr<draco::Mesh> mesh = builder.Finalize();
+  REQUIRE(mesh);
+  DracoQuad out;
+  out.normal_id = static_cast<int>(mesh->attribute(normal)->unique_id());
+  out.position_id = static_cast<int>(mesh->attribute(position)->unique_id());
+  out.uv_id = static_cast<int>(mesh->attribute(uv)->unique_id());
+  out.color_id = static_cast<int>(mesh->attribute(color)->unique_id());
+  draco::Encoder encoder;  // no quantization: the values come back exactly
+  draco::EncoderBuffer buffer;
+  REQUIRE(encoder.EncodeMeshToBuffer(*mesh, &buffer).ok());
+  out.bytes.assign(buffer.data(), buffer.size());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("gltf_read: a KHR_draco_mesh_compression primitive takes its attributes by the extension's ids",
+          "[io][gltf][draco]") {
+  TempDir dir;
+  const DracoQuad quad = encode_draco_quad();
+  ModelBuilder b;
+  const int view = b.view(std::vector<char>(quad.bytes.begin(), quad.bytes.end()));
+  // The accessors describe the decoded data and have no bufferView.
+  tinygltf::Primitive p;
+  p.mode = TINYGLTF_MODE_TRIANGLES;
+  p.indices = b.accessor(-1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, 6);
+  p.attributes["POSITION"] = b.accessor(-1, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 6);
+  p.attributes["NORMAL"] = b.accessor(-1, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 6);
+  p.attributes["TEXCOORD_0"] = b.accessor(-1, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, 6);
+  p.attributes["COLOR_0"] = b.accessor(-1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 6, true);
+  tinygltf::Value::Object ids;
+  ids["POSITION"] = tinygltf::Value(quad.position_id);
+  ids["NORMAL"] = tinygltf::Value(quad.normal_id);
+  ids["TEXCOORD_0"] = tinygltf::Value(quad.uv_id);
+  ids["COLOR_0"] = tinygltf::Value(quad.color_id);
+  tinygltf::Value::Object extension;
+  extension["bufferView"] = tinygltf::Value(view);
+  extension["attributes"] = tinygltf::Value(ids);
+  p.extensions["KHR_draco_mesh_compression"] = tinygltf::Value(extension);
+  b.mesh({p}, "compressed");
+  b.scene_of_all_meshes();
+  b.model.extensionsUsed = {"KHR_draco_mesh_compression"};
+  b.model.extensionsRequired = {"KHR_draco_mesh_compression"};
+  for (const std::string name : {"draco.glb", "draco.gltf"}) {
+    INFO(name);
+    b.write(dir.file(name));
+    GltfReadReport report;
+    const RawMesh m = scm::read_gltf(dir.file(name), {}, &report);
+    CHECK(m.warnings.empty());
+    REQUIRE(m.faces.size() == 2);
+    REQUIRE(m.points.size() == 4);
+    REQUIRE(report.taken.size() == 1);
+    CHECK(report.taken[0] == "mesh 0 'compressed' primitive 0: 2 triangles, material 0 (default), Draco, node 0");
+    // Draco may renumber points and rotate faces: compare corner by corner
+    // through the positions.
+    std::map<std::tuple<double, double, double>, std::pair<Vec2, scm::Vec4>> by_face0, by_face1;
+    const scm::TopologyReport t = scm::analyze_mesh(m);
+    CHECK(t.n_boundary_loops == 1);
+    CHECK(t.euler_characteristic == 1);
+    REQUIRE(m.corner_texcoords.size() == 1);
+    REQUIRE(m.corner_colors.size() == 6);
+    REQUIRE(m.corner_normals.size() == 6);
+    for (std::size_t f = 0; f < 2; ++f) {
+      // The face holding (1, 0, 0) is the first triangle.
+      bool first = false;
+      for (int k = 0; k < 3; ++k) first = first || m.points[m.faces[f][k]] == Vec3(1, 0, 0);
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 q = m.points[m.faces[f][k]];
+        const Vec2 uv = m.corner_texcoords[0][3 * f + k];
+        CHECK(uv == (first ? Vec2(q[0], q[1]) : Vec2(q[0] + 0.5, q[1])));
+        CHECK(m.corner_colors[3 * f + k] == (first ? scm::Vec4(1, 0, 0, 1) : scm::Vec4(0, 0, 1, 1)));
+        CHECK(m.corner_normals[3 * f + k] == Vec3(0, 0, 1));
+      }
+      const auto pos = face_positions(m)[f];
+      CHECK(OpenMesh::cross(pos[1] - pos[0], pos[2] - pos[0])[2] > 0);  // orientation kept
+    }
+  }
+  // An id the stream does not have.
+  ids["TEXCOORD_0"] = tinygltf::Value(17);
+  extension["attributes"] = tinygltf::Value(ids);
+  b.model.meshes[0].primitives[0].extensions["KHR_draco_mesh_compression"] = tinygltf::Value(extension);
+  b.write(dir.file("bad_id.glb"));
+  CHECK(contains(read_error(dir.file("bad_id.glb")),
+                 "TEXCOORD_0 is Draco attribute 17, which the Draco stream does "
+                 "not have"));
+  // Bytes that are not Draco.
+  b.model.buffers[0].data.assign(b.model.buffers[0].data.size(), 0x5a);
+  b.write(dir.file("garbage.glb"));
+  CHECK(contains(read_error(dir.file("garbage.glb")), "not a Draco bit-stream"));
+}
+
+TEST_CASE("gltf_read: read_drc reads a Draco mesh welded or as stored, and refuses a point cloud by name",
+          "[io][draco]") {
+  TempDir dir;
+  const DracoQuad quad = encode_draco_quad();
+  scm::test::write_bytes(dir.file("quad.drc"), quad.bytes);
+  GltfReadReport report;
+  const RawMesh m = scm::read_drc(dir.file("quad.drc"), true, &report);
+  CHECK(m.points.size() == 4);
+  CHECK(m.faces.size() == 2);
+  CHECK(report.welded_vertices == 4);
+  REQUIRE(m.corner_texcoords.size() == 1);
+  CHECK(m.corner_colors.size() == 6);
+  CHECK(m.corner_normals.size() == 6);
+  CHECK(m.texcoords.empty());
+  const RawMesh stored = scm::read_drc(dir.file("quad.drc"), false, &report);
+  CHECK(stored.points.size() == report.stored_vertices);
+  CHECK(stored.points.size() > 4);  // split where the UVs differ
+  CHECK(scm::read_raw_mesh(dir.file("quad.drc")).faces.size() == 2);
+
+  draco::PointCloudBuilder builder;
+  builder.Start(3);
+  const int position = builder.AddAttribute(draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32);
+  const float points[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  builder.SetAttributeValuesForAllPoints(position, points, 3 * sizeof(float));
+  std::unique_ptr<draco::PointCloud> cloud = builder.Finalize(false);
+  draco::Encoder encoder;
+  draco::EncoderBuffer buffer;
+  REQUIRE(encoder.EncodePointCloudToBuffer(*cloud, &buffer).ok());
+  scm::test::write_bytes(dir.file("cloud.drc"), std::string(buffer.data(), buffer.size()));
+  try {
+    scm::read_drc(dir.file("cloud.drc"));
+    FAIL("a point cloud was read");
+  } catch (const scm::Error& e) {
+    CHECK(e.code() == scm::ErrorCode::Io);
+    CHECK(std::string(e.what()) ==
+          dir.file("cloud.drc") + ": a Draco point cloud, not a triangle mesh: only triangle meshes can be remeshed");
+  }
+  scm::test::write_bytes(dir.file("text.drc"), "DRACO? no.");
+  CHECK_THROWS_AS(scm::read_drc(dir.file("text.drc")), scm::Error);
+}
+#endif
