@@ -87,12 +87,19 @@ void take_attribute(StoredPrimitive& out, const draco::Mesh& mesh, const draco::
     fail(what, "Draco attribute " + semantic + ": " + problem);
 }
 
-void take_faces(StoredPrimitive& out, const draco::Mesh& mesh) {
+/// The faces, each index checked: a corrupt stream can decode to faces
+/// naming points it does not have.
+void take_faces(StoredPrimitive& out, const draco::Mesh& mesh, const std::string& what) {
+  const std::uint32_t points = mesh.num_points();
   out.triangles.resize(mesh.num_faces());
   for (draco::FaceIndex f(0); f < mesh.num_faces(); ++f) {
     const auto& face = mesh.face(f);
-    out.triangles[f.value()] = {static_cast<int>(face[0].value()), static_cast<int>(face[1].value()),
-                                static_cast<int>(face[2].value())};
+    for (int k = 0; k < 3; ++k) {
+      if (face[k].value() >= points)
+        fail(what, "Draco face " + std::to_string(f.value()) + " names point " + std::to_string(face[k].value()) +
+                       " of " + std::to_string(points) + ": the stream is corrupt");
+      out.triangles[f.value()][k] = static_cast<int>(face[k].value());
+    }
   }
 }
 
@@ -111,7 +118,7 @@ StoredPrimitive decode_draco_primitive(const std::uint8_t* bytes, std::size_t si
     take_attribute(out, *mesh, *attribute, request.semantic, request.normalized || attribute->normalized(), what);
   }
   if (out.positions.size() != mesh->num_points()) fail(what, "the Draco stream gives no POSITION");
-  take_faces(out, *mesh);
+  take_faces(out, *mesh, what);
   return out;
 }
 
@@ -130,7 +137,7 @@ StoredPrimitive decode_drc(const std::uint8_t* bytes, std::size_t size, const st
   // Integer colours are always 0 .. max (PLY's uchar red green blue).
   if (const auto* color = mesh->GetNamedAttribute(draco::GeometryAttribute::COLOR))
     take_attribute(out, *mesh, *color, "COLOR_0", true, what);
-  take_faces(out, *mesh);
+  take_faces(out, *mesh, what);
   return out;
 }
 
@@ -157,18 +164,16 @@ StoredPrimitive decode_drc(const std::uint8_t*, std::size_t, const std::string& 
 
 namespace scm {
 
-using namespace io_detail;
-
 RawMesh read_drc(const std::string& path, bool weld, GltfReadReport* report) {
-  const std::string bytes = load_mesh_file(path);
-  TakenPrimitive part;
-  part.geometry = decode_drc(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), path);
+  const std::string bytes = io_detail::load_mesh_file(path);
+  io_detail::TakenPrimitive part;
+  part.geometry = io_detail::decode_drc(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), path);
   RawMesh out;
   const std::size_t stored = part.geometry.positions.size();
   const std::size_t triangles = part.geometry.triangles.size();
-  std::vector<TakenPrimitive> parts;
+  std::vector<io_detail::TakenPrimitive> parts;
   parts.push_back(std::move(part));
-  const std::size_t vertices = assemble_corner_mesh(parts, weld, out);
+  const std::size_t vertices = io_detail::assemble_corner_mesh(parts, weld, out);
   out.face_materials.clear();  // no materials in a .drc
   if (report) {
     report->taken = {"Draco mesh: " + std::to_string(triangles) + " triangles, " + std::to_string(stored) + " points"};

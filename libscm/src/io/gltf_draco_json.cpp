@@ -63,7 +63,12 @@ std::string without_draco_only_indices(const std::string& bytes, bool binary) {
   }
   json document = json::parse(bytes.begin() + json_start, bytes.begin() + json_start + json_length, nullptr, false);
   if (document.is_discarded() || !remove_draco_only_indices(document)) return bytes;
-  std::string text = document.dump();
+  std::string text;
+  try {
+    text = document.dump();
+  } catch (const std::exception&) {
+    return bytes;  // e.g. a string that is not UTF-8: tinygltf will say what is wrong
+  }
   if (!binary) return text;
   while (text.size() % 4 != 0) text.push_back(' ');  // GLB chunks are 4-byte aligned, JSON padded with spaces
   const std::string rest = bytes.substr(json_start + json_length, end - json_start - json_length);

@@ -1,5 +1,7 @@
 #include "gltf_material.h"
 
+#include "corner_mesh.h"
+
 #include "scm/core/error.h"
 #include "scm/io/image.h"
 
@@ -29,8 +31,7 @@ std::string quoted_name(const std::string& name) { return name.empty() ? "" : " 
 /// RawMesh::images, or -1 (with one warning) when it cannot be had.
 class ImageTable {
  public:
-  ImageTable(const tinygltf::Model& model, const std::string& path, RawMesh& out)
-      : model_(model), path_(path), out_(out) {}
+  ImageTable(const tinygltf::Model& model, RawMesh& out) : model_(model), out_(out) {}
 
   int index_of(int gltf_image) {
     auto known = indices_.find(gltf_image);
@@ -65,7 +66,6 @@ class ImageTable {
   }
 
   const tinygltf::Model& model_;
-  const std::string& path_;
   RawMesh& out_;
   std::map<int, int> indices_;
 };
@@ -83,6 +83,10 @@ TextureRef texture_ref(const tinygltf::Model& model, int texture, int texcoord, 
   if (extensions.count("KHR_texture_transform"))
     warnings.push_back(slot +
                        " has a KHR_texture_transform, which is not applied: its texture coordinates are as stored");
+  if (texcoord < 0 || texcoord >= io_detail::kMaxTexcoordSets) {
+    warnings.push_back(slot + " reads TEXCOORD_" + std::to_string(texcoord) + ", which is not read: left out");
+    return ref;
+  }
   const tinygltf::Texture& t = model.textures[texture];
   if (t.source < 0) {
     warnings.push_back(slot + " uses texture " + std::to_string(texture) +
@@ -124,8 +128,8 @@ bool keep_encoded_image(tinygltf::Image* image, int index, std::string* err, std
   return true;
 }
 
-void read_materials(const tinygltf::Model& model, const std::string& path, RawMesh& out) {
-  ImageTable images(model, path, out);
+void read_materials(const tinygltf::Model& model, RawMesh& out) {
+  ImageTable images(model, out);
   for (std::size_t i = 0; i < model.materials.size(); ++i) {
     const tinygltf::Material& m = model.materials[i];
     const std::string name = "material " + std::to_string(i) + quoted_name(m.name);

@@ -21,6 +21,6 @@ bool keep_encoded_image(tinygltf::Image* image, int index, std::string* err, std
 /// out.materials[i]) and the images their textures use, decoded to RGBA8,
 /// to `out`. A texture whose image is missing or does not decode is left
 /// out of its material, with a warning; so is a KHR_texture_transform.
-void read_materials(const tinygltf::Model& model, const std::string& path, RawMesh& out);
+void read_materials(const tinygltf::Model& model, RawMesh& out);
 
 }  // namespace scm::io_detail::gltf

@@ -339,7 +339,7 @@ RawMesh read_gltf(const std::string& path, const GltfReadOptions& options, GltfR
   const tinygltf::Model model = load_model(path, out.warnings);
   check_extensions(model, path, out.warnings);
   const std::vector<Selected> selected = select_primitives(model, options, path, out.warnings);
-  gltf::read_materials(model, path, out);
+  gltf::read_materials(model, out);
   const int default_material = static_cast<int>(out.materials.size());
   bool default_used = false;
 
@@ -395,16 +395,18 @@ RawMesh read_gltf(const std::string& path, const GltfReadOptions& options, GltfR
     fallback.name = "default";
     out.materials.push_back(fallback);
   }
-  // A texture reading a texture-coordinate set some primitive lacks.
+  // A texture reading a texture-coordinate set some primitive lacks (said
+  // once per material and set, however many instances).
+  std::set<std::pair<int, int>> lacking;
   for (const TakenPrimitive& part : parts) {
     const Material& m = out.materials[part.material];
-    for (const TextureRef* t : {&m.base_color, &m.metallic_roughness, &m.normal, &m.occlusion, &m.emissive})
-      if (t->present() && (static_cast<std::size_t>(t->texcoord) >= part.geometry.texcoords.size() ||
-                           part.geometry.texcoords[t->texcoord].empty())) {
-        out.warnings.push_back("material '" + m.name + "' reads TEXCOORD_" + std::to_string(t->texcoord) +
-                               ", which a primitive using it does not have");
-        break;
-      }
+    for (const TextureRef* t : {&m.base_color, &m.metallic_roughness, &m.normal, &m.occlusion, &m.emissive}) {
+      const std::size_t set = static_cast<std::size_t>(t->texcoord);
+      if (!t->present() || (set < part.geometry.texcoords.size() && !part.geometry.texcoords[set].empty())) continue;
+      if (lacking.insert({part.material, t->texcoord}).second)
+        out.warnings.push_back("material " + std::to_string(part.material) + " '" + m.name + "' reads TEXCOORD_" +
+                               std::to_string(t->texcoord) + ", which a primitive using it does not have");
+    }
   }
   const std::size_t vertices = io_detail::assemble_corner_mesh(parts, options.weld, out);
   if (report) {

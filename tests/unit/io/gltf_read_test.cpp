@@ -13,6 +13,7 @@
 #include <catch2/catch.hpp>
 
 #include <tiny_gltf.h>
+#include <zlib.h>
 
 #if SCM_WITH_DRACO
 #include <draco/compression/encode.h>
@@ -1211,3 +1212,85 @@ TEST_CASE("gltf_read: read_drc reads a Draco mesh welded or as stored, and refus
   CHECK_THROWS_AS(scm::read_drc(dir.file("text.drc")), scm::Error);
 }
 #endif
+
+// ---------------------------------------------------------------------------
+// Images that need converting, and images that cannot be had
+
+namespace {
+
+void append_be32(std::string& out, std::uint32_t v) {
+  for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<char>((v >> shift) & 0xff));
+}
+
+void append_png_chunk(std::string& png, const char* type, const std::string& data) {
+  append_be32(png, static_cast<std::uint32_t>(data.size()));
+  const std::string body = std::string(type, 4) + data;
+  png += body;
+  append_be32(png, static_cast<std::uint32_t>(
+                       crc32(0, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size()))));
+}
+
+/// A 2 x 1 PNG, RGB, 16 bits per channel: texels (0x1234, 0xfedc, 0x8000)
+/// and (0xffff, 0x0000, 0x00ff).
+std::string png_16_bit() {
+  std::string header;
+  append_be32(header, 2);
+  append_be32(header, 1);
+  header += std::string("\x10\x02\x00\x00\x00", 5);  // 16 bits, RGB, deflate, no filter, no interlace
+  const std::string row = std::string("\x00\x12\x34\xfe\xdc\x80\x00\xff\xff\x00\x00\x00\xff", 13);
+  std::vector<Bytef> packed(compressBound(row.size()));
+  uLongf size = packed.size();
+  REQUIRE(compress(packed.data(), &size, reinterpret_cast<const Bytef*>(row.data()), row.size()) == Z_OK);
+  std::string png = "\x89PNG\r\n\x1a\n";
+  append_png_chunk(png, "IHDR", header);
+  append_png_chunk(png, "IDAT", std::string(packed.begin(), packed.begin() + size));
+  append_png_chunk(png, "IEND", "");
+  return png;
+}
+
+}  // namespace
+
+TEST_CASE("gltf_read: a 16-bit PNG becomes RGBA8; a missing or broken image leaves its texture out with a warning",
+          "[io][gltf][material]") {
+  TempDir dir;
+  ModelBuilder b;
+  const std::string png = png_16_bit();
+  tinygltf::Image deep, missing, broken;
+  deep.bufferView = b.view(std::vector<char>(png.begin(), png.end()));
+  deep.mimeType = "image/png";
+  missing.uri = "missing.png";
+  broken.bufferView = b.view(std::vector<char>(100, 'x'));
+  broken.mimeType = "image/png";
+  b.model.images = {deep, missing, broken};
+  b.model.textures.resize(3);
+  for (int i = 0; i < 3; ++i) b.model.textures[i].source = i;
+  tinygltf::Material m;
+  m.pbrMetallicRoughness.baseColorTexture.index = 0;
+  m.normalTexture.index = 1;
+  m.emissiveTexture.index = 2;
+  b.model.materials = {m};
+  tinygltf::Primitive p = b.primitive(b.vec3(kSquare), b.indices16(kSquareTriangles));
+  p.material = 0;
+  p.attributes["TEXCOORD_0"] = b.vec2({0, 0, 1, 0, 1, 1, 0, 1});
+  b.mesh({p});
+  b.scene_of_all_meshes();
+  b.write(dir.file("images.glb"));
+  const RawMesh mesh = scm::read_gltf(dir.file("images.glb"));
+  CHECK(mesh.faces.size() == 2);
+  REQUIRE(mesh.images.size() == 1);
+  const scm::Image& image = mesh.images[0];
+  REQUIRE(image.width == 2);
+  REQUIRE(image.height == 1);
+  // The high byte of each 16-bit channel, alpha 255.
+  CHECK(image.rgba == std::vector<std::uint8_t>{0x12, 0xfe, 0x80, 0xff, 0xff, 0x00, 0x00, 0xff});
+  const scm::Material& out = mesh.materials[0];
+  CHECK(out.base_color.image == 0);
+  CHECK_FALSE(out.normal.present());
+  CHECK_FALSE(out.emissive.present());
+  auto warned = [&](const std::string& part) {
+    return std::any_of(mesh.warnings.begin(), mesh.warnings.end(),
+                       [&](const std::string& w) { return contains(w, part); });
+  };
+  CHECK(warned("image 1 (missing.png) could not be loaded: the textures using it are left out"));
+  CHECK(warned("image 2: not a PNG or JPEG image"));
+}
