@@ -32,6 +32,9 @@ pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 # decodes images with.
 find_package(TinyGLTF CONFIG REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# nlohmann-json3-dev (header-only): the JSON of the glTF writer, which keeps
+# every byte of the buffers and the extensions in its own hands.
+find_package(nlohmann_json 3 REQUIRED)
 if(SCM_WITH_DRACO)
   find_package(draco CONFIG QUIET)
   if(NOT TARGET draco::draco)

@@ -37,6 +37,8 @@ set_target_properties(scm_core PROPERTIES EXPORT_NAME core OUTPUT_NAME scm_core)
 scm_library_defaults(scm_core)
 # OpenMesh: Vec3 is its vector type. Eigen: only in the solvers' sources.
 target_link_libraries(scm_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen TinyGLTF::TinyGLTF PkgConfig::STB)
+# Header-only, used by the sources alone: nothing for an installed package to find.
+target_link_libraries(scm_core PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 # Draco: KHR_draco_mesh_compression and .drc in and out (io/gltf_*).
 if(SCM_WITH_DRACO)
   target_link_libraries(scm_core PRIVATE draco::draco)

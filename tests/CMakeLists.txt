@@ -23,6 +23,7 @@ endif()
 target_compile_definitions(scm_tests PRIVATE
   SCM_PROJECT_CORPUS="${PROJECT_SOURCE_DIR}/corpus"
   SCM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SCM_GLTF_VALIDATOR_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gltf_validator"
   SCM_TOOLS_DIR="$<TARGET_FILE_DIR:scm_tests>/../tools")
 # A test case that could not check what it is about (the shared corpus is
 # absent) exits with 77 (support/skip.h): CTest reports it as skipped.

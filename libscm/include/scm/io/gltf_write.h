@@ -16,8 +16,10 @@ struct LodMesh {
   TriangleMesh mesh;
   VertexAttributes attributes;  ///< each empty or one value per point
   /// MSFT_screencoverage of this level in a chain (see docs/lod-chains.md):
-  /// the fraction of the screen height below which a viewer may switch to
-  /// the next coarser level. Ignored for a single mesh and for the last level.
+  /// the fraction of the screen height below which a viewer switches to the
+  /// next coarser level; for the last level, the one below which nothing is
+  /// drawn (0: always drawn). In [0, 1], not increasing along the chain
+  /// (screen_coverage_from_errors gives such values). Ignored for a single mesh.
   double screen_coverage = 0.0;
   std::string name;  ///< node and mesh name; empty: "LOD<n>"
 };
@@ -34,6 +36,30 @@ struct GltfWriteOptions {
   int draco_speed = 5;  ///< Draco's encoding speed, 0 (smallest) .. 10 (fastest)
   std::string generator = "libscm";
 };
+
+/// How screen_coverage_from_errors turns error bounds into MSFT_screencoverage.
+struct ScreenCoverageOptions {
+  double screen_height_px = 1080.0;  ///< the viewport height the chain is tuned for
+  double tolerated_px = 1.0;         ///< the largest error, in pixels, a level may show
+  /// The last level is not drawn below this many pixels of height (0: always drawn).
+  double cull_below_px = 0.0;
+};
+
+/// MSFT_screencoverage values of a chain from each level's error bound
+/// (`errors[l]`, a distance in the units of `diagonal`, the bounding-box
+/// diagonal of the finest level). The object covers the fraction c of the
+/// screen height when its diagonal spans c * screen_height_px pixels, so an
+/// error e shows as e / diagonal * c * screen_height_px pixels; level l is
+/// good while that is at most tolerated_px. Value l (where level l hands
+/// over to l + 1) is therefore the largest coverage at which level l + 1 is
+/// good, tolerated_px * diagonal / (errors[l + 1] * screen_height_px),
+/// clamped to [0, 1]; the last value is cull_below_px / screen_height_px.
+/// Errors are made non-decreasing first (a running maximum), so the values
+/// never increase; errors[0] only takes part in that. Derivation:
+/// docs/lod-chains.md. Throws Error(InvalidArgument) for no errors, a
+/// negative or non-finite error, diagonal <= 0 or options out of range.
+std::vector<double> screen_coverage_from_errors(const std::vector<double>& errors, double diagonal,
+                                                const ScreenCoverageOptions& options = {});
 
 /// Checks GltfWriteOptions: bits in [1, 30] (Draco) / the quantization's
 /// ranges, speed in [0, 10], not quantize and draco together. Throws
