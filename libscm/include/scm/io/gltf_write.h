@@ -80,14 +80,27 @@ void write_gltf(const std::string& path, const std::vector<LodMesh>& levels, con
                 const std::vector<Image>& images, const GltfWriteOptions& options = {});
 
 /// Writes a Draco bit-stream (.drc) of one mesh with its attributes, at the
-/// bits of `options` (draco and quantize are ignored). Throws Error(Io), or
-/// Error(InvalidArgument) as write_gltf.
+/// bits of `options` (draco and quantize are ignored). Texture coordinates
+/// are stored as (u, 1 - v), with the bottom-left origin of OBJ and PLY,
+/// which is what draco_encoder makes of those files and draco_decoder gives
+/// back to them (glTF's KHR_draco_mesh_compression keeps glTF's top-left
+/// origin: write_gltf does not flip). Throws Error(Io), or
+/// Error(InvalidArgument) as write_gltf, or for a build without Draco.
 void write_drc(const std::string& path, const LodMesh& level, const GltfWriteOptions& options = {});
 
 /// Writes an OBJ whose faces refer to texture coordinates and normals, with
-/// `NAME.mtl` beside it (Kd from the base colour factor, map_Kd, map_Bump /
-/// norm, map_Ke for the present textures) and each image used as
-/// `NAME_<slot>.png`. Every file atomically. Throws Error(Io).
+/// `NAME.mtl` beside it and each image it uses as `NAME_<slot>.png`: Kd and
+/// d from the base colour factor, Ke, Pr and Pm (MTL's PBR extension) from
+/// the other factors, map_Kd (basecolor), map_Bump and norm (normal, with
+/// -bm the normal scale), map_Ke (emissive), map_Pr and map_Pm (roughness
+/// and metallic: the green and blue channels of glTF's metallic-roughness
+/// texture, as grey images) for the present textures; `-clamp on` where a
+/// texture clamps both ways. OBJ has no place for occlusion, mirrored
+/// wrapping or vertex colours: they are left out. v is written as 1 - v
+/// (OBJ's origin is the bottom-left corner). Every file atomically, the OBJ
+/// last; a failure removes the files this call wrote. Throws Error(Io), or
+/// Error(InvalidArgument) for a level write_gltf refuses, textures without
+/// texture coordinates or a texture naming a missing image.
 void write_obj_textured(const std::string& path, const LodMesh& level, const Material& material,
                         const std::vector<Image>& images);
 
