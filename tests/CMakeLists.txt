@@ -15,6 +15,8 @@ add_executable(scm_tests support/main.cpp support/skip.cpp support/skip_selftest
 target_include_directories(scm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scm_tests PRIVATE scm_internal scm_corpus_registry Catch2::Catch2 nlohmann_json::nlohmann_json
                                         ZLIB::ZLIB)
+# io/gltf_write_tinygltf_test.cpp reads the glTF writer's files with a second parser.
+target_link_libraries(scm_tests PRIVATE TinyGLTF::TinyGLTF)
 target_compile_definitions(scm_tests PRIVATE _USE_MATH_DEFINES)
 if(SCM_WITH_DRACO)
   # format/draco_base_test.cpp writes Draco streams of its own.

@@ -523,7 +523,8 @@ void write_gltf(const std::string& path, const std::vector<LodMesh>& levels, con
   json buffer = {{"byteLength", asset.bin.size()}};
   if (ext == "glb") {
     asset.doc["buffers"] = json::array({buffer});
-    write_file_atomically(path, glb_bytes(asset.doc.dump(), asset.bin));
+    // Names that are not UTF-8 get U+FFFD instead of failing the write.
+    write_file_atomically(path, glb_bytes(asset.doc.dump(-1, ' ', false, json::error_handler_t::replace), asset.bin));
     return;
   }
   // .gltf: NAME.bin first, then the JSON that refers to it; a failure of the
@@ -531,7 +532,7 @@ void write_gltf(const std::string& path, const std::vector<LodMesh>& levels, con
   const fs::path bin_path = fs::path(path).replace_extension(".bin");
   buffer["uri"] = uri_of_file_name(bin_path.filename().string());
   asset.doc["buffers"] = json::array({buffer});
-  const std::string text = asset.doc.dump(1) + "\n";
+  const std::string text = asset.doc.dump(1, ' ', false, json::error_handler_t::replace) + "\n";
   write_file_atomically(bin_path.string(), asset.bin);
   try {
     write_file_atomically(path, std::vector<std::uint8_t>(text.begin(), text.end()));

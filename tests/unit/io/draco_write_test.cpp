@@ -218,3 +218,34 @@ TEST_CASE("write_drc refuses bad options and geometry without leaving a file", "
   CHECK_THROWS_AS(scm::write_drc(dir.file("b.drc"), level, {}), scm::Error);
   CHECK(dir.entries() == std::vector<std::string>{"ok.drc"});
 }
+
+TEST_CASE(
+    "KHR_draco_mesh_compression: with an unused point and a vertex two fans share, the accessors state what decodes",
+    "[gltf_write][draco]") {
+  // Two triangles touching at point 2 only (a bowtie) and point 5 used by none:
+  // Draco's connectivity coding drops or splits points, so the counts come
+  // from the decoded stream, not from the input.
+  LodMesh level;
+  level.mesh.points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 1, 0), Vec3(0, 2, 0), Vec3(1, 2, 0), Vec3(5, 5, 5)};
+  level.mesh.triangles = {{0, 1, 2}, {2, 4, 3}};
+  TempDir dir;
+  GltfWriteOptions options;
+  options.draco = true;
+  scm::write_gltf(dir.file("bowtie.glb"), {level}, nullptr, {}, options);
+  const scm::test::Glb glb = scm::test::parse_glb(dir.file("bowtie.glb"));
+  const json& primitive = glb.json["meshes"][0]["primitives"][0];
+  const json& view =
+      glb.json["bufferViews"][primitive["extensions"]["KHR_draco_mesh_compression"]["bufferView"].get<int>()];
+  draco::DecoderBuffer buffer;
+  buffer.Init(glb.bin.data() + view["byteOffset"].get<std::size_t>(), view["byteLength"].get<std::size_t>());
+  draco::Decoder decoder;
+  auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+  REQUIRE(decoded.ok());
+  const std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
+  const json& position = glb.json["accessors"][primitive["attributes"]["POSITION"].get<int>()];
+  CHECK(position["count"] == mesh->num_points());
+  CHECK(mesh->num_faces() == 2);
+  INFO("decoded points: " << mesh->num_points());
+  // The position bounds are the decoded points' (the unused far point is not among them).
+  CHECK(position["max"][2].get<double>() < 1.0);
+}

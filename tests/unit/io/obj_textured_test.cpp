@@ -79,7 +79,7 @@ TEST_CASE("write_obj_textured: the OBJ reads back with flipped v, the MTL names 
   }
 }
 
-TEST_CASE("write_obj_textured: a material without textures writes the OBJ and the MTL only; refusals leave nothing",
+TEST_CASE("write_obj_textured: a material without textures writes the OBJ and the MTL only, and refusals leave nothing",
           "[gltf_write][obj]") {
   TempDir dir;
   LodMesh level = scm::test::textured_bump(4, 3);
