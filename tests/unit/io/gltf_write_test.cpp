@@ -335,3 +335,11 @@ TEST_CASE("screen_coverage_from_errors: one value per level, not increasing, fro
   CHECK(throws_code([&] { scm::screen_coverage_from_errors({0.0, -1.0}, d, {}); }, ErrorCode::InvalidArgument));
   CHECK(throws_code([&] { scm::screen_coverage_from_errors({0.0, 1.0}, 0.0, {}); }, ErrorCode::InvalidArgument));
 }
+
+TEST_CASE("write_gltf: a name that is not UTF-8 is written with U+FFFD in its place", "[gltf_write]") {
+  TempDir dir;
+  LodMesh level = scm::test::textured_bump(3, 2);
+  level.name = "bump\xff";
+  scm::write_gltf(dir.file("name.glb"), {level}, nullptr, {});
+  CHECK(parse_glb(dir.file("name.glb")).json["nodes"][0]["name"] == "bump\xEF\xBF\xBD");
+}

@@ -25,13 +25,19 @@ struct LodMesh {
 };
 
 struct GltfWriteOptions {
-  /// KHR_mesh_quantization: positions as normalized int16 (or int8 with
-  /// position_bits <= 8) with the dequantization in the node's transform,
-  /// texture coordinates as normalized uint16, normals as normalized int8.
+  /// KHR_mesh_quantization (required): positions as int16 (or int8 with
+  /// position_bits <= 8) on a grid of position_bits (2 .. 16) over the
+  /// chain's bounding box, dequantized by the node's translation and uniform
+  /// scale (the same for every level); texture coordinates as normalized
+  /// uint16 when all lie in [0, 1], else float (normalized integers cannot
+  /// hold them); normals and tangents as normalized int8; colours as
+  /// normalized uint8 (color_bits <= 8) or uint16.
   bool quantize = false;
   /// KHR_draco_mesh_compression (required extension: no uncompressed
   /// fallback) with the bits below.
   bool draco = false;
+  /// Draco's quantization bits per attribute (tangents take normal_bits);
+  /// with quantize only position_bits and color_bits count, as above.
   int position_bits = 14, texcoord_bits = 12, normal_bits = 10, color_bits = 8;
   int draco_speed = 5;  ///< Draco's encoding speed, 0 (smallest) .. 10 (fastest)
   std::string generator = "libscm";
@@ -53,7 +59,7 @@ struct ScreenCoverageOptions {
 /// good while that is at most tolerated_px. Value l (where level l hands
 /// over to l + 1) is therefore the largest coverage at which level l + 1 is
 /// good, tolerated_px * diagonal / (errors[l + 1] * screen_height_px),
-/// clamped to [0, 1]; the last value is cull_below_px / screen_height_px.
+/// clamped to [c, 1] with c = cull_below_px / screen_height_px, the last value.
 /// Errors are made non-decreasing first (a running maximum), so the values
 /// never increase; errors[0] only takes part in that. Derivation:
 /// docs/lod-chains.md. Throws Error(InvalidArgument) for no errors, a
@@ -71,11 +77,15 @@ void check_gltf_write_options(const GltfWriteOptions& options);
 /// the first (finest) is the scene's node and carries MSFT_lod naming the
 /// others, finest to coarsest, with MSFT_screencoverage in its extras, so a
 /// viewer without the extension shows LOD0. `material` and `images` (any
-/// image referenced by the material is embedded as PNG) apply to every
-/// level; without a material the meshes get glTF's default. Atomic (a
-/// failed write leaves nothing behind). Throws Error(Io), or
-/// Error(InvalidArgument) for an empty chain, attributes of the wrong size
-/// or options out of range.
+/// image referenced by the material is embedded as PNG, in a bufferView of
+/// the one buffer, also for .gltf) apply to every level; without a material
+/// the meshes get glTF's default. A normal texture adds TANGENT (see
+/// docs/lod-chains.md). Atomic (a failed write leaves nothing behind).
+/// Throws Error(Io), Error(InvalidGeometry) for a non-finite point, or
+/// Error(InvalidArgument) for an empty chain, a level without triangles,
+/// attributes of the wrong size, coverages that increase along the chain,
+/// a texture naming a missing image or a set other than TEXCOORD_0,
+/// textures on a level without texture coordinates, or options out of range.
 void write_gltf(const std::string& path, const std::vector<LodMesh>& levels, const Material* material,
                 const std::vector<Image>& images, const GltfWriteOptions& options = {});
 
