@@ -343,3 +343,34 @@ TEST_CASE("write_gltf: a name that is not UTF-8 is written with U+FFFD in its pl
   scm::write_gltf(dir.file("name.glb"), {level}, nullptr, {});
   CHECK(parse_glb(dir.file("name.glb")).json["nodes"][0]["name"] == "bump\xEF\xBF\xBD");
 }
+
+TEST_CASE("write_gltf: TANGENT follows increasing u, its w makes cross(normal, tangent) * w point up the image",
+          "[gltf_write]") {
+  // glTF's normal maps are +Y up: the bitangent cross(N, T) * w points to
+  // decreasing v (the image's top row is v = 0). On the bump seen from +z
+  // with u = x / 2: v = 1 - y / 1.5 puts the image upright (up = +y, w = +1),
+  // v = y / 1.5 mirrors it (w = -1).
+  TempDir dir;
+  const scm::Material material = scm::test::sample_material();  // has a normal texture
+  for (const bool upright : {true, false}) {
+    LodMesh level = scm::test::textured_bump(8, 6);
+    if (upright)
+      for (scm::Vec2& t : level.attributes.texcoords) t[1] = 1.0 - t[1];
+    scm::write_gltf(dir.file("t.glb"), {level}, &material, scm::test::sample_images());
+    const scm::test::Glb glb = parse_glb(dir.file("t.glb"));
+    const json& attributes = glb.json["meshes"][0]["primitives"][0]["attributes"];
+    const std::vector<double> t = scm::test::accessor_values(glb.json, glb.bin, attributes["TANGENT"]);
+    const std::vector<double> n = scm::test::accessor_values(glb.json, glb.bin, attributes["NORMAL"]);
+    REQUIRE(t.size() == 4 * level.mesh.points.size());
+    for (std::size_t i = 0; i < level.mesh.points.size(); ++i) {
+      const Vec3 tangent(t[4 * i], t[4 * i + 1], t[4 * i + 2]), normal(n[3 * i], n[3 * i + 1], n[3 * i + 2]);
+      INFO("point " << i << (upright ? " upright" : " mirrored"));
+      REQUIRE(tangent.norm() == Approx(1.0).epsilon(1e-6));
+      REQUIRE(std::abs(OpenMesh::dot(tangent, normal)) < 1e-5);
+      REQUIRE(tangent[0] > 0.9);  // along +x, where u grows
+      REQUIRE(t[4 * i + 3] == (upright ? 1.0 : -1.0));
+      const Vec3 bitangent = OpenMesh::cross(normal, tangent) * t[4 * i + 3];
+      REQUIRE((upright ? bitangent[1] : -bitangent[1]) > 0.9);  // up the image: +y upright, -y mirrored
+    }
+  }
+}
