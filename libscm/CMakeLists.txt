@@ -36,8 +36,9 @@ add_library(scm::core ALIAS scm_core)
 set_target_properties(scm_core PROPERTIES EXPORT_NAME core OUTPUT_NAME scm_core)
 scm_library_defaults(scm_core)
 # OpenMesh: Vec3 is its vector type. Eigen: only in the solvers' sources.
-target_link_libraries(scm_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen TinyGLTF::TinyGLTF PkgConfig::STB
-                                                    $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+target_link_libraries(scm_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen TinyGLTF::TinyGLTF PkgConfig::STB)
+# Header-only, used by the sources alone: nothing for an installed package to find.
+target_link_libraries(scm_core PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 # Draco: KHR_draco_mesh_compression and .drc in and out (io/gltf_*).
 if(SCM_WITH_DRACO)
   target_link_libraries(scm_core PRIVATE draco::draco)
@@ -54,7 +55,8 @@ add_library(scm_codec ${SCM_CODEC_SOURCES})
 add_library(scm::codec ALIAS scm_codec)
 set_target_properties(scm_codec PROPERTIES EXPORT_NAME codec OUTPUT_NAME scm_codec)
 scm_library_defaults(scm_codec)
-target_link_libraries(scm_codec PUBLIC scm_core PRIVATE ZLIB::ZLIB PkgConfig::LIBDEFLATE nlohmann_json::nlohmann_json)
+target_link_libraries(scm_codec PUBLIC scm_core PRIVATE ZLIB::ZLIB PkgConfig::LIBDEFLATE
+                                           $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 if(SCM_WITH_DRACO)
   target_link_libraries(scm_codec PRIVATE draco::draco)
   target_compile_definitions(scm_codec PRIVATE SCM_WITH_DRACO=1)
