@@ -463,3 +463,64 @@ TEST_CASE("materials that differ in their factors have them multiplied into the 
   CHECK(tint_seen > 20);  // the tint is really there
   CHECK(worst < 2.0);
 }
+
+TEST_CASE("several charts are packed apart, with texels in proportion to their 3D area", "[texture][bake]") {
+  // Two copies of the seam disk in one input, the second at half the size,
+  // each remeshed on its own: two charts whose faces are the input's 0..F-1
+  // and F..2F-1.
+  const RawMesh one = test::seam_disk(256);
+  RawMesh input = one;
+  const int n_points = static_cast<int>(one.points.size()), n_faces = static_cast<int>(one.faces.size());
+  RawMesh half = one;
+  for (Vec3& p : half.points) p = 0.5 * p + Vec3(3, 0, 0);
+  for (const Vec3& p : half.points) input.points.push_back(p);
+  for (std::vector<int> f : half.faces) {
+    for (int& v : f) v += n_points;
+    input.faces.push_back(f);
+  }
+  for (const Vec2& uv : half.corner_texcoords[0]) input.corner_texcoords[0].push_back(uv);
+  RemeshOptions o;
+  o.refine.levels = 3;
+  const RemeshResult ra = remesh(require_disk(one), o), rb = remesh(require_disk(half), o);
+  std::vector<BakeChart> charts{bake_chart(*ra.domain, ra.remesh), bake_chart(*rb.domain, rb.remesh)};
+  for (int t = 0; t < n_faces; ++t) {
+    charts[0].input_faces.push_back(t);
+    charts[1].input_faces.push_back(n_faces + t);
+  }
+  BakeOptions options;
+  options.size = 512;
+  const BakedTextures baked = bake_textures(input, charts, options);
+  REQUIRE(baked.texcoords.size() == 2);
+
+  const RemeshResult* results[2] = {&ra, &rb};
+  double density[2];
+  Vec2 lo[2], hi[2];
+  for (int c = 0; c < 2; ++c) {
+    const ScmHierarchy& h = results[c]->remesh.hierarchy;
+    const TriangleMesh finest = h.level_mesh(h.finest_level());
+    const std::vector<Vec2>& uv = baked.texcoords[c];
+    double atlas_area = 0, surface_area = 0;
+    for (const Triangle& t : finest.triangles) {
+      atlas_area += 0.5 * std::abs((uv[t[1]][0] - uv[t[0]][0]) * (uv[t[2]][1] - uv[t[0]][1]) -
+                                   (uv[t[1]][1] - uv[t[0]][1]) * (uv[t[2]][0] - uv[t[0]][0]));
+      surface_area +=
+          0.5 * OpenMesh::cross(h.positions[t[1]] - h.positions[t[0]], h.positions[t[2]] - h.positions[t[0]]).norm();
+    }
+    density[c] = atlas_area / surface_area;
+    lo[c] = hi[c] = uv[0];
+    for (const Vec2& p : uv) {
+      lo[c].minimize(p);
+      hi[c].maximize(p);
+    }
+    const BakeFidelity f = measure_bake_fidelity(input, charts[c], finest.triangles, h.positions, uv, baked);
+    INFO("chart " << c << ": mean " << f.mean << ", p99 " << f.p99);
+    CHECK(f.mean < 0.5);
+    CHECK(f.p99 < 1.5);
+  }
+  CHECK(density[1] == Approx(density[0]).epsilon(0.02));
+  // The boxes are at least two gutters apart (in texels), so no texel or
+  // gutter of one chart reaches the other.
+  const double gap_x = std::max(lo[1][0] - hi[0][0], lo[0][0] - hi[1][0]) * options.size;
+  const double gap_y = std::max(lo[1][1] - hi[0][1], lo[0][1] - hi[1][1]) * options.size;
+  CHECK(std::max(gap_x, gap_y) >= 2.0 * options.gutter);
+}
