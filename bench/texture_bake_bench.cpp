@@ -3,7 +3,7 @@
 // weighs, on the synthetic seam disk (tests/support/textured_disk.h) and on
 // the shared corpus' Duck_front.glb (skipped when absent):
 //
-//   texture_bake_bench [--sizes 256,512,1024,2048] [--levels 4] [--threads 2]
+//   texture_bake_bench [--sizes 256,512,1024,2048] [--levels 4] [--threads 2] [--save DIR]
 //
 // Each input is remeshed once (uniform, --levels), then baked at every
 // size. Fidelity (texture/fidelity.h): at every remesh vertex and 100,000
@@ -11,7 +11,10 @@
 // between the baked colour and the input's own at the same surface point,
 // in 8-bit units: mean, 99th percentile, max. Bake: seconds of
 // bake_textures (all slots the input has). PNG: bytes of the baked base
-// colour as encode_png writes it.
+// colour as encode_png writes it. --save DIR writes, per input and size,
+// the baked base colour (<input>_<size>.png) and the triangles of level 2 in
+// atlas coordinates (<input>_level2_uv.txt, one "u0 v0 u1 v1 u2 v2" line
+// each), which scripts/draw_baked_atlas.py draws over the texture.
 #include "scm/core/error.h"
 #include "scm/io/image.h"
 #include "scm/remesh.h"
@@ -20,9 +23,11 @@
 #include "scm/topology/validate.h"
 #include "support/textured_disk.h"  // tests/support
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -35,6 +40,7 @@ struct Args {
   std::vector<int> sizes{256, 512, 1024, 2048};
   int levels = 4;
   int threads = 2;
+  std::string save;
 };
 
 Args parse(int argc, char** argv) {
@@ -49,24 +55,36 @@ Args parse(int argc, char** argv) {
       a.levels = std::atoi(argv[++i]);
     } else if (s == "--threads" && i + 1 < argc) {
       a.threads = std::atoi(argv[++i]);
+    } else if (s == "--save" && i + 1 < argc) {
+      a.save = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: texture_bake_bench [--sizes 256,512,1024,2048] [--levels 4] [--threads 2]\n");
+      std::fprintf(stderr,
+                   "usage: texture_bake_bench [--sizes 256,512,1024,2048] [--levels 4] [--threads 2] [--save DIR]\n");
       std::exit(2);
     }
   }
   return a;
 }
 
-void run(const std::string& name, const RawMesh& input, const Args& args) {
+void save_level_uv(const std::string& path, const ScmHierarchy& h, int level, const std::vector<Vec2>& uv) {
+  std::ofstream out(path);
+  for (const Triangle& t : h.level_mesh(std::min(level, h.finest_level())).triangles) {
+    for (int v : t) out << uv[v][0] << ' ' << uv[v][1] << (v == t[2] ? '\n' : ' ');
+  }
+  if (!out) throw Error(ErrorCode::Io, "cannot write " + path);
+}
+
+/// `name` is also the stem of the files --save writes.
+void run(const std::string& name, const std::string& title, const RawMesh& input, const Args& args) {
   RemeshOptions o;
   o.refine.levels = args.levels;
   const RemeshResult r = remesh(require_disk(input), o);
   const BakeChart chart = bake_chart(*r.domain, r.remesh);
   const ScmHierarchy& h = r.remesh.hierarchy;
   const TriangleMesh finest = h.level_mesh(h.finest_level());
-  std::printf("%s: %zu input faces, remesh level %d: %zu vertices, %zu triangles (%zu in the union of levels)\n",
-              name.c_str(), input.faces.size(), h.finest_level(), h.positions.size(), finest.triangles.size(),
-              chart.triangles.size());
+  std::printf("%s (%s): %zu input faces, remesh level %d: %zu vertices, %zu triangles (%zu in the union of levels)\n",
+              name.c_str(), title.c_str(), input.faces.size(), h.finest_level(), h.positions.size(),
+              finest.triangles.size(), chart.triangles.size());
   std::printf("  %6s  %8s  %8s  %8s  %8s  %10s  %8s\n", "size", "mean", "p99", "max", "bake s", "PNG bytes", "covered");
   for (int size : args.sizes) {
     BakeOptions b;
@@ -80,6 +98,11 @@ void run(const std::string& name, const RawMesh& input, const Args& args) {
     const std::size_t png = encode_png(baked.images.at(baked.material.base_color.image)).size();
     std::size_t covered = 0;
     for (TexelState s : baked.coverage) covered += s == TexelState::Baked;
+    if (!args.save.empty()) {
+      const std::string stem = args.save + "/" + name;
+      write_png(stem + "_" + std::to_string(size) + ".png", baked.images.at(baked.material.base_color.image));
+      save_level_uv(stem + "_level2_uv.txt", h, 2, baked.texcoords[0]);
+    }
     std::printf("  %6d  %8.3f  %8.3f  %8.3f  %8.3f  %10zu  %7.1f%%\n", size, f.mean, f.p99, f.max, seconds, png,
                 100.0 * covered / baked.coverage.size());
   }
@@ -90,7 +113,7 @@ void run(const std::string& name, const RawMesh& input, const Args& args) {
 int main(int argc, char** argv) {
   const Args args = parse(argc, argv);
   try {
-    run("seam disk (synthetic, 512 x 512 input texture)", test::seam_disk(512), args);
+    run("seam_disk", "synthetic, 512 x 512 input texture", test::seam_disk(512), args);
   } catch (const Error& e) {
     std::fprintf(stderr, "texture_bake_bench: %s\n", e.what());
     return 1;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <string>
 
@@ -37,7 +38,47 @@ std::vector<Vec2> pack(const std::vector<Extent>& e, const std::vector<std::size
   return corner;
 }
 
+ChartBox turned_box(const std::vector<Vec2>& points, double angle) {
+  ChartBox b;
+  b.angle = angle;
+  b.u_min = b.v_min = std::numeric_limits<double>::infinity();
+  b.u_max = b.v_max = -std::numeric_limits<double>::infinity();
+  const double c = std::cos(angle), s = std::sin(angle);
+  for (const Vec2& p : points) {
+    const Vec2 r = turn(c, s, p);
+    b.u_min = std::min(b.u_min, r[0]);
+    b.u_max = std::max(b.u_max, r[0]);
+    b.v_min = std::min(b.v_min, r[1]);
+    b.v_max = std::max(b.v_max, r[1]);
+  }
+  return b;
+}
+
 }  // namespace
+
+ChartBox best_turned_box(const std::vector<Vec2>& points, const std::vector<Vec2>& outline, bool alone) {
+  auto cost = [alone](const ChartBox& b) {
+    const double w = b.u_max - b.u_min, h = b.v_max - b.v_min;
+    return alone ? std::max(w, h) : w * h;
+  };
+  std::vector<double> angles;
+  for (int i = 0; i < 180; ++i) angles.push_back(i * M_PI / 360);
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    const Vec2 d = outline[(i + 1) % outline.size()] - outline[i];
+    if (d.sqrnorm() > 0) angles.push_back(std::fmod(-std::atan2(d[1], d[0]) + 2 * M_PI, M_PI / 2));
+  }
+  // The outline decides the box's extent; the points only refine the winner.
+  const std::vector<Vec2>& probe = outline.empty() ? points : outline;
+  double best_angle = 0, best_cost = std::numeric_limits<double>::infinity();
+  for (double a : angles) {
+    const double c = cost(turned_box(probe, a));
+    if (c < best_cost * (1 - 1e-12)) {
+      best_cost = c;
+      best_angle = a;
+    }
+  }
+  return turned_box(points, best_angle);
+}
 
 std::vector<ChartPlacement> layout_charts(const std::vector<ChartBox>& boxes, int size, double margin) {
   const double room = size - 2 * margin;
@@ -63,6 +104,8 @@ std::vector<ChartPlacement> layout_charts(const std::vector<ChartBox>& boxes, in
 
   std::vector<ChartPlacement> out(boxes.size());
   auto place = [&](std::size_t i, double s, Vec2 corner, Vec2 centring) {
+    out[i].cos = std::cos(boxes[i].angle);
+    out[i].sin = std::sin(boxes[i].angle);
     out[i].scale = s * e[i].density;
     out[i].u_min = boxes[i].u_min;
     out[i].v_max = boxes[i].v_max;

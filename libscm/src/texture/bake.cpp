@@ -132,16 +132,10 @@ std::vector<SlotPlan> plan_slots(const InputSurface& surface, const std::vector<
   return plans;
 }
 
-ChartBox chart_box(const ParamDomain& domain) {
-  ChartBox b;
-  b.u_min = b.v_min = std::numeric_limits<double>::infinity();
-  b.u_max = b.v_max = -std::numeric_limits<double>::infinity();
-  for (const Vec2& p : domain.uv()) {
-    b.u_min = std::min(b.u_min, p[0]);
-    b.u_max = std::max(b.u_max, p[0]);
-    b.v_min = std::min(b.v_min, p[1]);
-    b.v_max = std::max(b.v_max, p[1]);
-  }
+ChartBox chart_box(const ParamDomain& domain, bool alone) {
+  std::vector<Vec2> outline;
+  for (int v : domain.boundary_loop()) outline.push_back(domain.uv()[v]);
+  ChartBox b = best_turned_box(domain.uv(), outline, alone);
   b.surface_area = domain.surface_area();
   b.param_area = std::abs(domain.param_area());
   return b;
@@ -279,7 +273,7 @@ BakedTextures bake_textures(const RawMesh& input, const std::vector<BakeChart>& 
   // conservative coverage reaches up to 1.5 texels past a triangle, the
   // gutter lies beyond it, and two charts never share a texel.
   std::vector<ChartBox> boxes;
-  for (const BakeChart& c : charts) boxes.push_back(chart_box(*c.domain));
+  for (const BakeChart& c : charts) boxes.push_back(chart_box(*c.domain, charts.size() == 1));
   job.placements = layout_charts(boxes, options.size, options.gutter + 2.0);
 
   BakedTextures out;
