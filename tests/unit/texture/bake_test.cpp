@@ -9,6 +9,7 @@
 #include "scm/texture/bake.h"
 
 #include "scm/core/error.h"
+#include "scm/io/gltf_read.h"
 #include "scm/remesh.h"
 #include "scm/texture/fidelity.h"
 #include "scm/topology/validate.h"
@@ -523,4 +524,38 @@ TEST_CASE("several charts are packed apart, with texels in proportion to their 3
   const double gap_x = std::max(lo[1][0] - hi[0][0], lo[0][0] - hi[1][0]) * options.size;
   const double gap_y = std::max(lo[1][1] - hi[0][1], lo[0][1] - hi[1][1]) * options.size;
   CHECK(std::max(gap_x, gap_y) >= 2.0 * options.gutter);
+}
+
+TEST_CASE("Duck_front.glb baked at the default size keeps its colour: mean < 2 and p99 < 12 in 8-bit units",
+          "[texture][bake][corpus]") {
+  const auto path = test::shared_corpus_file("gltf/Duck_front.glb");
+  SKIP_WITHOUT_SHARED_CORPUS(path, "gltf/Duck_front.glb");
+  const RawMesh input = read_gltf(*path);
+  REQUIRE(input.materials.size() == 1);
+  REQUIRE(input.materials[0].base_color.present());
+  TopologyReport report;
+  const TriangleMesh disk = require_disk(input, {}, &report);
+  for (bool adaptive : {false, true}) {
+    INFO((adaptive ? "adaptive, 0.1% of the diagonal" : "uniform, level 4"));
+    RemeshOptions o;
+    o.refine.levels = 4;
+    o.refine.adaptive = adaptive;
+    o.refine.max_error = 0.001 * report.bbox_diagonal;
+    const RemeshResult r = remesh(disk, o);
+    const BakeChart chart = bake_chart(*r.domain, r.remesh);
+    const BakedTextures baked = bake_textures(input, {chart});
+    REQUIRE(baked.images.size() == 1);
+    CHECK(baked.images[0].width == BakeOptions{}.size);
+    // One material: its factors are carried (the duck is not metallic).
+    CHECK(baked.material.metallic_factor == input.materials[0].metallic_factor);
+    CHECK(baked.material.base_color_factor == input.materials[0].base_color_factor);
+    const ScmHierarchy& h = r.remesh.hierarchy;
+    const TriangleMesh finest = h.level_mesh(h.finest_level());
+    const BakeFidelity f =
+        measure_bake_fidelity(input, chart, finest.triangles, h.positions, baked.texcoords[0], baked);
+    INFO("fidelity over " << f.points << " points: mean " << f.mean << ", p99 " << f.p99 << ", max " << f.max);
+    CHECK(f.points == h.positions.size() + 100000);
+    CHECK(f.mean < 2.0);
+    CHECK(f.p99 < 12.0);
+  }
 }
