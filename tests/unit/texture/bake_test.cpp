@@ -559,3 +559,74 @@ TEST_CASE("Duck_front.glb baked at the default size keeps its colour: mean < 2 a
     CHECK(f.p99 < 12.0);
   }
 }
+
+TEST_CASE("a varying normal map on the curved seam disk decodes to the same object-space normals after the bake",
+          "[texture][bake][normal]") {
+  // The seam disk with corner normals of its bump and a normal map whose
+  // tangent-space normal varies smoothly over the texture (both islands).
+  RawMesh input = test::seam_disk(256);
+  for (const std::vector<int>& face : input.faces)
+    for (int v : face) {
+      const double x = input.points[v][0], y = input.points[v][1];
+      input.corner_normals.push_back(
+          Vec3(-0.3 * std::cos(3 * x) * std::cos(2 * y), 0.2 * std::sin(3 * x) * std::sin(2 * y), 1.0).normalized());
+    }
+  Image map;
+  map.width = map.height = 256;
+  for (int y = 0; y < 256; ++y)
+    for (int x = 0; x < 256; ++x) {
+      const Vec3 n = Vec3(0.4 * std::sin(0.05 * x), 0.3 * std::cos(0.04 * y), 1.0).normalized();
+      for (int k = 0; k < 3; ++k) map.rgba.push_back(static_cast<std::uint8_t>(std::lround((n[k] + 1) * 0.5 * 255)));
+      map.rgba.push_back(255);
+    }
+  input.images.push_back(map);
+  input.materials[0].normal.image = 1;
+  BakeOptions options;
+  options.size = 512;
+  const Baked b = remesh_and_bake(input, 3, options);
+  const Material& out = b.textures.material;
+  REQUIRE(out.normal.present());
+  const std::vector<Vec2>& uv = b.textures.texcoords[0];
+  const ScmHierarchy& h = b.remesh.remesh.hierarchy;
+
+  auto decode = [](const Vec4& c) { return Vec3(2 * c[0] - 1, 2 * c[1] - 1, 2 * c[2] - 1).normalized(); };
+  double worst = 0, sum = 0;
+  std::size_t n = 0;
+  for (const Triangle& t : h.level_mesh(h.finest_level()).triangles) {
+    const double w[3] = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+    const InsidePoint q = inside_point(b, t, w);
+    const int f = q.location.triangle;
+    const Vec3 p = b.remesh.domain->lift(q.location);
+    if (std::abs(p[0] - test::kSeamX) < 0.03) continue;  // the input's islands do not meet in the normal map
+    // The input's object-space normal there: its map in its own frame.
+    std::array<Vec3, 3> in_p;
+    std::array<Vec2, 3> in_uv;
+    Vec3 shading(0, 0, 0);
+    for (int k = 0; k < 3; ++k) {
+      in_p[k] = input.points[input.faces[f][k]];
+      in_uv[k] = input.corner_texcoords[0][3 * f + k];
+      shading += q.location.bary[k] * input.corner_normals[3 * f + k];
+    }
+    shading.normalize();
+    Vec2 in_at = q.location.bary[0] * in_uv[0] + q.location.bary[1] * in_uv[1] + q.location.bary[2] * in_uv[2];
+    const std::array<Vec3, 2> in_frame = gltf_frame(in_p, in_uv, shading);
+    const Vec3 ts_in = decode(sample_bilinear(map, in_at, TextureWrap::Repeat, TextureWrap::Repeat));
+    const Vec3 want = ts_in[0] * in_frame[0] + ts_in[1] * in_frame[1] + ts_in[2] * shading;
+    // The baked map decoded as a renderer would: in the frame of the remesh
+    // triangle's positions and new coordinates.
+    const std::array<Vec3, 3> re_p{{h.positions[t[0]], h.positions[t[1]], h.positions[t[2]]}};
+    const std::array<Vec2, 3> re_uv{{uv[t[0]], uv[t[1]], uv[t[2]]}};
+    const std::array<Vec3, 2> re_frame = gltf_frame(re_p, re_uv, shading);
+    const Vec3 ts_out = decode(
+        sample_bilinear(b.textures.images[out.normal.image], q.uv, TextureWrap::ClampToEdge, TextureWrap::ClampToEdge));
+    const Vec3 got = ts_out[0] * re_frame[0] + ts_out[1] * re_frame[1] + ts_out[2] * shading;
+    const double e = degrees_between(got, want);
+    worst = std::max(worst, e);
+    sum += e;
+    ++n;
+  }
+  INFO("mean " << sum / n << " degrees, worst " << worst);
+  REQUIRE(n > 400);
+  CHECK(sum / n < 1.0);
+  CHECK(worst < 3.0);
+}
