@@ -21,7 +21,12 @@
 namespace scm {
 
 struct BakeOptions {
-  int size = 1024;  ///< width and height of every baked texture, texels (16 .. 8192)
+  /// Width and height of every baked texture, texels (16 .. 8192). 1024: the
+  /// smallest size at which Duck_front.glb (512 x 512 input) stays within
+  /// mean 2 / p99 12 (8-bit units) with margin for uniform and adaptive
+  /// remeshes alike (docs/design/texture_baking.md has the table). An input
+  /// with finer textures needs a larger size.
+  int size = 1024;
   int gutter = 4;   ///< texels of margin around each chart, filled from its border (0 .. 64)
   int threads = 2;  ///< worker threads over texel rows (1 .. 64); the result does not depend on it
   ProgressCallback progress;
