@@ -71,6 +71,9 @@ void check_charts(const RawMesh& input, const std::vector<BakeChart>& charts) {
     const BakeChart& chart = charts[c];
     const std::string name = "chart " + std::to_string(c);
     if (!chart.domain || !chart.locations) invalid(name + " has no domain or no vertex locations");
+    if (!input.face_materials.empty() && input.face_materials.size() != input.faces.size())
+      invalid("the input has " + std::to_string(input.face_materials.size()) + " face materials for " +
+              std::to_string(input.faces.size()) + " faces (give one per face, or none)");
     const std::size_t n_triangles = chart.domain->surface().triangles.size();
     if (!chart.input_faces.empty() && chart.input_faces.size() != n_triangles)
       invalid(name + ": input_faces has " + std::to_string(chart.input_faces.size()) + " entries for " +
@@ -100,9 +103,10 @@ std::vector<SlotPlan> plan_slots(const InputSurface& surface, const std::vector<
   for (const BakeChart& chart : charts)
     for (std::size_t t = 0; t < chart.domain->surface().triangles.size(); ++t) {
       const int m = surface.material_index(input_face(chart, static_cast<int>(t)));
+      if (raw.materials.empty()) invalid("the input has no material (nothing to bake)");
       if (m < 0 || static_cast<std::size_t>(m) >= raw.materials.size())
-        invalid(m < 0 ? std::string("the input has no material (nothing to bake)")
-                      : "a face uses material " + std::to_string(m) + " of " + std::to_string(raw.materials.size()));
+        invalid("face " + std::to_string(input_face(chart, static_cast<int>(t))) + " uses material " +
+                std::to_string(m) + " of " + std::to_string(raw.materials.size()) + " (give every face one)");
       used.insert(m);
     }
   used_materials->assign(used.begin(), used.end());
@@ -238,7 +242,7 @@ void check_bake_options(const BakeOptions& options) {
   if (4 * (options.gutter + 2) >= options.size)
     throw Error(ErrorCode::InvalidArgument, "texture gutter " + std::to_string(options.gutter) +
                                                 " leaves no room in a " + std::to_string(options.size) +
-                                                " texture (at most size / 4 - 2)");
+                                                " texture (keep it below size / 4 - 2)");
   if (options.threads < 1 || options.threads > 64)
     throw Error(ErrorCode::InvalidArgument, "bake threads " + std::to_string(options.threads) + " is outside 1 .. 64");
 }
@@ -248,8 +252,10 @@ BakeChart bake_chart(const ParamDomain& domain, const RefinedRemesh& remesh) {
   chart.domain = &domain;
   chart.locations = &remesh.locations;
   // Coarser leaves repeat on every finer level: keep each triangle once.
+  // Finest first, so that a texel's owner (the first triangle that covers
+  // it) is the smallest there: its walk from a corner is short.
   std::set<Triangle> seen;
-  for (int l = 0; l <= remesh.hierarchy.finest_level(); ++l)
+  for (int l = remesh.hierarchy.finest_level(); l >= 0; --l)
     for (const Triangle& t : remesh.hierarchy.level_mesh(l).triangles) {
       Triangle key = t;
       std::sort(key.begin(), key.end());

@@ -39,7 +39,9 @@ struct BakeChart {
   /// Per remesh vertex of the chart (RefinedRemesh::locations).
   const std::vector<Location>* locations = nullptr;
   /// Remesh triangles to cover, indices into *locations: the union of every
-  /// level's triangles, so that each level finds texels under all of it.
+  /// level's triangles, so that each level finds texels under all of it. A
+  /// texel is baked for the first triangle that covers it (its walk starts
+  /// at a corner of that triangle: list small triangles first).
   std::vector<Triangle> triangles;
   /// Input face (RawMesh::faces index) of each triangle of
   /// domain->surface(); empty: the same index (a disk remeshed whole).
@@ -70,7 +72,8 @@ struct BakedTextures {
 };
 
 /// The chart of a whole-disk remesh: its domain, the locations of its
-/// vertices and the union of the triangles of every level (each once).
+/// vertices and the union of the triangles of every level (each once,
+/// finest level first: the first triangle that covers a texel bakes it).
 /// The result points into `domain` and `remesh`, which must outlive it.
 BakeChart bake_chart(const ParamDomain& domain, const RefinedRemesh& remesh);
 
