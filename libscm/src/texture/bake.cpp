@@ -44,6 +44,7 @@ struct SlotPlan {
 struct Owner {
   int chart = -1;
   int triangle = -1;
+  bool operator==(const Owner& o) const { return chart == o.chart && triangle == o.triangle; }
 };
 
 /// The neutral colour of each slot outside the charts: mid grey; occlusion
@@ -152,8 +153,21 @@ struct BakeJob {
   std::vector<ChartPlacement> placements;
   std::vector<std::vector<Vec2>> texels;  // per chart, per remesh vertex: its texel position
   std::vector<SlotPlan> plans;
-  std::vector<Owner> owner;  // per texel
+  // Per texel, the remesh triangle it bakes for: an index into all charts'
+  // triangles in turn (first_triangle[c] is chart c's first), -1 for none.
+  // Four bytes a texel: 256 MB at 8192 x 8192.
+  std::vector<std::int32_t> owner;
+  std::vector<std::int64_t> first_triangle;
   int size = 0;
+
+  Owner owner_of(std::size_t texel) const {
+    const std::int32_t id = owner[texel];
+    if (id < 0) return {};
+    const int c =
+        static_cast<int>(std::upper_bound(first_triangle.begin(), first_triangle.end(), id) - first_triangle.begin()) -
+        1;
+    return {c, static_cast<int>(id - first_triangle[c])};
+  }
 };
 
 /// The normal map's value at an input point, re-expressed from the input's
@@ -190,7 +204,7 @@ void bake_rows(const BakeJob& job, int y_begin, int y_end, std::vector<Image>& i
     Location last;
     for (int x = 0; x < job.size; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * job.size + x;
-      const Owner o = job.owner[i];
+      const Owner o = job.owner_of(i);
       if (o.chart < 0) {
         previous = o;
         continue;
@@ -201,7 +215,7 @@ void bake_rows(const BakeJob& job, int y_begin, int y_end, std::vector<Image>& i
       // triangle, else from the triangle's nearest corner: a short walk that
       // stays on the triangle's sheet where the domain overlaps itself.
       Location start = last;
-      if (o.chart != previous.chart || o.triangle != previous.triangle) {
+      if (!(o == previous)) {
         const Triangle& t = chart.triangles[o.triangle];
         int best = t[0];
         for (int v : t)
@@ -294,14 +308,21 @@ BakedTextures bake_textures(const RawMesh& input, const std::vector<BakeChart>& 
 
   // Which triangle each texel bakes for: the first that covers it.
   const std::size_t n_texels = static_cast<std::size_t>(options.size) * options.size;
-  job.owner.assign(n_texels, Owner{});
+  std::int64_t n_triangles = 0;
+  for (const BakeChart& c : charts) {
+    job.first_triangle.push_back(n_triangles);
+    n_triangles += static_cast<std::int64_t>(c.triangles.size());
+  }
+  if (n_triangles > std::numeric_limits<std::int32_t>::max())
+    invalid("more than 2^31 triangles to bake (bake fewer levels or charts at a time)");
+  job.owner.assign(n_texels, -1);
   for (std::size_t c = 0; c < charts.size(); ++c)
     for (std::size_t t = 0; t < charts[c].triangles.size(); ++t) {
       const Triangle& tri = charts[c].triangles[t];
       const std::vector<Vec2>& q = job.texels[c];
       rasterize_conservative(q[tri[0]], q[tri[1]], q[tri[2]], 1.0, options.size, [&](int x, int y) {
-        Owner& o = job.owner[static_cast<std::size_t>(y) * options.size + x];
-        if (o.chart < 0) o = Owner{static_cast<int>(c), static_cast<int>(t)};
+        std::int32_t& o = job.owner[static_cast<std::size_t>(y) * options.size + x];
+        if (o < 0) o = static_cast<std::int32_t>(job.first_triangle[c] + static_cast<std::int64_t>(t));
       });
     }
 
