@@ -93,7 +93,8 @@ void add_level_choice_options(CLI::App& app, LevelChoice& c) {
   app.add_flag("--lod-chain", c.lod_chain,
                "one .glb/.gltf whose node carries MSFT_lod: LOD0 the finest, the coarser levels as its alternates "
                "with MSFT_screencoverage from their error bounds (viewers without the extension show LOD0); "
-               "default chain: up to 4 levels, each with at least twice the error of the one before")
+               "default chain: up to 4 levels halving the error, LOD k the coarsest level within 2^k times the "
+               "finest level's error")
       ->group(chain);
   app.add_flag("--lod-files", c.lod_files,
                "the same chain as NAME_LOD0.EXT (finest) .. NAME_LODn.EXT, the names engines group on import")
@@ -119,11 +120,11 @@ void add_mesh_output_options(CLI::App& app, MeshOutputOptions& o, bool attribute
         ->type_name("N")
         ->check(integer_in(1, 30))
         ->group(group);
+    app.add_option("--color-bits", o.gltf.color_bits, "Draco: colour quantization bits")
+        ->type_name("N")
+        ->check(integer_in(1, 30))
+        ->group(group);
   }
-  app.add_option("--color-bits", o.gltf.color_bits, "Draco: colour quantization bits")
-      ->type_name("N")
-      ->check(integer_in(1, 30))
-      ->group(group);
   app.add_option("--draco-speed", o.gltf.draco_speed, "Draco: encoding speed, 0 (smallest) to 10 (fastest)")
       ->type_name("S")
       ->check(integer_in(0, 10))
@@ -176,11 +177,19 @@ std::vector<int> choose_levels(const LevelChoice& c, const LevelTable& t) {
   for (long long n : c.triangles) out.push_back(closest_in_triangles(t, n));
   if (!out.empty()) return finest_first(out);
   if (!c.chain()) return {finest};
-  // The default chain: each LOD at least twice the error of the finer one.
+  // The default chain halves the error from LOD to LOD: LOD k is the
+  // coarsest level within 2^k times the finest level's error.
   out.push_back(finest);
-  for (int l = finest - 1; l >= 0 && out.size() < 4; --l) {
-    const double previous = t.error[out.back()];
-    if (!(std::isfinite(previous) && std::isfinite(t.error[l])) || t.error[l] >= 2.0 * previous) out.push_back(l);
+  const double e0 = t.error[finest];
+  if (!std::isfinite(e0)) {  // errors unknown: the next coarser levels
+    for (int l = finest - 1; l >= 0 && out.size() < 4; --l) out.push_back(l);
+    return out;
+  }
+  for (int k = 1; k < 4; ++k) {
+    int level = out.back();
+    for (int l = out.back() - 1; l >= 0; --l)
+      if (t.error[l] <= std::ldexp(e0, k)) level = l;
+    if (level != out.back()) out.push_back(level);
   }
   return out;
 }

@@ -34,7 +34,7 @@ struct MeshOutputOptions {
 /// The level options (group "Which levels").
 void add_level_choice_options(CLI::App& app, LevelChoice& choice);
 /// The output-form options (group "Output"); `attribute_bits` false leaves
-/// --texcoord-bits and --normal-bits to the caller (scm-convert shares them
+/// --texcoord-bits, --normal-bits and --color-bits to the caller (scm-convert shares them
 /// with the .scm coding).
 void add_mesh_output_options(CLI::App& app, MeshOutputOptions& options, bool attribute_bits = true);
 /// The rules between them for output extension `ext`; throws UsageError.
@@ -51,9 +51,10 @@ struct LevelTable {
 };
 
 /// The levels to write, finest first for a chain, or the one level. The
-/// default: the finest level; a chain without a choice: up to 4 levels, each
-/// the finest one with at least twice the previous one's error (or, where
-/// errors are unknown, the next coarser level). Throws UsageError or
+/// default: the finest level; a chain without a choice: up to 4 levels
+/// halving the error, LOD k the coarsest level whose error is within 2^k
+/// times the finest level's (where errors are unknown, the next coarser
+/// levels). Throws UsageError or
 /// std::runtime_error (no level within a bound) with the message to print.
 std::vector<int> choose_levels(const LevelChoice& choice, const LevelTable& table);
 

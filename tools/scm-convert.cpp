@@ -29,8 +29,7 @@ IN and OUT:
                   level (--level N, --max-error E, --max-error-abs D,
                   --triangles N; default the finest), --all, or a chain for
                   engines (--lod-chain, --lod-files; default up to 4 levels
-                  each at least twice as far from the input as the one
-                  before, or a --triangles list);
+                  halving the error, or a --triangles list);
   mesh -> mesh    converts the mesh as it is (attributes split at their seams
                   again, the material and textures kept), or with --remesh
                   remeshes it and writes levels as from a .scm.

@@ -111,16 +111,6 @@ TextureTransfer texture_transfer(const RawMesh& raw, const RemeshToScmOptions& o
   return TextureTransfer::None;
 }
 
-// Every level's triangles: the texels under any level must be baked.
-std::vector<Triangle> all_level_triangles(const ScmHierarchy& h) {
-  std::vector<Triangle> out;
-  for (int l = 0; l <= h.finest_level(); ++l) {
-    const TriangleMesh m = h.level_mesh(l);
-    out.insert(out.end(), m.triangles.begin(), m.triangles.end());
-  }
-  return out;
-}
-
 // The input's attributes on the remesh vertices at `locations`: per-vertex
 // ones (OBJ, PLY) or per-corner ones (glTF); texture coordinates only when
 // they are interpolated.
@@ -141,7 +131,12 @@ RemeshToScmResult remesh_disk(const RawMesh& raw, const RemeshToScmOptions& opti
   check_remesh_to_scm_options(options);
   RemeshToScmResult out;
   at_stage(RemeshToScmStage::Input, [&] {
-    out.input = require_disk(raw, {}, &out.report);
+    try {
+      out.input = require_disk(raw, {}, &out.report);
+    } catch (const Error& e) {
+      // The first fault, then the whole picture: what kind of surface this is.
+      throw Error(e.code(), std::string(e.what()) + " [the input: " + summary(out.report) + "]");
+    }
     if (options.attributes) input_attributes = disk_attributes(raw);
   });
   if (options.validated) options.validated(out.report);
@@ -156,9 +151,9 @@ RemeshToScmResult remesh_disk(const RawMesh& raw, const RemeshToScmOptions& opti
   out.texture = texture_transfer(raw, options);
   if (options.attributes && out.texture == TextureTransfer::None &&
       (!raw.texcoords.empty() || !raw.corner_texcoords.empty()))
-    out.notes.push_back(texcoord_seam_vertices(raw) > 0
-                            ? "texture coordinates left out: they have a seam and there is no texture to bake"
-                            : "texture coordinates left out, as asked");
+    out.notes.push_back(options.texture == TextureTransfer::None
+                            ? "texture coordinates left out, as asked"
+                            : "texture coordinates left out: they have a seam and there is no texture to bake");
   out.remesh = at_stage(RemeshToScmStage::Remesh, [&] { return remesh(out.input, out.remesh_options); });
   // The input's attributes, interpolated where each remesh vertex lies on
   // it (empty when the input has none).
@@ -167,13 +162,9 @@ RemeshToScmResult remesh_disk(const RawMesh& raw, const RemeshToScmOptions& opti
   });
   if (out.texture == TextureTransfer::Bake) {
     at_stage(RemeshToScmStage::Texture, [&] {
-      BakeChart chart;
-      chart.domain = out.remesh.domain.get();
-      chart.locations = &out.remesh.remesh.locations;
-      chart.triangles = all_level_triangles(out.remesh.remesh.hierarchy);
       BakeOptions bo = options.bake;
       if (!bo.progress) bo.progress = options.remesh.progress;
-      BakedTextures baked = bake_textures(raw, {chart}, bo);
+      BakedTextures baked = bake_textures(raw, {bake_chart(*out.remesh.domain, out.remesh.remesh)}, bo);
       out.attributes.texcoords = std::move(baked.texcoords[0]);
       out.material = std::move(baked.material);
       out.images = std::move(baked.images);
