@@ -8,6 +8,7 @@
 #include "scm/metrics/distance.h"
 #include "scm/remesh_to_scm.h"
 #include "scm/topology/validate.h"
+#include "support/gltf_samples.h"
 #include "support/run_tool.h"
 #include "support/temp_files.h"
 #include "support/test_meshes.h"
@@ -142,8 +143,8 @@ TEST_CASE("A glTF asset and its Draco twin give the same remesh within Draco's q
   const double base_gap = surface_distance(ha.level_mesh(0), hb.level_mesh(0)).hausdorff / diagonal;
   const SurfaceDistance d = surface_distance(ha.level_mesh(3), hb.level_mesh(3));
   WARN("Duck_front vs its Draco twin: inputs " << input_gap << ", base meshes " << base_gap << ", level 3 "
-                                             << d.hausdorff / diagonal << " (Hausdorff), " << d.rms / diagonal
-                                             << " (RMS) of the diagonal");
+                                               << d.hausdorff / diagonal << " (Hausdorff), " << d.rms / diagonal
+                                               << " (RMS) of the diagonal");
   CHECK(d.rms / diagonal < 2e-3);
   // Far below the level's own distance from the input (5% here).
   CHECK(d.hausdorff < 0.5 * one_sided_distance(a.input, ha.level_mesh(3)).max);
@@ -200,4 +201,52 @@ TEST_CASE("scm-convert: mesh to .scm, .scm to meshes and chains, mesh to mesh", 
   CHECK(run("scm-convert", q(dir / "a.scm") + " " + q(dir / "x.scm")) == 2);
   CHECK_FALSE(fs::exists(dir / "x.glb"));
   CHECK_FALSE(fs::exists(dir / "x.obj"));
+}
+
+TEST_CASE("Every glTF the tools write passes the Khronos glTF Validator with no error and no warning",
+          "[tools][gltf][validator]") {
+  const std::string validator = SCM_GLTF_VALIDATOR_DIR;
+  if (!test::have_program("node") || !fs::exists(validator + "/node_modules/gltf-validator/package.json")) {
+    test::record_skip("node or the glTF validator is not installed (scripts/setup.sh runs npm ci in " + validator +
+                      ")");
+    WARN("SKIPPED: no validator");
+    return;
+  }
+  const test::TempDir scratch("gltf_tools_validator_");
+  const fs::path& dir = scratch.path();
+  std::vector<std::string> files;
+  // The project's textured cap (UV seam, COLOR_0, node transform) and, when
+  // the shared corpus is there, the Duck.
+  std::vector<std::pair<std::string, std::string>> inputs = {{"cap", test::project_corpus_file("textured_cap.glb")}};
+  if (const auto duck = test::shared_corpus_file("gltf/Duck_front.glb")) inputs.emplace_back("duck", *duck);
+  for (const auto& [name, input] : inputs) {
+    INFO(name);
+    const fs::path scm = dir / (name + ".scm");
+    REQUIRE(run("scm-remesh", "'" + input + "' -o " + q(scm) + " --levels 3 --texture-size 256 -q") == 0);
+    const std::pair<std::string, std::string> outputs[] = {
+        {name + ".glb", ""},
+        {name + ".gltf", ""},
+        {name + "_quantized.glb", " --quantize"},
+        {name + "_chain.glb", " --lod-chain"},
+        {name + "_chain.gltf", " --lod-chain --quantize"},
+        {name + ".glb", " --lod-files"},
+        {name + "_draco.glb", " --draco"},  // its uncompressed twin: NAME.glb
+        {name + "_draco_chain.glb", " --draco --lod-chain"}};
+    for (const auto& [out, flags] : outputs) {
+      REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(dir / out) + flags + " -q") == 0);
+      if (flags != " --lod-files") files.push_back((dir / out).string());
+    }
+    for (int k = 0; fs::exists(dir / (name + "_LOD" + std::to_string(k) + ".glb")); ++k)
+      files.push_back((dir / (name + "_LOD" + std::to_string(k) + ".glb")).string());
+    // The input converted as it is (attributes split at their seams again).
+    REQUIRE(run("scm-convert", "'" + input + "' " + q(dir / (name + "_as_is.glb")) + " -q") == 0);
+    files.push_back((dir / (name + "_as_is.glb")).string());
+  }
+  std::string command = "node '" + validator + "/validate.mjs'";
+  for (const std::string& f : files) command += " '" + f + "'";
+  std::string output;
+  const int code = test::run_capturing(command, output, (dir / "validator.txt").string());
+  INFO(output);
+  CHECK(code == 0);
+  for (const std::string& f : files) CHECK(output.find(f + ": 0 errors, 0 warnings") != std::string::npos);
 }
