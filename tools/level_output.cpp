@@ -93,8 +93,8 @@ void add_level_choice_options(CLI::App& app, LevelChoice& c) {
   app.add_flag("--lod-chain", c.lod_chain,
                "one .glb/.gltf whose node carries MSFT_lod: LOD0 the finest, the coarser levels as its alternates "
                "with MSFT_screencoverage from their error bounds (viewers without the extension show LOD0); "
-               "default chain: up to 4 levels halving the error, LOD k the coarsest level within 2^k times the "
-               "finest level's error")
+               "default chain: up to 4 levels, LOD0 the finest, each LOD the finest level with at most half the "
+               "triangles of the one before")
       ->group(chain);
   app.add_flag("--lod-files", c.lod_files,
                "the same chain as NAME_LOD0.EXT (finest) .. NAME_LODn.EXT, the names engines group on import")
@@ -177,19 +177,18 @@ std::vector<int> choose_levels(const LevelChoice& c, const LevelTable& t) {
   for (long long n : c.triangles) out.push_back(closest_in_triangles(t, n));
   if (!out.empty()) return finest_first(out);
   if (!c.chain()) return {finest};
-  // The default chain halves the error from LOD to LOD: LOD k is the
-  // coarsest level within 2^k times the finest level's error.
+  // The default chain: each LOD the finest level with at most half the
+  // triangles of the LOD before. Uniform levels are each a quarter of the
+  // next, so it takes them in turn; the coarser levels of an adaptive file
+  // often hold nearly all its triangles (refinement stops early in most
+  // places) and are skipped until the count has halved.
   out.push_back(finest);
-  const double e0 = t.error[finest];
-  if (!std::isfinite(e0)) {  // errors unknown: the next coarser levels
-    for (int l = finest - 1; l >= 0 && out.size() < 4; --l) out.push_back(l);
-    return out;
-  }
-  for (int k = 1; k < 4; ++k) {
-    int level = out.back();
-    for (int l = out.back() - 1; l >= 0; --l)
-      if (t.error[l] <= std::ldexp(e0, k)) level = l;
-    if (level != out.back()) out.push_back(level);
+  while (out.size() < 4) {
+    int level = -1;
+    for (int l = out.back() - 1; l >= 0 && level < 0; --l)
+      if (2 * t.triangles[l] <= t.triangles[out.back()]) level = l;
+    if (level < 0) break;
+    out.push_back(level);
   }
   return out;
 }

@@ -51,11 +51,10 @@ struct LevelTable {
 };
 
 /// The levels to write, finest first for a chain, or the one level. The
-/// default: the finest level; a chain without a choice: up to 4 levels
-/// halving the error, LOD k the coarsest level whose error is within 2^k
-/// times the finest level's (where errors are unknown, the next coarser
-/// levels). Throws UsageError or
-/// std::runtime_error (no level within a bound) with the message to print.
+/// default: the finest level; a chain without a choice: up to 4 levels,
+/// LOD0 the finest, each LOD the finest level with at most half the
+/// triangles of the LOD before. Throws UsageError, or NoLevel when no level
+/// is within a bound, with the message to print.
 std::vector<int> choose_levels(const LevelChoice& choice, const LevelTable& table);
 
 /// Thrown by choose_levels when no level meets a bound (exit 5).

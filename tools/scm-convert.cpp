@@ -28,8 +28,9 @@ IN and OUT:
   .scm -> mesh    writes levels of the hierarchy, as scm-extract-lod: one
                   level (--level N, --max-error E, --max-error-abs D,
                   --triangles N; default the finest), --all, or a chain for
-                  engines (--lod-chain, --lod-files; default up to 4 levels
-                  halving the error, or a --triangles list);
+                  engines (--lod-chain, --lod-files; default up to 4 levels,
+                  each at most half the triangles of the one before, or a
+                  --triangles list);
   mesh -> mesh    converts the mesh as it is (attributes split at their seams
                   again, the material and textures kept), or with --remesh
                   remeshes it and writes levels as from a .scm.

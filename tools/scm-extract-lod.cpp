@@ -24,8 +24,8 @@ Every level is crack-free. Which level: one of --level, --max-error,
 --max-error-abs, --triangles, --all; default: the finest in the file. Levels
 of detail for engines: --lod-chain (one GLB, MSFT_lod) or --lod-files
 (NAME_LOD0 .. NAME_LODn), chosen by --levels, --max-error or --triangles
-lists, or by default up to 4 levels halving the error: LOD k is the coarsest
-level within 2^k times the finest level's error bound.)";
+lists, or by default up to 4 levels: LOD0 the finest, each LOD the finest
+level with at most half the triangles of the one before.)";
 
 const char* kFooter = R"(A truncated file gives its complete levels: the finest of them by default,
 with a warning. Exit codes: 0 ok, 2 usage, 3 unreadable, 4 not a valid .scm

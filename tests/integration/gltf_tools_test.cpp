@@ -86,11 +86,11 @@ TEST_CASE("A textured glTF disk remeshes into a .scm with a baked material and c
   int lods = 0;
   for (; fs::exists(dir / ("duck_LOD" + std::to_string(lods) + ".glb")); ++lods) {
     const RawMesh m = read_gltf((dir / ("duck_LOD" + std::to_string(lods) + ".glb")).string());
-    if (lods > 0) CHECK(m.faces.size() < previous);
+    if (lods > 0) CHECK(2 * m.faces.size() <= previous);
     previous = m.faces.size();
     CHECK(m.materials.size() == 1);
   }
-  CHECK(lods >= 3);  // halving the error from LOD to LOD, down to the base
+  CHECK(lods == 4);  // uniform levels 4, 3, 2, 1
 
   // A chain chosen by triangle counts, and the textured OBJ form.
   REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(dir / "t.glb") + " --lod-files --triangles 100,1000,100000 -q") ==

@@ -134,6 +134,11 @@ StoredPrimitive decode_drc(const std::uint8_t* bytes, std::size_t size, const st
   for (int s = 0; s < sets && s < kMaxTexcoordSets; ++s)
     take_attribute(out, *mesh, *mesh->GetNamedAttribute(draco::GeometryAttribute::TEX_COORD, s),
                    "TEXCOORD_" + std::to_string(s), false, what);
+  // A standalone stream has OBJ's texture origin (bottom left): that is what
+  // draco_encoder keeps from an OBJ and draco_decoder writes back, and what
+  // write_drc writes. glTF's is top left.
+  for (std::vector<Vec2>& set : out.texcoords)
+    for (Vec2& t : set) t[1] = 1.0 - t[1];
   // Integer colours are always 0 .. max (PLY's uchar red green blue).
   if (const auto* color = mesh->GetNamedAttribute(draco::GeometryAttribute::COLOR))
     take_attribute(out, *mesh, *color, "COLOR_0", true, what);

@@ -81,7 +81,10 @@ RawMesh read_gltf(const std::string& path, const GltfReadOptions& options = {}, 
 /// mesh (a point cloud is refused by name), with its texture coordinates,
 /// normals and first colour attribute as per-corner attributes (integer
 /// colours normalized); welded by position unless `weld` is false. No
-/// materials. Throws Error(Io), also in a build without Draco.
+/// materials. Texture coordinates are taken to have OBJ's origin (bottom
+/// left, as draco_encoder keeps it from an OBJ and write_drc writes it) and
+/// turned to glTF's (v -> 1 - v). Throws Error(Io), also in a build without
+/// Draco.
 RawMesh read_drc(const std::string& path, bool weld = true, GltfReadReport* report = nullptr);
 
 }  // namespace scm
