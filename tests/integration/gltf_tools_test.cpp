@@ -115,6 +115,14 @@ TEST_CASE("A textured glTF disk remeshes into a .scm with a baked material and c
     const double step = bbox_diagonal(a) / ((1 << 14) - 1);
     CHECK(one_sided_distance(a, b).max <= 2.0 * step);
     CHECK(one_sided_distance(b, a).max <= 2.0 * step);
+    // The texture coordinates come back the right way up: the same mean.
+    auto mean_uv = [](const RawMesh& m) {
+      Vec2 sum(0, 0);
+      for (const Vec2& t : m.corner_texcoords.at(0)) sum += t;
+      return sum / static_cast<double>(m.corner_texcoords[0].size());
+    };
+    REQUIRE(d.corner_texcoords.size() >= 1);
+    CHECK((mean_uv(d) - mean_uv(lod0)).norm() < 1e-3);
   }
 }
 
