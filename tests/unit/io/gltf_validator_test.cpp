@@ -19,18 +19,36 @@ using scm::GltfWriteOptions;
 using scm::LodMesh;
 using scm::test::TempDir;
 
-TEST_CASE("glTF Validator: every variant write_gltf writes has no error and no warning", "[gltf_write][validator]") {
-  const std::string validator_dir = SCM_GLTF_VALIDATOR_DIR;
+namespace {
+
+const std::string kValidatorDir = SCM_GLTF_VALIDATOR_DIR;
+
+/// Whether node and the validator are installed; records the skip if not.
+bool validator_available() {
   if (!scm::test::have_program("node")) {
     scm::test::record_skip("node (Debian: nodejs) is not installed");
     WARN("SKIPPED: node is not installed");
-    return;
+    return false;
   }
-  if (!std::filesystem::exists(validator_dir + "/node_modules/gltf-validator/package.json")) {
-    scm::test::record_skip("gltf-validator is not installed in " + validator_dir + " (scripts/setup.sh runs npm ci)");
+  if (!std::filesystem::exists(kValidatorDir + "/node_modules/gltf-validator/package.json")) {
+    scm::test::record_skip("gltf-validator is not installed in " + kValidatorDir + " (scripts/setup.sh runs npm ci)");
     WARN("SKIPPED: gltf-validator is not installed");
-    return;
+    return false;
   }
+  return true;
+}
+
+/// Runs validate.mjs on `files`; its exit code, its output in `output`.
+int run_validator(const std::vector<std::string>& files, const std::string& scratch, std::string& output) {
+  std::string command = "node '" + kValidatorDir + "/validate.mjs'";
+  for (const std::string& f : files) command += " '" + f + "'";
+  return scm::test::run_capturing(command, output, scratch);
+}
+
+}  // namespace
+
+TEST_CASE("glTF Validator: every variant write_gltf writes has no error and no warning", "[gltf_write][validator]") {
+  if (!validator_available()) return;
 
   TempDir dir("scm_gltf_validator_");
   std::vector<std::string> files;
@@ -87,10 +105,8 @@ TEST_CASE("glTF Validator: every variant write_gltf writes has no error and no w
   write("draco_geometry.glb", {geometry}, nullptr, draco);
 #endif
 
-  std::string command = "node '" + validator_dir + "/validate.mjs'";
-  for (const std::string& f : files) command += " '" + f + "'";
   std::string output;
-  const int code = scm::test::run_capturing(command, output, dir.file("validator.txt"));
+  const int code = run_validator(files, dir.file("validator.txt"), output);
   INFO(output);
   if (code == scm::test::kSkipExitCode) {
     scm::test::record_skip("the glTF validator could not be loaded");
@@ -100,4 +116,23 @@ TEST_CASE("glTF Validator: every variant write_gltf writes has no error and no w
   CHECK(code == 0);
   // Every file was reported on.
   for (const std::string& f : files) CHECK(output.find(f + ": 0 errors, 0 warnings") != std::string::npos);
+}
+
+TEST_CASE("glTF Validator: validate.mjs fails on a warning, so the test above cannot pass on one",
+          "[gltf_write][validator]") {
+  if (!validator_available()) return;
+  TempDir dir("scm_gltf_validator_");
+  const std::string path = dir.file("warning.gltf");
+  const scm::Material material;  // opaque
+  scm::write_gltf(path, {scm::test::textured_bump(4, 3)}, &material, {});
+  // alphaCutoff on an OPAQUE material: the validator's MATERIAL_ALPHA_CUTOFF_INVALID_MODE warning.
+  nlohmann::json doc = nlohmann::json::parse(scm::test::read_bytes(path));
+  doc["materials"][0]["alphaCutoff"] = 0.5;
+  scm::test::write_bytes(path, doc.dump());
+  std::string output;
+  const int code = run_validator({path}, dir.file("validator.txt"), output);
+  INFO(output);
+  CHECK(code == 1);
+  CHECK(output.find("0 errors, 1 warnings") != std::string::npos);
+  CHECK(output.find("MATERIAL_ALPHA_CUTOFF_INVALID_MODE") != std::string::npos);
 }
