@@ -374,3 +374,21 @@ TEST_CASE("write_gltf: TANGENT follows increasing u, its w makes cross(normal, t
     }
   }
 }
+
+#if !SCM_WITH_DRACO
+TEST_CASE("write_gltf and write_drc in a build without Draco refuse Draco output, saying so", "[gltf_write]") {
+  TempDir dir;
+  GltfWriteOptions draco;
+  draco.draco = true;
+  try {
+    scm::write_gltf(dir.file("d.glb"), {scm::test::textured_bump(3, 2)}, nullptr, {}, draco);
+    FAIL("write_gltf wrote Draco without Draco");
+  } catch (const scm::Error& e) {
+    CHECK(e.code() == ErrorCode::InvalidArgument);
+    CHECK(std::string(e.what()).find("no Draco") != std::string::npos);
+  }
+  CHECK(throws_code([&] { scm::write_drc(dir.file("d.drc"), scm::test::textured_bump(3, 2)); },
+                    ErrorCode::InvalidArgument));
+  CHECK(dir.entries().empty());
+}
+#endif
