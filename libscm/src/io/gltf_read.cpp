@@ -225,22 +225,32 @@ StoredPrimitive read_draco_primitive(const tinygltf::Model& model, const tinyglt
   return out;
 }
 
-/// A primitive's vertices and triangles, in mesh space.
+/// A primitive's vertices and triangles, in mesh space; `from_draco` says
+/// whether they came from its Draco stream (not from an uncompressed fallback).
 StoredPrimitive read_primitive(const tinygltf::Model& model, int mesh, int index, const std::string& path,
-                               std::vector<std::string>& warnings) {
+                               std::vector<std::string>& warnings, bool& from_draco) {
   const tinygltf::Primitive& primitive = model.meshes[mesh].primitives[index];
   const std::string label = primitive_label(model, mesh, index);
   if (!primitive.targets.empty()) warnings.push_back(label + " has morph targets: they are not applied");
   const auto draco = primitive.extensions.find(kDraco);
-  if (draco != primitive.extensions.end()) {
+  from_draco = draco != primitive.extensions.end();
+  if (from_draco) {
     const bool has_fallback = primitive.attributes.count("POSITION") && primitive.attributes.at("POSITION") >= 0 &&
                               static_cast<std::size_t>(primitive.attributes.at("POSITION")) < model.accessors.size() &&
                               model.accessors[primitive.attributes.at("POSITION")].bufferView >= 0;
-    if (io_detail::draco_available() || !has_fallback)
-      return read_draco_primitive(model, primitive, draco->second, label, path);
-    warnings.push_back(label +
-                       " is Draco-compressed and this build has no Draco decoder: its uncompressed "
-                       "fallback is read");
+    if (!has_fallback) return read_draco_primitive(model, primitive, draco->second, label, path);
+    if (!io_detail::draco_available()) {
+      warnings.push_back(label +
+                         " is Draco-compressed and this build has no Draco decoder: its uncompressed "
+                         "fallback is read");
+    } else {
+      try {
+        return read_draco_primitive(model, primitive, draco->second, label, path);
+      } catch (const Error& e) {
+        warnings.push_back(std::string(e.what()) + ": its uncompressed fallback is read instead");
+      }
+    }
+    from_draco = false;
   }
   if (!primitive.attributes.count("POSITION")) throw_io(path, label + " has no POSITION attribute");
   StoredPrimitive out;
@@ -343,7 +353,9 @@ RawMesh read_gltf(const std::string& path, const GltfReadOptions& options, GltfR
   const int default_material = static_cast<int>(out.materials.size());
   bool default_used = false;
 
-  std::map<std::pair<int, int>, StoredPrimitive> decoded;  // each primitive read once, however often placed
+  // Each primitive is read once, however often it is placed (with whether
+  // it came from Draco).
+  std::map<std::pair<int, int>, std::pair<StoredPrimitive, bool>> decoded;
   std::vector<TakenPrimitive> parts;
   std::vector<std::string> taken, refused;
   std::size_t stored_vertices = 0;
@@ -357,13 +369,14 @@ RawMesh read_gltf(const std::string& path, const GltfReadOptions& options, GltfR
       continue;
     }
     auto cached = decoded.find({s.mesh, s.primitive});
-    if (cached == decoded.end())
-      cached = decoded
-                   .emplace(std::make_pair(s.mesh, s.primitive),
-                            read_primitive(model, s.mesh, s.primitive, path, out.warnings))
-                   .first;
+    if (cached == decoded.end()) {
+      bool from_draco = false;
+      StoredPrimitive geometry = read_primitive(model, s.mesh, s.primitive, path, out.warnings, from_draco);
+      cached =
+          decoded.emplace(std::make_pair(s.mesh, s.primitive), std::make_pair(std::move(geometry), from_draco)).first;
+    }
     TakenPrimitive part;
-    part.geometry = cached->second;
+    part.geometry = cached->second.first;
     if (options.apply_transforms) gltf::transform_primitive(part.geometry, s.instance.world);
     part.material = primitive.material;
     if (part.material < 0 || part.material >= default_material) {
@@ -381,7 +394,7 @@ RawMesh read_gltf(const std::string& path, const GltfReadOptions& options, GltfR
     if (part.material < default_material && !model.materials[part.material].name.empty())
       line += " '" + model.materials[part.material].name + "'";
     else if (part.material == default_material) line += " (default)";
-    if (primitive.extensions.count(kDraco)) line += ", Draco";
+    if (cached->second.second) line += ", Draco";
     line += ", " + node_label(model, s.instance.node);
     if (s.instance.node >= 0 && model.nodes[s.instance.node].skin >= 0)
       out.warnings.push_back(label + " is skinned: taken in its bind pose, joints not applied");

@@ -1294,3 +1294,27 @@ TEST_CASE("gltf_read: a 16-bit PNG becomes RGBA8; a missing or broken image leav
   CHECK(warned("image 1 (missing.png) could not be loaded: the textures using it are left out"));
   CHECK(warned("image 2: not a PNG or JPEG image"));
 }
+
+TEST_CASE("gltf_read: an optional Draco extension that does not decode falls back to the uncompressed accessors",
+          "[io][gltf][draco]") {
+  TempDir dir;
+  ModelBuilder b;
+  tinygltf::Primitive p = b.primitive(b.vec3(kSquare), b.indices16(kSquareTriangles));
+  tinygltf::Value::Object ids, extension;
+  ids["POSITION"] = tinygltf::Value(0);
+  extension["bufferView"] = tinygltf::Value(b.view(std::vector<char>(64, 'x')));
+  extension["attributes"] = tinygltf::Value(ids);
+  p.extensions["KHR_draco_mesh_compression"] = tinygltf::Value(extension);
+  b.mesh({p});
+  b.scene_of_all_meshes();
+  b.model.extensionsUsed = {"KHR_draco_mesh_compression"};
+  b.write(dir.file("fallback.glb"));
+  GltfReadReport report;
+  const RawMesh m = scm::read_gltf(dir.file("fallback.glb"), {}, &report);
+  CHECK(m.faces == std::vector<std::vector<int>>{{0, 1, 2}, {0, 2, 3}});
+  REQUIRE(report.taken.size() == 1);
+  CHECK_FALSE(contains(report.taken[0], "Draco"));
+  REQUIRE(m.warnings.size() == 1);
+  CHECK(contains(m.warnings[0], SCM_WITH_DRACO ? "not a Draco bit-stream" : "no Draco decoder"));
+  CHECK(contains(m.warnings[0], "uncompressed fallback is read"));
+}
