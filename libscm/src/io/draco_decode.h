@@ -15,6 +15,11 @@ namespace scm::io_detail {
 /// True when this build decodes Draco.
 bool draco_available();
 
+/// What a build without Draco says about Draco input, and what to do.
+inline const char* no_draco_reason() {
+  return "this build of libscm has no Draco decoder (configure with SCM_WITH_DRACO=ON, libdraco-dev installed)";
+}
+
 /// One attribute a glTF primitive takes from its Draco stream: the glTF
 /// semantic, the Draco attribute's unique id (the extension's attributes
 /// map), and whether the accessor declares integer values normalized.

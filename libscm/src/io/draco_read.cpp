@@ -145,9 +145,7 @@ StoredPrimitive decode_drc(const std::uint8_t* bytes, std::size_t size, const st
 
 namespace {
 [[noreturn]] void no_draco(const std::string& what) {
-  throw Error(ErrorCode::Io, what +
-                                 ": Draco-compressed, but this build of libscm has no Draco decoder "
-                                 "(configure with SCM_WITH_DRACO=ON and libdraco-dev installed)");
+  throw Error(ErrorCode::Io, what + ": Draco-compressed, but " + no_draco_reason());
 }
 }  // namespace
 

@@ -15,7 +15,6 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
-#include <cstring>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -103,9 +102,7 @@ void check_extensions(const tinygltf::Model& model, const std::string& path, std
     std::string list;
     for (const std::string& e : unsupported) list += (list.empty() ? "" : ", ") + e;
     const bool only_draco = unsupported.size() == 1 && unsupported[0] == kDraco;
-    throw_io(path, only_draco ? std::string("requires ") + kDraco +
-                                    ", but this build of libscm has no Draco decoder "
-                                    "(configure with SCM_WITH_DRACO=ON and libdraco-dev installed)"
+    throw_io(path, only_draco ? std::string("requires ") + kDraco + ", but " + io_detail::no_draco_reason()
                               : "requires extensions this reader does not support: " + list);
   }
   for (const std::string& e : model.extensionsUsed)
@@ -240,9 +237,8 @@ StoredPrimitive read_primitive(const tinygltf::Model& model, int mesh, int index
                               model.accessors[primitive.attributes.at("POSITION")].bufferView >= 0;
     if (!has_fallback) return read_draco_primitive(model, primitive, draco->second, label, path);
     if (!io_detail::draco_available()) {
-      warnings.push_back(label +
-                         " is Draco-compressed and this build has no Draco decoder: its uncompressed "
-                         "fallback is read");
+      warnings.push_back(label + " is Draco-compressed and " + io_detail::no_draco_reason() +
+                         ": its uncompressed fallback is read");
     } else {
       try {
         return read_draco_primitive(model, primitive, draco->second, label, path);
