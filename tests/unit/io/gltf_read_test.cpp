@@ -1318,3 +1318,64 @@ TEST_CASE("gltf_read: an optional Draco extension that does not decode falls bac
   CHECK(contains(m.warnings[0], SCM_WITH_DRACO ? "not a Draco bit-stream" : "no Draco decoder"));
   CHECK(contains(m.warnings[0], "uncompressed fallback is read"));
 }
+
+TEST_CASE("gltf_read: a byteStride shorter than an element, and a mesh the scene does not place",
+          "[io][gltf][errors]") {
+  TempDir dir;
+  ModelBuilder b;
+  const int position = b.vec3(kSquare);
+  b.model.bufferViews[b.model.accessors[position].bufferView].byteStride = 8;  // a VEC3 of floats has 12 bytes
+  b.mesh({b.primitive(position)});
+  b.scene_of_all_meshes();
+  b.write(dir.file("stride.glb"));
+  CHECK(contains(read_error(dir.file("stride.glb")),
+                 "accessor 0 (POSITION of primitive 0 of mesh 0): byteStride 8 of bufferView 0 is smaller than an "
+                 "element (12 bytes)"));
+
+  // Mesh 1 is in no node: selected by name it is taken in its own space.
+  ModelBuilder unplaced;
+  unplaced.mesh({unplaced.primitive(unplaced.vec3(kSquare), unplaced.indices16(kSquareTriangles))}, "placed");
+  unplaced.mesh({unplaced.primitive(unplaced.vec3({0, 0, 3, 1, 0, 3, 0, 1, 3}))}, "loose");
+  const int node = unplaced.node(0);
+  unplaced.model.nodes[node].translation = {0, 0, 1};
+  unplaced.scene({node});
+  unplaced.write(dir.file("unplaced.glb"));
+  CHECK(scm::read_gltf(dir.file("unplaced.glb")).faces.size() == 2);  // only what the scene places
+  GltfReadOptions loose;
+  loose.mesh = "loose";
+  const RawMesh m = scm::read_gltf(dir.file("unplaced.glb"), loose);
+  REQUIRE(m.faces.size() == 1);
+  CHECK(m.points[0] == Vec3(0, 0, 3));
+  CHECK(std::any_of(m.warnings.begin(), m.warnings.end(), [](const std::string& w) {
+    return contains(w, "the default scene does not use mesh 1 'loose': taken in its own space");
+  }));
+  // An asset without a scene: every mesh once, untransformed.
+  unplaced.model.scenes.clear();
+  unplaced.model.defaultScene = -1;
+  unplaced.write(dir.file("sceneless.glb"));
+  const RawMesh all = scm::read_gltf(dir.file("sceneless.glb"));
+  CHECK(all.faces.size() == 3);
+  CHECK(all.points[0] == Vec3(0, 0, 0));  // no node translation
+}
+
+TEST_CASE("gltf_read: sparse indices", "[io][gltf]") {
+  TempDir dir;
+  ModelBuilder b;
+  // Dense indices 0 1 2 0 1 3, the sparse part turns the 5th into 2: 0 2 3.
+  const int indices = b.indices16({0, 1, 2, 0, 1, 3});
+  tinygltf::Accessor& a = b.model.accessors[indices];
+  a.sparse.isSparse = true;
+  a.sparse.count = 1;
+  a.sparse.indices.bufferView = b.view(std::vector<std::uint8_t>{4, 0, 0, 0});
+  a.sparse.indices.byteOffset = 0;
+  a.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+  a.sparse.values.bufferView = b.view(std::vector<std::uint16_t>{2, 0});
+  a.sparse.values.byteOffset = 0;
+  b.mesh({b.primitive(b.vec3(kSquare), indices)});
+  b.scene_of_all_meshes();
+  b.write(dir.file("sparse_indices.glb"));
+  GltfReadOptions apart;
+  apart.weld = false;
+  CHECK(scm::read_gltf(dir.file("sparse_indices.glb"), apart).faces ==
+        std::vector<std::vector<int>>{{0, 1, 2}, {0, 2, 3}});
+}
