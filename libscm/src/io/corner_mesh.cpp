@@ -1,5 +1,7 @@
 #include "corner_mesh.h"
 
+#include "readers.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -70,7 +72,7 @@ bool store_attribute(StoredPrimitive& primitive, const std::string& semantic, st
   }
   if (semantic.rfind("TEXCOORD_", 0) == 0) {
     const std::string digits = semantic.substr(9);
-    if (digits.empty() || digits.size() > 2 || !std::all_of(digits.begin(), digits.end(), ::isdigit)) return true;
+    if (digits.size() > 2 || !is_decimal(digits)) return true;
     const int set = std::stoi(digits);
     if (set >= kMaxTexcoordSets) return true;
     if (!need(components == 2, "VEC2")) return false;

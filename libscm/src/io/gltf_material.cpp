@@ -1,7 +1,6 @@
 #include "gltf_material.h"
 
 #include "corner_mesh.h"
-
 #include "scm/core/error.h"
 #include "scm/io/image.h"
 

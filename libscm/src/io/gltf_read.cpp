@@ -283,7 +283,7 @@ std::set<int> named_meshes(const tinygltf::Model& model, const std::string& want
   for (std::size_t m = 0; m < model.meshes.size(); ++m)
     if (model.meshes[m].name == wanted) meshes.insert(static_cast<int>(m));
   if (!meshes.empty()) return meshes;
-  const bool decimal = !wanted.empty() && wanted.size() < 10 && std::all_of(wanted.begin(), wanted.end(), ::isdigit);
+  const bool decimal = wanted.size() < 10 && io_detail::is_decimal(wanted);
   if (decimal && static_cast<std::size_t>(std::stoi(wanted)) < model.meshes.size()) return {std::stoi(wanted)};
   std::string names;
   for (std::size_t m = 0; m < model.meshes.size() && m < 20; ++m)

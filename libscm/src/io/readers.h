@@ -34,6 +34,14 @@ RawMesh read_ply_with_openmesh(std::string_view bytes, const std::string& path);
 /// is empty or is larger than 2 GiB.
 std::string load_mesh_file(const std::string& path);
 
+/// True when `text` is one or more ASCII digits (a glTF index or set number).
+inline bool is_decimal(std::string_view text) {
+  if (text.empty()) return false;
+  for (char c : text)
+    if (c < '0' || c > '9') return false;
+  return true;
+}
+
 /// Error(Io) with the message "<path>: <what>".
 [[noreturn]] void throw_io(const std::string& path, const std::string& what);
 
