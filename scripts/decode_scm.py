@@ -506,7 +506,7 @@ class Scm:
         # attributes, texture coordinates first; midpoint prediction
         attr_new = []
         for d in self.attrs:
-            old = self.tex if d == 2 else self.nrm
+            old = {2: self.tex, 3: self.nrm, 4: self.col}[d]
             vals = []
             if self.coding == 0:
                 pl, off = planes(b, off, N, 8 * d)

@@ -19,3 +19,10 @@ build/tools/scm-remesh corpus/heightfield_corners.obj -o "$out/heightfield_corne
 rm -f "$out"/heightfield_corners_q11_t1_level*.obj
 build/tools/scm-extract-lod "$out/heightfield_corners_q11_t1.scm" -o "$out/heightfield_corners_q11_t1.obj" --all -q
 build/tools/scm-info "$out/heightfield_corners_q11_t1.scm"
+# Version 3.1: texture coordinates (baked), normals and colours, quantized,
+# and the material chunk with a small baked texture.
+build/tools/scm-remesh corpus/textured_cap.glb -o "$out/textured_cap_q12.scm" --levels 2 --quantization-bits 12 \
+  --texture-size 64 -q
+rm -f "$out"/textured_cap_q12_level*.obj "$out"/textured_cap_q12_level*.mtl "$out"/textured_cap_q12_level*.png
+build/tools/scm-extract-lod "$out/textured_cap_q12.scm" -o "$out/textured_cap_q12.obj" --all -q
+build/tools/scm-info "$out/textured_cap_q12.scm"

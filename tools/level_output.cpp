@@ -43,14 +43,15 @@ std::vector<int> finest_first(std::vector<int> levels) {
   return levels;
 }
 
+// Named LOD<i> in a chain, level<k> otherwise.
 std::vector<scm::LodMesh> lod_meshes(const scm::ScmHierarchy& h, const scm::VertexAttributes& attributes,
-                                     const std::vector<int>& levels) {
+                                     const std::vector<int>& levels, bool chain) {
   std::vector<scm::LodMesh> out;
   for (std::size_t i = 0; i < levels.size(); ++i) {
     scm::LodMesh m;
     m.mesh = h.level_mesh(levels[i]);
     m.attributes = scm::first_vertices(attributes, h.levels[levels[i]].n_vertices);
-    m.name = "LOD" + std::to_string(i);
+    m.name = chain ? "LOD" + std::to_string(i) : "level" + std::to_string(levels[i]);
     out.push_back(std::move(m));
   }
   return out;
@@ -215,7 +216,7 @@ std::vector<std::string> write_levels(const std::string& path, const scm::ScmHie
                                       const scm::VertexAttributes& attributes, const std::vector<int>& levels,
                                       const LevelChoice& c, const LevelTable& t, const scm::Material* material,
                                       const std::vector<scm::Image>& images, const MeshOutputOptions& o) {
-  std::vector<scm::LodMesh> meshes = lod_meshes(h, attributes, levels);
+  std::vector<scm::LodMesh> meshes = lod_meshes(h, attributes, levels, c.chain());
   std::vector<std::string> written;
   if (c.lod_chain) {
     std::vector<double> errors;

@@ -439,10 +439,21 @@ TEST_CASE("read_scm reports each class of fault in its code", "[format]") {
 
 TEST_CASE("The reference files in tests/data decode to their expected meshes", "[format]") {
   const std::string dir = std::string(SCM_TEST_DATA) + "/scm/";
-  // Lossless adaptive; quantized in local frames with a tangent shift.
-  for (const std::string name : {"heightfield_corners_2pct", "heightfield_corners_q11_t1"}) {
+  // Lossless adaptive; quantized in local frames with a tangent shift; 3.1
+  // with baked texture coordinates, normals, colours and a material.
+  for (const std::string name : {"heightfield_corners_2pct", "heightfield_corners_q11_t1", "textured_cap_q12"}) {
     const ScmFile f = read_scm(dir + name + ".scm");
     REQUIRE(f.status == ScmDecoder::Status::Complete);
+    if (name == "textured_cap_q12") {
+      CHECK(f.header.version_minor == 1);
+      CHECK(f.header.has_colors());
+      CHECK(f.attributes.colors.size() == f.hierarchy.positions.size());
+      REQUIRE(f.material.has_value());
+      REQUIRE(f.material->material.base_color.present());
+      // The image is the one the textured OBJ of a level refers to.
+      const std::string png = test::read_bytes(dir + name + "_level0_basecolor.png");
+      CHECK(f.material->images[0].bytes == std::vector<std::uint8_t>(png.begin(), png.end()));
+    }
     for (int l = 0; l <= f.hierarchy.finest_level(); ++l) {
       INFO(name << " level " << l);
       const RawMesh expected = read_raw_mesh(dir + name + "_level" + std::to_string(l) + ".obj");
