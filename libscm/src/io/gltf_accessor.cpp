@@ -14,6 +14,11 @@ namespace {
 /// when no bufferView bounds it (all zeros, or sparse).
 constexpr std::size_t kMaxElements = std::size_t(1) << 26;
 
+/// An accessor without a bufferView (zeros, perhaps replaced by sparse
+/// values) is bounded by no data in the file: a tighter limit keeps a small
+/// file from asking for a large allocation.
+constexpr std::size_t kMaxElementsWithoutData = std::size_t(1) << 20;
+
 [[noreturn]] void fail(const std::string& path, int index, const std::string& role, const std::string& what) {
   throw Error(ErrorCode::Io, path + ": accessor " + std::to_string(index) + " (" + role + "): " + what);
 }
@@ -56,6 +61,10 @@ const tinygltf::Accessor& accessor_at(const tinygltf::Model& model, int index, c
   if (a.count > kMaxElements)
     fail(path, index, role,
          std::to_string(a.count) + " elements, more than the limit of " + std::to_string(kMaxElements));
+  if (a.bufferView < 0 && a.count > kMaxElementsWithoutData)
+    fail(path, index, role,
+         std::to_string(a.count) + " elements and no bufferView: more than the limit of " +
+             std::to_string(kMaxElementsWithoutData) + " for an accessor with no data behind it");
   return a;
 }
 

@@ -180,11 +180,15 @@ void read_accessor_attributes(const tinygltf::Model& model, const tinygltf::Prim
         semantic == "POSITION" || semantic == "NORMAL" || semantic == "COLOR_0" || semantic.rfind("TEXCOORD_", 0) == 0;
     if (!known) continue;  // TANGENT, JOINTS_n, WEIGHTS_n, custom: not part of RawMesh
     const std::string role = semantic + " of " + label;
+    // The count is checked before the values are read (and allocated).
+    const bool sets_count = semantic == "POSITION" && out.positions.empty();
+    const bool exists = accessor >= 0 && static_cast<std::size_t>(accessor) < model.accessors.size();
+    if (!sets_count && exists && model.accessors[accessor].count != vertices)
+      throw_io(path, "accessor " + std::to_string(accessor) + " (" + role + ") has " +
+                         std::to_string(model.accessors[accessor].count) + " elements, but the primitive has " +
+                         std::to_string(vertices) + " vertices");
     const gltf::AccessorValues values = gltf::read_accessor(model, accessor, role, path);
-    if (semantic == "POSITION" && out.positions.empty()) vertices = values.count;
-    if (values.count != vertices)
-      throw_io(path, "accessor " + std::to_string(accessor) + " (" + role + ") has " + std::to_string(values.count) +
-                         " elements, but the primitive has " + std::to_string(vertices) + " vertices");
+    if (sets_count) vertices = values.count;
     std::string problem;
     if (!io_detail::store_attribute(out, semantic, values.count, values.components, values.values, &problem))
       throw_io(path, "accessor " + std::to_string(accessor) + " (" + role + "): " + problem);

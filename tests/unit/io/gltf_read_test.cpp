@@ -828,6 +828,22 @@ TEST_CASE("gltf_read: missing, foreign, truncated and inconsistent files give Er
   CHECK(contains(read_error(dir.file("huge.glb")),
                  "accessor 0 (POSITION of primitive 0 of mesh 0): 1099511627776 "
                  "elements, more than the limit"));
+  // No bufferView: zeros, which no data in the file bounds; a tighter limit.
+  ModelBuilder empty;
+  const int zeros = empty.accessor(-1, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, std::size_t(1) << 21);
+  empty.mesh({empty.primitive(zeros, empty.indices16({0, 1, 2}))});  // (a GLB's BIN chunk may not be empty)
+  empty.scene_of_all_meshes();
+  empty.write(dir.file("zeros.glb"));
+  CHECK(contains(read_error(dir.file("zeros.glb")), "2097152 elements and no bufferView: more than the limit"));
+  // An attribute with another count than POSITION.
+  ModelBuilder counts;
+  tinygltf::Primitive p = counts.primitive(counts.vec3(kSquare), counts.indices16(kSquareTriangles));
+  p.attributes["NORMAL"] = counts.vec3({0, 0, 1, 0, 0, 1, 0, 0, 1});
+  counts.mesh({p});
+  counts.scene_of_all_meshes();
+  counts.write(dir.file("counts.glb"));
+  CHECK(contains(read_error(dir.file("counts.glb")),
+                 "accessor 2 (NORMAL of primitive 0 of mesh 0) has 3 elements, but the primitive has 4 vertices"));
   // An index naming no vertex, and an accessor that does not exist.
   ModelBuilder bad_index;
   bad_index.mesh({bad_index.primitive(bad_index.vec3(kSquare), bad_index.indices16({0, 1, 4}))});
