@@ -31,9 +31,8 @@ pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 # (libstb-dev, pkg-config): PNG and JPEG coding, the same library tinygltf
 # decodes images with.
 find_package(TinyGLTF CONFIG REQUIRED)
-# nlohmann-json (header only, which tinygltf itself parses with): the reader
-# edits a Draco asset's JSON before tinygltf sees it (src/io/gltf_draco_json.h).
-find_package(nlohmann_json 3 REQUIRED)
+# nlohmann-json3-dev: the JSON of the .scm material chunk.
+find_package(nlohmann_json 3 CONFIG REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 if(SCM_WITH_DRACO)
   find_package(draco CONFIG QUIET)

@@ -36,6 +36,9 @@ add_library(scm::core ALIAS scm_core)
 set_target_properties(scm_core PROPERTIES EXPORT_NAME core OUTPUT_NAME scm_core)
 scm_library_defaults(scm_core)
 # OpenMesh: Vec3 is its vector type. Eigen: only in the solvers' sources.
+# nlohmann-json (header only): the glTF reader edits a Draco asset's JSON
+# before tinygltf sees it (src/io/gltf_draco_json.h); build-only, as an
+# installed libscm needs nothing of a header-only library.
 target_link_libraries(scm_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen TinyGLTF::TinyGLTF PkgConfig::STB
                                                     $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 # Draco: KHR_draco_mesh_compression and .drc in and out (io/gltf_*).
