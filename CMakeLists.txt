@@ -32,13 +32,11 @@ pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 # decodes images with.
 find_package(TinyGLTF CONFIG REQUIRED)
 # nlohmann-json (header only, which tinygltf itself parses with): the JSON of
-# the .scm material chunk, and the reader edits a Draco asset's JSON before
-# tinygltf sees it (src/io/gltf_draco_json.h).
+# the .scm material chunk and of the glTF writer (which keeps every byte of
+# the buffers and extensions in its own hands), and the reader edits a Draco
+# asset's JSON before tinygltf sees it (src/io/gltf_draco_json.h).
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
-# nlohmann-json3-dev (header-only): the JSON of the glTF writer, which keeps
-# every byte of the buffers and the extensions in its own hands.
-find_package(nlohmann_json 3 REQUIRED)
 if(SCM_WITH_DRACO)
   find_package(draco CONFIG QUIET)
   if(NOT TARGET draco::draco)
