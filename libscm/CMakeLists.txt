@@ -25,6 +25,14 @@ function(scm_library_defaults target)
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
+# Draco where the build has it; SCM_WITH_DRACO tells the sources either way.
+function(scm_link_draco target)
+  if(SCM_WITH_DRACO)
+    target_link_libraries(${target} PRIVATE draco::draco)
+  endif()
+  target_compile_definitions(${target} PRIVATE SCM_WITH_DRACO=$<BOOL:${SCM_WITH_DRACO}>)
+endfunction()
+
 set(SCM_CORE_MODULES core io topology param base refine lift texture metrics)
 set(SCM_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/remesh.cpp)
 foreach(module ${SCM_CORE_MODULES})
@@ -40,12 +48,7 @@ target_link_libraries(scm_core PUBLIC OpenMeshCore PRIVATE Eigen3::Eigen TinyGLT
 # Header-only, used by the sources alone: nothing for an installed package to find.
 target_link_libraries(scm_core PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 # Draco: KHR_draco_mesh_compression and .drc in and out (io/gltf_*).
-if(SCM_WITH_DRACO)
-  target_link_libraries(scm_core PRIVATE draco::draco)
-  target_compile_definitions(scm_core PRIVATE SCM_WITH_DRACO=1)
-else()
-  target_compile_definitions(scm_core PRIVATE SCM_WITH_DRACO=0)
-endif()
+scm_link_draco(scm_core)
 
 file(GLOB SCM_CODEC_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/format/*.cpp")
 if(NOT SCM_WITH_DRACO)
@@ -57,12 +60,7 @@ set_target_properties(scm_codec PROPERTIES EXPORT_NAME codec OUTPUT_NAME scm_cod
 scm_library_defaults(scm_codec)
 target_link_libraries(scm_codec PUBLIC scm_core PRIVATE ZLIB::ZLIB PkgConfig::LIBDEFLATE
                                            $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
-if(SCM_WITH_DRACO)
-  target_link_libraries(scm_codec PRIVATE draco::draco)
-  target_compile_definitions(scm_codec PRIVATE SCM_WITH_DRACO=1)
-else()
-  target_compile_definitions(scm_codec PRIVATE SCM_WITH_DRACO=0)
-endif()
+scm_link_draco(scm_codec)
 
 add_library(scm ${CMAKE_CURRENT_SOURCE_DIR}/src/remesh_to_scm.cpp)
 add_library(scm::scm ALIAS scm)

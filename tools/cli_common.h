@@ -214,4 +214,19 @@ inline std::string level_path(const std::string& output, int level) {
   return output.substr(0, dot) + "_level" + std::to_string(level) + output.substr(dot);
 }
 
+/// A tool's main: parse into Settings (a usage exit or -1 to go on), run,
+/// and turn an exception no stage caught (std::bad_alloc for a huge mesh)
+/// into a message and kProcessing.
+template <class Settings, class Parse, class Run>
+int tool_main(const char* tool, int argc, char** argv, Parse&& parse, Run&& run) {
+  Settings s;
+  if (const int code = parse(argc, argv, s); code >= 0) return code;
+  try {
+    return run(s);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: unexpected error: %s\n", tool, e.what());
+    return kProcessing;
+  }
+}
+
 }  // namespace scm::cli

@@ -257,13 +257,4 @@ int run(Settings& s) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  Settings s;
-  if (const int code = parse(argc, argv, s); code >= 0) return code;
-  try {
-    return run(s);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "scm-convert: unexpected error: %s\n", e.what());
-    return cli::kProcessing;
-  }
-}
+int main(int argc, char** argv) { return scm::cli::tool_main<Settings>("scm-convert", argc, argv, parse, run); }

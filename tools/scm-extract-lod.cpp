@@ -147,13 +147,4 @@ int run(const Settings& s) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  Settings s;
-  if (const int code = parse(argc, argv, s); code >= 0) return code;
-  try {
-    return run(s);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "scm-extract-lod: unexpected error: %s\n", e.what());
-    return cli::kProcessing;
-  }
-}
+int main(int argc, char** argv) { return scm::cli::tool_main<Settings>("scm-extract-lod", argc, argv, parse, run); }

@@ -316,13 +316,4 @@ int run(const Settings& s) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  Settings settings;
-  if (const int code = parse(argc, argv, settings); code >= 0) return code;
-  try {
-    return run(settings);
-  } catch (const std::exception& e) {  // e.g. bad_alloc for a huge mesh
-    std::cerr << "scm-metrics: unexpected error: " << e.what() << "\n";
-    return scm::cli::kProcessing;
-  }
-}
+int main(int argc, char** argv) { return scm::cli::tool_main<Settings>("scm-metrics", argc, argv, parse, run); }
