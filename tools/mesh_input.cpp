@@ -17,6 +17,7 @@ void add_mesh_input_options(CLI::App& app, MeshInputOptions& options) {
   app.add_option("--primitive", options.gltf.primitive, "glTF: take only this primitive of the chosen mesh(es)")
       ->type_name("N")
       ->check(integer_in(0, 1 << 20))
+      ->default_str("all")
       ->group(group);
   app.add_flag_callback(
          "--no-transforms", [&options] { options.gltf.apply_transforms = false; },

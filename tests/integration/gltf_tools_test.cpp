@@ -131,6 +131,16 @@ TEST_CASE("A glTF asset and its Draco twin give the same remesh within Draco's q
   SKIP_WITHOUT_SHARED_CORPUS(plain, "gltf/Duck_front.glb");
   const auto draco = test::shared_corpus_file("gltf/Duck_front_draco.glb");
   SKIP_WITHOUT_SHARED_CORPUS(draco, "gltf/Duck_front_draco.glb");
+  // Through the tools, the Draco twin also comes out as a textured chain.
+  const test::TempDir scratch("gltf_twin_");
+  const fs::path scm = scratch.path() / "twin.scm", chain = scratch.path() / "twin.glb";
+  REQUIRE(run("scm-remesh", q(*draco) + " -o " + q(scm) + " --levels 3 -q") == 0);
+  REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(chain) + " --lod-chain -q") == 0);
+  const RawMesh lod0 = read_gltf(chain.string());
+  REQUIRE(lod0.materials.size() == 1);
+  CHECK(lod0.materials[0].base_color.present());
+  CHECK(lod0.faces.size() == read_scm(scm.string()).hierarchy.leaf_triangles(3).size());
+
   RemeshToScmOptions o;
   o.remesh.refine.levels = 3;
   o.texture = TextureTransfer::None;
