@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <set>
 
@@ -192,6 +193,19 @@ std::vector<int> choose_levels(const LevelChoice& c, const LevelTable& t) {
     out.push_back(level);
   }
   return out;
+}
+
+void report_levels(const char* tool, const std::vector<int>& levels, const LevelTable& table,
+                   const std::vector<std::string>& written, const LevelChoice& choice, const std::string& output) {
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    const int l = levels[i];
+    const std::string what =
+        choice.chain() ? "LOD" + std::to_string(i) + " = level " + std::to_string(l) : "level " + std::to_string(l);
+    const std::string file = i < written.size() ? " -> " + written[i] : std::string();
+    std::fprintf(stderr, "%s: %s: %zu triangles, error bound %g%s\n", tool, what.c_str(), table.triangles[l],
+                 table.error[l], file.c_str());
+  }
+  if (choice.lod_chain) std::fprintf(stderr, "%s: wrote %s (MSFT_lod)\n", tool, output.c_str());
 }
 
 std::string lod_path(const std::string& path, int lod) {

@@ -72,6 +72,11 @@ std::vector<std::string> write_levels(const std::string& path, const scm::ScmHie
                                       const LevelChoice& choice, const LevelTable& table, const scm::Material* material,
                                       const std::vector<scm::Image>& images, const MeshOutputOptions& options);
 
+/// Prints to stderr, per level written, "TOOL: LOD<i> = level <k>: N
+/// triangles, error bound E -> FILE" (a chain) or "TOOL: level <k>: ...".
+void report_levels(const char* tool, const std::vector<int>& levels, const LevelTable& table,
+                   const std::vector<std::string>& written, const LevelChoice& choice, const std::string& output);
+
 /// One mesh to `path` by extension (OBJ with a textured material gets its
 /// MTL and images). Throws scm::Error.
 void write_mesh_output(const std::string& path, const scm::LodMesh& mesh, const scm::Material* material,

@@ -140,11 +140,7 @@ int write_hierarchy(const Settings& s, const ScmHierarchy& h, const VertexAttrib
     std::fprintf(stderr, "scm-convert: %s\n", e.what());
     return cli::kOutputWrite;
   }
-  if (!s.quiet)
-    for (std::size_t i = 0; i < levels.size(); ++i)
-      std::fprintf(stderr, "scm-convert: level %d: %zu triangles, error bound %g -> %s\n", levels[i],
-                   table.triangles[levels[i]], level_error[levels[i]],
-                   (i < written.size() ? written[i] : written.front()).c_str());
+  if (!s.quiet) cli::report_levels("scm-convert", levels, table, written, s.choice, s.output);
   return cli::kOk;
 }
 

@@ -132,16 +132,7 @@ int run(const Settings& s) {
     std::fprintf(stderr, "scm-extract-lod: %s\n", e.what());
     return cli::kOutputWrite;
   }
-  if (!s.quiet) {
-    for (std::size_t i = 0; i < levels.size(); ++i) {
-      const int l = levels[i];
-      const std::string what =
-          s.choice.chain() ? "LOD" + std::to_string(i) + " = level " + std::to_string(l) : "level " + std::to_string(l);
-      std::fprintf(stderr, "scm-extract-lod: %s: %zu triangles, error bound %g%s%s\n", what.c_str(), table.triangles[l],
-                   f.level_error[l], i < written.size() ? " -> " : "", i < written.size() ? written[i].c_str() : "");
-    }
-    if (s.choice.lod_chain) std::fprintf(stderr, "scm-extract-lod: wrote %s (MSFT_lod)\n", s.output.c_str());
-  }
+  if (!s.quiet) cli::report_levels("scm-extract-lod", levels, table, written, s.choice, s.output);
   return cli::kOk;
 }
 

@@ -8,9 +8,13 @@
 #include "scm/core/error.h"
 #include "scm/core/files.h"
 #include "scm/core/geometry.h"
+#include "scm/core/material.h"
 #include "scm/core/mesh.h"
 #include "scm/core/progress.h"
 
+#include "scm/io/gltf_read.h"
+#include "scm/io/gltf_write.h"
+#include "scm/io/image.h"
 #include "scm/io/mesh_io.h"
 #include "scm/io/svg.h"
 
@@ -33,12 +37,15 @@
 #include "scm/refine/uniform_refine.h"
 
 #include "scm/lift/attributes.h"
+#include "scm/texture/bake.h"
+#include "scm/texture/fidelity.h"
 
 #include "scm/metrics/distance.h"
 #include "scm/metrics/quality.h"
 
 #include "scm/format/normal_lift.h"
 #include "scm/format/scm_file.h"
+#include "scm/format/scm_material.h"
 
 #include "scm/remesh.h"
 #include "scm/remesh_to_scm.h"
