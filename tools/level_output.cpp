@@ -3,6 +3,7 @@
 #include "cli_common.h"
 #include "scm/core/error.h"
 #include "scm/core/files.h"
+#include "scm/format/scm_encode.h"
 #include "scm/io/mesh_io.h"
 #include "scm/lift/attributes.h"
 
@@ -152,7 +153,13 @@ void check_level_choice(const LevelChoice& c, const MeshOutputOptions& o, const 
         "--max-error-abs or --all");
   if (!c.chain() && (!c.levels.empty() || c.max_error.size() > 1 || c.triangles.size() > 1))
     throw UsageError("several levels make a chain: add --lod-chain or --lod-files (or --all for every level)");
+  check_mesh_output(o, ext);
+}
+
+void check_mesh_output(const MeshOutputOptions& o, const std::string& ext) {
   if (o.gltf.quantize && o.gltf.draco) throw UsageError("choose one of --quantize and --draco");
+  if ((o.gltf.draco || ext == "drc") && !scm::scm_draco_available())
+    throw UsageError("Draco output needs a libscm built with Draco (SCM_WITH_DRACO=ON, Debian libdraco-dev)");
   if ((o.gltf.quantize || o.gltf.draco) && !gltf_extension(ext))
     throw UsageError("--quantize and --draco are forms of glTF output (.glb, .gltf); .drc is always Draco");
   try {

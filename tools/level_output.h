@@ -37,8 +37,12 @@ void add_level_choice_options(CLI::App& app, LevelChoice& choice);
 /// --texcoord-bits, --normal-bits and --color-bits to the caller (scm-convert shares them
 /// with the .scm coding).
 void add_mesh_output_options(CLI::App& app, MeshOutputOptions& options, bool attribute_bits = true);
-/// The rules between them for output extension `ext`; throws UsageError.
+/// The rules between them for output extension `ext` (check_mesh_output
+/// included); throws UsageError.
 void check_level_choice(const LevelChoice& choice, const MeshOutputOptions& options, const std::string& ext);
+/// The output form's own rules: --quantize or --draco, glTF only, Draco in
+/// the build, bits in range. Throws UsageError.
+void check_mesh_output(const MeshOutputOptions& options, const std::string& ext);
 
 /// Whether the tools write this extension as a mesh.
 bool is_mesh_output_extension(const std::string& ext);

@@ -115,8 +115,7 @@ int parse(int argc, char** argv, Settings& s) {
     if (ext == "scm" && s.all_levels)
       throw cli::UsageError("--all-levels writes meshes; a .scm file holds every level already");
     cli::check_remesh_options(handles, s.options, ext == "scm");
-    if ((s.output_options.gltf.quantize || s.output_options.gltf.draco) && ext != "gltf" && ext != "glb")
-      throw cli::UsageError("--quantize and --draco are forms of glTF output (.glb, .gltf)");
+    cli::check_mesh_output(s.output_options, ext);
   });
 }
 

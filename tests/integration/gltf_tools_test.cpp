@@ -105,6 +105,11 @@ TEST_CASE("A textured glTF disk remeshes into a .scm with a baked material and c
 
   // Draco forms: the same triangles, positions within the quantization.
   for (const char* name : {"draco.glb", "lod0.drc"}) {
+    if (!SCM_WITH_DRACO) {
+      INFO(name);
+      CHECK(run("scm-extract-lod", q(scm) + " -o " + q(dir / name) + (name[0] == 'd' ? " --draco" : "")) == 2);
+      continue;
+    }
     INFO(name);
     const fs::path out = dir / name;
     const std::string extra = std::string(name) == "draco.glb" ? " --draco" : "";
@@ -131,6 +136,11 @@ TEST_CASE("A glTF asset and its Draco twin give the same remesh within Draco's q
   SKIP_WITHOUT_SHARED_CORPUS(plain, "gltf/Duck_front.glb");
   const auto draco = test::shared_corpus_file("gltf/Duck_front_draco.glb");
   SKIP_WITHOUT_SHARED_CORPUS(draco, "gltf/Duck_front_draco.glb");
+  if (!SCM_WITH_DRACO) {
+    test::record_skip("this build has no Draco decoder (SCM_WITH_DRACO=OFF)");
+    WARN("SKIPPED: no Draco in this build");
+    return;
+  }
   // Through the tools, the Draco twin also comes out as a textured chain.
   const test::TempDir scratch("gltf_twin_");
   const fs::path scm = scratch.path() / "twin.scm", chain = scratch.path() / "twin.glb";
@@ -177,9 +187,15 @@ TEST_CASE("Closed and multi-boundary glTF and Draco assets load, and the remeshe
     const auto path = test::shared_corpus_file(file);
     SKIP_WITHOUT_SHARED_CORPUS(path, file);
     const std::string ext = file_extension(*path);
+    const std::string err = scratch.file("err.txt");
+    if (!SCM_WITH_DRACO && (ext == "drc" || std::string(file).find("Draco") != std::string::npos)) {
+      // Without a Draco decoder the file cannot be read, and the tool says why.
+      CHECK(run("scm-remesh", q(*path) + " -o " + q(scratch.file("x.scm")) + " -q", err) == 3);
+      CHECK_THAT(test::read_bytes(err), Catch::Contains("Draco"));
+      continue;
+    }
     const RawMesh raw = ext == "drc" ? read_drc(*path) : read_gltf(*path);
     CHECK_FALSE(raw.faces.empty());
-    const std::string err = scratch.file("err.txt");
     CHECK(run("scm-remesh", q(*path) + " -o " + q(scratch.file("x.scm")) + " -q", err) == 4);
     const std::string text = test::read_bytes(err);
     CHECK_THAT(text, Catch::Contains("boundary") || Catch::Contains("closed") || Catch::Contains("component") ||
@@ -241,15 +257,16 @@ TEST_CASE("Every glTF the tools write passes the Khronos glTF Validator with no 
     INFO(name);
     const fs::path scm = dir / (name + ".scm");
     REQUIRE(run("scm-remesh", "'" + input + "' -o " + q(scm) + " --levels 3 --texture-size 256 -q") == 0);
-    const std::pair<std::string, std::string> outputs[] = {
-        {name + ".glb", ""},
-        {name + ".gltf", ""},
-        {name + "_quantized.glb", " --quantize"},
-        {name + "_chain.glb", " --lod-chain"},
-        {name + "_chain.gltf", " --lod-chain --quantize"},
-        {name + ".glb", " --lod-files"},
-        {name + "_draco.glb", " --draco"},  // its uncompressed twin: NAME.glb
-        {name + "_draco_chain.glb", " --draco --lod-chain"}};
+    std::vector<std::pair<std::string, std::string>> outputs = {{name + ".glb", ""},
+                                                                {name + ".gltf", ""},
+                                                                {name + "_quantized.glb", " --quantize"},
+                                                                {name + "_chain.glb", " --lod-chain"},
+                                                                {name + "_chain.gltf", " --lod-chain --quantize"},
+                                                                {name + ".glb", " --lod-files"}};
+    if (SCM_WITH_DRACO) {
+      outputs.emplace_back(name + "_draco.glb", " --draco");  // its uncompressed twin: NAME.glb
+      outputs.emplace_back(name + "_draco_chain.glb", " --draco --lod-chain");
+    }
     for (const auto& [out, flags] : outputs) {
       REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(dir / out) + flags + " -q") == 0);
       if (flags != " --lod-files") files.push_back((dir / out).string());
