@@ -47,7 +47,7 @@ a, b, c = (mpimg.imread(f"{stem}_{k}.png")[..., :3] * 255.0 for k in ("input", "
 background = np.all(np.abs(a - a[0, 0]) < 1, axis=2) & np.all(np.abs(b - b[0, 0]) < 1, axis=2)
 diff = np.abs(a - b).mean(axis=2)
 print(f"mean pixel difference input vs LOD0: {diff.mean():.2f} (8-bit units, whole image), "
-      f"{diff[~background].mean():.2f} over the {np.count_nonzero(~background)} pixels the duck covers in either")
+      f"{diff[~background].mean():.2f} over the {np.count_nonzero(~background)} pixels the object covers in either")
 # "scm-extract-lod: LOD2 = level 6: 1234 triangles, error bound ..."
 lods = {int(m[1]): (m[2], m[3]) for m in re.finditer(r"LOD(\d+) = level (\d+): (\d+) triangles", open(chain).read())}
 fig, axes = plt.subplots(1, 3, figsize=(12, 4.3))
