@@ -134,6 +134,10 @@ RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& option
       ->check(integer_in(1, 30))
       ->group(coding);
 
+  app.add_flag("--fix-orientation", options.fix_orientation,
+               "turn the faces stored against their neighbours' orientation (and say how many) instead of refusing "
+               "the input; a surface that cannot be oriented is still refused")
+      ->group("Input");
   const char* texture = "Textures";
   add_choice(app, "--texture", options.texture,
              {{"auto", TextureTransfer::Auto},

@@ -225,6 +225,9 @@ int from_mesh(Settings& s) {
     }
   }
   for (const std::string& note : r.notes) std::fprintf(stderr, "scm-convert: note: %s\n", note.c_str());
+  if (s.options.fix_orientation && !s.quiet)
+    std::fprintf(stderr, "scm-convert: --fix-orientation turned %zu face%s to agree with their neighbours\n",
+                 r.reoriented_faces, r.reoriented_faces == 1 ? "" : "s");
   if (to_scm) {
     try {
       write_file_atomically(s.output, r.bytes);

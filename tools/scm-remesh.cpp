@@ -301,6 +301,8 @@ int exit_code_for(const RemeshToScmError& e, const Settings& s) {
     case RemeshToScmStage::Input:
       // Validation errors do not name the file.
       std::fprintf(stderr, "scm-remesh: %s: %s\n", s.input.c_str(), e.what());
+      if (!s.options.fix_orientation && std::string(e.what()).find("not consistently oriented") != std::string::npos)
+        std::fprintf(stderr, "scm-remesh: --fix-orientation turns such faces\n");
       return cli::exit_code_for_input(e);
     case RemeshToScmStage::Remesh:
       std::fprintf(stderr, "scm-remesh: remeshing failed: %s\n", e.what());
@@ -341,6 +343,9 @@ void report_remesh(const Settings& s, const RemeshToScmResult& result) {
                  result.images.size(), result.images.size() == 1 ? "" : "s", result.images[0].width,
                  result.images[0].height);
   for (const std::string& note : result.notes) std::fprintf(stderr, "scm-remesh: note: %s\n", note.c_str());
+  if (s.options.fix_orientation && !s.quiet)
+    std::fprintf(stderr, "scm-remesh: --fix-orientation turned %zu face%s to agree with their neighbours\n",
+                 result.reoriented_faces, result.reoriented_faces == 1 ? "" : "s");
   if (!s.quiet)
     std::fprintf(stderr,
                  "scm-remesh: %s parametrization: mean energy %.6f (2 = isometric), %d levels, %d sweeps on the finest "

@@ -3,6 +3,7 @@
 #include "scm/lift/attributes.h"
 #include "scm/metrics/distance.h"
 #include "scm/texture/bake.h"
+#include "scm/topology/orientation.h"
 
 #include <cmath>
 #include <memory>
@@ -124,11 +125,19 @@ VertexAttributes lifted_attributes(const RawMesh& raw, const TriangleMesh& input
   return a;
 }
 
+// The input as the remesh takes it: with fix_orientation, a copy whose
+// flipped faces are turned (`turned` of them).
+const RawMesh& oriented(const RawMesh& raw, const RemeshToScmOptions& options, RawMesh& storage, std::size_t& turned) {
+  if (!options.fix_orientation) return raw;
+  storage = raw;
+  turned = at_stage(RemeshToScmStage::Input, [&] { return fix_orientation(storage); });
+  return storage;
+}
+
 // remesh_disk, also handing out the input's attributes (for normal lifting,
 // which interpolates them again where it moved vertices).
 RemeshToScmResult remesh_disk(const RawMesh& raw, const RemeshToScmOptions& options,
                               VertexAttributes& input_attributes) {
-  check_remesh_to_scm_options(options);
   RemeshToScmResult out;
   at_stage(RemeshToScmStage::Input, [&] {
     try {
@@ -181,14 +190,25 @@ RemeshToScmResult remesh_disk(const RawMesh& raw, const RemeshToScmOptions& opti
 
 }  // namespace
 
-RemeshToScmResult remesh_disk(const RawMesh& raw, const RemeshToScmOptions& options) {
-  VertexAttributes input_attributes;
-  return remesh_disk(raw, options, input_attributes);
-}
-
-RemeshToScmResult remesh_to_scm(const RawMesh& raw, const RemeshToScmOptions& options) {
+RemeshToScmResult remesh_disk(const RawMesh& input, const RemeshToScmOptions& options) {
+  check_remesh_to_scm_options(options);
+  RawMesh reoriented;
+  std::size_t turned = 0;
+  const RawMesh& raw = oriented(input, options, reoriented, turned);
   VertexAttributes input_attributes;
   RemeshToScmResult out = remesh_disk(raw, options, input_attributes);
+  out.reoriented_faces = turned;
+  return out;
+}
+
+RemeshToScmResult remesh_to_scm(const RawMesh& input, const RemeshToScmOptions& options) {
+  check_remesh_to_scm_options(options);
+  RawMesh reoriented;
+  std::size_t turned = 0;
+  const RawMesh& raw = oriented(input, options, reoriented, turned);
+  VertexAttributes input_attributes;
+  RemeshToScmResult out = remesh_disk(raw, options, input_attributes);
+  out.reoriented_faces = turned;
   const ScmHierarchy& h = out.remesh.remesh.hierarchy;
   const ProgressCallback& progress = options.remesh.progress;
   at_stage(RemeshToScmStage::Encode, [&] {

@@ -195,3 +195,13 @@ TEST_CASE("scm-remesh warns when --max-level is too low for --max-error", "[tool
   CHECK(j.at("refinement").at("over_bound_at_max_level").get<std::size_t>() > 0);
   CHECK(!j.at("refinement").contains("uniform_equivalent"));
 }
+
+TEST_CASE("scm-remesh --fix-orientation turns a flipped face and says so", "[tools]") {
+  const test::TempDir scratch("scm_remesh_cli_orient_");
+  const std::string input = test::project_corpus_file("bad/flipped_face.obj");
+  const std::string out = scratch.file("out.obj"), err = scratch.file("err.txt");
+  CHECK(remesh("'" + input + "' -o '" + out + "' -q") == 4);
+  REQUIRE(test::run_tool(kTool, "'" + input + "' -o '" + out + "' --levels 2 --fix-orientation", err) == 0);
+  CHECK_THAT(test::read_bytes(err), Catch::Contains("turned 1 face to agree"));
+  CHECK(analyze_mesh(read_raw_mesh(out)).n_misoriented_edges == 0);
+}

@@ -54,6 +54,10 @@ struct RemeshToScmOptions {
   /// Carry the input's texture coordinates, normals and colours, where it
   /// has them, onto the remesh (lift/attributes.h) and into the file.
   bool attributes = true;
+  /// Turn faces stored against their neighbours' orientation before
+  /// validation (topology/orientation.h); a non-orientable input is still
+  /// refused. Off: such an input is refused, naming a face to turn.
+  bool fix_orientation = false;
   /// Textures (with attributes on): baked, interpolated or dropped.
   TextureTransfer texture = TextureTransfer::Auto;
   BakeOptions bake;
@@ -108,6 +112,8 @@ struct RemeshToScmResult {
   TextureTransfer texture = TextureTransfer::None;
   std::optional<Material> material;
   std::vector<Image> images;
+  /// Faces fix_orientation turned (0 without it).
+  std::size_t reoriented_faces = 0;
   /// What was left out and why (e.g. texture coordinates with a seam and no
   /// texture to bake), for the tools to say.
   std::vector<std::string> notes;
