@@ -85,6 +85,11 @@ def main():
            "--quantization-bits", "12", "--tangent-shift", "2")
     remesh("cylinder_patch.obj", "cylinder_patch_5pct_q12_draco_base.scm", "--max-error", "0.05",
            "--quantization-bits", "12", "--base-coding", "draco")
+    # Version 3.1: colours and the material chunk (a 32 x 32 baked texture).
+    remesh("textured_cap.glb", "textured_cap_3_1_levels2.scm", "--levels", "2", "--texture-size", "32",
+           "--texture-gutter", "2")
+    remesh("textured_cap.glb", "textured_cap_3_1_q10_levels2.scm", "--levels", "2", "--texture-size", "32", "--texture-gutter", "2",
+           "--quantization-bits", "10")
     with tempfile.TemporaryDirectory() as tmp:
         grid = os.path.join(tmp, "uv_grid.obj")
         uv_grid(grid)
