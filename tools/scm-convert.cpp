@@ -190,9 +190,12 @@ int from_mesh(Settings& s) {
       std::fprintf(stderr, "scm-convert: %s: %s\n", s.input.c_str(), e.what());
       return cli::kInputInvalid;
     }
-    const Material* material = raw.materials.empty() ? nullptr : &raw.materials[0];
-    if (raw.materials.size() > 1)
-      std::fprintf(stderr, "scm-convert: note: %zu materials: the output keeps the first\n", raw.materials.size());
+    std::size_t used = 0;
+    const int main = main_material(raw, &used);
+    const Material* material = main < 0 ? nullptr : &raw.materials[main];
+    if (used > 1)
+      std::fprintf(stderr,
+                   "scm-convert: note: the faces use %zu materials: the output keeps the one most of them use\n", used);
     try {
       cli::write_mesh_output(s.output, m, material, raw.images, s.output_options);
     } catch (const Error& e) {

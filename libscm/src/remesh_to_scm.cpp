@@ -180,9 +180,12 @@ RemeshToScmResult remesh_disk(const RawMesh& raw, const RemeshToScmOptions& opti
     });
   } else if (out.texture == TextureTransfer::Interpolate && !raw.materials.empty()) {
     // The input's own material and images go with its coordinates.
-    out.material = raw.materials[0];
+    std::size_t used = 0;
+    out.material = raw.materials[main_material(raw, &used)];
     out.images = raw.images;
-    if (raw.materials.size() > 1) out.notes.push_back("several materials: the file keeps the first");
+    if (used > 1)
+      out.notes.push_back("the faces use " + std::to_string(used) +
+                          " materials: the file keeps the one most of them use (bake to keep them all)");
   }
   out.tangent_shift = effective_tangent_shift(options);
   return out;

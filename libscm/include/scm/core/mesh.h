@@ -58,6 +58,11 @@ struct RawMesh {
   std::vector<std::string> warnings;
 };
 
+/// The material most faces of `raw` use (its index into raw.materials), and
+/// in `used`, when given, how many different materials the faces use; -1
+/// without materials. A face index outside the materials counts for none.
+int main_material(const RawMesh& raw, std::size_t* used = nullptr);
+
 /// Index of the first corner of face f in RawMesh's per-corner arrays.
 inline std::size_t corner_offset(const RawMesh& raw, std::size_t f) {
   std::size_t offset = 0;
