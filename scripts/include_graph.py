@@ -20,6 +20,7 @@ LAYERS = [
     ["core"],
     ["io", "topology", "metrics"],
     ["param"],
+    ["chart"],
     ["base"],
     ["refine"],
     ["lift", "texture"],

@@ -1,0 +1,484 @@
+// segment_into_disks: validate, grow charts from seeds (Lloyd iterations with
+// a normal-cone cost, then a last growth that only lets a face join a chart
+// when the chart stays a disk), merge small charts, split distorted ones.
+#include "scm/chart/charts.h"
+
+#include "chart/curves.h"
+#include "chart/submesh.h"
+#include "scm/core/error.h"
+#include "scm/param/parametrize.h"
+#include "scm/topology/boundary.h"
+#include "scm/topology/validate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <map>
+#include <queue>
+#include <string>
+#include <tuple>
+
+namespace scm {
+namespace chart_detail {
+
+SurfaceAdjacency surface_adjacency(const TriangleMesh& mesh) {
+  SurfaceAdjacency adj;
+  const std::size_t n_vertices = std::max(mesh.points.size(), vertex_count(mesh.triangles));
+  adj.twin = halfedge_twins(mesh.triangles, outgoing_halfedges(n_vertices, mesh.triangles));
+  adj.vertex_faces = vertex_triangles(n_vertices, mesh.triangles);
+  const std::size_t n = mesh.triangles.size();
+  adj.normal.resize(n);
+  adj.centroid.resize(n);
+  adj.area.resize(n);
+  for (std::size_t f = 0; f < n; ++f) {
+    const Vec3& a = mesh.points[mesh.triangles[f][0]];
+    const Vec3& b = mesh.points[mesh.triangles[f][1]];
+    const Vec3& c = mesh.points[mesh.triangles[f][2]];
+    const Vec3 cr = OpenMesh::cross(b - a, c - a);
+    const double len = cr.norm();
+    adj.area[f] = 0.5 * len;
+    adj.normal[f] = len > 0 ? cr / len : Vec3(0, 0, 0);
+    adj.centroid[f] = (a + b + c) / 3.0;
+  }
+  return adj;
+}
+
+}  // namespace chart_detail
+
+namespace {
+
+using namespace chart_detail;
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Refuses what the charts cannot be made of, naming the element.
+void require_manifold_oriented(const TriangleMesh& mesh) {
+  RawMesh raw;
+  raw.points = mesh.points;
+  raw.faces.reserve(mesh.triangles.size());
+  for (const Triangle& t : mesh.triangles) raw.faces.push_back({t[0], t[1], t[2]});
+  const TopologyReport r = analyze_mesh(raw);
+  auto first_error_with = [&](std::initializer_list<const char*> words) -> std::string {
+    for (const std::string& e : r.errors)
+      for (const char* w : words)
+        if (e.find(w) != std::string::npos) return e;
+    return r.errors.empty() ? std::string("invalid mesh") : r.errors.front();
+  };
+  const std::string what = " (" + summary(r) + "); segment_into_disks needs a manifold, consistently oriented mesh";
+  if (r.n_bad_indices > 0 || r.n_repeated_index_faces > 0 || !r.is_manifold() || !r.orientable ||
+      r.n_misoriented_edges > 0 || r.n_duplicate_faces > 0)
+    throw Error(ErrorCode::InvalidTopology,
+                "cannot segment into charts: " +
+                    first_error_with({"index", "repeat", "manifold", "orient", "duplicate"}) + what);
+  if (r.n_nonfinite_points > 0 || r.n_degenerate_faces > 0)
+    throw Error(ErrorCode::InvalidGeometry,
+                "cannot segment into charts: " + first_error_with({"NaN", "Inf", "finite", "degenerate"}) + what);
+}
+
+/// Faces connected through edges, each component ascending.
+std::vector<std::vector<int>> edge_components(const SurfaceAdjacency& adj, std::size_t n_faces) {
+  std::vector<int> comp(n_faces, -1);
+  std::vector<std::vector<int>> out;
+  for (std::size_t s = 0; s < n_faces; ++s) {
+    if (comp[s] >= 0) continue;
+    std::vector<int> faces{static_cast<int>(s)}, stack{static_cast<int>(s)};
+    comp[s] = static_cast<int>(out.size());
+    while (!stack.empty()) {
+      const int f = stack.back();
+      stack.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        const int t = adj.twin[3 * f + k];
+        if (t >= 0 && comp[t / 3] < 0) comp[t / 3] = comp[s], faces.push_back(t / 3), stack.push_back(t / 3);
+      }
+    }
+    std::sort(faces.begin(), faces.end());
+    out.push_back(std::move(faces));
+  }
+  return out;
+}
+
+/// The state of region growing over the faces of one region (a component,
+/// or a chart being split): labels are global, region faces start at -1.
+struct Grower {
+  const TriangleMesh& mesh;
+  const SurfaceAdjacency& adj;
+  const ChartOptions& options;
+  std::vector<int>& label;
+  double radius = 1.0;  ///< expected chart radius: the distance scale of the compactness term
+  std::vector<int> seed;
+  std::vector<Vec3> proxy_normal;
+  std::vector<int> ids;  ///< global chart id of each local chart
+  double crease_cos = 0.0;
+
+  double cost(int f, int local, int via_halfedge) const {
+    const double dev = 1.0 - OpenMesh::dot(adj.normal[f], proxy_normal[local]);
+    const double d = (adj.centroid[f] - adj.centroid[seed[local]]).norm() / radius;
+    double c = dev + options.compactness * d * d;
+    const int t = adj.twin[via_halfedge];
+    if (t >= 0 && OpenMesh::dot(adj.normal[f], adj.normal[t / 3]) < crease_cos) c += options.crease_penalty;
+    return c;
+  }
+
+  bool vertex_in_chart(int v, int id) const {
+    for (const int* f = adj.vertex_faces.row_begin(v); f != adj.vertex_faces.row_end(v); ++f)
+      if (label[*f] == id) return true;
+    return false;
+  }
+
+  /// Adding f to chart `id` keeps it a disk: f shares one edge with it and
+  /// its third vertex is new (no pinch), or f shares two edges (it closes the
+  /// boundary at their common vertex). Three would close a sphere.
+  bool keeps_disk(int f, int id) const {
+    int shared = 0, shared_k = -1;
+    for (int k = 0; k < 3; ++k) {
+      const int t = adj.twin[3 * f + k];
+      if (t >= 0 && label[t / 3] == id) ++shared, shared_k = k;
+    }
+    if (shared == 2) return true;
+    if (shared != 1) return false;
+    return !vertex_in_chart(mesh.triangles[f][(shared_k + 2) % 3], id);
+  }
+
+  /// Grows every local chart from its seed over unlabeled faces of the
+  /// region (label -1). `constrained`: only disk-preserving additions.
+  void grow(bool constrained) {
+    using Entry = std::tuple<double, int, int>;  // cost, face, local chart
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+    auto push_neighbours = [&](int f, int local) {
+      for (int k = 0; k < 3; ++k) {
+        const int t = adj.twin[3 * f + k];
+        if (t >= 0 && label[t / 3] == -1) queue.emplace(cost(t / 3, local, t), t / 3, local);
+      }
+    };
+    for (std::size_t i = 0; i < seed.size(); ++i)
+      if (label[seed[i]] == -1) label[seed[i]] = ids[i];
+    for (std::size_t i = 0; i < seed.size(); ++i)
+      if (label[seed[i]] == ids[i]) push_neighbours(seed[i], static_cast<int>(i));
+    while (!queue.empty()) {
+      const auto [c, f, local] = queue.top();
+      queue.pop();
+      (void)c;
+      if (label[f] != -1) continue;
+      if (constrained && !keeps_disk(f, ids[local])) continue;
+      label[f] = ids[local];
+      push_neighbours(f, local);
+    }
+  }
+};
+
+/// Dijkstra over the region's face graph (centroid distances) from `sources`.
+std::vector<double> face_distances(const SurfaceAdjacency& adj, const std::vector<int>& region_faces,
+                                   const std::vector<char>& in_region, const std::vector<int>& sources) {
+  std::vector<double> dist(adj.area.size(), std::numeric_limits<double>::infinity());
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  for (int s : sources) dist[s] = 0, queue.emplace(0.0, s);
+  while (!queue.empty()) {
+    const auto [d, f] = queue.top();
+    queue.pop();
+    if (d > dist[f]) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int t = adj.twin[3 * f + k];
+      if (t < 0 || !in_region[t / 3]) continue;
+      const double nd = d + (adj.centroid[f] - adj.centroid[t / 3]).norm();
+      if (nd < dist[t / 3]) dist[t / 3] = nd, queue.emplace(nd, t / 3);
+    }
+  }
+  (void)region_faces;
+  return dist;
+}
+
+/// k seeds by farthest-point sampling over the region, the first one the
+/// face farthest from the region's first face.
+std::vector<int> farthest_seeds(const SurfaceAdjacency& adj, const std::vector<int>& region,
+                                const std::vector<char>& in_region, int k) {
+  std::vector<int> seeds;
+  std::vector<double> dist = face_distances(adj, region, in_region, {region.front()});
+  for (int i = 0; i < k; ++i) {
+    int best = region.front();
+    for (int f : region)
+      if (dist[f] > dist[best]) best = f;
+    if (!seeds.empty() && dist[best] == 0) break;  // fewer faces than seeds
+    seeds.push_back(best);
+    const std::vector<double> d = face_distances(adj, region, in_region, {best});
+    if (seeds.size() == 1) dist = d;
+    else
+      for (int f : region) dist[f] = std::min(dist[f], d[f]);
+  }
+  return seeds;
+}
+
+/// Segments the faces `region` (currently labelled -1 in `label`) into about
+/// k disk charts with global ids from next_id on; returns the ids used.
+std::vector<int> segment_region(const TriangleMesh& mesh, const SurfaceAdjacency& adj, const ChartOptions& options,
+                                const std::vector<int>& region, int k, std::vector<int>& label, int& next_id,
+                                int& leftover_charts) {
+  std::vector<char> in_region(mesh.triangles.size(), 0);
+  double region_area = 0;
+  for (int f : region) in_region[f] = 1, region_area += adj.area[f];
+  Grower g{mesh, adj, options, label, 1.0, {}, {}, {}, 0.0};
+  g.crease_cos = std::cos(options.crease_angle_degrees * kPi / 180.0);
+  g.seed = farthest_seeds(adj, region, in_region, std::max(1, k));
+  g.radius = std::max(1e-300, std::sqrt(region_area / (kPi * g.seed.size())));
+  for (int s : g.seed) g.proxy_normal.push_back(adj.normal[s]);
+  for (std::size_t i = 0; i < g.seed.size(); ++i) g.ids.push_back(next_id + static_cast<int>(i));
+  // Lloyd: unconstrained growth, then each chart's proxy normal becomes its
+  // mean normal and its seed the face that fits it best near its centre.
+  for (int it = 0; it < options.lloyd_iterations; ++it) {
+    g.grow(false);
+    const std::size_t n = g.seed.size();
+    std::vector<Vec3> normal_sum(n, Vec3(0, 0, 0)), centre(n, Vec3(0, 0, 0));
+    std::vector<double> area(n, 0.0);
+    for (int f : region) {
+      const int l = label[f] - next_id;
+      normal_sum[l] += adj.area[f] * adj.normal[f];
+      centre[l] += adj.area[f] * adj.centroid[f];
+      area[l] += adj.area[f];
+    }
+    std::vector<double> best(n, std::numeric_limits<double>::infinity());
+    std::vector<int> new_seed = g.seed;
+    for (std::size_t l = 0; l < n; ++l) {
+      if (normal_sum[l].norm() > 0) g.proxy_normal[l] = normal_sum[l] / normal_sum[l].norm();
+      if (area[l] > 0) centre[l] /= area[l];
+    }
+    for (int f : region) {
+      const int l = label[f] - next_id;
+      const double d = (adj.centroid[f] - centre[l]).norm() / g.radius;
+      const double e = 1.0 - OpenMesh::dot(adj.normal[f], g.proxy_normal[l]) + options.compactness * d * d;
+      if (e < best[l]) best[l] = e, new_seed[l] = f;
+    }
+    g.seed = new_seed;
+    for (int f : region) label[f] = -1;
+  }
+  g.grow(true);
+  // Faces no chart could take without losing its disk start charts of their own.
+  std::vector<int> ids = g.ids;
+  next_id += static_cast<int>(g.seed.size());
+  for (int f : region) {
+    if (label[f] != -1) continue;
+    g.seed = {f};
+    g.proxy_normal = {adj.normal[f]};
+    g.ids = {next_id};
+    g.grow(true);
+    ids.push_back(next_id++);
+    ++leftover_charts;
+  }
+  return ids;
+}
+
+/// Faces per chart id (ascending faces).
+std::map<int, std::vector<int>> faces_by_chart(const std::vector<int>& label) {
+  std::map<int, std::vector<int>> out;
+  for (std::size_t f = 0; f < label.size(); ++f) out[label[f]].push_back(static_cast<int>(f));
+  return out;
+}
+
+/// Merges charts of less than `small_area` into the neighbour they share the
+/// most edges with, whenever the union is a disk.
+void merge_small_charts(const TriangleMesh& mesh, const SurfaceAdjacency& adj, std::vector<int>& label,
+                        const std::vector<int>& ids, double small_area) {
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    std::map<int, std::vector<int>> faces = faces_by_chart(label);
+    std::vector<std::pair<double, int>> by_area;
+    for (int id : ids) {
+      auto it = faces.find(id);
+      if (it == faces.end()) continue;
+      double a = 0;
+      for (int f : it->second) a += adj.area[f];
+      if (a < small_area) by_area.emplace_back(a, id);
+    }
+    std::sort(by_area.begin(), by_area.end());
+    for (const auto& [a, id] : by_area) {
+      (void)a;
+      const std::vector<int>& mine = faces[id];
+      if (mine.empty()) continue;
+      std::map<int, int> shared;
+      for (int f : mine)
+        for (int k = 0; k < 3; ++k) {
+          const int t = adj.twin[3 * f + k];
+          if (t >= 0 && label[t / 3] != id) ++shared[label[t / 3]];
+        }
+      std::vector<std::pair<int, int>> order;
+      for (const auto& [other, n] : shared) order.emplace_back(-n, other);
+      std::sort(order.begin(), order.end());
+      for (const auto& [n, other] : order) {
+        (void)n;
+        std::vector<int> both = mine;
+        both.insert(both.end(), faces[other].begin(), faces[other].end());
+        const int o = other;
+        if (!is_disk(mesh, adj, both, [&](int f) { return label[f] == id || label[f] == o; })) continue;
+        for (int f : mine) label[f] = other;
+        faces[other] = std::move(both);
+        faces[id].clear();
+        merged = true;
+        break;
+      }
+    }
+  }
+}
+
+/// How far a map is from preserving area: the area-weighted mean of
+/// (r + 1/r) / 2 over triangles, r = parameter area / 3D area with the map
+/// scaled to the same total area (1 = equiareal). MIPS measures angles
+/// only: a sphere minus one triangle maps almost conformally (energy 2.04)
+/// with the hole blown up to the outline, which this catches.
+double area_distortion(const TriangleMesh& disk, const std::vector<Vec2>& uv) {
+  double area_3d = 0, area_uv = 0;
+  std::vector<double> a3(disk.triangles.size()), a2(disk.triangles.size());
+  for (std::size_t f = 0; f < disk.triangles.size(); ++f) {
+    const Triangle& t = disk.triangles[f];
+    a3[f] = 0.5 * OpenMesh::cross(disk.points[t[1]] - disk.points[t[0]], disk.points[t[2]] - disk.points[t[0]]).norm();
+    const Vec2 e1 = uv[t[1]] - uv[t[0]], e2 = uv[t[2]] - uv[t[0]];
+    a2[f] = 0.5 * (e1[0] * e2[1] - e1[1] * e2[0]);
+    area_3d += a3[f], area_uv += a2[f];
+  }
+  double sum = 0;
+  for (std::size_t f = 0; f < a3.size(); ++f) {
+    if (!(a2[f] > 0)) return std::numeric_limits<double>::infinity();
+    const double r = a2[f] / area_uv * area_3d / a3[f];
+    sum += a3[f] * std::abs(std::log(r));
+  }
+  return std::exp(sum / area_3d);
+}
+
+struct MipsCheck {
+  double area_distortion = 0;
+  double energy = 0;
+  bool ok = true;
+};
+
+/// `cut`: the chart was cut out of a larger surface (not a whole disk
+/// component), so its area distortion counts too.
+MipsCheck check_chart_mips(const TriangleMesh& mesh, const Charts& charts, int chart, const ChartOptions& options,
+                           bool cut) {
+  const ChartMesh cm = extract_chart(mesh, charts, chart);
+  ParametrizeOptions po;
+  const Parametrization p = parametrize(cm.mesh, po);
+  MipsCheck c;
+  c.area_distortion = area_distortion(cm.mesh, p.uv);
+  c.energy = p.mean_energy;
+  c.ok = std::isfinite(p.mean_energy) && p.mean_energy <= options.max_mips_energy && p.flipped_triangles == 0 &&
+         p.boundary_crossings == 0 && (!cut || c.area_distortion <= options.max_area_distortion);
+  return c;
+}
+
+/// Renumbers `label` to 0..n-1 in the order of each chart's first face and
+/// fills the per-chart lists.
+void finish_charts(const std::vector<int>& label, const SurfaceAdjacency& adj, Charts& charts) {
+  std::map<int, int> renumber;
+  charts.chart_of_face.assign(label.size(), -1);
+  charts.charts.clear();
+  for (std::size_t f = 0; f < label.size(); ++f) {
+    auto it = renumber.find(label[f]);
+    if (it == renumber.end()) {
+      it = renumber.emplace(label[f], static_cast<int>(charts.charts.size())).first;
+      charts.charts.emplace_back();
+    }
+    charts.chart_of_face[f] = it->second;
+    charts.charts[it->second].faces.push_back(static_cast<int>(f));
+    charts.charts[it->second].area += adj.area[f];
+  }
+  charts.count = static_cast<int>(charts.charts.size());
+}
+
+}  // namespace
+
+bool is_disk_submesh(const TriangleMesh& mesh, const std::vector<int>& faces) {
+  const SurfaceAdjacency adj = surface_adjacency(mesh);
+  std::vector<char> in(mesh.triangles.size(), 0);
+  for (int f : faces) {
+    if (f < 0 || static_cast<std::size_t>(f) >= in.size())
+      throw Error(ErrorCode::InvalidArgument, "is_disk_submesh: face " + std::to_string(f) + " is not in the mesh");
+    in[f] = 1;
+  }
+  return is_disk(mesh, adj, faces, [&](int f) { return in[f] != 0; });
+}
+
+Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options) {
+  if (options.target_charts < 1 || !(options.max_mips_energy >= 2.0) || options.lloyd_iterations < 0 ||
+      !(options.compactness >= 0) || !(options.crease_penalty >= 0))
+    throw Error(ErrorCode::InvalidArgument,
+                "ChartOptions: target_charts must be >= 1, max_mips_energy >= 2 (the isometric minimum), "
+                "lloyd_iterations, compactness and crease_penalty >= 0");
+  require_manifold_oriented(mesh);
+  Charts charts;
+  if (mesh.triangles.empty()) return charts;
+  const SurfaceAdjacency adj = surface_adjacency(mesh);
+  const std::size_t n_faces = mesh.triangles.size();
+  std::vector<int> label(n_faces, -1);
+  double total_area = 0;
+  for (double a : adj.area) total_area += a;
+
+  int next_id = 0;
+  std::vector<char> whole_disk;  // per initial chart id: a disk component kept whole
+  for (const std::vector<int>& comp : edge_components(adj, n_faces)) {
+    // A component that is a disk already starts as one chart (the MIPS check
+    // below splits it if it must).
+    if (is_disk(mesh, adj, comp, [](int) { return true; })) {
+      for (int f : comp) label[f] = next_id;
+      ++next_id;
+      whole_disk.resize(next_id, 0);
+      whole_disk.back() = 1;
+      continue;
+    }
+    double area = 0;
+    for (int f : comp) area += adj.area[f];
+    const int k = std::max(1, static_cast<int>(std::lround(options.target_charts * area / total_area)));
+    const std::vector<int> ids =
+        segment_region(mesh, adj, options, comp, k, label, next_id, charts.topology_splits);
+    merge_small_charts(mesh, adj, label, ids, options.small_chart_fraction * area / k);
+    whole_disk.resize(next_id, 0);
+  }
+
+  std::vector<char> cut(next_id, 1);
+  for (std::size_t f = 0; f < n_faces; ++f) cut[label[f]] = !whole_disk[label[f]];
+  finish_charts(label, adj, charts);
+  // finish_charts renumbers: which of the new ids were cut out.
+  std::vector<char> is_cut(charts.count);
+  for (int c = 0; c < charts.count; ++c) is_cut[c] = cut[label[charts.charts[c].faces.front()]];
+  // MIPS check: split what is too distorted, check the halves again.
+  std::vector<double> energy(charts.count, 0.0);
+  if (options.check_mips) {
+    std::deque<int> todo;
+    for (int c = 0; c < charts.count; ++c) todo.push_back(c);
+    std::vector<int> work_label = charts.chart_of_face;
+    next_id = charts.count;
+    std::map<int, double> energy_of;
+    while (!todo.empty()) {
+      const int c = todo.front();
+      todo.pop_front();
+      // extract_chart needs a Charts view of the current labels.
+      Charts view;
+      view.chart_of_face = work_label;
+      view.count = next_id;
+      const MipsCheck check = check_chart_mips(mesh, view, c, options, c >= charts.count || is_cut[c]);
+      std::vector<int> region;
+      for (std::size_t f = 0; f < n_faces; ++f)
+        if (work_label[f] == c) region.push_back(static_cast<int>(f));
+      if (check.ok || region.size() <= options.min_split_faces) {
+        energy_of[c] = check.energy;
+        continue;
+      }
+      ++charts.mips_splits;
+      for (int f : region) work_label[f] = -1;
+      const std::vector<int> ids =
+          segment_region(mesh, adj, options, region, 2, work_label, next_id, charts.topology_splits);
+      for (int id : ids) todo.push_back(id);
+    }
+    finish_charts(work_label, adj, charts);
+    // finish_charts numbers charts by first face: carry the energies over.
+    for (int c = 0; c < charts.count; ++c)
+      charts.charts[c].mips_energy = energy_of[work_label[charts.charts[c].faces.front()]];
+  }
+  for (int c = 0; c < charts.count; ++c) {
+    const ChartMesh cm = extract_chart(mesh, charts, c);
+    for (int v : boundary_loop(cm.mesh)) charts.charts[c].boundary.push_back(cm.input_vertices[v]);
+  }
+  chart_curves(mesh, adj, options, charts);
+  return charts;
+}
+
+}  // namespace scm
