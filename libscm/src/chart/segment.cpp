@@ -140,6 +140,66 @@ struct Grower {
     return !vertex_in_chart(mesh.triangles[f][(shared_k + 2) % 3], id);
   }
 
+  /// Taking f out of its chart (a disk) leaves a disk: f is an ear (one
+  /// edge inside the chart), or it has two edges inside and their common
+  /// vertex m is inside the chart (else m would pinch). With three, it would
+  /// leave a hole; with none, nothing.
+  bool removal_keeps_disk(int f, const std::vector<char>& on_mesh_boundary) const {
+    const int id = label[f];
+    int shared = 0, outside_k = -1;
+    for (int k = 0; k < 3; ++k) {
+      const int t = adj.twin[3 * f + k];
+      if (t >= 0 && label[t / 3] == id) ++shared;
+      else outside_k = k;
+    }
+    if (shared == 1) return true;
+    if (shared != 2) return false;
+    const int m = mesh.triangles[f][(outside_k + 2) % 3];
+    if (on_mesh_boundary[m]) return false;
+    for (const int* g = adj.vertex_faces.row_begin(m); g != adj.vertex_faces.row_end(m); ++g)
+      if (label[*g] != id) return false;
+    return true;
+  }
+
+  /// Straightens the zigzag boundaries growth leaves: a face moves to the
+  /// neighbouring chart it shares more boundary with (crease edges count a
+  /// tenth: a boundary on a crease is where it should be) when both charts
+  /// stay disks. Every move lowers that weighted length, so it ends.
+  void smooth_boundaries(const std::vector<int>& region, const std::vector<int>& chart_ids,
+                         const std::vector<char>& on_mesh_boundary) {
+    auto in_ids = [&](int id) { return std::find(chart_ids.begin(), chart_ids.end(), id) != chart_ids.end(); };
+    auto weight = [&](int h) {
+      const int t = adj.twin[h];
+      const Vec3& a = mesh.points[mesh.triangles[h / 3][h % 3]];
+      const Vec3& b = mesh.points[mesh.triangles[h / 3][(h % 3 + 1) % 3]];
+      const bool crease = OpenMesh::dot(adj.normal[h / 3], adj.normal[t / 3]) < crease_cos;
+      return (a - b).norm() * (crease ? 0.1 : 1.0);
+    };
+    for (int pass = 0; pass < 20; ++pass) {
+      int moves = 0;
+      for (int f : region) {
+        const int own = label[f];
+        double own_length = 0;
+        std::map<int, double> other_length;
+        for (int k = 0; k < 3; ++k) {
+          const int t = adj.twin[3 * f + k];
+          if (t < 0) continue;
+          if (label[t / 3] == own) own_length += weight(3 * f + k);
+          else if (in_ids(label[t / 3])) other_length[label[t / 3]] += weight(3 * f + k);
+        }
+        for (const auto& [other, length] : other_length) {
+          if (length <= own_length * (1 + 1e-9) || !removal_keeps_disk(f, on_mesh_boundary) ||
+              !keeps_disk(f, other))
+            continue;
+          label[f] = other;
+          ++moves;
+          break;
+        }
+      }
+      if (moves == 0) break;
+    }
+  }
+
   /// Grows every local chart from its seed over unlabeled faces of the
   /// region (label -1). `constrained`: only disk-preserving additions.
   void grow(bool constrained) {
@@ -264,6 +324,11 @@ std::vector<int> segment_region(const TriangleMesh& mesh, const SurfaceAdjacency
     ids.push_back(next_id++);
     ++leftover_charts;
   }
+  std::vector<char> on_mesh_boundary(adj.vertex_faces.rows(), 0);
+  for (int f : region)
+    for (int k = 0; k < 3; ++k)
+      if (adj.twin[3 * f + k] < 0) on_mesh_boundary[mesh.triangles[f][k]] = on_mesh_boundary[mesh.triangles[f][(k + 1) % 3]] = 1;
+  g.smooth_boundaries(region, ids, on_mesh_boundary);
   return ids;
 }
 
