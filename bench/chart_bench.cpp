@@ -65,7 +65,8 @@ void write_chart_ply(const std::string& path, const scm::TriangleMesh& m, const 
       out << p[0] << ' ' << p[1] << ' ' << p[2] << ' ' << r << ' ' << g << ' ' << b << '\n';
     }
   }
-  for (std::size_t f = 0; f < m.triangles.size(); ++f) out << "3 " << 3 * f << ' ' << 3 * f + 1 << ' ' << 3 * f + 2 << '\n';
+  for (std::size_t f = 0; f < m.triangles.size(); ++f)
+    out << "3 " << 3 * f << ' ' << 3 * f + 1 << ' ' << 3 * f + 2 << '\n';
 }
 
 }  // namespace
@@ -89,8 +90,11 @@ int main(int argc, char** argv) {
       if (std::string(e.file).rfind("other/", 0) == 0) meshes.push_back(scm::corpus::path(e));
     for (const std::string& d : scm::bench::shared_disks()) meshes.push_back(d);
   }
-  std::printf("| mesh | faces | charts | corners | curves | worst MIPS | mean MIPS | MIPS splits | leftover charts | seconds |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| mesh | faces | charts | corners | curves | worst MIPS | mean MIPS | worst area distortion | MIPS splits | "
+      "leftover charts | seconds "
+      "|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& path : meshes) {
     const std::string name = std::filesystem::path(path).stem().string();
     scm::TriangleMesh m;
@@ -106,12 +110,13 @@ int main(int argc, char** argv) {
     try {
       const scm::Charts c = scm::segment_into_disks(m, options);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      double worst = 0, weighted = 0, area = 0;
+      double worst = 0, weighted = 0, area = 0, worst_area = 0;
+      for (const scm::Chart& ch : c.charts) worst_area = std::max(worst_area, ch.area_distortion);
       for (const scm::Chart& ch : c.charts)
         worst = std::max(worst, ch.mips_energy), weighted += ch.mips_energy * ch.area, area += ch.area;
-      std::printf("| %s | %zu | %d | %zu | %zu | %.3f | %.3f | %d | %d | %.2f |\n", name.c_str(), m.triangles.size(),
-                  c.count, c.corners.size(), c.curves.size(), worst, weighted / area, c.mips_splits,
-                  c.topology_splits, s);
+      std::printf("| %s | %zu | %d | %zu | %zu | %.3f | %.3f | %.2f | %d | %d | %.2f |\n", name.c_str(),
+                  m.triangles.size(), c.count, c.corners.size(), c.curves.size(), worst, weighted / area, worst_area,
+                  c.mips_splits, c.topology_splits, s);
       if (!ply_dir.empty()) write_chart_ply(ply_dir + "/" + name + "_charts.ply", m, c);
     } catch (const scm::Error& e) {
       std::printf("| %s | %zu | refused: %s |\n", name.c_str(), m.triangles.size(), e.what());

@@ -6,8 +6,7 @@
 
 namespace scm::chart_detail {
 
-void chart_curves(const TriangleMesh& mesh, const SurfaceAdjacency& adj, const ChartOptions& options,
-                  Charts& charts) {
+void chart_curves(const TriangleMesh& mesh, const SurfaceAdjacency& adj, const ChartOptions& options, Charts& charts) {
   const std::vector<int>& chart = charts.chart_of_face;
   const int n_halfedges = static_cast<int>(3 * mesh.triangles.size());
   auto tail = [&](int h) { return mesh.triangles[h / 3][h % 3]; };

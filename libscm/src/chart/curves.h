@@ -7,7 +7,6 @@
 namespace scm::chart_detail {
 
 /// Fills charts.curves and charts.corners from charts.chart_of_face.
-void chart_curves(const TriangleMesh& mesh, const SurfaceAdjacency& adj, const ChartOptions& options,
-                  Charts& charts);
+void chart_curves(const TriangleMesh& mesh, const SurfaceAdjacency& adj, const ChartOptions& options, Charts& charts);
 
 }  // namespace scm::chart_detail

@@ -188,8 +188,7 @@ struct Grower {
           else if (in_ids(label[t / 3])) other_length[label[t / 3]] += weight(3 * f + k);
         }
         for (const auto& [other, length] : other_length) {
-          if (length <= own_length * (1 + 1e-9) || !removal_keeps_disk(f, on_mesh_boundary) ||
-              !keeps_disk(f, other))
+          if (length <= own_length * (1 + 1e-9) || !removal_keeps_disk(f, on_mesh_boundary) || !keeps_disk(f, other))
             continue;
           label[f] = other;
           ++moves;
@@ -327,7 +326,8 @@ std::vector<int> segment_region(const TriangleMesh& mesh, const SurfaceAdjacency
   std::vector<char> on_mesh_boundary(adj.vertex_faces.rows(), 0);
   for (int f : region)
     for (int k = 0; k < 3; ++k)
-      if (adj.twin[3 * f + k] < 0) on_mesh_boundary[mesh.triangles[f][k]] = on_mesh_boundary[mesh.triangles[f][(k + 1) % 3]] = 1;
+      if (adj.twin[3 * f + k] < 0)
+        on_mesh_boundary[mesh.triangles[f][k]] = on_mesh_boundary[mesh.triangles[f][(k + 1) % 3]] = 1;
   g.smooth_boundaries(region, ids, on_mesh_boundary);
   return ids;
 }
@@ -492,8 +492,7 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
     double area = 0;
     for (int f : comp) area += adj.area[f];
     const int k = std::max(1, static_cast<int>(std::lround(options.target_charts * area / total_area)));
-    const std::vector<int> ids =
-        segment_region(mesh, adj, options, comp, k, label, next_id, charts.topology_splits);
+    const std::vector<int> ids = segment_region(mesh, adj, options, comp, k, label, next_id, charts.topology_splits);
     merge_small_charts(mesh, adj, label, ids, options.small_chart_fraction * area / k);
     whole_disk.resize(next_id, 0);
   }
@@ -505,13 +504,12 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
   std::vector<char> is_cut(charts.count);
   for (int c = 0; c < charts.count; ++c) is_cut[c] = cut[label[charts.charts[c].faces.front()]];
   // MIPS check: split what is too distorted, check the halves again.
-  std::vector<double> energy(charts.count, 0.0);
   if (options.check_mips) {
     std::deque<int> todo;
     for (int c = 0; c < charts.count; ++c) todo.push_back(c);
     std::vector<int> work_label = charts.chart_of_face;
     next_id = charts.count;
-    std::map<int, double> energy_of;
+    std::map<int, MipsCheck> check_of;
     while (!todo.empty()) {
       const int c = todo.front();
       todo.pop_front();
@@ -524,7 +522,7 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
       for (std::size_t f = 0; f < n_faces; ++f)
         if (work_label[f] == c) region.push_back(static_cast<int>(f));
       if (check.ok || region.size() <= options.min_split_faces) {
-        energy_of[c] = check.energy;
+        check_of[c] = check;
         continue;
       }
       ++charts.mips_splits;
@@ -535,8 +533,11 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
     }
     finish_charts(work_label, adj, charts);
     // finish_charts numbers charts by first face: carry the energies over.
-    for (int c = 0; c < charts.count; ++c)
-      charts.charts[c].mips_energy = energy_of[work_label[charts.charts[c].faces.front()]];
+    for (int c = 0; c < charts.count; ++c) {
+      const MipsCheck& check = check_of[work_label[charts.charts[c].faces.front()]];
+      charts.charts[c].mips_energy = check.energy;
+      charts.charts[c].area_distortion = check.area_distortion;
+    }
   }
   for (int c = 0; c < charts.count; ++c) {
     const ChartMesh cm = extract_chart(mesh, charts, c);

@@ -17,8 +17,8 @@
 #include <utility>
 #include <vector>
 
-using scm::Charts;
 using scm::ChartOptions;
+using scm::Charts;
 using scm::ErrorCode;
 using scm::TriangleMesh;
 using scm::Vec3;
@@ -84,8 +84,8 @@ TriangleMesh torus_mesh(int nu, int nv) {
   for (int i = 0; i < nu; ++i)
     for (int j = 0; j < nv; ++j) {
       const double a = 2 * M_PI * i / nu, b = 2 * M_PI * j / nv;
-      m.points.push_back(Vec3((1 + 0.4 * std::cos(b)) * std::cos(a), (1 + 0.4 * std::cos(b)) * std::sin(a),
-                              0.4 * std::sin(b)));
+      m.points.push_back(
+          Vec3((1 + 0.4 * std::cos(b)) * std::cos(a), (1 + 0.4 * std::cos(b)) * std::sin(a), 0.4 * std::sin(b)));
     }
   auto at = [&](int i, int j) { return (i % nu) * nv + (j % nv); };
   for (int i = 0; i < nu; ++i)
@@ -127,8 +127,7 @@ void check_charts(const TriangleMesh& mesh, const Charts& charts) {
   // Chart boundary edges: mesh boundary, or faces of different charts.
   std::map<std::pair<int, int>, int> directed;  // halfedge -> face
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
-    for (int k = 0; k < 3; ++k)
-      directed[{mesh.triangles[f][k], mesh.triangles[f][(k + 1) % 3]}] = static_cast<int>(f);
+    for (int k = 0; k < 3; ++k) directed[{mesh.triangles[f][k], mesh.triangles[f][(k + 1) % 3]}] = static_cast<int>(f);
   std::set<Edge> boundary_edges;
   for (const auto& [h, f] : directed) {
     auto twin = directed.find({h.second, h.first});
@@ -161,8 +160,7 @@ void check_charts(const TriangleMesh& mesh, const Charts& charts) {
 
 }  // namespace
 
-TEST_CASE("charts: a cube gives few charts, each on one side (its boundaries follow the cube's edges)",
-          "[chart]") {
+TEST_CASE("charts: a cube gives few charts, each on one side (its boundaries follow the cube's edges)", "[chart]") {
   const TriangleMesh cube = cube_mesh(8);
   const Charts charts = scm::segment_into_disks(cube);
   check_charts(cube, charts);
@@ -195,7 +193,7 @@ TEST_CASE("charts: a disk stays one chart", "[chart]") {
   REQUIRE(charts.count == 1);
   CHECK(charts.charts[0].mips_energy >= 2.0);
   CHECK(charts.charts[0].mips_energy < 2.2);
-  CHECK(charts.curves.size() == 4);  // the outline, from corner to corner
+  CHECK(charts.curves.size() == 4);   // the outline, from corner to corner
   CHECK(charts.corners.size() == 4);  // the grid's four right angles
 }
 

@@ -72,9 +72,10 @@ struct ChartCurve {
 };
 
 struct Chart {
-  std::vector<int> faces;     ///< input faces, ascending
-  std::vector<int> boundary;  ///< its one boundary loop, chart on the left, smallest vertex first
-  double mips_energy = 0.0;   ///< mean eq. (1) of its free-boundary MIPS map (0 if not checked)
+  std::vector<int> faces;        ///< input faces, ascending
+  std::vector<int> boundary;     ///< its one boundary loop, chart on the left, smallest vertex first
+  double mips_energy = 0.0;      ///< mean eq. (1) of its free-boundary MIPS map (0 if not checked)
+  double area_distortion = 0.0;  ///< of that map, as ChartOptions::max_area_distortion measures it
   double area = 0.0;
 };
 
