@@ -409,6 +409,48 @@ double area_distortion(const TriangleMesh& disk, const std::vector<Vec2>& uv) {
   return std::exp(sum / area_3d);
 }
 
+/// Merges neighbouring charts whose mean normals differ by less than
+/// `max_angle` (two charts on one side of a cube, one plane) whenever the
+/// union is a disk: Lloyd places as many seeds as asked, a flat region may
+/// not need them.
+void merge_coplanar_charts(const TriangleMesh& mesh, const SurfaceAdjacency& adj, std::vector<int>& label,
+                           const std::vector<int>& ids, double max_angle_degrees) {
+  const double min_cos = std::cos(max_angle_degrees * kPi / 180.0);
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    std::map<int, std::vector<int>> faces = faces_by_chart(label);
+    std::map<int, Vec3> normal;
+    for (int id : ids) {
+      auto it = faces.find(id);
+      if (it == faces.end()) continue;
+      Vec3 n(0, 0, 0);
+      for (int f : it->second) n += adj.area[f] * adj.normal[f];
+      normal[id] = n.norm() > 0 ? n / n.norm() : n;
+    }
+    for (const auto& [id, n] : normal) {
+      std::map<int, int> shared;
+      for (int f : faces[id])
+        for (int k = 0; k < 3; ++k) {
+          const int t = adj.twin[3 * f + k];
+          if (t >= 0 && label[t / 3] != id && normal.count(label[t / 3])) ++shared[label[t / 3]];
+        }
+      for (const auto& [other, count] : shared) {
+        (void)count;
+        if (OpenMesh::dot(n, normal[other]) < min_cos) continue;
+        std::vector<int> both = faces[id];
+        both.insert(both.end(), faces[other].begin(), faces[other].end());
+        const int a = id, b = other;
+        if (!is_disk(mesh, adj, both, [&](int f) { return label[f] == a || label[f] == b; })) continue;
+        for (int f : faces[other]) label[f] = id;
+        merged = true;
+        break;
+      }
+      if (merged) break;
+    }
+  }
+}
+
 struct MipsCheck {
   double area_distortion = 0;
   double energy = 0;
@@ -494,6 +536,7 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
     const int k = std::max(1, static_cast<int>(std::lround(options.target_charts * area / total_area)));
     const std::vector<int> ids = segment_region(mesh, adj, options, comp, k, label, next_id, charts.topology_splits);
     merge_small_charts(mesh, adj, label, ids, options.small_chart_fraction * area / k);
+    merge_coplanar_charts(mesh, adj, label, ids, options.merge_normal_angle_degrees);
     whole_disk.resize(next_id, 0);
   }
 

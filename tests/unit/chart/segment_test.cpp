@@ -164,8 +164,10 @@ TEST_CASE("charts: a cube gives few charts, each on one side (its boundaries fol
   const TriangleMesh cube = cube_mesh(8);
   const Charts charts = scm::segment_into_disks(cube);
   check_charts(cube, charts);
-  CHECK(charts.count >= 6);
-  CHECK(charts.count <= 8);
+  // One chart per side, the cube's 8 corners and 12 edges as corners and curves.
+  CHECK(charts.count == 6);
+  CHECK(charts.corners.size() == 8);
+  CHECK(charts.curves.size() == 12);
   for (const scm::Chart& chart : charts.charts) {
     const scm::Triangle& t0 = cube.triangles[chart.faces.front()];
     const Vec3 n0 = OpenMesh::cross(cube.points[t0[1]] - cube.points[t0[0]], cube.points[t0[2]] - cube.points[t0[0]]);

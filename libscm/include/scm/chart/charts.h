@@ -43,14 +43,19 @@ struct ChartOptions {
   /// follow them.
   double crease_angle_degrees = 40.0;
   double crease_penalty = 4.0;
-  /// Weight of the distance to a chart's seed in the growing cost (against
-  /// 1 - cos of the normal deviation): higher gives rounder, less planar charts.
-  double compactness = 0.3;
+  /// Weight of the squared distance to a chart's seed (in expected chart
+  /// radii) in the growing cost, against 1 - cos of the normal deviation:
+  /// higher gives rounder, less planar charts. 1 gave the fewest charts
+  /// over the corpus (0: 90 on six meshes, 0.3: 68, 1: 61, 2: 72).
+  double compactness = 1.0;
   /// Lloyd iterations (reassign faces, move seeds and proxy normals).
   int lloyd_iterations = 6;
   /// A chart smaller than this fraction of its component's mean chart area is
   /// merged into a neighbour when the union is still a disk.
   double small_chart_fraction = 0.15;
+  /// Neighbouring charts whose mean normals differ by less than this are
+  /// merged when the union is a disk (a plane needs one chart, not two).
+  double merge_normal_angle_degrees = 10.0;
   /// Charts of at most this many faces are never split by the MIPS check.
   std::size_t min_split_faces = 16;
   /// A mesh boundary vertex whose two boundary edges meet at an angle
