@@ -462,9 +462,18 @@ struct MipsCheck {
 MipsCheck check_chart_mips(const TriangleMesh& mesh, const Charts& charts, int chart, const ChartOptions& options,
                            bool cut) {
   const ChartMesh cm = extract_chart(mesh, charts, chart);
-  ParametrizeOptions po;
-  const Parametrization p = parametrize(cm.mesh, po);
+  Parametrization p;
   MipsCheck c;
+  try {
+    p = parametrize(cm.mesh, ParametrizeOptions());
+  } catch (const Error& e) {
+    // A solver that gives up on a chart is a reason to split it, not to
+    // fail the segmentation: the halves are smaller and better shaped.
+    if (e.code() != ErrorCode::NumericalFailure) throw;
+    c.energy = c.area_distortion = std::numeric_limits<double>::infinity();
+    c.ok = false;
+    return c;
+  }
   c.area_distortion = area_distortion(cm.mesh, p.uv);
   c.energy = p.mean_energy;
   c.ok = std::isfinite(p.mean_energy) && p.mean_energy <= options.max_mips_energy && p.flipped_triangles == 0 &&

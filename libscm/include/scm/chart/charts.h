@@ -46,7 +46,7 @@ struct ChartOptions {
   /// Weight of the squared distance to a chart's seed (in expected chart
   /// radii) in the growing cost, against 1 - cos of the normal deviation:
   /// higher gives rounder, less planar charts. 1 gave the fewest charts
-  /// over the corpus (0: 90 on six meshes, 0.3: 68, 1: 61, 2: 72).
+  /// over the corpus (six corpus meshes: 0: 106, 0.3: 67, 1: 60, 2: 73).
   double compactness = 1.0;
   /// Lloyd iterations (reassign faces, move seeds and proxy normals).
   int lloyd_iterations = 6;
