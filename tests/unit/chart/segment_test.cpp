@@ -262,3 +262,36 @@ TEST_CASE("charts: a corpus disk stays one chart", "[chart][corpus]") {
   check_charts(hand, charts);
   CHECK(charts.count == 1);
 }
+
+TEST_CASE("charts: is_disk_submesh tells disks from annuli, pinched charts, spheres and pieces", "[chart]") {
+  // grid_mesh(4, 4): quad (i, j) is faces 2 (j * 4 + i) and 2 (j * 4 + i) + 1.
+  const TriangleMesh grid = scm::test::grid_mesh(4, 4);
+  auto quads = [](std::vector<std::pair<int, int>> cells) {
+    std::vector<int> faces;
+    for (const auto& [i, j] : cells) faces.push_back(2 * (j * 4 + i)), faces.push_back(2 * (j * 4 + i) + 1);
+    return faces;
+  };
+  std::vector<std::pair<int, int>> all, ring;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) {
+      all.push_back({i, j});
+      if (!(i >= 1 && i <= 2 && j >= 1 && j <= 2)) ring.push_back({i, j});
+    }
+  CHECK(scm::is_disk_submesh(grid, quads(all)));
+  CHECK(scm::is_disk_submesh(grid, {0}));
+  CHECK_FALSE(scm::is_disk_submesh(grid, quads(ring)));              // an annulus: two boundary loops
+  CHECK_FALSE(scm::is_disk_submesh(grid, quads({{0, 0}, {3, 3}})));  // two pieces
+  // Two quads touching at one grid vertex only (chi 1 all the same).
+  CHECK_FALSE(scm::is_disk_submesh(grid, quads({{0, 0}, {1, 1}})));
+  // A strip of seven quads around the missing quad (1, 1) whose ends touch at
+  // grid vertex (2, 2): connected through edges, pinched there.
+  CHECK_FALSE(scm::is_disk_submesh(grid, quads({{2, 1}, {2, 0}, {1, 0}, {0, 0}, {0, 1}, {0, 2}, {1, 2}})));
+  // The same strip without its last quad is a disk.
+  CHECK(scm::is_disk_submesh(grid, quads({{2, 1}, {2, 0}, {1, 0}, {0, 0}, {0, 1}, {0, 2}})));
+  const TriangleMesh cube = cube_mesh(2);
+  std::vector<int> every(cube.triangles.size());
+  for (std::size_t f = 0; f < every.size(); ++f) every[f] = static_cast<int>(f);
+  CHECK_FALSE(scm::is_disk_submesh(cube, every));  // a sphere
+  every.pop_back();
+  CHECK(scm::is_disk_submesh(cube, every));  // a sphere minus a face
+}
