@@ -91,10 +91,11 @@ int main(int argc, char** argv) {
     for (const std::string& d : scm::bench::shared_disks()) meshes.push_back(d);
   }
   std::printf(
-      "| mesh | faces | charts | corners | curves | worst MIPS | mean MIPS | worst area distortion | MIPS splits | "
+      "| mesh | faces | charts | corners | curves | worst MIPS | mean MIPS | worst area distortion | worst roundness | "
+      "MIPS splits | "
       "leftover charts | seconds "
       "|\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& path : meshes) {
     const std::string name = std::filesystem::path(path).stem().string();
     scm::TriangleMesh m;
@@ -111,12 +112,20 @@ int main(int argc, char** argv) {
       const scm::Charts c = scm::segment_into_disks(m, options);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       double worst = 0, weighted = 0, area = 0, worst_area = 0;
-      for (const scm::Chart& ch : c.charts) worst_area = std::max(worst_area, ch.area_distortion);
+      double worst_round = 0;
+      for (const scm::Chart& ch : c.charts) {
+        worst_area = std::max(worst_area, ch.area_distortion);
+        // Roundness: perimeter^2 / (4 pi area), 1 for a flat disc; a thin strip is large.
+        double perimeter = 0;
+        for (std::size_t i = 0; i < ch.boundary.size(); ++i)
+          perimeter += (m.points[ch.boundary[i]] - m.points[ch.boundary[(i + 1) % ch.boundary.size()]]).norm();
+        worst_round = std::max(worst_round, perimeter * perimeter / (4 * M_PI * ch.area));
+      }
       for (const scm::Chart& ch : c.charts)
         worst = std::max(worst, ch.mips_energy), weighted += ch.mips_energy * ch.area, area += ch.area;
-      std::printf("| %s | %zu | %d | %zu | %zu | %.3f | %.3f | %.2f | %d | %d | %.2f |\n", name.c_str(),
+      std::printf("| %s | %zu | %d | %zu | %zu | %.3f | %.3f | %.2f | %.1f | %d | %d | %.2f |\n", name.c_str(),
                   m.triangles.size(), c.count, c.corners.size(), c.curves.size(), worst, weighted / area, worst_area,
-                  c.mips_splits, c.topology_splits, s);
+                  worst_round, c.mips_splits, c.topology_splits, s);
       if (!ply_dir.empty()) write_chart_ply(ply_dir + "/" + name + "_charts.ply", m, c);
     } catch (const scm::Error& e) {
       std::printf("| %s | %zu | refused: %s |\n", name.c_str(), m.triangles.size(), e.what());
