@@ -227,8 +227,8 @@ struct Grower {
 };
 
 /// Dijkstra over the region's face graph (centroid distances) from `sources`.
-std::vector<double> face_distances(const SurfaceAdjacency& adj, const std::vector<int>& region_faces,
-                                   const std::vector<char>& in_region, const std::vector<int>& sources) {
+std::vector<double> face_distances(const SurfaceAdjacency& adj, const std::vector<char>& in_region,
+                                   const std::vector<int>& sources) {
   std::vector<double> dist(adj.area.size(), std::numeric_limits<double>::infinity());
   using Entry = std::pair<double, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
@@ -244,7 +244,6 @@ std::vector<double> face_distances(const SurfaceAdjacency& adj, const std::vecto
       if (nd < dist[t / 3]) dist[t / 3] = nd, queue.emplace(nd, t / 3);
     }
   }
-  (void)region_faces;
   return dist;
 }
 
@@ -253,14 +252,14 @@ std::vector<double> face_distances(const SurfaceAdjacency& adj, const std::vecto
 std::vector<int> farthest_seeds(const SurfaceAdjacency& adj, const std::vector<int>& region,
                                 const std::vector<char>& in_region, int k) {
   std::vector<int> seeds;
-  std::vector<double> dist = face_distances(adj, region, in_region, {region.front()});
+  std::vector<double> dist = face_distances(adj, in_region, {region.front()});
   for (int i = 0; i < k; ++i) {
     int best = region.front();
     for (int f : region)
       if (dist[f] > dist[best]) best = f;
     if (!seeds.empty() && dist[best] == 0) break;  // fewer faces than seeds
     seeds.push_back(best);
-    const std::vector<double> d = face_distances(adj, region, in_region, {best});
+    const std::vector<double> d = face_distances(adj, in_region, {best});
     if (seeds.size() == 1) dist = d;
     else
       for (int f : region) dist[f] = std::min(dist[f], d[f]);
