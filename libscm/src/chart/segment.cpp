@@ -331,6 +331,28 @@ std::vector<int> segment_region(const TriangleMesh& mesh, const SurfaceAdjacency
   return ids;
 }
 
+/// The faces of `region` (labelled -1) in pieces connected through edges.
+std::vector<std::vector<int>> region_components(const SurfaceAdjacency& adj, const std::vector<int>& region,
+                                                const std::vector<int>& label) {
+  std::map<int, int> piece_of;
+  std::vector<std::vector<int>> pieces;
+  for (int s : region) {
+    if (piece_of.count(s)) continue;
+    const int id = static_cast<int>(pieces.size());
+    pieces.push_back({s});
+    piece_of[s] = id;
+    for (std::size_t i = 0; i < pieces[id].size(); ++i) {
+      const int f = pieces[id][i];
+      for (int k = 0; k < 3; ++k) {
+        const int t = adj.twin[3 * f + k];
+        if (t >= 0 && label[t / 3] == -1 && !piece_of.count(t / 3)) piece_of[t / 3] = id, pieces[id].push_back(t / 3);
+      }
+    }
+    std::sort(pieces[id].begin(), pieces[id].end());
+  }
+  return pieces;
+}
+
 /// Faces per chart id (ascending faces).
 std::map<int, std::vector<int>> faces_by_chart(const std::vector<int>& label) {
   std::map<int, std::vector<int>> out;
@@ -554,42 +576,52 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
   // finish_charts renumbers: which of the new ids were cut out.
   std::vector<char> is_cut(charts.count);
   for (int c = 0; c < charts.count; ++c) is_cut[c] = cut[label[charts.charts[c].faces.front()]];
-  // MIPS check: split what is too distorted, check the halves again.
-  if (options.check_mips) {
-    std::deque<int> todo;
-    for (int c = 0; c < charts.count; ++c) todo.push_back(c);
-    std::vector<int> work_label = charts.chart_of_face;
-    next_id = charts.count;
-    std::map<int, MipsCheck> check_of;
-    while (!todo.empty()) {
-      const int c = todo.front();
-      todo.pop_front();
-      // extract_chart needs a Charts view of the current labels.
-      Charts view;
-      view.chart_of_face = work_label;
-      view.count = next_id;
-      const MipsCheck check = check_chart_mips(mesh, view, c, options, c >= charts.count || is_cut[c]);
-      std::vector<int> region;
-      for (std::size_t f = 0; f < n_faces; ++f)
-        if (work_label[f] == c) region.push_back(static_cast<int>(f));
-      if (check.ok || region.size() <= options.min_split_faces) {
-        check_of[c] = check;
-        continue;
-      }
-      ++charts.mips_splits;
+  // Every chart checked exactly (a disk by construction; a chart that is not
+  // is grown again, piece by piece), then its MIPS map: what is too
+  // distorted is split in two and the halves checked again.
+  std::deque<int> todo;
+  for (int c = 0; c < charts.count; ++c) todo.push_back(c);
+  std::vector<int> work_label = charts.chart_of_face;
+  next_id = charts.count;
+  std::map<int, MipsCheck> check_of;
+  while (!todo.empty()) {
+    const int c = todo.front();
+    todo.pop_front();
+    std::vector<int> region;
+    for (std::size_t f = 0; f < n_faces; ++f)
+      if (work_label[f] == c) region.push_back(static_cast<int>(f));
+    if (!is_disk(mesh, adj, region, [&](int f) { return work_label[f] == c; })) {
+      ++charts.disk_repairs;
       for (int f : region) work_label[f] = -1;
-      const std::vector<int> ids =
-          segment_region(mesh, adj, options, region, 2, work_label, next_id, charts.topology_splits);
-      for (int id : ids) todo.push_back(id);
+      for (const std::vector<int>& piece : region_components(adj, region, work_label))
+        for (int id : segment_region(mesh, adj, options, piece, 1, work_label, next_id, charts.topology_splits))
+          todo.push_back(id);
+      continue;
     }
-    finish_charts(work_label, adj, charts);
-    // finish_charts numbers charts by first face: carry the energies over.
+    if (!options.check_mips) continue;
+    // extract_chart needs a Charts view of the current labels.
+    Charts view;
+    view.chart_of_face = work_label;
+    view.count = next_id;
+    const MipsCheck check = check_chart_mips(mesh, view, c, options, c >= charts.count || is_cut[c]);
+    if (check.ok || region.size() <= options.min_split_faces) {
+      check_of[c] = check;
+      continue;
+    }
+    ++charts.mips_splits;
+    for (int f : region) work_label[f] = -1;
+    const std::vector<int> ids =
+        segment_region(mesh, adj, options, region, 2, work_label, next_id, charts.topology_splits);
+    for (int id : ids) todo.push_back(id);
+  }
+  finish_charts(work_label, adj, charts);
+  // finish_charts numbers charts by first face: carry the energies over.
+  if (options.check_mips)
     for (int c = 0; c < charts.count; ++c) {
       const MipsCheck& check = check_of[work_label[charts.charts[c].faces.front()]];
       charts.charts[c].mips_energy = check.energy;
       charts.charts[c].area_distortion = check.area_distortion;
     }
-  }
   for (int c = 0; c < charts.count; ++c) {
     const ChartMesh cm = extract_chart(mesh, charts, c);
     for (int v : boundary_loop(cm.mesh)) charts.charts[c].boundary.push_back(cm.input_vertices[v]);

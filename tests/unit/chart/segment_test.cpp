@@ -103,6 +103,7 @@ Edge undirected(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
 void check_charts(const TriangleMesh& mesh, const Charts& charts) {
   REQUIRE(charts.chart_of_face.size() == mesh.triangles.size());
   REQUIRE(static_cast<int>(charts.charts.size()) == charts.count);
+  CHECK(charts.disk_repairs == 0);  // every chart a disk as grown, the guard never needed
   // A partition: each face in exactly the chart chart_of_face names.
   std::vector<int> seen(mesh.triangles.size(), 0);
   for (int c = 0; c < charts.count; ++c)
@@ -294,4 +295,14 @@ TEST_CASE("charts: is_disk_submesh tells disks from annuli, pinched charts, sphe
   CHECK_FALSE(scm::is_disk_submesh(cube, every));  // a sphere
   every.pop_back();
   CHECK(scm::is_disk_submesh(cube, every));  // a sphere minus a face
+}
+
+TEST_CASE("charts: without the MIPS check the charts are still disks, with no energy", "[chart]") {
+  const TriangleMesh torus = torus_mesh(40, 16);
+  ChartOptions options;
+  options.check_mips = false;
+  const Charts charts = scm::segment_into_disks(torus, options);
+  check_charts(torus, charts);
+  CHECK(charts.mips_splits == 0);
+  for (const scm::Chart& chart : charts.charts) CHECK(chart.mips_energy == 0.0);
 }

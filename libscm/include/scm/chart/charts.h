@@ -91,7 +91,10 @@ struct Charts {
   std::vector<ChartCurve> curves;  ///< cover every chart boundary edge exactly once
   std::vector<int> corners;        ///< ascending: vertices that end curves
   int mips_splits = 0;             ///< charts split because of their MIPS energy
-  int topology_splits = 0;         ///< faces left over by disk-constrained growing that started new charts
+  int topology_splits = 0;
+  /// Charts that failed the final exact disk test and were grown again (0
+  /// unless the growth rules have a bug: a guard, not a step of the method).
+  int disk_repairs = 0;  ///< faces left over by disk-constrained growing that started new charts
 };
 
 /// Segments `mesh` (manifold, consistently oriented; closed or with
