@@ -2,7 +2,8 @@
 // corners and curves, the worst and mean chart MIPS energy, and the time.
 //
 //   build/bench/chart_bench [--ply DIR] [--target N] [--max-mips E] [--crease DEG]
-//                           [--compactness W] [--lloyd N] [MESH ...]
+//                           [--compactness W] [--lloyd N]
+//                           [--no-merge] [MESH ...]
 //
 // Without meshes: every file of other/ (lionstatue with its two flipped
 // faces turned back, as the corpus README names them), then the disks.
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
     else if (a == "--max-mips" && i + 1 < argc) options.max_mips_energy = std::atof(argv[++i]);
     else if (a == "--crease" && i + 1 < argc) options.crease_angle_degrees = std::atof(argv[++i]);
     else if (a == "--compactness" && i + 1 < argc) options.compactness = std::atof(argv[++i]);
+    else if (a == "--no-merge") options.merge_checked_charts = false;
     else if (a == "--lloyd" && i + 1 < argc) options.lloyd_iterations = std::atoi(argv[++i]);
     else meshes.push_back(a);
   }

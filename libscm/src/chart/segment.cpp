@@ -16,6 +16,7 @@
 #include <limits>
 #include <map>
 #include <queue>
+#include <set>
 #include <string>
 #include <tuple>
 
@@ -502,6 +503,70 @@ MipsCheck check_chart_mips(const TriangleMesh& mesh, const Charts& charts, int c
   return c;
 }
 
+/// Merges neighbouring charts, those sharing the most edges first, whenever
+/// the union is a disk whose MIPS map passes the same check and their
+/// common boundary is mostly not a crease: seeds and
+/// bisections make more charts than the check needs. Every merge lowers the
+/// count, and a pair that failed is not tried again until one of its charts
+/// changes. Returns the number of merges.
+int merge_checked_charts(const TriangleMesh& mesh, const SurfaceAdjacency& adj, const ChartOptions& options,
+                         std::vector<int>& label, std::map<int, MipsCheck>& check_of) {
+  int merges = 0;
+  std::set<std::pair<int, int>> failed;
+  const double crease_cos = std::cos(options.crease_angle_degrees * kPi / 180.0);
+  for (;;) {
+    // Shared edges per pair, and how many of them are creases: a boundary
+    // that is mostly crease is where a boundary should be, never merged.
+    std::map<std::pair<int, int>, std::pair<int, int>> shared;
+    for (std::size_t h = 0; h < adj.twin.size(); ++h) {
+      const int t = adj.twin[h];
+      if (t < 0) continue;
+      const int a = label[h / 3], b = label[t / 3];
+      if (a >= b) continue;
+      auto& [n, creases] = shared[{a, b}];
+      ++n;
+      if (OpenMesh::dot(adj.normal[h / 3], adj.normal[t / 3]) < crease_cos) ++creases;
+    }
+    std::vector<std::pair<int, std::pair<int, int>>> order;
+    for (const auto& [pair, counts] : shared)
+      if (!failed.count(pair) && 2 * counts.second < counts.first) order.push_back({-counts.first, pair});
+    std::sort(order.begin(), order.end());
+    bool merged = false;
+    for (const auto& [n, pair] : order) {
+      (void)n;
+      const auto [a, b] = pair;
+      std::vector<int> both;
+      for (std::size_t f = 0; f < label.size(); ++f)
+        if (label[f] == a || label[f] == b) both.push_back(static_cast<int>(f));
+      const auto in_union = [&](int f) { return label[f] == a || label[f] == b; };
+      if (!is_disk(mesh, adj, both, in_union)) {
+        failed.insert(pair);
+        continue;
+      }
+      Charts view;
+      view.chart_of_face = label;
+      for (int f : both) view.chart_of_face[f] = a;
+      view.count = std::max(a, b) + 1;
+      const MipsCheck check = check_chart_mips(mesh, view, a, options, true);
+      if (!check.ok) {
+        failed.insert(pair);
+        continue;
+      }
+      for (int f : both) label[f] = a;
+      check_of[a] = check;
+      check_of.erase(b);
+      // Pairs with a or b are new charts now.
+      for (auto it = failed.begin(); it != failed.end();)
+        it =
+            (it->first == a || it->second == a || it->first == b || it->second == b) ? failed.erase(it) : std::next(it);
+      ++merges;
+      merged = true;
+      break;
+    }
+    if (!merged) return merges;
+  }
+}
+
 /// Renumbers `label` to 0..n-1 in the order of each chart's first face and
 /// fills the per-chart lists.
 void finish_charts(const std::vector<int>& label, const SurfaceAdjacency& adj, Charts& charts) {
@@ -614,6 +679,8 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
         segment_region(mesh, adj, options, region, 2, work_label, next_id, charts.topology_splits);
     for (int id : ids) todo.push_back(id);
   }
+  if (options.check_mips && options.merge_checked_charts)
+    charts.checked_merges = merge_checked_charts(mesh, adj, options, work_label, check_of);
   finish_charts(work_label, adj, charts);
   // finish_charts numbers charts by first face: carry the energies over.
   if (options.check_mips)

@@ -246,7 +246,13 @@ TEST_CASE("charts: every chart of the corpus' other topologies is a disk the rem
     SKIP_WITHOUT_SHARED_CORPUS(path, relative);
     INFO(relative);
     const TriangleMesh mesh = read_referenced(*path);
-    const Charts charts = scm::segment_into_disks(mesh);
+    // The merge of checked charts parametrizes every pair it tries: on the
+    // two biggest meshes it would take 9 of these 18 seconds (chart_bench
+    // measures it); here it runs on the five smaller ones.
+    ChartOptions options;
+    options.merge_checked_charts =
+        relative != std::string("other/beetle.off") && relative != std::string("other/bun_zipper.ply");
+    const Charts charts = scm::segment_into_disks(mesh, options);
     check_charts(mesh, charts);
     CHECK(charts.count >= 2);
     CHECK(charts.count <= 40);

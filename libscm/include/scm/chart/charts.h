@@ -36,6 +36,9 @@ struct ChartOptions {
   /// A component that is a disk already is exempt: it is the remesher's
   /// input class as it is (corpus disks measure 1.1 .. 425).
   double max_area_distortion = 4.0;
+  /// After the check, merge neighbouring charts whose union is a disk that
+  /// passes it too (fewer charts; costs a parametrization per pair tried).
+  bool merge_checked_charts = true;
   /// Set false to skip the MIPS check (segmentation only, no parametrization).
   bool check_mips = true;
   /// Edges whose dihedral angle (between face normals) exceeds this are
@@ -94,7 +97,9 @@ struct Charts {
   int topology_splits = 0;
   /// Charts that failed the final exact disk test and were grown again (0
   /// unless the growth rules have a bug: a guard, not a step of the method).
-  int disk_repairs = 0;  ///< faces left over by disk-constrained growing that started new charts
+  int disk_repairs = 0;
+  int checked_merges = 0;  ///< pairs of checked charts merged (ChartOptions::merge_checked_charts)  ///< faces left
+                           ///< over by disk-constrained growing that started new charts
 };
 
 /// Segments `mesh` (manifold, consistently oriented; closed or with
