@@ -22,7 +22,7 @@ struct ChartOptions {
   /// components by area (every component that is not already a disk gets at
   /// least one). Topology repair and the MIPS check may add charts, merging
   /// small ones removes some. 8 gave the fewest charts over the corpus
-  /// (docs/design/charts.md): fewer seeds leave more to the bisections of
+  /// before the merge of checked charts (docs/design/charts.md): fewer seeds leave more to the bisections of
   /// the MIPS check, which cut worse than Lloyd's charts.
   int target_charts = 8;
   /// A chart whose mean MIPS energy (eq. 1 per triangle, 2 = isometric up to
@@ -37,7 +37,9 @@ struct ChartOptions {
   /// input class as it is (corpus disks measure 1.1 .. 425).
   double max_area_distortion = 4.0;
   /// After the check, merge neighbouring charts whose union is a disk that
-  /// passes it too (fewer charts; costs a parametrization per pair tried).
+  /// passes it too and whose common boundary is mostly not a crease (41
+  /// charts instead of 88 on seven corpus meshes, four times the time: a
+  /// parametrization per pair tried).
   bool merge_checked_charts = true;
   /// Set false to skip the MIPS check (segmentation only, no parametrization).
   bool check_mips = true;
@@ -49,7 +51,8 @@ struct ChartOptions {
   /// Weight of the squared distance to a chart's seed (in expected chart
   /// radii) in the growing cost, against 1 - cos of the normal deviation:
   /// higher gives rounder, less planar charts. 1 gave the fewest charts
-  /// over the corpus (six corpus meshes: 0: 106, 0.3: 67, 1: 60, 2: 73).
+  /// before the merge of checked charts (six corpus meshes: 0: 106, 0.3: 67,
+  /// 1: 60, 2: 73).
   double compactness = 1.0;
   /// Lloyd iterations (reassign faces, move seeds and proxy normals).
   int lloyd_iterations = 6;
