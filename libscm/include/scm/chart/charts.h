@@ -22,8 +22,9 @@ struct ChartOptions {
   /// components by area (every component that is not already a disk gets at
   /// least one). Topology repair and the MIPS check may add charts, merging
   /// small ones removes some. 8 gave the fewest charts over the corpus
-  /// before the merge of checked charts (docs/design/charts.md): fewer seeds leave more to the bisections of
-  /// the MIPS check, which cut worse than Lloyd's charts.
+  /// before the merge of checked charts (docs/design/charts.md): fewer seeds
+  /// leave more to the bisections of the MIPS check, which cut worse than
+  /// Lloyd's charts.
   int target_charts = 8;
   /// A chart whose mean MIPS energy (eq. 1 per triangle, 2 = isometric up to
   /// scale) exceeds this is split in two and each half checked again.
