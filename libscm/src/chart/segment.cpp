@@ -395,8 +395,9 @@ void merge_small_charts(const TriangleMesh& mesh, const SurfaceAdjacency& adj, s
         (void)n;
         std::vector<int> both = mine;
         both.insert(both.end(), faces[other].begin(), faces[other].end());
-        const int o = other;
-        if (!is_disk(mesh, adj, both, [&](int f) { return label[f] == id || label[f] == o; })) continue;
+        // Named copies: a lambda may not capture structured bindings in C++17.
+        const int o = other, me = id;
+        if (!is_disk(mesh, adj, both, [&](int f) { return label[f] == me || label[f] == o; })) continue;
         for (int f : mine) label[f] = other;
         faces[other] = std::move(both);
         faces[id].clear();
@@ -534,7 +535,7 @@ int merge_checked_charts(const TriangleMesh& mesh, const SurfaceAdjacency& adj, 
     bool merged = false;
     for (const auto& [n, pair] : order) {
       (void)n;
-      const auto [a, b] = pair;
+      const int a = pair.first, b = pair.second;  // not bindings: the lambda below captures them
       std::vector<int> both;
       for (std::size_t f = 0; f < label.size(); ++f)
         if (label[f] == a || label[f] == b) both.push_back(static_cast<int>(f));
