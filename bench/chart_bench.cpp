@@ -26,19 +26,8 @@ namespace {
 
 /// The faces of `raw` as triangles, unreferenced vertices dropped.
 scm::TriangleMesh referenced_triangles(const scm::RawMesh& raw) {
-  scm::TriangleMesh m;
-  std::vector<int> index(raw.points.size(), -1);
-  for (const std::vector<int>& f : raw.faces) {
-    if (f.size() != 3) continue;
-    scm::Triangle t;
-    for (int k = 0; k < 3; ++k) {
-      int& i = index[f[k]];
-      if (i < 0) i = static_cast<int>(m.points.size()), m.points.push_back(raw.points[f[k]]);
-      t[k] = i;
-    }
-    m.triangles.push_back(t);
-  }
-  return m;
+  scm::VertexAttributes unused;
+  return scm::triangles_with_attributes(raw, unused);
 }
 
 /// A colour per chart, neighbours in id order far apart on the hue circle.

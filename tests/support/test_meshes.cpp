@@ -58,4 +58,11 @@ void write_bumpy_grid_with_uv(const std::string& path) {
   write_mesh(path, grid, uv);
 }
 
+RawMesh raw_of(const TriangleMesh& m) {
+  RawMesh raw;
+  raw.points = m.points;
+  for (const Triangle& t : m.triangles) raw.faces.push_back({t[0], t[1], t[2]});
+  return raw;
+}
+
 }  // namespace scm::test

@@ -22,6 +22,9 @@ std::optional<std::string> shared_corpus_file(const std::string& relative);
 /// Why a shared corpus file is not there, for the skip report.
 std::string shared_corpus_missing(const std::string& relative);
 
+/// The triangles of `m` as a RawMesh (faces in order), for validation.
+RawMesh raw_of(const TriangleMesh& m);
+
 /// Path of a file of the project's own corpus/ folder (always present).
 std::string project_corpus_file(const std::string& relative);
 

@@ -25,28 +25,11 @@ using scm::Vec3;
 
 namespace {
 
-scm::RawMesh raw_of(const TriangleMesh& m) {
-  scm::RawMesh raw;
-  raw.points = m.points;
-  for (const scm::Triangle& t : m.triangles) raw.faces.push_back({t[0], t[1], t[2]});
-  return raw;
-}
 
 /// The faces of a file as triangles, vertices no face uses dropped.
 TriangleMesh read_referenced(const std::string& path) {
-  const scm::RawMesh raw = scm::read_raw_mesh(path);
-  TriangleMesh m;
-  std::vector<int> index(raw.points.size(), -1);
-  for (const std::vector<int>& f : raw.faces) {
-    scm::Triangle t;
-    for (int k = 0; k < 3; ++k) {
-      int& i = index[f[k]];
-      if (i < 0) i = static_cast<int>(m.points.size()), m.points.push_back(raw.points[f[k]]);
-      t[k] = i;
-    }
-    m.triangles.push_back(t);
-  }
-  return m;
+  scm::VertexAttributes unused;
+  return scm::triangles_with_attributes(scm::read_raw_mesh(path), unused);
 }
 
 /// The unit cube, n x n quads per side, vertices shared, outward oriented.
@@ -119,7 +102,7 @@ void check_charts(const TriangleMesh& mesh, const Charts& charts) {
     const scm::ChartMesh cm = scm::extract_chart(mesh, charts, c);
     CHECK(cm.input_faces == charts.charts[c].faces);
     scm::TopologyReport report;
-    CHECK_NOTHROW(scm::require_disk(raw_of(cm.mesh), {}, &report));
+    CHECK_NOTHROW(scm::require_disk(scm::test::raw_of(cm.mesh), {}, &report));
     CHECK(report.errors.empty());
     CHECK(scm::is_disk_submesh(mesh, charts.charts[c].faces));
     CHECK(charts.charts[c].boundary.size() >= 3);

@@ -17,19 +17,13 @@ using namespace scm;
 
 namespace {
 
-RawMesh raw_of(const TriangleMesh& m) {
-  RawMesh raw;
-  raw.points = m.points;
-  for (const Triangle& t : m.triangles) raw.faces.push_back({t[0], t[1], t[2]});
-  return raw;
-}
 
 void turn(RawMesh& raw, std::size_t f) { std::swap(raw.faces[f][1], raw.faces[f][2]); }
 
 }  // namespace
 
 TEST_CASE("fix_orientation turns the flipped faces back and keeps the orientation most faces have", "[topology]") {
-  const RawMesh good = raw_of(test::grid_mesh(6, 5));
+  const RawMesh good = scm::test::raw_of(test::grid_mesh(6, 5));
   RawMesh raw = good;
   turn(raw, 3);
   turn(raw, 17);

@@ -26,12 +26,6 @@ using scm::Vec3;
 
 namespace {
 
-RawMesh raw_of(const TriangleMesh& m) {
-  RawMesh raw;
-  raw.points = m.points;
-  for (const auto& t : m.triangles) raw.faces.push_back({t[0], t[1], t[2]});
-  return raw;
-}
 
 RawMesh tetrahedron() {
   RawMesh m;
@@ -123,7 +117,7 @@ bool starts_with(const std::string& s, const std::string& prefix) { return s.com
 
 TEST_CASE("a grid is a disk: one loop, chi 1, genus 0", "[topology]") {
   const TriangleMesh grid = scm::test::grid_mesh(3, 2);
-  const RawMesh raw = raw_of(grid);
+  const RawMesh raw = scm::test::raw_of(grid);
   TopologyReport r;
   const TriangleMesh out = scm::require_disk(raw, {}, &r);
   CHECK(out.points == grid.points);
@@ -245,7 +239,7 @@ TEST_CASE("two triangles touching at one vertex: a bowtie, non-manifold vertex",
 TEST_CASE("two disks whose boundaries touch at a vertex: pinched boundary", "[topology]") {
   // Two grids sharing only a corner vertex: the boundary loops meet there.
   TriangleMesh a = scm::test::grid_mesh(2, 2);
-  RawMesh m = raw_of(a);
+  RawMesh m = scm::test::raw_of(a);
   const int corner = 8;  // (1, 1), the last vertex of the first grid
   const int base = static_cast<int>(m.points.size());
   TriangleMesh b = scm::test::grid_mesh(2, 2);
@@ -265,7 +259,7 @@ TEST_CASE("two disks whose boundaries touch at a vertex: pinched boundary", "[to
 }
 
 TEST_CASE("a flipped face: misoriented edges, and the face to reverse is named", "[topology]") {
-  RawMesh m = raw_of(scm::test::grid_mesh(2, 2));
+  RawMesh m = scm::test::raw_of(scm::test::grid_mesh(2, 2));
   std::swap(m.faces[3][1], m.faces[3][2]);  // an interior triangle: all three edges are shared
   const TopologyReport r = scm::analyze_mesh(m);
   CHECK(r.n_misoriented_edges == 3);
@@ -297,7 +291,7 @@ TEST_CASE("two separate triangles: two components", "[topology]") {
 }
 
 TEST_CASE("NaN and Inf coordinates are InvalidGeometry and come first", "[topology]") {
-  RawMesh m = raw_of(scm::test::grid_mesh(2, 2));
+  RawMesh m = scm::test::raw_of(scm::test::grid_mesh(2, 2));
   m.points[4][1] = std::numeric_limits<double>::quiet_NaN();
   m.points[6][0] = std::numeric_limits<double>::infinity();
   m.faces.push_back({0, 1, 99});  // also a bad index: reported after the NaN
@@ -315,13 +309,13 @@ TEST_CASE("NaN and Inf coordinates are InvalidGeometry and come first", "[topolo
   CHECK(require_disk_error(m, &message) == ErrorCode::InvalidGeometry);
   CHECK(message == r.errors[0]);
 
-  RawMesh inf = raw_of(scm::test::grid_mesh(1, 1));
+  RawMesh inf = scm::test::raw_of(scm::test::grid_mesh(1, 1));
   inf.points[3][2] = -std::numeric_limits<double>::infinity();
   CHECK(starts_with(scm::analyze_mesh(inf).errors.at(0), "vertex 3 has infinite coordinates"));
 }
 
 TEST_CASE("a NaN on an unreferenced vertex is only a warning and the vertex is dropped", "[topology]") {
-  RawMesh m = raw_of(scm::test::grid_mesh(1, 1));
+  RawMesh m = scm::test::raw_of(scm::test::grid_mesh(1, 1));
   m.points.insert(m.points.begin(), Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 0));
   for (auto& f : m.faces)
     for (int& v : f) ++v;
@@ -351,7 +345,7 @@ TEST_CASE("a quad face: only triangle meshes are supported", "[topology]") {
 }
 
 TEST_CASE("a zero-area face is degenerate: InvalidGeometry unless only reported", "[topology]") {
-  RawMesh m = raw_of(scm::test::grid_mesh(2, 2));
+  RawMesh m = scm::test::raw_of(scm::test::grid_mesh(2, 2));
   m.points[1] = Vec3(0.25, 0.25, 0);  // on the segment from vertex 0 to vertex 4: face 0 collapses
   TopologyReport r = scm::analyze_mesh(m);
   CHECK(r.n_degenerate_faces == 1);
@@ -369,12 +363,12 @@ TEST_CASE("a zero-area face is degenerate: InvalidGeometry unless only reported"
   CHECK(starts_with(r.warnings[0], "face 0 is degenerate (zero area"));
 
   // Relative to the bounding box: a tiny but proper triangle on a tiny mesh is fine.
-  RawMesh small = raw_of(scm::test::grid_mesh(2, 2, 1e-9, 1e-9));
+  RawMesh small = scm::test::raw_of(scm::test::grid_mesh(2, 2, 1e-9, 1e-9));
   CHECK(scm::analyze_mesh(small).n_degenerate_faces == 0);
 }
 
 TEST_CASE("a duplicated face is named with the face it repeats", "[topology]") {
-  RawMesh m = raw_of(scm::test::grid_mesh(2, 2));
+  RawMesh m = scm::test::raw_of(scm::test::grid_mesh(2, 2));
   m.faces.push_back({m.faces[2][1], m.faces[2][2], m.faces[2][0]});  // same vertices, rotated
   const TopologyReport r = scm::analyze_mesh(m);
   CHECK(r.n_duplicate_faces == 1);
@@ -383,7 +377,7 @@ TEST_CASE("a duplicated face is named with the face it repeats", "[topology]") {
 }
 
 TEST_CASE("a face naming a vertex twice is counted and left out of the topology", "[topology]") {
-  RawMesh m = raw_of(scm::test::grid_mesh(1, 1));
+  RawMesh m = scm::test::raw_of(scm::test::grid_mesh(1, 1));
   m.faces.push_back({0, 3, 3});
   const TopologyReport r = scm::analyze_mesh(m);
   CHECK(r.n_repeated_index_faces == 1);
@@ -396,7 +390,7 @@ TEST_CASE("a face naming a vertex twice is counted and left out of the topology"
 TEST_CASE("a disk slit open from its boundary: duplicate positions are a warning, still a disk", "[topology]") {
   // Split the edge from the bottom-middle vertex 1 to the centre 4 of a 2x2
   // grid: faces right of it get a copy (vertex 9) of vertex 1.
-  RawMesh m = raw_of(scm::test::grid_mesh(2, 2));
+  RawMesh m = scm::test::raw_of(scm::test::grid_mesh(2, 2));
   m.points.push_back(m.points[1]);
   for (int f : {2, 3})
     for (int& v : m.faces[f])
@@ -505,7 +499,7 @@ TEST_CASE("an empty soup has no faces to remesh", "[topology]") {
 TEST_CASE("a 180k-triangle grid is analysed with exact counts", "[topology]") {
   // The corpus goes up to 200k triangles: this must stay O(n log n).
   const int n = 300;
-  const TopologyReport r = scm::analyze_mesh(raw_of(scm::test::grid_mesh(n, n)));
+  const TopologyReport r = scm::analyze_mesh(scm::test::raw_of(scm::test::grid_mesh(n, n)));
   CHECK(r.n_faces == std::size_t(2) * n * n);
   CHECK(r.n_edges == std::size_t(3) * n * n + 2 * n);
   CHECK(r.n_boundary_edges == std::size_t(4) * n);
