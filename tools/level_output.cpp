@@ -38,6 +38,17 @@ int closest_in_triangles(const LevelTable& t, long long n) {
   return level;
 }
 
+// `levels` unchanged, after checking that a chain for MSFT_screencoverage
+// has every level's error bound (a file may leave them unknown).
+std::vector<int> with_stated_errors(std::vector<int> levels, const LevelChoice& c, const LevelTable& t) {
+  if (c.lod_chain)
+    for (int l : levels)
+      if (!std::isfinite(t.error[l]))
+        throw UsageError("the file states no error bound for level " + std::to_string(l) +
+                         ", and --lod-chain derives each level's MSFT_screencoverage from it: use --lod-files");
+  return levels;
+}
+
 // Finest first, each once.
 std::vector<int> finest_first(std::vector<int> levels) {
   std::sort(levels.begin(), levels.end(), std::greater<int>());
@@ -184,7 +195,7 @@ std::vector<int> choose_levels(const LevelChoice& c, const LevelTable& t) {
   for (double e : c.max_error) out.push_back(coarsest_within(t, e * t.diagonal));
   if (c.max_error_abs >= 0.0) out.push_back(coarsest_within(t, c.max_error_abs));
   for (long long n : c.triangles) out.push_back(closest_in_triangles(t, n));
-  if (!out.empty()) return finest_first(out);
+  if (!out.empty()) return with_stated_errors(finest_first(out), c, t);
   if (!c.chain()) return {finest};
   // The default chain: each LOD the finest level with at most half the
   // triangles of the LOD before. Uniform levels are each a quarter of the
@@ -199,7 +210,7 @@ std::vector<int> choose_levels(const LevelChoice& c, const LevelTable& t) {
     if (level < 0) break;
     out.push_back(level);
   }
-  return out;
+  return with_stated_errors(out, c, t);
 }
 
 void report_levels(const char* tool, const std::vector<int>& levels, const LevelTable& table,

@@ -11,6 +11,10 @@ namespace scm::cli {
 
 namespace {
 
+// The --help groups of the remesh's options (is_remesh_only reads them).
+constexpr const char* kGroups[] = {"Refinement", ".scm coding", "Input", "Textures", "Parametrization and base mesh",
+                                   "Smoothing"};
+
 
 template <class E>
 std::vector<std::pair<std::string, E>> named(std::initializer_list<E> values) {
@@ -25,7 +29,7 @@ RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& option
   RemeshOptions& ro = options.remesh;
   ScmEncodeOptions& eo = options.encode;
   RemeshOptionHandles h;
-  const char* refinement = "Refinement";
+  const char* refinement = kGroups[0];
   h.levels = app.add_option("--levels", ro.refine.levels, "uniform: 1-to-4 levels above the base")
                  ->type_name("N")
                  ->check(integer_in(0, 10))
@@ -70,7 +74,7 @@ RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& option
       ->check(integer_in(0, 100000000))
       ->group(refinement);
 
-  const char* coding = ".scm coding";
+  const char* coding = kGroups[1];
   app.add_option("--quantization-bits", eo.quantization_bits,
                  "positions on a grid of 2^N - 1 steps over the largest extent (as Draco's -qp), 1-30; 0, the "
                  "default, is lossless")
@@ -137,8 +141,8 @@ RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& option
   app.add_flag("--fix-orientation", options.fix_orientation,
                "turn the faces stored against their neighbours' orientation (and say how many) instead of refusing "
                "the input; a surface that cannot be oriented is still refused")
-      ->group("Input");
-  const char* texture = "Textures";
+      ->group(kGroups[2]);
+  const char* texture = kGroups[3];
   add_choice(app, "--texture", options.texture,
              {{"auto", TextureTransfer::Auto},
               {"bake", TextureTransfer::Bake},
@@ -172,7 +176,7 @@ RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& option
       ->type_name("P")
       ->group(coding);
 
-  const char* base = "Parametrization and base mesh";
+  const char* base = kGroups[4];
   add_choice(app, "--param", ro.param.method, named({ParamMethod::Mips, ParamMethod::Harmonic, ParamMethod::Uniform}),
              "the parametrization")
       ->type_name("METHOD")
@@ -218,7 +222,7 @@ RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& option
       ->check(number_in(0, 1e6))
       ->group(base);
 
-  const char* smoothing = "Smoothing";
+  const char* smoothing = kGroups[5];
   app.add_option("--smoothing-iterations", ro.refine.smoothing.max_iterations,
                  "cap per level of the density-weighted umbrella")
       ->type_name("N")
@@ -233,6 +237,14 @@ RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& option
       ->group(smoothing);
 
   return h;
+}
+
+bool is_remesh_only(const CLI::Option& o) {
+  const std::string name = o.get_name();
+  if (name == "--texcoord-bits" || name == "--normal-bits" || name == "--color-bits") return false;
+  for (const char* group : kGroups)
+    if (o.get_group() == group) return true;
+  return false;
 }
 
 void check_remesh_options(const RemeshOptionHandles& h, const RemeshToScmOptions& options, bool scm_output) {

@@ -24,6 +24,10 @@ struct RemeshOptionHandles {
 RemeshOptionHandles add_remesh_options(CLI::App& app, scm::RemeshToScmOptions& options,
                                        scm::GltfWriteOptions* also = nullptr);
 
+/// Whether `o` is one of add_remesh_options' options that only a remesh
+/// uses (not the attribute bits, which glTF and Draco output share).
+bool is_remesh_only(const CLI::Option& o);
+
 /// The rules between the options (uniform or adaptive, and the library's
 /// check_remesh_to_scm_options); `scm_output` false: options that only a
 /// .scm file uses are refused. Throws UsageError.

@@ -106,9 +106,13 @@ int parse(int argc, char** argv, Settings& s) {
     if (!writes_levels && (s.choice.level >= 0 || !s.choice.triangles.empty() || s.choice.all || s.choice.chain()))
       throw cli::UsageError(out == "scm" ? "a .scm holds every level: level choices are for mesh output"
                                          : "choosing levels needs a hierarchy: add --remesh (or convert from a .scm)");
-    if (!remeshing && in != "scm") {
-      for (const CLI::Option* o : {s.handles.levels, s.handles.max_error, s.handles.max_error_abs})
-        if (o->count() > 0) throw cli::UsageError(o->get_name() + " remeshes: add --remesh (or write a .scm)");
+    // What only a remesh uses does nothing here: refused rather than ignored.
+    // From a .scm, --levels, --max-error and --max-error-abs choose levels.
+    for (const CLI::Option* o : app.get_options()) {
+      if (remeshing || o->count() == 0 || !cli::is_remesh_only(*o)) continue;
+      if (in == "scm" && (o == s.handles.levels || o == s.handles.max_error || o == s.handles.max_error_abs)) continue;
+      throw cli::UsageError(o->get_name() + (in == "scm" ? " is for remeshing; a .scm is remeshed already"
+                                                         : " remeshes: add --remesh (or write a .scm)"));
     }
     if (remeshing) cli::check_remesh_options(s.handles, s.options, out == "scm");
     if (out != "scm") cli::check_level_choice(s.choice, s.output_options, out);

@@ -233,6 +233,9 @@ TEST_CASE("scm-convert: mesh to .scm, .scm to meshes and chains, mesh to mesh", 
   CHECK(run("scm-convert", "'" + input + "' " + q(dir / "x.scm") + " --lod-chain") == 2);
   CHECK(run("scm-convert", q(dir / "a.scm") + " " + q(dir / "x.obj") + " --lod-chain") == 2);
   CHECK(run("scm-convert", q(dir / "a.scm") + " " + q(dir / "x.scm")) == 2);
+  // Options only a remesh uses are refused where nothing is remeshed.
+  CHECK(run("scm-convert", q(dir / "a.scm") + " " + q(dir / "x.glb") + " --quantization-bits 12") == 2);
+  CHECK(run("scm-convert", "'" + input + "' " + q(dir / "x.glb") + " --texture none") == 2);
   CHECK_FALSE(fs::exists(dir / "x.glb"));
   CHECK_FALSE(fs::exists(dir / "x.obj"));
 }
@@ -284,4 +287,20 @@ TEST_CASE("Every glTF the tools write passes the Khronos glTF Validator with no 
   INFO(output);
   CHECK(code == 0);
   for (const std::string& f : files) CHECK(output.find(f + ": 0 errors, 0 warnings") != std::string::npos);
+}
+
+TEST_CASE("A chain from a file without error bounds: LOD files yes, MSFT_lod (coverage from errors) refused",
+          "[tools][gltf]") {
+  const test::TempDir scratch("lod_no_errors_");
+  RemeshOptions o;
+  o.refine.levels = 2;
+  const RemeshResult r = remesh(require_disk(read_raw_mesh(test::project_corpus_file("heightfield_corners.obj"))), o);
+  const std::string scm = scratch.file("unknown.scm");
+  write_scm(scm, r.remesh.hierarchy);  // no level errors: unknown in the file
+  const std::string err = scratch.file("err.txt");
+  CHECK(run("scm-extract-lod", "'" + scm + "' -o " + q(scratch.file("c.glb")) + " --lod-chain", err) == 4);
+  CHECK_THAT(test::read_bytes(err), Catch::Contains("no error bound") && Catch::Contains("--lod-files"));
+  CHECK_FALSE(fs::exists(scratch.file("c.glb")));
+  CHECK(run("scm-extract-lod", "'" + scm + "' -o " + q(scratch.file("f.glb")) + " --lod-files -q") == 0);
+  CHECK(fs::exists(scratch.file("f_LOD2.glb")));
 }
