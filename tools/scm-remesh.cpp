@@ -377,7 +377,35 @@ void report_remesh(const Settings& s, const RemeshToScmResult& result) {
   }
 }
 
+// The closing report, in one line: what went in, what came out, how close
+// and how long (e.g. "Duck_front.glb: 2720 triangles -> duck.scm: 11
+// levels, 8 -> 9792 triangles, 292516 bytes, error 0.199% of the diagonal,
+// texture 1024 x 1024 baked, 1.4 s").
+void report_summary(const Settings& s, const RemeshToScmResult& result, double seconds) {
+  const ScmHierarchy& h = result.remesh.remesh.hierarchy;
+  const int finest = h.finest_level();
+  const double diagonal = result.report.bbox_diagonal > 0.0 ? result.report.bbox_diagonal : 1.0;
+  std::string out = s.input + ": " + std::to_string(result.input.triangles.size()) + " triangles -> " + s.output +
+                    ": " + std::to_string(finest + 1) + " levels, " + std::to_string(h.levels[0].triangles.size()) +
+                    " -> " + std::to_string(h.leaf_triangles(finest).size()) + " triangles";
+  if (!result.bytes.empty()) out += ", " + std::to_string(result.bytes.size()) + " bytes";
+  char error[64] = "";
+  if (!result.level_error.empty())
+    std::snprintf(error, sizeof error, ", error %.3g%% of the diagonal", 100.0 * result.level_error.back() / diagonal);
+  else if (result.remesh_options.refine.adaptive)
+    std::snprintf(error, sizeof error, ", error bound %.3g%% of the diagonal",
+                  100.0 * result.remesh.remesh.error_bound / diagonal);
+  out += error;
+  if (result.texture == TextureTransfer::Bake && !result.images.empty())
+    out += ", texture " + std::to_string(result.images[0].width) + " x " + std::to_string(result.images[0].height) +
+           " baked";
+  char time[32];
+  std::snprintf(time, sizeof time, ", %.1f s", seconds);
+  std::fprintf(stderr, "scm-remesh: %s%s\n", out.c_str(), time);
+}
+
 int run(Settings& s) {
+  const auto start = std::chrono::steady_clock::now();
   // Every output is checked before the work, so a typo in a path does not
   // cost a remesh (and leave the outputs written before it behind).
   for (const std::string* path : {&s.output, &s.param_obj, &s.param_svg, &s.base_obj, &s.stats}) {
@@ -448,6 +476,8 @@ int run(Settings& s) {
       return cli::kOutputWrite;
     }
   }
+  if (!s.quiet)
+    report_summary(s, result, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return cli::kOk;
 }
 

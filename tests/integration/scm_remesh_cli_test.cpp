@@ -205,3 +205,17 @@ TEST_CASE("scm-remesh --fix-orientation turns a flipped face and says so", "[too
   CHECK_THAT(test::read_bytes(err), Catch::Contains("turned 1 face to agree"));
   CHECK(analyze_mesh(read_raw_mesh(out)).n_misoriented_edges == 0);
 }
+
+TEST_CASE("scm-remesh ends with a one-line summary of what it made, which -q silences", "[tools]") {
+  const test::TempDir scratch("scm_remesh_cli_summary_");
+  const std::string input = test::project_corpus_file("heightfield_corners.obj");
+  const std::string out = scratch.file("hf.scm"), err = scratch.file("err.txt");
+  REQUIRE(test::run_tool(kTool, "'" + input + "' -o '" + out + "' --levels 2", err) == 0);
+  const std::string text = test::read_bytes(err);
+  const std::string last = text.substr(text.rfind('\n', text.size() - 2) + 1);
+  CHECK_THAT(last, Catch::Contains("8256 triangles -> ") && Catch::Contains("3 levels, 8 -> 128 triangles") &&
+                       Catch::Contains(std::to_string(std::filesystem::file_size(out)) + " bytes") &&
+                       Catch::Contains("% of the diagonal"));
+  REQUIRE(test::run_tool(kTool, "'" + input + "' -o '" + out + "' --levels 2 -q", err) == 0);
+  CHECK(test::read_bytes(err).empty());
+}
