@@ -125,20 +125,27 @@ VertexAttributes lifted_attributes(const RawMesh& raw, const TriangleMesh& input
   return a;
 }
 
-// The input as the remesh takes it: with fix_orientation, a copy whose
-// flipped faces are turned (`turned` of them).
-const RawMesh& oriented(const RawMesh& raw, const RemeshToScmOptions& options, RawMesh& storage, std::size_t& turned) {
-  if (!options.fix_orientation) return raw;
-  storage = raw;
-  turned = at_stage(RemeshToScmStage::Input, [&] { return fix_orientation(storage); });
-  return storage;
-}
+// The input as the remesh took it, which remesh_to_scm needs again after
+// remesh_disk (normal lifting interpolates the attributes anew where it
+// moved vertices): `raw` is the caller's mesh, or `reoriented` with
+// fix_orientation.
+struct PreparedInput {
+  RawMesh reoriented;
+  const RawMesh* raw = nullptr;
+  VertexAttributes attributes;  ///< per vertex of the disk (OBJ, PLY), else empty
+};
 
-// remesh_disk, also handing out the input's attributes (for normal lifting,
-// which interpolates them again where it moved vertices).
-RemeshToScmResult remesh_disk(const RawMesh& raw, const RemeshToScmOptions& options,
-                              VertexAttributes& input_attributes) {
+RemeshToScmResult remesh_disk(const RawMesh& input, const RemeshToScmOptions& options, PreparedInput& prepared) {
+  check_remesh_to_scm_options(options);
   RemeshToScmResult out;
+  prepared.raw = &input;
+  if (options.fix_orientation) {
+    prepared.reoriented = input;
+    out.reoriented_faces = at_stage(RemeshToScmStage::Input, [&] { return fix_orientation(prepared.reoriented); });
+    prepared.raw = &prepared.reoriented;
+  }
+  const RawMesh& raw = *prepared.raw;
+  VertexAttributes& input_attributes = prepared.attributes;
   at_stage(RemeshToScmStage::Input, [&] {
     try {
       out.input = require_disk(raw, {}, &out.report);
@@ -194,24 +201,15 @@ RemeshToScmResult remesh_disk(const RawMesh& raw, const RemeshToScmOptions& opti
 }  // namespace
 
 RemeshToScmResult remesh_disk(const RawMesh& input, const RemeshToScmOptions& options) {
-  check_remesh_to_scm_options(options);
-  RawMesh reoriented;
-  std::size_t turned = 0;
-  const RawMesh& raw = oriented(input, options, reoriented, turned);
-  VertexAttributes input_attributes;
-  RemeshToScmResult out = remesh_disk(raw, options, input_attributes);
-  out.reoriented_faces = turned;
-  return out;
+  PreparedInput prepared;
+  return remesh_disk(input, options, prepared);
 }
 
 RemeshToScmResult remesh_to_scm(const RawMesh& input, const RemeshToScmOptions& options) {
-  check_remesh_to_scm_options(options);
-  RawMesh reoriented;
-  std::size_t turned = 0;
-  const RawMesh& raw = oriented(input, options, reoriented, turned);
-  VertexAttributes input_attributes;
-  RemeshToScmResult out = remesh_disk(raw, options, input_attributes);
-  out.reoriented_faces = turned;
+  PreparedInput prepared;
+  RemeshToScmResult out = remesh_disk(input, options, prepared);
+  const RawMesh& raw = *prepared.raw;
+  const VertexAttributes& input_attributes = prepared.attributes;
   const ScmHierarchy& h = out.remesh.remesh.hierarchy;
   const ProgressCallback& progress = options.remesh.progress;
   at_stage(RemeshToScmStage::Encode, [&] {
