@@ -197,20 +197,7 @@ std::vector<int> choose_levels(const LevelChoice& c, const LevelTable& t) {
   for (long long n : c.triangles) out.push_back(closest_in_triangles(t, n));
   if (!out.empty()) return with_stated_errors(finest_first(out), c, t);
   if (!c.chain()) return {finest};
-  // The default chain: each LOD the finest level with at most half the
-  // triangles of the LOD before. Uniform levels are each a quarter of the
-  // next, so it takes them in turn; the coarser levels of an adaptive file
-  // often hold nearly all its triangles (refinement stops early in most
-  // places) and are skipped until the count has halved.
-  out.push_back(finest);
-  while (out.size() < 4) {
-    int level = -1;
-    for (int l = out.back() - 1; l >= 0 && level < 0; --l)
-      if (2 * t.triangles[l] <= t.triangles[out.back()]) level = l;
-    if (level < 0) break;
-    out.push_back(level);
-  }
-  return with_stated_errors(out, c, t);
+  return with_stated_errors(scm::default_lod_levels(t.triangles), c, t);
 }
 
 void report_levels(const char* tool, const std::vector<int>& levels, const LevelTable& table,

@@ -55,9 +55,8 @@ struct LevelTable {
 };
 
 /// The levels to write, finest first for a chain, or the one level. The
-/// default: the finest level; a chain without a choice: up to 4 levels,
-/// LOD0 the finest, each LOD the finest level with at most half the
-/// triangles of the LOD before. Throws UsageError, or NoLevel when no level
+/// default: the finest level; a chain without a choice: default_lod_levels
+/// (scm/io/gltf_write.h). Throws UsageError, or NoLevel when no level
 /// is within a bound, with the message to print.
 std::vector<int> choose_levels(const LevelChoice& choice, const LevelTable& table);
 

@@ -1,3 +1,4 @@
+// A chain of levels of detail: which levels (default_lod_levels) and their
 // MSFT_screencoverage from error bounds (the derivation: docs/lod-chains.md).
 #include "scm/core/error.h"
 #include "scm/io/gltf_write.h"
@@ -39,6 +40,20 @@ std::vector<double> screen_coverage_from_errors(const std::vector<double>& error
   }
   coverage.back() = cull;
   return coverage;
+}
+
+std::vector<int> default_lod_levels(const std::vector<std::size_t>& level_triangles, std::size_t max_lods) {
+  std::vector<int> out;
+  if (level_triangles.empty() || max_lods == 0) return out;
+  out.push_back(static_cast<int>(level_triangles.size()) - 1);
+  while (out.size() < max_lods) {
+    int level = -1;
+    for (int l = out.back() - 1; l >= 0 && level < 0; --l)
+      if (2 * level_triangles[l] <= level_triangles[out.back()]) level = l;
+    if (level < 0) break;
+    out.push_back(level);
+  }
+  return out;
 }
 
 }  // namespace scm

@@ -67,6 +67,15 @@ struct ScreenCoverageOptions {
 std::vector<double> screen_coverage_from_errors(const std::vector<double>& errors, double diagonal,
                                                 const ScreenCoverageOptions& options = {});
 
+/// The levels of a default chain of levels of detail, finest first, given
+/// each level's triangle count (base first): LOD0 the finest level, each
+/// next LOD the finest level with at most half the triangles of the one
+/// before, up to `max_lods`. Uniform levels are each a quarter of the next,
+/// so it takes them in turn; the coarser levels of an adaptive hierarchy
+/// often hold nearly all its triangles (refinement stops early in most
+/// places) and are skipped until the count has halved. Empty for no levels.
+std::vector<int> default_lod_levels(const std::vector<std::size_t>& level_triangles, std::size_t max_lods = 4);
+
 /// Checks GltfWriteOptions: bits in [1, 30] (Draco) / the quantization's
 /// ranges, speed in [0, 10], not quantize and draco together. Throws
 /// Error(InvalidArgument) saying what to change.
