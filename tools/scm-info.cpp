@@ -33,13 +33,9 @@ std::string material_text(const ScmMaterial& sm) {
     if (!slot->present()) continue;
     const ScmImageFile& image = sm.images[slot->image];
     int width = 0, height = 0;
-    try {
-      const Image decoded = decode_image(image.bytes, name);
-      width = decoded.width, height = decoded.height;
-    } catch (const Error&) {
-    }
+    const bool known = image_dimensions(image.bytes, width, height);
     s += std::string(", ") + name + " texture (image " + std::to_string(slot->image) + ", " +
-         (width > 0 ? std::to_string(width) + " x " + std::to_string(height) + " " : std::string("undecodable ")) +
+         (known ? std::to_string(width) + " x " + std::to_string(height) + " " : std::string("unreadable ")) +
          (image.mime_type == "image/png" ? "PNG" : "JPEG") + ", " + std::to_string(image.bytes.size()) + " bytes)";
   }
   return s;

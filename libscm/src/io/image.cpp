@@ -27,8 +27,8 @@ Image decode_image(const std::vector<std::uint8_t>& bytes, const std::string& wh
   if (width <= 0 || height <= 0 || width > kMaxImageSide || height > kMaxImageSide)
     throw Error(ErrorCode::Io, what + ": image of " + std::to_string(width) + " x " + std::to_string(height) +
                                    " texels is outside 1 .. " + std::to_string(kMaxImageSide) + " per side");
-  std::unique_ptr<stbi_uc, void (*)(void*)> pixels(stbi_load_from_memory(bytes.data(), size, &width, &height, &channels, 4),
-                                                   stbi_image_free);
+  std::unique_ptr<stbi_uc, void (*)(void*)> pixels(
+      stbi_load_from_memory(bytes.data(), size, &width, &height, &channels, 4), stbi_image_free);
   if (!pixels) throw Error(ErrorCode::Io, what + ": the image does not decode (" + stbi_failure_reason() + ")");
   Image image;
   image.width = width;
@@ -36,6 +36,12 @@ Image decode_image(const std::vector<std::uint8_t>& bytes, const std::string& wh
   image.rgba.assign(pixels.get(), pixels.get() + static_cast<std::size_t>(width) * height * 4);
   image.name = what;
   return image;
+}
+
+bool image_dimensions(const std::vector<std::uint8_t>& bytes, int& width, int& height) {
+  int channels = 0;
+  return !bytes.empty() && bytes.size() <= static_cast<std::size_t>(INT_MAX) &&
+         stbi_info_from_memory(bytes.data(), static_cast<int>(bytes.size()), &width, &height, &channels);
 }
 
 std::vector<std::uint8_t> encode_png(const Image& image) {

@@ -16,6 +16,10 @@ namespace scm {
 /// than 16384 x 16384.
 Image decode_image(const std::vector<std::uint8_t>& bytes, const std::string& what);
 
+/// The width and height a PNG or JPEG's header states, without decoding its
+/// pixels; false when the bytes are not such an image.
+bool image_dimensions(const std::vector<std::uint8_t>& bytes, int& width, int& height);
+
 /// Encodes an image as PNG (RGBA, 8 bits). Throws Error(InvalidArgument)
 /// for an empty image or one whose pixel array is not width * height * 4.
 std::vector<std::uint8_t> encode_png(const Image& image);
