@@ -23,6 +23,7 @@ LAYERS = [
     ["chart"],
     ["base"],
     ["refine"],
+    ["atlas"],
     ["lift", "texture"],
     ["format"],
     ["facade"],

@@ -170,11 +170,27 @@ nlohmann::json stats_json(const Settings& s, const RemeshToScmResult& result, cl
     corners += r.base.is_corner[v] ? 1 : 0;
     boundary_vertices += r.base.boundary_s[v] >= 0.0 ? 1 : 0;
   }
-  j["base_mesh"] = {{"vertices", r.base.uv.size()},
-                    {"triangles", r.base.triangles.size()},
+  j["base_mesh"] = {{"vertices", h.levels[0].n_vertices},
+                    {"triangles", h.levels[0].triangles.size()},
                     {"boundary_vertices", boundary_vertices},
                     {"corners", corners},
                     {"corners_found", r.base.n_corners_found}};
+  if (r.atlas) {
+    const AtlasRemesh& a = *r.atlas;
+    nlohmann::json charts = nlohmann::json::array();
+    for (const AtlasChart& c : a.chart)
+      charts.push_back({{"triangles", c.mesh.mesh.triangles.size()},
+                        {"mips_energy", c.param.mean_energy},
+                        {"base_triangles", c.base.triangles.size()}});
+    j["charts"] = {{"count", a.charts.count},
+                   {"corners", a.charts.corners.size()},
+                   {"curves", a.charts.curves.size()},
+                   {"curve_samples", a.curve_samples},
+                   {"chord_splits", a.chord_splits},
+                   {"consistency_rounds", a.consistency_rounds},
+                   {"seconds_segment", a.seconds_segment},
+                   {"charts", charts}};
+  }
   nlohmann::json levels = nlohmann::json::array();
   const auto metrics_start = std::chrono::steady_clock::now();
   DistanceOptions dopt;
@@ -346,7 +362,16 @@ void report_remesh(const Settings& s, const RemeshToScmResult& result) {
   if (s.options.fix_orientation && !s.quiet)
     std::fprintf(stderr, "scm-remesh: --fix-orientation turned %zu face%s to agree with their neighbours\n",
                  result.reoriented_faces, result.reoriented_faces == 1 ? "" : "s");
-  if (!s.quiet)
+  if (!s.quiet && r.atlas)
+    std::fprintf(stderr,
+                 "scm-remesh: not a disk: %d charts (%zu curves between %zu corners, segmented in %.2f s), %s "
+                 "parametrizations: worst mean energy %.6f (2 = isometric), %.2f s; base mesh %zu triangles (%zu "
+                 "vertices, %zu on curves); level %d: %zu triangles\n",
+                 r.atlas->charts.count, r.atlas->charts.curves.size(), r.atlas->charts.corners.size(),
+                 r.atlas->seconds_segment, to_string(r.param.method), r.param.mean_energy, r.param.seconds,
+                 h.levels[0].triangles.size(), h.levels[0].n_vertices, r.atlas->curve_samples, h.finest_level(),
+                 r.remesh.levels.back().n_triangles);
+  else if (!s.quiet)
     std::fprintf(stderr,
                  "scm-remesh: %s parametrization: mean energy %.6f (2 = isometric), %d levels, %d sweeps on the finest "
                  "(%.0f full-mesh sweeps of work), %.2f s; "
@@ -443,6 +468,13 @@ int run(Settings& s) {
   }
   report_remesh(s, result);
   const RemeshResult& r = result.remesh;
+  if (r.atlas && (!s.param_obj.empty() || !s.param_svg.empty())) {
+    std::fprintf(stderr,
+                 "scm-remesh: --param-obj and --param-svg show one parameter domain, and this surface was remeshed "
+                 "through %d charts (each with its own): nothing written; leave them out\n",
+                 r.atlas->charts.count);
+    return cli::kUsage;
+  }
   const ScmHierarchy& h = r.remesh.hierarchy;
   auto level_attributes = [&](int l) { return first_vertices(result.attributes, h.levels[l].n_vertices); };
 

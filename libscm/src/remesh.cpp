@@ -51,7 +51,39 @@ RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& options) {
   return result;
 }
 
+RemeshResult remesh_surface(const TriangleMesh& surface, const RemeshOptions& options) {
+  std::vector<int> all(surface.triangles.size());
+  for (std::size_t f = 0; f < all.size(); ++f) all[f] = static_cast<int>(f);
+  if (!all.empty() && is_disk_submesh(surface, all)) return remesh(surface, options);
+  const auto start = std::chrono::steady_clock::now();
+  RemeshResult result;
+  result.atlas = std::make_unique<AtlasRemesh>(
+      remesh_atlas(surface, options.param, options.base, options.refine, options.atlas, options.progress));
+  const AtlasRemesh& a = *result.atlas;
+  result.remesh = a.remesh;
+  result.base.triangles = a.remesh.hierarchy.levels[0].triangles;
+  result.param.method = options.param.method;
+  for (const AtlasChart& c : a.chart) {
+    result.param.mean_energy = std::max(result.param.mean_energy, c.param.mean_energy);
+    result.param.initial_mean_energy = std::max(result.param.initial_mean_energy, c.param.initial_mean_energy);
+    result.param.sweeps = std::max(result.param.sweeps, c.param.sweeps);
+    result.param.levels = std::max(result.param.levels, c.param.levels);
+    result.param.converged = result.param.converged && c.param.converged;
+    result.param.boundary_crossings += c.param.boundary_crossings;
+  }
+  result.param.seconds = a.seconds_parametrize;
+  result.timings.parametrize = a.seconds_segment + a.seconds_parametrize;
+  result.timings.base_mesh = a.seconds_base;
+  result.timings.refine = a.seconds_refine;
+  result.timings.total = seconds_since(start);
+  return result;
+}
+
 void write_param_svg(const std::string& path, const RemeshResult& r, const TriangleMesh& input) {
+  if (!r.domain)
+    throw Error(ErrorCode::InvalidArgument,
+                "the surface was remeshed through " + std::to_string(r.atlas ? r.atlas->charts.count : 0) +
+                    " charts, each with a parameter domain of its own: there is no one domain to draw");
   const ParamDomain& d = *r.domain;
   std::vector<SvgLayer> layers;
   // The domain as a filled outline, with the input's edges when there are

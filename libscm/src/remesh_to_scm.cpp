@@ -87,18 +87,26 @@ bool textured(const RawMesh& raw) {
   return false;
 }
 
-// Auto resolved against the input.
-TextureTransfer texture_transfer(const RawMesh& raw, const RemeshToScmOptions& options) {
+// Auto resolved against the input; `charted`: it is not a disk and will be
+// remeshed through charts, which the bake does not handle (the baked atlas
+// would need a seam along every chart boundary, and a .scm file holds one
+// texture coordinate per vertex).
+TextureTransfer texture_transfer(const RawMesh& raw, const RemeshToScmOptions& options, bool charted) {
   const bool has_uv = !raw.texcoords.empty() || !raw.corner_texcoords.empty();
   switch (options.attributes ? options.texture : TextureTransfer::None) {
     case TextureTransfer::Auto:
-      if (textured(raw)) return TextureTransfer::Bake;
+      if (textured(raw) && !charted) return TextureTransfer::Bake;
       return has_uv && texcoord_seam_vertices(raw) == 0 ? TextureTransfer::Interpolate : TextureTransfer::None;
     case TextureTransfer::Bake:
       if (!textured(raw))
         refuse_texture(
             "nothing to bake: the input has no material with a texture and per-corner texture coordinates "
             "(glTF input has them; OBJ, PLY, OFF and STL do not)");
+      if (charted)
+        refuse_texture(
+            "textures are baked over one parameter domain, and this surface is not a disk: it is remeshed "
+            "through charts, whose baked atlas would need seams that a .scm file's per-vertex texture "
+            "coordinates cannot hold (interpolate coordinates without a seam, or leave the texture out)");
       return TextureTransfer::Bake;
     case TextureTransfer::Interpolate:
       if (!has_uv) refuse_texture("the input has no texture coordinates to interpolate");
@@ -148,7 +156,7 @@ RemeshToScmResult remesh_disk(const RawMesh& input, const RemeshToScmOptions& op
   VertexAttributes& input_attributes = prepared.attributes;
   at_stage(RemeshToScmStage::Input, [&] {
     try {
-      out.input = require_disk(raw, {}, &out.report);
+      out.input = require_manifold(raw, {}, &out.report);
     } catch (const Error& e) {
       // The first fault, then the whole picture: what kind of surface this is.
       throw Error(e.code(), std::string(e.what()) + " [the input: " + summary(out.report) + "]");
@@ -164,13 +172,16 @@ RemeshToScmResult remesh_disk(const RawMesh& input, const RemeshToScmOptions& op
   }
   // Decided before the long work, so that a texture request the input
   // cannot meet fails at once.
-  out.texture = texture_transfer(raw, options);
+  const bool charted = !out.report.is_disk();
+  out.texture = texture_transfer(raw, options, charted);
   if (options.attributes && out.texture == TextureTransfer::None &&
       (!raw.texcoords.empty() || !raw.corner_texcoords.empty()))
-    out.notes.push_back(options.texture == TextureTransfer::None
-                            ? "texture coordinates left out, as asked"
+    out.notes.push_back(options.texture == TextureTransfer::None ? "texture coordinates left out, as asked"
+                        : charted && textured(raw)
+                            ? "texture left out: the surface is remeshed through charts, and baking needs one "
+                              "parameter domain (its coordinates have a seam, so they cannot be interpolated)"
                             : "texture coordinates left out: they have a seam and there is no texture to bake");
-  out.remesh = at_stage(RemeshToScmStage::Remesh, [&] { return remesh(out.input, out.remesh_options); });
+  out.remesh = at_stage(RemeshToScmStage::Remesh, [&] { return remesh_surface(out.input, out.remesh_options); });
   // The input's attributes, interpolated where each remesh vertex lies on
   // it (empty when the input has none).
   out.attributes = at_stage(RemeshToScmStage::Attributes, [&] {

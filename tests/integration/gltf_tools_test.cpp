@@ -178,29 +178,40 @@ TEST_CASE("A glTF asset and its Draco twin give the same remesh within Draco's q
   CHECK(d.hausdorff < 0.5 * one_sided_distance(a.input, ha.level_mesh(3)).max);
 }
 
-TEST_CASE("Closed and multi-boundary glTF and Draco assets load, and the remesher names their topology",
+TEST_CASE("Closed glTF and Draco assets are remeshed through charts; a non-manifold one is refused by name",
           "[tools][gltf][corpus]") {
-  const test::TempDir scratch("gltf_refused_");
-  for (const char* file : {"gltf/Duck.glb", "gltf/Box_Draco.glb", "gltf/2CylinderEngine-Draco/2CylinderEngine.gltf",
-                           "gltf/bunny_gltf.drc"}) {
+  const test::TempDir scratch("gltf_closed_");
+  for (const char* file : {"gltf/Duck.glb", "gltf/Box_Draco.glb", "gltf/2CylinderEngine-Draco/2CylinderEngine.gltf"}) {
     INFO(file);
     const auto path = test::shared_corpus_file(file);
     SKIP_WITHOUT_SHARED_CORPUS(path, file);
-    const std::string ext = file_extension(*path);
     const std::string err = scratch.file("err.txt");
-    if (!SCM_WITH_DRACO && (ext == "drc" || std::string(file).find("Draco") != std::string::npos)) {
+    const std::string out = scratch.file("x.scm");
+    if (!SCM_WITH_DRACO && std::string(file).find("Draco") != std::string::npos) {
       // Without a Draco decoder the file cannot be read, and the tool says why.
-      CHECK(run("scm-remesh", q(*path) + " -o " + q(scratch.file("x.scm")) + " -q", err) == 3);
+      CHECK(run("scm-remesh", q(*path) + " -o " + q(out) + " -q", err) == 3);
       CHECK_THAT(test::read_bytes(err), Catch::Contains("Draco"));
       continue;
     }
-    const RawMesh raw = ext == "drc" ? read_drc(*path) : read_gltf(*path);
+    const RawMesh raw = read_gltf(*path);
     CHECK_FALSE(raw.faces.empty());
-    CHECK(run("scm-remesh", q(*path) + " -o " + q(scratch.file("x.scm")) + " -q", err) == 4);
-    const std::string text = test::read_bytes(err);
-    CHECK_THAT(text, Catch::Contains("boundary") || Catch::Contains("closed") || Catch::Contains("component") ||
-                         Catch::Contains("manifold"));
-    CHECK_FALSE(fs::exists(scratch.file("x.scm")));
+    if (std::string(file).find("Engine") != std::string::npos) {
+      // 132 parts, some with collapsed faces: refused, naming a face.
+      CHECK(run("scm-remesh", q(*path) + " -o " + q(out) + " -q", err) == 4);
+      CHECK_THAT(test::read_bytes(err), Catch::Contains("face"));
+      CHECK_FALSE(fs::exists(out));
+      continue;
+    }
+    // Closed: remeshed through charts into a closed hierarchy.
+    REQUIRE(run("scm-remesh", q(*path) + " -o " + q(out) + " --levels 2 -q", err) == 0);
+    const ScmFile f = read_scm(out);
+    const TopologyReport in = analyze_mesh(raw);
+    const TopologyReport fine = analyze_mesh(test::raw_of(f.hierarchy.level_mesh(2)));
+    CHECK(fine.is_manifold());
+    CHECK(fine.n_boundary_loops == 0);
+    CHECK(fine.genus == 0);
+    CHECK(fine.n_components == in.n_components);
+    fs::remove(out);
   }
 }
 

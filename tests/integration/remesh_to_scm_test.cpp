@@ -170,11 +170,11 @@ TEST_CASE("remesh_to_scm refuses options that do not go together, before any wor
 }
 
 TEST_CASE("remesh_to_scm says at which stage an input fails", "[format]") {
-  RawMesh closed;  // a tetrahedron: no boundary
-  closed.points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
-  closed.faces = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  RawMesh bowtie;  // two triangles touching at vertex 0: non-manifold
+  bowtie.points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(-1, 0, 0), Vec3(-1, -1, 0)};
+  bowtie.faces = {{0, 1, 2}, {0, 3, 4}};
   try {
-    remesh_to_scm(closed);
+    remesh_to_scm(bowtie);
     FAIL("no error");
   } catch (const RemeshToScmError& e) {
     CHECK(e.stage() == RemeshToScmStage::Input);

@@ -32,23 +32,19 @@ TEST_CASE("scm-remesh refuses bad inputs with the input's exit code and writes n
   const test::TempDir scratch("scm_remesh_cli_bad_");
   const fs::path& dir = scratch.path();
   const fs::path out = dir / "out.obj";
-  // Unreadable or malformed files: 3. Read but not a usable disk: 4.
+  // Unreadable or malformed files: 3. Read but not a usable surface: 4.
   const std::pair<const char*, int> cases[] = {{"truncated.ply", 3},
                                                {"truncated_binary.ply", 3},
                                                {"garbage.off", 3},
-                                               {"closed_octahedron.obj", 4},
-                                               {"annulus_hole.obj", 4},
                                                {"nonmanifold_edge.obj", 4},
                                                {"bowtie_vertex.obj", 4},
                                                {"flipped_face.obj", 4},
-                                               {"two_components.obj", 4},
                                                {"nan_vertex.obj", 4},
                                                {"inf_vertex.obj", 4},
                                                {"empty.obj", 4},
                                                {"quad_face.obj", 4},
                                                {"degenerate_face.obj", 4},
                                                {"bad_index.obj", 4},
-                                               {"genus_one_with_boundary.obj", 4},
                                                // glTF, GLB and Draco: every fault of the file is 3; a NaN
                                                // position is read and refused by validation (4); points
                                                // and lines are refused by name when read (3).

@@ -6,6 +6,7 @@
 // -> lift (5.3).
 #pragma once
 
+#include "scm/atlas/atlas.h"
 #include "scm/base/base_mesh.h"
 #include "scm/core/mesh.h"
 #include "scm/core/progress.h"
@@ -23,6 +24,9 @@ struct RemeshOptions {
   ParametrizeOptions param;
   BaseMeshOptions base;
   RefineOptions refine;
+  /// remesh_surface on anything but a disk: the charts and how the curves
+  /// between them are sampled.
+  AtlasOptions atlas;
   ProgressCallback progress;  ///< forwarded to every stage
 };
 
@@ -37,6 +41,12 @@ struct RemeshResult {
   RefinedRemesh remesh;                 ///< the hierarchy and where each vertex lies in the input
   std::unique_ptr<ParamDomain> domain;  ///< M_Omega, for lifting further points
   RemeshTimings timings;
+  /// Set when remesh_surface went through charts (the surface is not a
+  /// disk): every chart's parametrization, domain and base mesh, and the
+  /// merged remesh, which `remesh` holds too. Then `domain` is null, `base`
+  /// holds only the merged base triangles and `param` sums up the charts'
+  /// maps (mean_energy: the worst chart's; seconds: all of them).
+  std::unique_ptr<AtlasRemesh> atlas;
 };
 
 /// Remeshes a validated topological disk (see topology/validate.h:
@@ -45,11 +55,19 @@ struct RemeshResult {
 /// Error(InvalidArgument) for options out of range.
 RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& options = {});
 
+/// Remeshes any manifold, consistently oriented surface (topology/validate.h:
+/// require_manifold): a disk as remesh() does, anything else (closed, with
+/// holes, of any genus, in several components) through disk charts merged
+/// along their shared boundaries (atlas/atlas.h), into one watertight
+/// hierarchy. Throws as remesh() and remesh_atlas() do.
+RemeshResult remesh_surface(const TriangleMesh& surface, const RemeshOptions& options = {});
+
 /// Draws the parameter domain of a remesh as SVG (io/svg.h): its outline,
 /// the input's edges when there are at most 20,000 triangles, level 2 (or
 /// the finest, if lower; an adaptive remesh: its finest) and the base mesh
 /// where smoothing left it, all in the plane. `input` is the disk that was
-/// remeshed. Throws Error(Io).
+/// remeshed. Throws Error(Io), and Error(InvalidArgument) for a remesh made
+/// through charts (it has one domain per chart, not one).
 void write_param_svg(const std::string& path, const RemeshResult& result, const TriangleMesh& input);
 
 }  // namespace scm

@@ -1,4 +1,5 @@
-// A triangle-mesh disk as read to the bytes of its .scm file: the file
+// A triangle mesh (a disk, or any manifold, oriented surface through charts:
+// remesh.h, remesh_surface) as read to the bytes of its .scm file: the file
 // scm-remesh writes, with the same options, byte for byte. remesh() makes the
 // hierarchy; this adds what makes the file useful to a reader: the input's
 // texture coordinates and normals carried onto the remesh, optionally normal
@@ -58,7 +59,9 @@ struct RemeshToScmOptions {
   /// validation (topology/orientation.h); a non-orientable input is still
   /// refused. Off: such an input is refused, naming a face to turn.
   bool fix_orientation = false;
-  /// Textures (with attributes on): baked, interpolated or dropped.
+  /// Textures (with attributes on): baked, interpolated or dropped. A
+  /// surface remeshed through charts is not baked (Auto interpolates or
+  /// drops; Bake is refused).
   TextureTransfer texture = TextureTransfer::Auto;
   BakeOptions bake;
   /// Normal lifting (format/normal_lift.h): new vertices from level 2 on
@@ -75,7 +78,7 @@ struct RemeshToScmOptions {
   /// this fraction of the input's bounding-box diagonal, which replaces
   /// remesh.refine.max_error; in (0, 1]. 0: remesh.refine as given.
   double max_error_relative = 0.0;
-  /// Called once the input has passed require_disk, before the remesh: lets
+  /// Called once the input has passed require_manifold, before the remesh: lets
   /// a caller report the input before the long work.
   std::function<void(const TopologyReport&)> validated;
 };
@@ -83,7 +86,7 @@ struct RemeshToScmOptions {
 struct RemeshToScmResult {
   /// The complete .scm file.
   std::vector<std::uint8_t> bytes;
-  /// The input after require_disk (unreferenced vertices dropped) and what
+  /// The input after require_manifold (unreferenced vertices dropped) and what
   /// validation found.
   TriangleMesh input;
   TopologyReport report;
@@ -122,7 +125,7 @@ struct RemeshToScmResult {
 /// Where remesh_to_scm failed; RemeshToScmError::stage() tells.
 enum class RemeshToScmStage {
   Options,     ///< the options: Error(InvalidArgument)
-  Input,       ///< require_disk refused the input (InvalidTopology, InvalidGeometry), or its
+  Input,       ///< require_manifold refused the input (InvalidTopology, InvalidGeometry), or its
                ///< attributes do not match its points (InvalidArgument, disk_attributes)
   Remesh,      ///< remesh() failed: Error(NumericalFailure, or InvalidArgument for options out of range)
   Attributes,  ///< the attributes could not be carried onto the remesh, or a texture request does
@@ -151,7 +154,7 @@ class RemeshToScmError : public Error {
 /// encode_scm() check themselves are checked when they run.
 void check_remesh_to_scm_options(const RemeshToScmOptions& options);
 
-/// Validates `input` (require_disk), remeshes it, carries its attributes
+/// Validates `input` (require_manifold), remeshes it (remesh_surface), carries its attributes
 /// onto the remesh, and, with normal_lift, lifts the new vertices; measures
 /// every level's error (one_sided_distance from the input, on the levels as
 /// decoded when quantized) and encodes the file. Deterministic: the same

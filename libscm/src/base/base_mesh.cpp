@@ -112,6 +112,10 @@ class BaseMeshBuilder {
   BaseMeshBuilder(const ParamDomain& domain, const BaseMeshOptions& options) : domain_(domain), options_(options) {}
 
   BaseMesh run();
+  /// run() with the boundary vertices given (ascending arc lengths) instead
+  /// of chosen; `split` receives the chords that must be split first (then
+  /// the result is empty).
+  BaseMesh run_with_boundary(const std::vector<double>& boundary_s, std::vector<std::size_t>* split);
 
  private:
   struct Sample {
@@ -127,7 +131,11 @@ class BaseMeshBuilder {
   void pick_corners();
   void place_boundary();
   void make_chord_polygon_valid();
+  void measure_parameter_box();
+  std::vector<char> chords_to_split(bool* any);
   bool chord_strays(std::size_t i) const;
+  void start();
+  BaseMesh triangulate_and_optimize();
   void collect_samples();
   std::vector<std::pair<Vec2, Location>> place_steiner_points() const;
   void triangulate(const std::vector<std::pair<Vec2, Location>>& steiner);
@@ -340,11 +348,8 @@ bool BaseMeshBuilder::chord_strays(std::size_t i) const {
 // its arc-length midpoint until none is left: finer chords converge to the
 // input boundary polygon, which is simple unless the parametrization
 // overlaps itself globally.
-void BaseMeshBuilder::make_chord_polygon_valid() {
+void BaseMeshBuilder::measure_parameter_box() {
   const std::vector<int>& loop = domain_.boundary_loop();
-  auto uv_of = [&](std::size_t i) {
-    return bcorner_[i] >= 0 ? domain_.uv()[loop[bcorner_[i]]] : domain_.boundary_point(bs_[i]).uv;
-  };
   // Scale for tolerances: the parameter bounding box.
   Vec2 lo = domain_.uv()[loop[0]], hi = lo;
   for (int v : loop) {
@@ -354,18 +359,62 @@ void BaseMeshBuilder::make_chord_polygon_valid() {
   diag_ = std::max((hi - lo).norm(), std::numeric_limits<double>::min());
   len_tol_ = 1e-9 * diag_;
   area_tol2_ = 1e-12 * diag_ * diag_;
+}
 
+// The chords of the current boundary vertices that must be split, one pass
+// of step 4 (poly_ is set to the chord polygon): every chord that strays,
+// else the longer chord of every crossing pair, else (simple but clockwise)
+// the longest.
+std::vector<char> BaseMeshBuilder::chords_to_split(bool* any) {
+  const std::vector<int>& loop = domain_.boundary_loop();
+  auto uv_of = [&](std::size_t i) {
+    return bcorner_[i] >= 0 ? domain_.uv()[loop[bcorner_[i]]] : domain_.boundary_point(bs_[i]).uv;
+  };
+  poly_.resize(bs_.size());
+  for (std::size_t i = 0; i < bs_.size(); ++i) poly_[i] = uv_of(i);
+  const auto bad = polygon_self_intersections(poly_, len_tol_);
+  std::vector<char> split(bs_.size(), 0);
+  bool strays = false;
+  for (std::size_t i = 0; i < bs_.size(); ++i)
+    if (chord_strays(i)) split[i] = 1, strays = true;
+  *any = true;
+  const std::size_t n = bs_.size();
+  if (strays) {
+    // Split the straying chords first; crossings are checked again after.
+  } else if (!bad.empty()) {
+    for (const auto& [i, j] : bad) {
+      const double ai = arc_of_chord(bs_, i, L_), aj = arc_of_chord(bs_, j, L_);
+      split[ai >= aj ? i : j] = 1;
+    }
+  } else if (!(polygon_signed_area(poly_) > 0.0)) {
+    // Simple but clockwise: only possible for very coarse chords; refine the longest.
+    std::size_t longest = 0;
+    for (std::size_t i = 1; i < n; ++i)
+      if (arc_of_chord(bs_, i, L_) > arc_of_chord(bs_, longest, L_)) longest = i;
+    split[longest] = 1;
+  } else {
+    *any = false;
+  }
+  return split;
+}
+
+// Step 4: the straight chords in the parameter domain between consecutive
+// boundary vertices must form a simple counter-clockwise polygon; the free
+// MIPS boundary is not convex, so chords can cross each other, cut across
+// other parts of the boundary, or stray far from their arc. Split every chord
+// that strays (chord_strays) and the longer chord of every crossing pair at
+// its arc-length midpoint until none is left: finer chords converge to the
+// input boundary polygon, which is simple unless the parametrization
+// overlaps itself globally.
+void BaseMeshBuilder::make_chord_polygon_valid() {
+  const std::vector<int>& loop = domain_.boundary_loop();
+  measure_parameter_box();
   const std::size_t limit = 4 * static_cast<std::size_t>(nb_) + 2 * loop.size() + 64;
   int splits = 0;
   for (;;) {
-    poly_.resize(bs_.size());
-    for (std::size_t i = 0; i < bs_.size(); ++i) poly_[i] = uv_of(i);
-    const auto bad = polygon_self_intersections(poly_, len_tol_);
-    std::vector<char> split(bs_.size(), 0);
-    bool strays = false;
-    for (std::size_t i = 0; i < bs_.size(); ++i)
-      if (chord_strays(i)) split[i] = 1, strays = true;
-    if (bad.empty() && !strays && polygon_signed_area(poly_) > 0.0) break;
+    bool any = false;
+    const std::vector<char> split = chords_to_split(&any);
+    if (!any) break;
     if (bs_.size() >= limit) {
       std::vector<Vec2> boundary;
       for (int v : loop) boundary.push_back(domain_.uv()[v]);
@@ -380,20 +429,6 @@ void BaseMeshBuilder::make_chord_polygon_valid() {
       throw Error(ErrorCode::NumericalFailure, msg.str());
     }
     const std::size_t n = bs_.size();
-    if (strays) {
-      // Split the straying chords first; crossings are checked again after.
-    } else if (bad.empty()) {
-      // Simple but clockwise: only possible for very coarse chords; refine the longest.
-      std::size_t longest = 0;
-      for (std::size_t i = 1; i < n; ++i)
-        if (arc_of_chord(bs_, i, L_) > arc_of_chord(bs_, longest, L_)) longest = i;
-      split[longest] = 1;
-    } else {
-      for (const auto& [i, j] : bad) {
-        const double ai = arc_of_chord(bs_, i, L_), aj = arc_of_chord(bs_, j, L_);
-        split[ai >= aj ? i : j] = 1;
-      }
-    }
     std::vector<double> s2;
     std::vector<int> c2;
     for (std::size_t i = 0; i < n; ++i) {
@@ -1039,18 +1074,53 @@ void BaseMeshBuilder::verify() const {
     throw Error(ErrorCode::NumericalFailure, "base mesh: triangle count breaks the disk Euler formula");
 }
 
-BaseMesh BaseMeshBuilder::run() {
+void BaseMeshBuilder::start() {
   check_base_mesh_options(options_);
   L_ = domain_.boundary_length();
   A_ = domain_.surface_area();
   if (!(L_ > 0.0) || !(A_ > 0.0) || !std::isfinite(L_) || !std::isfinite(A_))
     throw Error(ErrorCode::NumericalFailure, "base mesh: the surface has no area or no boundary length");
-
   choose_counts();
+}
+
+BaseMesh BaseMeshBuilder::run() {
+  start();
   pick_corners();
   place_boundary();
   make_chord_polygon_valid();
+  return triangulate_and_optimize();
+}
 
+BaseMesh BaseMeshBuilder::run_with_boundary(const std::vector<double>& boundary_s, std::vector<std::size_t>* split) {
+  start();
+  if (boundary_s.size() < 3)
+    throw Error(ErrorCode::InvalidArgument, "base mesh: a fixed boundary needs at least 3 vertices, got " +
+                                                std::to_string(boundary_s.size()));
+  for (std::size_t i = 0; i < boundary_s.size(); ++i)
+    if (!(boundary_s[i] >= 0.0 && boundary_s[i] < L_) || (i > 0 && !(boundary_s[i] > boundary_s[i - 1])))
+      throw Error(ErrorCode::InvalidArgument,
+                  "base mesh: fixed boundary arc lengths must increase within [0, boundary length)");
+  // Vertices that sit on an input boundary vertex take its exact position.
+  const std::vector<int>& loop = domain_.boundary_loop();
+  bs_ = boundary_s;
+  bcorner_.assign(bs_.size(), -1);
+  for (std::size_t i = 0, j = 0; i < bs_.size(); ++i) {
+    while (j + 1 < loop.size() && domain_.boundary_arclength(j + 1) <= bs_[i]) ++j;
+    if (domain_.boundary_arclength(j) == bs_[i]) bcorner_[i] = static_cast<int>(j);
+  }
+  nb_ = static_cast<int>(bs_.size());
+  measure_parameter_box();
+  bool any = false;
+  const std::vector<char> must = chords_to_split(&any);
+  split->clear();
+  for (std::size_t i = 0; i < must.size(); ++i)
+    if (must[i]) split->push_back(i);
+  if (any) return {};
+  ni_ = std::max(0, static_cast<int>(std::lround((options_.target_triangles + 2 - nb_) / 2.0)));
+  return triangulate_and_optimize();
+}
+
+BaseMesh BaseMeshBuilder::triangulate_and_optimize() {
   // Parameter-domain edge length of the planned triangles.
   const int F = std::max(1, 2 * ni_ + nb_ - 2);
   h_uv_ = std::sqrt(4.0 * std::abs(polygon_signed_area(poly_)) / (std::sqrt(3.0) * F));
@@ -1078,6 +1148,17 @@ BaseMesh BaseMeshBuilder::run() {
 
 BaseMesh build_base_mesh(const ParamDomain& domain, const BaseMeshOptions& options) {
   return BaseMeshBuilder(domain, options).run();
+}
+
+BaseMesh build_base_mesh_with_boundary(const ParamDomain& domain, const std::vector<double>& boundary_s,
+                                       const BaseMeshOptions& options, std::vector<std::size_t>* split_chords) {
+  std::vector<std::size_t> split;
+  BaseMesh out = BaseMeshBuilder(domain, options).run_with_boundary(boundary_s, &split);
+  if (split_chords) *split_chords = split;
+  else if (!split.empty())
+    throw Error(ErrorCode::NumericalFailure, "base mesh: " + std::to_string(split.size()) +
+                                                 " chord(s) of the fixed boundary stray from it or cross");
+  return out;
 }
 
 void check_base_mesh_options(const BaseMeshOptions& options) { check_options_in_range(options); }

@@ -624,7 +624,7 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
       for (int f : comp) label[f] = next_id;
       ++next_id;
       whole_disk.resize(next_id, 0);
-      whole_disk.back() = 1;
+      whole_disk.back() = options.keep_disks_whole ? 1 : 0;
       continue;
     }
     double area = 0;

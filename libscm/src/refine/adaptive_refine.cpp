@@ -493,6 +493,11 @@ SmoothingStats smooth_fine_level(Forest& f, int fine, const SmoothingOptions& op
 }  // namespace
 
 RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options) {
+  return refine_adaptive(domain, base, options, BoundarySplitRule());
+}
+
+RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options,
+                              const BoundarySplitRule& must_split) {
   RefineOptions checked = options;
   checked.adaptive = true;
   check_refine_options(checked, base.triangles.size());
@@ -530,6 +535,18 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
         if (f.red[t].level >= options.max_level) ++over_bound;
         else if (f.red[t].level <= level) failing.push_back(t);
       }
+      if (must_split)
+        for (int t = 0; t < static_cast<int>(f.red.size()); ++t) {
+          const Forest::Red& r = f.red[t];
+          if (!r.boundary || !f.leaf(t) || r.level > level || r.level >= options.max_level ||
+              check.red_error[t] > options.max_error)
+            continue;
+          for (int k = 0; k < 3; ++k)
+            if ((r.boundary & (1u << k)) && must_split(f.boundary_s[r.v[k]], f.boundary_s[r.v[(k + 1) % 3]])) {
+              failing.push_back(t);
+              break;
+            }
+        }
       if (failing.empty()) break;
       for (int t : failing) f.refine(t);
       split_any = true;

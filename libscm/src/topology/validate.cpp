@@ -89,9 +89,11 @@ std::string short_number(double v) {
 struct Analysis {
   TopologyReport report;
   std::vector<ErrorCode> codes;
-  void error(ErrorCode code, std::string message) {
+  std::vector<char> shape_only;  // per error: only "not a disk" (closed, holes, genus, components)
+  void error(ErrorCode code, std::string message, bool shape = false) {
     report.errors.push_back(std::move(message));
     codes.push_back(code);
+    shape_only.push_back(shape ? 1 : 0);
   }
   void warning(std::string message) { report.warnings.push_back(std::move(message)); }
 };
@@ -460,7 +462,8 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
       a.error(ErrorCode::InvalidTopology,
               std::to_string(sizes.size()) + " connected components: the remesher takes one (the largest has " +
                   std::to_string(*std::max_element(sizes.begin(), sizes.end())) + " of " +
-                  std::to_string(n_used_faces) + " faces; split the file or delete the other parts)");
+                  std::to_string(n_used_faces) + " faces; split the file or delete the other parts)",
+              true);
   }
 
   // --- Boundary loops (on fans) -----------------------------------------------
@@ -530,7 +533,8 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
   } else if (n_used_faces > 0 && r.n_boundary_loops == 0) {
     a.error(ErrorCode::InvalidTopology,
             "closed surface (no boundary): cut it open into a disk first" +
-                (r.genus >= 0 ? " (genus " + std::to_string(r.genus) + ")" : std::string()));
+                (r.genus >= 0 ? " (genus " + std::to_string(r.genus) + ")" : std::string()),
+            true);
   } else if (r.n_boundary_loops > 1) {
     std::vector<std::size_t> order(loops.size());
     std::iota(order.begin(), order.end(), 0);
@@ -544,10 +548,12 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
     a.error(ErrorCode::InvalidTopology, std::to_string(r.n_boundary_loops) +
                                             " boundary loops: holes are not supported yet (fill them or cut the mesh "
                                             "into a disk); loop lengths in edges: " +
-                                            sizes);
+                                            sizes,
+            true);
   } else if (r.n_boundary_loops == 1 && r.genus > 0) {
     a.error(ErrorCode::InvalidTopology,
-            "genus " + std::to_string(r.genus) + " with one boundary loop: not a disk (cut its handles open first)");
+            "genus " + std::to_string(r.genus) + " with one boundary loop: not a disk (cut its handles open first)",
+            true);
   }
 
   // --- Degenerate faces ----------------------------------------------------------
@@ -657,11 +663,9 @@ TopologyReport analyze_mesh(const RawMesh& raw, const DiskCheckOptions& options)
   return analyze(raw, options).report;
 }
 
-TriangleMesh require_disk(const RawMesh& raw, const DiskCheckOptions& options, TopologyReport* report) {
-  Analysis a = analyze(raw, options);
-  if (report) *report = a.report;
-  if (!a.report.errors.empty()) throw Error(a.codes.front(), a.report.errors.front());
+namespace {
 
+TriangleMesh kept_triangles(const RawMesh& raw) {
   // A valid disk: every face is a triangle with indices in range.
   const std::vector<int> new_index = kept_vertex_index(raw);
   TriangleMesh mesh;
@@ -670,6 +674,23 @@ TriangleMesh require_disk(const RawMesh& raw, const DiskCheckOptions& options, T
   for (const std::vector<int>& face : raw.faces)
     mesh.triangles.push_back({new_index[face[0]], new_index[face[1]], new_index[face[2]]});
   return mesh;
+}
+
+}  // namespace
+
+TriangleMesh require_disk(const RawMesh& raw, const DiskCheckOptions& options, TopologyReport* report) {
+  Analysis a = analyze(raw, options);
+  if (report) *report = a.report;
+  if (!a.report.errors.empty()) throw Error(a.codes.front(), a.report.errors.front());
+  return kept_triangles(raw);
+}
+
+TriangleMesh require_manifold(const RawMesh& raw, const DiskCheckOptions& options, TopologyReport* report) {
+  Analysis a = analyze(raw, options);
+  if (report) *report = a.report;
+  for (std::size_t i = 0; i < a.report.errors.size(); ++i)
+    if (!a.shape_only[i]) throw Error(a.codes[i], a.report.errors[i]);
+  return kept_triangles(raw);
 }
 
 VertexAttributes disk_attributes(const RawMesh& raw) {

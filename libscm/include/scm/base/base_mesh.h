@@ -7,6 +7,7 @@
 #include "scm/core/mesh.h"
 #include "scm/param/param_domain.h"
 
+#include <cstddef>
 #include <vector>
 
 namespace scm {
@@ -87,5 +88,20 @@ void check_base_mesh_options(const BaseMeshOptions& options);
 /// triangulation could be made (e.g. the parametrization's boundary overlaps
 /// itself, paper Fig. 5).
 BaseMesh build_base_mesh(const ParamDomain& domain, const BaseMeshOptions& options = {});
+
+/// The base mesh of one chart of a larger surface (atlas/atlas.h): the
+/// boundary vertices are given, at the arc lengths `boundary_s` of the
+/// domain's boundary (strictly increasing, in [0, boundary_length())),
+/// because the neighbouring chart shares them; corners, the boundary count
+/// and the chord splits of build_base_mesh are not chosen here. When chords
+/// must be split first (they stray from their arc or cross, as
+/// build_base_mesh would split them), their indices (chord i runs from
+/// vertex i to the next) go to `split_chords` and the result is empty; the
+/// caller splits them on both sides and calls again. Without
+/// `split_chords` that case throws Error(NumericalFailure). Otherwise as
+/// build_base_mesh, with options.target_triangles as the chart's target.
+BaseMesh build_base_mesh_with_boundary(const ParamDomain& domain, const std::vector<double>& boundary_s,
+                                       const BaseMeshOptions& options = {},
+                                       std::vector<std::size_t>* split_chords = nullptr);
 
 }  // namespace scm

@@ -34,9 +34,14 @@ struct ChartOptions {
   /// area / 3D area per triangle (maps scaled to equal total area; 1 =
   /// equiareal). MIPS measures angles only, and a sphere minus a triangle
   /// maps almost conformally (energy 2.04) with a factor of 75000 in area.
-  /// A component that is a disk already is exempt: it is the remesher's
-  /// input class as it is (corpus disks measure 1.1 .. 425).
+  /// A component that is a disk already is exempt (keep_disks_whole): it is
+  /// the remesher's input class as it is (corpus disks measure 1.1 .. 425).
   double max_area_distortion = 4.0;
+  /// Exempt components that are disks from max_area_distortion. The atlas
+  /// (atlas/atlas.h) turns this off: there a disk component is one part of a
+  /// larger surface, and a map that blows its area up by 10^7 (a body with
+  /// its fingers) leaves whole parts unresolved at every level.
+  bool keep_disks_whole = true;
   /// After the check, merge neighbouring charts whose union is a disk that
   /// passes it too and whose common boundary is mostly not a crease (41
   /// charts instead of 88 on seven corpus meshes, four times the time: a

@@ -40,6 +40,8 @@
 
 #include "scm/refine/refine.h"
 
+#include <functional>
+
 namespace scm {
 
 /// Refines `base` adaptively to options.max_error, at most to
@@ -47,5 +49,16 @@ namespace scm {
 /// does, and when more than options.max_triangles red triangles would be
 /// needed.
 RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options = {});
+
+/// Boundary edges that must be split whatever their error: the charts of an
+/// atlas (atlas/atlas.h) split the curve they share alike on both sides.
+/// Called with the arc lengths of an edge's ends, in loop order (the
+/// triangle's side); true: red-split the triangle that has it.
+using BoundarySplitRule = std::function<bool(double s_from, double s_to)>;
+
+/// refine_adaptive that also splits every boundary edge `must_split` names
+/// (below max_level), with the balance and closure that follow.
+RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options,
+                              const BoundarySplitRule& must_split);
 
 }  // namespace scm

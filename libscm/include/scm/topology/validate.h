@@ -77,6 +77,14 @@ TopologyReport analyze_mesh(const RawMesh& raw, const DiskCheckOptions& options 
 /// receives the full analysis even when the function throws.
 TriangleMesh require_disk(const RawMesh& raw, const DiskCheckOptions& options = {}, TopologyReport* report = nullptr);
 
+/// As require_disk, but any shape: closed or with any number of boundary
+/// loops, any genus, several components (remesh_surface in remesh.h takes
+/// them through charts). Still refused, with the element named: NaN/Inf and
+/// degenerate faces, bad indices, non-triangles, non-manifold edges and
+/// vertices, inconsistent orientation and non-orientable surfaces.
+TriangleMesh require_manifold(const RawMesh& raw, const DiskCheckOptions& options = {},
+                              TopologyReport* report = nullptr);
+
 /// The per-vertex attributes of `raw` aligned with the points of
 /// require_disk(raw): require_disk drops unreferenced vertices (and keeps
 /// the order of the others), so the attributes of those vertices are

@@ -1,0 +1,614 @@
+#include "scm/atlas/atlas.h"
+
+#include "scm/core/error.h"
+#include "scm/core/geometry.h"
+#include "scm/refine/adaptive_refine.h"
+#include "scm/refine/uniform_refine.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <tuple>
+#include <unordered_map>
+
+namespace scm {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// A curve's samples: arc lengths from its first vertex, ascending, with the
+// id every sample has in the whole atlas (ids are also the first merged
+// base vertices). An open curve's first and last samples are its corners;
+// a closed one's first sample is its start, and it has no last.
+struct CurveSamples {
+  std::vector<double> arc;  // per curve vertex: 3D arc length from vertices[0]
+  double length = 0.0;
+  bool closed = false;
+  std::vector<double> sigma;
+  std::vector<int> id;
+};
+
+// Dyadic address of a point on a base boundary edge: the edge (by its two
+// merged base vertices, smaller first) and the position along it from the
+// smaller one in units of 2^-30. Every vertex border adaption makes has an
+// exact one (levels are at most 20), the same from both charts.
+using Address = std::tuple<int, int, std::int64_t>;
+constexpr double kDyadic = 1073741824.0;  // 2^30
+
+std::string chart_name(int c) { return "chart " + std::to_string(c); }
+
+// What a chart needs between the steps.
+struct ChartWork {
+  std::vector<int> loop_index;  // per chart vertex: its index in the domain's boundary loop, or -1
+  std::vector<double> s;        // the fixed boundary: arc lengths, ascending
+  std::vector<int> sample;      // per entry of s: its sample id
+  int target_triangles = 8;
+  std::set<std::pair<int, int>> edges;  // base boundary edges as sample pairs, smaller first
+  std::set<Address> produced;           // boundary midpoints its refinement made
+};
+
+double forward(double a, double b, double L) { return b >= a ? b - a : b + L - a; }
+
+class AtlasBuilder {
+ public:
+  AtlasBuilder(const TriangleMesh& surface, const ParametrizeOptions& param, const BaseMeshOptions& base,
+               const RefineOptions& refine, const AtlasOptions& options, const ProgressCallback& progress)
+      : surface_(surface), param_(param), base_(base), refine_(refine), options_(options), progress_(progress) {}
+
+  AtlasRemesh run();
+
+ private:
+  void segment();
+  void parametrize_charts();
+  void sample_curves();
+  void place_chart_boundaries();
+  void build_base_meshes();
+  void separate_duplicate_base_edges();
+  void refine_uniformly();
+  void refine_adaptively();
+  void merge();
+
+  void chart_boundary(int c);
+  Address address(int c, double s) const;
+  double sample_s(int c, int curve, std::size_t j) const;
+
+  const TriangleMesh& surface_;
+  const ParametrizeOptions& param_;
+  const BaseMeshOptions& base_;
+  const RefineOptions& refine_;
+  const AtlasOptions& options_;
+  const ProgressCallback& progress_;
+
+  AtlasRemesh out_;
+  std::vector<CurveSamples> curves_;
+  std::vector<std::vector<int>> chart_curves_;  // per chart: the curves beside it
+  std::vector<ChartWork> work_;
+  std::vector<Vec3> sample_position_;
+  std::vector<int> sample_of_corner_;  // per input vertex: its sample id if a corner, else -1
+  double area_ = 0.0;
+  double diagonal_ = 0.0;
+};
+
+void AtlasBuilder::segment() {
+  const auto t = Clock::now();
+  report(progress_, "charts", 0.0);
+  ChartOptions co = options_.charts;
+  co.keep_disks_whole = false;
+  out_.charts = segment_into_disks(surface_, co);
+  out_.seconds_segment = seconds_since(t);
+  report(progress_, "charts", 1.0);
+}
+
+void AtlasBuilder::parametrize_charts() {
+  const auto t = Clock::now();
+  const int n = out_.charts.count;
+  out_.chart.resize(n);
+  work_.resize(n);
+  for (int c = 0; c < n; ++c) {
+    report(progress_, "parametrize charts", static_cast<double>(c) / n);
+    AtlasChart& ch = out_.chart[c];
+    ch.mesh = extract_chart(surface_, out_.charts, c);
+    ParametrizeOptions po = param_;
+    po.mips.progress = {};
+    ch.param = parametrize(ch.mesh.mesh, po);
+    if (ch.param.flipped_triangles > 0)
+      throw Error(ErrorCode::NumericalFailure,
+                  std::string("the ") + to_string(ch.param.method) + " parametrization of " + chart_name(c) +
+                      " flips " + std::to_string(ch.param.flipped_triangles) +
+                      " triangle(s): use --param mips or --param uniform (both are valid by construction)");
+    ch.domain = std::make_unique<ParamDomain>(ch.mesh.mesh, ch.param.uv);
+    ChartWork& w = work_[c];
+    w.loop_index.assign(ch.mesh.mesh.points.size(), -1);
+    const std::vector<int>& loop = ch.domain->boundary_loop();
+    for (std::size_t i = 0; i < loop.size(); ++i) w.loop_index[loop[i]] = static_cast<int>(i);
+  }
+  out_.seconds_parametrize = seconds_since(t);
+}
+
+// Every curve at the base edge length planned for the whole surface.
+void AtlasBuilder::sample_curves() {
+  const Charts& charts = out_.charts;
+  area_ = 0.0;
+  for (const Chart& c : charts.charts) area_ += c.area;
+  Vec3 lo = surface_.points.empty() ? Vec3(0, 0, 0) : surface_.points[0], hi = lo;
+  for (const Vec3& p : surface_.points) lo.minimize(p), hi.maximize(p);
+  diagonal_ = (hi - lo).norm();
+  // The base edge length: that of equilateral triangles, base_triangles_per_chart
+  // per chart on average, shortened chart by chart until each has room inside
+  // its boundary for well-shaped triangles (at least min_chart_fill times as
+  // many as its boundary has samples; a long, thin chart with no Steiner
+  // point would be fanned into slivers). A curve is sampled at the shorter
+  // length of its two charts, so a small chart refines only the curves
+  // around it.
+  std::vector<double> curve_length(charts.curves.size(), 0.0);
+  for (std::size_t q = 0; q < charts.curves.size(); ++q) {
+    const std::vector<int>& v = charts.curves[q].vertices;
+    for (std::size_t k = 1; k < v.size(); ++k) curve_length[q] += (surface_.points[v[k]] - surface_.points[v[k - 1]]).norm();
+  }
+  const double equilateral = std::sqrt(3.0) / 4.0;
+  const double h0 = std::sqrt(area_ / (equilateral * std::max(1.0, options_.base_triangles_per_chart * charts.count)));
+  std::vector<double> chart_h(charts.count, h0);
+  auto curve_h = [&](std::size_t q) {
+    double h = h0;
+    for (int side : {charts.curves[q].left_chart, charts.curves[q].right_chart})
+      if (side >= 0) h = std::min(h, chart_h[side]);
+    return h;
+  };
+  auto segments = [&](std::size_t q) {
+    const bool closed = charts.curves[q].vertices.front() == charts.curves[q].vertices.back();
+    const int min_segments = std::max(closed ? 4 : 1, options_.min_curve_segments);
+    return static_cast<int>(std::max<long>(min_segments, std::lround(curve_length[q] / curve_h(q))));
+  };
+  // At most 13 steps (a quarter of the length, 16 times the triangles): a
+  // sliver of a chart must not refine the whole surface.
+  for (int shrink = 0; shrink < 13; ++shrink) {
+    std::vector<int> nb(charts.count, 0);
+    for (std::size_t q = 0; q < charts.curves.size(); ++q)
+      for (int side : {charts.curves[q].left_chart, charts.curves[q].right_chart})
+        if (side >= 0) nb[side] += segments(q);
+    bool roomy = true;
+    for (int c = 0; c < charts.count; ++c)
+      if (charts.charts[c].area / (equilateral * chart_h[c] * chart_h[c]) < options_.min_chart_fill * nb[c]) {
+        chart_h[c] *= 0.9;
+        roomy = false;
+      }
+    if (roomy) break;
+  }
+  for (int c = 0; c < charts.count; ++c)
+    work_[c].target_triangles = static_cast<int>(
+        std::clamp<long>(std::lround(charts.charts[c].area / (equilateral * chart_h[c] * chart_h[c])), 1, 1000));
+
+  sample_of_corner_.assign(surface_.points.size(), -1);
+  int next_id = 0;
+  sample_position_.clear();
+  for (int v : charts.corners) {
+    sample_of_corner_[v] = next_id++;
+    sample_position_.push_back(surface_.points[v]);
+  }
+  chart_curves_.assign(charts.count, {});
+  curves_.resize(charts.curves.size());
+  for (std::size_t q = 0; q < charts.curves.size(); ++q) {
+    const ChartCurve& curve = charts.curves[q];
+    CurveSamples& cs = curves_[q];
+    cs.closed = curve.vertices.front() == curve.vertices.back();
+    cs.arc.assign(curve.vertices.size(), 0.0);
+    for (std::size_t k = 1; k < curve.vertices.size(); ++k)
+      cs.arc[k] = cs.arc[k - 1] + (surface_.points[curve.vertices[k]] - surface_.points[curve.vertices[k - 1]]).norm();
+    cs.length = cs.arc.back();
+    // Samples need not be input vertices: border adaption places points
+    // inside boundary edges too.
+    const int n = segments(q);
+    for (int j = 0; j < n; ++j) {
+      cs.sigma.push_back(cs.length * j / n);
+      cs.id.push_back(j == 0 ? sample_of_corner_[curve.vertices.front()] : next_id++);
+      if (j > 0) sample_position_.push_back({0, 0, 0});  // set when a chart places it
+    }
+    if (!cs.closed) {
+      cs.sigma.push_back(cs.length);
+      cs.id.push_back(sample_of_corner_[curve.vertices.back()]);
+    }
+    if (cs.id.front() < 0 || cs.id.back() < 0)
+      throw Error(ErrorCode::NumericalFailure, "curve " + std::to_string(q) + " does not start at a corner (internal error)");
+    for (int side : {curve.left_chart, curve.right_chart})
+      if (side >= 0) chart_curves_[side].push_back(static_cast<int>(q));
+  }
+}
+
+// The arc length on chart c's boundary of sample j of curve q. Corners take
+// their vertex's own arc length exactly, so the base mesh puts them on it.
+double AtlasBuilder::sample_s(int c, int q, std::size_t j) const {
+  const ChartCurve& curve = out_.charts.curves[q];
+  const CurveSamples& cs = curves_[q];
+  const ParamDomain& d = *out_.chart[c].domain;
+  const ChartMesh& cm = out_.chart[c].mesh;
+  auto local = [&](int input_vertex) {
+    const auto it = std::lower_bound(cm.input_vertices.begin(), cm.input_vertices.end(), input_vertex);
+    return static_cast<int>(it - cm.input_vertices.begin());
+  };
+  auto vertex_s = [&](int input_vertex) {
+    const int li = work_[c].loop_index[local(input_vertex)];
+    if (li < 0) throw Error(ErrorCode::NumericalFailure, "a curve vertex is not on its chart's boundary (internal error)");
+    return d.boundary_arclength(static_cast<std::size_t>(li));
+  };
+  const double L = d.boundary_length();
+  const bool on_corner = j == 0 || (!cs.closed && j + 1 == cs.sigma.size());
+  if (on_corner) return vertex_s(j == 0 ? curve.vertices.front() : curve.vertices.back());
+  const double s0 = vertex_s(curve.vertices.front());
+  double s = curve.left_chart == c ? s0 + cs.sigma[j] : s0 - cs.sigma[j];
+  if (s >= L) s -= L;
+  if (s < 0.0) s += L;
+  return s;
+}
+
+void AtlasBuilder::chart_boundary(int c) {
+  ChartWork& w = work_[c];
+  std::vector<std::pair<double, int>> s_id;
+  std::set<int> seen;
+  for (int q : chart_curves_[c])
+    for (std::size_t j = 0; j < curves_[q].sigma.size(); ++j)
+      if (seen.insert(curves_[q].id[j]).second) s_id.push_back({sample_s(c, q, j), curves_[q].id[j]});
+  std::sort(s_id.begin(), s_id.end());
+  w.s.clear();
+  w.sample.clear();
+  for (const auto& [s, id] : s_id) {
+    if (!w.s.empty() && !(s > w.s.back()))
+      throw Error(ErrorCode::NumericalFailure, chart_name(c) + ": two curve samples at the same place of its boundary");
+    w.s.push_back(s);
+    w.sample.push_back(id);
+  }
+}
+
+void AtlasBuilder::place_chart_boundaries() {
+  for (int c = 0; c < out_.charts.count; ++c) chart_boundary(c);
+}
+
+// Each chart's base mesh on its curve samples; where a chart's chord strays
+// from its curve or crosses, the curve gets a sample at the arc-length
+// midpoint and both charts beside it are built again.
+void AtlasBuilder::build_base_meshes() {
+  const auto t = Clock::now();
+  const int n = out_.charts.count;
+  std::vector<char> dirty(n, 1);
+  for (int pass = 0;; ++pass) {
+    bool any = false;
+    for (int c = 0; c < n; ++c) {
+      if (!dirty[c]) continue;
+      report(progress_, "base meshes", static_cast<double>(c) / n);
+      dirty[c] = 0;
+      ChartWork& w = work_[c];
+      BaseMeshOptions bo = base_;
+      bo.target_triangles = w.target_triangles;
+      std::vector<std::size_t> split;
+      AtlasChart& ch = out_.chart[c];
+      try {
+        ch.base = build_base_mesh_with_boundary(*ch.domain, w.s, bo, &split);
+      } catch (const Error& e) {
+        throw Error(e.code(), chart_name(c) + " of " + std::to_string(n) + ": " + e.what());
+      }
+      if (split.empty()) continue;
+      any = true;
+      for (std::size_t i : split) {
+        const int a = w.sample[i], b = w.sample[(i + 1) % w.sample.size()];
+        bool done = false;
+        for (int q : chart_curves_[c]) {
+          CurveSamples& cs = curves_[q];
+          const std::size_t m = cs.id.size();
+          const auto ia = std::find(cs.id.begin(), cs.id.end(), a) - cs.id.begin();
+          const auto ib = std::find(cs.id.begin(), cs.id.end(), b) - cs.id.begin();
+          if (static_cast<std::size_t>(ia) >= m || static_cast<std::size_t>(ib) >= m) continue;
+          std::size_t j = m;
+          if (static_cast<std::size_t>(ib) == static_cast<std::size_t>(ia) + 1) j = ia;
+          else if (static_cast<std::size_t>(ia) == static_cast<std::size_t>(ib) + 1) j = ib;
+          else if (cs.closed && ((ia == 0 && static_cast<std::size_t>(ib) == m - 1) ||
+                                 (ib == 0 && static_cast<std::size_t>(ia) == m - 1)))
+            j = m - 1;
+          if (j == m) continue;
+          const double next = j + 1 < m ? cs.sigma[j + 1] : cs.length;
+          cs.sigma.insert(cs.sigma.begin() + j + 1, 0.5 * (cs.sigma[j] + next));
+          cs.id.insert(cs.id.begin() + j + 1, static_cast<int>(sample_position_.size()));
+          sample_position_.push_back({0, 0, 0});
+          ++out_.chord_splits;
+          const ChartCurve& curve = out_.charts.curves[q];
+          for (int side : {curve.left_chart, curve.right_chart})
+            if (side >= 0) dirty[side] = 1;
+          done = true;
+          break;
+        }
+        if (!done)
+          throw Error(ErrorCode::NumericalFailure, chart_name(c) + ": a base chord joins samples of no one curve (internal error)");
+      }
+      for (int c2 = 0; c2 < n; ++c2)
+        if (dirty[c2]) chart_boundary(c2);
+    }
+    if (!any) break;
+    if (pass > 64)
+      throw Error(ErrorCode::NumericalFailure, "base meshes: the charts' chords still stray from their curves after " +
+                                                   std::to_string(out_.chord_splits) + " splits");
+  }
+  for (int c = 0; c < n; ++c) {
+    ChartWork& w = work_[c];
+    w.edges.clear();
+    for (std::size_t i = 0; i < w.sample.size(); ++i) {
+      const int a = w.sample[i], b = w.sample[(i + 1) % w.sample.size()];
+      w.edges.insert({std::min(a, b), std::max(a, b)});
+    }
+  }
+  separate_duplicate_base_edges();
+  out_.seconds_base = seconds_since(t);
+}
+
+// Two charts whose base meshes both join the same two curve samples by an
+// inner edge would give the merged mesh an edge with four triangles: the
+// later chart splits its edge at the parameter midpoint (the two triangles
+// beside it become four).
+void AtlasBuilder::separate_duplicate_base_edges() {
+  std::set<std::pair<int, int>> used;
+  for (int c = 0; c < out_.charts.count; ++c) {
+    BaseMesh& b = out_.chart[c].base;
+    const ChartWork& w = work_[c];
+    const int nb = static_cast<int>(w.sample.size());
+    auto global = [&](int v) { return v < nb ? w.sample[v] : -1 - v; };
+    for (bool again = true; again;) {
+      again = false;
+      std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> inner;  // edge -> (triangle, corner)
+      for (std::size_t t = 0; t < b.triangles.size(); ++t)
+        for (int k = 0; k < 3; ++k) {
+          const int x = b.triangles[t][k], y = b.triangles[t][(k + 1) % 3];
+          if (x < nb && y < nb) inner[{std::min(x, y), std::max(x, y)}].push_back({static_cast<int>(t), k});
+        }
+      for (const auto& [e, sides] : inner) {
+        const std::pair<int, int> g{std::min(global(e.first), global(e.second)),
+                                    std::max(global(e.first), global(e.second))};
+        if (sides.size() != 2 || !used.count(g) || w.edges.count(g)) continue;
+        // Split edge e of triangles (x, y, p) and (y, x, q) at m.
+        const int m = static_cast<int>(b.uv.size());
+        const Location la = b.location[e.first], lb = b.location[e.second];
+        const Location lm = interior_midpoint(*out_.chart[c].domain, la, lb);
+        b.uv.push_back(out_.chart[c].domain->uv(lm));
+        b.location.push_back(lm);
+        b.boundary_s.push_back(-1.0);
+        b.is_corner.push_back(0);
+        for (const auto& [t, k] : sides) {
+          const Triangle tri = b.triangles[t];
+          const int x = tri[k], y = tri[(k + 1) % 3], p = tri[(k + 2) % 3];
+          b.triangles[t] = {x, m, p};
+          b.triangles.push_back({m, y, p});
+        }
+        again = true;
+        break;
+      }
+    }
+    for (const Triangle& tri : b.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const int x = global(tri[k]), y = global(tri[(k + 1) % 3]);
+        if (x >= 0 && y >= 0) used.insert({std::min(x, y), std::max(x, y)});
+      }
+  }
+}
+
+Address AtlasBuilder::address(int c, double s) const {
+  const ChartWork& w = work_[c];
+  const double L = out_.chart[c].domain->boundary_length();
+  const std::size_t nb = w.s.size();
+  std::size_t i = static_cast<std::size_t>(std::upper_bound(w.s.begin(), w.s.end(), s) - w.s.begin());
+  i = i == 0 ? nb - 1 : i - 1;
+  const std::size_t next = (i + 1) % nb;
+  const double t = forward(w.s[i], s, L) / forward(w.s[i], w.s[next], L);
+  const std::int64_t n = std::llround(t * kDyadic);
+  const int a = w.sample[i], b = w.sample[next];
+  return a < b ? Address{a, b, n} : Address{b, a, static_cast<std::int64_t>(kDyadic) - n};
+}
+
+void AtlasBuilder::refine_uniformly() {
+  const auto t = Clock::now();
+  const int n = out_.charts.count;
+  for (int c = 0; c < n; ++c) {
+    report(progress_, "refine charts", static_cast<double>(c) / n);
+    RefineOptions ro = refine_;
+    ro.progress = {};
+    out_.chart[c].remesh = refine_uniform(*out_.chart[c].domain, out_.chart[c].base, ro);
+  }
+  out_.seconds_refine = seconds_since(t);
+}
+
+// Rounds of adaptive refinement until both charts beside every curve split
+// it alike: each round, a chart that lacks a split its neighbour made is
+// refined again with that split required. Splits only grow, so this ends.
+void AtlasBuilder::refine_adaptively() {
+  const auto t = Clock::now();
+  const int n = out_.charts.count;
+  std::set<Address> required;
+  std::vector<char> todo(n, 1);
+  for (int round = 1;; ++round) {
+    out_.consistency_rounds = round;
+    for (int c = 0; c < n; ++c) {
+      if (!todo[c]) continue;
+      report(progress_, "refine charts (round " + std::to_string(round) + ")", static_cast<double>(c) / n);
+      AtlasChart& ch = out_.chart[c];
+      ChartWork& w = work_[c];
+      RefineOptions ro = refine_;
+      ro.progress = {};
+      // The error samples are shared among the charts by area.
+      ro.error_samples = static_cast<std::size_t>(
+          std::ceil(static_cast<double>(refine_.error_samples) * out_.charts.charts[c].area / area_));
+      const double L = ch.domain->boundary_length();
+      const BoundarySplitRule rule = [&, c, L](double from, double to) {
+        double mid = from + 0.5 * forward(from, to, L);
+        if (mid >= L) mid -= L;
+        return required.count(address(c, mid)) > 0;
+      };
+      ch.remesh = refine_adaptive(*ch.domain, ch.base, ro, rule);
+      w.produced.clear();
+      for (std::size_t v = ch.base.uv.size(); v < ch.remesh.boundary_s.size(); ++v)
+        if (ch.remesh.boundary_s[v] >= 0.0) w.produced.insert(address(c, ch.remesh.boundary_s[v]));
+    }
+    for (int c = 0; c < n; ++c) required.insert(work_[c].produced.begin(), work_[c].produced.end());
+    bool any = false;
+    for (int c = 0; c < n; ++c) {
+      todo[c] = 0;
+      for (const Address& a : required)
+        if (work_[c].edges.count({std::get<0>(a), std::get<1>(a)}) && !work_[c].produced.count(a)) {
+          todo[c] = 1;
+          any = true;
+          break;
+        }
+    }
+    if (!any) break;
+    if (round >= options_.max_consistency_rounds)
+      throw Error(ErrorCode::NumericalFailure, "adaptive refinement: the charts still split their shared curves "
+                                               "differently after " + std::to_string(round) + " rounds");
+  }
+  out_.seconds_refine = seconds_since(t);
+}
+
+void AtlasBuilder::merge() {
+  const int n = out_.charts.count;
+  // The merged base mesh: the curve samples first (by id), then every
+  // chart's inner vertices.
+  const int n_samples = static_cast<int>(sample_position_.size());
+  std::vector<char> placed(n_samples, 0);
+  TriangleMesh base;
+  base.points = sample_position_;
+  std::vector<std::vector<int>> base_id(n);
+  for (int c = 0; c < n; ++c) {
+    const AtlasChart& ch = out_.chart[c];
+    const ChartWork& w = work_[c];
+    const std::size_t nb = w.sample.size();
+    for (std::size_t v = 0; v < ch.base.uv.size(); ++v) {
+      if (v < nb) {
+        base_id[c].push_back(w.sample[v]);
+        if (!placed[w.sample[v]]) base.points[w.sample[v]] = ch.remesh.hierarchy.positions[v];
+        placed[w.sample[v]] = 1;
+      } else {
+        base_id[c].push_back(static_cast<int>(base.points.size()));
+        base.points.push_back(ch.remesh.hierarchy.positions[v]);
+      }
+    }
+    for (const Triangle& t : ch.base.triangles) {
+      base.triangles.push_back({base_id[c][t[0]], base_id[c][t[1]], base_id[c][t[2]]});
+      out_.base_chart.push_back(c);
+    }
+  }
+  for (int id = 0; id < n_samples; ++id)
+    if (!placed[id]) throw Error(ErrorCode::NumericalFailure, "a curve sample is in no chart's base mesh (internal error)");
+  out_.curve_samples = static_cast<std::size_t>(n_samples);
+
+  int finest = 0;
+  for (const AtlasChart& ch : out_.chart) finest = std::max(finest, ch.remesh.hierarchy.finest_level());
+  std::vector<std::vector<unsigned char>> masks(finest);
+  for (int l = 0; l < finest; ++l)
+    for (const AtlasChart& ch : out_.chart)
+      if (l <= ch.remesh.hierarchy.finest_level())
+        masks[l].insert(masks[l].end(), ch.remesh.hierarchy.levels[l].refined.begin(),
+                        ch.remesh.hierarchy.levels[l].refined.end());
+  RefinedRemesh& r = out_.remesh;
+  r.hierarchy = hierarchy_from_masks(base, masks);
+  ScmHierarchy& h = r.hierarchy;
+
+  // Merged vertex <-> chart vertex, through the triangles: triangle j of
+  // chart c on level l is triangle offset + j of the merged level.
+  const std::size_t nv = h.positions.size();
+  std::vector<std::pair<int, int>> source(nv, {-1, -1});
+  for (int c = 0; c < n; ++c) out_.chart[c].atlas_vertex.assign(out_.chart[c].remesh.hierarchy.positions.size(), -1);
+  for (int l = 0; l <= finest; ++l) {
+    std::size_t offset = 0;
+    for (int c = 0; c < n; ++c) {
+      AtlasChart& ch = out_.chart[c];
+      if (l > ch.remesh.hierarchy.finest_level()) continue;
+      const std::vector<Triangle>& tris = ch.remesh.hierarchy.levels[l].triangles;
+      for (std::size_t j = 0; j < tris.size(); ++j)
+        for (int k = 0; k < 3; ++k) {
+          const int mv = h.levels[l].triangles[offset + j][k], cv = tris[j][k];
+          if (ch.atlas_vertex[cv] >= 0 && ch.atlas_vertex[cv] != mv)
+            throw Error(ErrorCode::NumericalFailure, "merging the charts: a vertex maps twice (internal error)");
+          ch.atlas_vertex[cv] = mv;
+          if (source[mv].first < 0) source[mv] = {c, cv};
+        }
+      offset += tris.size();
+    }
+    if (offset != h.levels[l].triangles.size())
+      throw Error(ErrorCode::NumericalFailure, "merging the charts: level triangle counts differ (internal error)");
+  }
+  r.locations.resize(nv);
+  r.boundary_s.assign(nv, -1.0);
+  for (std::size_t v = 0; v < nv; ++v) {
+    const auto [c, cv] = source[v];
+    if (c < 0) throw Error(ErrorCode::NumericalFailure, "merging the charts: a vertex of no chart (internal error)");
+    const AtlasChart& ch = out_.chart[c];
+    h.positions[v] = ch.remesh.hierarchy.positions[cv];
+    const Location& l = ch.remesh.locations[cv];
+    r.locations[v] = {ch.mesh.input_faces[l.triangle], l.bary};
+  }
+  // Both sides of a curve placed its vertices by the same rule; a gap here
+  // would be a bug, not round-off.
+  const double tolerance = 1e-9 * std::max(diagonal_, 1e-300);
+  for (const AtlasChart& ch : out_.chart)
+    for (std::size_t cv = 0; cv < ch.atlas_vertex.size(); ++cv) {
+      const int mv = ch.atlas_vertex[cv];
+      if (mv >= 0 && (ch.remesh.hierarchy.positions[cv] - h.positions[mv]).norm() > tolerance)
+        throw Error(ErrorCode::NumericalFailure, "merging the charts: the two sides of a curve disagree on a vertex "
+                                                 "(internal error)");
+    }
+
+  for (int l = 0; l <= finest; ++l) {
+    RefineLevelStats s;
+    const ScmLevel& L = h.levels[l];
+    s.n_vertices = L.n_vertices;
+    s.n_red = L.triangles.size();
+    s.n_refined = static_cast<std::size_t>(std::count(L.refined.begin(), L.refined.end(), 1));
+    for (const LeafTriangle& t : h.leaf_triangles(l)) {
+      ++s.n_triangles;
+      s.n_green += t.green_half == 0 ? 1 : 0;
+    }
+    for (const AtlasChart& ch : out_.chart) {
+      if (l >= static_cast<int>(ch.remesh.levels.size())) continue;
+      const RefineLevelStats& cl = ch.remesh.levels[l];
+      s.smoothing.iterations = std::max(s.smoothing.iterations, cl.smoothing.iterations);
+      s.smoothing.last_max_move = std::max(s.smoothing.last_max_move, cl.smoothing.last_max_move);
+      s.smoothing.rejected_moves += cl.smoothing.rejected_moves;
+      s.smoothing.clamped_moves += cl.smoothing.clamped_moves;
+      s.seconds += cl.seconds;
+    }
+    r.levels.push_back(s);
+  }
+  for (const AtlasChart& ch : out_.chart) {
+    r.error_bound = std::max(r.error_bound, ch.remesh.error_bound);
+    r.error_samples += ch.remesh.error_samples;
+    r.error_crossings += ch.remesh.error_crossings;
+    r.over_bound_at_max_level += ch.remesh.over_bound_at_max_level;
+  }
+}
+
+AtlasRemesh AtlasBuilder::run() {
+  if (!(options_.base_triangles_per_chart >= 1.0 && options_.base_triangles_per_chart <= 1000.0))
+    throw Error(ErrorCode::InvalidArgument, "base triangles per chart must be in [1, 1000]");
+  if (options_.min_curve_segments < 1 || options_.min_curve_segments > 64)
+    throw Error(ErrorCode::InvalidArgument, "the minimum of base edges per curve must be in [1, 64]");
+  check_base_mesh_options(base_);
+  check_refine_options(refine_);
+  segment();
+  parametrize_charts();
+  sample_curves();
+  place_chart_boundaries();
+  build_base_meshes();
+  if (refine_.adaptive) refine_adaptively();
+  else refine_uniformly();
+  merge();
+  return std::move(out_);
+}
+
+}  // namespace
+
+AtlasRemesh remesh_atlas(const TriangleMesh& surface, const ParametrizeOptions& param, const BaseMeshOptions& base,
+                         const RefineOptions& refine, const AtlasOptions& options, const ProgressCallback& progress) {
+  return AtlasBuilder(surface, param, base, refine, options, progress).run();
+}
+
+}  // namespace scm

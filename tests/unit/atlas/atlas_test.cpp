@@ -1,0 +1,246 @@
+// Surfaces of any topology through charts (atlas/atlas.h, remesh.h:
+// remesh_surface): one hierarchy whose every level is edge-manifold and
+// watertight with the input's genus, boundary loops and components, whose
+// vertices lie on the input, which is balanced and closed as a .scm reader
+// rebuilds it, and which meets the adaptive bound. Disks keep the disk
+// pipeline.
+#include "scm/atlas/atlas.h"
+#include "scm/core/error.h"
+#include "scm/format/scm_decode.h"
+#include "scm/format/scm_encode.h"
+#include "scm/io/mesh_io.h"
+#include "scm/metrics/distance.h"
+#include "scm/metrics/quality.h"
+#include "scm/remesh.h"
+#include "scm/remesh_to_scm.h"
+#include "scm/topology/orientation.h"
+#include "scm/topology/validate.h"
+#include "support/test_meshes.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+using namespace scm;
+
+namespace {
+
+/// A torus (R = 1, r = 0.4) of nu x nv quads, shifted by `offset`.
+TriangleMesh torus(int nu, int nv, const Vec3& offset = Vec3(0, 0, 0)) {
+  TriangleMesh m;
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const double a = 2 * M_PI * i / nu, b = 2 * M_PI * j / nv;
+      m.points.push_back(offset + Vec3((1 + 0.4 * std::cos(b)) * std::cos(a),
+                                       (1 + 0.4 * std::cos(b)) * std::sin(a), 0.4 * std::sin(b)));
+    }
+  auto at = [&](int i, int j) { return (i % nu) * nv + (j % nv); };
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  return m;
+}
+
+TriangleMesh append(TriangleMesh a, const TriangleMesh& b) {
+  const int n = static_cast<int>(a.points.size());
+  a.points.insert(a.points.end(), b.points.begin(), b.points.end());
+  for (const Triangle& t : b.triangles) a.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});
+  return a;
+}
+
+/// Every level of `h`: manifold, oriented, the topology of `input`, no two
+/// vertices at one place, every vertex on the input.
+void check_watertight(const ScmHierarchy& h, const TriangleMesh& input) {
+  const TopologyReport in = analyze_mesh(test::raw_of(input));
+  const DistanceReference reference(input);
+  for (int l = 0; l <= h.finest_level(); ++l) {
+    INFO("level " << l);
+    const TriangleMesh level = h.level_mesh(l);
+    const TopologyReport r = analyze_mesh(test::raw_of(level));
+    CHECK(r.is_manifold());
+    CHECK(r.n_misoriented_edges == 0);
+    CHECK(r.n_unreferenced_points == 0);
+    CHECK(r.genus == in.genus);
+    CHECK(r.n_boundary_loops == in.n_boundary_loops);
+    CHECK(r.n_components == in.n_components);
+    // One vertex where two charts meet, not two copies at one place.
+    CHECK(r.n_duplicate_positions == in.n_duplicate_positions);
+    CHECK(reference.max_vertex_distance(level) <= 1e-6 * in.bbox_diagonal);
+  }
+  CHECK_NOTHROW(check_balanced(h));
+}
+
+RefineOptions uniform(int levels) {
+  RefineOptions o;
+  o.levels = levels;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("atlas: a torus remeshed uniformly is one closed genus-1 hierarchy at every level", "[atlas]") {
+  const TriangleMesh t = torus(48, 24);
+  const AtlasRemesh a = remesh_atlas(t, {}, {}, uniform(3));
+  CHECK(a.charts.count >= 2);
+  CHECK(a.remesh.hierarchy.is_uniform());
+  CHECK(a.remesh.hierarchy.levels[3].triangles.size() == 64 * a.remesh.hierarchy.levels[0].triangles.size());
+  check_watertight(a.remesh.hierarchy, t);
+  // The charts' vertices map onto the merged ones: a curve vertex from both
+  // sides to one index.
+  std::size_t mapped = 0;
+  for (const AtlasChart& c : a.chart) mapped += c.atlas_vertex.size();
+  CHECK(mapped > a.remesh.hierarchy.positions.size());
+  // The finest level is close to the torus.
+  const double d = one_sided_distance(t, a.remesh.hierarchy.level_mesh(3)).max;
+  CHECK(d < 0.01 * bbox_diagonal(t));
+}
+
+TEST_CASE("atlas: adaptive refinement splits the curves alike on both sides and meets the bound", "[atlas]") {
+  const TriangleMesh t = torus(64, 32);
+  RefineOptions o;
+  o.adaptive = true;
+  o.max_error = 2e-4 * bbox_diagonal(t);
+  const AtlasRemesh a = remesh_atlas(t, {}, {}, o);
+  const ScmHierarchy& h = a.remesh.hierarchy;
+  CHECK_FALSE(h.is_uniform());
+  CHECK(a.consistency_rounds >= 1);
+  check_watertight(h, t);
+  CHECK(a.remesh.over_bound_at_max_level == 0);
+  CHECK(one_sided_distance(t, h.level_mesh(h.finest_level())).max <= o.max_error * (1 + 1e-9));
+}
+
+TEST_CASE("atlas: the merged hierarchy goes through a .scm file unchanged", "[atlas][format]") {
+  const TriangleMesh t = torus(32, 16);
+  const AtlasRemesh a = remesh_atlas(t, {}, {}, uniform(2));
+  ScmDecoder d;
+  d.feed(encode_scm(a.remesh.hierarchy));
+  const ScmHierarchy back = d.take_hierarchy();
+  REQUIRE(back.finest_level() == 2);
+  for (int l = 0; l <= 2; ++l) {
+    const TriangleMesh x = a.remesh.hierarchy.level_mesh(l), y = back.level_mesh(l);
+    CHECK(x.triangles == y.triangles);
+    CHECK(x.points == y.points);
+  }
+}
+
+TEST_CASE("atlas: two components stay two, and a cube keeps its corners", "[atlas]") {
+  const TriangleMesh two = append(torus(32, 16), torus(32, 16, Vec3(4, 0, 0)));
+  check_watertight(remesh_atlas(two, {}, {}, uniform(2)).remesh.hierarchy, two);
+
+  // The unit cube, 6 x 6 quads per side: its 8 corners are chart corners
+  // and so base vertices, exactly.
+  TriangleMesh cube;
+  const int n = 6;
+  auto vertex = [&](const Vec3& p) {
+    for (std::size_t i = 0; i < cube.points.size(); ++i)
+      if ((cube.points[i] - p).norm() < 1e-12) return static_cast<int>(i);
+    cube.points.push_back(p);
+    return static_cast<int>(cube.points.size()) - 1;
+  };
+  const int sides[6][3][3] = {{{0, 0, 0}, {0, 1, 0}, {1, 0, 0}}, {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},
+                              {{0, 0, 0}, {1, 0, 0}, {0, 0, 1}}, {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}},
+                              {{0, 0, 0}, {0, 0, 1}, {0, 1, 0}}, {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+  for (const auto& s : sides) {
+    auto at = [&](int i, int j) {
+      Vec3 p;
+      for (int c = 0; c < 3; ++c) p[c] = (s[0][c] * n + i * s[1][c] + j * s[2][c]) / static_cast<double>(n);
+      return vertex(p);
+    };
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        cube.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+        cube.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+      }
+  }
+  const AtlasRemesh a = remesh_atlas(cube, {}, {}, uniform(2));
+  CHECK(a.charts.count >= 5);  // a side per chart, or two sides in one where their crease is short
+  check_watertight(a.remesh.hierarchy, cube);
+  const TriangleMesh base = a.remesh.hierarchy.level_mesh(0);
+  for (int x = 0; x < 2; ++x)
+    for (int y = 0; y < 2; ++y)
+      for (int z = 0; z < 2; ++z) {
+        bool found = false;
+        for (const Vec3& p : base.points) found = found || (p - Vec3(x, y, z)).norm() < 1e-12;
+        CHECK(found);
+      }
+  // Flat sides stay flat: every vertex of level 2 lies on a side of the cube.
+  for (const Vec3& p : a.remesh.hierarchy.level_mesh(2).points) {
+    double to_side = 1.0;
+    for (int c = 0; c < 3; ++c) to_side = std::min({to_side, std::abs(p[c]), std::abs(p[c] - 1)});
+    CHECK(to_side < 1e-9);
+  }
+}
+
+TEST_CASE("remesh_surface: a disk keeps the disk pipeline, anything else goes through charts", "[atlas]") {
+  const TriangleMesh disk = test::grid_mesh(12, 12);
+  RemeshOptions o;
+  o.refine.levels = 2;
+  const RemeshResult viaSurface = remesh_surface(disk, o);
+  const RemeshResult direct = remesh(disk, o);
+  CHECK_FALSE(viaSurface.atlas);
+  CHECK(viaSurface.remesh.hierarchy.positions == direct.remesh.hierarchy.positions);
+  const RemeshResult closed = remesh_surface(torus(32, 16), o);
+  REQUIRE(closed.atlas);
+  CHECK_FALSE(closed.domain);
+  CHECK(closed.base.triangles.size() == closed.remesh.hierarchy.levels[0].triangles.size());
+}
+
+TEST_CASE("remesh_to_scm: closed surfaces and holes are remeshed, non-manifold input is refused by name",
+          "[atlas][format][corpus]") {
+  RemeshToScmOptions o;
+  o.remesh.refine.levels = 3;
+  o.encode.quantization_bits = 14;
+  for (const char* relative : {"other/spot.obj", "other/bun_zipper.ply", "other/3holes.off"}) {
+    const auto path = test::shared_corpus_file(relative);
+    SKIP_WITHOUT_SHARED_CORPUS(path, relative);
+    INFO(relative);
+    const RemeshToScmResult r = remesh_to_scm(read_raw_mesh(*path), o);
+    REQUIRE(r.remesh.atlas);
+    check_watertight(r.remesh.remesh.hierarchy, r.input);
+    // The file's levels are the watertight ones, decoded.
+    ScmDecoder d;
+    d.feed(r.bytes);
+    const ScmHierarchy back = d.take_hierarchy();
+    CHECK(back.finest_level() == 3);
+    const TopologyReport fine = analyze_mesh(test::raw_of(back.level_mesh(3)));
+    CHECK(fine.is_manifold());
+    CHECK(fine.genus == r.report.genus);
+    CHECK(fine.n_boundary_loops == r.report.n_boundary_loops);
+    // Quality: the 5th-percentile smallest angle of the finest level.
+    CHECK(triangle_quality(r.remesh.remesh.hierarchy.level_mesh(3)).min_angle_p05_deg > 5.0);
+  }
+  const std::string teapot_rel = "other/teapot.obj";
+  const auto teapot = test::shared_corpus_file(teapot_rel);
+  SKIP_WITHOUT_SHARED_CORPUS(teapot, teapot_rel);
+  try {
+    remesh_to_scm(read_raw_mesh(*teapot), o);
+    FAIL("the teapot was remeshed");
+  } catch (const RemeshToScmError& e) {
+    CHECK(e.stage() == RemeshToScmStage::Input);
+    CHECK(e.code() == ErrorCode::InvalidTopology);
+    CHECK_THAT(std::string(e.what()), Catch::Contains("non-manifold vertex"));
+  }
+}
+
+TEST_CASE("lionstatue: refused as stored, naming the faces; --fix-orientation turns exactly two", "[atlas][corpus]") {
+  const std::string relative = "other/lionstatue.obj";
+  const auto path = test::shared_corpus_file(relative);
+  SKIP_WITHOUT_SHARED_CORPUS(path, relative);
+  RawMesh raw = read_raw_mesh(*path);
+  try {
+    require_manifold(raw);
+    FAIL("the misoriented lion was taken");
+  } catch (const Error& e) {
+    CHECK(e.code() == ErrorCode::InvalidTopology);
+    CHECK_THAT(std::string(e.what()), Catch::Contains("63303") && Catch::Contains("63304"));
+  }
+  CHECK(fix_orientation(raw) == 2);
+  TopologyReport r;
+  CHECK_NOTHROW(require_manifold(raw, {}, &r));
+  CHECK(r.genus == 3);
+  CHECK(r.n_boundary_loops == 1);
+}
