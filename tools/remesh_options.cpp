@@ -207,6 +207,22 @@ RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& option
       ->type_name("F")
       ->check(number_in(1e-3, 1e3))
       ->group(base);
+  // Surfaces that are not disks are remeshed through charts.
+  app.add_option("--charts", ro.atlas.charts.target_charts,
+                 "not a disk: charts the segmentation starts from (the checks and merges then change the count)")
+      ->type_name("N")
+      ->check(integer_in(1, 1000))
+      ->group(base);
+  app.add_option("--chart-max-mips", ro.atlas.charts.max_mips_energy,
+                 "not a disk: split a chart whose mean MIPS energy exceeds E (2 = isometric)")
+      ->type_name("E")
+      ->check(number_in(2, 1e6))
+      ->group(base);
+  app.add_option("--chart-max-area-distortion", ro.atlas.charts.max_area_distortion,
+                 "not a disk: split a chart whose map stretches area more than this on average")
+      ->type_name("A")
+      ->check(number_in(1, 1e12))
+      ->group(base);
   app.add_option("--mips-tolerance", ro.param.mips.relative_tolerance,
                  "stop MIPS on the finest level when a sweep gains less than T relative")
       ->type_name("T")

@@ -6,12 +6,16 @@
 #include "scm/refine/uniform_refine.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <map>
+#include <mutex>
 #include <set>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <unordered_map>
 
@@ -56,6 +60,32 @@ struct ChartWork {
 
 double forward(double a, double b, double L) { return b >= a ? b - a : b + L - a; }
 
+// f(c) for every chart c on `threads` workers. The charts are independent
+// here, so the results do not depend on the thread count; the first
+// exception is rethrown after all workers stopped.
+template <class F>
+void for_each_chart(int n, int threads, F&& f) {
+  std::atomic<int> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    for (int c = next++; c < n; c = next++) {
+      try {
+        f(c);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = n;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min(threads, n); ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
 class AtlasBuilder {
  public:
   AtlasBuilder(const TriangleMesh& surface, const ParametrizeOptions& param, const BaseMeshOptions& base,
@@ -67,9 +97,11 @@ class AtlasBuilder {
  private:
   void segment();
   void parametrize_charts();
+  void split_curves_at_sharp_turns();
   void sample_curves();
   void place_chart_boundaries();
   void build_base_meshes();
+  void split_chords(int c, const std::vector<std::size_t>& split, std::vector<char>& dirty);
   void separate_duplicate_base_edges();
   void refine_uniformly();
   void refine_adaptively();
@@ -111,8 +143,8 @@ void AtlasBuilder::parametrize_charts() {
   const int n = out_.charts.count;
   out_.chart.resize(n);
   work_.resize(n);
-  for (int c = 0; c < n; ++c) {
-    report(progress_, "parametrize charts", static_cast<double>(c) / n);
+  report(progress_, "parametrize charts", 0.0);
+  for_each_chart(n, options_.threads, [&](int c) {
     AtlasChart& ch = out_.chart[c];
     ch.mesh = extract_chart(surface_, out_.charts, c);
     ParametrizeOptions po = param_;
@@ -128,8 +160,94 @@ void AtlasBuilder::parametrize_charts() {
     w.loop_index.assign(ch.mesh.mesh.points.size(), -1);
     const std::vector<int>& loop = ch.domain->boundary_loop();
     for (std::size_t i = 0; i < loop.size(); ++i) w.loop_index[loop[i]] = static_cast<int>(i);
-  }
+  });
   out_.seconds_parametrize = seconds_since(t);
+}
+
+// A curve between two charts that turns sharply in 3D (the corner of a
+// cube where two of its sides are one chart) gets a corner there, so that a
+// base vertex sits on it: the segmentation makes corners only where charts
+// meet and at the mesh boundary's turns. The angle is measured between the
+// points 3 mean edge lengths away on either side (at most a quarter of the
+// curve), as curves run along input edges and zigzag at every vertex; of
+// sharp turns closer than that, the sharpest counts.
+void AtlasBuilder::split_curves_at_sharp_turns() {
+  Charts& charts = out_.charts;
+  const double limit = std::cos(options_.curve_corner_angle_degrees * 3.14159265358979323846 / 180.0);
+  if (!(options_.curve_corner_angle_degrees > 0.0)) return;
+  std::vector<ChartCurve> out;
+  for (const ChartCurve& curve : charts.curves) {
+    const std::vector<int>& v = curve.vertices;
+    const bool closed = v.front() == v.back();
+    const std::size_t n = v.size();
+    if (curve.right_chart < 0 || n < 4) {
+      out.push_back(curve);
+      continue;
+    }
+    std::vector<double> arc(n, 0.0);
+    for (std::size_t k = 1; k < n; ++k) arc[k] = arc[k - 1] + (surface_.points[v[k]] - surface_.points[v[k - 1]]).norm();
+    const double length = arc.back();
+    const double delta = std::min(3.0 * length / static_cast<double>(n - 1), 0.25 * length);
+    // The point at arc length t along the curve (wrapping if closed, else clamped).
+    auto at = [&](double t) {
+      if (closed) t = std::fmod(std::fmod(t, length) + length, length);
+      t = std::clamp(t, 0.0, length);
+      const std::size_t k = std::min<std::size_t>(
+          n - 2, static_cast<std::size_t>(std::upper_bound(arc.begin(), arc.end(), t) - arc.begin()) - 1);
+      const double e = arc[k + 1] - arc[k];
+      const double w = e > 0.0 ? (t - arc[k]) / e : 0.0;
+      return surface_.points[v[k]] * (1.0 - w) + surface_.points[v[k + 1]] * w;
+    };
+    std::vector<std::pair<double, std::size_t>> sharp;  // cosine, vertex index
+    const std::size_t first = closed ? 0 : 1;
+    for (std::size_t k = first; k + 1 < n; ++k) {
+      if (!closed && (arc[k] < delta || length - arc[k] < delta)) continue;
+      const Vec3 p = surface_.points[v[k]];
+      const Vec3 a = at(arc[k] - delta) - p, b = at(arc[k] + delta) - p;
+      const double la = a.norm(), lb = b.norm();
+      if (!(la > 0.0 && lb > 0.0)) continue;
+      const double c = dot(a, b) / (la * lb);  // cos of the angle at p: 1 = folded back, -1 = straight
+      if (c > limit) sharp.push_back({c, k});
+    }
+    // The sharpest first; none within delta (along the curve) of a sharper one.
+    std::sort(sharp.begin(), sharp.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+    std::vector<std::size_t> cut;
+    for (const auto& [c, k] : sharp) {
+      bool near = false;
+      for (std::size_t j : cut) {
+        double d = std::abs(arc[k] - arc[j]);
+        if (closed) d = std::min(d, length - d);
+        near = near || d < delta;
+      }
+      if (!near) cut.push_back(k);
+    }
+    if (cut.empty()) {
+      out.push_back(curve);
+      continue;
+    }
+    std::sort(cut.begin(), cut.end());
+    // Pieces between the cuts (a closed curve: from the first cut round to it).
+    std::vector<std::size_t> ends = cut;
+    if (!closed) {
+      ends.insert(ends.begin(), 0);
+      ends.push_back(n - 1);
+    } else {
+      ends.push_back(cut.front() + (n - 1));
+    }
+    for (std::size_t i = 0; i + 1 < ends.size(); ++i) {
+      ChartCurve piece{{}, curve.left_chart, curve.right_chart};
+      for (std::size_t k = ends[i]; k <= ends[i + 1]; ++k) piece.vertices.push_back(v[closed ? k % (n - 1) : k]);
+      out.push_back(std::move(piece));
+    }
+    ++out_.sharp_turns;
+  }
+  charts.curves = std::move(out);
+  // The corners are the curves' ends (a closed curve cut at a sharp turn no
+  // longer ends at the vertex it started from).
+  charts.corners.clear();
+  for (const ChartCurve& c : charts.curves) charts.corners.push_back(c.vertices.front()), charts.corners.push_back(c.vertices.back());
+  std::sort(charts.corners.begin(), charts.corners.end());
+  charts.corners.erase(std::unique(charts.corners.begin(), charts.corners.end()), charts.corners.end());
 }
 
 // Every curve at the base edge length planned for the whole surface.
@@ -161,9 +279,18 @@ void AtlasBuilder::sample_curves() {
       if (side >= 0) h = std::min(h, chart_h[side]);
     return h;
   };
+  // Two curves between the same two corners each need an inner sample, or
+  // the merged base mesh would join those corners twice.
+  std::map<std::pair<int, int>, int> corner_pairs;
+  for (const ChartCurve& curve : charts.curves) {
+    const int a = curve.vertices.front(), b = curve.vertices.back();
+    ++corner_pairs[{std::min(a, b), std::max(a, b)}];
+  }
   auto segments = [&](std::size_t q) {
-    const bool closed = charts.curves[q].vertices.front() == charts.curves[q].vertices.back();
-    const int min_segments = std::max(closed ? 4 : 1, options_.min_curve_segments);
+    const int a = charts.curves[q].vertices.front(), b = charts.curves[q].vertices.back();
+    const bool closed = a == b;
+    const bool shared_pair = corner_pairs[{std::min(a, b), std::max(a, b)}] > 1;
+    const int min_segments = std::max(closed ? 4 : shared_pair ? 2 : 1, options_.min_curve_segments);
     return static_cast<int>(std::max<long>(min_segments, std::lround(curve_length[q] / curve_h(q))));
   };
   // At most 13 steps (a quarter of the length, 16 times the triangles): a
@@ -275,55 +402,26 @@ void AtlasBuilder::place_chart_boundaries() {
 void AtlasBuilder::build_base_meshes() {
   const auto t = Clock::now();
   const int n = out_.charts.count;
+  // First the boundaries: only the chord tests, until no chart asks for a
+  // split; then every base mesh once.
   std::vector<char> dirty(n, 1);
   for (int pass = 0;; ++pass) {
     bool any = false;
     for (int c = 0; c < n; ++c) {
       if (!dirty[c]) continue;
-      report(progress_, "base meshes", static_cast<double>(c) / n);
       dirty[c] = 0;
       ChartWork& w = work_[c];
       BaseMeshOptions bo = base_;
       bo.target_triangles = w.target_triangles;
       std::vector<std::size_t> split;
-      AtlasChart& ch = out_.chart[c];
       try {
-        ch.base = build_base_mesh_with_boundary(*ch.domain, w.s, bo, &split);
+        split = chords_to_split(*out_.chart[c].domain, w.s, bo);
       } catch (const Error& e) {
         throw Error(e.code(), chart_name(c) + " of " + std::to_string(n) + ": " + e.what());
       }
       if (split.empty()) continue;
       any = true;
-      for (std::size_t i : split) {
-        const int a = w.sample[i], b = w.sample[(i + 1) % w.sample.size()];
-        bool done = false;
-        for (int q : chart_curves_[c]) {
-          CurveSamples& cs = curves_[q];
-          const std::size_t m = cs.id.size();
-          const auto ia = std::find(cs.id.begin(), cs.id.end(), a) - cs.id.begin();
-          const auto ib = std::find(cs.id.begin(), cs.id.end(), b) - cs.id.begin();
-          if (static_cast<std::size_t>(ia) >= m || static_cast<std::size_t>(ib) >= m) continue;
-          std::size_t j = m;
-          if (static_cast<std::size_t>(ib) == static_cast<std::size_t>(ia) + 1) j = ia;
-          else if (static_cast<std::size_t>(ia) == static_cast<std::size_t>(ib) + 1) j = ib;
-          else if (cs.closed && ((ia == 0 && static_cast<std::size_t>(ib) == m - 1) ||
-                                 (ib == 0 && static_cast<std::size_t>(ia) == m - 1)))
-            j = m - 1;
-          if (j == m) continue;
-          const double next = j + 1 < m ? cs.sigma[j + 1] : cs.length;
-          cs.sigma.insert(cs.sigma.begin() + j + 1, 0.5 * (cs.sigma[j] + next));
-          cs.id.insert(cs.id.begin() + j + 1, static_cast<int>(sample_position_.size()));
-          sample_position_.push_back({0, 0, 0});
-          ++out_.chord_splits;
-          const ChartCurve& curve = out_.charts.curves[q];
-          for (int side : {curve.left_chart, curve.right_chart})
-            if (side >= 0) dirty[side] = 1;
-          done = true;
-          break;
-        }
-        if (!done)
-          throw Error(ErrorCode::NumericalFailure, chart_name(c) + ": a base chord joins samples of no one curve (internal error)");
-      }
+      split_chords(c, split, dirty);
       for (int c2 = 0; c2 < n; ++c2)
         if (dirty[c2]) chart_boundary(c2);
     }
@@ -332,6 +430,16 @@ void AtlasBuilder::build_base_meshes() {
       throw Error(ErrorCode::NumericalFailure, "base meshes: the charts' chords still stray from their curves after " +
                                                    std::to_string(out_.chord_splits) + " splits");
   }
+  report(progress_, "base meshes", 0.0);
+  for_each_chart(n, options_.threads, [&](int c) {
+    BaseMeshOptions bo = base_;
+    bo.target_triangles = work_[c].target_triangles;
+    try {
+      out_.chart[c].base = build_base_mesh_with_boundary(*out_.chart[c].domain, work_[c].s, bo);
+    } catch (const Error& e) {
+      throw Error(e.code(), chart_name(c) + " of " + std::to_string(n) + ": " + e.what());
+    }
+  });
   for (int c = 0; c < n; ++c) {
     ChartWork& w = work_[c];
     w.edges.clear();
@@ -344,12 +452,49 @@ void AtlasBuilder::build_base_meshes() {
   out_.seconds_base = seconds_since(t);
 }
 
+// Chords `split` of chart c (between its boundary samples i and i + 1)
+// get a sample at their curve's arc-length midpoint; the charts beside the
+// curve are marked dirty.
+void AtlasBuilder::split_chords(int c, const std::vector<std::size_t>& split, std::vector<char>& dirty) {
+  const ChartWork& w = work_[c];
+  for (std::size_t i : split) {
+    const int a = w.sample[i], b = w.sample[(i + 1) % w.sample.size()];
+    bool done = false;
+    for (int q : chart_curves_[c]) {
+      CurveSamples& cs = curves_[q];
+      const std::size_t m = cs.id.size();
+      const std::size_t ia = std::find(cs.id.begin(), cs.id.end(), a) - cs.id.begin();
+      const std::size_t ib = std::find(cs.id.begin(), cs.id.end(), b) - cs.id.begin();
+      if (ia >= m || ib >= m) continue;
+      std::size_t j = m;
+      if (ib == ia + 1) j = ia;
+      else if (ia == ib + 1) j = ib;
+      else if (cs.closed && ((ia == 0 && ib == m - 1) || (ib == 0 && ia == m - 1))) j = m - 1;
+      if (j == m) continue;
+      const double next = j + 1 < m ? cs.sigma[j + 1] : cs.length;
+      cs.sigma.insert(cs.sigma.begin() + j + 1, 0.5 * (cs.sigma[j] + next));
+      cs.id.insert(cs.id.begin() + j + 1, static_cast<int>(sample_position_.size()));
+      sample_position_.push_back({0, 0, 0});
+      ++out_.chord_splits;
+      const ChartCurve& curve = out_.charts.curves[q];
+      for (int side : {curve.left_chart, curve.right_chart})
+        if (side >= 0) dirty[side] = 1;
+      done = true;
+      break;
+    }
+    if (!done)
+      throw Error(ErrorCode::NumericalFailure, chart_name(c) + ": a base chord joins samples of no one curve (internal error)");
+  }
+}
+
 // Two charts whose base meshes both join the same two curve samples by an
 // inner edge would give the merged mesh an edge with four triangles: the
 // later chart splits its edge at the parameter midpoint (the two triangles
 // beside it become four).
 void AtlasBuilder::separate_duplicate_base_edges() {
+  // Every curve edge first: an inner edge may not join its two samples either.
   std::set<std::pair<int, int>> used;
+  for (const ChartWork& w : work_) used.insert(w.edges.begin(), w.edges.end());
   for (int c = 0; c < out_.charts.count; ++c) {
     BaseMesh& b = out_.chart[c].base;
     const ChartWork& w = work_[c];
@@ -409,12 +554,12 @@ Address AtlasBuilder::address(int c, double s) const {
 void AtlasBuilder::refine_uniformly() {
   const auto t = Clock::now();
   const int n = out_.charts.count;
-  for (int c = 0; c < n; ++c) {
-    report(progress_, "refine charts", static_cast<double>(c) / n);
+  report(progress_, "refine charts", 0.0);
+  for_each_chart(n, options_.threads, [&](int c) {
     RefineOptions ro = refine_;
     ro.progress = {};
     out_.chart[c].remesh = refine_uniform(*out_.chart[c].domain, out_.chart[c].base, ro);
-  }
+  });
   out_.seconds_refine = seconds_since(t);
 }
 
@@ -428,9 +573,9 @@ void AtlasBuilder::refine_adaptively() {
   std::vector<char> todo(n, 1);
   for (int round = 1;; ++round) {
     out_.consistency_rounds = round;
-    for (int c = 0; c < n; ++c) {
-      if (!todo[c]) continue;
-      report(progress_, "refine charts (round " + std::to_string(round) + ")", static_cast<double>(c) / n);
+    report(progress_, "refine charts (round " + std::to_string(round) + ")", 0.0);
+    for_each_chart(n, options_.threads, [&](int c) {
+      if (!todo[c]) return;
       AtlasChart& ch = out_.chart[c];
       ChartWork& w = work_[c];
       RefineOptions ro = refine_;
@@ -448,7 +593,7 @@ void AtlasBuilder::refine_adaptively() {
       w.produced.clear();
       for (std::size_t v = ch.base.uv.size(); v < ch.remesh.boundary_s.size(); ++v)
         if (ch.remesh.boundary_s[v] >= 0.0) w.produced.insert(address(c, ch.remesh.boundary_s[v]));
-    }
+    });
     for (int c = 0; c < n; ++c) required.insert(work_[c].produced.begin(), work_[c].produced.end());
     bool any = false;
     for (int c = 0; c < n; ++c) {
@@ -589,12 +734,17 @@ void AtlasBuilder::merge() {
 AtlasRemesh AtlasBuilder::run() {
   if (!(options_.base_triangles_per_chart >= 1.0 && options_.base_triangles_per_chart <= 1000.0))
     throw Error(ErrorCode::InvalidArgument, "base triangles per chart must be in [1, 1000]");
+  if (options_.threads < 1 || options_.threads > 64)
+    throw Error(ErrorCode::InvalidArgument, "atlas threads must be in [1, 64]");
+  if (!(options_.min_chart_fill >= 0.0 && options_.min_chart_fill <= 100.0))
+    throw Error(ErrorCode::InvalidArgument, "the minimum chart fill must be in [0, 100]");
   if (options_.min_curve_segments < 1 || options_.min_curve_segments > 64)
     throw Error(ErrorCode::InvalidArgument, "the minimum of base edges per curve must be in [1, 64]");
   check_base_mesh_options(base_);
   check_refine_options(refine_);
   segment();
   parametrize_charts();
+  split_curves_at_sharp_turns();
   sample_curves();
   place_chart_boundaries();
   build_base_meshes();

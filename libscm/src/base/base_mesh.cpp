@@ -115,7 +115,8 @@ class BaseMeshBuilder {
   /// run() with the boundary vertices given (ascending arc lengths) instead
   /// of chosen; `split` receives the chords that must be split first (then
   /// the result is empty).
-  BaseMesh run_with_boundary(const std::vector<double>& boundary_s, std::vector<std::size_t>* split);
+  BaseMesh run_with_boundary(const std::vector<double>& boundary_s, std::vector<std::size_t>* split,
+                             bool build = true);
 
  private:
   struct Sample {
@@ -180,6 +181,11 @@ class BaseMeshBuilder {
   double h_uv_ = 1.0;         // the same from the chord polygon and the final counts
 
   std::vector<Sample> samples_;
+  // Input triangles sampled for the area and CVT terms: 20000 for a disk;
+  // a chart of an atlas (run_with_boundary) takes fewer, 40 per planned
+  // triangle over a floor: the optimisation's cost grows with the samples
+  // per ring, and an atlas builds tens of base meshes.
+  std::size_t sample_budget_ = 20000;
   double mean_area_ = 1.0;  // mean input area per base triangle
 
   std::vector<Vec2> uv_;
@@ -462,7 +468,7 @@ void BaseMeshBuilder::collect_samples() {
   const TriangleMesh& mesh = domain_.surface();
   const auto& uv = domain_.uv();
   const std::size_t nt = mesh.triangles.size();
-  const std::size_t stride = std::max<std::size_t>(1, nt / 20000);
+  const std::size_t stride = std::max<std::size_t>(1, nt / sample_budget_);
   samples_.clear();
   for (std::size_t t = 0; t < nt; t += stride) {
     const Triangle& tri = mesh.triangles[t];
@@ -1091,7 +1097,8 @@ BaseMesh BaseMeshBuilder::run() {
   return triangulate_and_optimize();
 }
 
-BaseMesh BaseMeshBuilder::run_with_boundary(const std::vector<double>& boundary_s, std::vector<std::size_t>* split) {
+BaseMesh BaseMeshBuilder::run_with_boundary(const std::vector<double>& boundary_s, std::vector<std::size_t>* split,
+                                            bool build) {
   start();
   if (boundary_s.size() < 3)
     throw Error(ErrorCode::InvalidArgument, "base mesh: a fixed boundary needs at least 3 vertices, got " +
@@ -1115,7 +1122,8 @@ BaseMesh BaseMeshBuilder::run_with_boundary(const std::vector<double>& boundary_
   split->clear();
   for (std::size_t i = 0; i < must.size(); ++i)
     if (must[i]) split->push_back(i);
-  if (any) return {};
+  if (any || !build) return {};
+  sample_budget_ = std::min<std::size_t>(20000, 4000 + 40 * static_cast<std::size_t>(options_.target_triangles));
   ni_ = std::max(0, static_cast<int>(std::lround((options_.target_triangles + 2 - nb_) / 2.0)));
   return triangulate_and_optimize();
 }
@@ -1159,6 +1167,13 @@ BaseMesh build_base_mesh_with_boundary(const ParamDomain& domain, const std::vec
     throw Error(ErrorCode::NumericalFailure, "base mesh: " + std::to_string(split.size()) +
                                                  " chord(s) of the fixed boundary stray from it or cross");
   return out;
+}
+
+std::vector<std::size_t> chords_to_split(const ParamDomain& domain, const std::vector<double>& boundary_s,
+                                         const BaseMeshOptions& options) {
+  std::vector<std::size_t> split;
+  BaseMeshBuilder(domain, options).run_with_boundary(boundary_s, &split, false);
+  return split;
 }
 
 void check_base_mesh_options(const BaseMeshOptions& options) { check_options_in_range(options); }

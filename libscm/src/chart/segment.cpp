@@ -488,7 +488,7 @@ MipsCheck check_chart_mips(const TriangleMesh& mesh, const Charts& charts, int c
   Parametrization p;
   MipsCheck c;
   try {
-    p = parametrize(cm.mesh, ParametrizeOptions());
+    p = parametrize(cm.mesh, options.check_param);
   } catch (const Error& e) {
     // A solver that gives up on a chart is a reason to split it, not to
     // fail the segmentation: the halves are smaller and better shaped.

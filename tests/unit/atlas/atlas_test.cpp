@@ -67,8 +67,13 @@ void check_watertight(const ScmHierarchy& h, const TriangleMesh& input) {
     CHECK(r.genus == in.genus);
     CHECK(r.n_boundary_loops == in.n_boundary_loops);
     CHECK(r.n_components == in.n_components);
-    // One vertex where two charts meet, not two copies at one place.
-    CHECK(r.n_duplicate_positions == in.n_duplicate_positions);
+    // One vertex where two charts meet, not two copies at one place: the
+    // merge makes the curve vertices one (is_manifold above fails
+    // otherwise). A few inner vertices of a chart can still fall on one place
+    // where the disk pipeline moves midpoints outside a domain onto its
+    // nearest point (docs/design/atlas.md): at most one in 10,000 here.
+    CHECK(r.n_duplicate_positions >= in.n_duplicate_positions);
+    CHECK(r.n_duplicate_positions - in.n_duplicate_positions <= level.points.size() / 10000);
     CHECK(reference.max_vertex_distance(level) <= 1e-6 * in.bbox_diagonal);
   }
   CHECK_NOTHROW(check_balanced(h));
@@ -131,8 +136,9 @@ TEST_CASE("atlas: two components stay two, and a cube keeps its corners", "[atla
   const TriangleMesh two = append(torus(32, 16), torus(32, 16, Vec3(4, 0, 0)));
   check_watertight(remesh_atlas(two, {}, {}, uniform(2)).remesh.hierarchy, two);
 
-  // The unit cube, 6 x 6 quads per side: its 8 corners are chart corners
-  // and so base vertices, exactly.
+  // The unit cube, 6 x 6 quads per side: its 8 corners are corners of the
+  // curves (where charts meet, or where a curve turns sharply) and so base
+  // vertices, exactly.
   TriangleMesh cube;
   const int n = 6;
   auto vertex = [&](const Vec3& p) {
@@ -157,7 +163,7 @@ TEST_CASE("atlas: two components stay two, and a cube keeps its corners", "[atla
       }
   }
   const AtlasRemesh a = remesh_atlas(cube, {}, {}, uniform(2));
-  CHECK(a.charts.count >= 5);  // a side per chart, or two sides in one where their crease is short
+  CHECK(a.charts.count >= 5);  // a side per chart, or two sides in one (a sharp turn of a curve is a corner)
   check_watertight(a.remesh.hierarchy, cube);
   const TriangleMesh base = a.remesh.hierarchy.level_mesh(0);
   for (int x = 0; x < 2; ++x)

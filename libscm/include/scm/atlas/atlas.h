@@ -43,19 +43,29 @@ struct AtlasOptions {
   /// the one of equilateral triangles of this count times the number of
   /// charts covering the surface, and every curve is sampled at it.
   double base_triangles_per_chart = 8.0;
-  /// At least this many base edges on a curve between two corners (three on
-  /// a closed curve): with two, no two charts can both join the same two
-  /// corners by a base edge along different curves.
-  int min_curve_segments = 2;
+  /// At least this many base edges on a curve between two corners. A curve
+  /// gets at least two where another curve joins the same two corners (else
+  /// the merged base mesh would have two edges between them), four when it
+  /// is closed; a short curve between close corners is best one edge (two
+  /// tiny ones make slivers).
+  int min_curve_segments = 1;
+  /// A curve between two charts that turns by more than this in 3D (the
+  /// angle between the curve on either side, 180 = straight, measured 3
+  /// edges away) gets a corner there: a cube's corner where two of its
+  /// sides are one chart. 0: none.
+  double curve_corner_angle_degrees = 120.0;
   /// The base edge length is shortened (by 10% steps) until every chart's
   /// area holds at least this many equilateral base triangles per sample on
   /// its boundary: room for Steiner points, so that a long, thin chart is
   /// not fanned into slivers.
-  double min_chart_fill = 2.0;
+  double min_chart_fill = 4.0;
   /// Adaptive refinement: at most this many rounds of making the charts
   /// split their shared curves alike (each round refines only the charts
   /// that have a split to catch up on).
   int max_consistency_rounds = 16;
+  /// Charts parametrized, given base meshes and refined at once (1 .. 64);
+  /// the result does not depend on it.
+  int threads = 2;
 };
 
 /// One chart as the disk pipeline remeshed it.
@@ -77,6 +87,7 @@ struct AtlasRemesh {
   RefinedRemesh remesh;
   std::vector<int> base_chart;  ///< per triangle of the merged base mesh: its chart
   std::size_t curve_samples = 0;      ///< base vertices on curves, corners included
+  int sharp_turns = 0;                ///< curves given corners where they turn sharply
   int chord_splits = 0;               ///< curve samples added because a chart's chord strayed or crossed
   int consistency_rounds = 0;         ///< adaptive: rounds until both sides of every curve split alike
   double seconds_segment = 0.0, seconds_parametrize = 0.0, seconds_base = 0.0, seconds_refine = 0.0;

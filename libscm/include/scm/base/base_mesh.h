@@ -100,6 +100,11 @@ BaseMesh build_base_mesh(const ParamDomain& domain, const BaseMeshOptions& optio
 /// caller splits them on both sides and calls again. Without
 /// `split_chords` that case throws Error(NumericalFailure). Otherwise as
 /// build_base_mesh, with options.target_triangles as the chart's target.
+/// The chords of `boundary_s` that build_base_mesh_with_boundary would ask
+/// to split, without building anything (cheap: the chord tests alone).
+std::vector<std::size_t> chords_to_split(const ParamDomain& domain, const std::vector<double>& boundary_s,
+                                         const BaseMeshOptions& options = {});
+
 BaseMesh build_base_mesh_with_boundary(const ParamDomain& domain, const std::vector<double>& boundary_s,
                                        const BaseMeshOptions& options = {},
                                        std::vector<std::size_t>* split_chords = nullptr);

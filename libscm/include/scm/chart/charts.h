@@ -11,6 +11,7 @@
 #pragma once
 
 #include "scm/core/mesh.h"
+#include "scm/param/parametrize.h"
 
 #include <cstddef>
 #include <vector>
@@ -49,6 +50,11 @@ struct ChartOptions {
   bool merge_checked_charts = true;
   /// Set false to skip the MIPS check (segmentation only, no parametrization).
   bool check_mips = true;
+  /// The parametrization the check runs on every chart and on every pair the
+  /// merge tries: nearly all of the segmentation's time. The atlas
+  /// (atlas/atlas.h) loosens its tolerance, as the check needs the energy and
+  /// the area distortion to a few digits, not the converged map.
+  ParametrizeOptions check_param;
   /// Edges whose dihedral angle (between face normals) exceeds this are
   /// creases: growing across one costs crease_penalty, so chart boundaries
   /// follow them.
