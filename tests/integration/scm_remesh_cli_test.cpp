@@ -72,6 +72,37 @@ TEST_CASE("scm-remesh refuses bad inputs with the input's exit code and writes n
   CHECK(fs::is_empty(dir));  // no temporary files either
 }
 
+TEST_CASE("scm-remesh takes what is not a disk through charts: closed, holes, genus, components", "[tools][atlas]") {
+  REQUIRE(fs::exists(kTool));
+  const test::TempDir scratch("scm_remesh_cli_atlas_");
+  const fs::path& dir = scratch.path();
+  // Bad inputs for a disk, good ones for the tool.
+  for (const char* file :
+       {"closed_octahedron.obj", "annulus_hole.obj", "two_components.obj", "genus_one_with_boundary.obj"}) {
+    INFO(file);
+    const std::string input = test::project_corpus_file(std::string("bad/") + file);
+    const fs::path out = dir / "out.obj", stats = dir / "s.json";
+    REQUIRE(remesh("'" + input + "' -o '" + out.string() + "' --levels 2 -q --stats '" + stats.string() + "'") == 0);
+    const TopologyReport in = analyze_mesh(read_raw_mesh(input));
+    const TopologyReport r = analyze_mesh(read_raw_mesh(out.string()));
+    CHECK(r.is_manifold());
+    CHECK(r.n_misoriented_edges == 0);
+    CHECK(r.genus == in.genus);
+    CHECK(r.n_boundary_loops == in.n_boundary_loops);
+    CHECK(r.n_components == in.n_components);
+    std::ifstream js(stats);
+    const nlohmann::json j = nlohmann::json::parse(js);
+    CHECK(j["charts"]["count"].get<int>() >= 1);
+    // One domain per chart: --param-svg has none to draw, and says so.
+    CHECK(remesh("'" + input + "' -o '" + (dir / "x.obj").string() + "' --levels 1 -q --param-svg '" +
+                 (dir / "p.svg").string() + "'") == 2);
+    CHECK_FALSE(fs::exists(dir / "x.obj"));
+    CHECK_FALSE(fs::exists(dir / "p.svg"));
+    fs::remove(out);
+    fs::remove(stats);
+  }
+}
+
 TEST_CASE("scm-remesh usage errors exit 2", "[tools]") {
   REQUIRE(fs::exists(kTool));
   const std::string square = test::project_corpus_file("tiny_square.obj");
