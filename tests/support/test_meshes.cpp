@@ -48,6 +48,23 @@ TriangleMesh grid_mesh(int nx, int ny, double w, double h) {
   return m;
 }
 
+TriangleMesh torus_mesh(int nu, int nv, const Vec3& offset) {
+  TriangleMesh m;
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const double a = 2 * M_PI * i / nu, b = 2 * M_PI * j / nv;
+      m.points.push_back(offset + Vec3((1 + 0.4 * std::cos(b)) * std::cos(a),
+                                       (1 + 0.4 * std::cos(b)) * std::sin(a), 0.4 * std::sin(b)));
+    }
+  auto at = [&](int i, int j) { return (i % nu) * nv + (j % nv); };
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  return m;
+}
+
 void write_bumpy_grid_with_uv(const std::string& path) {
   TriangleMesh grid = grid_mesh(12, 9, 2.0, 1.5);
   VertexAttributes uv;

@@ -37,6 +37,10 @@ const std::vector<std::string>& shared_disk_meshes();
 /// each quad split along its diagonal: a planar disk with exact counts.
 TriangleMesh grid_mesh(int nx, int ny, double w = 1.0, double h = 1.0);
 
+/// A torus (R = 1, r = 0.4) of nu x nv quads, two triangles each, shifted
+/// by `offset`: closed, genus 1, outward oriented.
+TriangleMesh torus_mesh(int nu, int nv, const Vec3& offset = Vec3(0, 0, 0));
+
 /// grid_mesh(12, 9, 2, 1.5) bent into a gentle bump, written as OBJ to
 /// `path` with texture coordinates equal to each point's x and y (so that,
 /// interpolated at any point of the surface, they stay its x and y). The

@@ -703,15 +703,7 @@ void AtlasBuilder::merge() {
     }
 
   for (int l = 0; l <= finest; ++l) {
-    RefineLevelStats s;
-    const ScmLevel& L = h.levels[l];
-    s.n_vertices = L.n_vertices;
-    s.n_red = L.triangles.size();
-    s.n_refined = static_cast<std::size_t>(std::count(L.refined.begin(), L.refined.end(), 1));
-    for (const LeafTriangle& t : h.leaf_triangles(l)) {
-      ++s.n_triangles;
-      s.n_green += t.green_half == 0 ? 1 : 0;
-    }
+    RefineLevelStats s = level_counts(h, l);
     for (const AtlasChart& ch : out_.chart) {
       if (l >= static_cast<int>(ch.remesh.levels.size())) continue;
       const RefineLevelStats& cl = ch.remesh.levels[l];

@@ -602,15 +602,7 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
   }
 
   for (int l = 0; l <= h.finest_level(); ++l) {
-    RefineLevelStats s;
-    const ScmLevel& L = h.levels[l];
-    s.n_vertices = L.n_vertices;
-    s.n_red = L.triangles.size();
-    s.n_refined = static_cast<std::size_t>(std::count(L.refined.begin(), L.refined.end(), 1));
-    for (const LeafTriangle& t : h.leaf_triangles(l)) {
-      ++s.n_triangles;
-      s.n_green += t.green_half == 0 ? 1 : 0;
-    }
+    RefineLevelStats s = level_counts(h, l);
     if (l < static_cast<int>(smoothing.size())) {
       s.smoothing = smoothing[l];
       s.seconds = level_seconds[l];

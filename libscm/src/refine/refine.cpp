@@ -4,6 +4,7 @@
 #include "scm/refine/adaptive_refine.h"
 #include "scm/refine/uniform_refine.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -48,6 +49,19 @@ void check_refine_options(const RefineOptions& options, std::size_t base_triangl
   if (!(s.omega > 0.0 && s.omega <= 1.0) || s.max_iterations < 0 || !(s.tolerance >= 0.0))
     throw Error(ErrorCode::InvalidArgument,
                 "smoothing options: omega in (0, 1], max_iterations >= 0 and tolerance >= 0 are required");
+}
+
+RefineLevelStats level_counts(const ScmHierarchy& h, int level) {
+  RefineLevelStats s;
+  const ScmLevel& L = h.levels[level];
+  s.n_vertices = L.n_vertices;
+  s.n_red = L.triangles.size();
+  s.n_refined = static_cast<std::size_t>(std::count(L.refined.begin(), L.refined.end(), 1));
+  for (const LeafTriangle& t : h.leaf_triangles(level)) {
+    ++s.n_triangles;
+    s.n_green += t.green_half == 0 ? 1 : 0;
+  }
+  return s;
 }
 
 RefinedRemesh refine(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options) {

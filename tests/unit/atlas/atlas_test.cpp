@@ -27,23 +27,6 @@ using namespace scm;
 
 namespace {
 
-/// A torus (R = 1, r = 0.4) of nu x nv quads, shifted by `offset`.
-TriangleMesh torus(int nu, int nv, const Vec3& offset = Vec3(0, 0, 0)) {
-  TriangleMesh m;
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      const double a = 2 * M_PI * i / nu, b = 2 * M_PI * j / nv;
-      m.points.push_back(offset + Vec3((1 + 0.4 * std::cos(b)) * std::cos(a),
-                                       (1 + 0.4 * std::cos(b)) * std::sin(a), 0.4 * std::sin(b)));
-    }
-  auto at = [&](int i, int j) { return (i % nu) * nv + (j % nv); };
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-    }
-  return m;
-}
 
 TriangleMesh append(TriangleMesh a, const TriangleMesh& b) {
   const int n = static_cast<int>(a.points.size());
@@ -88,7 +71,7 @@ RefineOptions uniform(int levels) {
 }  // namespace
 
 TEST_CASE("atlas: a torus remeshed uniformly is one closed genus-1 hierarchy at every level", "[atlas]") {
-  const TriangleMesh t = torus(48, 24);
+  const TriangleMesh t = test::torus_mesh(48, 24);
   const AtlasRemesh a = remesh_atlas(t, {}, {}, uniform(3));
   CHECK(a.charts.count >= 2);
   CHECK(a.remesh.hierarchy.is_uniform());
@@ -105,7 +88,7 @@ TEST_CASE("atlas: a torus remeshed uniformly is one closed genus-1 hierarchy at 
 }
 
 TEST_CASE("atlas: adaptive refinement splits the curves alike on both sides and meets the bound", "[atlas]") {
-  const TriangleMesh t = torus(64, 32);
+  const TriangleMesh t = test::torus_mesh(64, 32);
   RefineOptions o;
   o.adaptive = true;
   o.max_error = 2e-4 * bbox_diagonal(t);
@@ -119,7 +102,7 @@ TEST_CASE("atlas: adaptive refinement splits the curves alike on both sides and 
 }
 
 TEST_CASE("atlas: the merged hierarchy goes through a .scm file unchanged", "[atlas][format]") {
-  const TriangleMesh t = torus(32, 16);
+  const TriangleMesh t = test::torus_mesh(32, 16);
   const AtlasRemesh a = remesh_atlas(t, {}, {}, uniform(2));
   ScmDecoder d;
   d.feed(encode_scm(a.remesh.hierarchy));
@@ -133,7 +116,7 @@ TEST_CASE("atlas: the merged hierarchy goes through a .scm file unchanged", "[at
 }
 
 TEST_CASE("atlas: two components stay two, and a cube keeps its corners", "[atlas]") {
-  const TriangleMesh two = append(torus(32, 16), torus(32, 16, Vec3(4, 0, 0)));
+  const TriangleMesh two = append(test::torus_mesh(32, 16), test::torus_mesh(32, 16, Vec3(4, 0, 0)));
   check_watertight(remesh_atlas(two, {}, {}, uniform(2)).remesh.hierarchy, two);
 
   // The unit cube, 6 x 6 quads per side: its 8 corners are corners of the
@@ -189,7 +172,7 @@ TEST_CASE("remesh_surface: a disk keeps the disk pipeline, anything else goes th
   const RemeshResult direct = remesh(disk, o);
   CHECK_FALSE(viaSurface.atlas);
   CHECK(viaSurface.remesh.hierarchy.positions == direct.remesh.hierarchy.positions);
-  const RemeshResult closed = remesh_surface(torus(32, 16), o);
+  const RemeshResult closed = remesh_surface(test::torus_mesh(32, 16), o);
   REQUIRE(closed.atlas);
   CHECK_FALSE(closed.domain);
   CHECK(closed.base.triangles.size() == closed.remesh.hierarchy.levels[0].triangles.size());

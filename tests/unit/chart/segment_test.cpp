@@ -61,23 +61,6 @@ TriangleMesh cube_mesh(int n) {
   return m;
 }
 
-/// A torus (R = 1, r = 0.4) of nu x nv quads: closed, genus 1.
-TriangleMesh torus_mesh(int nu, int nv) {
-  TriangleMesh m;
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      const double a = 2 * M_PI * i / nu, b = 2 * M_PI * j / nv;
-      m.points.push_back(
-          Vec3((1 + 0.4 * std::cos(b)) * std::cos(a), (1 + 0.4 * std::cos(b)) * std::sin(a), 0.4 * std::sin(b)));
-    }
-  auto at = [&](int i, int j) { return (i % nu) * nv + (j % nv); };
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-    }
-  return m;
-}
 
 using Edge = std::pair<int, int>;
 Edge undirected(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
@@ -164,7 +147,7 @@ TEST_CASE("charts: a cube gives few charts, each on one side (its boundaries fol
 }
 
 TEST_CASE("charts: a torus (genus 1) is cut into disks", "[chart]") {
-  const TriangleMesh torus = torus_mesh(40, 16);
+  const TriangleMesh torus = scm::test::torus_mesh(40, 16);
   const Charts charts = scm::segment_into_disks(torus);
   check_charts(torus, charts);
   CHECK(charts.count >= 2);
@@ -287,7 +270,7 @@ TEST_CASE("charts: is_disk_submesh tells disks from annuli, pinched charts, sphe
 }
 
 TEST_CASE("charts: without the MIPS check the charts are still disks, with no energy", "[chart]") {
-  const TriangleMesh torus = torus_mesh(40, 16);
+  const TriangleMesh torus = scm::test::torus_mesh(40, 16);
   ChartOptions options;
   options.check_mips = false;
   const Charts charts = scm::segment_into_disks(torus, options);

@@ -105,6 +105,10 @@ struct RefinedRemesh {
   std::size_t over_bound_at_max_level = 0;
 };
 
+/// The counts of level `level` of `h` (vertices, red, refined and green
+/// triangles, triangles of the level mesh); smoothing and seconds are left 0.
+RefineLevelStats level_counts(const ScmHierarchy& h, int level);
+
 /// Throws Error(InvalidArgument) when options are out of range: uniform
 /// levels outside [0, 12] or more than 2^30 triangles on the finest level
 /// (indices are int); adaptive max_level outside [0, 20], a negative or
