@@ -11,13 +11,17 @@
 #include "scm/topology/validate.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <deque>
+#include <exception>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <queue>
 #include <set>
 #include <string>
+#include <thread>
 #include <tuple>
 
 namespace scm {
@@ -504,6 +508,31 @@ MipsCheck check_chart_mips(const TriangleMesh& mesh, const Charts& charts, int c
   return c;
 }
 
+/// f(i) for i in [0, n) on `threads` workers (f must not depend on the
+/// order); the first exception is rethrown once all have stopped.
+template <class F>
+void for_each_index(std::size_t n, int threads, F&& f) {
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    for (std::size_t i = next++; i < n; i = next++) {
+      try {
+        f(i);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = n;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads && static_cast<std::size_t>(t) < n; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
 /// Merges neighbouring charts, those sharing the most edges first, whenever
 /// the union is a disk whose MIPS map passes the same check and their
 /// common boundary is mostly not a crease: seeds and
@@ -514,6 +543,7 @@ int merge_checked_charts(const TriangleMesh& mesh, const SurfaceAdjacency& adj, 
                          std::vector<int>& label, std::map<int, MipsCheck>& check_of) {
   int merges = 0;
   std::set<std::pair<int, int>> failed;
+  std::map<std::pair<int, int>, MipsCheck> passed;
   const double crease_cos = std::cos(options.crease_angle_degrees * kPi / 180.0);
   for (;;) {
     // Shared edges per pair, and how many of them are creases: a boundary
@@ -533,36 +563,87 @@ int merge_checked_charts(const TriangleMesh& mesh, const SurfaceAdjacency& adj, 
       if (!failed.count(pair) && 2 * counts.second < counts.first) order.push_back({-counts.first, pair});
     std::sort(order.begin(), order.end());
     bool merged = false;
-    for (const auto& [n, pair] : order) {
-      (void)n;
-      const int a = pair.first, b = pair.second;  // not bindings: the lambda below captures them
-      std::vector<int> both;
-      for (std::size_t f = 0; f < label.size(); ++f)
-        if (label[f] == a || label[f] == b) both.push_back(static_cast<int>(f));
-      const auto in_union = [&](int f) { return label[f] == a || label[f] == b; };
-      if (!is_disk(mesh, adj, both, in_union)) {
-        failed.insert(pair);
-        continue;
+    // Candidates are checked a batch at a time, one per thread, in order;
+    // the first that passes is merged. The others' verdicts stay valid while
+    // neither of their charts changes (kept in `failed` and `passed`), so
+    // the merges are those of one candidate at a time.
+    const std::size_t batch = static_cast<std::size_t>(std::max(1, options.threads));
+    for (std::size_t first = 0; first < order.size() && !merged; first += batch) {
+      const std::size_t last = std::min(order.size(), first + batch);
+      std::vector<std::vector<int>> both(last - first);
+      std::vector<MipsCheck> result(last - first);
+      std::vector<char> evaluate(last - first, 0);
+      for (std::size_t i = first; i < last; ++i) {
+        const int a = order[i].second.first, b = order[i].second.second;
+        if (passed.count(order[i].second)) {
+          result[i - first] = passed[order[i].second];
+          continue;
+        }
+        for (std::size_t f = 0; f < label.size(); ++f)
+          if (label[f] == a || label[f] == b) both[i - first].push_back(static_cast<int>(f));
+        const auto in_union = [&](int f) { return label[f] == a || label[f] == b; };
+        if (!is_disk(mesh, adj, both[i - first], in_union)) result[i - first].ok = false;
+        else evaluate[i - first] = 1;
       }
-      Charts view;
-      view.chart_of_face = label;
-      for (int f : both) view.chart_of_face[f] = a;
-      view.count = std::max(a, b) + 1;
-      const MipsCheck check = check_chart_mips(mesh, view, a, options, true);
-      if (!check.ok) {
-        failed.insert(pair);
-        continue;
+      auto check = [&](std::size_t k) {
+        const int a = order[first + k].second.first, b = order[first + k].second.second;
+        Charts view;
+        view.chart_of_face = label;
+        for (int f : both[k]) view.chart_of_face[f] = a;
+        view.count = std::max(a, b) + 1;
+        result[k] = check_chart_mips(mesh, view, a, options, true);
+      };
+      std::vector<std::thread> pool;
+      std::exception_ptr failure;
+      std::mutex failure_mutex;
+      for (std::size_t k = 1; k < evaluate.size(); ++k)
+        if (evaluate[k])
+          pool.emplace_back([&, k] {
+            try {
+              check(k);
+            } catch (...) {
+              const std::lock_guard<std::mutex> lock(failure_mutex);
+              if (!failure) failure = std::current_exception();
+            }
+          });
+      try {
+        if (evaluate[0]) check(0);
+      } catch (...) {
+        for (std::thread& t : pool) t.join();
+        throw;
       }
-      for (int f : both) label[f] = a;
-      check_of[a] = check;
-      check_of.erase(b);
-      // Pairs with a or b are new charts now.
-      for (auto it = failed.begin(); it != failed.end();)
-        it =
-            (it->first == a || it->second == a || it->first == b || it->second == b) ? failed.erase(it) : std::next(it);
-      ++merges;
-      merged = true;
-      break;
+      for (std::thread& t : pool) t.join();
+      if (failure) std::rethrow_exception(failure);
+
+      for (std::size_t i = first; i < last && !merged; ++i) {
+        const std::pair<int, int> pair = order[i].second;
+        const MipsCheck& c = result[i - first];
+        if (!c.ok) {
+          failed.insert(pair);
+          passed.erase(pair);
+          continue;
+        }
+        const int a = pair.first, b = pair.second;
+        // The later ones of the batch keep their verdict for the next pass.
+        for (std::size_t j = i + 1; j < last; ++j) {
+          if (result[j - first].ok) passed[order[j].second] = result[j - first];
+          else failed.insert(order[j].second);
+        }
+        if (both[i - first].empty())
+          for (std::size_t f = 0; f < label.size(); ++f)
+            if (label[f] == a || label[f] == b) both[i - first].push_back(static_cast<int>(f));
+        for (int f : both[i - first]) label[f] = a;
+        check_of[a] = c;
+        check_of.erase(b);
+        // Pairs with a or b are new charts now.
+        const auto touches = [&](const std::pair<int, int>& p) {
+          return p.first == a || p.second == a || p.first == b || p.second == b;
+        };
+        for (auto it = failed.begin(); it != failed.end();) it = touches(*it) ? failed.erase(it) : std::next(it);
+        for (auto it = passed.begin(); it != passed.end();) it = touches(it->first) ? passed.erase(it) : std::next(it);
+        ++merges;
+        merged = true;
+      }
     }
     if (!merged) return merges;
   }
@@ -650,35 +731,54 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
   std::vector<int> work_label = charts.chart_of_face;
   next_id = charts.count;
   std::map<int, MipsCheck> check_of;
-  while (!todo.empty()) {
-    const int c = todo.front();
-    todo.pop_front();
+  // In waves: every chart in the queue is examined at once (its region, the
+  // exact disk test, its MIPS map; on the threads, since each reads only its
+  // own faces), then the verdicts are applied in queue order, which numbers
+  // the new charts as one at a time would.
+  struct Examined {
     std::vector<int> region;
-    for (std::size_t f = 0; f < n_faces; ++f)
-      if (work_label[f] == c) region.push_back(static_cast<int>(f));
-    if (!is_disk(mesh, adj, region, [&](int f) { return work_label[f] == c; })) {
-      ++charts.disk_repairs;
-      for (int f : region) work_label[f] = -1;
-      for (const std::vector<int>& piece : region_components(adj, region, work_label))
-        for (int id : segment_region(mesh, adj, options, piece, 1, work_label, next_id, charts.topology_splits))
-          todo.push_back(id);
-      continue;
-    }
-    if (!options.check_mips) continue;
-    // extract_chart needs a Charts view of the current labels.
-    Charts view;
+    bool disk = false;
+    MipsCheck check;
+  };
+  while (!todo.empty()) {
+    const std::vector<int> wave(todo.begin(), todo.end());
+    todo.clear();
+    std::vector<Examined> examined(wave.size());
+    Charts view;  // extract_chart needs a Charts view of the current labels
     view.chart_of_face = work_label;
     view.count = next_id;
-    const MipsCheck check = check_chart_mips(mesh, view, c, options, c >= charts.count || is_cut[c]);
-    if (check.ok || region.size() <= options.min_split_faces) {
-      check_of[c] = check;
-      continue;
+    auto examine = [&](std::size_t i) {
+      const int c = wave[i];
+      Examined& e = examined[i];
+      for (std::size_t f = 0; f < n_faces; ++f)
+        if (work_label[f] == c) e.region.push_back(static_cast<int>(f));
+      e.disk = is_disk(mesh, adj, e.region, [&](int f) { return work_label[f] == c; });
+      if (e.disk && options.check_mips)
+        e.check = check_chart_mips(mesh, view, c, options, c >= charts.count || is_cut[c]);
+    };
+    for_each_index(wave.size(), options.threads, examine);
+    for (std::size_t i = 0; i < wave.size(); ++i) {
+      const int c = wave[i];
+      const Examined& e = examined[i];
+      if (!e.disk) {
+        ++charts.disk_repairs;
+        for (int f : e.region) work_label[f] = -1;
+        for (const std::vector<int>& piece : region_components(adj, e.region, work_label))
+          for (int id : segment_region(mesh, adj, options, piece, 1, work_label, next_id, charts.topology_splits))
+            todo.push_back(id);
+        continue;
+      }
+      if (!options.check_mips) continue;
+      if (e.check.ok || e.region.size() <= options.min_split_faces) {
+        check_of[c] = e.check;
+        continue;
+      }
+      ++charts.mips_splits;
+      for (int f : e.region) work_label[f] = -1;
+      const std::vector<int> ids =
+          segment_region(mesh, adj, options, e.region, 2, work_label, next_id, charts.topology_splits);
+      for (int id : ids) todo.push_back(id);
     }
-    ++charts.mips_splits;
-    for (int f : region) work_label[f] = -1;
-    const std::vector<int> ids =
-        segment_region(mesh, adj, options, region, 2, work_label, next_id, charts.topology_splits);
-    for (int id : ids) todo.push_back(id);
   }
   if (options.check_mips && options.merge_checked_charts)
     charts.checked_merges = merge_checked_charts(mesh, adj, options, work_label, check_of);

@@ -55,6 +55,9 @@ struct ChartOptions {
   /// (atlas/atlas.h) loosens its tolerance, as the check needs the energy and
   /// the area distortion to a few digits, not the converged map.
   ParametrizeOptions check_param;
+  /// The merge of checked charts tries this many candidate pairs at once,
+  /// one per thread (1 .. 64); the charts do not depend on it.
+  int threads = 2;
   /// Edges whose dihedral angle (between face normals) exceeds this are
   /// creases: growing across one costs crease_penalty, so chart boundaries
   /// follow them.
