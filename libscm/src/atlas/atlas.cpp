@@ -1,21 +1,18 @@
 #include "scm/atlas/atlas.h"
 
+#include "core/parallel.h"
 #include "scm/core/error.h"
 #include "scm/core/geometry.h"
 #include "scm/refine/adaptive_refine.h"
 #include "scm/refine/uniform_refine.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <exception>
 #include <map>
-#include <mutex>
 #include <set>
 #include <string>
-#include <thread>
 #include <tuple>
 #include <unordered_map>
 
@@ -60,30 +57,11 @@ struct ChartWork {
 
 double forward(double a, double b, double L) { return b >= a ? b - a : b + L - a; }
 
-// f(c) for every chart c on `threads` workers. The charts are independent
-// here, so the results do not depend on the thread count; the first
-// exception is rethrown after all workers stopped.
+// f(c) for every chart c on the atlas' threads: the charts are independent
+// in every step that runs this.
 template <class F>
 void for_each_chart(int n, int threads, F&& f) {
-  std::atomic<int> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto work = [&] {
-    for (int c = next++; c < n; c = next++) {
-      try {
-        f(c);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = n;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min(threads, n); ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(static_cast<std::size_t>(n), threads, [&](std::size_t c) { f(static_cast<int>(c)); });
 }
 
 class AtlasBuilder {

@@ -4,6 +4,7 @@
 #include "scm/chart/charts.h"
 
 #include "chart/curves.h"
+#include "core/parallel.h"
 #include "chart/submesh.h"
 #include "scm/core/error.h"
 #include "scm/param/parametrize.h"
@@ -11,17 +12,13 @@
 #include "scm/topology/validate.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <deque>
-#include <exception>
 #include <limits>
 #include <map>
-#include <mutex>
 #include <queue>
 #include <set>
 #include <string>
-#include <thread>
 #include <tuple>
 
 namespace scm {
@@ -508,31 +505,6 @@ MipsCheck check_chart_mips(const TriangleMesh& mesh, const Charts& charts, int c
   return c;
 }
 
-/// f(i) for i in [0, n) on `threads` workers (f must not depend on the
-/// order); the first exception is rethrown once all have stopped.
-template <class F>
-void for_each_index(std::size_t n, int threads, F&& f) {
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto work = [&] {
-    for (std::size_t i = next++; i < n; i = next++) {
-      try {
-        f(i);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = n;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads && static_cast<std::size_t>(t) < n; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-}
-
 /// Merges neighbouring charts, those sharing the most edges first, whenever
 /// the union is a disk whose MIPS map passes the same check and their
 /// common boundary is mostly not a crease: seeds and
@@ -593,27 +565,9 @@ int merge_checked_charts(const TriangleMesh& mesh, const SurfaceAdjacency& adj, 
         view.count = std::max(a, b) + 1;
         result[k] = check_chart_mips(mesh, view, a, options, true);
       };
-      std::vector<std::thread> pool;
-      std::exception_ptr failure;
-      std::mutex failure_mutex;
-      for (std::size_t k = 1; k < evaluate.size(); ++k)
-        if (evaluate[k])
-          pool.emplace_back([&, k] {
-            try {
-              check(k);
-            } catch (...) {
-              const std::lock_guard<std::mutex> lock(failure_mutex);
-              if (!failure) failure = std::current_exception();
-            }
-          });
-      try {
-        if (evaluate[0]) check(0);
-      } catch (...) {
-        for (std::thread& t : pool) t.join();
-        throw;
-      }
-      for (std::thread& t : pool) t.join();
-      if (failure) std::rethrow_exception(failure);
+      parallel_for(evaluate.size(), options.threads, [&](std::size_t k) {
+        if (evaluate[k]) check(k);
+      });
 
       for (std::size_t i = first; i < last && !merged; ++i) {
         const std::pair<int, int> pair = order[i].second;
@@ -756,7 +710,7 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
       if (e.disk && options.check_mips)
         e.check = check_chart_mips(mesh, view, c, options, c >= charts.count || is_cut[c]);
     };
-    for_each_index(wave.size(), options.threads, examine);
+    parallel_for(wave.size(), options.threads, examine);
     for (std::size_t i = 0; i < wave.size(); ++i) {
       const int c = wave[i];
       const Examined& e = examined[i];
