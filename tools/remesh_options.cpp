@@ -213,6 +213,11 @@ RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& option
       ->type_name("N")
       ->check(integer_in(1, 1000))
       ->group(base);
+  app.add_option("--chart-base-triangles", ro.atlas.base_triangles_per_chart,
+                 "not a disk: base triangles planned per chart on average (charts with long boundaries get more)")
+      ->type_name("T")
+      ->check(number_in(1, 1000))
+      ->group(base);
   app.add_option("--chart-max-mips", ro.atlas.charts.max_mips_energy,
                  "not a disk: split a chart whose mean MIPS energy exceeds E (2 = isometric)")
       ->type_name("E")

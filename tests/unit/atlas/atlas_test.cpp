@@ -199,8 +199,9 @@ TEST_CASE("remesh_to_scm: closed surfaces and holes are remeshed, non-manifold i
     CHECK(fine.is_manifold());
     CHECK(fine.genus == r.report.genus);
     CHECK(fine.n_boundary_loops == r.report.n_boundary_loops);
-    // Quality: the 5th-percentile smallest angle of the finest level.
-    CHECK(triangle_quality(r.remesh.remesh.hierarchy.level_mesh(3)).min_angle_p05_deg > 5.0);
+    // Quality: the 5th-percentile smallest angle of the finest level, the
+    // bar docs/design/atlas.md measures at level 4.
+    CHECK(triangle_quality(r.remesh.remesh.hierarchy.level_mesh(3)).min_angle_p05_deg >= 15.0);
   }
   const std::string teapot_rel = "other/teapot.obj";
   const auto teapot = test::shared_corpus_file(teapot_rel);

@@ -41,8 +41,12 @@ struct AtlasOptions {
   ChartOptions charts;
   /// Base triangles planned per chart on average: the base edge length is
   /// the one of equilateral triangles of this count times the number of
-  /// charts covering the surface, and every curve is sampled at it.
-  double base_triangles_per_chart = 8.0;
+  /// charts covering the surface, and every curve is sampled at it. 16
+  /// rather than 8 took the 5th-percentile smallest angle at level 4 of every
+  /// mesh of the corpus' other/ to 15 degrees or more (bun_zipper 12.3 ->
+  /// 16.7, lionstatue 13.5 -> 20.8; docs/design/atlas.md), at 1.5 to 2 times
+  /// the triangles per level.
+  double base_triangles_per_chart = 16.0;
   /// At least this many base edges on a curve between two corners. A curve
   /// gets at least two where another curve joins the same two corners (else
   /// the merged base mesh would have two edges between them), four when it
