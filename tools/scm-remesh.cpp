@@ -170,6 +170,12 @@ nlohmann::json stats_json(const Settings& s, const RemeshToScmResult& result, cl
     corners += r.base.is_corner[v] ? 1 : 0;
     boundary_vertices += r.base.boundary_s[v] >= 0.0 ? 1 : 0;
   }
+  if (r.atlas) {
+    // Through charts: the base vertices on the surface's boundary, and the
+    // curves' corners.
+    for (std::size_t v = 0; v < h.levels[0].n_vertices; ++v) boundary_vertices += h.on_boundary[v] ? 1 : 0;
+    corners = r.atlas->charts.corners.size();
+  }
   j["base_mesh"] = {{"vertices", h.levels[0].n_vertices},
                     {"triangles", h.levels[0].triangles.size()},
                     {"boundary_vertices", boundary_vertices},
@@ -254,7 +260,9 @@ nlohmann::json stats_json(const Settings& s, const RemeshToScmResult& result, cl
       const double measured = finest_input_to_remesh;
       refinement["input_to_remesh_hausdorff"] = measured;
       refinement["input_to_remesh_hausdorff_relative"] = measured / diagonal;
-      if (s.uniform_comparison) {
+      // Through charts there is no one domain to refine uniformly over.
+      if (s.uniform_comparison && r.atlas) refinement["uniform_equivalent"] = "not available through charts";
+      if (s.uniform_comparison && !r.atlas) {
         if (!s.quiet) progress("uniform comparison", 0.0);
         const UniformEquivalent u =
             uniform_equivalent(*r.domain, r.base, ro, measured, dopt, std::max(ro.max_level, h.finest_level()));

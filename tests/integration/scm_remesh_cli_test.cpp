@@ -93,6 +93,13 @@ TEST_CASE("scm-remesh takes what is not a disk through charts: closed, holes, ge
     std::ifstream js(stats);
     const nlohmann::json j = nlohmann::json::parse(js);
     CHECK(j["charts"]["count"].get<int>() >= 1);
+    // Adaptive with --stats: the uniform comparison needs one domain, so it
+    // is reported as not available rather than run.
+    REQUIRE(remesh("'" + input + "' -o '" + out.string() + "' --max-error 0.01 -q --stats '" + stats.string() + "'") ==
+            0);
+    std::ifstream js2(stats);
+    const nlohmann::json j2 = nlohmann::json::parse(js2);
+    CHECK(j2["refinement"]["uniform_equivalent"].is_string());
     // One domain per chart: --param-svg has none to draw, and says so.
     CHECK(remesh("'" + input + "' -o '" + (dir / "x.obj").string() + "' --levels 1 -q --param-svg '" +
                  (dir / "p.svg").string() + "'") == 2);

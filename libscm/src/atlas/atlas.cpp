@@ -111,6 +111,7 @@ void AtlasBuilder::segment() {
   report(progress_, "charts", 0.0);
   ChartOptions co = options_.charts;
   co.keep_disks_whole = false;
+  co.threads = options_.threads;
   out_.charts = segment_into_disks(surface_, co);
   out_.seconds_segment = seconds_since(t);
   report(progress_, "charts", 1.0);
@@ -320,7 +321,9 @@ void AtlasBuilder::sample_curves() {
       cs.id.push_back(sample_of_corner_[curve.vertices.back()]);
     }
     if (cs.id.front() < 0 || cs.id.back() < 0)
-      throw Error(ErrorCode::NumericalFailure, "curve " + std::to_string(q) + " does not start at a corner (internal error)");
+      throw Error(ErrorCode::NumericalFailure, "curve " + std::to_string(q) + " does not " +
+                                                   (cs.id.front() < 0 ? "start" : "end") +
+                                                   " at a corner (internal error)");
     for (int side : {curve.left_chart, curve.right_chart})
       if (side >= 0) chart_curves_[side].push_back(static_cast<int>(q));
   }
@@ -335,6 +338,8 @@ double AtlasBuilder::sample_s(int c, int q, std::size_t j) const {
   const ChartMesh& cm = out_.chart[c].mesh;
   auto local = [&](int input_vertex) {
     const auto it = std::lower_bound(cm.input_vertices.begin(), cm.input_vertices.end(), input_vertex);
+    if (it == cm.input_vertices.end() || *it != input_vertex)
+      throw Error(ErrorCode::NumericalFailure, "a curve vertex is not in its chart (internal error)");
     return static_cast<int>(it - cm.input_vertices.begin());
   };
   auto vertex_s = [&](int input_vertex) {
@@ -349,7 +354,7 @@ double AtlasBuilder::sample_s(int c, int q, std::size_t j) const {
   double s = curve.left_chart == c ? s0 + cs.sigma[j] : s0 - cs.sigma[j];
   if (s >= L) s -= L;
   if (s < 0.0) s += L;
-  return s;
+  return s < L ? s : 0.0;  // -tiny + L rounds to L
 }
 
 void AtlasBuilder::chart_boundary(int c) {

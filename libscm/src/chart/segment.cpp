@@ -637,10 +637,10 @@ bool is_disk_submesh(const TriangleMesh& mesh, const std::vector<int>& faces) {
 
 Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options) {
   if (options.target_charts < 1 || !(options.max_mips_energy >= 2.0) || options.lloyd_iterations < 0 ||
-      !(options.compactness >= 0) || !(options.crease_penalty >= 0))
+      !(options.compactness >= 0) || !(options.crease_penalty >= 0) || options.threads < 1 || options.threads > 64)
     throw Error(ErrorCode::InvalidArgument,
                 "ChartOptions: target_charts must be >= 1, max_mips_energy >= 2 (the isometric minimum), "
-                "lloyd_iterations, compactness and crease_penalty >= 0");
+                "lloyd_iterations, compactness and crease_penalty >= 0, threads in [1, 64]");
   require_manifold_oriented(mesh);
   Charts charts;
   if (mesh.triangles.empty()) return charts;

@@ -67,8 +67,9 @@ struct AtlasOptions {
   /// split their shared curves alike (each round refines only the charts
   /// that have a split to catch up on).
   int max_consistency_rounds = 16;
-  /// Charts parametrized, given base meshes and refined at once (1 .. 64);
-  /// the result does not depend on it.
+  /// Charts parametrized, given base meshes and refined at once, and the
+  /// segmentation's threads (1 .. 64; replaces charts.threads); the result
+  /// does not depend on it.
   int threads = 2;
 };
 
@@ -91,7 +92,7 @@ struct AtlasRemesh {
   RefinedRemesh remesh;
   std::vector<int> base_chart;  ///< per triangle of the merged base mesh: its chart
   std::size_t curve_samples = 0;      ///< base vertices on curves, corners included
-  int sharp_turns = 0;                ///< curves given corners where they turn sharply
+  int sharp_turns = 0;                ///< curves cut at sharp turns (each at one or more corners)
   int chord_splits = 0;               ///< curve samples added because a chart's chord strayed or crossed
   int consistency_rounds = 0;         ///< adaptive: rounds until both sides of every curve split alike
   double seconds_segment = 0.0, seconds_parametrize = 0.0, seconds_base = 0.0, seconds_refine = 0.0;
