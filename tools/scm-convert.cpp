@@ -38,7 +38,7 @@ Meshes: OBJ, PLY, OFF, STL, glTF (.gltf), GLB, Draco (.drc); glTF and Draco
 input is welded by position (see --no-weld).)";
 
 const char* kFooter = R"(Exit codes: 0 ok, 2 usage, 3 input unreadable, 4 input invalid (not a usable
-disk for a remesh, not a valid .scm file), 5 remeshing failed or no level
+surface for a remesh, not a valid .scm file), 5 remeshing failed or no level
 meets the bound, 6 output not writable, 7 a .scm truncated before its base
 mesh, 8 a .scm version or feature this build does not read.)";
 

@@ -30,9 +30,12 @@ namespace {
 
 using namespace scm;
 
-const char* kDescription = R"(Remeshes a triangle mesh that is a topological disk (one boundary loop) into a
-subdivision-connectivity mesh: a small base mesh refined by 1-to-4 splits,
-every vertex on the input surface (Labsik, Hormann, Greiner: MIPS remeshing).
+const char* kDescription = R"(Remeshes a manifold, oriented triangle mesh into a subdivision-connectivity
+mesh: a small base mesh refined by 1-to-4 splits, every vertex on the input
+surface (Labsik, Hormann, Greiner: MIPS remeshing). A disk is remeshed as one
+piece; a closed surface, one with holes, of higher genus or in several parts
+is cut into disk charts that are remeshed on shared boundary vertices and
+merged into one watertight hierarchy (--charts and the other chart options).
 Refinement is uniform (--levels) or adaptive to an error bound (--max-error):
 then only triangles farther than the bound from the input are split, and the
 mesh stays crack-free (red-green closure) and balanced.
@@ -46,10 +49,11 @@ Output: by the extension of OUTPUT: .scm (the whole hierarchy, every level
         PLY, OFF, STL, glTF, GLB or Draco.
 Textures: a remesh triangle may straddle a UV seam of the input, so by
         default the textures are baked anew over the remesh's own seamless
-        parametrization (--texture).)";
+        parametrization (--texture); not through charts, where they are
+        interpolated without a seam or left out.)";
 
-const char* kFooter = R"(Exit codes: 0 ok, 2 usage, 3 input unreadable, 4 input not a usable disk,
-            5 remeshing failed, 6 output not writable.)";
+const char* kFooter = R"(Exit codes: 0 ok, 2 usage, 3 input unreadable, 4 input not a usable surface
+            (non-manifold, misoriented, degenerate, NaN), 5 remeshing failed, 6 output not writable.)";
 
 struct Settings {
   std::string input, output, param_obj, param_svg, base_obj, stats;
@@ -65,7 +69,7 @@ int parse(int argc, char** argv, Settings& s) {
   cli::configure(app);
   app.footer(kFooter);
   std::vector<std::string> inputs;
-  app.add_option("INPUT", inputs, "the disk to remesh (OBJ, PLY, OFF, STL, glTF, GLB or Draco)")
+  app.add_option("INPUT", inputs, "the mesh to remesh (OBJ, PLY, OFF, STL, glTF, GLB or Draco)")
       ->type_name("")
       ->default_str("");
   cli::add_mesh_input_options(app, s.input_options);
