@@ -459,6 +459,12 @@ int run(Settings& s) {
   options.validated = [&](const TopologyReport& report) {
     for (const std::string& w : report.warnings) std::fprintf(stderr, "scm-remesh: warning: %s\n", w.c_str());
     if (!s.quiet) std::fprintf(stderr, "scm-remesh: %s: %s\n", s.input.c_str(), summary(report).c_str());
+    // Refused before the long work, not after it.
+    if (!report.is_disk() && (!s.param_obj.empty() || !s.param_svg.empty()))
+      throw RemeshToScmError(RemeshToScmStage::Options,
+                             Error(ErrorCode::InvalidArgument,
+                                   "--param-obj and --param-svg show one parameter domain, and this surface is not a "
+                                   "disk: it is remeshed through charts, each with its own; leave them out"));
   };
 
   RawMesh raw;
@@ -480,13 +486,6 @@ int run(Settings& s) {
   }
   report_remesh(s, result);
   const RemeshResult& r = result.remesh;
-  if (r.atlas && (!s.param_obj.empty() || !s.param_svg.empty())) {
-    std::fprintf(stderr,
-                 "scm-remesh: --param-obj and --param-svg show one parameter domain, and this surface was remeshed "
-                 "through %d charts (each with its own): nothing written; leave them out\n",
-                 r.atlas->charts.count);
-    return cli::kUsage;
-  }
   const ScmHierarchy& h = r.remesh.hierarchy;
   auto level_attributes = [&](int l) { return first_vertices(result.attributes, h.levels[l].n_vertices); };
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <utility>
 
 namespace scm {
 
@@ -59,9 +60,11 @@ RemeshResult remesh_surface(const TriangleMesh& surface, const RemeshOptions& op
   RemeshResult result;
   result.atlas = std::make_unique<AtlasRemesh>(
       remesh_atlas(surface, options.param, options.base, options.refine, options.atlas, options.progress));
-  const AtlasRemesh& a = *result.atlas;
-  result.remesh = a.remesh;
-  result.base.triangles = a.remesh.hierarchy.levels[0].triangles;
+  AtlasRemesh& a = *result.atlas;
+  // One hierarchy, not two copies of it: RemeshResult::remesh holds it.
+  result.remesh = std::move(a.remesh);
+  a.remesh = {};
+  result.base.triangles = result.remesh.hierarchy.levels[0].triangles;
   result.param.method = options.param.method;
   for (const AtlasChart& c : a.chart) {
     result.param.mean_energy = std::max(result.param.mean_energy, c.param.mean_energy);

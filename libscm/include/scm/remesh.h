@@ -42,8 +42,9 @@ struct RemeshResult {
   std::unique_ptr<ParamDomain> domain;  ///< M_Omega, for lifting further points
   RemeshTimings timings;
   /// Set when remesh_surface went through charts (the surface is not a
-  /// disk): every chart's parametrization, domain and base mesh, and the
-  /// merged remesh, which `remesh` holds too. Then `domain` is null, `base`
+  /// disk): every chart's parametrization, domain, base mesh and remesh;
+  /// the merged remesh is moved to `remesh` (atlas->remesh is left empty).
+  /// Then `domain` is null, `base`
   /// holds only the merged base triangles and `param` sums up the charts'
   /// maps (mean_energy: the worst chart's; seconds: all of them).
   std::unique_ptr<AtlasRemesh> atlas;

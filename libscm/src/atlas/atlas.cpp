@@ -29,8 +29,7 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 // base vertices). An open curve's first and last samples are its corners;
 // a closed one's first sample is its start, and it has no last.
 struct CurveSamples {
-  std::vector<double> arc;  // per curve vertex: 3D arc length from vertices[0]
-  double length = 0.0;
+  double length = 0.0;  // 3D arc length
   bool closed = false;
   std::vector<double> sigma;
   std::vector<int> id;
@@ -244,10 +243,11 @@ void AtlasBuilder::sample_curves() {
   // point would be fanned into slivers). A curve is sampled at the shorter
   // length of its two charts, so a small chart refines only the curves
   // around it.
-  std::vector<double> curve_length(charts.curves.size(), 0.0);
+  curves_.assign(charts.curves.size(), {});
   for (std::size_t q = 0; q < charts.curves.size(); ++q) {
     const std::vector<int>& v = charts.curves[q].vertices;
-    for (std::size_t k = 1; k < v.size(); ++k) curve_length[q] += (surface_.points[v[k]] - surface_.points[v[k - 1]]).norm();
+    for (std::size_t k = 1; k < v.size(); ++k) curves_[q].length += (surface_.points[v[k]] - surface_.points[v[k - 1]]).norm();
+    curves_[q].closed = v.front() == v.back();
   }
   const double equilateral = std::sqrt(3.0) / 4.0;
   const double h0 = std::sqrt(area_ / (equilateral * std::max(1.0, options_.base_triangles_per_chart * charts.count)));
@@ -270,7 +270,7 @@ void AtlasBuilder::sample_curves() {
     const bool closed = a == b;
     const bool shared_pair = corner_pairs[{std::min(a, b), std::max(a, b)}] > 1;
     const int min_segments = std::max(closed ? 4 : shared_pair ? 2 : 1, options_.min_curve_segments);
-    return static_cast<int>(std::max<long>(min_segments, std::lround(curve_length[q] / curve_h(q))));
+    return static_cast<int>(std::max<long>(min_segments, std::lround(curves_[q].length / curve_h(q))));
   };
   // At most 13 steps (a quarter of the length, 16 times the triangles): a
   // sliver of a chart must not refine the whole surface.
@@ -299,15 +299,9 @@ void AtlasBuilder::sample_curves() {
     sample_position_.push_back(surface_.points[v]);
   }
   chart_curves_.assign(charts.count, {});
-  curves_.resize(charts.curves.size());
   for (std::size_t q = 0; q < charts.curves.size(); ++q) {
     const ChartCurve& curve = charts.curves[q];
     CurveSamples& cs = curves_[q];
-    cs.closed = curve.vertices.front() == curve.vertices.back();
-    cs.arc.assign(curve.vertices.size(), 0.0);
-    for (std::size_t k = 1; k < curve.vertices.size(); ++k)
-      cs.arc[k] = cs.arc[k - 1] + (surface_.points[curve.vertices[k]] - surface_.points[curve.vertices[k - 1]]).norm();
-    cs.length = cs.arc.back();
     // Samples need not be input vertices: border adaption places points
     // inside boundary edges too.
     const int n = segments(q);
