@@ -7,7 +7,7 @@
 // diagonal).
 //
 //   build/bench/atlas_bench [--levels N] [--max-error E] [--obj DIR]
-//                           [--max-area A] [--per-chart T] [--fill F] [--no-merge]
+//                           [--charts N] [--max-area A] [--per-chart T] [--fill F] [--no-merge]
 //                           [--check-tolerance T] [--no-smooth] [--omega W] [MESH ...]
 //
 // Without meshes: every file of other/ (each with --fix-orientation's turn
@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
     if (a == "--levels" && i + 1 < argc) levels = std::atoi(argv[++i]);
     else if (a == "--max-error" && i + 1 < argc) max_error = std::atof(argv[++i]);
     else if (a == "--obj" && i + 1 < argc) obj_dir = argv[++i];
+    else if (a == "--charts" && i + 1 < argc) atlas.charts.target_charts = std::atoi(argv[++i]);
     else if (a == "--max-area" && i + 1 < argc) atlas.charts.max_area_distortion = std::atof(argv[++i]);
     else if (a == "--per-chart" && i + 1 < argc) atlas.base_triangles_per_chart = std::atof(argv[++i]);
     else if (a == "--fill" && i + 1 < argc) atlas.min_chart_fill = std::atof(argv[++i]);

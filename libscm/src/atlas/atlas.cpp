@@ -127,6 +127,7 @@ void AtlasBuilder::parametrize_charts() {
     ch.mesh = extract_chart(surface_, out_.charts, c);
     ParametrizeOptions po = param_;
     po.mips.progress = {};
+    po.keep_going = {};  // the chart's remesh lifts through the whole map
     ch.param = parametrize(ch.mesh.mesh, po);
     if (ch.param.flipped_triangles > 0)
       throw Error(ErrorCode::NumericalFailure,
@@ -382,6 +383,12 @@ void AtlasBuilder::build_base_meshes() {
   // First the boundaries: only the chord tests, until no chart asks for a
   // split; then every base mesh once.
   std::vector<char> dirty(n, 1);
+  // Finer chords converge to the chart's boundary polygon, which is simple
+  // unless its map overlaps itself: then the splits would never end (they
+  // double on every pass). The same limit as for a disk's chords.
+  std::vector<std::size_t> limit(n);
+  for (int c = 0; c < n; ++c)
+    limit[c] = 4 * work_[c].sample.size() + 2 * out_.chart[c].domain->boundary_loop().size() + 64;
   for (int pass = 0;; ++pass) {
     bool any = false;
     for (int c = 0; c < n; ++c) {
@@ -397,6 +404,17 @@ void AtlasBuilder::build_base_meshes() {
         throw Error(e.code(), chart_name(c) + " of " + std::to_string(n) + ": " + e.what());
       }
       if (split.empty()) continue;
+      if (w.sample.size() >= limit[c]) {
+        const std::size_t crossings = out_.chart[c].param.boundary_crossings;
+        throw Error(ErrorCode::NumericalFailure,
+                    "base meshes: the chords of " + chart_name(c) + " of " + std::to_string(n) +
+                        " still stray from its curves or cross after " + std::to_string(out_.chord_splits) +
+                        " splits (" + std::to_string(w.sample.size()) + " boundary samples)" +
+                        (crossings > 0 ? ": its map's boundary overlaps itself (" + std::to_string(crossings) +
+                                             " crossings), which a planar base mesh cannot follow; the segmentation "
+                                             "check would split such a chart with its default parametrization"
+                                       : ""));
+      }
       any = true;
       split_chords(c, split, dirty);
       for (int c2 = 0; c2 < n; ++c2)

@@ -409,9 +409,9 @@ void merge_small_charts(const TriangleMesh& mesh, const SurfaceAdjacency& adj, s
   }
 }
 
-/// How far a map is from preserving area: the area-weighted mean of
-/// (r + 1/r) / 2 over triangles, r = parameter area / 3D area with the map
-/// scaled to the same total area (1 = equiareal). MIPS measures angles
+/// How far a map is from preserving area: exp of the area-weighted mean of
+/// |ln r| over triangles, r = parameter area / 3D area with the map scaled
+/// to the same total area (1 = equiareal). MIPS measures angles
 /// only: a sphere minus one triangle maps almost conformally (energy 2.04)
 /// with the hole blown up to the outline, which this catches.
 double area_distortion(const TriangleMesh& disk, const std::vector<Vec2>& uv) {
@@ -481,6 +481,15 @@ struct MipsCheck {
   bool ok = true;
 };
 
+/// The check stops at the second finest MIPS level when the map there has
+/// this many boundary crossings (on human_neutral one or two were still
+/// resolved on the finest level, three or more never; every mesh of the
+/// corpus's other/ gets the same charts with the stop as without)...
+constexpr std::size_t kCoarseCrossingsToStop = 3;
+/// ...or, for a chart cut out of a larger surface, an area distortion over
+/// this times ChartOptions::max_area_distortion.
+constexpr double kCoarseAreaMarginToStop = 1.25;
+
 /// `cut`: the chart was cut out of a larger surface (not a whole disk
 /// component), so its area distortion counts too.
 MipsCheck check_chart_mips(const TriangleMesh& mesh, const Charts& charts, int chart, const ChartOptions& options,
@@ -488,12 +497,30 @@ MipsCheck check_chart_mips(const TriangleMesh& mesh, const Charts& charts, int c
   const ChartMesh cm = extract_chart(mesh, charts, chart);
   Parametrization p;
   MipsCheck c;
+  ParametrizeOptions param = options.check_param;
+  if (cm.mesh.triangles.size() > options.min_split_faces)
+    param.keep_going = [&](int level, const TriangleMesh& level_mesh, const std::vector<Vec2>& level_uv) {
+      // The verdict from the second finest level, where a failing map
+      // already fails: its boundary crossings and its area distortion
+      // differ little from the finest level's (human_neutral: 3.4 and 3.4,
+      // 8.2 and 8.2), and the finest level costs up to thousands of sweeps
+      // (71 of 239 checks of human_neutral stop here; none of them would have
+      // passed).
+      if (level != 1) return true;
+      if (count_boundary_crossings(level_mesh, level_uv) >= kCoarseCrossingsToStop) return false;
+      return !cut || area_distortion(level_mesh, level_uv) <= kCoarseAreaMarginToStop * options.max_area_distortion;
+    };
   try {
-    p = parametrize(cm.mesh, options.check_param);
+    p = parametrize(cm.mesh, param);
   } catch (const Error& e) {
     // A solver that gives up on a chart is a reason to split it, not to
     // fail the segmentation: the halves are smaller and better shaped.
     if (e.code() != ErrorCode::NumericalFailure) throw;
+    c.energy = c.area_distortion = std::numeric_limits<double>::infinity();
+    c.ok = false;
+    return c;
+  }
+  if (p.stopped) {
     c.energy = c.area_distortion = std::numeric_limits<double>::infinity();
     c.ok = false;
     return c;

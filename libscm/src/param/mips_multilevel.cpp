@@ -432,6 +432,11 @@ MipsResult mips_optimize_multilevel(const TriangleMesh& disk, std::vector<Vec2>&
     }
     for (std::size_t i = 0; i < local.size(); ++i) uv[c.local_to_global[i]] = local[i];
     report(options.finest.progress, "MIPS levels", static_cast<double>(n_levels - k) / n_levels);
+    if (k > 0 && options.keep_going && !options.keep_going(k, c.mesh, local)) {
+      result.stopped = true;
+      result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      return result;
+    }
   }
   assert(count_flipped_triangles(disk, uv) == 0);
   result.seconds = std::chrono::duration<double>(Clock::now() - start).count();

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace scm {
 
@@ -60,7 +61,16 @@ Parametrization parametrize(const TriangleMesh& disk, const ParametrizeOptions& 
       if (options.multilevel) {
         MipsMultilevelOptions ml;
         ml.finest = options.mips;
+        ml.keep_going = options.keep_going;
         const MipsResult mips = mips_optimize_multilevel(disk, result.uv, ml);
+        if (mips.stopped) {
+          result.uv.clear();
+          result.stopped = true;
+          result.mean_energy = std::numeric_limits<double>::infinity();
+          result.levels = mips.levels;
+          result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          return result;
+        }
         result.initial_mean_energy = mips.initial_mean_energy;
         result.sweeps = mips.sweeps;
         result.levels = mips.levels;

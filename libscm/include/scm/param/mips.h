@@ -55,6 +55,8 @@ struct MipsResult {
   int levels = 1;                   ///< hierarchy levels, finest included
   std::vector<int> level_sweeps;    ///< sweeps per level, [0] = finest
   std::vector<int> level_vertices;  ///< vertices per level, [0] = finest
+  /// MipsMultilevelOptions::keep_going stopped the run above the finest level.
+  bool stopped = false;
 };
 
 /// Runs MIPS on `uv` in place. Precondition: `uv` is a valid embedding (no

@@ -34,10 +34,20 @@
 #include "scm/core/mesh.h"
 #include "scm/param/mips.h"
 
+#include <functional>
 #include <utility>
 #include <vector>
 
 namespace scm {
+
+/// Looks at a coarser level's solved map (`level` >= 1; 0 is the finest) on
+/// that level's own mesh (compact: its vertices only, the boundary whole);
+/// false stops the run there. A caller that only needs a verdict on the map
+/// stops early when the coarse map already settles it: a boundary that
+/// overlaps itself or an area distortion far over a limit stays so on the
+/// finer levels, where nearly all of the sweeps are.
+using MipsLevelCheck =
+    std::function<bool(int level, const TriangleMesh& level_mesh, const std::vector<Vec2>& level_uv)>;
 
 struct MipsMultilevelOptions {
   /// MIPS on the finest level (the input mesh): the accuracy of the result.
@@ -66,6 +76,8 @@ struct MipsMultilevelOptions {
   double min_angle_degrees = 15.0;
   /// A collapse may not turn the normal of a triangle by more than this.
   double max_normal_turn_degrees = 60.0;
+  /// Called after each coarser level (none: run to the finest).
+  MipsLevelCheck keep_going;
 };
 
 /// One level of the hierarchy: its triangles (indices into the input mesh's
@@ -90,7 +102,9 @@ MipsHierarchy build_mips_hierarchy(const TriangleMesh& disk, const MipsMultileve
 /// (0, 0)). The result has no flipped triangle. The MipsResult fields:
 /// initial_mean_energy is that of the prolonged start of the finest level,
 /// sweeps/converged those of the finest level, levels/level_sweeps/
-/// level_vertices describe every level (index 0 = finest).
+/// level_vertices describe every level (index 0 = finest). If keep_going
+/// stopped the run, MipsResult::stopped is set and `uv` holds only the
+/// stopped level's vertices (the others are (0, 0)): not a map of `disk`.
 /// Throws Error(InvalidArgument) for options out of range and
 /// Error(NumericalFailure) if no valid embedding of a level can be found
 /// (round-off on degenerate input; not observed on validated disks).

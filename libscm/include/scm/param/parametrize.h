@@ -5,6 +5,7 @@
 #include "scm/core/mesh.h"
 #include "scm/core/progress.h"
 #include "scm/param/mips.h"
+#include "scm/param/mips_multilevel.h"
 
 #include <cstddef>
 #include <string>
@@ -31,6 +32,9 @@ struct ParametrizeOptions {
   /// from a mean-value embedding of the coarsest level instead of the input.
   /// false = the paper's single-level sweeps from a mean-value embedding.
   bool multilevel = true;
+  /// ParamMethod::Mips, multilevel only: asked after each coarser level
+  /// whether to go on (MipsLevelCheck); a stop leaves Parametrization::stopped.
+  MipsLevelCheck keep_going;
 };
 
 struct Parametrization {
@@ -47,6 +51,9 @@ struct Parametrization {
   double seconds = 0.0;
   std::size_t flipped_triangles = 0;
   std::size_t boundary_crossings = 0;  ///< global overlap (Fig. 5), handled by lifting
+  /// ParametrizeOptions::keep_going stopped the solve on a coarser level:
+  /// uv is empty, mean_energy +inf, the counts 0.
+  bool stopped = false;
 };
 
 /// Parametrizes a validated disk. Uniform and MIPS always give an embedding
