@@ -161,6 +161,7 @@ class BaseMeshBuilder {
   double tri_min_angle(int a, int b, int c) const { return min_angle_3d(pos_[a], pos_[b], pos_[c]); }
   double tri_area2(int a, int b, int c) const { return orient2d(uv_[a], uv_[b], uv_[c]); }
   bool sample_in_triangle(const Sample& s, int t) const;
+  bool sample_strictly_in_triangle(const Sample& s, int t) const;
   std::vector<double> covered_areas();
 
   const ParamDomain& domain_;
@@ -729,6 +730,12 @@ bool BaseMeshBuilder::sample_in_triangle(const Sample& s, int t) const {
          orient2d(uv_[tri[2]], uv_[tri[0]], s.uv) >= 0.0;
 }
 
+bool BaseMeshBuilder::sample_strictly_in_triangle(const Sample& s, int t) const {
+  const Triangle& tri = tris_[t];
+  return orient2d(uv_[tri[0]], uv_[tri[1]], s.uv) > 0.0 && orient2d(uv_[tri[1]], uv_[tri[2]], s.uv) > 0.0 &&
+         orient2d(uv_[tri[2]], uv_[tri[0]], s.uv) > 0.0;
+}
+
 /// Input surface area covered by each base triangle (from the samples).
 std::vector<double> BaseMeshBuilder::covered_areas() {
   std::vector<double> area(tris_.size(), 0.0);
@@ -761,13 +768,24 @@ void BaseMeshBuilder::bin_samples(const std::vector<int>& ids, const std::vector
                                   std::vector<double>* area, std::vector<int>* base) const {
   area->assign(candidates.size(), 0.0);
   base->assign(ids.size(), -1);
-  for (std::size_t q = 0; q < ids.size(); ++q)
+  for (std::size_t q = 0; q < ids.size(); ++q) {
+    const Sample& sample = samples_[ids[q]];
+    // Most samples stay in the triangle they were in: strictly inside it,
+    // it is the only candidate that holds them, as the scan below would
+    // find (on an edge, the scan's order decides).
+    const auto was = std::find(candidates.begin(), candidates.end(), sample.base);
+    if (was != candidates.end() && sample_strictly_in_triangle(sample, *was)) {
+      (*base)[q] = *was;
+      (*area)[was - candidates.begin()] += sample.weight;
+      continue;
+    }
     for (std::size_t r = 0; r < candidates.size(); ++r)
-      if (sample_in_triangle(samples_[ids[q]], candidates[r])) {
+      if (sample_in_triangle(sample, candidates[r])) {
         (*base)[q] = candidates[r];
-        (*area)[r] += samples_[ids[q]].weight;
+        (*area)[r] += sample.weight;
         break;
       }
+  }
 }
 
 // Step 5c: the Steiner points and the interior edges are optimised for the
