@@ -772,7 +772,9 @@ void BaseMeshBuilder::bin_samples(const std::vector<int>& ids, const std::vector
     const Sample& sample = samples_[ids[q]];
     // Most samples stay in the triangle they were in: strictly inside it,
     // it is the only candidate that holds them, as the scan below would
-    // find (on an edge, the scan's order decides).
+    // find (on an edge, the scan's order decides). Exactly so in exact
+    // arithmetic; within round-off of a shared edge the two could differ,
+    // which no output of the corpus shows (the same digests).
     const auto was = std::find(candidates.begin(), candidates.end(), sample.base);
     if (was != candidates.end() && sample_strictly_in_triangle(sample, *was)) {
       (*base)[q] = *was;

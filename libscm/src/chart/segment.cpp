@@ -498,12 +498,16 @@ MipsCheck check_chart_mips(const TriangleMesh& mesh, const Charts& charts, int c
   Parametrization p;
   MipsCheck c;
   ParametrizeOptions param = options.check_param;
+  param.keep_going = {};
+  // A chart too small to split is kept even if it fails, with the energy of
+  // its whole map: only larger ones may stop early.
   if (cm.mesh.triangles.size() > options.min_split_faces)
-    param.keep_going = [&](int level, const TriangleMesh& level_mesh, const std::vector<Vec2>& level_uv) {
+    param.keep_going = [cut, &options](int level, const TriangleMesh& level_mesh, const std::vector<Vec2>& level_uv) {
       // The verdict from the second finest level, where a failing map
       // already fails: its boundary crossings and its area distortion
-      // differ little from the finest level's (human_neutral: 3.4 and 3.4,
-      // 8.2 and 8.2), and the finest level costs up to thousands of sweeps
+      // differ little from the finest level's (human_neutral, area
+      // distortion there and on the finest level: 3.4 and 3.4, 8.2 and
+      // 8.2, 10.9 and 11.2), and the finest level costs up to thousands of sweeps
       // (71 of 239 checks of human_neutral stop here; none of them would have
       // passed).
       if (level != 1) return true;

@@ -434,6 +434,7 @@ MipsResult mips_optimize_multilevel(const TriangleMesh& disk, std::vector<Vec2>&
     report(options.finest.progress, "MIPS levels", static_cast<double>(n_levels - k) / n_levels);
     if (k > 0 && options.keep_going && !options.keep_going(k, c.mesh, local)) {
       result.stopped = true;
+      result.mean_energy = std::numeric_limits<double>::infinity();
       result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
       return result;
     }

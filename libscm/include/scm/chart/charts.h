@@ -51,10 +51,11 @@ struct ChartOptions {
   /// Set false to skip the MIPS check (segmentation only, no parametrization).
   bool check_mips = true;
   /// The parametrization the check runs on every chart and on every pair the
-  /// merge tries: nearly all of the segmentation's time. A check whose map
-  /// already fails on the second finest MIPS level (three or more boundary
-  /// crossings, or 1.25 times max_area_distortion) stops there; its
-  /// keep_going is the check's own.
+  /// merge tries: nearly all of the segmentation's time. The check of a
+  /// chart larger than min_split_faces stops on the second finest MIPS level
+  /// when the map there already fails (three or more boundary crossings, or,
+  /// cut out of a larger surface, 1.25 times max_area_distortion); the
+  /// check sets keep_going itself.
   ParametrizeOptions check_param;
   /// The merge of checked charts tries this many candidate pairs at once,
   /// one per thread (1 .. 64); the charts do not depend on it.

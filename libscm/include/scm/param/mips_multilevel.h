@@ -44,8 +44,9 @@ namespace scm {
 /// that level's own mesh (compact: its vertices only, the boundary whole);
 /// false stops the run there. A caller that only needs a verdict on the map
 /// stops early when the coarse map already settles it: a boundary that
-/// overlaps itself or an area distortion far over a limit stays so on the
-/// finer levels, where nearly all of the sweeps are.
+/// overlaps itself in several places, or an area distortion far over a
+/// limit, mostly stays so on the finer levels, where nearly all of the
+/// sweeps are (the segmentation's thresholds: chart/segment.cpp).
 using MipsLevelCheck =
     std::function<bool(int level, const TriangleMesh& level_mesh, const std::vector<Vec2>& level_uv)>;
 
@@ -103,8 +104,9 @@ MipsHierarchy build_mips_hierarchy(const TriangleMesh& disk, const MipsMultileve
 /// initial_mean_energy is that of the prolonged start of the finest level,
 /// sweeps/converged those of the finest level, levels/level_sweeps/
 /// level_vertices describe every level (index 0 = finest). If keep_going
-/// stopped the run, MipsResult::stopped is set and `uv` holds only the
-/// stopped level's vertices (the others are (0, 0)): not a map of `disk`.
+/// stopped the run, MipsResult::stopped is set, mean_energy is +inf and `uv`
+/// holds only the stopped level's vertices (the others are (0, 0)): not a
+/// map of `disk`, so the promise of no flipped triangle does not hold.
 /// Throws Error(InvalidArgument) for options out of range and
 /// Error(NumericalFailure) if no valid embedding of a level can be found
 /// (round-off on degenerate input; not observed on validated disks).
