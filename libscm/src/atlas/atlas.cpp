@@ -383,12 +383,11 @@ void AtlasBuilder::build_base_meshes() {
   // First the boundaries: only the chord tests, until no chart asks for a
   // split; then every base mesh once.
   std::vector<char> dirty(n, 1);
-  // Finer chords converge to the chart's boundary polygon, which is simple
-  // unless its map overlaps itself: then the splits would never end (they
-  // double on every pass). The same limit as for a disk's chords.
+  // A chart whose map overlaps its boundary would double its splits on
+  // every pass, without end: the same limit as for a disk's chords.
   std::vector<std::size_t> limit(n);
   for (int c = 0; c < n; ++c)
-    limit[c] = 4 * work_[c].sample.size() + 2 * out_.chart[c].domain->boundary_loop().size() + 64;
+    limit[c] = chord_split_limit(work_[c].sample.size(), out_.chart[c].domain->boundary_loop().size());
   for (int pass = 0;; ++pass) {
     bool any = false;
     for (int c = 0; c < n; ++c) {

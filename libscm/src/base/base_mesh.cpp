@@ -416,7 +416,7 @@ std::vector<char> BaseMeshBuilder::chords_to_split(bool* any) {
 void BaseMeshBuilder::make_chord_polygon_valid() {
   const std::vector<int>& loop = domain_.boundary_loop();
   measure_parameter_box();
-  const std::size_t limit = 4 * static_cast<std::size_t>(nb_) + 2 * loop.size() + 64;
+  const std::size_t limit = chord_split_limit(static_cast<std::size_t>(nb_), loop.size());
   int splits = 0;
   for (;;) {
     bool any = false;
@@ -1187,6 +1187,10 @@ BaseMesh build_base_mesh_with_boundary(const ParamDomain& domain, const std::vec
     throw Error(ErrorCode::NumericalFailure, "base mesh: " + std::to_string(split.size()) +
                                                  " chord(s) of the fixed boundary stray from it or cross");
   return out;
+}
+
+std::size_t chord_split_limit(std::size_t vertices, std::size_t loop_vertices) {
+  return 4 * vertices + 2 * loop_vertices + 64;
 }
 
 std::vector<std::size_t> chords_to_split(const ParamDomain& domain, const std::vector<double>& boundary_s,

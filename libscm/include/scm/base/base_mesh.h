@@ -105,6 +105,13 @@ BaseMesh build_base_mesh(const ParamDomain& domain, const BaseMeshOptions& optio
 std::vector<std::size_t> chords_to_split(const ParamDomain& domain, const std::vector<double>& boundary_s,
                                          const BaseMeshOptions& options = {});
 
+/// How many boundary vertices chord splitting may reach before it gives up:
+/// finer chords converge to the boundary polygon, which is simple unless
+/// the map overlaps itself, and then the splits would never end.
+/// `vertices`: the boundary vertices planned, `loop_vertices`: those of the
+/// input boundary loop.
+std::size_t chord_split_limit(std::size_t vertices, std::size_t loop_vertices);
+
 BaseMesh build_base_mesh_with_boundary(const ParamDomain& domain, const std::vector<double>& boundary_s,
                                        const BaseMeshOptions& options = {},
                                        std::vector<std::size_t>* split_chords = nullptr);
