@@ -27,7 +27,6 @@ RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& options) {
   auto t = std::chrono::steady_clock::now();
   ParametrizeOptions param_options = options.param;
   if (!param_options.mips.progress) param_options.mips.progress = options.progress;
-  param_options.keep_going = {};  // the remesh lifts through the whole map
   result.param = parametrize(disk, param_options);
   result.timings.parametrize = seconds_since(t);
   if (result.param.flipped_triangles > 0)

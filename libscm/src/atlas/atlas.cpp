@@ -127,7 +127,6 @@ void AtlasBuilder::parametrize_charts() {
     ch.mesh = extract_chart(surface_, out_.charts, c);
     ParametrizeOptions po = param_;
     po.mips.progress = {};
-    po.keep_going = {};  // the chart's remesh lifts through the whole map
     ch.param = parametrize(ch.mesh.mesh, po);
     if (ch.param.flipped_triangles > 0)
       throw Error(ErrorCode::NumericalFailure,

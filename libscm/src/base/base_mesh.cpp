@@ -160,8 +160,8 @@ class BaseMeshBuilder {
   int add_vertex(const Vec2& uv, const Location& loc, double s, bool corner);
   double tri_min_angle(int a, int b, int c) const { return min_angle_3d(pos_[a], pos_[b], pos_[c]); }
   double tri_area2(int a, int b, int c) const { return orient2d(uv_[a], uv_[b], uv_[c]); }
-  bool sample_in_triangle(const Sample& s, int t) const;
-  bool sample_strictly_in_triangle(const Sample& s, int t) const;
+  /// On its edges too, unless `strictly`.
+  bool sample_in_triangle(const Sample& s, int t, bool strictly = false) const;
   std::vector<double> covered_areas();
 
   const ParamDomain& domain_;
@@ -724,16 +724,11 @@ int BaseMeshBuilder::flip_edges(bool in_plane) {
   return total;
 }
 
-bool BaseMeshBuilder::sample_in_triangle(const Sample& s, int t) const {
+bool BaseMeshBuilder::sample_in_triangle(const Sample& s, int t, bool strictly) const {
   const Triangle& tri = tris_[t];
-  return orient2d(uv_[tri[0]], uv_[tri[1]], s.uv) >= 0.0 && orient2d(uv_[tri[1]], uv_[tri[2]], s.uv) >= 0.0 &&
-         orient2d(uv_[tri[2]], uv_[tri[0]], s.uv) >= 0.0;
-}
-
-bool BaseMeshBuilder::sample_strictly_in_triangle(const Sample& s, int t) const {
-  const Triangle& tri = tris_[t];
-  return orient2d(uv_[tri[0]], uv_[tri[1]], s.uv) > 0.0 && orient2d(uv_[tri[1]], uv_[tri[2]], s.uv) > 0.0 &&
-         orient2d(uv_[tri[2]], uv_[tri[0]], s.uv) > 0.0;
+  const auto inside = [strictly](double o) { return strictly ? o > 0.0 : o >= 0.0; };
+  return inside(orient2d(uv_[tri[0]], uv_[tri[1]], s.uv)) && inside(orient2d(uv_[tri[1]], uv_[tri[2]], s.uv)) &&
+         inside(orient2d(uv_[tri[2]], uv_[tri[0]], s.uv));
 }
 
 /// Input surface area covered by each base triangle (from the samples).
@@ -776,7 +771,7 @@ void BaseMeshBuilder::bin_samples(const std::vector<int>& ids, const std::vector
     // arithmetic; within round-off of a shared edge the two could differ,
     // which no output of the corpus shows (the same digests).
     const auto was = std::find(candidates.begin(), candidates.end(), sample.base);
-    if (was != candidates.end() && sample_strictly_in_triangle(sample, *was)) {
+    if (was != candidates.end() && sample_in_triangle(sample, *was, true)) {
       (*base)[q] = *was;
       (*area)[was - candidates.begin()] += sample.weight;
       continue;

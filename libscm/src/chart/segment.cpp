@@ -497,12 +497,11 @@ MipsCheck check_chart_mips(const TriangleMesh& mesh, const Charts& charts, int c
   const ChartMesh cm = extract_chart(mesh, charts, chart);
   Parametrization p;
   MipsCheck c;
-  ParametrizeOptions param = options.check_param;
-  param.keep_going = {};
   // A chart too small to split is kept even if it fails, with the energy of
   // its whole map: only larger ones may stop early.
+  MipsLevelCheck keep_going;
   if (cm.mesh.triangles.size() > options.min_split_faces)
-    param.keep_going = [cut, &options](int level, const TriangleMesh& level_mesh, const std::vector<Vec2>& level_uv) {
+    keep_going = [cut, &options](int level, const TriangleMesh& level_mesh, const std::vector<Vec2>& level_uv) {
       // The verdict from the second finest level, where a failing map
       // already fails: its boundary crossings and its area distortion
       // differ little from the finest level's (human_neutral, area
@@ -515,7 +514,7 @@ MipsCheck check_chart_mips(const TriangleMesh& mesh, const Charts& charts, int c
       return !cut || area_distortion(level_mesh, level_uv) <= kCoarseAreaMarginToStop * options.max_area_distortion;
     };
   try {
-    p = parametrize(cm.mesh, param);
+    p = parametrize(cm.mesh, options.check_param, keep_going);
   } catch (const Error& e) {
     // A solver that gives up on a chart is a reason to split it, not to
     // fail the segmentation: the halves are smaller and better shaped.

@@ -51,6 +51,11 @@ void normalize_to_surface_area(const TriangleMesh& disk, std::vector<Vec2>& uv) 
 }  // namespace
 
 Parametrization parametrize(const TriangleMesh& disk, const ParametrizeOptions& options) {
+  return parametrize(disk, options, MipsLevelCheck{});
+}
+
+Parametrization parametrize(const TriangleMesh& disk, const ParametrizeOptions& options,
+                            const MipsLevelCheck& keep_going) {
   const auto start = std::chrono::steady_clock::now();
   Parametrization result;
   result.method = options.method;
@@ -61,7 +66,7 @@ Parametrization parametrize(const TriangleMesh& disk, const ParametrizeOptions& 
       if (options.multilevel) {
         MipsMultilevelOptions ml;
         ml.finest = options.mips;
-        ml.keep_going = options.keep_going;
+        ml.keep_going = keep_going;
         const MipsResult mips = mips_optimize_multilevel(disk, result.uv, ml);
         if (mips.stopped) {
           result.uv.clear();

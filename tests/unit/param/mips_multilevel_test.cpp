@@ -272,14 +272,13 @@ TEST_CASE("a level check stops multilevel MIPS on a coarser level, and one that 
   REQUIRE_FALSE(whole.stopped);
 
   std::vector<int> seen;
-  scm::ParametrizeOptions watched = plain;
-  watched.keep_going = [&](int level, const TriangleMesh& level_mesh, const std::vector<Vec2>& level_uv) {
+  const scm::MipsLevelCheck watch = [&](int level, const TriangleMesh& level_mesh, const std::vector<Vec2>& level_uv) {
     seen.push_back(level);
     CHECK(level_uv.size() == level_mesh.points.size());
     CHECK(scm::count_flipped_triangles(level_mesh, level_uv) == 0);
     return true;
   };
-  const scm::Parametrization same = scm::parametrize(m, watched);
+  const scm::Parametrization same = scm::parametrize(m, plain, watch);
   // Every level but the finest, coarsest first; the map is the plain one.
   REQUIRE(static_cast<int>(seen.size()) == whole.levels - 1);
   for (std::size_t i = 0; i < seen.size(); ++i) CHECK(seen[i] == whole.levels - 1 - static_cast<int>(i));
@@ -287,13 +286,12 @@ TEST_CASE("a level check stops multilevel MIPS on a coarser level, and one that 
   CHECK(same.uv == whole.uv);
   CHECK(same.mean_energy == whole.mean_energy);
 
-  scm::ParametrizeOptions stopping = plain;
   int calls = 0;
-  stopping.keep_going = [&](int level, const TriangleMesh&, const std::vector<Vec2>&) {
+  const scm::MipsLevelCheck stop_at_level_1 = [&](int level, const TriangleMesh&, const std::vector<Vec2>&) {
     ++calls;
     return level != 1;
   };
-  const scm::Parametrization stopped = scm::parametrize(m, stopping);
+  const scm::Parametrization stopped = scm::parametrize(m, plain, stop_at_level_1);
   CHECK(stopped.stopped);
   CHECK(stopped.uv.empty());
   CHECK(std::isinf(stopped.mean_energy));

@@ -54,8 +54,7 @@ struct ChartOptions {
   /// merge tries: nearly all of the segmentation's time. The check of a
   /// chart larger than min_split_faces stops on the second finest MIPS level
   /// when the map there already fails (three or more boundary crossings, or,
-  /// cut out of a larger surface, 1.25 times max_area_distortion); the
-  /// check sets keep_going itself.
+  /// cut out of a larger surface, 1.25 times max_area_distortion).
   ParametrizeOptions check_param;
   /// The merge of checked charts tries this many candidate pairs at once,
   /// one per thread (1 .. 64); the charts do not depend on it.

@@ -32,9 +32,6 @@ struct ParametrizeOptions {
   /// from a mean-value embedding of the coarsest level instead of the input.
   /// false = the paper's single-level sweeps from a mean-value embedding.
   bool multilevel = true;
-  /// ParamMethod::Mips, multilevel only: asked after each coarser level
-  /// whether to go on (MipsLevelCheck); a stop leaves Parametrization::stopped.
-  MipsLevelCheck keep_going;
 };
 
 struct Parametrization {
@@ -51,8 +48,8 @@ struct Parametrization {
   double seconds = 0.0;
   std::size_t flipped_triangles = 0;
   std::size_t boundary_crossings = 0;  ///< global overlap (Fig. 5), handled by lifting
-  /// ParametrizeOptions::keep_going stopped the solve on a coarser level:
-  /// uv is empty, mean_energy +inf, the counts 0.
+  /// The level check of parametrize(disk, options, keep_going) stopped the
+  /// solve on a coarser level: uv is empty, mean_energy +inf, the counts 0.
   bool stopped = false;
 };
 
@@ -61,5 +58,12 @@ struct Parametrization {
 /// obtuse angles (that is reported in flipped_triangles, and the remesher
 /// refuses such a domain with a clear error).
 Parametrization parametrize(const TriangleMesh& disk, const ParametrizeOptions& options = {});
+
+/// The same, for a caller that needs only a verdict on the map: with
+/// ParamMethod::Mips and multilevel, `keep_going` is asked after each
+/// coarser level whether to go on (MipsLevelCheck); a stop leaves
+/// Parametrization::stopped. Other methods never ask it.
+Parametrization parametrize(const TriangleMesh& disk, const ParametrizeOptions& options,
+                            const MipsLevelCheck& keep_going);
 
 }  // namespace scm
