@@ -17,13 +17,14 @@ cd "$(dirname "$0")/.."
 # draco: draco_decoder, which the tests decode the .drc files written with.
 # libmeshoptimizer-dev: meshoptimizer's simplifier, the LOD peer the
 # evaluation (scripts/evaluate.sh) runs in-process; python3-matplotlib: its
-# plots.
+# plots. libcgal-dev: the tests' independent, certified check of the error
+# bound (CGAL's AABB tree, header-only).
 # nodejs + npm: the Khronos glTF Validator (npm gltf-validator) the tests run
 # on every glTF variant written; npm only when no npm is there (a Node.js
 # from elsewhere brings its own, which Debian's npm would conflict with).
 packages=(g++ cmake ninja-build pkgconf libopenmesh-dev libeigen3-dev libdraco-dev draco
           libtinygltf-dev nlohmann-json3-dev libstb-dev libcli11-dev zlib1g-dev libdeflate-dev catch2 clang libclang-rt-dev python3
-          python3-matplotlib libmeshoptimizer-dev nodejs)
+          python3-matplotlib libmeshoptimizer-dev libcgal-dev nodejs)
 command -v npm >/dev/null 2>&1 || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do

@@ -11,10 +11,16 @@ if(NOT SCM_WITH_DRACO)
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/support/corpus_registry.cmake)  # scm_corpus_registry, shared with bench/
 add_executable(scm_tests support/main.cpp support/skip.cpp support/skip_selftest.cpp support/test_meshes.cpp
-                         support/scm_checks.cpp support/corpus_registry_test.cpp ${SCM_TEST_SOURCES})
+                         support/scm_checks.cpp support/certified_distance.cpp support/certified_distance_test.cpp
+                         support/corpus_registry_test.cpp
+                         ${SCM_TEST_SOURCES})
 target_include_directories(scm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scm_tests PRIVATE scm_internal scm_corpus_registry Catch2::Catch2 nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF
                                         ZLIB::ZLIB)
+# support/certified_distance.cpp: an error bound checked independently of
+# libscm's metrics, with CGAL's AABB tree (Debian libcgal-dev, header-only).
+find_package(CGAL REQUIRED)
+target_link_libraries(scm_tests PRIVATE CGAL::CGAL)
 # io/gltf_write_tinygltf_test.cpp reads the glTF writer's files with a second parser.
 target_link_libraries(scm_tests PRIVATE TinyGLTF::TinyGLTF)
 target_compile_definitions(scm_tests PRIVATE _USE_MATH_DEFINES)

@@ -8,6 +8,7 @@
 #include "scm/metrics/distance.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
+#include "support/certified_distance.h"
 #include "support/scm_checks.h"
 #include "support/test_meshes.h"
 
@@ -56,11 +57,19 @@ std::size_t check_adaptive(const std::string& name, const TriangleMesh& input, d
   unseen_options.seed = 20261212;
   const double unseen = one_sided_distance(input, finest, unseen_options).max;
   CHECK(unseen <= bound);
+  // Everywhere, not only at samples: a branch and bound with CGAL's
+  // point-triangle distance certifies an upper bound of the distance of
+  // every point of the input from the remesh.
+  const test::CertifiedDistance certified = test::certified_hausdorff(input, finest, bound);
+  INFO("certified bound " << certified.upper / diag << ", farthest point found " << certified.lower / diag << " at ("
+                          << certified.farthest[0] << ", " << certified.farthest[1] << ", " << certified.farthest[2]
+                          << ")");
+  CHECK(certified.upper <= bound);
   // Every vertex on the input surface.
   CHECK(max_vertex_distance(finest, input) <= 1e-9 * diag);
   WARN(name << " at " << relative_error << ": " << triangle_count(r) << " triangles (input " << input.triangles.size()
             << "), levels 0-" << h.finest_level() << ", Hausdorff input->remesh " << own / diag << " (unseen samples "
-            << unseen / diag << ")");
+            << unseen / diag << ", certified " << certified.upper / diag << ")");
   return triangle_count(r);
 }
 

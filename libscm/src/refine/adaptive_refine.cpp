@@ -4,6 +4,7 @@
 #include "scm/core/error.h"
 #include "scm/core/geometry.h"
 #include "scm/metrics/distance.h"
+#include "topology/adjacency.h"
 
 #include <algorithm>
 #include <chrono>
@@ -181,6 +182,7 @@ std::vector<Piece> leaf_pieces(const Forest& f) {
 struct CheckPoints {
   std::vector<Vec2> uv;
   std::vector<Vec3> position;
+  std::vector<int> triangle;  // the input triangle of a sample; -1 - v for input vertex v
 };
 
 CheckPoints check_points(const ParamDomain& domain, std::size_t samples, std::uint64_t seed) {
@@ -193,16 +195,19 @@ CheckPoints check_points(const ParamDomain& domain, std::size_t samples, std::ui
     const Triangle& t = input.triangles[s.triangle];
     c.uv.push_back(uv[t[0]] * s.weight[0] + uv[t[1]] * s.weight[1] + uv[t[2]] * s.weight[2]);
     c.position.push_back(surface_sample_point(input, s));
+    c.triangle.push_back(s.triangle);
   }
   for (std::size_t v = 0; v < input.points.size(); ++v) {
     c.uv.push_back(uv[v]);
     c.position.push_back(input.points[v]);
+    c.triangle.push_back(-1 - static_cast<int>(v));
   }
   return c;
 }
 
-// Calls f(x) for every point x of the input where the straight parameter
-// segment from `from` to p1 crosses an edge of the input, walking the input
+// Calls f(x, t, u) for every point x of the input where the straight
+// parameter segment from `from` to p1 crosses an edge of the input (between
+// its triangles t and u; u = -1 on the boundary), walking the input
 // triangles along it from from's triangle (so it stays on that sheet). The
 // walk ends at p1 or where the segment leaves the domain.
 template <class F>
@@ -235,8 +240,9 @@ void for_each_input_edge_crossing(const ParamDomain& domain, const Location& fro
       w[j] = j == exit ? 0.0 : std::max(0.0, w0[j] + lambda * (w1[j] - w0[j]));
       sum += w[j];
     }
-    if (sum > 0.0) f((input.points[tri[0]] * w[0] + input.points[tri[1]] * w[1] + input.points[tri[2]] * w[2]) / sum);
     const int next = domain.neighbor(t, exit);
+    if (sum > 0.0)
+      f((input.points[tri[0]] * w[0] + input.points[tri[1]] * w[1] + input.points[tri[2]] * w[2]) / sum, t, next);
     if (next < 0) return;  // the segment leaves the domain
     entered_through = -1;
     for (int j = 0; j < 3; ++j)
@@ -250,10 +256,12 @@ void for_each_input_edge_crossing(const ParamDomain& domain, const Location& fro
 class BoundCheck {
  public:
   BoundCheck(const ParamDomain& domain, std::size_t samples, std::uint64_t seed)
-      : points_(check_points(domain, samples, seed)),
+      : uncovered(domain.surface().triangles.size(), 0),
+        points_(check_points(domain, samples, seed)),
         red_(points_.uv.size(), -1),
         distance_(points_.uv.size(), 0.0),
-        outside_(points_.uv.size(), 1) {}
+        outside_(points_.uv.size(), 1),
+        input_star_(vertex_triangles(domain.surface().points.size(), domain.surface().triangles)) {}
 
   std::size_t size() const { return points_.uv.size(); }
 
@@ -267,12 +275,29 @@ class BoundCheck {
   std::vector<double> red_error;
   double max_error = 0.0;
   std::size_t crossings = 0;  ///< input-edge / piece-edge crossings checked in the last update
+  /// Per input triangle, over all updates so far: a point of it passed
+  /// against a piece other than its own (a sideways miss) or lay outside
+  /// every piece, where the convexity argument does not reach
+  /// (uncertified_leaves certifies those).
+  std::vector<char> uncovered;
 
  private:
+  // The point's input triangle, or every triangle around it if it is an
+  // input vertex (CheckPoints::triangle), is uncovered.
+  void mark_uncovered(int triangle_or_vertex) {
+    if (triangle_or_vertex >= 0) {
+      uncovered[triangle_or_vertex] = 1;
+      return;
+    }
+    const int v = -1 - triangle_or_vertex;
+    for (const int* t = input_star_.row_begin(v); t != input_star_.row_end(v); ++t) uncovered[*t] = 1;
+  }
+
   CheckPoints points_;
   std::vector<int> red_;
   std::vector<double> distance_;
   std::vector<char> outside_;
+  Csr input_star_;  // the input triangles around each input vertex
 };
 
 void BoundCheck::update(Forest& f, bool all, bool with_crossings, double bound) {
@@ -349,9 +374,10 @@ void BoundCheck::update(Forest& f, bool all, bool with_crossings, double bound) 
   // would ask to refine a flat region. A point off its piece's plane is not
   // helped: there the own piece's distance stands, which keeps the
   // crossings' guarantee (refine.h) wherever the surface is curved.
-  auto near_distance = [&](int p, const Vec3& x) {
+  auto near_distance = [&](int p, const Vec3& x, bool& sideways) {
     const Triangle& t = pieces[p].v;
     double d = distance_to(t, x);
+    sideways = false;
     if (d <= bound) return d;
     // Only a sideways miss: the point must be within the bound of the
     // piece's plane.
@@ -368,8 +394,10 @@ void BoundCheck::update(Forest& f, bool all, bool with_crossings, double bound) 
       for (std::size_t q = 0; q < pieces.size(); ++q)
         for (int w : pieces[q].v) star[fill[w]++] = static_cast<int>(q);
     }
+    const double own = d;
     for (int w : pieces[p].v)
       for (int k = star_start[w]; k < star_start[w + 1]; ++k) d = std::min(d, distance_to(pieces[star[k]].v, x));
+    sideways = d < own;
     return d;
   };
 
@@ -402,7 +430,9 @@ void BoundCheck::update(Forest& f, bool all, bool with_crossings, double bound) 
     const int found = walk(piece_of_leaf(t, q), q);
     outside_[i] = found < 0 ? 1 : 0;
     int piece = found;
-    double d = found >= 0 ? near_distance(found, x) : kInf;
+    bool sideways = false;
+    double d = found >= 0 ? near_distance(found, x, sideways) : kInf;
+    if (sideways || found < 0) mark_uncovered(points_.triangle[i]);
     if (found < 0) {
       // Outside the remesh polygon (between a chord and the curved input
       // boundary) or in a gap of a fold: the piece nearest in 3D among those
@@ -462,10 +492,15 @@ void BoundCheck::update(Forest& f, bool all, bool with_crossings, double bound) 
       const auto twin = piece_with_edge.find(directed_edge_key(b, a));
       if (twin != piece_with_edge.end() && a > b) continue;  // each shared edge once
       const int other = twin == piece_with_edge.end() ? -1 : twin->second;
-      for_each_input_edge_crossing(domain, f.location[a], uv[b], [&](const Vec3& x) {
+      for_each_input_edge_crossing(domain, f.location[a], uv[b], [&](const Vec3& x, int t0, int t1) {
         ++crossings;
-        blame(pieces[p].red, near_distance(static_cast<int>(p), x));
-        if (other >= 0) blame(pieces[other].red, near_distance(other, x));
+        bool sideways = false, other_sideways = false;
+        blame(pieces[p].red, near_distance(static_cast<int>(p), x, sideways));
+        if (other >= 0) blame(pieces[other].red, near_distance(other, x, other_sideways));
+        if (sideways || other_sideways) {
+          uncovered[t0] = 1;
+          if (t1 >= 0) uncovered[t1] = 1;
+        }
       });
     }
   }
@@ -488,6 +523,154 @@ SmoothingStats smooth_fine_level(Forest& f, int fine, const SmoothingOptions& op
       for (int v : tris[p]) movable[v] = 0;
   }
   return smooth_density_weighted(*f.domain, tris, f.location, movable, options, scale);
+}
+
+// How often a part of an input triangle is split 1-to-4 before it blames a
+// leaf (parts 1/4096 of the triangle across): a part must get smaller than
+// the remesh triangles around it before one of them can hold all its
+// corners, and on the deepest levels those are far smaller than the
+// input's.
+constexpr int kCertifyDepth = 12;
+// ... and at most this many parts per input triangle are looked at: where a
+// whole triangle lies within round-off of the bound, splitting would not
+// end; the rest of its parts blame their leaves.
+constexpr int kCertifyPartsPerTriangle = 2048;
+// A part still unsettled then blames its leaf if a corner is farther than
+// this fraction of the bound.
+constexpr double kCertifyBlameFraction = 0.5;
+// All parts of one round together: at most this many per input triangle on
+// average (plus a fixed allowance); past it the rest stays uncertified, as
+// it is on the atlas's charts (a smooth surface whose remesh is just inside
+// the bound everywhere would otherwise be split without end).
+constexpr std::size_t kCertifyPartsPerInputTriangle = 16;
+constexpr std::size_t kCertifyPartsAllowance = std::size_t{1} << 20;
+
+// The leaves to refine so that the bound holds at every point of the
+// input triangles `which` marks, where the checked points cannot vouch for
+// the rest (a point passed with a neighbour's piece where its own is too
+// far, or lay outside every piece: the convexity argument of refine.h does
+// not cover those). A branch and bound over those triangles: the
+// distance to one piece of the remesh is convex, so over a part of an input
+// triangle it peaks at a corner of the part; the pieces nearest to the
+// part's corners and centroid are tried. A part that none of them keeps
+// within the bound, even after kCertifyDepth splits, blames the leaf under
+// its centroid in the domain; `at_max_level` counts the leaves that cannot
+// be split any more although a point of the input was found beyond the
+// bound over them.
+std::vector<int> uncertified_leaves(const Forest& f, const std::vector<char>& which, double bound, int max_level,
+                                    std::size_t& at_max_level) {
+  const ParamDomain& domain = *f.domain;
+  const TriangleMesh& input = domain.surface();
+  const std::vector<Vec2>& input_uv = domain.uv();
+  const std::vector<Piece> pieces = leaf_pieces(f);
+  TriangleMesh remesh;
+  remesh.points.resize(f.location.size());
+  for (std::size_t v = 0; v < f.location.size(); ++v) remesh.points[v] = domain.lift(f.location[v]);
+  for (const Piece& p : pieces) remesh.triangles.push_back(p.v);
+  const TriangleDistanceIndex index(remesh);
+  std::vector<Vec2> uv(f.location.size());
+  for (std::size_t v = 0; v < uv.size(); ++v) uv[v] = domain.uv(f.location[v]);
+  auto inside = [&](const Triangle& t, const Vec2& q) {
+    const double area = signed_area2(uv[t[0]], uv[t[1]], uv[t[2]]);
+    if (area == 0.0 || !std::isfinite(area)) return -kInf;
+    const double w0 = signed_area2(q, uv[t[1]], uv[t[2]]) / area, w1 = signed_area2(uv[t[0]], q, uv[t[2]]) / area;
+    return std::min({w0, w1, 1.0 - w0 - w1});
+  };
+  // The leaf the domain point q is deepest inside of, down the forest.
+  auto leaf_at = [&](const Vec2& q) {
+    int t = 0;
+    double depth = -kInf;
+    for (int b = 0; b < f.n_base; ++b) {
+      const double d = inside(f.red[b].v, q);
+      if (d > depth) t = b, depth = d;
+    }
+    while (!f.leaf(t)) {
+      const int first = f.red[t].first_child;
+      int best = first;
+      depth = -kInf;
+      for (int k = 0; k < kChildrenPerTriangle; ++k) {
+        const double d = inside(f.red[first + k].v, q);
+        if (d > depth) best = first + k, depth = d;
+      }
+      t = best;
+    }
+    return t;
+  };
+
+  struct Part {
+    std::array<Vec3, 3> w;  // barycentric coordinates of its corners in the input triangle
+    int depth;
+  };
+  std::vector<char> blamed(f.red.size(), 0);
+  std::vector<int> out;
+  std::vector<Part> stack;
+  at_max_level = 0;
+  std::size_t parts = 0;
+  const std::size_t budget = kCertifyPartsPerInputTriangle * input.triangles.size() + kCertifyPartsAllowance;
+  for (std::size_t t = 0; t < input.triangles.size() && parts < budget; ++t) {
+    if (!which[t]) continue;
+    const Triangle& tri = input.triangles[t];
+    auto point_at = [&](const Vec3& w) {
+      return input.points[tri[0]] * w[0] + input.points[tri[1]] * w[1] + input.points[tri[2]] * w[2];
+    };
+    stack.push_back({{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}, 0});
+    for (int looked_at = 0; !stack.empty(); ++looked_at, ++parts) {
+      const Part part = stack.back();
+      stack.pop_back();
+      const Vec3 corner[3] = {point_at(part.w[0]), point_at(part.w[1]), point_at(part.w[2])};
+      const Vec3 centroid_w = (part.w[0] + part.w[1] + part.w[2]) / 3.0;
+      int candidate[4];
+      double farthest_corner = 0.0, centroid_distance = 0.0;
+      const Vec3 centroid = point_at(centroid_w);
+      for (int k = 0; k < 4; ++k) {
+        const double d = index.distance(k < 3 ? corner[k] : centroid, &candidate[k]);
+        if (k < 3) farthest_corner = std::max(farthest_corner, d);
+        else centroid_distance = d;
+      }
+      // The distance to the remesh is 1-Lipschitz: a part is within its
+      // centroid's distance plus its radius. Where remesh triangles are
+      // small against the part, no single one holds all its corners, and
+      // this is the bound that settles it.
+      double radius = 0.0;
+      for (const Vec3& x : corner) radius = std::max(radius, (x - centroid).norm());
+      double upper = centroid_distance + radius;
+      for (int c : candidate) {
+        if (c < 0) continue;
+        const Triangle& r = remesh.triangles[c];
+        double worst = 0.0;
+        for (const Vec3& x : corner)
+          worst = std::max(worst, point_triangle_distance(x, remesh.points[r[0]], remesh.points[r[1]], remesh.points[r[2]]));
+        upper = std::min(upper, worst);
+      }
+      if (upper <= bound) continue;
+      if (part.depth < kCertifyDepth && !(farthest_corner > bound) && looked_at < kCertifyPartsPerTriangle) {
+        const Vec3 ab = (part.w[0] + part.w[1]) * 0.5, bc = (part.w[1] + part.w[2]) * 0.5,
+                   ca = (part.w[2] + part.w[0]) * 0.5;
+        const int d = part.depth + 1;
+        stack.push_back({{part.w[0], ab, ca}, d});
+        stack.push_back({{ab, part.w[1], bc}, d});
+        stack.push_back({{ca, bc, part.w[2]}, d});
+        stack.push_back({{ab, bc, ca}, d});
+        continue;
+      }
+      // Out of splits: refine where the part comes near the bound; a part far
+      // inside it (a remesh that is exact, as on a plane, against a bound
+      // below the part's size) is left to the checked points.
+      if (!(farthest_corner > kCertifyBlameFraction * bound)) continue;
+      const Vec2 q = input_uv[tri[0]] * centroid_w[0] + input_uv[tri[1]] * centroid_w[1] +
+                     input_uv[tri[2]] * centroid_w[2];
+      const int leaf = leaf_at(q);
+      if (f.red[leaf].level >= max_level) {
+        // Only a point found beyond the bound counts as missing it there.
+        if (farthest_corner > bound && blamed[leaf] != 2) blamed[leaf] = 2, ++at_max_level;
+        continue;
+      }
+      if (blamed[leaf]) continue;
+      blamed[leaf] = 1;
+      out.push_back(leaf);
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -520,6 +703,10 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
 
   RefinedRemesh out;
   std::size_t over_bound = 0;
+  // Certification rounds (uncertified_leaves): each refines what failed; a
+  // few suffice on the corpus, the cap keeps a pathological input finite.
+  constexpr int kMaxCertifyRounds = 16;
+  int certify_rounds = 0;
   for (int level = 0;; ++level) {
     const auto level_start = Clock::now();
     report(options.progress, "adaptive refinement: level " + std::to_string(level), 0.0);
@@ -551,7 +738,27 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
       for (int t : failing) f.refine(t);
       split_any = true;
     }
-    if (!split_any || level >= options.max_level) break;
+    if (!split_any || level >= options.max_level) {
+      // Every checked point passes: certify the rest of the input, and
+      // refine where that fails; the next level checks the new leaves (or
+      // this one again, on the last level).
+      bool refined = false;
+      if (options.error_check == ErrorCheck::Crossings && options.max_error > 0.0 && !must_split &&
+          certify_rounds < kMaxCertifyRounds) {
+        ++certify_rounds;
+        std::size_t stuck = 0;
+        const std::vector<int> blamed = uncertified_leaves(f, check.uncovered, options.max_error, options.max_level, stuck);
+        over_bound += stuck;
+        out.certify_refined += blamed.size();
+        for (int t : blamed) f.refine(t);
+        refined = !blamed.empty();
+      }
+      if (!refined) break;
+      if (level >= options.max_level) {
+        --level;
+        continue;
+      }
+    }
     if (options.smooth) smoothing[level + 1] = smooth_fine_level(f, level + 1, options.smoothing);
     level_seconds[level + 1] = std::chrono::duration<double>(Clock::now() - level_start).count();
     report(options.progress, "adaptive refinement: level " + std::to_string(level), 1.0);
@@ -613,6 +820,7 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
   out.error_samples = check.size();
   out.error_crossings = check.crossings;
   out.over_bound_at_max_level = over_bound;
+  out.certify_rounds = certify_rounds;
   return out;
 }
 

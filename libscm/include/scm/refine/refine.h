@@ -32,12 +32,19 @@ enum class ErrorCheck {
   /// part: an input vertex, a remesh vertex (on the input) or such a
   /// crossing. With them the bound holds at every point of the input that
   /// is within it of its own remesh triangle's lifted triangle, not only at
-  /// samples. Samples remain the only check in two places: the thin margin
-  /// between the remesh's boundary chords and the input boundary, and where
-  /// a point misses its own triangle only sideways (a parametrization that
-  /// is not an isometry shifts a lifted triangle sideways against the input
-  /// under it, even on a plane) and is measured against the triangles
-  /// around instead.
+  /// samples. Two kinds of points fall outside that argument: those in the
+  /// thin margin between the remesh's boundary chords and the input
+  /// boundary, and those that miss their own triangle only sideways (a
+  /// parametrization that is not an isometry shifts a lifted triangle
+  /// sideways against the input under it, even on a plane) and pass against
+  /// a neighbouring triangle instead. On a disk, the input triangles they
+  /// lie in are then certified in 3D once every point passes: a branch and
+  /// bound over parts of each triangle (convexity against one remesh
+  /// triangle, the 1-Lipschitz distance otherwise) refines the leaves where
+  /// a part cannot be shown within the bound, so the bound holds at every
+  /// point of the input (within a work budget per round that the corpus
+  /// never reaches; bounds below about 1/2000 of the input's edge length
+  /// fall back to the points). The charts of an atlas are not certified.
   Crossings,
 };
 
@@ -103,6 +110,10 @@ struct RefinedRemesh {
   std::size_t error_crossings = 0;  ///< edge crossings checked (ErrorCheck::Crossings) on the final mesh
   /// Red triangles left above the bound because they reached max_level.
   std::size_t over_bound_at_max_level = 0;
+  /// ErrorCheck::Crossings on a disk: rounds of certification (each refines
+  /// what it could not certify) and the leaves they refined.
+  int certify_rounds = 0;
+  std::size_t certify_refined = 0;
 };
 
 /// The counts of level `level` of `h` (vertices, red, refined and green
