@@ -68,6 +68,7 @@ double peak_rss_mb() {
 }
 
 double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }), v.end());
   std::sort(v.begin(), v.end());
   return v.empty() ? std::nan("") : v[v.size() / 2];
 }
@@ -97,10 +98,19 @@ Settings quick_settings() {
   return s;
 }
 
+// Symmetric distances: the Hausdorff distance with every vertex measured
+// too (vertices hold extreme points more often than samples do); mean and
+// RMS over area-uniform samples alone, or a remesh's many vertices, which
+// lie on the input, would pull its RMS down against a codec's few.
 scm::SurfaceDistance distance_to(const scm::TriangleMesh& input, const scm::TriangleMesh& other, const Settings& s) {
   scm::DistanceOptions o;
   o.samples = s.samples;
-  return scm::surface_distance(input, other, o);
+  scm::SurfaceDistance d = scm::surface_distance(input, other, o);
+  o.include_vertices = false;
+  const scm::SurfaceDistance area = scm::surface_distance(input, other, o);
+  d.mean = area.mean;
+  d.rms = area.rms;
+  return d;
 }
 
 class Csv {

@@ -49,6 +49,8 @@ def num(x):
 
 
 def fmt_ratio(x):
+    if x is not None and math.isinf(x):
+        return "inf"  # the peer is exact there
     return "n/a" if x is None or not math.isfinite(x) else f"{x:.2f}"
 
 
@@ -207,8 +209,8 @@ def main():
     out = []
     out.append("# Evaluation against meshoptimizer and Draco\n")
     out.append(f"Written by `{command}` on {time.strftime('%Y-%m-%d')}; {about.replace(chr(10), '; ')}. "
-               "Every figure below comes from that run: distances are symmetric (area-uniform samples plus "
-               "vertices, both ways), relative to the input's bounding-box diagonal; times are medians of "
+               "Every figure below comes from that run: distances are symmetric (Hausdorff over area-uniform "
+               "samples plus vertices, both ways; mean and RMS over the samples alone), relative to the input's bounding-box diagonal; times are medians of "
                "interleaved runs on a shared machine, so quote ratios.\n")
     out.append("Inputs: " + ", ".join(f"{m} ({int(num(inputs[m]['triangles'])):,} triangles)" for m in meshes) + ".\n")
 
@@ -219,8 +221,9 @@ def main():
                "closer. The columns at 1/4 to 1/16 of the input's triangles are the range a LOD chain "
                "lives in.\n")
     out.append(f"![error against triangle count]({rel}/eval_lod.png)\n")
-    out.append("| mesh | ours | triangles | fraction of input | RMS % | RMS ratio | Hausdorff % | Hausdorff ratio |")
-    out.append("|---|---|---|---|---|---|---|---|")
+    out.append("| mesh | ours | triangles | meshoptimizer's | fraction of input | RMS % | RMS ratio | Hausdorff % | "
+               "Hausdorff ratio |")
+    out.append("|---|---|---|---|---|---|---|---|---|")
     ratios_rms, ratios_h, in_range = [], [], []
     for m in meshes:
         n_in = num(inputs[m]["triangles"])
@@ -232,31 +235,30 @@ def main():
             peer = mo.get(str(t))
             if peer is None:
                 continue
-            rr = num(r["rms"]) / num(peer["rms"]) if num(peer["rms"]) > 0 else float("nan")
-            rh = num(r["hausdorff"]) / num(peer["hausdorff"]) if num(peer["hausdorff"]) > 0 else float("nan")
+            rr = num(r["rms"]) / num(peer["rms"]) if num(peer["rms"]) > 0 else float("inf")
+            rh = num(r["hausdorff"]) / num(peer["hausdorff"]) if num(peer["hausdorff"]) > 0 else float("inf")
             ratios_rms.append(rr)
             ratios_h.append(rh)
             frac = t / n_in
             if 1 / 16 <= frac <= 1 / 4:
                 in_range.append((m, rr, rh))
             what = ("level " + r["parameter"]) if r["method"] == "scm-uniform" else ("E = " + r["parameter"])
-            out.append(f"| {m} | {what} | {t:,} | 1/{n_in / t:.1f} | {num(r['rms']) * 100:.3f} | {fmt_ratio(rr)} | "
-                       f"{num(r['hausdorff']) * 100:.2f} | {fmt_ratio(rh)} |")
+            out.append(f"| {m} | {what} | {t:,} | {int(num(peer['triangles'])):,} | 1/{n_in / t:.1f} | "
+                       f"{num(r['rms']) * 100:.3f} | {fmt_ratio(rr)} | {num(r['hausdorff']) * 100:.2f} | "
+                       f"{fmt_ratio(rh)} |")
     out.append("")
 
     def med(v):
-        v = sorted(x for x in v if math.isfinite(x))
+        v = sorted(x for x in v if not math.isnan(x))
         return v[len(v) // 2] if v else float("nan")
 
-    out.append(f"Median over all {len(ratios_rms)} pairs: RMS ratio {fmt_ratio(med(ratios_rms))}, Hausdorff ratio "
+    out.append(f"Median over all {len(ratios_rms)} pairs (inf where meshoptimizer is exact): RMS ratio {fmt_ratio(med(ratios_rms))}, Hausdorff ratio "
                f"{fmt_ratio(med(ratios_h))}.")
     if in_range:
         worst = {}
         for m, rr, rh in in_range:
-            w = worst.setdefault(m, [float("nan"), float("nan")])
-            # nan: meshoptimizer's LOD is exact there (a planar region); ours is not.
-            w[0] = rr if not math.isfinite(w[0]) else max(w[0], rr) if math.isfinite(rr) else w[0]
-            w[1] = rh if not math.isfinite(w[1]) else max(w[1], rh) if math.isfinite(rh) else w[1]
+            w = worst.setdefault(m, [0.0, 0.0])
+            w[0], w[1] = max(w[0], rr), max(w[1], rh)  # inf: meshoptimizer is exact there, we are not
         out.append(" At 1/4 to 1/16 of the input's triangles, the worst pair per mesh (the bar: RMS at most 1.5, "
                    "Hausdorff at most 1): " + ", ".join(f"{m} {fmt_ratio(w[0])} / {fmt_ratio(w[1])}"
                                                          for m, w in worst.items()) + ".")
@@ -265,7 +267,7 @@ def main():
     out.append("## Bytes against PSNR\n")
     out.append("PSNR = 20 log10(diagonal / symmetric RMS) against the input. Ours: the uniform remesh's .scm "
                "quantized to N bits (`scm-remesh --quantization-bits N`), read progressively: the bytes up to "
-               "each level and that level's PSNR. Draco: `draco_encoder -qp 8..16` on the original mesh. Per "
+               "each level and that level's PSNR. Draco: `draco_encoder -qp 6..16` on the original mesh. Per "
                "PSNR, the bytes each needs (interpolated on its curve, the fewest over our bit counts); ratios "
                "are ours over Draco's, below 1 we are smaller; n/a: a curve does not reach the PSNR (ours: the "
                "finest uniform level, at most 600,000 triangles, is not that close; Draco: not even `-qp 6` is "

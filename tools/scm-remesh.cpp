@@ -257,6 +257,8 @@ nlohmann::json stats_json(const Settings& s, const RemeshToScmResult& result, cl
     refinement["checked_crossings"] = r.remesh.error_crossings;
     refinement["over_bound_at_max_level"] = r.remesh.over_bound_at_max_level;
     refinement["bound_met"] = r.remesh.over_bound_at_max_level == 0;
+    refinement["certify_rounds"] = r.remesh.certify_rounds;
+    refinement["uncertified_parts"] = r.remesh.uncertified_parts;
     if (s.metrics) {
       // The metrics module's own figure, independent of the refinement's
       // bookkeeping: nearest point of the whole remesh, not of one triangle
@@ -405,6 +407,11 @@ void report_remesh(const Settings& s, const RemeshToScmResult& result) {
                    "scm-remesh: warning: the bound is not met: %zu triangle(s) of level %d (--max-level) are still "
                    "%.4g%% of the diagonal from the input; raise --max-level or --max-error\n",
                    r.remesh.over_bound_at_max_level, ro.max_level, 100.0 * r.remesh.error_bound / diagonal);
+    if (r.remesh.uncertified_parts > 0)
+      std::fprintf(stderr,
+                   "scm-remesh: note: %zu part(s) of input triangles are within the bound at the points checked "
+                   "but could not be certified between them\n",
+                   r.remesh.uncertified_parts);
   }
   if (!s.quiet && s.options.normal_lift) {
     std::size_t moved = 0, all = 0;

@@ -69,7 +69,8 @@ std::size_t check_adaptive(const std::string& name, const TriangleMesh& input, d
   CHECK(max_vertex_distance(finest, input) <= 1e-9 * diag);
   WARN(name << " at " << relative_error << ": " << triangle_count(r) << " triangles (input " << input.triangles.size()
             << "), levels 0-" << h.finest_level() << ", Hausdorff input->remesh " << own / diag << " (unseen samples "
-            << unseen / diag << ", certified " << certified.upper / diag << ")");
+            << unseen / diag << ", certified " << certified.upper / diag << "; the remesher's own certification: "
+            << r.remesh.certify_rounds << " rounds, " << r.remesh.uncertified_parts << " parts unproven)");
   return triangle_count(r);
 }
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <list>
 #include <vector>
 
@@ -37,10 +38,14 @@ CertifiedDistance certified_hausdorff(const TriangleMesh& from, const TriangleMe
   triangles.reserve(to.triangles.size());
   for (const Triangle& t : to.triangles)
     triangles.emplace_back(point(to.points[t[0]]), point(to.points[t[1]]), point(to.points[t[2]]));
+  CertifiedDistance result;
+  if (triangles.empty()) {
+    result.upper = result.lower = from.triangles.empty() ? 0.0 : std::numeric_limits<double>::infinity();
+    return result;
+  }
   Tree tree(triangles.begin(), triangles.end());
   tree.accelerate_distance_queries();
 
-  CertifiedDistance result;
   std::vector<Piece> stack;
   for (const Triangle& t : from.triangles) {
     stack.push_back({{from.points[t[0]], from.points[t[1]], from.points[t[2]]}, 0});

@@ -557,8 +557,14 @@ constexpr std::size_t kCertifyPartsAllowance = std::size_t{1} << 20;
 // its centroid in the domain; `at_max_level` counts the leaves that cannot
 // be split any more although a point of the input was found beyond the
 // bound over them.
-std::vector<int> uncertified_leaves(const Forest& f, const std::vector<char>& which, double bound, int max_level,
-                                    std::size_t& at_max_level) {
+struct Certification {
+  std::vector<int> refine;         // leaves to split
+  std::size_t at_max_level = 0;    // leaves over which a point beyond the bound was found, at max_level
+  std::size_t uncertified = 0;     // parts left open (work budget, or within half the bound but unproven)
+  double worst_found = 0.0;        // the farthest point found
+};
+
+Certification uncertified_leaves(const Forest& f, const std::vector<char>& which, double bound, int max_level) {
   const ParamDomain& domain = *f.domain;
   const TriangleMesh& input = domain.surface();
   const std::vector<Vec2>& input_uv = domain.uv();
@@ -602,13 +608,16 @@ std::vector<int> uncertified_leaves(const Forest& f, const std::vector<char>& wh
     int depth;
   };
   std::vector<char> blamed(f.red.size(), 0);
-  std::vector<int> out;
+  Certification out;
   std::vector<Part> stack;
-  at_max_level = 0;
   std::size_t parts = 0;
   const std::size_t budget = kCertifyPartsPerInputTriangle * input.triangles.size() + kCertifyPartsAllowance;
-  for (std::size_t t = 0; t < input.triangles.size() && parts < budget; ++t) {
+  for (std::size_t t = 0; t < input.triangles.size(); ++t) {
     if (!which[t]) continue;
+    if (parts >= budget) {
+      ++out.uncertified;
+      continue;
+    }
     const Triangle& tri = input.triangles[t];
     auto point_at = [&](const Vec3& w) {
       return input.points[tri[0]] * w[0] + input.points[tri[1]] * w[1] + input.points[tri[2]] * w[2];
@@ -620,13 +629,15 @@ std::vector<int> uncertified_leaves(const Forest& f, const std::vector<char>& wh
       const Vec3 corner[3] = {point_at(part.w[0]), point_at(part.w[1]), point_at(part.w[2])};
       const Vec3 centroid_w = (part.w[0] + part.w[1] + part.w[2]) / 3.0;
       int candidate[4];
+      int farthest = 0;
       double farthest_corner = 0.0, centroid_distance = 0.0;
       const Vec3 centroid = point_at(centroid_w);
       for (int k = 0; k < 4; ++k) {
         const double d = index.distance(k < 3 ? corner[k] : centroid, &candidate[k]);
-        if (k < 3) farthest_corner = std::max(farthest_corner, d);
-        else centroid_distance = d;
+        if (k < 3 && d > farthest_corner) farthest_corner = d, farthest = k;
+        if (k == 3) centroid_distance = d;
       }
+      out.worst_found = std::max(out.worst_found, farthest_corner);
       // The distance to the remesh is 1-Lipschitz: a part is within its
       // centroid's distance plus its radius. Where remesh triangles are
       // small against the part, no single one holds all its corners, and
@@ -653,21 +664,27 @@ std::vector<int> uncertified_leaves(const Forest& f, const std::vector<char>& wh
         stack.push_back({{ab, bc, ca}, d});
         continue;
       }
-      // Out of splits: refine where the part comes near the bound; a part far
-      // inside it (a remesh that is exact, as on a plane, against a bound
-      // below the part's size) is left to the checked points.
-      if (!(farthest_corner > kCertifyBlameFraction * bound)) continue;
-      const Vec2 q = input_uv[tri[0]] * centroid_w[0] + input_uv[tri[1]] * centroid_w[1] +
-                     input_uv[tri[2]] * centroid_w[2];
+      // Out of splits: refine where the part comes near the bound (under its
+      // farthest corner if that is beyond it, else under its centroid); a
+      // part far inside it (a remesh that is exact, as on a plane, against a
+      // bound below the part's size) stays unproven, and is counted.
+      const bool violated = farthest_corner > bound;
+      if (!violated && !(farthest_corner > kCertifyBlameFraction * bound)) {
+        ++out.uncertified;
+        continue;
+      }
+      const Vec3& w = violated ? part.w[farthest] : centroid_w;
+      const Vec2 q = input_uv[tri[0]] * w[0] + input_uv[tri[1]] * w[1] + input_uv[tri[2]] * w[2];
       const int leaf = leaf_at(q);
       if (f.red[leaf].level >= max_level) {
+        if (!violated) ++out.uncertified;
         // Only a point found beyond the bound counts as missing it there.
-        if (farthest_corner > bound && blamed[leaf] != 2) blamed[leaf] = 2, ++at_max_level;
+        else if (blamed[leaf] != 2) blamed[leaf] = 2, ++out.at_max_level;
         continue;
       }
       if (blamed[leaf]) continue;
       blamed[leaf] = 1;
-      out.push_back(leaf);
+      out.refine.push_back(leaf);
     }
   }
   return out;
@@ -707,6 +724,7 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
   // few suffice on the corpus, the cap keeps a pathological input finite.
   constexpr int kMaxCertifyRounds = 16;
   int certify_rounds = 0;
+  double certified_worst = 0.0;
   for (int level = 0;; ++level) {
     const auto level_start = Clock::now();
     report(options.progress, "adaptive refinement: level " + std::to_string(level), 0.0);
@@ -743,15 +761,19 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
       // refine where that fails; the next level checks the new leaves (or
       // this one again, on the last level).
       bool refined = false;
-      if (options.error_check == ErrorCheck::Crossings && options.max_error > 0.0 && !must_split &&
-          certify_rounds < kMaxCertifyRounds) {
+      if (options.error_check == ErrorCheck::Crossings && options.max_error > 0.0 && !must_split) {
         ++certify_rounds;
-        std::size_t stuck = 0;
-        const std::vector<int> blamed = uncertified_leaves(f, check.uncovered, options.max_error, options.max_level, stuck);
-        over_bound += stuck;
-        out.certify_refined += blamed.size();
-        for (int t : blamed) f.refine(t);
-        refined = !blamed.empty();
+        const Certification c = uncertified_leaves(f, check.uncovered, options.max_error, options.max_level);
+        over_bound += c.at_max_level;
+        certified_worst = c.worst_found;
+        // The last round allowed only reports what is left.
+        const bool last = certify_rounds >= kMaxCertifyRounds;
+        out.uncertified_parts = c.uncertified + (last ? c.refine.size() : 0);
+        if (!last) {
+          out.certify_refined += c.refine.size();
+          for (int t : c.refine) f.refine(t);
+          refined = !c.refine.empty();
+        }
       }
       if (!refined) break;
       if (level >= options.max_level) {
@@ -816,7 +838,9 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
     }
     out.levels.push_back(s);
   }
-  out.error_bound = check.max_error;
+  // A point the certification found beyond the bound (at max_level) is
+  // part of the measured bound too.
+  out.error_bound = std::max(check.max_error, certified_worst);
   out.error_samples = check.size();
   out.error_crossings = check.crossings;
   out.over_bound_at_max_level = over_bound;

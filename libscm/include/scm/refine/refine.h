@@ -42,9 +42,10 @@ enum class ErrorCheck {
   /// bound over parts of each triangle (convexity against one remesh
   /// triangle, the 1-Lipschitz distance otherwise) refines the leaves where
   /// a part cannot be shown within the bound, so the bound holds at every
-  /// point of the input (within a work budget per round that the corpus
-  /// never reaches; bounds below about 1/2000 of the input's edge length
-  /// fall back to the points). The charts of an atlas are not certified.
+  /// point of the input, except for the parts RefinedRemesh::
+  /// uncertified_parts counts (a work budget per round, a cap on rounds,
+  /// and bounds below about 1/2000 of the input's edge length, where parts
+  /// stay larger than the bound). The charts of an atlas are not certified.
   Crossings,
 };
 
@@ -111,9 +112,12 @@ struct RefinedRemesh {
   /// Red triangles left above the bound because they reached max_level.
   std::size_t over_bound_at_max_level = 0;
   /// ErrorCheck::Crossings on a disk: rounds of certification (each refines
-  /// what it could not certify) and the leaves they refined.
+  /// what it could not certify), the leaves they refined, and the parts of
+  /// input triangles the last round left unproven (work budget, round cap,
+  /// or a bound below the parts' size; 0: the bound holds everywhere).
   int certify_rounds = 0;
   std::size_t certify_refined = 0;
+  std::size_t uncertified_parts = 0;
 };
 
 /// The counts of level `level` of `h` (vertices, red, refined and green
