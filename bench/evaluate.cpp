@@ -52,6 +52,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -434,8 +435,16 @@ int main(int argc, char** argv) {
 
     utsname u{};
     uname(&u);
+    std::string cpu = u.machine;
+    std::ifstream cpuinfo("/proc/cpuinfo");
+    for (std::string line; std::getline(cpuinfo, line);)
+      if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos) {
+        cpu = line.substr(line.find(':') + 2);
+        break;
+      }
     std::ofstream about(fs::path(out) / "about.txt");
-    about << "machine: " << u.machine << ", " << u.sysname << " " << u.release << "\n"
+    about << "machine: " << cpu << ", " << std::thread::hardware_concurrency() << " cores, " << u.sysname << " "
+          << u.release << "\n"
           << "meshoptimizer: "
 #if defined(SCM_MESHOPT)
           << MESHOPTIMIZER_VERSION / 1000 << "." << MESHOPTIMIZER_VERSION % 1000 / 10
