@@ -32,18 +32,6 @@ namespace {
 
 constexpr double kThinDeg = 15.0;
 
-double smallest_angle_deg(const scm::Vec3& a, const scm::Vec3& b, const scm::Vec3& c) {
-  const scm::Vec3 e[3] = {b - a, c - b, a - c};
-  const double l[3] = {e[0].norm(), e[1].norm(), e[2].norm()};
-  if (!(l[0] > 0.0 && l[1] > 0.0 && l[2] > 0.0)) return 0.0;
-  double smallest = 180.0;
-  for (int k = 0; k < 3; ++k) {
-    const double c0 = std::clamp(-e[(k + 2) % 3].dot(e[k]) / (l[(k + 2) % 3] * l[k]), -1.0, 1.0);
-    smallest = std::min(smallest, std::acos(c0) * 180.0 / M_PI);
-  }
-  return smallest;
-}
-
 struct Row {
   std::size_t triangles = 0, thin = 0, thin_green = 0, thin_boundary = 0, thin_red_born = 0, thin_red_inherited = 0;
   double p05 = 0.0;
@@ -72,7 +60,7 @@ Row measure(const scm::RemeshResult& r) {
     }
 
   auto angle_of = [&](const scm::Triangle& t) {
-    return smallest_angle_deg(h.positions[t[0]], h.positions[t[1]], h.positions[t[2]]);
+    return scm::smallest_angle_deg(h.positions[t[0]], h.positions[t[1]], h.positions[t[2]]);
   };
   Row row;
   for (const scm::LeafTriangle& t : leaves) {

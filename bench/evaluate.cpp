@@ -32,11 +32,6 @@
 #if defined(SCM_MESHOPT)
 #include <meshoptimizer.h>
 #endif
-#if defined(SCM_DRACO_LIB)
-#include "draco/compression/decode.h"
-#include "draco/core/decoder_buffer.h"
-#include "draco/mesh/mesh.h"
-#endif
 
 #include <sys/resource.h>
 #include <sys/utsname.h>
@@ -56,11 +51,10 @@
 #include <vector>
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using scm::bench::Clock;
+using scm::bench::seconds_since;
 
 namespace {
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 double peak_rss_mb() {
   rusage u{};
@@ -247,24 +241,14 @@ void evaluate_decode(const std::string& name, const scm::ScmHierarchy& uniform, 
   std::size_t triangles = 0;
   for (int i = 0; i < s.repeat; ++i) {
     // Interleaved, so that load on the machine hits both alike.
-    auto t0 = Clock::now();
-    scm::ScmDecoder d;
-    if (d.feed(bytes) != scm::ScmDecoder::Status::Complete) throw scm::Error(scm::ErrorCode::Io, d.error());
-    triangles = 0;
-    for (int l = 0; l <= d.hierarchy().finest_level(); ++l) {
-      const std::optional<scm::LevelMeshView> view = d.hierarchy().level_view(l);
-      triangles += view ? view->n_triangles : d.hierarchy().level_mesh(l).triangles.size();
-    }
-    scm_times.push_back(seconds_since(t0));
+    const scm::bench::ScmDecodeTime t = scm::bench::time_scm_decode(bytes, triangles);
+    scm_times.push_back(t.feed + t.meshes);
 #if defined(SCM_DRACO_LIB)
-    t0 = Clock::now();
-    draco::DecoderBuffer buffer;
-    buffer.Init(reinterpret_cast<const char*>(drc_bytes.data()), drc_bytes.size());
-    draco::Decoder decoder;
-    auto mesh = decoder.DecodeMeshFromBuffer(&buffer);
-    lib_times.push_back(mesh.ok() ? seconds_since(t0) : std::nan(""));
+    std::size_t faces = 0;
+    const double lib = scm::bench::time_draco_library(drc_bytes, faces);
+    lib_times.push_back(faces > 0 ? lib : std::nan(""));
 #endif
-    t0 = Clock::now();
+    auto t0 = Clock::now();
     const bool ok = scm::bench::run_quiet("draco_decoder -i " + scm::bench::quoted(drc) + " -o " +
                                           scm::bench::quoted(back));
     cli_times.push_back(ok ? seconds_since(t0) : std::nan(""));

@@ -46,11 +46,6 @@
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
 
-#if defined(SCM_DRACO_LIB)
-#include "draco/compression/decode.h"
-#include "draco/core/decoder_buffer.h"
-#include "draco/mesh/mesh.h"
-#endif
 
 #include <unistd.h>
 #include <zlib.h>
@@ -80,7 +75,13 @@ using scm::bench::run_quiet;
 using scm::bench::triangles_of;
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using scm::bench::Clock;
+using scm::bench::seconds_since;
+using scm::bench::ScmDecodeTime;
+using scm::bench::time_scm_decode;
+#if defined(SCM_DRACO_LIB)
+using scm::bench::time_draco_library;
+#endif
 
 /// The targets the format aims for.
 constexpr double kSizeTarget = 0.5;   // scm finest prefix / draco bytes, at most
@@ -183,7 +184,6 @@ Args parse_args(int argc, char** argv) {
 
 std::string file_name(const std::string& path) { return fs::path(path).filename().string(); }
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -366,55 +366,6 @@ ScmSize measure_scm(const scm::ScmHierarchy& h, const scm::TriangleMesh& finest_
   coefficient_stats(s.bytes, d, s);
   return s;
 }
-
-/// One timed decode of all levels, split where the time goes.
-struct ScmDecodeTime {
-  double feed = 0.0;    ///< seconds of ScmDecoder::feed
-  double meshes = 0.0;  ///< then every level's mesh: level_view, level_mesh where there is none (adaptive)
-  double copies = 0.0;  ///< instead, level_mesh (an owning copy) of every level
-};
-
-/// Decoding all levels, as a client of the format does it: the whole file
-/// from memory, then every level's mesh as the hierarchy holds it (views:
-/// nested numbering makes level l's vertices a prefix of the finest
-/// level's), and, timed apart, as owning copies. `triangles` gets the sum
-/// over the levels (and keeps the work from being optimized away).
-ScmDecodeTime time_scm_decode(const std::vector<std::uint8_t>& bytes, std::size_t& triangles) {
-  ScmDecodeTime t;
-  const auto t0 = Clock::now();
-  scm::ScmDecoder d;
-  if (d.feed(bytes) != scm::ScmDecoder::Status::Complete) throw scm::Error(scm::ErrorCode::Io, d.error());
-  t.feed = seconds_since(t0);
-  const scm::ScmHierarchy& h = d.hierarchy();
-  const auto t1 = Clock::now();
-  triangles = 0;
-  for (int l = 0; l <= h.finest_level(); ++l) {
-    const std::optional<scm::LevelMeshView> view = h.level_view(l);
-    triangles += view ? view->n_triangles : h.level_mesh(l).triangles.size();
-  }
-  t.meshes = seconds_since(t1);
-  const auto t2 = Clock::now();
-  std::size_t copied = 0;
-  for (int l = 0; l <= h.finest_level(); ++l) copied += h.level_mesh(l).triangles.size();
-  t.copies = seconds_since(t2);
-  if (copied != triangles) throw scm::Error(scm::ErrorCode::Io, "level views and level meshes differ");
-  return t;
-}
-
-#if defined(SCM_DRACO_LIB)
-/// Draco's own decoder on the bytes in memory: seconds; `faces` gets the
-/// decoded face count, 0 if decoding failed.
-double time_draco_library(const std::vector<std::uint8_t>& drc, std::size_t& faces) {
-  const auto t0 = Clock::now();
-  draco::DecoderBuffer buffer;
-  buffer.Init(reinterpret_cast<const char*>(drc.data()), drc.size());
-  draco::Decoder decoder;
-  auto mesh = decoder.DecodeMeshFromBuffer(&buffer);
-  const double s = seconds_since(t0);
-  faces = mesh.ok() ? mesh.value()->num_faces() : 0;
-  return s;
-}
-#endif
 
 /// draco_decoder as a user runs it: wall time of the process, which starts
 /// up, decodes and writes a PLY. Negative if it failed.

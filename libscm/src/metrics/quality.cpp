@@ -70,6 +70,8 @@ double quantile(std::vector<double>& values, double q) {
 
 }  // namespace
 
+double smallest_angle_deg(const Vec3& a, const Vec3& b, const Vec3& c) { return measure_triangle(a, b, c).min_angle; }
+
 TriangleQuality triangle_quality(const TriangleMesh& mesh) {
   TriangleQuality out;
   const std::size_t n = mesh.triangles.size();

@@ -20,6 +20,17 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// How far inside triangle t the point q is: its smallest barycentric
+// coordinate (>= 0 inside; the same test holds for a triangle inverted by a
+// fold), -inf for a degenerate triangle.
+double depth_inside(const std::vector<Vec2>& uv, const Triangle& t, const Vec2& q) {
+  const Vec2 &a = uv[t[0]], &b = uv[t[1]], &c = uv[t[2]];
+  const double area = signed_area2(a, b, c);
+  if (area == 0.0 || !std::isfinite(area)) return -kInf;
+  const double w0 = signed_area2(q, b, c) / area, w1 = signed_area2(a, q, c) / area;
+  return std::min({w0, w1, 1.0 - w0 - w1});
+}
+
 
 // The red triangles built so far, as a forest over the base triangles, with
 // the vertices they use. Vertex and triangle ids are creation order; the
@@ -48,6 +59,25 @@ struct Forest {
   int n_base = 0;  // the base triangles are red triangles 0 .. n_base-1
 
   bool leaf(int t) const { return red[t].first_child < 0; }
+
+  // The leaf below red triangle t that the domain point q lies deepest
+  // inside of, each step into the child it is farthest inside of; t = -1
+  // starts from the base triangle it is deepest in. `uv`: the vertices'
+  // parameter positions.
+  int leaf_under(int t, const Vec2& q, const std::vector<Vec2>& uv) const {
+    auto best_of = [&](int first, int count) {
+      int best = first;
+      double depth = -kInf;
+      for (int k = first; k < first + count; ++k) {
+        const double d = depth_inside(uv, red[k].v, q);
+        if (d > depth) best = k, depth = d;
+      }
+      return best;
+    };
+    if (t < 0) t = best_of(0, n_base);
+    while (!leaf(t)) t = best_of(red[t].first_child, kChildrenPerTriangle);
+    return t;
+  }
 
   int add_red(const Triangle& v, int level, int parent, unsigned char boundary) {
     const int id = static_cast<int>(red.size());
@@ -308,16 +338,7 @@ void BoundCheck::update(Forest& f, bool all, bool with_crossings, double bound) 
     uv[v] = f.domain->uv(f.location[v]);
     pos[v] = f.domain->lift(f.location[v]);
   }
-  // How far inside triangle t the point q is: its smallest barycentric
-  // coordinate (>= 0 inside; the same test holds for a triangle inverted by
-  // a fold), -inf for a degenerate triangle.
-  auto inside = [&](const Triangle& t, const Vec2& q) {
-    const Vec2 &a = uv[t[0]], &b = uv[t[1]], &c = uv[t[2]];
-    const double area = signed_area2(a, b, c);
-    if (area == 0.0 || !std::isfinite(area)) return -kInf;
-    const double w0 = signed_area2(q, b, c) / area, w1 = signed_area2(a, q, c) / area;
-    return std::min({w0, w1, 1.0 - w0 - w1});
-  };
+  auto inside = [&](const Triangle& t, const Vec2& q) { return depth_inside(uv, t, q); };
   auto distance_to = [&](const Triangle& t, const Vec3& x) {
     return point_triangle_distance(x, pos[t[0]], pos[t[1]], pos[t[2]]);
   };
@@ -409,24 +430,8 @@ void BoundCheck::update(Forest& f, bool all, bool with_crossings, double bound) 
     // First guess: the point's leaf if it still is one (after smoothing),
     // else down the forest from the base triangle (or from the point's
     // split leaf), each time into the child the point is farthest inside of.
-    int t = red_[i];
-    if (t < 0 || (outside_[i] && !moved)) {
-      double depth = -kInf;
-      for (int b = 0; b < f.n_base; ++b) {
-        const double d = inside(f.red[b].v, q);
-        if (t < 0 || d > depth) t = b, depth = d;
-      }
-    }
-    while (!f.leaf(t)) {
-      const int first = f.red[t].first_child;
-      int best = first;
-      double depth = -kInf;
-      for (int k = 0; k < kChildrenPerTriangle; ++k) {
-        const double d = inside(f.red[first + k].v, q);
-        if (d > depth) best = first + k, depth = d;
-      }
-      t = best;
-    }
+    const int start = red_[i] >= 0 && !(outside_[i] && !moved) ? red_[i] : -1;
+    const int t = f.leaf_under(start, q, uv);
     const int found = walk(piece_of_leaf(t, q), q);
     outside_[i] = found < 0 ? 1 : 0;
     int piece = found;
@@ -533,7 +538,7 @@ SmoothingStats smooth_fine_level(Forest& f, int fine, const SmoothingOptions& op
 constexpr int kCertifyDepth = 12;
 // ... and at most this many parts per input triangle are looked at: where a
 // whole triangle lies within round-off of the bound, splitting would not
-// end; the rest of its parts blame their leaves.
+// end; its open parts are then settled as at the depth limit.
 constexpr int kCertifyPartsPerTriangle = 2048;
 // A part still unsettled then blames its leaf if a corner is farther than
 // this fraction of the bound.
@@ -551,12 +556,11 @@ constexpr std::size_t kCertifyPartsAllowance = std::size_t{1} << 20;
 // far, or lay outside every piece: the convexity argument of refine.h does
 // not cover those). A branch and bound over those triangles: the
 // distance to one piece of the remesh is convex, so over a part of an input
-// triangle it peaks at a corner of the part; the pieces nearest to the
-// part's corners and centroid are tried. A part that none of them keeps
-// within the bound, even after kCertifyDepth splits, blames the leaf under
-// its centroid in the domain; `at_max_level` counts the leaves that cannot
-// be split any more although a point of the input was found beyond the
-// bound over them.
+// triangle it peaks at a corner of the part (the pieces nearest to the
+// part's corners and centroid are tried), and it is 1-Lipschitz. A part
+// neither bound settles is split; one still open at the limits refines the
+// leaf under its farthest corner (beyond the bound) or its centroid (within
+// half of it), or else is counted as unproven.
 struct Certification {
   std::vector<int> refine;         // leaves to split
   std::size_t at_max_level = 0;    // leaves over which a point beyond the bound was found, at max_level
@@ -576,32 +580,6 @@ Certification uncertified_leaves(const Forest& f, const std::vector<char>& which
   const TriangleDistanceIndex index(remesh);
   std::vector<Vec2> uv(f.location.size());
   for (std::size_t v = 0; v < uv.size(); ++v) uv[v] = domain.uv(f.location[v]);
-  auto inside = [&](const Triangle& t, const Vec2& q) {
-    const double area = signed_area2(uv[t[0]], uv[t[1]], uv[t[2]]);
-    if (area == 0.0 || !std::isfinite(area)) return -kInf;
-    const double w0 = signed_area2(q, uv[t[1]], uv[t[2]]) / area, w1 = signed_area2(uv[t[0]], q, uv[t[2]]) / area;
-    return std::min({w0, w1, 1.0 - w0 - w1});
-  };
-  // The leaf the domain point q is deepest inside of, down the forest.
-  auto leaf_at = [&](const Vec2& q) {
-    int t = 0;
-    double depth = -kInf;
-    for (int b = 0; b < f.n_base; ++b) {
-      const double d = inside(f.red[b].v, q);
-      if (d > depth) t = b, depth = d;
-    }
-    while (!f.leaf(t)) {
-      const int first = f.red[t].first_child;
-      int best = first;
-      depth = -kInf;
-      for (int k = 0; k < kChildrenPerTriangle; ++k) {
-        const double d = inside(f.red[first + k].v, q);
-        if (d > depth) best = first + k, depth = d;
-      }
-      t = best;
-    }
-    return t;
-  };
 
   struct Part {
     std::array<Vec3, 3> w;  // barycentric coordinates of its corners in the input triangle
@@ -675,7 +653,7 @@ Certification uncertified_leaves(const Forest& f, const std::vector<char>& which
       }
       const Vec3& w = violated ? part.w[farthest] : centroid_w;
       const Vec2 q = input_uv[tri[0]] * w[0] + input_uv[tri[1]] * w[1] + input_uv[tri[2]] * w[2];
-      const int leaf = leaf_at(q);
+      const int leaf = f.leaf_under(-1, q, uv);
       if (f.red[leaf].level >= max_level) {
         if (!violated) ++out.uncertified;
         // Only a point found beyond the bound counts as missing it there.
@@ -770,7 +748,6 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
         const bool last = certify_rounds >= kMaxCertifyRounds;
         out.uncertified_parts = c.uncertified + (last ? c.refine.size() : 0);
         if (!last) {
-          out.certify_refined += c.refine.size();
           for (int t : c.refine) f.refine(t);
           refined = !c.refine.empty();
         }

@@ -36,4 +36,8 @@ struct TriangleQuality {
 /// Throws Error(InvalidTopology) for a triangle index outside the points.
 TriangleQuality triangle_quality(const TriangleMesh& mesh);
 
+/// The smallest angle of the triangle (a, b, c) in degrees, as
+/// triangle_quality measures it (0 for a degenerate one).
+double smallest_angle_deg(const Vec3& a, const Vec3& b, const Vec3& c);
+
 }  // namespace scm

@@ -112,11 +112,10 @@ struct RefinedRemesh {
   /// Red triangles left above the bound because they reached max_level.
   std::size_t over_bound_at_max_level = 0;
   /// ErrorCheck::Crossings on a disk: rounds of certification (each refines
-  /// what it could not certify), the leaves they refined, and the parts of
-  /// input triangles the last round left unproven (work budget, round cap,
-  /// or a bound below the parts' size; 0: the bound holds everywhere).
+  /// what it could not certify) and the parts of input triangles the last
+  /// round left unproven (work budget, round cap, or a bound below the
+  /// parts' size; 0: the bound holds everywhere).
   int certify_rounds = 0;
-  std::size_t certify_refined = 0;
   std::size_t uncertified_parts = 0;
 };
 
