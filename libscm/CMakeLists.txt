@@ -33,7 +33,7 @@ function(scm_link_draco target)
   target_compile_definitions(${target} PRIVATE SCM_WITH_DRACO=$<BOOL:${SCM_WITH_DRACO}>)
 endfunction()
 
-set(SCM_CORE_MODULES core io topology param chart base refine atlas lift texture metrics)
+set(SCM_CORE_MODULES core io topology param chart base refine atlas lift texture metrics fit)
 set(SCM_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/remesh.cpp)
 foreach(module ${SCM_CORE_MODULES})
   file(GLOB module_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/*.cpp")

@@ -24,7 +24,7 @@ LAYERS = [
     ["base"],
     ["refine"],
     ["atlas"],
-    ["lift", "texture"],
+    ["lift", "texture", "fit"],
     ["format"],
     ["facade"],
 ]
