@@ -23,6 +23,8 @@
 // on stderr. Figures are deterministic (fixed seeds) except times and memory.
 #include "bench_common.h"
 #include "scm/core/error.h"
+#include "scm/fit/fit.h"
+#include "scm/format/scm_encode.h"
 #include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
@@ -75,6 +77,8 @@ struct Settings {
   std::size_t max_uniform_triangles = 600000;
   std::vector<double> bounds{0.01, 0.005, 0.002, 0.001};
   std::vector<int> scm_bits{10, 12, 14};
+  std::vector<double> step_fractions{2.0, 4.0};  // level_steps_from_errors (0.25-1: larger files still)
+  double step_growth = 2.0;
   std::vector<int> draco_bits{6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16};
   int repeat = 7;
   int scale_steps = 4;                      // 16.7k .. 1.07M triangles from demosthenes
@@ -87,6 +91,7 @@ Settings quick_settings() {
   s.uniform_levels = 3;
   s.bounds = {0.01, 0.005};
   s.scm_bits = {12};
+  s.step_fractions = {2.0};
   s.draco_bits = {10, 14};
   s.repeat = 3;
   s.scale_steps = 2;
@@ -151,6 +156,18 @@ scm::TriangleMesh meshopt_lod(const scm::TriangleMesh& input, std::size_t target
 }
 #endif
 
+// A level placed by least squares against the input (fit/fit.h), as
+// scm-remesh --fit writes it; seconds are the fit's alone.
+template <class Parameter>
+void fitted_row(const std::string& name, const char* method, Parameter parameter, const scm::TriangleMesh& input,
+                const scm::TriangleMesh& level, const Settings& s, Csv& lod) {
+  const auto t0 = Clock::now();
+  const scm::TriangleMesh m = scm::fit_to_surface(level, input);
+  const double seconds = seconds_since(t0);
+  const scm::SurfaceDistance d = distance_to(input, m, s);
+  lod.row(name, method, parameter, m.triangles.size(), d.hausdorff / d.diagonal, d.rms / d.diagonal, seconds);
+}
+
 void evaluate_lod(const std::string& name, const scm::TriangleMesh& input, const scm::RemeshResult& remesh,
                   double uniform_seconds, const Settings& s, Csv& lod) {
   const scm::ScmHierarchy& uniform = remesh.remesh.hierarchy;
@@ -161,6 +178,7 @@ void evaluate_lod(const std::string& name, const scm::TriangleMesh& input, const
     lod.row(name, "scm-uniform", l, m.triangles.size(), d.hausdorff / d.diagonal, d.rms / d.diagonal,
             l == uniform.finest_level() ? uniform_seconds : 0.0);
     if (l > 0) counts.push_back(m.triangles.size());
+    if (l > 0 && m.triangles.size() < input.triangles.size()) fitted_row(name, "scm-uniform-fit", l, input, m, s, lod);
   }
   const double diag = scm::bbox_diagonal(input);
   for (double e : s.bounds) {
@@ -175,7 +193,34 @@ void evaluate_lod(const std::string& name, const scm::TriangleMesh& input, const
     const scm::SurfaceDistance d = distance_to(input, m, s);
     lod.row(name, "scm-adaptive", e, m.triangles.size(), d.hausdorff / d.diagonal, d.rms / d.diagonal, seconds);
     counts.push_back(m.triangles.size());
+    if (m.triangles.size() < input.triangles.size()) fitted_row(name, "scm-adaptive-fit", e, input, m, s, lod);
     std::fprintf(stderr, "evaluate: %s adaptive %g: %zu triangles\n", name.c_str(), e, m.triangles.size());
+  }
+  // Levels of detail for engines: a triangle budget at 1/4, 1/8 and 1/16
+  // of the input's, fitted (scm-remesh --triangles N --fit).
+  for (int divisor : {4, 8, 16}) {
+    // The same parametrization; the base mesh the budget asks for
+    // (RemeshOptions::budget_base_divisor).
+    scm::RemeshOptions ro;
+    scm::RefineOptions& o = ro.refine;
+    o.adaptive = true;
+    o.target_triangles = input.triangles.size() / divisor;
+    const auto t0 = Clock::now();
+    const scm::BaseMesh base = scm::build_base_mesh(*remesh.domain, scm::base_options_for(ro));
+    if (o.target_triangles < base.triangles.size()) continue;
+    const scm::RefinedRemesh r = scm::refine(*remesh.domain, base, o);
+    const scm::TriangleMesh level = r.hierarchy.level_mesh(r.hierarchy.finest_level());
+    const scm::TriangleMesh m = scm::fit_to_surface(level, input);
+    const double seconds = seconds_since(t0) + remesh.timings.parametrize;
+    const scm::SurfaceDistance d = distance_to(input, m, s);
+    lod.row(name, "scm-budget-fit", o.target_triangles, m.triangles.size(), d.hausdorff / d.diagonal,
+            d.rms / d.diagonal, seconds);
+    const scm::SurfaceDistance dl = distance_to(input, level, s);
+    lod.row(name, "scm-budget", o.target_triangles, level.triangles.size(), dl.hausdorff / dl.diagonal,
+            dl.rms / dl.diagonal, seconds);
+    counts.push_back(m.triangles.size());
+    std::fprintf(stderr, "evaluate: %s budget %zu: %zu triangles\n", name.c_str(), o.target_triangles,
+                 m.triangles.size());
   }
 #if defined(SCM_MESHOPT)
   for (std::size_t target : counts) {
@@ -190,6 +235,16 @@ void evaluate_lod(const std::string& name, const scm::TriangleMesh& input, const
 #endif
 }
 
+struct Vec3Box {
+  scm::Vec3 lo, hi;
+  double largest_extent() const { return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}); }
+};
+Vec3Box bounding_box(const std::vector<scm::Vec3>& points) {
+  Vec3Box b{points.empty() ? scm::Vec3(0, 0, 0) : points[0], points.empty() ? scm::Vec3(0, 0, 0) : points[0]};
+  for (const scm::Vec3& p : points) b.lo.minimize(p), b.hi.maximize(p);
+  return b;
+}
+
 double psnr(const scm::SurfaceDistance& d) { return 20.0 * std::log10(d.diagonal / d.rms); }
 
 // The byte offset at which each level of an .scm file is complete.
@@ -202,9 +257,8 @@ std::vector<std::size_t> level_prefix_bytes(const scm::ScmDecoder& d) {
 
 void evaluate_rate(const std::string& name, const scm::TriangleMesh& input, const scm::ScmHierarchy& uniform,
                    const Settings& s, const fs::path& work, Csv& rate) {
-  for (int bits : s.scm_bits) {
-    scm::ScmEncodeOptions o;
-    o.quantization_bits = bits;
+  // The file read level by level: the bytes up to each level, its PSNR.
+  auto prefixes = [&](const scm::ScmEncodeOptions& o, const char* codec, double parameter) {
     const std::vector<std::uint8_t> bytes = scm::encode_scm(uniform, o);
     scm::ScmDecoder d;
     if (d.feed(bytes) != scm::ScmDecoder::Status::Complete) throw scm::Error(scm::ErrorCode::Io, d.error());
@@ -213,8 +267,25 @@ void evaluate_rate(const std::string& name, const scm::TriangleMesh& input, cons
     for (int l = 0; l <= got.finest_level() && l < static_cast<int>(ends.size()); ++l) {
       const scm::TriangleMesh m = got.level_mesh(l);
       const scm::SurfaceDistance dist = distance_to(input, m, s);
-      rate.row(name, "scm", bits, l, m.triangles.size(), ends[l], psnr(dist), dist.rms / dist.diagonal);
+      rate.row(name, codec, parameter, l, m.triangles.size(), ends[l], psnr(dist), dist.rms / dist.diagonal);
     }
+  };
+  for (int bits : s.scm_bits) {
+    scm::ScmEncodeOptions o;
+    o.quantization_bits = bits;
+    prefixes(o, "scm", bits);
+  }
+  // A step per level from each level's own error (level_steps_from_errors),
+  // the 24-bit grid as the floor.
+  std::vector<double> level_rms;
+  for (int l = 0; l <= uniform.finest_level(); ++l) level_rms.push_back(distance_to(input, uniform.level_mesh(l), s).rms);
+  for (double fraction : s.step_fractions) {
+    scm::ScmEncodeOptions o;
+    o.quantization_bits = 24;
+    const Vec3Box box = bounding_box(uniform.positions);
+    o.level_steps =
+        scm::level_steps_from_errors(level_rms, box.largest_extent() / ((1 << 24) - 1), fraction, s.step_growth);
+    prefixes(o, "scm-steps", fraction);
   }
   for (int bits : s.draco_bits) {
     const scm::bench::DracoRoundTrip r = scm::bench::draco_round_trip(input, bits, work, true);
@@ -355,14 +426,18 @@ int main(int argc, char** argv) {
   try {
     std::string out;
     bool quick = false;
+    bool lod_only = false;   // only lod.csv (for work on the LODs)
+    bool rate_only = false;  // only rate.csv (for work on the coding)
     std::vector<std::string> meshes;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       if (a == "--scale-one" && i + 1 < argc) return scale_one(argv[i + 1]);
       if (a == "--out" && i + 1 < argc) out = argv[++i];
       else if (a == "--quick") quick = true;
+      else if (a == "--lod-only") lod_only = true;
+      else if (a == "--rate-only") rate_only = true;
       else if (a == "-h" || a == "--help") {
-        std::printf("usage: evaluate --out DIR [--quick] [MESH ...]\n");
+        std::printf("usage: evaluate --out DIR [--quick] [--lod-only | --rate-only] [MESH ...]\n");
         return 0;
       } else meshes.push_back(a);
     }
@@ -370,7 +445,17 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "evaluate: --out DIR is required\nusage: evaluate --out DIR [--quick] [MESH ...]\n");
       return 2;
     }
-    const Settings s = quick ? quick_settings() : Settings{};
+    Settings s = quick ? quick_settings() : Settings{};
+    if (const char* f = std::getenv("SCM_EVAL_STEP_FRACTIONS")) {  // experiments: "2,4,8"
+      s.step_fractions.clear();
+      for (std::stringstream in(f); in.good();) {
+        double v = 0.0;
+        char comma = 0;
+        if (in >> v) s.step_fractions.push_back(v);
+        in >> comma;
+      }
+    }
+    if (const char* g = std::getenv("SCM_EVAL_STEP_GROWTH")) s.step_growth = std::atof(g);
     if (meshes.empty()) meshes = default_meshes(quick);
     fs::create_directories(out);
     const fs::path work = fs::path(out) / "work";
@@ -403,11 +488,14 @@ int main(int argc, char** argv) {
       uniform.remesh = scm::refine(*uniform.domain, uniform.base, refine);
       uniform.timings.refine = seconds_since(t1);
       const double seconds = seconds_since(t0);
-      evaluate_lod(name, input, uniform, seconds, s, lod);
+      if (!rate_only) evaluate_lod(name, input, uniform, seconds, s, lod);
+      if (lod_only) continue;
       evaluate_rate(name, input, uniform.remesh.hierarchy, s, work, rate);
+      if (rate_only) continue;
       evaluate_decode(name, uniform.remesh.hierarchy, s, work, decode);
     }
 
+    if (lod_only || rate_only) return 0;
     Csv scaling(fs::path(out) / "scaling.csv",
                 "source,triangles,read_s,parametrize_s,base_mesh_s,refine_s,encode_s,decode_s,read_mb,"
                 "parametrize_mb,base_mesh_mb,refine_mb,encode_mb,decode_mb");

@@ -74,6 +74,11 @@ def lower_envelope(curves):
     return out
 
 
+def median(v):
+    v = sorted(x for x in v if not math.isnan(x))
+    return v[len(v) // 2] if v else float("nan")
+
+
 def fit_exponent(xs, ys):
     pts = [(math.log(x), math.log(y)) for x, y in zip(xs, ys) if x > 0 and y > 0]
     if len(pts) < 2:
@@ -97,13 +102,13 @@ def check_plausible(inputs, lod, rate, scaling):
         for r in lod:
             if r["mesh"] == m and r["method"] == "meshopt" and num(r["triangles"]) > num(r["parameter"]):
                 fail(f"{m}: meshoptimizer returned {r['triangles']} triangles for a budget of {r['parameter']}")
-        for bits in {r["bits"] for r in rate if r["mesh"] == m and r["codec"] == "scm"}:
+        for codec, bits in {(r["codec"], r["bits"]) for r in rate if r["mesh"] == m and r["codec"] != "draco"}:
             rows = sorted((int(r["level"]), num(r["bytes"]), num(r["psnr"])) for r in rate
-                          if r["mesh"] == m and r["codec"] == "scm" and r["bits"] == bits)
+                          if r["mesh"] == m and r["codec"] == codec and r["bits"] == bits)
             if any(b[1] <= a[1] for a, b in zip(rows, rows[1:])):
-                fail(f"{m}: the .scm prefix does not grow level by level at {bits} bits")
+                fail(f"{m}: the .scm prefix does not grow level by level ({codec} {bits})")
             if any(b[2] < a[2] - 0.5 for a, b in zip(rows, rows[1:])):
-                fail(f"{m}: the PSNR of the .scm falls from one level to the next at {bits} bits")
+                fail(f"{m}: the PSNR of the .scm falls from one level to the next ({codec} {bits})")
         draco = sorted((int(r["bits"]), num(r["psnr"])) for r in rate if r["mesh"] == m and r["codec"] == "draco")
         if not draco or any(b[1] < a[1] - 0.5 for a, b in zip(draco, draco[1:])):
             fail(f"{m}: Draco's PSNR does not rise with its bits: {draco}")
@@ -157,7 +162,7 @@ def main():
     # Error against triangle count.
     fig, axes = grid(len(meshes))
     styles = {"scm-uniform": ("o-", "ours, uniform levels"), "scm-adaptive": ("s-", "ours, adaptive"),
-              "meshopt": ("^-", "meshoptimizer")}
+              "scm-budget-fit": ("D-", "ours, --triangles N --fit"), "meshopt": ("^-", "meshoptimizer")}
     for ax, m in zip(axes, meshes):
         for method, (style, label) in styles.items():
             rows = sorted((num(r["triangles"]), num(r["rms"]) * 100) for r in lod
@@ -174,6 +179,11 @@ def main():
             rows = sorted((num(r["bytes"]), num(r["psnr"])) for r in rate
                           if r["mesh"] == m and r["codec"] == "scm" and r["bits"] == bits)
             ax.semilogx([r[0] for r in rows], [r[1] for r in rows], "o-", ms=3, label=f".scm {bits} bits, by level")
+        for fraction in sorted({r["bits"] for r in rate if r["mesh"] == m and r["codec"] == "scm-steps"}, key=float):
+            rows = sorted((num(r["bytes"]), num(r["psnr"])) for r in rate
+                          if r["mesh"] == m and r["codec"] == "scm-steps" and r["bits"] == fraction)
+            ax.semilogx([r[0] for r in rows], [r[1] for r in rows], "s:", ms=3,
+                        label=f".scm, step per level {fraction} x its RMS")
         rows = sorted((num(r["bytes"]), num(r["psnr"])) for r in rate if r["mesh"] == m and r["codec"] == "draco")
         if rows:
             ax.semilogx([r[0] for r in rows], [r[1] for r in rows], "k^--", ms=4, label="Draco -qp 6-16, original")
@@ -214,8 +224,49 @@ def main():
                "interleaved runs on a shared machine, so quote ratios.\n")
     out.append("Inputs: " + ", ".join(f"{m} ({int(num(inputs[m]['triangles'])):,} triangles)" for m in meshes) + ".\n")
 
+    out.append("## LODs for engines: a triangle budget, fitted\n")
+    out.append("`scm-remesh --triangles N --fit` at N = 1/4, 1/8 and 1/16 of the input's triangles: adaptive "
+               "refinement to the budget (worst first by the symmetric distance, from a base mesh of N/32 "
+               "triangles), then every vertex placed by least squares against the input (`--fit`). Against "
+               "`meshopt_simplify` at the same triangle count; ratios are ours over meshoptimizer's, below 1 we "
+               "are closer. The bar: RMS at most 1.5, Hausdorff at most 1. In brackets, the same remesh before "
+               "the fit (its vertices on the input).\n")
+    out.append("| mesh | N | ours | RMS % | RMS ratio | Hausdorff % | Hausdorff ratio | bar met |")
+    out.append("|---|---|---|---|---|---|---|---|")
+    budget_rms, budget_h, met, meshes_met = [], [], 0, {}
+    for m in meshes:
+        mo = {r["parameter"]: r for r in lod if r["mesh"] == m and r["method"] == "meshopt"}
+        plain = {r["parameter"]: r for r in lod if r["mesh"] == m and r["method"] == "scm-budget"}
+        for r in lod:
+            if r["mesh"] != m or r["method"] != "scm-budget-fit":
+                continue
+            peer = mo.get(r["triangles"])
+            if peer is None:
+                continue
+            ratio = lambda a, key: num(a[key]) / num(peer[key]) if num(peer[key]) > 0 else float("inf")
+            rr, rh = ratio(r, "rms"), ratio(r, "hausdorff")
+            p = plain.get(r["parameter"])
+            before = f" ({fmt_ratio(ratio(p, 'rms'))})" if p else ""
+            before_h = f" ({fmt_ratio(ratio(p, 'hausdorff'))})" if p else ""
+            ok = rr <= 1.5 and rh <= 1.0
+            met += ok
+            meshes_met.setdefault(m, []).append(rr <= 1.5)
+            budget_rms.append(rr)
+            budget_h.append(rh)
+            out.append(f"| {m} | {int(num(r['parameter'])):,} | {int(num(r['triangles'])):,} | "
+                       f"{num(r['rms']) * 100:.3f} | {fmt_ratio(rr)}{before} | {num(r['hausdorff']) * 100:.3f} | "
+                       f"{fmt_ratio(rh)}{before_h} | {'yes' if ok else 'no'} |")
+    out.append("")
+    if budget_rms:
+        rms_ok = sum(1 for oks in meshes_met.values() if all(oks))
+        out.append(f"Median over {len(budget_rms)} budgets: RMS ratio {fmt_ratio(median(budget_rms))}, "
+                   f"Hausdorff ratio {fmt_ratio(median(budget_h))}. Both bars met at {met} of "
+                   f"{len(budget_rms)} budgets; the RMS bar alone on {rms_ok} of {len(meshes_met)} meshes at "
+                   "every budget.\n")
+
     out.append("## LODs: error against triangle count\n")
-    out.append("Our uniform levels and adaptive remeshes (`--max-error`) against `meshopt_simplify` on the "
+    out.append("Our uniform levels, adaptive remeshes (`--max-error`) and budgets (`--triangles`), each as it "
+               "is (vertices on the input) and fitted (`--fit`), against `meshopt_simplify` on the "
                "input at the same triangle count (meshoptimizer's simplifier, no border lock, target error "
                "unbounded so that the count decides). Ratios are ours over meshoptimizer's; below 1 we are "
                "closer. The columns at 1/4 to 1/16 of the input's triangles are the range a LOD chain "
@@ -242,18 +293,17 @@ def main():
             frac = t / n_in
             if 1 / 16 <= frac <= 1 / 4:
                 in_range.append((m, rr, rh))
-            what = ("level " + r["parameter"]) if r["method"] == "scm-uniform" else ("E = " + r["parameter"])
+            what = {"scm-uniform": "level ", "scm-uniform-fit": "level {}, fit",
+                    "scm-adaptive": "E = ", "scm-adaptive-fit": "E = {}, fit",
+                    "scm-budget": "N = {}", "scm-budget-fit": "N = {}, fit"}.get(r["method"], r["method"] + " ")
+            what = what.format(r["parameter"]) if "{}" in what else what + r["parameter"]
             out.append(f"| {m} | {what} | {t:,} | {int(num(peer['triangles'])):,} | 1/{n_in / t:.1f} | "
                        f"{num(r['rms']) * 100:.3f} | {fmt_ratio(rr)} | {num(r['hausdorff']) * 100:.2f} | "
                        f"{fmt_ratio(rh)} |")
     out.append("")
 
-    def med(v):
-        v = sorted(x for x in v if not math.isnan(x))
-        return v[len(v) // 2] if v else float("nan")
-
-    out.append(f"Median over all {len(ratios_rms)} pairs (inf where meshoptimizer is exact): RMS ratio {fmt_ratio(med(ratios_rms))}, Hausdorff ratio "
-               f"{fmt_ratio(med(ratios_h))}.")
+    out.append(f"Median over all {len(ratios_rms)} pairs (inf where meshoptimizer is exact): RMS ratio {fmt_ratio(median(ratios_rms))}, Hausdorff ratio "
+               f"{fmt_ratio(median(ratios_h))}.")
     if in_range:
         worst = {}
         for m, rr, rh in in_range:
@@ -275,19 +325,39 @@ def main():
     out.append(f"![bytes against PSNR]({rel}/eval_rate.png)\n")
     out.append("| mesh | " + " | ".join(f"{t} dB" for t in PSNR_TARGETS) + " |")
     out.append("|---|" + "---|" * len(PSNR_TARGETS))
+    def curves(m, codec):
+        return [[(num(r["psnr"]), num(r["bytes"])) for r in rate
+                 if r["mesh"] == m and r["codec"] == codec and r["bits"] == bits]
+                for bits in {r["bits"] for r in rate if r["mesh"] == m and r["codec"] == codec}]
+
+    better, cells_all, wins = 0, 0, 0
+    per_level_rows = []
     for m in meshes:
-        scm_curves = []
-        for bits in {r["bits"] for r in rate if r["mesh"] == m and r["codec"] == "scm"}:
-            scm_curves.append([(num(r["psnr"]), num(r["bytes"])) for r in rate
-                               if r["mesh"] == m and r["codec"] == "scm" and r["bits"] == bits])
-        ours = lower_envelope(scm_curves)
-        draco = lower_envelope([[(num(r["psnr"]), num(r["bytes"])) for r in rate
-                                 if r["mesh"] == m and r["codec"] == "draco"]])
-        cells = []
+        one_step = lower_envelope(curves(m, "scm"))
+        ours = lower_envelope(curves(m, "scm") + curves(m, "scm-steps"))
+        # Draco: one curve through its bit counts (one point each).
+        draco = lower_envelope([[p for c in curves(m, "draco") for p in c]])
+        cells, cells_one = [], []
         for t in PSNR_TARGETS:
-            o, d = ours[t], draco[t]
+            o, o1, d = ours[t], one_step[t], draco[t]
             cells.append(fmt_ratio(o / d) if o is not None and d is not None else "n/a")
+            cells_one.append(fmt_ratio(o1 / d) if o1 is not None and d is not None else "n/a")
+            if o is not None and d is not None:
+                cells_all += 1
+                wins += o < d
+                better += o1 is not None and o < o1 * 0.995
         out.append(f"| {m} | " + " | ".join(cells) + " |")
+        per_level_rows.append(f"| {m} | " + " | ".join(cells_one) + " |")
+    out.append("")
+    out.append(f"Ours is the fewest bytes over every file measured: one step for all levels (10, 12, 14 bits) or a "
+               f"step per level from each level's own RMS error (`--level-steps F`, "
+               f"[why it rarely pays](design/quantization_steps.md), F = "
+               f"{', '.join(sorted({r['bits'] for r in rate if r['codec'] == 'scm-steps'}, key=float))}). The "
+               f"per-level steps are the smaller file at {better} of the {cells_all} cells both reach; we are "
+               f"smaller than Draco at {wins} of them. With one step per file only:\n")
+    out.append("| mesh | " + " | ".join(f"{t} dB" for t in PSNR_TARGETS) + " |")
+    out.append("|---|" + "---|" * len(PSNR_TARGETS))
+    out.extend(per_level_rows)
     out.append("\n")
 
     out.append("## Decoding speed\n")

@@ -3,6 +3,7 @@
 #include "cli_common.h"
 #include "scm/core/error.h"
 #include "scm/core/files.h"
+#include "scm/fit/fit.h"
 #include "scm/format/scm_encode.h"
 #include "scm/io/mesh_io.h"
 #include "scm/lift/attributes.h"
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <set>
 
 namespace scm::cli {
@@ -56,13 +58,18 @@ std::vector<int> finest_first(std::vector<int> levels) {
   return levels;
 }
 
-// Named LOD<i> in a chain, level<k> otherwise.
+// Named LOD<i> in a chain, level<k> otherwise; fitted where --fit asks
+// (the finest level against itself stays as it is).
 std::vector<scm::LodMesh> lod_meshes(const scm::ScmHierarchy& h, const scm::VertexAttributes& attributes,
-                                     const std::vector<int>& levels, bool chain) {
+                                     const std::vector<int>& levels, bool chain, const MeshOutputOptions& o) {
+  std::optional<scm::TriangleMesh> finest;
+  if (o.fit && !o.fit_to) finest = h.level_mesh(h.finest_level());
+  const scm::TriangleMesh* surface = o.fit_to ? o.fit_to : finest ? &*finest : nullptr;
   std::vector<scm::LodMesh> out;
   for (std::size_t i = 0; i < levels.size(); ++i) {
     scm::LodMesh m;
     m.mesh = h.level_mesh(levels[i]);
+    if (surface && (o.fit_to || levels[i] < h.finest_level())) m.mesh = scm::fit_to_surface(m.mesh, *surface);
     m.attributes = scm::first_vertices(attributes, h.levels[levels[i]].n_vertices);
     m.name = chain ? "LOD" + std::to_string(i) : "level" + std::to_string(levels[i]);
     out.push_back(std::move(m));
@@ -139,6 +146,11 @@ void add_mesh_output_options(CLI::App& app, MeshOutputOptions& o, bool attribute
         ->check(integer_in(1, 30))
         ->group(group);
   }
+  app.add_flag("--fit", o.fit,
+               "place each level written by least squares against the input (from a .scm file: against its "
+               "finest level, which itself stays as it is): its vertices leave the surface to about halve its RMS "
+               "distance, as a level of detail of its own may; connectivity is kept and no triangle turns over")
+      ->group("Output");
   app.add_option("--draco-speed", o.gltf.draco_speed, "Draco: encoding speed, 0 (smallest) to 10 (fastest)")
       ->type_name("S")
       ->check(integer_in(0, 10))
@@ -221,8 +233,10 @@ std::string lod_path(const std::string& path, int lod) {
   return stem + "_LOD" + std::to_string(lod) + (has_ext ? path.substr(dot) : std::string());
 }
 
-void write_mesh_output(const std::string& path, const scm::LodMesh& m, const scm::Material* material,
-                       const std::vector<scm::Image>& images, const MeshOutputOptions& o) {
+namespace {
+
+void write_one_mesh(const std::string& path, const scm::LodMesh& m, const scm::Material* material,
+                    const std::vector<scm::Image>& images, const MeshOutputOptions& o) {
   const std::string ext = scm::file_extension(path);
   if (gltf_extension(ext)) return scm::write_gltf(path, {m}, material, images, o.gltf);
   if (ext == "drc") return scm::write_drc(path, m, o.gltf);
@@ -231,11 +245,21 @@ void write_mesh_output(const std::string& path, const scm::LodMesh& m, const scm
   scm::write_mesh(path, m.mesh, m.attributes);
 }
 
+}  // namespace
+
+void write_mesh_output(const std::string& path, const scm::LodMesh& m, const scm::Material* material,
+                       const std::vector<scm::Image>& images, const MeshOutputOptions& o) {
+  if (!o.fit || !o.fit_to) return write_one_mesh(path, m, material, images, o);
+  scm::LodMesh fitted = m;
+  fitted.mesh = scm::fit_to_surface(m.mesh, *o.fit_to);
+  write_one_mesh(path, fitted, material, images, o);
+}
+
 std::vector<std::string> write_levels(const std::string& path, const scm::ScmHierarchy& h,
                                       const scm::VertexAttributes& attributes, const std::vector<int>& levels,
                                       const LevelChoice& c, const LevelTable& t, const scm::Material* material,
                                       const std::vector<scm::Image>& images, const MeshOutputOptions& o) {
-  std::vector<scm::LodMesh> meshes = lod_meshes(h, attributes, levels, c.chain());
+  std::vector<scm::LodMesh> meshes = lod_meshes(h, attributes, levels, c.chain(), o);
   std::vector<std::string> written;
   if (c.lod_chain) {
     std::vector<double> errors;
@@ -249,7 +273,7 @@ std::vector<std::string> write_levels(const std::string& path, const scm::ScmHie
     const std::string p = c.lod_files ? lod_path(path, static_cast<int>(i))
                           : c.all     ? level_path(path, levels[i])
                                       : path;
-    write_mesh_output(p, meshes[i], material, images, o);
+    write_one_mesh(p, meshes[i], material, images, o);
     written.push_back(p);
   }
   return written;

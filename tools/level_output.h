@@ -29,6 +29,11 @@ struct LevelChoice {
 
 struct MeshOutputOptions {
   scm::GltfWriteOptions gltf;
+  /// --fit: every level written is placed by least squares against the
+  /// surface it stands for (scm/fit/fit.h): `fit_to` when set (the input of
+  /// a remesh), else the hierarchy's finest level (a file's most faithful).
+  bool fit = false;
+  const scm::TriangleMesh* fit_to = nullptr;
 };
 
 /// The level options (group "Which levels").
@@ -81,7 +86,8 @@ void report_levels(const char* tool, const std::vector<int>& levels, const Level
                    const std::vector<std::string>& written, const LevelChoice& choice, const std::string& output);
 
 /// One mesh to `path` by extension (OBJ with a textured material gets its
-/// MTL and images). Throws scm::Error.
+/// MTL and images), fitted to options.fit_to first when options.fit asks
+/// for it. Throws scm::Error.
 void write_mesh_output(const std::string& path, const scm::LodMesh& mesh, const scm::Material* material,
                        const std::vector<scm::Image>& images, const MeshOutputOptions& options);
 

@@ -25,7 +25,8 @@ std::vector<std::pair<std::string, E>> named(std::initializer_list<E> values) {
 
 }  // namespace
 
-RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& options, GltfWriteOptions* also) {
+RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& options, GltfWriteOptions* also,
+                                       bool budget) {
   RemeshOptions& ro = options.remesh;
   ScmEncodeOptions& eo = options.encode;
   RemeshOptionHandles h;
@@ -54,6 +55,18 @@ RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& option
                         ->type_name("D")
                         ->check(number_in(0, 1e300, true))
                         ->group(refinement);
+  if (budget)
+    h.triangles = app.add_option_function<std::size_t>(
+                       "--triangles",
+                       [&](std::size_t n) {
+                         ro.refine.adaptive = true;
+                         ro.refine.target_triangles = n;
+                       },
+                       "adaptive, a budget instead of a bound: about N triangles (within 2%), refined worst first by "
+                       "the symmetric distance to the input; the bound reached is reported")
+                    ->type_name("N")
+                    ->check(integer_in(1, 1 << 26))
+                    ->group(refinement);
   h.max_level =
       app.add_option("--max-level", ro.refine.max_level,
                      "adaptive: refine no triangle beyond level L; where that is not enough, a warning says so")
@@ -80,6 +93,25 @@ RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& option
                  "default, is lossless")
       ->type_name("N")
       ->check(integer_in(1, 30))
+      ->group(coding);
+  app.add_option("--target-error", options.target_error_relative,
+                 "end the file at the first level whose error (the largest distance of the input from it, as the "
+                 "file states it) is within E times the bounding-box diagonal")
+      ->type_name("E")
+      ->check(number_in(0, 1, true))
+      ->group(coding);
+  app.add_option("--max-bytes", options.max_bytes,
+                 "end the file at the most levels that fit in B bytes (the finest dropped first)")
+      ->type_name("B")
+      ->check(integer_in(1, 1ll << 40))
+      ->group(coding);
+  app.add_option("--level-steps", options.level_step_fraction,
+                 "quantized: a grid step per level, F times that level's RMS distance from the input (at most "
+                 "twice the next finer level's, never finer than --quantization-bits): smaller first prefixes "
+                 "for a progressive reader, larger files from about 60 dB PSNR on "
+                 "(docs/design/quantization_steps.md)")
+      ->type_name("F")
+      ->check(number_in(0, 16))
       ->group(coding);
   add_choice(app, "--coefficient-frame", eo.local_frame, {{"local", true}, {"xyz", false}},
              "quantized: local (residuals along the parent edge, across it and along the normal; up to 13% "
@@ -271,12 +303,19 @@ bool is_remesh_only(const CLI::Option& o) {
 void check_remesh_options(const RemeshOptionHandles& h, const RemeshToScmOptions& options, bool scm_output) {
   if (h.max_error->count() > 0 && h.max_error_abs->count() > 0)
     throw UsageError("give the bound once: --max-error (relative) or --max-error-abs (absolute)");
-  const bool adaptive = h.max_error->count() > 0 || h.max_error_abs->count() > 0;
+  const bool budget = h.triangles && h.triangles->count() > 0;
+  if (budget && (h.max_error->count() > 0 || h.max_error_abs->count() > 0))
+    throw UsageError("give a bound (--max-error) or a budget (--triangles), not both");
+  const bool adaptive = h.max_error->count() > 0 || h.max_error_abs->count() > 0 || budget;
   if (adaptive && h.levels->count() > 0)
     throw UsageError("--levels is for uniform refinement; with --max-error cap the depth with --max-level");
   if (!adaptive && h.max_level->count() > 0)
-    throw UsageError("--max-level caps adaptive refinement: give --max-error too (or use --levels)");
+    throw UsageError("--max-level caps adaptive refinement: give --max-error or --triangles too (or use --levels)");
   if (!scm_output && options.encode.quantization_bits > 0) throw UsageError("--quantization-bits is for .scm output");
+  if (!scm_output && options.level_step_fraction > 0.0) throw UsageError("--level-steps is for .scm output");
+  if (!scm_output && (options.target_error_relative > 0.0 || options.max_bytes > 0))
+    throw UsageError("--target-error and --max-bytes end a .scm file early: for mesh output choose a level "
+                     "(--max-error, --triangles)");
   if (!scm_output && options.normal_lift) throw UsageError("--normal-lift is for .scm output");
   // The rules between the file's options are the library's.
   try {

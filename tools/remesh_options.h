@@ -16,13 +16,16 @@ struct RemeshOptionHandles {
   CLI::Option* max_error = nullptr;
   CLI::Option* max_error_abs = nullptr;
   CLI::Option* max_level = nullptr;
+  CLI::Option* triangles = nullptr;
 };
 
 /// Refinement, .scm coding, textures, parametrization and base mesh,
 /// smoothing. `also`, when given, gets --texcoord-bits, --normal-bits and
 /// --color-bits as well (a tool whose output may be Draco instead).
+/// `budget`: also --triangles N, a triangle budget for the refinement (a
+/// tool whose --triangles chooses a level leaves it out).
 RemeshOptionHandles add_remesh_options(CLI::App& app, scm::RemeshToScmOptions& options,
-                                       scm::GltfWriteOptions* also = nullptr);
+                                       scm::GltfWriteOptions* also = nullptr, bool budget = true);
 
 /// Whether `o` is one of add_remesh_options' options that only a remesh
 /// uses (not the attribute bits, which glTF and Draco output share).

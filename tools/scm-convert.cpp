@@ -65,7 +65,8 @@ int parse(int argc, char** argv, Settings& s) {
   cli::add_mesh_input_options(app, s.input_options);
   // --levels, --max-error and --max-error-abs are the remesh's; from a .scm
   // they choose the level (below).
-  s.handles = cli::add_remesh_options(app, s.options, &s.output_options.gltf);
+  // --triangles here chooses a level (add_level_choice_options), not a budget.
+  s.handles = cli::add_remesh_options(app, s.options, &s.output_options.gltf, false);
   const char* which = "Which levels (from a .scm, or with --remesh)";
   app.add_option("--level", s.choice.level, "level N (0 = the base mesh)")
       ->type_name("N")
@@ -103,6 +104,10 @@ int parse(int argc, char** argv, Settings& s) {
       if (s.handles.max_error_abs->count() > 0) s.choice.max_error_abs = s.options.remesh.refine.max_error;
     }
     const bool writes_levels = in == "scm" || (s.remesh && out != "scm");
+    if (s.output_options.fit && !writes_levels)
+      throw cli::UsageError(out == "scm" ? "--fit places mesh output; the levels of a .scm stay on the surface"
+                                         : "--fit places the levels of a hierarchy: add --remesh (or convert from a "
+                                           ".scm)");
     if (!writes_levels && (s.choice.level >= 0 || !s.choice.triangles.empty() || s.choice.all || s.choice.chain()))
       throw cli::UsageError(out == "scm" ? "a .scm holds every level: level choices are for mesh output"
                                          : "choosing levels needs a hierarchy: add --remesh (or convert from a .scm)");
@@ -227,7 +232,7 @@ int from_mesh(Settings& s) {
       case RemeshToScmStage::Options: return cli::kUsage;
       case RemeshToScmStage::Input: return cli::exit_code_for_input(e);
       case RemeshToScmStage::Attributes: return e.code() == ErrorCode::InvalidArgument ? cli::kUsage : cli::kProcessing;
-      case RemeshToScmStage::Encode: return cli::kOutputWrite;
+      case RemeshToScmStage::Encode: return e.code() == ErrorCode::InvalidArgument ? cli::kProcessing : cli::kOutputWrite;
       default: return cli::kProcessing;
     }
   }
@@ -248,6 +253,7 @@ int from_mesh(Settings& s) {
                    r.bytes.size(), s.output.c_str());
     return cli::kOk;
   }
+  s.output_options.fit_to = &r.input;  // --fit: against the input, not the finest level
   return write_hierarchy(s, r.remesh.remesh.hierarchy, r.attributes, r.level_error, r.report.bbox_diagonal,
                          r.material ? &*r.material : nullptr, r.images);
 }

@@ -36,9 +36,11 @@ surface (Labsik, Hormann, Greiner: MIPS remeshing). A disk is remeshed as one
 piece; a closed surface, one with holes, of higher genus or in several parts
 is cut into disk charts that are remeshed on shared boundary vertices and
 merged into one watertight hierarchy (--charts and the other chart options).
-Refinement is uniform (--levels) or adaptive to an error bound (--max-error):
-then only triangles farther than the bound from the input are split, and the
-mesh stays crack-free (red-green closure) and balanced.
+Refinement is uniform (--levels) or adaptive to an error bound (--max-error)
+or to a triangle budget (--triangles): then only triangles farther than the
+bound from the input are split (the worst first, for a budget), and the mesh
+stays crack-free (red-green closure) and balanced. A level of detail for an
+engine: --triangles N --fit (its vertices placed by least squares).
 
 Input:  OBJ, PLY, OFF or STL (read as stored: vertices are never welded);
         glTF, GLB or Draco (.drc), welded by position (glTF stores vertices
@@ -118,6 +120,9 @@ int parse(int argc, char** argv, Settings& s) {
                             "': use .scm, .obj, .ply, .off, .stl, .gltf, .glb or .drc");
     if (ext == "scm" && s.all_levels)
       throw cli::UsageError("--all-levels writes meshes; a .scm file holds every level already");
+    if (ext == "scm" && s.output_options.fit)
+      throw cli::UsageError("--fit places mesh output; the levels of a .scm stay on the surface (scm-extract-lod "
+                            "--fit places the levels it writes)");
     cli::check_remesh_options(handles, s.options, ext == "scm");
     cli::check_mesh_output(s.output_options, ext);
   });
@@ -246,7 +251,19 @@ nlohmann::json stats_json(const Settings& s, const RemeshToScmResult& result, cl
                                {"triangles", final_triangles},
                                {"triangles_per_input_triangle",
                                 static_cast<double>(final_triangles) / static_cast<double>(input.triangles.size())}};
-  if (ro.adaptive) {
+  if (ro.target_triangles > 0) {
+    // A budget: the bound the search found, measured both ways at the
+    // points checked (RefineOptions::symmetric), and no bound of the user's.
+    refinement["mode"] = "budget";
+    refinement["target_triangles"] = ro.target_triangles;
+    refinement["budget_bound"] = r.remesh.budget_bound;
+    refinement["budget_bound_relative"] = r.remesh.budget_bound / diagonal;
+    refinement["budget_refinements"] = r.remesh.budget_searches;
+    refinement["symmetric_error_bound"] = r.remesh.error_bound;
+    refinement["symmetric_error_bound_relative"] = r.remesh.error_bound / diagonal;
+    refinement["error_check"] = to_string(ro.error_check == ErrorCheck::Crossings ? ErrorCheck::Samples : ro.error_check);
+    refinement["checked_points"] = r.remesh.error_samples;
+  } else if (ro.adaptive) {
     refinement["max_error"] = ro.max_error;
     refinement["max_error_relative"] = ro.max_error / diagonal;
     refinement["max_level"] = ro.max_level;
@@ -345,7 +362,10 @@ int exit_code_for(const RemeshToScmError& e, const Settings& s) {
       std::fprintf(stderr, "scm-remesh: texture baking failed: %s\n", e.what());
       return cli::kProcessing;
     case RemeshToScmStage::Encode:
-    default: std::fprintf(stderr, "scm-remesh: %s\n", e.what()); return cli::kOutputWrite;
+    default:
+      std::fprintf(stderr, "scm-remesh: %s\n", e.what());
+      // A byte budget the base mesh alone exceeds is not an output fault.
+      return e.code() == ErrorCode::InvalidArgument ? cli::kProcessing : cli::kOutputWrite;
   }
 }
 
@@ -394,7 +414,18 @@ void report_remesh(const Settings& s, const RemeshToScmResult& result) {
                  r.param.full_sweep_equivalents, r.param.seconds, r.base.triangles.size(), r.base.uv.size(),
                  h.finest_level(), r.remesh.levels.back().n_triangles);
   const RefineOptions& ro = result.remesh_options.refine;
-  if (ro.adaptive) {
+  if (ro.target_triangles > 0) {
+    if (!s.quiet)
+      std::fprintf(stderr,
+                   "scm-remesh: budget of %zu triangles: %zu triangles (%+.1f%%), finest level %d, the input and "
+                   "the remesh within %.4g%% of the diagonal of each other at the points checked (a bound found "
+                   "in %d refinements)\n",
+                   ro.target_triangles, r.remesh.levels.back().n_triangles,
+                   100.0 * (static_cast<double>(r.remesh.levels.back().n_triangles) /
+                                static_cast<double>(ro.target_triangles) -
+                            1.0),
+                   h.finest_level(), 100.0 * r.remesh.error_bound / diagonal, r.remesh.budget_searches);
+  } else if (ro.adaptive) {
     if (!s.quiet)
       std::fprintf(stderr,
                    "scm-remesh: adaptive: bound %.6g (%.4g%% of the diagonal), reached %.6g (%.4g%%) over %zu input "
@@ -496,6 +527,7 @@ int run(Settings& s) {
   const ScmHierarchy& h = r.remesh.hierarchy;
   auto level_attributes = [&](int l) { return first_vertices(result.attributes, h.levels[l].n_vertices); };
 
+  s.output_options.fit_to = &result.input;  // --fit: against the input
   try {
     const Material* material = result.material ? &*result.material : nullptr;
     auto lod = [&](int l) { return LodMesh{h.level_mesh(l), level_attributes(l), 0.0, ""}; };

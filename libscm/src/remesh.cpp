@@ -17,11 +17,23 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 
 }  // namespace
 
+BaseMeshOptions base_options_for(const RemeshOptions& options) {
+  BaseMeshOptions base = options.base;
+  const std::size_t budget = options.refine.target_triangles;
+  if (budget > 0 && options.budget_base_divisor > 0.0) {
+    const double wanted = std::min(1000.0, static_cast<double>(budget) / options.budget_base_divisor);
+    base.target_triangles = std::max(base.target_triangles, static_cast<int>(wanted));
+  }
+  return base;
+}
+
 RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   // Options first: a typo should not cost a whole parametrization.
   check_base_mesh_options(options.base);
   check_refine_options(options.refine);
+  if (!(options.budget_base_divisor >= 0.0))
+    throw Error(ErrorCode::InvalidArgument, "the budget's base divisor must be >= 0");
   RemeshResult result;
 
   auto t = std::chrono::steady_clock::now();
@@ -39,7 +51,7 @@ RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& options) {
   t = std::chrono::steady_clock::now();
   report(options.progress, "base mesh", 0.0);
   result.domain = std::make_unique<ParamDomain>(disk, result.param.uv);
-  result.base = build_base_mesh(*result.domain, options.base);
+  result.base = build_base_mesh(*result.domain, base_options_for(options));
   result.timings.base_mesh = seconds_since(t);
   report(options.progress, "base mesh", 1.0);
 

@@ -5,7 +5,9 @@
 #include "scm/texture/bake.h"
 #include "scm/topology/orientation.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <utility>
@@ -28,6 +30,30 @@ auto at_stage(RemeshToScmStage stage, F&& f) -> decltype(f()) {
   } catch (const Error& e) {
     throw RemeshToScmError(stage, e);
   }
+}
+
+std::string percent_of(double distance, double diagonal) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%.3g%% of the diagonal", 100.0 * distance / (diagonal > 0.0 ? diagonal : 1.0));
+  return text;
+}
+
+// The result as if the remesh had ended at level `last`: what the file
+// holds, and the rest of the result agreeing with it.
+void truncate_to_level(RemeshToScmResult& out, int last) {
+  RefinedRemesh& r = out.remesh.remesh;
+  r.hierarchy = coarsest_levels(r.hierarchy, last);
+  const std::size_t n = r.hierarchy.positions.size();
+  r.levels.resize(last + 1);
+  r.locations.resize(n);
+  r.boundary_s.resize(n);
+  out.attributes = first_vertices(out.attributes, n);
+  out.level_error.resize(last + 1);
+  // The remesh's own figures now describe the level the file ends at.
+  r.error_bound = out.level_error[last];
+  r.over_bound_at_max_level = 0;
+  if (!out.decoded.levels.empty()) out.decoded = coarsest_levels(out.decoded, last);
+  if (out.normal_lift.size() > static_cast<std::size_t>(last)) out.normal_lift.resize(last);
 }
 
 int effective_tangent_shift(const RemeshToScmOptions& o) {
@@ -54,6 +80,14 @@ void check_remesh_to_scm_options(const RemeshToScmOptions& o) {
     refuse(
         "normal lifting moves the vertices that the error bound was checked on, so the bound would not hold: "
         "use it with uniform refinement");
+  if (o.max_error_relative > 0.0 && o.remesh.refine.target_triangles > 0)
+    refuse("give a bound (the relative error) or a triangle budget, not both");
+  if (!(o.target_error_relative >= 0.0 && o.target_error_relative <= 1.0))
+    refuse("the target error must be in (0, 1] (a fraction of the bounding-box diagonal), or 0 for none");
+  if (!(o.level_step_fraction >= 0.0 && o.level_step_fraction <= 16.0))
+    refuse("the per-level step fraction must be in [0, 16] (0: one step for all levels)");
+  if (o.level_step_fraction > 0.0 && !quantized)
+    refuse("a step per level needs quantized positions (quantization bits): their grid is the finest step");
   const int shift = effective_tangent_shift(o);
   if (shift < 0 || shift > ScmHeader::kMaxTangentShift)
     refuse("the tangent shift must be in [0, " + std::to_string(ScmHeader::kMaxTangentShift) + "], got " +
@@ -231,6 +265,24 @@ RemeshToScmResult remesh_to_scm(const RawMesh& input, const RemeshToScmOptions& 
       lift = std::make_unique<NormalLift>(out.input, options.normal_lift_options);
       so.place_new_vertices = lift->placement();
     }
+    // A step per level from each level's own error (before quantization):
+    // the symmetric RMS distance on area samples, as the evaluation
+    // measures it.
+    if (options.level_step_fraction > 0.0) {
+      DistanceOptions area;
+      area.include_vertices = false;
+      const DistanceReference reference(out.input, area);
+      std::vector<double> rms;
+      for (int l = 0; l <= h.finest_level(); ++l) {
+        report(progress, "level steps", static_cast<double>(l) / (h.finest_level() + 1));
+        rms.push_back(reference.compare(h.level_mesh(l)).rms);
+      }
+      Vec3 lo = h.positions[0], hi = lo;
+      for (const Vec3& p : h.positions) lo.minimize(p), hi.maximize(p);
+      const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+      const double grid = extent > 0.0 ? extent / static_cast<double>((1ll << so.quantization_bits) - 1) : 1.0;
+      so.level_steps = level_steps_from_errors(rms, grid, options.level_step_fraction);
+    }
     // Quantized, the errors are those of the decoded levels. Their
     // positions do not depend on deflate, so this pass stores the chunks
     // as they are instead of trying every deflate strategy twice.
@@ -268,7 +320,53 @@ RemeshToScmResult remesh_to_scm(const RawMesh& input, const RemeshToScmOptions& 
     so.level_error = out.level_error;
     std::optional<ScmMaterial> material;
     if (out.material) material = make_scm_material(*out.material, out.images);
-    out.bytes = encode_scm(h, so, file_attributes, material ? &*material : nullptr);
+    // Where the file ends: at the first level within the target error, and
+    // at the most levels that fit the byte budget (each level's chunk
+    // follows the coarser ones', so dropping the finest drops its bytes).
+    int last = h.finest_level();
+    std::string why;
+    if (options.target_error_relative > 0.0) {
+      const double target = options.target_error_relative * out.report.bbox_diagonal;
+      for (int l = 0; l <= h.finest_level(); ++l)
+        if (out.level_error[l] <= target) {
+          last = l;
+          why = "the first within the target error";
+          break;
+        }
+      if (!(out.level_error[last] <= target))
+        out.notes.push_back("no level reaches the target error: the finest, level " + std::to_string(last) + ", is " +
+                            percent_of(out.level_error[last], out.report.bbox_diagonal) +
+                            " from the input (refine further)");
+    }
+    // The whole hierarchy's box, so that a file of fewer levels holds the
+    // levels it keeps on the same grid (as decoded and measured above).
+    Vec3 box_lo = h.positions[0], box_hi = box_lo;
+    for (const Vec3& p : h.positions) box_lo.minimize(p), box_hi.maximize(p);
+    auto encode_up_to = [&](int k) {
+      ScmEncodeOptions sk = so;
+      sk.box = std::array<Vec3, 2>{box_lo, box_hi};
+      sk.level_error.resize(k + 1);
+      if (!sk.level_steps.empty()) sk.level_steps.resize(k + 1);
+      const ScmHierarchy hk = k == h.finest_level() ? ScmHierarchy{} : coarsest_levels(h, k);
+      return encode_scm(k == h.finest_level() ? h : hk, sk,
+                        first_vertices(file_attributes, h.levels[k].n_vertices), material ? &*material : nullptr);
+    };
+    out.bytes = encode_up_to(last);
+    while (options.max_bytes > 0 && out.bytes.size() > options.max_bytes && last > 0) {
+      out.bytes = encode_up_to(--last);
+      why = "the most that fit in " + std::to_string(options.max_bytes) + " bytes";
+    }
+    if (options.max_bytes > 0 && out.bytes.size() > options.max_bytes)
+      throw Error(ErrorCode::InvalidArgument,
+                  "not even the base mesh fits in " + std::to_string(options.max_bytes) + " bytes: it takes " +
+                      std::to_string(out.bytes.size()) +
+                      " (allow more bytes, or make the base smaller: fewer --base-triangles or --quantization-bits)");
+    if (last < h.finest_level()) {
+      out.notes.push_back("the file ends at level " + std::to_string(last) + " of " +
+                          std::to_string(h.finest_level()) + ", " + why + " (" +
+                          percent_of(out.level_error[last], out.report.bbox_diagonal) + " from the input)");
+      truncate_to_level(out, last);
+    }
   });
   return out;
 }

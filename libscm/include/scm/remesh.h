@@ -27,8 +27,23 @@ struct RemeshOptions {
   /// remesh_surface on anything but a disk: the charts and how the curves
   /// between them are sampled.
   AtlasOptions atlas;
+  /// A disk with a triangle budget (refine.target_triangles): a base mesh of
+  /// budget / budget_base_divisor triangles (base.target_triangles is then
+  /// a floor; at most 1000), about 2.5 levels of refinement above it on
+  /// average. A base that only follows the surface's size leaves the dyadic
+  /// splits of a handful of triangles to spread the budget: at 1/8 of the
+  /// input's triangles, 32 instead of the default 8 base triangles took the
+  /// fitted LOD's RMS distance from 1.75 to 1.47 times meshoptimizer's on
+  /// camelhead, 0.94 to 0.80 on face, and its Hausdorff distance from 2.09 to
+  /// 1.67 times on igea_front (docs/design/lod_budget.md). 0: leave
+  /// base.target_triangles as it is.
+  double budget_base_divisor = 32.0;
   ProgressCallback progress;  ///< forwarded to every stage
 };
+
+/// The base mesh options remesh() builds a disk's base mesh with: options.
+/// base, with the budget's size (budget_base_divisor) where there is one.
+BaseMeshOptions base_options_for(const RemeshOptions& options);
 
 struct RemeshTimings {
   double parametrize = 0.0, base_mesh = 0.0, refine = 0.0, total = 0.0;  ///< seconds

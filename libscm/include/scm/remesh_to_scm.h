@@ -74,6 +74,21 @@ struct RemeshToScmOptions {
   /// step, so the residuals of those it could not move need no finer grid),
   /// else encode.tangent_shift.
   std::optional<int> tangent_shift;
+  /// > 0: the file ends at the first level whose error (as the file states
+  /// it: the largest distance of the input from the level) is within this
+  /// fraction of the bounding-box diagonal; finer levels are not written
+  /// (with a note; a note too when no level reaches it). In (0, 1].
+  double target_error_relative = 0.0;
+  /// > 0: the file holds the most levels that fit in this many bytes
+  /// (finest levels dropped first, with a note); Error(InvalidArgument)
+  /// when not even the base mesh fits. Applied after target_error_relative.
+  std::size_t max_bytes = 0;
+  /// > 0, quantized only: a grid step per level from that level's own
+  /// error instead of one step for all (format/scm_encode.h:
+  /// level_steps_from_errors): this fraction of the level's symmetric RMS
+  /// distance from the input, at most twice the next finer level's step,
+  /// never below the quantization_bits grid. 0: one step.
+  double level_step_fraction = 0.0;
   /// > 0: adaptive refinement (remesh.refine.adaptive) to an error bound of
   /// this fraction of the input's bounding-box diagonal, which replaces
   /// remesh.refine.max_error; in (0, 1]. 0: remesh.refine as given.

@@ -1,6 +1,7 @@
 #include "scm/atlas/atlas.h"
 
 #include "core/parallel.h"
+#include "refine/budget_search.h"
 #include "scm/core/error.h"
 #include "scm/core/geometry.h"
 #include "scm/refine/adaptive_refine.h"
@@ -81,7 +82,8 @@ class AtlasBuilder {
   void split_chords(int c, const std::vector<std::size_t>& split, std::vector<char>& dirty);
   void separate_duplicate_base_edges();
   void refine_uniformly();
-  void refine_adaptively();
+  void refine_adaptively(const RefineOptions& refine);
+  void refine_to_budget();
   void merge();
 
   void chart_boundary(int c);
@@ -559,7 +561,7 @@ void AtlasBuilder::refine_uniformly() {
 // Rounds of adaptive refinement until both charts beside every curve split
 // it alike: each round, a chart that lacks a split its neighbour made is
 // refined again with that split required. Splits only grow, so this ends.
-void AtlasBuilder::refine_adaptively() {
+void AtlasBuilder::refine_adaptively(const RefineOptions& refine) {
   const auto t = Clock::now();
   const int n = out_.charts.count;
   std::set<Address> required;
@@ -571,11 +573,11 @@ void AtlasBuilder::refine_adaptively() {
       if (!todo[c]) return;
       AtlasChart& ch = out_.chart[c];
       ChartWork& w = work_[c];
-      RefineOptions ro = refine_;
+      RefineOptions ro = refine;
       ro.progress = {};
       // The error samples are shared among the charts by area.
       ro.error_samples = static_cast<std::size_t>(
-          std::ceil(static_cast<double>(refine_.error_samples) * out_.charts.charts[c].area / area_));
+          std::ceil(static_cast<double>(refine.error_samples) * out_.charts.charts[c].area / area_));
       const double L = ch.domain->boundary_length();
       const BoundarySplitRule rule = [&, c, L](double from, double to) {
         double mid = from + 0.5 * forward(from, to, L);
@@ -604,6 +606,38 @@ void AtlasBuilder::refine_adaptively() {
                                                "differently after " + std::to_string(round) + " rounds");
   }
   out_.seconds_refine = seconds_since(t);
+}
+
+// A budget (RefineOptions::target_triangles): the bound searched for all
+// charts together, each try a full refine_adaptively; no worst-first top up
+// across charts (their shared curves must split alike), so the count lands
+// within the tolerance where the bound's steps allow.
+void AtlasBuilder::refine_to_budget() {
+  RefineOptions ro = refine_;
+  ro.adaptive = true;
+  ro.symmetric = true;
+  ro.target_triangles = 0;
+  if (ro.error_check == ErrorCheck::Crossings) ro.error_check = ErrorCheck::Samples;
+  const double target = static_cast<double>(refine_.target_triangles);
+  auto triangles = [&] {
+    double n = 0.0;
+    for (const AtlasChart& ch : out_.chart) n += static_cast<double>(ch.remesh.levels.back().n_triangles);
+    return n;
+  };
+  double last = -1.0;
+  const BudgetSearch search =
+      search_bound_for_budget(target, refine_.target_tolerance * target, diagonal_, [&](double bound) {
+        ro.max_error = last = bound;
+        refine_adaptively(ro);
+        return triangles();
+      });
+  out_.budget_searches = search.runs;
+  if (last != search.bound) {
+    ro.max_error = search.bound;
+    refine_adaptively(ro);
+    ++out_.budget_searches;
+  }
+  out_.budget_bound = search.bound;
 }
 
 void AtlasBuilder::merge() {
@@ -714,6 +748,8 @@ void AtlasBuilder::merge() {
     r.error_crossings += ch.remesh.error_crossings;
     r.over_bound_at_max_level += ch.remesh.over_bound_at_max_level;
   }
+  r.budget_bound = out_.budget_bound;
+  r.budget_searches = out_.budget_searches;
 }
 
 AtlasRemesh AtlasBuilder::run() {
@@ -733,7 +769,8 @@ AtlasRemesh AtlasBuilder::run() {
   sample_curves();
   place_chart_boundaries();
   build_base_meshes();
-  if (refine_.adaptive) refine_adaptively();
+  if (refine_.target_triangles > 0) refine_to_budget();
+  else if (refine_.adaptive) refine_adaptively(refine_);
   else refine_uniformly();
   merge();
   return std::move(out_);

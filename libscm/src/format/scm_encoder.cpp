@@ -45,6 +45,23 @@ double level_error(const ScmEncodeOptions& o, int l) {
 
 }  // namespace
 
+std::vector<double> level_steps_from_errors(const std::vector<double>& level_rms, double floor, double fraction,
+                                            double growth) {
+  if (level_rms.empty()) throw Error(ErrorCode::InvalidArgument, "per-level steps need at least one level's error");
+  if (!(floor > 0.0 && std::isfinite(floor)) || !(fraction > 0.0 && std::isfinite(fraction)) || !(growth >= 1.0))
+    throw Error(ErrorCode::InvalidArgument, "per-level steps: the floor and fraction must be > 0, growth >= 1");
+  std::vector<double> steps(level_rms.size());
+  for (std::size_t k = level_rms.size(); k-- > 0;) {
+    const double e = level_rms[k];
+    if (!(e >= 0.0 && std::isfinite(e)))
+      throw Error(ErrorCode::InvalidArgument, "per-level steps: a level's error is not a finite distance >= 0");
+    double st = std::max(floor, fraction * e);
+    if (k + 1 < level_rms.size()) st = std::min(st, growth * steps[k + 1]);
+    steps[k] = st;
+  }
+  return steps;
+}
+
 bool scm_draco_available() {
 #if SCM_WITH_DRACO
   return true;
@@ -99,6 +116,13 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   head.u32(static_cast<std::uint32_t>(base.triangles.size()));
   Vec3 lo = h.positions.empty() ? Vec3(0, 0, 0) : h.positions[0], hi = lo;
   for (const Vec3& p : h.positions) lo.minimize(p), hi.maximize(p);
+  if (options.box) {
+    const auto& [box_lo, box_hi] = *options.box;
+    for (int k = 0; k < 3; ++k)
+      if (!(box_lo[k] <= lo[k] && hi[k] <= box_hi[k]) || !std::isfinite(box_lo[k]) || !std::isfinite(box_hi[k]))
+        throw Error(ErrorCode::InvalidArgument, "the box given for the file does not contain every position");
+    lo = box_lo, hi = box_hi;
+  }
   for (int k = 0; k < 3; ++k) head.f64(lo[k]);
   for (int k = 0; k < 3; ++k) head.f64(hi[k]);
   const bool quantized = options.quantization_bits > 0;
@@ -119,12 +143,25 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   // Quantized: one grid over the bounding box, origin at its minimum. The
   // encoder predicts from the positions the decoder will have, so errors do
   // not add up level over level.
-  double step = 0.0;
+  // Each level's step: options.level_steps, or the one grid of
+  // quantization_bits.
+  double grid_step = 0.0;
   if (quantized) {
     const Vec3 ext = hi - lo;
     const double largest = std::max({ext[0], ext[1], ext[2]});
-    step = largest > 0.0 ? largest / static_cast<double>((1ll << options.quantization_bits) - 1) : 1.0;
+    grid_step = largest > 0.0 ? largest / static_cast<double>((1ll << options.quantization_bits) - 1) : 1.0;
   }
+  if (!options.level_steps.empty()) {
+    if (!quantized) throw Error(ErrorCode::InvalidArgument, "per-level steps need quantized positions");
+    if (options.level_steps.size() != h.levels.size())
+      throw Error(ErrorCode::InvalidArgument, "per-level steps: " + std::to_string(options.level_steps.size()) +
+                                                  " given for " + std::to_string(h.levels.size()) + " levels");
+    for (double st : options.level_steps)
+      if (!(st > 0.0 && std::isfinite(st)))
+        throw Error(ErrorCode::InvalidArgument, "a per-level step is not a positive finite distance");
+  }
+  auto step_of = [&](int level) { return options.level_steps.empty() ? grid_step : options.level_steps[level]; };
+  double step = step_of(0);
   std::vector<Vec3> decoded = h.positions;
   auto quantize = [&](double value, double origin) {
     const double q = std::nearbyint((value - origin) / step);
@@ -203,6 +240,7 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   if (material) append_chunk(file, "mtrl", encode_material_chunk(*material), 0);
 
   for (int l = 1; l <= h.finest_level(); ++l) {
+    step = step_of(l);
     const ScmLevel& coarse = h.levels[l - 1];
     const ScmLevel& L = h.levels[l];
     const std::size_t n_new = L.n_vertices - L.first_new_vertex;

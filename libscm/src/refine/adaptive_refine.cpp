@@ -1,6 +1,7 @@
 #include "scm/refine/adaptive_refine.h"
 
 #include "core/triangle_grid.h"
+#include "refine/budget_search.h"
 #include "scm/core/error.h"
 #include "scm/core/geometry.h"
 #include "scm/metrics/distance.h"
@@ -300,7 +301,7 @@ class BoundCheck {
   /// update and those outside every piece. Afterwards red_error[t] is the
   /// largest distance of a point of leaf t (0: none) and max_error the
   /// largest of all.
-  void update(Forest& f, bool all, bool with_crossings, double bound);
+  void update(Forest& f, bool all, bool with_crossings, bool symmetric, double bound);
 
   std::vector<double> red_error;
   double max_error = 0.0;
@@ -328,9 +329,10 @@ class BoundCheck {
   std::vector<double> distance_;
   std::vector<char> outside_;
   Csr input_star_;  // the input triangles around each input vertex
+  std::unique_ptr<TriangleDistanceIndex> input_index_;  // symmetric: made at the first update
 };
 
-void BoundCheck::update(Forest& f, bool all, bool with_crossings, double bound) {
+void BoundCheck::update(Forest& f, bool all, bool with_crossings, bool symmetric, double bound) {
   const std::size_t nv = f.location.size();
   std::vector<Vec2> uv(nv);
   std::vector<Vec3> pos(nv);
@@ -478,6 +480,22 @@ void BoundCheck::update(Forest& f, bool all, bool with_crossings, double bound) 
   };
   for (std::size_t i = 0; i < points_.uv.size(); ++i)
     if (red_[i] >= 0) blame(red_[i], distance_[i]);
+
+  // The other way, remesh -> input (RefineOptions::symmetric): each piece's
+  // edge midpoints and centroid, by their exact distance to the input. (The
+  // input point of the same parameter position would bound it from above,
+  // but loosely where the map shears: on camelhead at 1/8 of its triangles
+  // the exact figure gives a 24% lower Hausdorff distance for as many
+  // triangles.) The midpoints are where a split's new vertices go.
+  if (symmetric) {
+    if (!input_index_) input_index_ = std::make_unique<TriangleDistanceIndex>(f.domain->surface());
+    constexpr double kPattern[4][3] = {{0.5, 0.5, 0.0}, {0.0, 0.5, 0.5}, {0.5, 0.0, 0.5}, {1.0 / 3, 1.0 / 3, 1.0 / 3}};
+    for (const Piece& piece : pieces) {
+      const Triangle& v = piece.v;
+      for (const auto& b : kPattern)
+        blame(piece.red, input_index_->distance(b[0] * pos[v[0]] + b[1] * pos[v[1]] + b[2] * pos[v[2]]));
+    }
+  }
 
   // Where the input's edges cross the pieces' edges in the domain. Over the
   // part of an input triangle inside one piece, the input is an affine
@@ -674,8 +692,72 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
   return refine_adaptive(domain, base, options, BoundarySplitRule());
 }
 
+namespace {
+
+// The adaptive refinement; with `top_up` > 0, the leaves are then refined
+// worst first (by their last measured error) until the level mesh has about
+// `top_up` triangles.
+RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options,
+                                 const BoundarySplitRule& must_split, std::size_t top_up);
+
+}  // namespace
+
 RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options,
                               const BoundarySplitRule& must_split) {
+  if (options.target_triangles == 0) return refine_adaptive_to(domain, base, options, must_split, 0);
+  check_refine_options(options, base.triangles.size());
+  // A budget: search the bound (budget_search.h), keeping the best remesh
+  // at or below the budget; if none is within tolerance, go the rest of the
+  // way worst first from its bound.
+  RefineOptions o = options;
+  o.adaptive = true;
+  o.symmetric = true;
+  o.target_triangles = 0;
+  o.progress = nullptr;  // one report for the whole search
+  if (o.error_check == ErrorCheck::Crossings) o.error_check = ErrorCheck::Samples;
+  TriangleMesh lifted;
+  for (const Location& l : base.location) lifted.points.push_back(domain.lift(l));
+  const double diagonal = bbox_diagonal(lifted) > 0.0 ? bbox_diagonal(lifted) : 1.0;
+  const double target = static_cast<double>(options.target_triangles);
+  RefinedRemesh best;
+  double best_n = -1.0;
+  int tried = 0;
+  const BudgetSearch search =
+      search_bound_for_budget(target, options.target_tolerance * target, diagonal, [&](double bound) {
+        o.max_error = bound;
+        // Most searches take 4 to 8 refinements.
+        report(options.progress, "adaptive refinement: searching the bound for the budget",
+               std::min(0.95, tried++ / 8.0));
+        RefinedRemesh r;
+        try {
+          r = refine_adaptive_to(domain, base, o, must_split, 0);
+        } catch (const Error& e) {
+          // A bound that needs more than max_triangles: over budget.
+          if (e.code() != ErrorCode::InvalidArgument) throw;
+          return 4.0 * static_cast<double>(options.max_triangles);
+        }
+        const double n = static_cast<double>(r.levels.back().n_triangles);
+        if (n <= target * (1.0 + options.target_tolerance) && n > best_n) best_n = n, best = std::move(r);
+        return n;
+      });
+  o.max_error = search.bound;
+  int runs = search.runs;
+  RefinedRemesh out;
+  if (search.within) {
+    out = std::move(best);
+  } else {
+    ++runs;
+    out = refine_adaptive_to(domain, base, o, must_split, options.target_triangles);
+  }
+  out.budget_bound = o.max_error;
+  out.budget_searches = runs;
+  return out;
+}
+
+namespace {
+
+RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options,
+                                 const BoundarySplitRule& must_split, std::size_t top_up) {
   RefineOptions checked = options;
   checked.adaptive = true;
   check_refine_options(checked, base.triangles.size());
@@ -710,7 +792,7 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
     // After smoothing every point is placed again; after splits, only the
     // points of the leaves that changed.
     for (bool all = true;; all = false) {
-      check.update(f, all, options.error_check == ErrorCheck::Crossings, options.max_error);
+      check.update(f, all, options.error_check == ErrorCheck::Crossings, options.symmetric, options.max_error);
       std::vector<int> failing;
       over_bound = 0;
       for (int t = 0; t < static_cast<int>(f.red.size()); ++t) {
@@ -761,6 +843,38 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
     if (options.smooth) smoothing[level + 1] = smooth_fine_level(f, level + 1, options.smoothing);
     level_seconds[level + 1] = std::chrono::duration<double>(Clock::now() - level_start).count();
     report(options.progress, "adaptive refinement: level " + std::to_string(level), 1.0);
+  }
+
+  if (top_up > 0) {
+    // Leaf by leaf, worst first by the last check, in batches that shrink
+    // as the count nears the budget (closure adds a few triangles each).
+    std::vector<int> order;
+    for (int t = 0; t < static_cast<int>(f.red.size()); ++t)
+      if (f.leaf(t) && f.red[t].level < options.max_level && check.red_error[t] > 0.0) order.push_back(t);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return check.red_error[a] > check.red_error[b]; });
+    // In batches of a sixteenth of what is left; for the last few
+    // triangles one leaf at a time, and one whose balance and closure would
+    // overshoot the tolerance is undone (from a copy) and passed over.
+    const auto slack = static_cast<std::size_t>(options.target_tolerance * static_cast<double>(top_up));
+    std::size_t count = leaf_pieces(f).size(), next = 0;
+    while (count < top_up && next < order.size()) {
+      const std::size_t batch = (top_up - count) / 16;
+      if (batch >= 1) {
+        for (std::size_t k = 0; k < batch && next < order.size(); ++next)
+          if (f.leaf(order[next])) f.refine(order[next]), ++k;
+        count = leaf_pieces(f).size();
+        continue;
+      }
+      const int t = order[next++];
+      if (!f.leaf(t)) continue;
+      Forest before = f;
+      f.refine(t);
+      const std::size_t after = leaf_pieces(f).size();
+      if (after > top_up + slack) f = std::move(before);
+      else count = after;
+    }
+    check.update(f, false, options.error_check == ErrorCheck::Crossings, options.symmetric, options.max_error);
   }
 
   // The canonical hierarchy (hierarchy.h): the masks, level by level, from
@@ -824,5 +938,7 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
   out.certify_rounds = certify_rounds;
   return out;
 }
+
+}  // namespace
 
 }  // namespace scm

@@ -503,6 +503,21 @@ ScmHierarchy hierarchy_from_masks(const TriangleMesh& base, const std::vector<st
   return builder.take();  // add_level checked balance and closure level by level
 }
 
+ScmHierarchy coarsest_levels(const ScmHierarchy& h, int finest) {
+  if (finest < 0 || finest > h.finest_level())
+    throw Error(ErrorCode::InvalidArgument, "level " + std::to_string(finest) + " is not a level of the hierarchy (0-" +
+                                                std::to_string(h.finest_level()) + ")");
+  ScmHierarchy out;
+  out.levels.assign(h.levels.begin(), h.levels.begin() + finest + 1);
+  ScmLevel& last = out.levels.back();
+  std::fill(last.refined.begin(), last.refined.end(), 0);
+  last.green_splits = std::vector<std::array<int, 3>>{};  // no finer level: no closure
+  out.positions.assign(h.positions.begin(), h.positions.begin() + static_cast<std::ptrdiff_t>(last.n_vertices));
+  if (!h.on_boundary.empty())
+    out.on_boundary.assign(h.on_boundary.begin(), h.on_boundary.begin() + static_cast<std::ptrdiff_t>(last.n_vertices));
+  return out;
+}
+
 std::vector<std::vector<unsigned char>> adaptivity_masks(const ScmHierarchy& h) {
   std::vector<std::vector<unsigned char>> masks;
   for (int l = 0; l < h.finest_level(); ++l) masks.push_back(h.levels[l].refined);

@@ -27,7 +27,16 @@ ErrorCheck parse_error_check(const std::string& name) {
 }
 
 void check_refine_options(const RefineOptions& options, std::size_t base_triangles) {
-  if (options.adaptive) {
+  if (options.adaptive || options.target_triangles > 0) {
+    // The guard counts red triangles, leaves and their parents alike: about
+    // 4/3 of the leaves, plus the search's tries above the budget.
+    if (static_cast<double>(options.target_triangles) > 0.7 * static_cast<double>(options.max_triangles))
+      throw Error(ErrorCode::InvalidArgument,
+                  "a budget of " + std::to_string(options.target_triangles) + " triangles is more than " +
+                      std::to_string(static_cast<std::size_t>(0.7 * static_cast<double>(options.max_triangles))) +
+                      ", 0.7 times the red triangles allowed (RefineOptions::max_triangles)");
+    if (!(options.target_tolerance >= 0.0 && options.target_tolerance < 1.0))
+      throw Error(ErrorCode::InvalidArgument, "the budget's tolerance must be in [0, 1)");
     if (options.max_level < 0 || options.max_level > 20)
       throw Error(ErrorCode::InvalidArgument, "max level must be in [0, 20], got " + std::to_string(options.max_level));
     if (!(options.max_error >= 0.0) || !std::isfinite(options.max_error))
@@ -65,7 +74,7 @@ RefineLevelStats level_counts(const ScmHierarchy& h, int level) {
 }
 
 RefinedRemesh refine(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options) {
-  return options.adaptive ? refine_adaptive(domain, base, options) : refine_uniform(domain, base, options);
+  return options.adaptive || options.target_triangles > 0 ? refine_adaptive(domain, base, options) : refine_uniform(domain, base, options);
 }
 
 BoundaryPoint border_midpoint(const ParamDomain& domain, double s_from, double s_to) {

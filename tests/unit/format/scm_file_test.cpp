@@ -1,6 +1,7 @@
 // The .scm format: lossless round trips, progressive prefixes, corruption
 // and hostile files. The chunk builder below is written from
 // format-spec/README.md, independently of the encoder.
+#include "scm/format/scm_encode.h"
 #include "scm/format/scm_file.h"
 #include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
@@ -519,6 +520,68 @@ TEST_CASE("A quantized .scm file keeps every coordinate within half a step", "[f
             if (c.level == q.finest_level() && bits <= 12) CHECK(k < 4);
           }
         }
+}
+
+TEST_CASE("A step per level keeps each level's coordinates within half its own step", "[format]") {
+  for (bool local_frame : {false, true}) {
+    INFO((local_frame ? "local frame" : "xyz"));
+    const ScmHierarchy h = remesh_of("heightfield_corners.obj", false);
+    ScmEncodeOptions o;
+    o.quantization_bits = 16;
+    o.local_frame = local_frame;
+    // Coarse levels on coarse grids, doubling per level as the schedule does.
+    for (int l = 0; l <= h.finest_level(); ++l) o.level_steps.push_back(1e-3 * std::ldexp(1.0, h.finest_level() - l));
+    const Bytes file = encode_scm(h, o);
+    ScmDecoder d;
+    REQUIRE(decode(file, d) == ScmDecoder::Status::Complete);
+    REQUIRE(d.level_step() == o.level_steps);
+    const ScmHierarchy& q = d.hierarchy();
+    for (int l = 0; l <= h.finest_level(); ++l) {
+      const ScmLevel& L = q.levels[l];
+      double worst = 0.0;
+      for (std::size_t v = l == 0 ? 0 : L.first_new_vertex; v < L.n_vertices; ++v)
+        worst = std::max(worst, (q.positions[v] - h.positions[v]).norm());
+      INFO("level " << l << ": worst " << worst << ", step " << o.level_steps[l]);
+      CHECK(worst <= std::sqrt(0.75) * o.level_steps[l] * (1 + 1e-9));
+    }
+    // Coarser grids on the coarse levels, fewer bytes than the finest step everywhere.
+    ScmEncodeOptions one = o;
+    one.level_steps.assign(o.level_steps.size(), o.level_steps.back());
+    CHECK(file.size() < encode_scm(h, one).size());
+  }
+  // Refused: a count that does not match, a step that is not positive, lossless positions.
+  const ScmHierarchy h = remesh_of("heightfield_corners.obj", false);
+  ScmEncodeOptions bad;
+  bad.quantization_bits = 12;
+  bad.level_steps = {1e-3};
+  CHECK_THROWS_AS(encode_scm(h, bad), Error);
+  bad.level_steps.assign(h.levels.size(), 1e-3);
+  bad.level_steps[1] = 0.0;
+  CHECK_THROWS_AS(encode_scm(h, bad), Error);
+  bad.level_steps.assign(h.levels.size(), 1e-3);
+  bad.quantization_bits = 0;
+  CHECK_THROWS_AS(encode_scm(h, bad), Error);
+}
+
+TEST_CASE("Per-level steps from the levels' errors: a fraction of each, doubling at most per level", "[format]") {
+  // Errors falling by 4 per level: the doubling cap binds below the finest.
+  const std::vector<double> rms{1.6, 0.4, 0.1, 0.025};
+  const std::vector<double> steps = level_steps_from_errors(rms, 1e-4, 0.5);
+  REQUIRE(steps.size() == 4);
+  CHECK(steps[3] == Approx(0.0125));
+  CHECK(steps[2] == Approx(0.025));
+  CHECK(steps[1] == Approx(0.05));
+  CHECK(steps[0] == Approx(0.1));
+  // Errors falling slowly: each level's own fraction.
+  const std::vector<double> slow = level_steps_from_errors({0.3, 0.2, 0.15}, 1e-4, 0.5);
+  CHECK(slow[0] == Approx(0.15));
+  CHECK(slow[1] == Approx(0.1));
+  CHECK(slow[2] == Approx(0.075));
+  // The floor: no step below the grid.
+  CHECK(level_steps_from_errors({0.0, 0.0}, 0.01, 0.5) == std::vector<double>{0.01, 0.01});
+  CHECK_THROWS_AS(level_steps_from_errors({}, 0.01), Error);
+  CHECK_THROWS_AS(level_steps_from_errors({0.1}, 0.0), Error);
+  CHECK_THROWS_AS(level_steps_from_errors({std::nan("")}, 0.01), Error);
 }
 
 TEST_CASE("Every deflated chunk is a zlib stream zlib inflates, no longer than zlib's own level 9", "[format]") {

@@ -95,6 +95,8 @@ struct AtlasRemesh {
   int sharp_turns = 0;                ///< curves cut at sharp turns (each at one or more corners)
   int chord_splits = 0;               ///< curve samples added because a chart's chord strayed or crossed
   int consistency_rounds = 0;         ///< adaptive: rounds until both sides of every curve split alike
+  double budget_bound = 0.0;          ///< RefineOptions::target_triangles: the bound the search settled on
+  int budget_searches = 0;            ///< and the refinements of all charts it ran
   double seconds_segment = 0.0, seconds_parametrize = 0.0, seconds_base = 0.0, seconds_refine = 0.0;
 };
 

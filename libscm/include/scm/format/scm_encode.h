@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,18 @@ struct ScmEncodeOptions {
   /// largest extent of the bounding box (what Draco's -qp means), the same
   /// step on every level; each coordinate is then within half a step.
   int quantization_bits = 0;
+  /// Quantized only: the grid step of each level's positions (base first,
+  /// one per level, absolute, > 0), instead of the one step of
+  /// quantization_bits on every level (the format stores a step per level).
+  /// Each coordinate of a level is then within half its own step; a
+  /// vertex keeps its level's error on every finer level.
+  std::vector<double> level_steps;
+  /// The box the header states and the quantization grid spans (its
+  /// minimum is the grid's origin, its largest extent over 2^bits - 1 the
+  /// step); unset: the box of the positions. Set it to write some levels of
+  /// a hierarchy on the grid of the whole (a file that ends early keeps the
+  /// coarse levels' positions bit for bit). Must contain every position.
+  std::optional<std::array<Vec3, 2>> box;
   /// Quantized only: code each residual in the local frame of its parent
   /// edge (along it, across it, along the coarser normal) instead of x, y,
   /// z (position coding 2; up to 13% smaller on the corpus, the default).
@@ -105,6 +118,20 @@ struct ScmEncodeOptions {
   /// the hierarchy is left as it was.
   ScmVertexPlacement place_new_vertices;
 };
+
+/// Per-level steps (ScmEncodeOptions::level_steps) from each level's own
+/// approximation error: `level_rms[l]` is level l's RMS distance from the
+/// surface it stands for, unquantized, base first. Level l's step is
+/// `fraction` times its error (a uniform step s adds about s/2 of RMS, so
+/// 0.5 costs a level about 3% of its distance), but at most `growth` times
+/// the next finer level's step: a vertex keeps its level's error on every
+/// finer level, where a quarter as many vertices of each coarser level
+/// share the surface, and a step that doubles per level coarser adds the
+/// same to the finest level's error from every level. No step is below
+/// `floor` (> 0). Throws Error(InvalidArgument) for an empty list, a
+/// negative or non-finite error, or parameters out of range.
+std::vector<double> level_steps_from_errors(const std::vector<double>& level_rms, double floor,
+                                            double fraction = 0.5, double growth = 2.0);
 
 /// The complete file for `h`. Throws Error(InvalidArgument) for a hierarchy
 /// beyond the limits of ScmLimits{} or with non-finite positions, or for

@@ -218,6 +218,11 @@ class HierarchyBuilder {
   std::vector<unsigned char> side_edge_;
 };
 
+/// Levels 0..finest of `h` as a hierarchy of their own (the new finest
+/// level refines nothing; positions and boundary flags of its vertices). Throws
+/// Error(InvalidArgument) for a level `h` does not have.
+ScmHierarchy coarsest_levels(const ScmHierarchy& h, int finest);
+
 /// The masks of `h`, levels 0..finest-1 (the input of hierarchy_from_masks).
 std::vector<std::vector<unsigned char>> adaptivity_masks(const ScmHierarchy& h);
 

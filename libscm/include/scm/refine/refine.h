@@ -75,6 +75,20 @@ struct RefineOptions {
   /// bound by construction.
   std::size_t error_samples = 100000;
   std::uint64_t error_seed = 1;
+  /// Adaptive: judge each triangle by the symmetric distance, the way a
+  /// level of detail is judged: also by the exact distance of its own
+  /// points (edge midpoints and centroid) from the input, not only by how
+  /// far the input's points are from it. error_bound then covers both.
+  bool symmetric = false;
+  /// Adaptive, a budget instead of a bound: about this many triangles in the
+  /// finest level mesh (green halves counted), within target_tolerance of
+  /// it. The bound is then what refine() finds: it searches the bound whose
+  /// remesh comes closest below the budget, and refines the rest of the way
+  /// leaf by leaf, worst first (those last leaves are not smoothed). Implies
+  /// symmetric; the error check is at most ErrorCheck::Samples (a budget
+  /// certifies nothing). max_error is ignored. At most 0.7 max_triangles.
+  std::size_t target_triangles = 0;
+  double target_tolerance = 0.02;
   /// Adaptive: refuse to build more red triangles than this (memory guard,
   /// about 120 bytes each).
   std::size_t max_triangles = std::size_t{1} << 23;
@@ -105,7 +119,9 @@ struct RefinedRemesh {
   // Adaptive refinement only (error_samples == 0 for uniform):
   /// The largest distance of any checked input point (vertex or sample) to
   /// the remesh triangle it lies in: an upper bound of the one-sided
-  /// Hausdorff distance input -> remesh over those points.
+  /// Hausdorff distance input -> remesh over those points. With
+  /// RefineOptions::symmetric (a budget), also of the remesh's checked
+  /// points (each triangle's edge midpoints and centroid) from the input.
   double error_bound = 0.0;
   std::size_t error_samples = 0;    ///< points checked (input vertices + samples)
   std::size_t error_crossings = 0;  ///< edge crossings checked (ErrorCheck::Crossings) on the final mesh
@@ -117,6 +133,10 @@ struct RefinedRemesh {
   /// parts' size; 0: the bound holds everywhere).
   int certify_rounds = 0;
   std::size_t uncertified_parts = 0;
+  /// RefineOptions::target_triangles: the bound the search settled on, and
+  /// how many refinements it ran.
+  double budget_bound = 0.0;
+  int budget_searches = 0;
 };
 
 /// The counts of level `level` of `h` (vertices, red, refined and green
