@@ -214,6 +214,13 @@ inline std::string level_path(const std::string& output, int level) {
   return output.substr(0, dot) + "_level" + std::to_string(level) + output.substr(dot);
 }
 
+/// The exit code of a failed mesh output: its own work (the --fit solve,
+/// Draco's encoder) failing numerically is processing, anything else is
+/// writing.
+inline int exit_code_for_output(const Error& e) {
+  return e.code() == ErrorCode::NumericalFailure ? kProcessing : kOutputWrite;
+}
+
 /// A tool's main: parse into Settings (a usage exit or -1 to go on), run,
 /// and turn an exception no stage caught (std::bad_alloc for a huge mesh)
 /// into a message and kProcessing.

@@ -147,7 +147,7 @@ int write_hierarchy(const Settings& s, const ScmHierarchy& h, const VertexAttrib
     written = cli::write_levels(s.output, h, attributes, levels, s.choice, table, material, images, s.output_options);
   } catch (const Error& e) {
     std::fprintf(stderr, "scm-convert: %s\n", e.what());
-    return cli::kOutputWrite;
+    return cli::exit_code_for_output(e);
   }
   if (!s.quiet) cli::report_levels("scm-convert", levels, table, written, s.choice, s.output);
   return cli::kOk;
@@ -209,7 +209,7 @@ int from_mesh(Settings& s) {
       cli::write_mesh_output(s.output, m, material, raw.images, s.output_options);
     } catch (const Error& e) {
       std::fprintf(stderr, "scm-convert: %s\n", e.what());
-      return cli::kOutputWrite;
+      return cli::exit_code_for_output(e);
     }
     if (!s.quiet)
       std::fprintf(stderr, "scm-convert: %zu vertices, %zu triangles -> %s\n", m.mesh.points.size(),

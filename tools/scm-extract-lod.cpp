@@ -130,7 +130,7 @@ int run(const Settings& s) {
     written = cli::write_levels(s.output, h, f.attributes, levels, s.choice, table, material, images, s.output_options);
   } catch (const Error& e) {
     std::fprintf(stderr, "scm-extract-lod: %s\n", e.what());
-    return cli::kOutputWrite;
+    return cli::exit_code_for_output(e);
   }
   if (!s.quiet) cli::report_levels("scm-extract-lod", levels, table, written, s.choice, s.output);
   return cli::kOk;

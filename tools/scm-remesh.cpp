@@ -541,7 +541,7 @@ int run(Settings& s) {
     if (!s.base_obj.empty()) write_mesh(s.base_obj, h.level_mesh(0));
   } catch (const Error& e) {
     std::fprintf(stderr, "scm-remesh: %s\n", e.what());
-    return cli::kOutputWrite;
+    return cli::exit_code_for_output(e);
   }
 
   if (!s.stats.empty()) {
