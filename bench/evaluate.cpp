@@ -26,6 +26,8 @@
 #include "scm/fit/fit.h"
 #include "scm/format/scm_encode.h"
 #include "scm/format/scm_file.h"
+#include "scm/io/gltf_read.h"
+#include "scm/io/gltf_write.h"
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
 #include "scm/remesh.h"
@@ -46,7 +48,9 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -168,8 +172,50 @@ void fitted_row(const std::string& name, const char* method, Parameter parameter
   lod.row(name, method, parameter, m.triangles.size(), d.hausdorff / d.diagonal, d.rms / d.diagonal, seconds);
 }
 
+// gltfpack, meshoptimizer's command-line tool (its npm build in
+// bench/gltfpack, which scripts/setup.sh installs), as a user calls it for
+// a LOD: gltfpack -i IN.glb -o OUT.glb -si RATIO -noq (no quantization, so
+// that the simplification alone is measured). The input as a GLB of its
+// own; nullopt without Node.js or the package.
+std::string gltfpack_cli() {
+  const fs::path cli = fs::path(SCM_SOURCE_DIR) / "bench" / "gltfpack" / "node_modules" / "gltfpack" / "cli.js";
+  return fs::exists(cli) && scm::bench::run_quiet("node --version") ? cli.string() : "";
+}
+
+// "1.3.0 (npm, -noq)" from the package's package.json, or why it is absent.
+std::string gltfpack_version() {
+  if (gltfpack_cli().empty()) return "not installed (scripts/setup.sh installs it with npm)";
+  std::ifstream in(fs::path(SCM_SOURCE_DIR) / "bench" / "gltfpack" / "node_modules" / "gltfpack" / "package.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "\"version\": \"";
+  const auto at = text.find(key);
+  const auto end = at == std::string::npos ? at : text.find('"', at + key.size());
+  return (end == std::string::npos ? std::string("?") : text.substr(at + key.size(), end - at - key.size())) +
+         " (npm, -noq)";
+}
+
+std::optional<scm::TriangleMesh> gltfpack_lod(const scm::TriangleMesh& input, double ratio, const fs::path& work) {
+  static const std::string cli = gltfpack_cli();
+  if (cli.empty()) return std::nullopt;
+  const fs::path in = work / "gltfpack_in.glb", out = work / "gltfpack_out.glb";
+  scm::write_gltf(in.string(), {scm::LodMesh{input, {}, 0.0, ""}}, nullptr, {}, {});
+  char r[32];
+  std::snprintf(r, sizeof r, "%.6f", ratio);
+  if (!scm::bench::run_quiet("node " + scm::bench::quoted(cli) + " -i " + scm::bench::quoted(in) + " -o " +
+                             scm::bench::quoted(out) + " -si " + r + " -noq"))
+    return std::nullopt;
+  const scm::RawMesh raw = scm::read_gltf(out.string());
+  scm::TriangleMesh m;
+  m.points = raw.points;
+  for (const std::vector<int>& f : raw.faces)
+    if (f.size() == 3) m.triangles.push_back({f[0], f[1], f[2]});
+  fs::remove(in);
+  fs::remove(out);
+  return m;
+}
+
 void evaluate_lod(const std::string& name, const scm::TriangleMesh& input, const scm::RemeshResult& remesh,
-                  double uniform_seconds, const Settings& s, Csv& lod) {
+                  double uniform_seconds, const Settings& s, const fs::path& work, Csv& lod) {
   const scm::ScmHierarchy& uniform = remesh.remesh.hierarchy;
   std::vector<std::size_t> counts;
   for (int l = 0; l <= uniform.finest_level(); ++l) {
@@ -221,6 +267,14 @@ void evaluate_lod(const std::string& name, const scm::TriangleMesh& input, const
     counts.push_back(m.triangles.size());
     std::fprintf(stderr, "evaluate: %s budget %zu: %zu triangles\n", name.c_str(), o.target_triangles,
                  m.triangles.size());
+    // gltfpack at the same fraction of the input.
+    const auto g0 = Clock::now();
+    if (const auto g = gltfpack_lod(input, 1.0 / divisor, work)) {
+      const double g_seconds = seconds_since(g0);
+      const scm::SurfaceDistance dg = distance_to(input, *g, s);
+      lod.row(name, "gltfpack", o.target_triangles, g->triangles.size(), dg.hausdorff / dg.diagonal,
+              dg.rms / dg.diagonal, g_seconds);
+    }
   }
 #if defined(SCM_MESHOPT)
   for (std::size_t target : counts) {
@@ -488,7 +542,7 @@ int main(int argc, char** argv) {
       uniform.remesh = scm::refine(*uniform.domain, uniform.base, refine);
       uniform.timings.refine = seconds_since(t1);
       const double seconds = seconds_since(t0);
-      if (!rate_only) evaluate_lod(name, input, uniform, seconds, s, lod);
+      if (!rate_only) evaluate_lod(name, input, uniform, seconds, s, work, lod);
       if (lod_only) continue;
       evaluate_rate(name, input, uniform.remesh.hierarchy, s, work, rate);
       if (rate_only) continue;
@@ -523,6 +577,7 @@ int main(int argc, char** argv) {
 #else
           << "not built in"
 #endif
+          << "\ngltfpack: " << gltfpack_version()
           << "\nmode: " << (quick ? "quick" : "full") << "\nsamples: " << s.samples << "\n";
     fs::remove_all(work);
     return 0;

@@ -162,7 +162,8 @@ def main():
     # Error against triangle count.
     fig, axes = grid(len(meshes))
     styles = {"scm-uniform": ("o-", "ours, uniform levels"), "scm-adaptive": ("s-", "ours, adaptive"),
-              "scm-budget-fit": ("D-", "ours, --triangles N --fit"), "meshopt": ("^-", "meshoptimizer")}
+              "scm-budget-fit": ("D-", "ours, --triangles N --fit"), "meshopt": ("^-", "meshoptimizer"),
+              "gltfpack": ("v:", "gltfpack -si")}
     for ax, m in zip(axes, meshes):
         for method, (style, label) in styles.items():
             rows = sorted((num(r["triangles"]), num(r["rms"]) * 100) for r in lod
@@ -230,13 +231,16 @@ def main():
                "triangles), then every vertex placed by least squares against the input (`--fit`). Against "
                "`meshopt_simplify` at the same triangle count; ratios are ours over meshoptimizer's, below 1 we "
                "are closer. The bar: RMS at most 1.5, Hausdorff at most 1. In brackets, the same remesh before "
-               "the fit (its vertices on the input).\n")
-    out.append("| mesh | N | ours | RMS % | RMS ratio | Hausdorff % | Hausdorff ratio | bar met |")
-    out.append("|---|---|---|---|---|---|---|---|")
+               "the fit (its vertices on the input). The last column: ours over `gltfpack -si 1/k -noq` (the same "
+               "simplifier as a user calls it on a GLB of the input, its triangle count in brackets).\n")
+    out.append("| mesh | N | ours | RMS % | RMS ratio | Hausdorff % | Hausdorff ratio | bar met | "
+               "vs gltfpack -si 1/k: RMS, Hausdorff |")
+    out.append("|---|---|---|---|---|---|---|---|---|")
     budget_rms, budget_h, met, meshes_met = [], [], 0, {}
     for m in meshes:
         mo = {r["parameter"]: r for r in lod if r["mesh"] == m and r["method"] == "meshopt"}
         plain = {r["parameter"]: r for r in lod if r["mesh"] == m and r["method"] == "scm-budget"}
+        packed = {r["parameter"]: r for r in lod if r["mesh"] == m and r["method"] == "gltfpack"}
         for r in lod:
             if r["mesh"] != m or r["method"] != "scm-budget-fit":
                 continue
@@ -253,9 +257,13 @@ def main():
             meshes_met.setdefault(m, []).append(rr <= 1.5)
             budget_rms.append(rr)
             budget_h.append(rh)
+            g = packed.get(r["parameter"])
+            vs_g = (f"{fmt_ratio(num(r['rms']) / num(g['rms']) if num(g['rms']) > 0 else float('inf'))}, "
+                    f"{fmt_ratio(num(r['hausdorff']) / num(g['hausdorff']) if num(g['hausdorff']) > 0 else float('inf'))}"
+                    f" ({int(num(g['triangles'])):,})") if g else "n/a"
             out.append(f"| {m} | {int(num(r['parameter'])):,} | {int(num(r['triangles'])):,} | "
                        f"{num(r['rms']) * 100:.3f} | {fmt_ratio(rr)}{before} | {num(r['hausdorff']) * 100:.3f} | "
-                       f"{fmt_ratio(rh)}{before_h} | {'yes' if ok else 'no'} |")
+                       f"{fmt_ratio(rh)}{before_h} | {'yes' if ok else 'no'} | {vs_g} |")
     out.append("")
     if budget_rms:
         rms_ok = sum(1 for oks in meshes_met.values() if all(oks))

@@ -48,6 +48,15 @@ if command -v npm >/dev/null 2>&1; then
     (cd "$validator" && npm ci --no-audit --no-fund --prefer-offline) ||
       echo "setup: npm ci failed: the glTF validator test will be reported as skipped"
   fi
+  # gltfpack (npm), the evaluation's second meshoptimizer peer; without it
+  # bench/evaluate leaves its rows out and says so.
+  gltfpack=bench/gltfpack
+  if [ ! -f "$gltfpack/node_modules/gltfpack/package.json" ] ||
+     [ "$gltfpack/package-lock.json" -nt "$gltfpack/node_modules/.package-lock.json" ]; then
+    echo "setup: installing gltfpack (npm ci in $gltfpack)"
+    (cd "$gltfpack" && npm ci --no-audit --no-fund --prefer-offline) ||
+      echo "setup: npm ci failed: the evaluation will run without gltfpack"
+  fi
 else
   echo "setup: npm not found: the glTF validator test will be reported as skipped"
 fi

@@ -57,16 +57,16 @@ RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& option
                         ->group(refinement);
   if (budget)
     h.triangles = app.add_option_function<std::size_t>(
-                       "--triangles",
-                       [&](std::size_t n) {
-                         ro.refine.adaptive = true;
-                         ro.refine.target_triangles = n;
-                       },
-                       "adaptive, a budget instead of a bound: about N triangles (within 2%), refined worst first by "
-                       "the symmetric distance to the input; the bound reached is reported")
-                    ->type_name("N")
-                    ->check(integer_in(1, 1 << 26))
-                    ->group(refinement);
+                         "--triangles",
+                         [&](std::size_t n) {
+                           ro.refine.adaptive = true;
+                           ro.refine.target_triangles = n;
+                         },
+                         "adaptive, a budget instead of a bound: about N triangles (within 2% on a disk), refined "
+                         "worst first by the symmetric distance to the input; the bound reached is reported")
+                      ->type_name("N")
+                      ->check(integer_in(1, 1 << 26))
+                      ->group(refinement);
   h.max_level =
       app.add_option("--max-level", ro.refine.max_level,
                      "adaptive: refine no triangle beyond level L; where that is not enough, a warning says so")
@@ -314,8 +314,9 @@ void check_remesh_options(const RemeshOptionHandles& h, const RemeshToScmOptions
   if (!scm_output && options.encode.quantization_bits > 0) throw UsageError("--quantization-bits is for .scm output");
   if (!scm_output && options.level_step_fraction > 0.0) throw UsageError("--level-steps is for .scm output");
   if (!scm_output && (options.target_error_relative > 0.0 || options.max_bytes > 0))
-    throw UsageError("--target-error and --max-bytes end a .scm file early: for mesh output choose a level "
-                     "(--max-error, --triangles)");
+    throw UsageError(
+        "--target-error and --max-bytes end a .scm file early: for mesh output choose a level "
+        "(--max-error, --triangles)");
   if (!scm_output && options.normal_lift) throw UsageError("--normal-lift is for .scm output");
   // The rules between the file's options are the library's.
   try {

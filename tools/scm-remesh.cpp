@@ -121,8 +121,9 @@ int parse(int argc, char** argv, Settings& s) {
     if (ext == "scm" && s.all_levels)
       throw cli::UsageError("--all-levels writes meshes; a .scm file holds every level already");
     if (ext == "scm" && s.output_options.fit)
-      throw cli::UsageError("--fit places mesh output; the levels of a .scm stay on the surface (scm-extract-lod "
-                            "--fit places the levels it writes)");
+      throw cli::UsageError(
+          "--fit places mesh output; the levels of a .scm stay on the surface (scm-extract-lod "
+          "--fit places the levels it writes)");
     cli::check_remesh_options(handles, s.options, ext == "scm");
     cli::check_mesh_output(s.output_options, ext);
   });
@@ -261,7 +262,8 @@ nlohmann::json stats_json(const Settings& s, const RemeshToScmResult& result, cl
     refinement["budget_refinements"] = r.remesh.budget_searches;
     refinement["symmetric_error_bound"] = r.remesh.error_bound;
     refinement["symmetric_error_bound_relative"] = r.remesh.error_bound / diagonal;
-    refinement["error_check"] = to_string(ro.error_check == ErrorCheck::Crossings ? ErrorCheck::Samples : ro.error_check);
+    refinement["error_check"] =
+        to_string(ro.error_check == ErrorCheck::Crossings ? ErrorCheck::Samples : ro.error_check);
     refinement["checked_points"] = r.remesh.error_samples;
   } else if (ro.adaptive) {
     refinement["max_error"] = ro.max_error;
@@ -416,15 +418,15 @@ void report_remesh(const Settings& s, const RemeshToScmResult& result) {
   const RefineOptions& ro = result.remesh_options.refine;
   if (ro.target_triangles > 0) {
     if (!s.quiet)
-      std::fprintf(stderr,
-                   "scm-remesh: budget of %zu triangles: %zu triangles (%+.1f%%), finest level %d, the input and "
-                   "the remesh within %.4g%% of the diagonal of each other at the points checked (a bound found "
-                   "in %d refinements)\n",
-                   ro.target_triangles, r.remesh.levels.back().n_triangles,
-                   100.0 * (static_cast<double>(r.remesh.levels.back().n_triangles) /
-                                static_cast<double>(ro.target_triangles) -
-                            1.0),
-                   h.finest_level(), 100.0 * r.remesh.error_bound / diagonal, r.remesh.budget_searches);
+      std::fprintf(
+          stderr,
+          "scm-remesh: budget of %zu triangles: %zu triangles (%+.1f%%), finest level %d, the input and "
+          "the remesh within %.4g%% of the diagonal of each other at the points checked (a bound found "
+          "in %d refinements)\n",
+          ro.target_triangles, r.remesh.levels.back().n_triangles,
+          100.0 * (static_cast<double>(r.remesh.levels.back().n_triangles) / static_cast<double>(ro.target_triangles) -
+                   1.0),
+          h.finest_level(), 100.0 * r.remesh.error_bound / diagonal, r.remesh.budget_searches);
   } else if (ro.adaptive) {
     if (!s.quiet)
       std::fprintf(stderr,

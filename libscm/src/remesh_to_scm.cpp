@@ -348,8 +348,8 @@ RemeshToScmResult remesh_to_scm(const RawMesh& input, const RemeshToScmOptions& 
       sk.level_error.resize(k + 1);
       if (!sk.level_steps.empty()) sk.level_steps.resize(k + 1);
       const ScmHierarchy hk = k == h.finest_level() ? ScmHierarchy{} : coarsest_levels(h, k);
-      return encode_scm(k == h.finest_level() ? h : hk, sk,
-                        first_vertices(file_attributes, h.levels[k].n_vertices), material ? &*material : nullptr);
+      return encode_scm(k == h.finest_level() ? h : hk, sk, first_vertices(file_attributes, h.levels[k].n_vertices),
+                        material ? &*material : nullptr);
     };
     out.bytes = encode_up_to(last);
     while (options.max_bytes > 0 && out.bytes.size() > options.max_bytes && last > 0) {
@@ -362,9 +362,9 @@ RemeshToScmResult remesh_to_scm(const RawMesh& input, const RemeshToScmOptions& 
                       std::to_string(out.bytes.size()) +
                       " (allow more bytes, or make the base smaller: fewer --base-triangles or --quantization-bits)");
     if (last < h.finest_level()) {
-      out.notes.push_back("the file ends at level " + std::to_string(last) + " of " +
-                          std::to_string(h.finest_level()) + ", " + why + " (" +
-                          percent_of(out.level_error[last], out.report.bbox_diagonal) + " from the input)");
+      out.notes.push_back("the file ends at level " + std::to_string(last) + " of " + std::to_string(h.finest_level()) +
+                          ", " + why + " (" + percent_of(out.level_error[last], out.report.bbox_diagonal) +
+                          " from the input)");
       truncate_to_level(out, last);
     }
   });

@@ -27,8 +27,8 @@ TEST_CASE("scm-remesh --level-steps gives each level its own step, coarser where
   const std::string input = test::project_corpus_file("hemisphere_cap.obj");
   const std::string one = (dir / "one.scm").string(), per_level = (dir / "steps.scm").string();
   REQUIRE(test::run_tool(tool, "'" + input + "' -o '" + one + "' --levels 5 --quantization-bits 14 -q") == 0);
-  REQUIRE(test::run_tool(tool, "'" + input + "' -o '" + per_level + "' --levels 5 --quantization-bits 14 --level-steps 0.5 -q") ==
-          0);
+  REQUIRE(test::run_tool(tool, "'" + input + "' -o '" + per_level +
+                                   "' --levels 5 --quantization-bits 14 --level-steps 0.5 -q") == 0);
   const ScmFile a = read_scm(one), b = read_scm(per_level);
   REQUIRE(a.status == ScmDecoder::Status::Complete);
   REQUIRE(b.status == ScmDecoder::Status::Complete);
@@ -38,7 +38,7 @@ TEST_CASE("scm-remesh --level-steps gives each level its own step, coarser where
     INFO("level " << l << ": step " << b.level_step[l] << ", grid " << grid);
     CHECK(b.level_step[l] >= grid * (1 - 1e-12));  // never finer than the bits' grid
     if (l + 1 < b.level_step.size()) {
-      CHECK(b.level_step[l] >= b.level_step[l + 1]);        // coarser levels, coarser steps
+      CHECK(b.level_step[l] >= b.level_step[l + 1]);                      // coarser levels, coarser steps
       CHECK(b.level_step[l] <= 2.0 * b.level_step[l + 1] * (1 + 1e-12));  // at most doubling
     }
   }

@@ -49,12 +49,12 @@ std::array<double, 3> barycentric(const std::vector<Vec3>& x, const Triangle& t,
 // edge midpoints and a point towards each corner (a seven-point pattern that
 // sees a triangle's bulge and its corners alike).
 constexpr std::array<std::array<double, 3>, 7> kMeshSamplePattern{{{1.0 / 3, 1.0 / 3, 1.0 / 3},
-                                                                  {0.5, 0.5, 0.0},
-                                                                  {0.0, 0.5, 0.5},
-                                                                  {0.5, 0.0, 0.5},
-                                                                  {2.0 / 3, 1.0 / 6, 1.0 / 6},
-                                                                  {1.0 / 6, 2.0 / 3, 1.0 / 6},
-                                                                  {1.0 / 6, 1.0 / 6, 2.0 / 3}}};
+                                                                   {0.5, 0.5, 0.0},
+                                                                   {0.0, 0.5, 0.5},
+                                                                   {0.5, 0.0, 0.5},
+                                                                   {2.0 / 3, 1.0 / 6, 1.0 / 6},
+                                                                   {1.0 / 6, 2.0 / 3, 1.0 / 6},
+                                                                   {1.0 / 6, 1.0 / 6, 2.0 / 3}}};
 
 // One term w |sum_k b_k x_{t_k} - target|^2 of the energy.
 struct Term {
@@ -90,9 +90,9 @@ TriangleMesh fit_to_surface(const TriangleMesh& mesh, const TriangleMesh& surfac
   const std::vector<Vec3>& x0 = mesh.points;
 
   // The input side: area-uniform samples, fixed for all rounds.
-  const std::size_t n_samples =
-      options.input_samples > 0 ? options.input_samples
-                                : std::clamp<std::size_t>(8 * mesh.triangles.size(), 20000, 1000000);
+  const std::size_t n_samples = options.input_samples > 0
+                                    ? options.input_samples
+                                    : std::clamp<std::size_t>(8 * mesh.triangles.size(), 20000, 1000000);
   std::vector<Vec3> input_points;
   for (const SurfaceSample& s : sample_surface_locations(surface, n_samples, options.seed))
     input_points.push_back(surface_sample_point(surface, s));
@@ -189,7 +189,8 @@ TriangleMesh fit_to_surface(const TriangleMesh& mesh, const TriangleMesh& surfac
     Eigen::SparseMatrix<double> A(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
     A.setFromTriplets(entries.begin(), entries.end());
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
-    if (solver.info() != Eigen::Success) throw Error(ErrorCode::NumericalFailure, "fitting: the normal equations are singular");
+    if (solver.info() != Eigen::Success)
+      throw Error(ErrorCode::NumericalFailure, "fitting: the normal equations are singular");
     const Eigen::MatrixXd solution = solver.solve(rhs);
     if (solver.info() != Eigen::Success) throw Error(ErrorCode::NumericalFailure, "fitting: the solve failed");
 

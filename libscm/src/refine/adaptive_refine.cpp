@@ -328,7 +328,7 @@ class BoundCheck {
   std::vector<int> red_;
   std::vector<double> distance_;
   std::vector<char> outside_;
-  Csr input_star_;  // the input triangles around each input vertex
+  Csr input_star_;                                      // the input triangles around each input vertex
   std::unique_ptr<TriangleDistanceIndex> input_index_;  // symmetric: made at the first update
 };
 
@@ -580,10 +580,10 @@ constexpr std::size_t kCertifyPartsAllowance = std::size_t{1} << 20;
 // leaf under its farthest corner (beyond the bound) or its centroid (within
 // half of it), or else is counted as unproven.
 struct Certification {
-  std::vector<int> refine;         // leaves to split
-  std::size_t at_max_level = 0;    // leaves over which a point beyond the bound was found, at max_level
-  std::size_t uncertified = 0;     // parts left open (work budget, or within half the bound but unproven)
-  double worst_found = 0.0;        // the farthest point found
+  std::vector<int> refine;       // leaves to split
+  std::size_t at_max_level = 0;  // leaves over which a point beyond the bound was found, at max_level
+  std::size_t uncertified = 0;   // parts left open (work budget, or within half the bound but unproven)
+  double worst_found = 0.0;      // the farthest point found
 };
 
 Certification uncertified_leaves(const Forest& f, const std::vector<char>& which, double bound, int max_level) {
@@ -646,7 +646,8 @@ Certification uncertified_leaves(const Forest& f, const std::vector<char>& which
         const Triangle& r = remesh.triangles[c];
         double worst = 0.0;
         for (const Vec3& x : corner)
-          worst = std::max(worst, point_triangle_distance(x, remesh.points[r[0]], remesh.points[r[1]], remesh.points[r[2]]));
+          worst = std::max(worst,
+                           point_triangle_distance(x, remesh.points[r[0]], remesh.points[r[1]], remesh.points[r[2]]));
         upper = std::min(upper, worst);
       }
       if (upper <= bound) continue;
@@ -851,8 +852,7 @@ RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base
     std::vector<int> order;
     for (int t = 0; t < static_cast<int>(f.red.size()); ++t)
       if (f.leaf(t) && f.red[t].level < options.max_level && check.red_error[t] > 0.0) order.push_back(t);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return check.red_error[a] > check.red_error[b]; });
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return check.red_error[a] > check.red_error[b]; });
     // In batches of a sixteenth of what is left; for the last few
     // triangles one leaf at a time, and one whose balance and closure would
     // overshoot the tolerance is undone (from a copy) and passed over.

@@ -8,9 +8,9 @@
 namespace scm {
 
 struct BudgetSearch {
-  double bound = 0.0;   ///< the best bound at or below the budget (within tolerance above it counts too)
+  double bound = 0.0;      ///< the best bound at or below the budget (within tolerance above it counts too)
   double triangles = 0.0;  ///< what it gave
-  bool within = false;  ///< |triangles - target| <= tolerance
+  bool within = false;     ///< |triangles - target| <= tolerance
   int runs = 0;
 };
 

@@ -74,7 +74,8 @@ RefineLevelStats level_counts(const ScmHierarchy& h, int level) {
 }
 
 RefinedRemesh refine(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options) {
-  return options.adaptive || options.target_triangles > 0 ? refine_adaptive(domain, base, options) : refine_uniform(domain, base, options);
+  return options.adaptive || options.target_triangles > 0 ? refine_adaptive(domain, base, options)
+                                                          : refine_uniform(domain, base, options);
 }
 
 BoundaryPoint border_midpoint(const ParamDomain& domain, double s_from, double s_to) {

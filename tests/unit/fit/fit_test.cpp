@@ -1,8 +1,8 @@
 // Least-squares placement of levels of detail (fit/fit.h): closer to the
 // surface both ways than the interpolating mesh, connectivity kept, no
 // triangle turned over, nothing moved where nothing is to gain.
-#include "scm/core/error.h"
 #include "scm/fit/fit.h"
+#include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
 #include "scm/remesh.h"
@@ -83,13 +83,15 @@ TEST_CASE("A mesh that already covers the surface exactly stays where it is", "[
 
 TEST_CASE("Fitting refuses empty meshes and non-finite coordinates", "[fit]") {
   const TriangleMesh fine = dome(8);
-  CHECK_THROWS_MATCHES(fit_to_surface(TriangleMesh{}, fine), Error,
-                       Catch::Matchers::Predicate<Error>([](const Error& e) { return e.code() == ErrorCode::InvalidArgument; }));
+  CHECK_THROWS_MATCHES(
+      fit_to_surface(TriangleMesh{}, fine), Error,
+      Catch::Matchers::Predicate<Error>([](const Error& e) { return e.code() == ErrorCode::InvalidArgument; }));
   CHECK_THROWS_AS(fit_to_surface(fine, TriangleMesh{}), Error);
   TriangleMesh bad = dome(4);
   bad.points[3][1] = std::numeric_limits<double>::quiet_NaN();
-  CHECK_THROWS_MATCHES(fit_to_surface(bad, fine), Error,
-                       Catch::Matchers::Predicate<Error>([](const Error& e) { return e.code() == ErrorCode::InvalidGeometry; }));
+  CHECK_THROWS_MATCHES(fit_to_surface(bad, fine), Error, Catch::Matchers::Predicate<Error>([](const Error& e) {
+                         return e.code() == ErrorCode::InvalidGeometry;
+                       }));
 }
 
 TEST_CASE("Fitted levels of every shared disk are closer to it both ways, no triangle turned", "[fit][corpus]") {

@@ -1,9 +1,9 @@
 // The .scm format: lossless round trips, progressive prefixes, corruption
 // and hostile files. The chunk builder below is written from
 // format-spec/README.md, independently of the encoder.
-#include "scm/format/scm_encode.h"
 #include "scm/format/scm_file.h"
 #include "scm/core/error.h"
+#include "scm/format/scm_encode.h"
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
 #include "scm/remesh.h"

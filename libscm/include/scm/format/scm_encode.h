@@ -130,8 +130,8 @@ struct ScmEncodeOptions {
 /// same to the finest level's error from every level. No step is below
 /// `floor` (> 0). Throws Error(InvalidArgument) for an empty list, a
 /// negative or non-finite error, or parameters out of range.
-std::vector<double> level_steps_from_errors(const std::vector<double>& level_rms, double floor,
-                                            double fraction = 0.5, double growth = 2.0);
+std::vector<double> level_steps_from_errors(const std::vector<double>& level_rms, double floor, double fraction = 0.5,
+                                            double growth = 2.0);
 
 /// The complete file for `h`. Throws Error(InvalidArgument) for a hierarchy
 /// beyond the limits of ScmLimits{} or with non-finite positions, or for
