@@ -628,7 +628,14 @@ void AtlasBuilder::refine_to_budget() {
   const BudgetSearch search =
       search_bound_for_budget(target, refine_.target_tolerance * target, diagonal_, [&](double bound) {
         ro.max_error = last = bound;
-        refine_adaptively(ro);
+        try {
+          refine_adaptively(ro);
+        } catch (const Error& e) {
+          // A bound that needs more than max_triangles in a chart: over budget.
+          if (e.code() != ErrorCode::InvalidArgument) throw;
+          last = -1.0;  // the charts' remeshes are not this bound's
+          return 4.0 * static_cast<double>(refine_.max_triangles);
+        }
         return triangles();
       });
   out_.budget_searches = search.runs;
