@@ -23,6 +23,7 @@
 // on stderr. Figures are deterministic (fixed seeds) except times and memory.
 #include "bench_common.h"
 #include "scm/core/error.h"
+#include "scm/core/geometry.h"
 #include "scm/fit/fit.h"
 #include "scm/format/scm_encode.h"
 #include "scm/format/scm_file.h"
@@ -289,16 +290,6 @@ void evaluate_lod(const std::string& name, const scm::TriangleMesh& input, const
 #endif
 }
 
-struct Vec3Box {
-  scm::Vec3 lo, hi;
-  double largest_extent() const { return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}); }
-};
-Vec3Box bounding_box(const std::vector<scm::Vec3>& points) {
-  Vec3Box b{points.empty() ? scm::Vec3(0, 0, 0) : points[0], points.empty() ? scm::Vec3(0, 0, 0) : points[0]};
-  for (const scm::Vec3& p : points) b.lo.minimize(p), b.hi.maximize(p);
-  return b;
-}
-
 double psnr(const scm::SurfaceDistance& d) { return 20.0 * std::log10(d.diagonal / d.rms); }
 
 // The byte offset at which each level of an .scm file is complete.
@@ -336,9 +327,8 @@ void evaluate_rate(const std::string& name, const scm::TriangleMesh& input, cons
   for (double fraction : s.step_fractions) {
     scm::ScmEncodeOptions o;
     o.quantization_bits = 24;
-    const Vec3Box box = bounding_box(uniform.positions);
-    o.level_steps =
-        scm::level_steps_from_errors(level_rms, box.largest_extent() / ((1 << 24) - 1), fraction, s.step_growth);
+    const double floor = scm::quantization_step(scm::bounding_box(uniform.positions), o.quantization_bits);
+    o.level_steps = scm::level_steps_from_errors(level_rms, floor, fraction, s.step_growth);
     prefixes(o, "scm-steps", fraction);
   }
   for (int bits : s.draco_bits) {

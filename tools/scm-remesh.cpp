@@ -262,8 +262,7 @@ nlohmann::json stats_json(const Settings& s, const RemeshToScmResult& result, cl
     refinement["budget_refinements"] = r.remesh.budget_searches;
     refinement["symmetric_error_bound"] = r.remesh.error_bound;
     refinement["symmetric_error_bound_relative"] = r.remesh.error_bound / diagonal;
-    refinement["error_check"] =
-        to_string(ro.error_check == ErrorCheck::Crossings ? ErrorCheck::Samples : ro.error_check);
+    refinement["error_check"] = to_string(budget_run_options(ro).error_check);
     refinement["checked_points"] = r.remesh.error_samples;
   } else if (ro.adaptive) {
     refinement["max_error"] = ro.max_error;

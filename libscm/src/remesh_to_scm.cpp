@@ -1,5 +1,6 @@
 #include "scm/remesh_to_scm.h"
 
+#include "scm/core/geometry.h"
 #include "scm/lift/attributes.h"
 #include "scm/metrics/distance.h"
 #include "scm/texture/bake.h"
@@ -277,10 +278,7 @@ RemeshToScmResult remesh_to_scm(const RawMesh& input, const RemeshToScmOptions& 
         report(progress, "level steps", static_cast<double>(l) / (h.finest_level() + 1));
         rms.push_back(reference.compare(h.level_mesh(l)).rms);
       }
-      Vec3 lo = h.positions[0], hi = lo;
-      for (const Vec3& p : h.positions) lo.minimize(p), hi.maximize(p);
-      const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-      const double grid = extent > 0.0 ? extent / static_cast<double>((1ll << so.quantization_bits) - 1) : 1.0;
+      const double grid = quantization_step(bounding_box(h.positions), so.quantization_bits);
       so.level_steps = level_steps_from_errors(rms, grid, options.level_step_fraction);
     }
     // Quantized, the errors are those of the decoded levels. Their
@@ -340,11 +338,10 @@ RemeshToScmResult remesh_to_scm(const RawMesh& input, const RemeshToScmOptions& 
     }
     // The whole hierarchy's box, so that a file of fewer levels holds the
     // levels it keeps on the same grid (as decoded and measured above).
-    Vec3 box_lo = h.positions[0], box_hi = box_lo;
-    for (const Vec3& p : h.positions) box_lo.minimize(p), box_hi.maximize(p);
+    const std::array<Vec3, 2> box = bounding_box(h.positions);
     auto encode_up_to = [&](int k) {
       ScmEncodeOptions sk = so;
-      sk.box = std::array<Vec3, 2>{box_lo, box_hi};
+      sk.box = box;
       sk.level_error.resize(k + 1);
       if (!sk.level_steps.empty()) sk.level_steps.resize(k + 1);
       const ScmHierarchy hk = k == h.finest_level() ? ScmHierarchy{} : coarsest_levels(h, k);

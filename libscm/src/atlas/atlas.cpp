@@ -613,11 +613,7 @@ void AtlasBuilder::refine_adaptively(const RefineOptions& refine) {
 // across charts (their shared curves must split alike), so the count lands
 // within the tolerance where the bound's steps allow.
 void AtlasBuilder::refine_to_budget() {
-  RefineOptions ro = refine_;
-  ro.adaptive = true;
-  ro.symmetric = true;
-  ro.target_triangles = 0;
-  if (ro.error_check == ErrorCheck::Crossings) ro.error_check = ErrorCheck::Samples;
+  RefineOptions ro = budget_run_options(refine_);
   const double target = static_cast<double>(refine_.target_triangles);
   auto triangles = [&] {
     double n = 0.0;

@@ -1,6 +1,7 @@
 #include "scm/fit/fit.h"
 
 #include "scm/core/error.h"
+#include "scm/core/geometry.h"
 #include "scm/metrics/distance.h"
 
 #include <Eigen/Sparse>
@@ -111,10 +112,7 @@ TriangleMesh fit_to_surface(const TriangleMesh& mesh, const TriangleMesh& surfac
   // Every edge once, inner and boundary alike.
   std::vector<std::uint64_t> keys;
   for (const Triangle& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const int a = std::min(t[k], t[(k + 1) % 3]), b = std::max(t[k], t[(k + 1) % 3]);
-      keys.push_back((static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b));
-    }
+    for (int k = 0; k < 3; ++k) keys.push_back(undirected_edge_key(t[k], t[(k + 1) % 3]));
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   std::vector<std::array<int, 2>> edges;

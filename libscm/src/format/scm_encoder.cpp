@@ -10,6 +10,7 @@
 #include "format/prediction.h"
 #include "scm/core/error.h"
 #include "scm/core/files.h"
+#include "scm/core/geometry.h"
 
 #include <algorithm>
 #include <cmath>
@@ -44,6 +45,12 @@ double level_error(const ScmEncodeOptions& o, int l) {
 }
 
 }  // namespace
+
+double quantization_step(const std::array<Vec3, 2>& box, int bits) {
+  const Vec3 ext = box[1] - box[0];
+  const double largest = std::max({ext[0], ext[1], ext[2]});
+  return largest > 0.0 ? largest / static_cast<double>((1ll << bits) - 1) : 1.0;
+}
 
 std::vector<double> level_steps_from_errors(const std::vector<double>& level_rms, double floor, double fraction,
                                             double growth) {
@@ -114,8 +121,7 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   head.u32(static_cast<std::uint32_t>(h.levels.size()));
   head.u32(static_cast<std::uint32_t>(base.n_vertices));
   head.u32(static_cast<std::uint32_t>(base.triangles.size()));
-  Vec3 lo = h.positions.empty() ? Vec3(0, 0, 0) : h.positions[0], hi = lo;
-  for (const Vec3& p : h.positions) lo.minimize(p), hi.maximize(p);
+  auto [lo, hi] = bounding_box(h.positions);
   if (options.box) {
     const auto& [box_lo, box_hi] = *options.box;
     for (int k = 0; k < 3; ++k)
@@ -145,12 +151,7 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   // not add up level over level.
   // Each level's step: options.level_steps, or the one grid of
   // quantization_bits.
-  double grid_step = 0.0;
-  if (quantized) {
-    const Vec3 ext = hi - lo;
-    const double largest = std::max({ext[0], ext[1], ext[2]});
-    grid_step = largest > 0.0 ? largest / static_cast<double>((1ll << options.quantization_bits) - 1) : 1.0;
-  }
+  const double grid_step = quantized ? quantization_step({lo, hi}, options.quantization_bits) : 0.0;
   if (!options.level_steps.empty()) {
     if (!quantized) throw Error(ErrorCode::InvalidArgument, "per-level steps need quantized positions");
     if (options.level_steps.size() != h.levels.size())

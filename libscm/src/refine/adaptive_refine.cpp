@@ -330,6 +330,7 @@ class BoundCheck {
   std::vector<char> outside_;
   Csr input_star_;                                      // the input triangles around each input vertex
   std::unique_ptr<TriangleDistanceIndex> input_index_;  // symmetric: made at the first update
+  std::vector<double> remesh_side_;  // symmetric: per red leaf, its pieces' farthest point from the input
 };
 
 void BoundCheck::update(Forest& f, bool all, bool with_crossings, bool symmetric, double bound) {
@@ -470,6 +471,28 @@ void BoundCheck::update(Forest& f, bool all, bool with_crossings, bool symmetric
     red_[i] = pieces[piece].red;
     distance_[i] = d;
   }
+  // The other way, remesh -> input (RefineOptions::symmetric): each piece's
+  // edge midpoints and centroid, by their exact distance to the input. (The
+  // input point of the same parameter position would bound it from above,
+  // but loosely where the map shears: on camelhead at 1/8 of its triangles
+  // the exact figure gives a 24% lower Hausdorff distance for as many
+  // triangles.) The midpoints are where a split's new vertices go. Measured
+  // again only for the leaves that changed, or all after smoothing.
+  if (symmetric) {
+    if (!input_index_) input_index_ = std::make_unique<TriangleDistanceIndex>(f.domain->surface());
+    remesh_side_.resize(f.red.size(), -1.0);
+    std::vector<char> fresh(f.red.size(), 0);
+    constexpr double kPattern[4][3] = {{0.5, 0.5, 0.0}, {0.0, 0.5, 0.5}, {0.5, 0.0, 0.5}, {1.0 / 3, 1.0 / 3, 1.0 / 3}};
+    for (const Piece& piece : pieces) {
+      const int t = piece.red;
+      if (!all && !f.changed[t] && remesh_side_[t] >= 0.0 && !fresh[t]) continue;
+      if (!fresh[t]) remesh_side_[t] = 0.0, fresh[t] = 1;  // a green leaf's second half adds to its first
+      const Triangle& v = piece.v;
+      for (const auto& b : kPattern)
+        remesh_side_[t] = std::max(remesh_side_[t], input_index_->distance(b[0] * pos[v[0]] + b[1] * pos[v[1]] +
+                                                                          b[2] * pos[v[2]]));
+    }
+  }
   std::fill(f.changed.begin(), f.changed.end(), 0);
 
   red_error.assign(f.red.size(), 0.0);
@@ -481,21 +504,8 @@ void BoundCheck::update(Forest& f, bool all, bool with_crossings, bool symmetric
   for (std::size_t i = 0; i < points_.uv.size(); ++i)
     if (red_[i] >= 0) blame(red_[i], distance_[i]);
 
-  // The other way, remesh -> input (RefineOptions::symmetric): each piece's
-  // edge midpoints and centroid, by their exact distance to the input. (The
-  // input point of the same parameter position would bound it from above,
-  // but loosely where the map shears: on camelhead at 1/8 of its triangles
-  // the exact figure gives a 24% lower Hausdorff distance for as many
-  // triangles.) The midpoints are where a split's new vertices go.
-  if (symmetric) {
-    if (!input_index_) input_index_ = std::make_unique<TriangleDistanceIndex>(f.domain->surface());
-    constexpr double kPattern[4][3] = {{0.5, 0.5, 0.0}, {0.0, 0.5, 0.5}, {0.5, 0.0, 0.5}, {1.0 / 3, 1.0 / 3, 1.0 / 3}};
-    for (const Piece& piece : pieces) {
-      const Triangle& v = piece.v;
-      for (const auto& b : kPattern)
-        blame(piece.red, input_index_->distance(b[0] * pos[v[0]] + b[1] * pos[v[1]] + b[2] * pos[v[2]]));
-    }
-  }
+  if (symmetric)
+    for (const Piece& piece : pieces) blame(piece.red, remesh_side_[piece.red]);
 
   // Where the input's edges cross the pieces' edges in the domain. Over the
   // part of an input triangle inside one piece, the input is an affine
@@ -710,15 +720,8 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
   // A budget: search the bound (budget_search.h), keeping the best remesh
   // at or below the budget; if none is within tolerance, go the rest of the
   // way worst first from its bound.
-  RefineOptions o = options;
-  o.adaptive = true;
-  o.symmetric = true;
-  o.target_triangles = 0;
-  o.progress = nullptr;  // one report for the whole search
-  if (o.error_check == ErrorCheck::Crossings) o.error_check = ErrorCheck::Samples;
-  TriangleMesh lifted;
-  for (const Location& l : base.location) lifted.points.push_back(domain.lift(l));
-  const double diagonal = bbox_diagonal(lifted) > 0.0 ? bbox_diagonal(lifted) : 1.0;
+  RefineOptions o = budget_run_options(options);
+  const double diagonal = bbox_diagonal(domain.surface()) > 0.0 ? bbox_diagonal(domain.surface()) : 1.0;
   const double target = static_cast<double>(options.target_triangles);
   RefinedRemesh best;
   double best_n = -1.0;

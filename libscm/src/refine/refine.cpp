@@ -60,6 +60,16 @@ void check_refine_options(const RefineOptions& options, std::size_t base_triangl
                 "smoothing options: omega in (0, 1], max_iterations >= 0 and tolerance >= 0 are required");
 }
 
+RefineOptions budget_run_options(const RefineOptions& options) {
+  RefineOptions o = options;
+  o.adaptive = true;
+  o.symmetric = true;
+  o.target_triangles = 0;
+  o.progress = nullptr;                                                             // one report for the whole search
+  if (o.error_check == ErrorCheck::Crossings) o.error_check = ErrorCheck::Samples;  // a budget certifies nothing
+  return o;
+}
+
 RefineLevelStats level_counts(const ScmHierarchy& h, int level) {
   RefineLevelStats s;
   const ScmLevel& L = h.levels[level];

@@ -3,8 +3,10 @@
 
 #include "scm/core/mesh.h"
 
+#include <array>
 #include <cstdint>
 #include <utility>
+#include <vector>
 
 namespace scm {
 
@@ -23,6 +25,13 @@ inline std::uint64_t directed_edge_key(int a, int b) {
 inline std::uint64_t undirected_edge_key(int a, int b) {
   if (a > b) std::swap(a, b);
   return directed_edge_key(a, b);
+}
+
+/// The axis-aligned box of `points`: {minimum, maximum}; both 0 when empty.
+inline std::array<Vec3, 2> bounding_box(const std::vector<Vec3>& points) {
+  Vec3 lo = points.empty() ? Vec3(0, 0, 0) : points[0], hi = lo;
+  for (const Vec3& p : points) lo.minimize(p), hi.maximize(p);
+  return {lo, hi};
 }
 
 }  // namespace scm

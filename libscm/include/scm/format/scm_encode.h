@@ -119,6 +119,11 @@ struct ScmEncodeOptions {
   ScmVertexPlacement place_new_vertices;
 };
 
+/// The grid step of `bits` quantization bits over `box` (core/geometry.h:
+/// bounding_box): its largest extent over 2^bits - 1, what Draco's -qp
+/// means; 1 for a box of no extent.
+double quantization_step(const std::array<Vec3, 2>& box, int bits);
+
 /// Per-level steps (ScmEncodeOptions::level_steps) from each level's own
 /// approximation error: `level_rms[l]` is level l's RMS distance from the
 /// surface it stands for, unquantized, base first. Level l's step is

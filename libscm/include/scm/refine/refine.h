@@ -143,6 +143,11 @@ struct RefinedRemesh {
 /// triangles, triangles of the level mesh); smoothing and seconds are left 0.
 RefineLevelStats level_counts(const ScmHierarchy& h, int level);
 
+/// The options each refinement of a budget's search runs with (options.
+/// target_triangles > 0): adaptive, symmetric, no budget of its own, no
+/// progress, and the error check at most ErrorCheck::Samples.
+RefineOptions budget_run_options(const RefineOptions& options);
+
 /// Throws Error(InvalidArgument) when options are out of range: uniform
 /// levels outside [0, 12] or more than 2^30 triangles on the finest level
 /// (indices are int); adaptive max_level outside [0, 20], a negative or
