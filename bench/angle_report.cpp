@@ -9,7 +9,7 @@
 //   * for the red ones, whether they were born thin (a parent of 15 degrees
 //     or more, all on final positions) or inherited it from a thin parent.
 //
-//   build/bench/angle_report [--max-error E | --levels N] [MESH ...]
+//   build/bench/angle_report [--max-error E | --levels N] [--base-triangles T] [MESH ...]
 //
 // Default: --max-error 0.001 (relative to the bounding-box diagonal) on
 // every disk of the shared corpus. Any manifold mesh works (through charts
@@ -84,12 +84,13 @@ Row measure(const scm::RemeshResult& r) {
 
 int main(int argc, char** argv) {
   double max_error = 0.001;
-  int levels = -1;
+  int levels = -1, base_triangles = 0;
   std::vector<std::string> meshes;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--max-error" && i + 1 < argc) max_error = std::atof(argv[++i]);
     else if (a == "--levels" && i + 1 < argc) levels = std::atoi(argv[++i]);
+    else if (a == "--base-triangles" && i + 1 < argc) base_triangles = std::atoi(argv[++i]);
     else meshes.push_back(a);
   }
   if (meshes.empty()) meshes = scm::bench::shared_disks();
@@ -107,6 +108,7 @@ int main(int argc, char** argv) {
     try {
       const scm::TriangleMesh input = scm::require_manifold(scm::read_raw_mesh(path));
       scm::RemeshOptions o;
+      if (base_triangles > 0) o.base.target_triangles = base_triangles;
       if (levels >= 0) {
         o.refine.levels = levels;
       } else {

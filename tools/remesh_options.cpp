@@ -213,7 +213,18 @@ RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& option
              "the parametrization")
       ->type_name("METHOD")
       ->group(base);
-  app.add_option("--base-triangles", ro.base.target_triangles, "target base mesh size (corners may add more)")
+  // Given explicitly, the size holds with a budget too (which otherwise sizes
+  // the base from the budget: RemeshOptions::budget_base_divisor).
+  app.add_option_function<int>(
+         "--base-triangles",
+         [&ro](int n) {
+           ro.base.target_triangles = n;
+           ro.budget_base_divisor = 0.0;
+         },
+         budget ? "target base mesh size (a boundary that needs many vertices may add more); with --triangles "
+                  "the default follows the budget"
+                : "target base mesh size (a boundary that needs many vertices may add more)")
+      ->default_str(std::to_string(ro.base.target_triangles))
       ->type_name("N")
       ->check(integer_in(1, 1000))
       ->group(base);

@@ -22,7 +22,7 @@ BaseMeshOptions base_options_for(const RemeshOptions& options) {
   const std::size_t budget = options.refine.target_triangles;
   if (budget > 0 && options.budget_base_divisor > 0.0) {
     const double wanted = std::min(1000.0, static_cast<double>(budget) / options.budget_base_divisor);
-    base.target_triangles = std::max(base.target_triangles, static_cast<int>(wanted));
+    base.target_triangles = std::max(kMinBudgetBaseTriangles, static_cast<int>(wanted));
   }
   return base;
 }

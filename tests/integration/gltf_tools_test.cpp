@@ -154,6 +154,11 @@ TEST_CASE("A glTF asset and its Draco twin give the same remesh within Draco's q
   RemeshToScmOptions o;
   o.remesh.refine.levels = 3;
   o.texture = TextureTransfer::None;
+  // 8 base triangles: at the default 32, one boundary chord of the twins
+  // falls on either side of the straying threshold (18 against 20 boundary
+  // vertices), and the remeshes then differ by that decision (level 3: 2.9%
+  // against 4.3% Hausdorff from the input), not by the quantization.
+  o.remesh.base.target_triangles = 8;
   const RemeshToScmResult a = remesh_disk(read_gltf(*plain), o);
   const RemeshToScmResult b = remesh_disk(read_gltf(*draco), o);
   const ScmHierarchy& ha = a.remesh.remesh.hierarchy;

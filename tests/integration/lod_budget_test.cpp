@@ -99,6 +99,36 @@ TEST_CASE("Budgets of 1/4 and 1/16 of every shared disk are met, the larger one 
   }
 }
 
+TEST_CASE("A budget sizes the base mesh unless the base size is given", "[budget]") {
+  RemeshOptions o;
+  CHECK(base_options_for(o).target_triangles == BaseMeshOptions{}.target_triangles);  // no budget
+  o.refine.target_triangles = 100;
+  CHECK(base_options_for(o).target_triangles == kMinBudgetBaseTriangles);  // not 32 of a budget of 100
+  o.refine.target_triangles = 6400;
+  CHECK(base_options_for(o).target_triangles == 200);
+  o.refine.target_triangles = 10000000;
+  CHECK(base_options_for(o).target_triangles == 1000);
+  o.budget_base_divisor = 0.0;  // scm-remesh with --base-triangles
+  o.base.target_triangles = 12;
+  CHECK(base_options_for(o).target_triangles == 12);
+
+  // Through the tool: --base-triangles holds with --triangles.
+  const std::string tool = test::tool_path("scm-remesh");
+  REQUIRE(fs::exists(tool));
+  const test::TempDir scratch("scm_budget_base_");
+  const std::string input = test::project_corpus_file("hemisphere_cap.obj");
+  const std::string out = (scratch.path() / "b.obj").string(), base = (scratch.path() / "base.obj").string();
+  REQUIRE(test::run_tool(tool, "'" + input + "' -o '" + out + "' --triangles 3200 --base-obj '" + base + "' -q") == 0);
+  const std::size_t from_budget = read_raw_mesh(base).faces.size();
+  REQUIRE(test::run_tool(tool, "'" + input + "' -o '" + out + "' --triangles 3200 --base-triangles 16 --base-obj '" +
+                                   base + "' -q") == 0);
+  const std::size_t given = read_raw_mesh(base).faces.size();
+  INFO("base triangles: " << from_budget << " from the budget (3200 / 32), " << given << " given 16");
+  CHECK(from_budget >= 90);
+  CHECK(given >= 14);
+  CHECK(given <= 24);
+}
+
 TEST_CASE("scm-remesh --triangles meets the budget; --fit writes it closer to the input", "[tools][budget]") {
   const std::string tool = test::tool_path("scm-remesh");
   REQUIRE(fs::exists(tool));

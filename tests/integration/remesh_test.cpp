@@ -130,6 +130,24 @@ TEST_CASE("Remeshing every disk of the shared corpus", "[remesh][corpus]") {
   }
 }
 
+TEST_CASE("Uniform levels 4 and 5 of every shared disk have no slivers (5th-percentile smallest angle >= 15 degrees)",
+          "[remesh][corpus]") {
+  for (const std::string& name : test::shared_disk_meshes()) {
+    const auto path = test::shared_corpus_file(name);
+    SKIP_WITHOUT_SHARED_CORPUS(path, name);
+    const TriangleMesh input = require_disk(read_raw_mesh(*path));
+    RemeshOptions o;
+    o.refine.levels = 5;
+    const RemeshResult r = remesh(input, o);
+    for (int level : {4, 5}) {
+      const TriangleQuality q = triangle_quality(r.remesh.hierarchy.level_mesh(level));
+      INFO(name << " level " << level << ": " << r.base.triangles.size() << " base triangles, p05 smallest angle "
+                << q.min_angle_p05_deg << " degrees");
+      CHECK(q.min_angle_p05_deg >= 15.0);
+    }
+  }
+}
+
 TEST_CASE("Fig. 10: MIPS beats harmonic and harmonic beats uniform in triangle quality", "[remesh]") {
   // On disks whose boundary is far from a circle: there the fixed circle
   // boundary of the linear maps distorts most, and the free MIPS boundary

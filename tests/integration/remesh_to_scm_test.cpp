@@ -110,9 +110,11 @@ TEST_CASE("remesh_to_scm makes the file scm-remesh writes, with finite non-incre
 
 TEST_CASE("remesh_to_scm reproduces a reference file written by an earlier scm-remesh, byte for byte", "[format]") {
   // tests/data/scm/heightfield_corners_q11_t1.scm: scripts/make_reference_scm.sh,
-  // scm-remesh corpus/heightfield_corners.obj --levels 3 --quantization-bits 11 --tangent-shift 1.
+  // scm-remesh corpus/heightfield_corners.obj --levels 3 --base-triangles 8 --quantization-bits 11
+  // --tangent-shift 1.
   RemeshToScmOptions options;
   options.remesh.refine.levels = 3;
+  options.remesh.base.target_triangles = 8;
   options.encode.quantization_bits = 11;
   options.tangent_shift = 1;
   const RemeshToScmResult r =

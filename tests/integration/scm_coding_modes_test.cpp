@@ -26,9 +26,13 @@ TEST_CASE("scm-remesh --level-steps gives each level its own step, coarser where
   const fs::path& dir = scratch.path();
   const std::string input = test::project_corpus_file("hemisphere_cap.obj");
   const std::string one = (dir / "one.scm").string(), per_level = (dir / "steps.scm").string();
-  REQUIRE(test::run_tool(tool, "'" + input + "' -o '" + one + "' --levels 5 --quantization-bits 14 -q") == 0);
+  // 8 base triangles: at level 5 that is 8,192 triangles, whose coarse
+  // levels are far enough from the input for their coarser steps to pay
+  // (docs/design/quantization_steps.md: they do not from about 60 dB on).
+  REQUIRE(test::run_tool(
+              tool, "'" + input + "' -o '" + one + "' --levels 5 --base-triangles 8 --quantization-bits 14 -q") == 0);
   REQUIRE(test::run_tool(tool, "'" + input + "' -o '" + per_level +
-                                   "' --levels 5 --quantization-bits 14 --level-steps 0.5 -q") == 0);
+                                   "' --levels 5 --base-triangles 8 --quantization-bits 14 --level-steps 0.5 -q") == 0);
   const ScmFile a = read_scm(one), b = read_scm(per_level);
   REQUIRE(a.status == ScmDecoder::Status::Complete);
   REQUIRE(b.status == ScmDecoder::Status::Complete);

@@ -69,8 +69,10 @@ TEST_CASE("scm-remesh writes a .scm that scm-info validates and scm-extract-lod 
   CHECK(read_raw_mesh((dir / "e.obj").string()).faces.size() == h.level_mesh(1).triangles.size());
   CHECK(run("scm-extract-lod", q(scm) + " -o " + q(dir / "x.obj") + " --max-error 0.000001 -q") == 5);
   // --triangles: the level closest in count; --level.
-  REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(dir / "t.obj") + " --triangles 30 -q") == 0);
-  CHECK(read_raw_mesh((dir / "t.obj").string()).faces.size() == 32u);  // level 1 of an 8-triangle base
+  const std::size_t level1 = h.level_mesh(1).triangles.size();
+  REQUIRE(run("scm-extract-lod",
+              q(scm) + " -o " + q(dir / "t.obj") + " --triangles " + std::to_string(level1 - 2) + " -q") == 0);
+  CHECK(read_raw_mesh((dir / "t.obj").string()).faces.size() == level1);
   REQUIRE(run("scm-extract-lod", q(scm) + " -o " + q(dir / "l0.ply") + " --level 0 -q") == 0);
   CHECK(read_raw_mesh((dir / "l0.ply").string()).faces.size() == h.levels[0].triangles.size());
   CHECK(run("scm-extract-lod", q(scm) + " -o " + q(dir / "x.obj") + " --level 20 -q") == 4);

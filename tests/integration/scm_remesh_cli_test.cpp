@@ -1,5 +1,7 @@
 // scm-remesh as a user runs it: exit codes per failing stage, nothing left
 // behind on failure, every promised output on success.
+#include "scm/base/base_mesh.h"
+#include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
 #include "scm/topology/validate.h"
@@ -247,7 +249,14 @@ TEST_CASE("scm-remesh ends with a one-line summary of what it made, which -q sil
   REQUIRE(test::run_tool(kTool, "'" + input + "' -o '" + out + "' --levels 2", err) == 0);
   const std::string text = test::read_bytes(err);
   const std::string last = text.substr(text.rfind('\n', text.size() - 2) + 1);
-  CHECK_THAT(last, Catch::Contains("8256 triangles -> ") && Catch::Contains("3 levels, 8 -> 128 triangles") &&
+  const ScmFile file = read_scm(out);
+  REQUIRE(file.status == ScmDecoder::Status::Complete);
+  // The default base mesh: about 32 triangles (corners may add a few).
+  CHECK(file.hierarchy.levels[0].triangles.size() + 1 >= static_cast<std::size_t>(BaseMeshOptions{}.target_triangles));
+  CHECK(file.hierarchy.levels[0].triangles.size() <= 2 * static_cast<std::size_t>(BaseMeshOptions{}.target_triangles));
+  const std::string levels = "3 levels, " + std::to_string(file.hierarchy.levels[0].triangles.size()) + " -> " +
+                             std::to_string(file.hierarchy.leaf_triangles(2).size()) + " triangles";
+  CHECK_THAT(last, Catch::Contains("8256 triangles -> ") && Catch::Contains(levels) &&
                        Catch::Contains(std::to_string(std::filesystem::file_size(out)) + " bytes") &&
                        Catch::Contains("% of the diagonal"));
   REQUIRE(test::run_tool(kTool, "'" + input + "' -o '" + out + "' --levels 2 -q", err) == 0);

@@ -20,6 +20,9 @@
 
 namespace scm {
 
+/// The smallest base mesh a budget gets (RemeshOptions::budget_base_divisor).
+inline constexpr int kMinBudgetBaseTriangles = 8;
+
 struct RemeshOptions {
   ParametrizeOptions param;
   BaseMeshOptions base;
@@ -28,15 +31,17 @@ struct RemeshOptions {
   /// between them are sampled.
   AtlasOptions atlas;
   /// A disk with a triangle budget (refine.target_triangles): a base mesh of
-  /// budget / budget_base_divisor triangles (base.target_triangles is then
-  /// a floor; at most 1000), about 2.5 levels of refinement above it on
-  /// average. A base that only follows the surface's size leaves the dyadic
+  /// budget / budget_base_divisor triangles, at least kMinBudgetBaseTriangles
+  /// and at most 1000, instead of base.target_triangles: about 2.5 levels of
+  /// refinement above it on average, and a small budget is not spent on the
+  /// base. A base that only follows the surface's size leaves the dyadic
   /// splits of a handful of triangles to spread the budget: at 1/8 of the
-  /// input's triangles, 32 instead of the default 8 base triangles took the
+  /// input's triangles, 32 instead of 8 base triangles (then the default) took the
   /// fitted LOD's RMS distance from 1.75 to 1.47 times meshoptimizer's on
   /// camelhead, 0.94 to 0.80 on face, and its Hausdorff distance from 2.09 to
   /// 1.67 times on igea_front (docs/design/lod_budget.md). 0: leave
-  /// base.target_triangles as it is.
+  /// base.target_triangles as it is (scm-remesh does so when --base-triangles
+  /// is given).
   double budget_base_divisor = 32.0;
   ProgressCallback progress;  ///< forwarded to every stage
 };

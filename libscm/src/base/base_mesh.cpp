@@ -9,12 +9,25 @@
 //  3. boundary vertices: the corners plus vertices at equal 3D arc length;
 //  4. the chord polygon in the parameter domain is made simple and close to
 //     the boundary by splitting chords at arc-length midpoints;
-//  5. Steiner points by a CVT of the input's triangle centroids, ear clipping
-//     plus point insertion, Delaunay flips in the plane, max-min-angle flips
-//     of the lifted triangles, and an energy descent (moves, including the
-//     density-weighted umbrella of eq. (2), and flips) that makes the lifted
-//     triangles close to equilateral and of about equal input area;
+//  5. Steiner points by a CVT of the input's triangle centroids (at least as
+//     many as the chord spacing needs), ear clipping plus point insertion,
+//     Delaunay flips in the plane, max-min-angle flips, and an energy descent
+//     (moves, including the density-weighted umbrella of eq. (2), and flips)
+//     that makes the triangles close to equilateral and of about equal input
+//     area;
 //  6. a final check of every invariant the header promises.
+//
+// A disk's shapes are judged in the parameter domain, not between the
+// lifted corners: MIPS is close to conformal, so the 4^k children of a base
+// triangle take its parameter angles on the surface, while the straight
+// chord between two lifted corners misjudges curved and cut-open parts (at
+// a slit end of camel_b.obj the two sides of the cut coincide in 3D, so the
+// chord triangle is a needle whose children are not). Judged on the chords,
+// uniform level 4 of camel_b.obj had a 5th-percentile smallest angle of 7.1
+// degrees; judged in the domain, 11.4. A chart's base mesh on its fixed
+// boundary (build_base_mesh_with_boundary) is still judged on the chords:
+// in the domain, bun_zipper.ply's level 4 went from 0.33% to 1.19%
+// Hausdorff distance (docs/design/triangle_shapes.md).
 #include "scm/base/base_mesh.h"
 #include "scm/core/geometry.h"
 
@@ -41,11 +54,11 @@ constexpr double kDegree = kPi / 180.0;
 /// Weight of the shape term against the size term in the base mesh energy:
 /// a mean ratio of 0.8 costs as much as covering 1.9 times the mean area.
 constexpr double kShapeWeight = 10.0;
-/// The optimisation may lower the smallest lifted angle of the triangles it
+/// The optimisation may lower the smallest angle of the triangles it
 /// changes only while that stays above this (or was below it already).
 constexpr double kAngleFloor = 25.0 * kDegree;
-/// Lifted triangles with a smaller angle get an extra Steiner point, within
-/// a budget (refine_bad_triangles).
+/// Triangles with a smaller angle get an extra Steiner point, within a
+/// budget (refine_bad_triangles).
 constexpr double kBadAngle = 15.0 * kDegree;
 
 /// Angle at o in the triangle (o, u, v), radians; 0 when an edge has no length.
@@ -158,7 +171,15 @@ class BaseMeshBuilder {
 
   // ---- helpers ----
   int add_vertex(const Vec2& uv, const Location& loc, double s, bool corner);
-  double tri_min_angle(int a, int b, int c) const { return min_angle_3d(pos_[a], pos_[b], pos_[c]); }
+  /// Steiner points planned for nb_ boundary vertices on the chord polygon.
+  int interior_count() const;
+  /// Steiner points that make F = 2 ni + nb - 2 the target (a chart's count).
+  int interior_for_target() const;
+  /// The smallest angle of triangle (a, b, c) as shapes are judged: in the
+  /// parameter domain, or between the lifted corners (see the file comment).
+  double tri_min_angle(int a, int b, int c) const {
+    return shapes_in_domain_ ? min_angle_2d(uv_[a], uv_[b], uv_[c]) : min_angle_3d(pos_[a], pos_[b], pos_[c]);
+  }
   double tri_area2(int a, int b, int c) const { return orient2d(uv_[a], uv_[b], uv_[c]); }
   /// On its edges too, unless `strictly`.
   bool sample_in_triangle(const Sample& s, int t, bool strictly = false) const;
@@ -169,6 +190,7 @@ class BaseMeshBuilder {
   double L_ = 0.0, A_ = 0.0;
   double nb_ideal_ = 0.0;
   int nb_target_ = 3, nb_ = 3, ni_ = 0;
+  bool shapes_in_domain_ = true;  // false on a chart's fixed boundary
   std::vector<BoundaryCorner> corners_;
   int n_found_ = 0;
 
@@ -461,8 +483,34 @@ void BaseMeshBuilder::make_chord_polygon_valid() {
     }
   }
   nb_ = static_cast<int>(bs_.size());
-  // Added boundary vertices add triangles; keep the total near the target.
-  ni_ = std::max(0, static_cast<int>(std::lround((options_.target_triangles + 2 - nb_) / 2.0)));
+  ni_ = interior_count();
+}
+
+// Steiner points for nb_ boundary vertices: as many as the target asks
+// for, and at least as many as triangles with edges as long as the mean
+// chord need to fill the chord polygon, counting at most 4 times the
+// target's triangles. Keeping only the target's total, a boundary that needed many
+// vertices to be followed (camel_b.obj's slits: 53 boundary vertices for a
+// target of 32) got one Steiner point and a fan of long thin triangles
+// across the domain (uniform level 5: 13.3 degrees 5th-percentile smallest
+// angle, 17.1 with 121 base triangles).
+int BaseMeshBuilder::interior_count() const {
+  const int for_target = interior_for_target();
+  if (poly_.size() < 3) return for_target;
+  double perimeter = 0.0;
+  for (std::size_t i = 0; i < poly_.size(); ++i) perimeter += (poly_[(i + 1) % poly_.size()] - poly_[i]).norm();
+  const double h = perimeter / static_cast<double>(poly_.size());
+  if (!(h > 0.0)) return for_target;
+  // Whole triangles only (a square of 8 boundary vertices keeps its one
+  // Steiner point), capped before the count becomes an int.
+  const double triangles =
+      std::min(std::abs(polygon_signed_area(poly_)) / (std::sqrt(3.0) / 4.0 * h * h), 4.0 * options_.target_triangles);
+  const int for_spacing = static_cast<int>(std::floor(std::max(0.0, (triangles + 2 - nb_) / 2.0) + 1e-9));
+  return std::max(for_target, for_spacing);
+}
+
+int BaseMeshBuilder::interior_for_target() const {
+  return std::max(0, static_cast<int>(std::lround((options_.target_triangles + 2 - nb_) / 2.0)));
 }
 
 void BaseMeshBuilder::collect_samples() {
@@ -690,9 +738,10 @@ std::vector<BaseMeshBuilder::FlippableEdge> BaseMeshBuilder::flippable_edges() c
 // circumcircle in the parameter domain: from any triangulation of the polygon
 // this reaches its constrained Delaunay triangulation, the max-min-angle
 // triangulation of the parameter points (a global optimum). Without, it is
-// the smallest angle of the LIFTED triangles (straight chords between the
-// lifted vertices), which refines the Delaunay result towards shapes that are
-// good in 3D but can only reach a local optimum, hence the two stages. Both
+// the smallest angle as shapes are judged (tri_min_angle): in the domain it
+// repairs a triangulation after local changes; on the lifted chords it
+// refines the Delaunay result towards shapes that are good in 3D but can
+// only reach a local optimum, hence the two stages. Both
 // never create a clockwise parameter triangle nor a parameter sliver below 1
 // degree that was not there before, and each flip raises a bounded quantity,
 // so the loop ends. Returns the number of flips.
@@ -749,9 +798,16 @@ std::vector<double> BaseMeshBuilder::covered_areas() {
 }
 
 double BaseMeshBuilder::triangle_energy(int a, int b, int c, double covered) const {
-  const Vec3 &p = pos_[a], &q = pos_[b], &r = pos_[c];
-  const double l2 = (q - p).sqrnorm() + (r - q).sqrnorm() + (p - r).sqrnorm();
-  const double mean_ratio = l2 > 0.0 ? 2.0 * std::sqrt(3.0) * cross(q - p, r - p).norm() / l2 : 0.0;
+  double mean_ratio = 0.0;
+  if (shapes_in_domain_) {
+    const Vec2 &p = uv_[a], &q = uv_[b], &r = uv_[c];
+    const double l2 = (q - p).sqrnorm() + (r - q).sqrnorm() + (p - r).sqrnorm();
+    mean_ratio = l2 > 0.0 ? 2.0 * std::sqrt(3.0) * std::abs(cross2(q - p, r - p)) / l2 : 0.0;
+  } else {
+    const Vec3 &p = pos_[a], &q = pos_[b], &r = pos_[c];
+    const double l2 = (q - p).sqrnorm() + (r - q).sqrnorm() + (p - r).sqrnorm();
+    mean_ratio = l2 > 0.0 ? 2.0 * std::sqrt(3.0) * cross(q - p, r - p).norm() / l2 : 0.0;
+  }
   const double ratio = std::max(covered, 1e-3 * mean_area_) / mean_area_;
   const double shape = 1.0 - mean_ratio, size = std::log(ratio);
   return kShapeWeight * shape * shape + size * size;
@@ -786,17 +842,17 @@ void BaseMeshBuilder::bin_samples(const std::vector<int>& ids, const std::vector
 }
 
 // Step 5c: the Steiner points and the interior edges are optimised for the
-// two goals of Sec. 5.1 at once: lifted triangles close to equilateral and
+// two goals of Sec. 5.1 at once: triangles close to equilateral and
 // about equal input area. Per triangle
 //     E = 10 (1 - q)^2 + ln(a / mean)^2    (kShapeWeight = 10),
-// q the mean ratio of the lifted triangle (1 = equilateral), a the input
-// area it covers (from the samples). Each Steiner point tries the target of
-// the density-weighted umbrella (paper, eq. (2): neighbour j pulls with d_j,
-// the input area of the triangles around it) and a pattern of 8 moves with a
-// shrinking radius, taking the best that lowers the energy of its ring; then
+// q the mean ratio of the triangle as shapes are judged (1 = equilateral),
+// a the input area it covers (from the samples). Each Steiner point tries
+// the target of the density-weighted umbrella (paper, eq. (2): neighbour j
+// pulls with d_j, the input area of the triangles around it) and a pattern
+// of 8 moves with a shrinking radius, taking the best that lowers the energy of its ring; then
 // every interior edge is flipped if that lowers the energy of its two
 // triangles. Every move keeps the parameter triangles counter-clockwise,
-// creates no parameter sliver below 1 degree, no lifted angle below
+// creates no parameter sliver below 1 degree, no angle (as judged) below
 // kAngleFloor that was not there before, and stays in the domain (the walk
 // from the old location is not clamped). The energy only decreases.
 void BaseMeshBuilder::optimize() {
@@ -822,16 +878,16 @@ void BaseMeshBuilder::optimize() {
       const std::vector<int> ring(star.row_begin(v), star.row_end(v));
       const std::vector<int> nbrs(one_ring.row_begin(v), one_ring.row_end(v));
       std::vector<int> ring_samples;
-      double min_uv_angle = kPi, min_3d_angle = kPi, energy = 0.0;
+      double min_uv_angle = kPi, min_shape_angle = kPi, energy = 0.0;
       for (int t : ring) {
         const Triangle& tri = tris_[t];
         min_uv_angle = std::min(min_uv_angle, min_angle_2d(uv_[tri[0]], uv_[tri[1]], uv_[tri[2]]));
-        min_3d_angle = std::min(min_3d_angle, tri_min_angle(tri[0], tri[1], tri[2]));
+        min_shape_angle = std::min(min_shape_angle, tri_min_angle(tri[0], tri[1], tri[2]));
         energy += energy_of(t);
         ring_samples.insert(ring_samples.end(), tri_samples[t].begin(), tri_samples[t].end());
       }
       const double floor_uv = std::min(min_uv_angle, 1.0 * kDegree);
-      const double floor_3d = std::min(min_3d_angle, kAngleFloor);
+      const double floor_shape = std::min(min_shape_angle, kAngleFloor);
       double radius = 0.0;
       for (int j : nbrs) radius += (uv_[j] - uv_[v]).norm();
       radius *= 0.5 / static_cast<double>(std::max<std::size_t>(1, nbrs.size()));
@@ -860,7 +916,7 @@ void BaseMeshBuilder::optimize() {
           const Triangle& tri = tris_[t];
           if (!(tri_area2(tri[0], tri[1], tri[2]) > area_tol2_) ||
               min_angle_2d(uv_[tri[0]], uv_[tri[1]], uv_[tri[2]]) < floor_uv ||
-              tri_min_angle(tri[0], tri[1], tri[2]) < floor_3d) {
+              tri_min_angle(tri[0], tri[1], tri[2]) < floor_shape) {
             ok = false;
             break;
           }
@@ -926,9 +982,9 @@ void BaseMeshBuilder::optimize() {
       const double old_uv = std::min(min_angle_2d(uv_[a], uv_[b], uv_[c]), min_angle_2d(uv_[b], uv_[a], uv_[d]));
       const double new_uv = std::min(min_angle_2d(uv_[a], uv_[d], uv_[c]), min_angle_2d(uv_[d], uv_[b], uv_[c]));
       if (new_uv < std::min(old_uv, 1.0 * kDegree)) continue;
-      const double old_3d = std::min(tri_min_angle(a, b, c), tri_min_angle(b, a, d));
-      const double new_3d = std::min(tri_min_angle(a, d, c), tri_min_angle(d, b, c));
-      if (new_3d < std::min(old_3d, kAngleFloor)) continue;
+      const double old_shape = std::min(tri_min_angle(a, b, c), tri_min_angle(b, a, d));
+      const double new_shape = std::min(tri_min_angle(a, d, c), tri_min_angle(d, b, c));
+      if (new_shape < std::min(old_shape, kAngleFloor)) continue;
       const double old_e = energy_of(t1) + energy_of(t2);
       std::vector<int> ids = tri_samples[t1];
       ids.insert(ids.end(), tri_samples[t2].begin(), tri_samples[t2].end());
@@ -972,12 +1028,12 @@ double BaseMeshBuilder::worst_angle(int* worst) const {
   return best;
 }
 
-// Step 5d: a lifted triangle that stays a needle needs another vertex. The
-// typical case is a slit end (camel_b.obj): the boundary turns by 180
-// degrees there, the surface wraps all around the corner, but the only base
-// triangle at it joins its two neighbours, which are mirror points on the
-// two sides of the slit and coincide in 3D. Up to max(2, target / 4) times,
-// the triangle with the smallest lifted angle (if below kBadAngle) gets a
+// Step 5d: a triangle that stays thin needs another vertex. Judged on the
+// chords, the typical case is a slit end (camel_b.obj): the boundary turns
+// by 180 degrees there, the surface wraps all around the corner, but the
+// only base triangle at it joins its two neighbours, which are mirror points
+// on the two sides of the slit and coincide in 3D. Up to max(2, target / 4)
+// times, the triangle with the smallest angle (if below kBadAngle) gets a
 // Steiner point at the centroid of the input area it covers; the result is
 // flipped and optimised again and kept only if the smallest angle of the
 // whole base mesh improved.
@@ -1138,8 +1194,9 @@ BaseMesh BaseMeshBuilder::run_with_boundary(const std::vector<double>& boundary_
   for (std::size_t i = 0; i < must.size(); ++i)
     if (must[i]) split->push_back(i);
   if (any || !build) return {};
+  shapes_in_domain_ = false;
   sample_budget_ = std::min<std::size_t>(20000, 4000 + 40 * static_cast<std::size_t>(options_.target_triangles));
-  ni_ = std::max(0, static_cast<int>(std::lround((options_.target_triangles + 2 - nb_) / 2.0)));
+  ni_ = interior_for_target();
   return triangulate_and_optimize();
 }
 

@@ -220,7 +220,9 @@ std::set<std::pair<double, double>> corner_points(const BaseMesh& base) {
 TEST_CASE("a square grid gets its four corners and about the target count", "[base]") {
   const TriangleMesh grid = test::grid_mesh(16, 16);
   const ParamDomain domain(grid, planar_uv(grid));
-  const BaseMesh base = build_base_mesh(domain);
+  BaseMeshOptions eight;
+  eight.target_triangles = 8;
+  const BaseMesh base = build_base_mesh(domain, eight);
   const Summary s = check_base_mesh(domain, base);
   CHECK(base.n_corners_found == 4);
   CHECK(s.corners == 4);
@@ -235,7 +237,9 @@ TEST_CASE("a square grid gets its four corners and about the target count", "[ba
 TEST_CASE("an L-shaped domain keeps its six corners, the reflex one included", "[base]") {
   const TriangleMesh l = l_shape();
   const ParamDomain domain(l, planar_uv(l));
-  const BaseMesh base = build_base_mesh(domain);
+  BaseMeshOptions eight;
+  eight.target_triangles = 8;
+  const BaseMesh base = build_base_mesh(domain, eight);
   const Summary s = check_base_mesh(domain, base);
   CHECK(base.n_corners_found == 6);
   CHECK(corner_points(base) == std::set<std::pair<double, double>>{{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}});
@@ -321,7 +325,9 @@ TEST_CASE("a saw-toothed boundary has no corners at the default scale", "[base]"
   // vertex turns by ~117 degrees, a corner by the per-edge angle.
   const TriangleMesh saw = polar_mesh(6, 128, 0.0, 1.0, 0.0, 2 * kPi, [](int k) { return k % 2 ? 0.97 : 1.0; });
   const ParamDomain domain(saw, planar_uv(saw));
-  const BaseMesh base = build_base_mesh(domain);
+  BaseMeshOptions eight;
+  eight.target_triangles = 8;
+  const BaseMesh base = build_base_mesh(domain, eight);
   const Summary s = check_base_mesh(domain, base);
   CHECK(base.n_corners_found == 0);
   CHECK(s.corners == 0);
@@ -381,6 +387,7 @@ TEST_CASE("boundary chords that leave a concave domain are split", "[base]") {
   // go, and a small corner scale: chords whose arc is shorter than twice it
   // are exempt from the rule (saw-tooth boundaries).
   BaseMeshOptions strict;
+  strict.target_triangles = 8;  // few boundary vertices, so that a chord can cut the notch
   strict.corner_angle_deg = 0.0;
   strict.corner_scale = 0.002;
   BaseMeshOptions loose = strict;
@@ -514,9 +521,14 @@ TEST_CASE("base meshes of the real corpus disks are small and valid", "[base][co
     const ParamDomain domain(disk, param.uv);
     const BaseMesh base = build_base_mesh(domain);
     const Summary s = check_base_mesh(domain, base);
-    // Small: the paper has 4 and 10; the most jagged disk, camel_b.obj (a
-    // whole camel cut open, legs and all), needs 39 to keep its chords inside.
-    CHECK(base.triangles.size() <= 40);
+    // Small: about the target (32; the paper has 4 and 10) where the
+    // boundary needs few vertices; up to about 4 times it where it needs
+    // many and the interior as many again to keep the triangles' shape
+    // (camel_b.obj, a whole camel cut open, legs and all: 53 boundary
+    // vertices, 121 triangles).
+    const std::size_t target = static_cast<std::size_t>(BaseMeshOptions{}.target_triangles);
+    if (static_cast<std::size_t>(s.nb) <= target + 2) CHECK(base.triangles.size() <= target + 8);
+    CHECK(base.triangles.size() <= 4 * target + target / 2);
     CHECK(s.corners <= BaseMeshOptions{}.max_corners);
     table << "\n"
           << relative << " | " << base.triangles.size() << " | " << s.nb << " | " << s.ni << " | " << s.corners << " / "

@@ -319,7 +319,7 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   }
   {
     // The BASE payload re-deflated with a byte after the stream.
-    Bytes raw(1000);
+    Bytes raw(1 << 16);
     uLongf n = static_cast<uLongf>(raw.size());
     const Bytes base(file.begin() + static_cast<std::ptrdiff_t>(ends[0]) + 16,
                      file.begin() + static_cast<std::ptrdiff_t>(ends[1]) - 4);

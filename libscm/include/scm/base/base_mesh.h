@@ -1,7 +1,9 @@
 // The base mesh S^0_Omega (paper, Sec. 5.1): boundary corners found by an
 // angle threshold, extra boundary vertices at equal 3D arc length, and a
 // triangulation of the parameter domain with Steiner points whose triangles
-// are close to equilateral *in 3D* and cover about equal input area.
+// are close to equilateral (in the domain, which MIPS maps nearly
+// conformally; on a chart's fixed boundary, between the lifted corners) and
+// cover about equal input area.
 #pragma once
 
 #include "scm/core/mesh.h"
@@ -30,10 +32,17 @@ struct BaseMeshOptions {
   /// 1.3%, at 17 and 39 base triangles) and changes nothing on the other
   /// corpus disks but mountain.obj, which improves slightly.
   double corner_scale = 0.01;
-  /// Approximate number of base triangles wanted; corners and boundary
-  /// chords that must be split may force more. The paper uses 4 for a head
-  /// and 10 for its Fig. 10. Range [1, 1000].
-  int target_triangles = 8;
+  /// Approximate number of base triangles wanted; corners, boundary chords
+  /// that must be split and the Steiner points their spacing needs (up to 4
+  /// times this many triangles) may force more. The paper uses 4 for a head
+  /// and 10 for its Fig. 10. 32 rather than 8 gives every triangle a smaller
+  /// part of the domain to stretch over, so fewer of their children are
+  /// thin (uniform level 5 of alligator.obj: 5th-percentile smallest angle
+  /// 6.7 -> 19.1 degrees). With the shape and spacing rules, adaptive
+  /// remeshes to 0.1% get 5-18% fewer triangles on seven of the nine shared
+  /// disks (5-8% more on the other two; docs/design/triangle_shapes.md).
+  /// Range [1, 1000].
+  int target_triangles = 32;
   /// At most this many corners are kept: the sharpest, none closer than half
   /// the planned boundary spacing to a sharper one; finer boundary detail is
   /// recovered by border adaption. Range [0, 1000].
@@ -99,7 +108,9 @@ BaseMesh build_base_mesh(const ParamDomain& domain, const BaseMeshOptions& optio
 /// vertex i to the next) go to `split_chords` and the result is empty; the
 /// caller splits them on both sides and calls again. Without
 /// `split_chords` that case throws Error(NumericalFailure). Otherwise as
-/// build_base_mesh, with options.target_triangles as the chart's target.
+/// build_base_mesh, with options.target_triangles as the chart's target,
+/// but shapes judged between the lifted corners and only the target's
+/// Steiner points (docs/design/triangle_shapes.md: measured on charts).
 /// The chords of `boundary_s` that build_base_mesh_with_boundary would ask
 /// to split, without building anything (cheap: the chord tests alone).
 std::vector<std::size_t> chords_to_split(const ParamDomain& domain, const std::vector<double>& boundary_s,
