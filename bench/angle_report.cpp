@@ -7,7 +7,10 @@
 //   * at a boundary: a corner on the surface boundary or, through charts,
 //     on a curve between two charts (a "seam");
 //   * for the red ones, whether they were born thin (a parent of 15 degrees
-//     or more, all on final positions) or inherited it from a thin parent.
+//     or more, all on final positions) or inherited it from a thin parent;
+//
+// and the 5th percentile of the leaves before the green closure splits
+// them (a green pair counted once, as its red leaf): what the closure costs.
 //
 //   build/bench/angle_report [--max-error E | --levels N] [--base-triangles T] [MESH ...]
 //
@@ -35,6 +38,7 @@ constexpr double kThinDeg = 15.0;
 struct Row {
   std::size_t triangles = 0, thin = 0, thin_green = 0, thin_boundary = 0, thin_red_born = 0, thin_red_inherited = 0;
   double p05 = 0.0;
+  double p05_leaves = 0.0;  // of the leaves before their green split: what the closure costs
 };
 
 Row measure(const scm::RemeshResult& r) {
@@ -77,6 +81,15 @@ Row measure(const scm::RemeshResult& r) {
   }
   row.triangles = leaves.size();
   row.p05 = scm::triangle_quality(h.level_mesh(finest)).min_angle_p05_deg;
+  // Each green pair counted once, as the red leaf it halves.
+  std::vector<double> leaf_angles;
+  for (const scm::LeafTriangle& t : leaves)
+    if (t.green_half <= 0) leaf_angles.push_back(angle_of(h.levels[t.level].triangles[t.red]));
+  if (!leaf_angles.empty()) {
+    const std::size_t k = leaf_angles.size() / 20;
+    std::nth_element(leaf_angles.begin(), leaf_angles.begin() + static_cast<std::ptrdiff_t>(k), leaf_angles.end());
+    row.p05_leaves = leaf_angles[k];
+  }
   return row;
 }
 
@@ -101,8 +114,8 @@ int main(int argc, char** argv) {
   if (levels >= 0) std::printf("Uniform level %d.\n\n", levels);
   else std::printf("Adaptive, --max-error %g.\n\n", max_error);
   std::printf(
-      "| mesh | triangles | min angle p05 | below 15 deg | green halves | at a boundary | red, born thin | red, "
-      "inherited |\n|---|---|---|---|---|---|---|---|\n");
+      "| mesh | triangles | min angle p05 | p05 of the leaves, unsplit | below 15 deg | green halves | at a boundary | "
+      "red, born thin | red, inherited |\n|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& path : meshes) {
     const std::string name = std::filesystem::path(path).stem().string();
     try {
@@ -117,9 +130,9 @@ int main(int argc, char** argv) {
       }
       const Row r = measure(scm::remesh_surface(input, o));
       auto share = [&](std::size_t n) { return r.thin ? 100.0 * n / r.thin : 0.0; };
-      std::printf("| %s | %zu | %.1f | %zu (%.1f%%) | %.0f%% | %.0f%% | %.0f%% | %.0f%% |\n", name.c_str(), r.triangles,
-                  r.p05, r.thin, 100.0 * r.thin / r.triangles, share(r.thin_green), share(r.thin_boundary),
-                  share(r.thin_red_born), share(r.thin_red_inherited));
+      std::printf("| %s | %zu | %.1f | %.1f | %zu (%.1f%%) | %.0f%% | %.0f%% | %.0f%% | %.0f%% |\n", name.c_str(),
+                  r.triangles, r.p05, r.p05_leaves, r.thin, 100.0 * r.thin / r.triangles, share(r.thin_green),
+                  share(r.thin_boundary), share(r.thin_red_born), share(r.thin_red_inherited));
     } catch (const std::exception& e) {
       std::printf("| %s | refused: %s |\n", name.c_str(), e.what());
     }
