@@ -373,6 +373,47 @@ double worst_chord_excursion(const ParamDomain& domain, const BaseMesh& base) {
   return worst;
 }
 
+TEST_CASE("a boundary that needs many vertices gets Steiner points for their spacing", "[base]") {
+  // A planar disk with a narrow, deep notch (a slit opened a little): the
+  // chords must follow it, so the boundary gets far more vertices than a
+  // target of 8 triangles plans. With the target's count alone (F = 8 =
+  // 2 ni + nb - 2) there would be no Steiner point and a fan of long
+  // triangles from the notch across the disk.
+  TriangleMesh m = polar_mesh(16, 512, 0.0, 1.0, 0.0, 2 * kPi);
+  for (Vec3& p : m.points) {
+    const double d = std::remainder(std::atan2(p[1], p[0]) - 0.25 * kPi, 2 * kPi);
+    p *= 1.0 - 0.85 * std::exp(-d * d / 0.002);
+  }
+  const ParamDomain domain(m, planar_uv(m));
+  BaseMeshOptions eight;
+  eight.target_triangles = 8;
+  eight.corner_angle_deg = 0.0;  // only the chord rule places boundary vertices
+  eight.corner_scale = 0.002;
+  const BaseMesh base = build_base_mesh(domain, eight);
+  const Summary s = check_base_mesh(domain, base);
+  // The chord polygon's area over the equilateral area of its mean chord.
+  std::vector<Vec2> chords;
+  for (int i = 0; i < s.nb; ++i) chords.push_back(base.uv[static_cast<std::size_t>(i)]);
+  double perimeter = 0.0, area2 = 0.0;
+  for (std::size_t i = 0; i < chords.size(); ++i) {
+    const Vec2 &p = chords[i], &q = chords[(i + 1) % chords.size()];
+    perimeter += (q - p).norm();
+    area2 += p[0] * q[1] - p[1] * q[0];
+  }
+  const double h = perimeter / static_cast<double>(chords.size());
+  const double fill = std::min(0.5 * area2 / (std::sqrt(3.0) / 4.0 * h * h), 4.0 * eight.target_triangles);
+  INFO("nb " << s.nb << ", ni " << s.ni << ", " << base.triangles.size() << " triangles, fill " << fill
+             << ", smallest angle " << s.min_angle_deg);
+  CHECK(s.nb > eight.target_triangles + 2);
+  // The target alone gives none (its F = 8 is below nb - 2); the spacing
+  // rule gives at least this many (refine_bad_triangles may add a few).
+  CHECK(s.ni >= static_cast<int>(std::floor((fill + 2 - s.nb) / 2.0)));
+  CHECK(s.ni >= 4);
+  // No needle from the notch across the disk: 3.4 degrees at the notch's
+  // tip, where the target's count alone left 0.3.
+  CHECK(s.min_angle_deg > 2.0);
+}
+
 TEST_CASE("boundary chords that leave a concave domain are split", "[base]") {
   // A planar disk with a deep round notch: a chord across the notch runs
   // outside the domain, where no remesh vertex could be lifted.
