@@ -82,14 +82,10 @@ Row measure(const scm::RemeshResult& r) {
   row.triangles = leaves.size();
   row.p05 = scm::triangle_quality(h.level_mesh(finest)).min_angle_p05_deg;
   // Each green pair counted once, as the red leaf it halves.
-  std::vector<double> leaf_angles;
+  scm::TriangleMesh unsplit{h.positions, {}};
   for (const scm::LeafTriangle& t : leaves)
-    if (t.green_half <= 0) leaf_angles.push_back(angle_of(h.levels[t.level].triangles[t.red]));
-  if (!leaf_angles.empty()) {
-    const std::size_t k = leaf_angles.size() / 20;
-    std::nth_element(leaf_angles.begin(), leaf_angles.begin() + static_cast<std::ptrdiff_t>(k), leaf_angles.end());
-    row.p05_leaves = leaf_angles[k];
-  }
+    if (t.green_half <= 0) unsplit.triangles.push_back(h.levels[t.level].triangles[t.red]);
+  row.p05_leaves = scm::triangle_quality(unsplit).min_angle_p05_deg;
   return row;
 }
 

@@ -205,11 +205,7 @@ std::optional<scm::TriangleMesh> gltfpack_lod(const scm::TriangleMesh& input, do
   if (!scm::bench::run_quiet("node " + scm::bench::quoted(cli) + " -i " + scm::bench::quoted(in) + " -o " +
                              scm::bench::quoted(out) + " -si " + r + " -noq"))
     return std::nullopt;
-  const scm::RawMesh raw = scm::read_gltf(out.string());
-  scm::TriangleMesh m;
-  m.points = raw.points;
-  for (const std::vector<int>& f : raw.faces)
-    if (f.size() == 3) m.triangles.push_back({f[0], f[1], f[2]});
+  const scm::TriangleMesh m = scm::bench::triangles_of(scm::read_gltf(out.string()));
   fs::remove(in);
   fs::remove(out);
   return m;
@@ -257,6 +253,7 @@ void evaluate_lod(const std::string& name, const scm::TriangleMesh& input, const
     if (o.target_triangles < base.triangles.size()) continue;
     const scm::RefinedRemesh r = scm::refine(*remesh.domain, base, o);
     const scm::TriangleMesh level = r.hierarchy.level_mesh(r.hierarchy.finest_level());
+    const double level_seconds = seconds_since(t0) + remesh.timings.parametrize;
     const scm::TriangleMesh m = scm::fit_to_surface(level, input);
     const double seconds = seconds_since(t0) + remesh.timings.parametrize;
     const scm::SurfaceDistance d = distance_to(input, m, s);
@@ -264,7 +261,7 @@ void evaluate_lod(const std::string& name, const scm::TriangleMesh& input, const
             d.rms / d.diagonal, seconds);
     const scm::SurfaceDistance dl = distance_to(input, level, s);
     lod.row(name, "scm-budget", o.target_triangles, level.triangles.size(), dl.hausdorff / dl.diagonal,
-            dl.rms / dl.diagonal, seconds);
+            dl.rms / dl.diagonal, level_seconds);
     counts.push_back(m.triangles.size());
     std::fprintf(stderr, "evaluate: %s budget %zu: %zu triangles\n", name.c_str(), o.target_triangles,
                  m.triangles.size());

@@ -221,6 +221,12 @@ inline int exit_code_for_output(const Error& e) {
   return e.code() == ErrorCode::NumericalFailure ? kProcessing : kOutputWrite;
 }
 
+/// The exit code of a failed .scm encode: a byte budget that not even the
+/// base mesh fits (InvalidArgument) is processing, not an output fault.
+inline int exit_code_for_encode(const Error& e) {
+  return e.code() == ErrorCode::InvalidArgument ? kProcessing : kOutputWrite;
+}
+
 /// A tool's main: parse into Settings (a usage exit or -1 to go on), run,
 /// and turn an exception no stage caught (std::bad_alloc for a huge mesh)
 /// into a message and kProcessing.

@@ -62,9 +62,10 @@ std::vector<int> finest_first(std::vector<int> levels) {
 // (the finest level against itself stays as it is).
 std::vector<scm::LodMesh> lod_meshes(const scm::ScmHierarchy& h, const scm::VertexAttributes& attributes,
                                      const std::vector<int>& levels, bool chain, const MeshOutputOptions& o) {
+  // fit_to is the input wherever the tool has one; only --fit uses it.
   std::optional<scm::TriangleMesh> finest;
   if (o.fit && !o.fit_to) finest = h.level_mesh(h.finest_level());
-  const scm::TriangleMesh* surface = o.fit_to ? o.fit_to : finest ? &*finest : nullptr;
+  const scm::TriangleMesh* surface = !o.fit ? nullptr : o.fit_to ? o.fit_to : &*finest;
   std::vector<scm::LodMesh> out;
   for (std::size_t i = 0; i < levels.size(); ++i) {
     scm::LodMesh m;

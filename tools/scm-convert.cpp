@@ -232,8 +232,7 @@ int from_mesh(Settings& s) {
       case RemeshToScmStage::Options: return cli::kUsage;
       case RemeshToScmStage::Input: return cli::exit_code_for_input(e);
       case RemeshToScmStage::Attributes: return e.code() == ErrorCode::InvalidArgument ? cli::kUsage : cli::kProcessing;
-      case RemeshToScmStage::Encode:
-        return e.code() == ErrorCode::InvalidArgument ? cli::kProcessing : cli::kOutputWrite;
+      case RemeshToScmStage::Encode: return cli::exit_code_for_encode(e);
       default: return cli::kProcessing;
     }
   }

@@ -363,10 +363,7 @@ int exit_code_for(const RemeshToScmError& e, const Settings& s) {
       std::fprintf(stderr, "scm-remesh: texture baking failed: %s\n", e.what());
       return cli::kProcessing;
     case RemeshToScmStage::Encode:
-    default:
-      std::fprintf(stderr, "scm-remesh: %s\n", e.what());
-      // A byte budget the base mesh alone exceeds is not an output fault.
-      return e.code() == ErrorCode::InvalidArgument ? cli::kProcessing : cli::kOutputWrite;
+    default: std::fprintf(stderr, "scm-remesh: %s\n", e.what()); return cli::exit_code_for_encode(e);
   }
 }
 

@@ -6,8 +6,8 @@
 #include "scm/texture/bake.h"
 #include "scm/topology/orientation.h"
 
-#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -261,6 +261,9 @@ RemeshToScmResult remesh_to_scm(const RawMesh& input, const RemeshToScmOptions& 
   at_stage(RemeshToScmStage::Encode, [&] {
     ScmEncodeOptions so = options.encode;
     so.tangent_shift = out.tangent_shift;
+    // The whole hierarchy's box: the grid of every step, and so that a file
+    // of fewer levels holds the levels it keeps on the same grid.
+    const std::array<Vec3, 2> box = bounding_box(h.positions);
     std::unique_ptr<NormalLift> lift;
     if (options.normal_lift) {
       lift = std::make_unique<NormalLift>(out.input, options.normal_lift_options);
@@ -278,7 +281,7 @@ RemeshToScmResult remesh_to_scm(const RawMesh& input, const RemeshToScmOptions& 
         report(progress, "level steps", static_cast<double>(l) / (h.finest_level() + 1));
         rms.push_back(reference.compare(h.level_mesh(l)).rms);
       }
-      const double grid = quantization_step(bounding_box(h.positions), so.quantization_bits);
+      const double grid = quantization_step(box, so.quantization_bits);
       so.level_steps = level_steps_from_errors(rms, grid, options.level_step_fraction);
     }
     // Quantized, the errors are those of the decoded levels. Their
@@ -336,9 +339,6 @@ RemeshToScmResult remesh_to_scm(const RawMesh& input, const RemeshToScmOptions& 
                             percent_of(out.level_error[last], out.report.bbox_diagonal) +
                             " from the input (refine further)");
     }
-    // The whole hierarchy's box, so that a file of fewer levels holds the
-    // levels it keeps on the same grid (as decoded and measured above).
-    const std::array<Vec3, 2> box = bounding_box(h.positions);
     auto encode_up_to = [&](int k) {
       ScmEncodeOptions sk = so;
       sk.box = box;
@@ -349,15 +349,31 @@ RemeshToScmResult remesh_to_scm(const RawMesh& input, const RemeshToScmOptions& 
                         material ? &*material : nullptr);
     };
     out.bytes = encode_up_to(last);
-    while (options.max_bytes > 0 && out.bytes.size() > options.max_bytes && last > 0) {
-      out.bytes = encode_up_to(--last);
+    if (options.max_bytes > 0 && out.bytes.size() > options.max_bytes) {
+      // A file grows with every level it keeps (one box, one step per
+      // level): the most levels that fit, by bisection.
+      int lo = 0, hi = last - 1, fits = -1;
+      std::size_t base_bytes = out.bytes.size();  // last == 0: the base alone
+      while (lo <= hi) {
+        const int k = lo + (hi - lo) / 2;
+        std::vector<std::uint8_t> bytes = encode_up_to(k);
+        if (k == 0) base_bytes = bytes.size();
+        if (bytes.size() <= options.max_bytes) {
+          fits = k;
+          out.bytes = std::move(bytes);
+          lo = k + 1;
+        } else {
+          hi = k - 1;
+        }
+      }
+      if (fits < 0)
+        throw Error(ErrorCode::InvalidArgument,
+                    "not even the base mesh fits in " + std::to_string(options.max_bytes) + " bytes: it takes " +
+                        std::to_string(base_bytes) +
+                        " (allow more bytes, or make the base smaller: fewer --base-triangles or --quantization-bits)");
+      last = fits;
       why = "the most that fit in " + std::to_string(options.max_bytes) + " bytes";
     }
-    if (options.max_bytes > 0 && out.bytes.size() > options.max_bytes)
-      throw Error(ErrorCode::InvalidArgument,
-                  "not even the base mesh fits in " + std::to_string(options.max_bytes) + " bytes: it takes " +
-                      std::to_string(out.bytes.size()) +
-                      " (allow more bytes, or make the base smaller: fewer --base-triangles or --quantization-bits)");
     if (last < h.finest_level()) {
       out.notes.push_back("the file ends at level " + std::to_string(last) + " of " + std::to_string(h.finest_level()) +
                           ", " + why + " (" + percent_of(out.level_error[last], out.report.bbox_diagonal) +

@@ -243,7 +243,14 @@ TEST_CASE("scm-convert: mesh to .scm, .scm to meshes and chains, mesh to mesh", 
   CHECK(one_sided_distance(a, triangles_of(out)).max <= 1e-6 * bbox_diagonal(a));
   // Mesh to mesh through the hierarchy.
   REQUIRE(run("scm-convert", "'" + input + "' " + q(dir / "r.glb") + " --remesh --levels 3 --lod-files -q") == 0);
-  CHECK(fs::exists(dir / "r_LOD0.glb"));
+  REQUIRE(fs::exists(dir / "r_LOD0.glb"));
+  // Without --fit every LOD stays on the input; with it the coarser ones leave it.
+  const double diag = bbox_diagonal(a);
+  for (int i : {0, 1, 2})
+    CHECK(max_vertex_distance(triangles_of(read_gltf((dir / ("r_LOD" + std::to_string(i) + ".glb")).string())), a) <=
+          1e-6 * diag);
+  REQUIRE(run("scm-convert", "'" + input + "' " + q(dir / "f.glb") + " --remesh --levels 3 --lod-files --fit -q") == 0);
+  CHECK(max_vertex_distance(triangles_of(read_gltf((dir / "f_LOD1.glb").string())), a) > 1e-6 * diag);
   // What does not go together is a usage error, and nothing is written.
   CHECK(run("scm-convert", "'" + input + "' " + q(dir / "x.glb") + " --levels 3") == 2);
   CHECK(run("scm-convert", "'" + input + "' " + q(dir / "x.scm") + " --lod-chain") == 2);

@@ -89,14 +89,11 @@ TEST_CASE("A triangle budget is met through charts too", "[budget][atlas]") {
 }
 
 TEST_CASE("Budgets of 1/4 and 1/16 of every shared disk are met, the larger one closer", "[budget][corpus]") {
-  for (const std::string& name : test::shared_disk_meshes()) {
-    const auto path = test::shared_corpus_file(name);
-    SKIP_WITHOUT_SHARED_CORPUS(path, name);
-    const TriangleMesh input = require_disk(read_raw_mesh(*path));
+  test::for_each_shared_disk([](const std::string& name, const TriangleMesh& input) {
     const double coarse = check_budget(name, input, input.triangles.size() / 16);
     const double fine = check_budget(name, input, input.triangles.size() / 4);
     CHECK(fine < coarse);
-  }
+  });
 }
 
 TEST_CASE("A budget sizes the base mesh unless the base size is given", "[budget]") {

@@ -132,10 +132,7 @@ TEST_CASE("Remeshing every disk of the shared corpus", "[remesh][corpus]") {
 
 TEST_CASE("Uniform levels 4 and 5 of every shared disk have no slivers (5th-percentile smallest angle >= 15 degrees)",
           "[remesh][corpus]") {
-  for (const std::string& name : test::shared_disk_meshes()) {
-    const auto path = test::shared_corpus_file(name);
-    SKIP_WITHOUT_SHARED_CORPUS(path, name);
-    const TriangleMesh input = require_disk(read_raw_mesh(*path));
+  test::for_each_shared_disk([](const std::string& name, const TriangleMesh& input) {
     RemeshOptions o;
     o.refine.levels = 5;
     const RemeshResult r = remesh(input, o);
@@ -145,7 +142,7 @@ TEST_CASE("Uniform levels 4 and 5 of every shared disk have no slivers (5th-perc
                 << q.min_angle_p05_deg << " degrees");
       CHECK(q.min_angle_p05_deg >= 15.0);
     }
-  }
+  });
 }
 
 TEST_CASE("Fig. 10: MIPS beats harmonic and harmonic beats uniform in triangle quality", "[remesh]") {

@@ -1,7 +1,10 @@
 #include "support/test_meshes.h"
 
 #include "scm/io/mesh_io.h"
+#include "scm/topology/validate.h"
 #include "support/corpus_registry.h"
+
+#include <catch2/catch.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -33,6 +36,14 @@ const std::vector<std::string>& shared_disk_meshes() {
     return files;
   }();
   return meshes;
+}
+
+void for_each_shared_disk(const std::function<void(const std::string& name, const TriangleMesh& disk)>& check) {
+  for (const std::string& name : shared_disk_meshes()) {
+    const std::optional<std::string> path = shared_corpus_file(name);
+    SKIP_WITHOUT_SHARED_CORPUS(path, name);
+    check(name, require_disk(read_raw_mesh(*path)));
+  }
 }
 
 TriangleMesh grid_mesh(int nx, int ny, double w, double h) {

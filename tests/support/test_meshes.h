@@ -5,6 +5,7 @@
 #include "support/corpus_registry.h"
 #include "support/skip.h"
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +33,11 @@ std::string project_corpus_file(const std::string& relative);
 /// paper's discussion (smallest first), relative to the corpus root: the
 /// registry's entries tagged disk.
 const std::vector<std::string>& shared_disk_meshes();
+
+/// Calls `check` with every disk of shared_disk_meshes(), read and validated
+/// (require_disk). When the shared corpus is absent it calls nothing and
+/// records the test case as skipped, as SKIP_WITHOUT_SHARED_CORPUS does.
+void for_each_shared_disk(const std::function<void(const std::string& name, const TriangleMesh& disk)>& check);
 
 /// A regular triangulated grid of (nx x ny) quads on [0,w]x[0,h] (z = 0),
 /// each quad split along its diagonal: a planar disk with exact counts.

@@ -489,11 +489,11 @@ void BaseMeshBuilder::make_chord_polygon_valid() {
 // Steiner points for nb_ boundary vertices: as many as the target asks
 // for, and at least as many as triangles with edges as long as the mean
 // chord need to fill the chord polygon, counting at most 4 times the
-// target's triangles. Keeping only the target's total, a boundary that needed many
-// vertices to be followed (camel_b.obj's slits: 53 boundary vertices for a
-// target of 32) got one Steiner point and a fan of long thin triangles
-// across the domain (uniform level 5: 13.3 degrees 5th-percentile smallest
-// angle, 17.1 with 121 base triangles).
+// target's triangles. Keeping only the target's total, a boundary that
+// needed many vertices to be followed (camel_b.obj's slits: 53 boundary
+// vertices for a target of 32) got one Steiner point and a fan of long thin
+// triangles across the domain (uniform level 5: 13.3 degrees 5th-percentile
+// smallest angle, 17.1 with 121 base triangles).
 int BaseMeshBuilder::interior_count() const {
   const int for_target = interior_for_target();
   if (poly_.size() < 3) return for_target;
@@ -741,10 +741,10 @@ std::vector<BaseMeshBuilder::FlippableEdge> BaseMeshBuilder::flippable_edges() c
 // the smallest angle as shapes are judged (tri_min_angle): in the domain it
 // repairs a triangulation after local changes; on the lifted chords it
 // refines the Delaunay result towards shapes that are good in 3D but can
-// only reach a local optimum, hence the two stages. Both
-// never create a clockwise parameter triangle nor a parameter sliver below 1
-// degree that was not there before, and each flip raises a bounded quantity,
-// so the loop ends. Returns the number of flips.
+// only reach a local optimum, hence the two stages. Both never create a
+// clockwise parameter triangle nor a parameter sliver below 1 degree that
+// was not there before, and each flip raises a bounded quantity, so the loop
+// ends. Returns the number of flips.
 int BaseMeshBuilder::flip_edges(bool in_plane) {
   int total = 0;
   for (int pass = 0; pass < 500; ++pass) {
@@ -798,16 +798,14 @@ std::vector<double> BaseMeshBuilder::covered_areas() {
 }
 
 double BaseMeshBuilder::triangle_energy(int a, int b, int c, double covered) const {
-  double mean_ratio = 0.0;
-  if (shapes_in_domain_) {
-    const Vec2 &p = uv_[a], &q = uv_[b], &r = uv_[c];
+  // Mean ratio 2 sqrt(3) |2 area| / (sum of squared edges): 1 = equilateral.
+  const auto mean_ratio_of = [](const auto& p, const auto& q, const auto& r, double twice_area) {
     const double l2 = (q - p).sqrnorm() + (r - q).sqrnorm() + (p - r).sqrnorm();
-    mean_ratio = l2 > 0.0 ? 2.0 * std::sqrt(3.0) * std::abs(cross2(q - p, r - p)) / l2 : 0.0;
-  } else {
-    const Vec3 &p = pos_[a], &q = pos_[b], &r = pos_[c];
-    const double l2 = (q - p).sqrnorm() + (r - q).sqrnorm() + (p - r).sqrnorm();
-    mean_ratio = l2 > 0.0 ? 2.0 * std::sqrt(3.0) * cross(q - p, r - p).norm() / l2 : 0.0;
-  }
+    return l2 > 0.0 ? 2.0 * std::sqrt(3.0) * twice_area / l2 : 0.0;
+  };
+  const double mean_ratio =
+      shapes_in_domain_ ? mean_ratio_of(uv_[a], uv_[b], uv_[c], std::abs(tri_area2(a, b, c)))
+                        : mean_ratio_of(pos_[a], pos_[b], pos_[c], cross(pos_[b] - pos_[a], pos_[c] - pos_[a]).norm());
   const double ratio = std::max(covered, 1e-3 * mean_area_) / mean_area_;
   const double shape = 1.0 - mean_ratio, size = std::log(ratio);
   return kShapeWeight * shape * shape + size * size;
@@ -849,9 +847,9 @@ void BaseMeshBuilder::bin_samples(const std::vector<int>& ids, const std::vector
 // a the input area it covers (from the samples). Each Steiner point tries
 // the target of the density-weighted umbrella (paper, eq. (2): neighbour j
 // pulls with d_j, the input area of the triangles around it) and a pattern
-// of 8 moves with a shrinking radius, taking the best that lowers the energy of its ring; then
-// every interior edge is flipped if that lowers the energy of its two
-// triangles. Every move keeps the parameter triangles counter-clockwise,
+// of 8 moves with a shrinking radius, taking the best that lowers the energy
+// of its ring; then every interior edge is flipped if that lowers the energy
+// of its two triangles. Every move keeps the parameter triangles counter-clockwise,
 // creates no parameter sliver below 1 degree, no angle (as judged) below
 // kAngleFloor that was not there before, and stays in the domain (the walk
 // from the old location is not clamped). The energy only decreases.

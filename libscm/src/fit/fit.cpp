@@ -131,6 +131,8 @@ TriangleMesh fit_to_surface(const TriangleMesh& mesh, const TriangleMesh& surfac
   FitStats st;
   std::vector<Term> terms;
   for (int round = 0; round <= options.iterations; ++round) {
+    // The last round only measures, for the stats.
+    if (round == options.iterations && !stats) break;
     // Correspondences at the current positions, both ways.
     terms.clear();
     TriangleMesh current{x, mesh.triangles};

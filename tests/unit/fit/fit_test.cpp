@@ -95,10 +95,7 @@ TEST_CASE("Fitting refuses empty meshes and non-finite coordinates", "[fit]") {
 }
 
 TEST_CASE("Fitted levels of every shared disk are closer to it both ways, no triangle turned", "[fit][corpus]") {
-  for (const std::string& name : test::shared_disk_meshes()) {
-    const auto path = test::shared_corpus_file(name);
-    SKIP_WITHOUT_SHARED_CORPUS(path, name);
-    const TriangleMesh input = require_disk(read_raw_mesh(*path));
+  test::for_each_shared_disk([](const std::string& name, const TriangleMesh& input) {
     RemeshOptions o;
     o.refine.levels = 3;
     const RemeshResult r = remesh(input, o);
@@ -113,5 +110,5 @@ TEST_CASE("Fitted levels of every shared disk are closer to it both ways, no tri
                 << after / bbox_diagonal(input) << " of the diagonal");
       CHECK(after < 0.9 * before);
     }
-  }
+  });
 }
