@@ -1,5 +1,5 @@
-// Mesh files in and out. Readers: see readers.h (why OBJ/OFF/STL are parsed
-// here and PLY goes through OpenMesh). Writers are all ours: OpenMesh's
+// Mesh files in and out. Readers: see readers.h (why they are all ours).
+// Writers are all ours: OpenMesh's
 // writers go through a halfedge mesh (to_openmesh() drops faces that are not
 // manifold) and print floats with 6 significant digits by default, while the
 // pipeline checks positions to 1e-6 of the bounding-box diagonal.
@@ -236,8 +236,7 @@ void write_off(const std::string& file, const std::string& shown, const Triangle
 
 /// Binary little-endian PLY with double coordinates (OpenMesh's PLY writer
 /// only writes float), and double normals (nx ny nz) and texture
-/// coordinates (s t) when given. Note that OpenMesh's PLY reader, which
-/// read_raw_mesh uses, converts them all to float when reading back.
+/// coordinates (s t) when given; read_raw_mesh reads them back exactly.
 void write_ply(const std::string& file, const std::string& shown, const TriangleMesh& mesh,
                const VertexAttributes& attributes) {
   const bool has_normals = !attributes.normals.empty(), has_texcoords = !attributes.texcoords.empty();
@@ -312,7 +311,7 @@ RawMesh read_raw_mesh(const std::string& path) {
   if (ext == "obj") return io_detail::parse_obj(bytes, path);
   if (ext == "off") return io_detail::parse_off(bytes, path);
   if (ext == "stl") return io_detail::parse_stl(bytes, path);
-  return io_detail::read_ply_with_openmesh(bytes, path);
+  return io_detail::parse_ply(bytes, path);
 }
 
 void write_mesh(const std::string& path, const TriangleMesh& mesh) { write_mesh(path, mesh, VertexAttributes{}); }

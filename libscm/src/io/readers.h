@@ -7,10 +7,9 @@
 // coordinates (shifting every later index), that the OFF reader returns
 // success with uninitialised indices on a truncated file, and that the STL
 // reader drops zero-area triangles and returns an empty mesh for a truncated
-// binary file. The text formats are simple enough to parse here, exactly and
-// strictly; PLY (binary, endianness, arbitrary properties) goes through
-// OpenMesh's reader with our own importer, behind a strict header check and
-// completeness checks (see openmesh_reader.cpp for what they guard against).
+// binary file; its PLY reader allocates from the header (ply_reader.cpp). The
+// formats are simple enough to parse here, exactly and strictly, with every
+// count from a file checked against the bytes left before it sizes anything.
 #pragma once
 
 #include "scm/core/mesh.h"
@@ -26,9 +25,10 @@ RawMesh parse_obj(std::string_view bytes, const std::string& path);
 RawMesh parse_off(std::string_view bytes, const std::string& path);
 RawMesh parse_stl(std::string_view bytes, const std::string& path);
 
-/// PLY through OpenMesh's PLY reader and a recording importer (no
-/// connectivity built); the reader parses `bytes` from memory.
-RawMesh read_ply_with_openmesh(std::string_view bytes, const std::string& path);
+/// PLY in ascii and both binary byte orders, any scalar types; vertex
+/// positions, normals and texture coordinates, the face element's vertex
+/// lists; every other element and property is read past.
+RawMesh parse_ply(std::string_view bytes, const std::string& path);
 
 /// The whole file, refused (Error(Io) naming it) when it cannot be read,
 /// is empty or is larger than 2 GiB.

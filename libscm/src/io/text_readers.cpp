@@ -63,6 +63,13 @@ std::string quoted(std::string_view t) {
   return "'" + s + (t.size() > kMax ? "...'" : "'");
 }
 
+/// The text without a UTF-8 byte-order mark: editors on Windows write one,
+/// and read as part of the first keyword it would turn the first vertex
+/// into an unknown line and shift every index after it.
+std::string_view without_bom(std::string_view text) {
+  return text.substr(0, 3) == "\xEF\xBB\xBF" ? text.substr(3) : text;
+}
+
 /// Physical lines, without the terminator (LF or CRLF), numbered from 1.
 class Lines {
  public:
@@ -284,6 +291,19 @@ std::vector<V> per_vertex_values(const RawMesh& mesh, const std::vector<int>& re
   return out;
 }
 
+/// The OBJ statements that do not change the surface (geometry, grouping,
+/// display and free-form keywords of the format), skipped without a word.
+bool is_known_obj_keyword(std::string_view k) {
+  static const std::string_view kKnown[] = {
+      "vp",     "l",      "p",     "g",        "o",        "s",    "mg",         "usemtl",    "mtllib",
+      "usemap", "maplib", "bevel", "c_interp", "d_interp", "lod",  "shadow_obj", "trace_obj", "ctech",
+      "stech",  "cstype", "deg",   "bmat",     "step",     "curv", "curv2",      "surf",      "parm",
+      "trim",   "hole",   "scrv",  "sp",       "end",      "con",  "call",       "csh"};
+  for (std::string_view known : kKnown)
+    if (k == known) return true;
+  return false;
+}
+
 }  // namespace
 
 RawMesh parse_obj(std::string_view bytes, const std::string& path) {
@@ -291,27 +311,34 @@ RawMesh parse_obj(std::string_view bytes, const std::string& path) {
   std::vector<Vec2> vt;
   std::vector<Vec3> vn;
   std::vector<int> corner_vt, corner_vn;  // per face corner, flattened: the vt / vn index or -1
-  Lines lines(bytes);
+  Lines lines(without_bom(bytes));
   std::string_view physical;
   std::string joined;  // only used for lines continued with a backslash
+  std::string unknown_keyword;  // the first one, for the warning
+  std::size_t unknown_lines = 0, unknown_first_line = 0;
   while (lines.next(physical)) {
     std::string_view line = strip_comment(physical);
     std::size_t first_line = lines.number();
-    // A trailing backslash continues the statement on the next line.
-    while (true) {
-      std::size_t end = line.size();
-      while (end > 0 && is_space(line[end - 1])) --end;
-      if (end == 0 || line[end - 1] != '\\') break;
-      std::string statement(line.substr(0, end - 1));  // `line` may view `joined`
+    // A trailing backslash continues the statement on the next line; the
+    // pieces are appended in place (linear in the statement's length).
+    auto continued = [](std::string_view text, std::size_t& end) {
+      end = text.size();
+      while (end > 0 && is_space(text[end - 1])) --end;
+      return end > 0 && text[end - 1] == '\\';
+    };
+    std::size_t end = 0;
+    if (continued(line, end)) {
+      joined.assign(line.substr(0, end - 1));
       std::string_view more;
-      if (!lines.next(more)) {
-        joined = std::move(statement);
-        line = joined;
-        break;
+      while (lines.next(more)) {
+        more = strip_comment(more);
+        joined.push_back(' ');
+        if (!continued(more, end)) {
+          joined.append(more);
+          break;
+        }
+        joined.append(more.substr(0, end - 1));
       }
-      statement.push_back(' ');
-      statement.append(strip_comment(more));
-      joined = std::move(statement);
       line = joined;
     }
     auto where = [&]() { return "line " + std::to_string(first_line) + ": "; };
@@ -359,8 +386,15 @@ RawMesh parse_obj(std::string_view bytes, const std::string& path) {
       mesh.faces.push_back(std::move(face));
     }
     // Everything else (vp, g, o, s, usemtl, mtllib, l, p, ...) does not
-    // change the surface and is skipped.
+    // change the surface and is skipped; a keyword the format does not
+    // define is said, since it may be a line the file meant as geometry.
+    else if (!is_known_obj_keyword(keyword)) {
+      if (unknown_lines++ == 0) unknown_keyword = quoted(keyword), unknown_first_line = first_line;
+    }
   }
+  if (unknown_lines > 0)
+    mesh.warnings.push_back(std::to_string(unknown_lines) + " line(s) with a keyword OBJ does not define skipped (" +
+                            unknown_keyword + " on line " + std::to_string(unknown_first_line) + ")");
   mesh.texcoords = per_vertex_values(mesh, corner_vt, vt, "texture coordinates", "vt", "a UV seam", mesh.warnings);
   mesh.normals =
       per_vertex_values(mesh, corner_vn, vn, "normals", "vn", "split normals, e.g. at a hard edge", mesh.warnings);
@@ -371,7 +405,7 @@ RawMesh parse_obj(std::string_view bytes, const std::string& path) {
 // OFF
 
 RawMesh parse_off(std::string_view bytes, const std::string& path) {
-  Lines lines(bytes);
+  Lines lines(without_bom(bytes));
   std::string_view physical;
   auto where = [&]() { return "line " + std::to_string(lines.number()) + ": "; };
   // The next line with content, comments removed.
@@ -452,6 +486,11 @@ RawMesh parse_off(std::string_view bytes, const std::string& path) {
     // Whatever follows the indices is a face colour: ignored.
     mesh.faces.push_back(std::move(face));
   }
+  // More content means the header's counts are wrong: reading only what
+  // they declare would drop the rest of the surface without a word.
+  if (next_content(line))
+    throw_io(path, where() + "more data after the " + std::to_string(counts[0]) + " vertices and " +
+                       std::to_string(counts[1]) + " faces the header declares (its counts are wrong)");
   return mesh;
 }
 
@@ -591,19 +630,20 @@ bool starts_with_solid(std::string_view bytes) {
 RawMesh parse_stl(std::string_view bytes, const std::string& path) {
   // Binary STL: 80-byte header, uint32 count, 50 bytes per triangle. The size
   // must match exactly; a binary header may itself begin with "solid", so the
-  // size test comes first.
+  // size test comes first, and a file with a NUL byte is no ASCII STL.
+  const std::string_view text = without_bom(bytes);
   if (bytes.size() >= 84) {
     std::uint64_t n = le_u32(bytes.data() + 80);
     if (84 + 50 * n == bytes.size()) return parse_stl_binary(bytes, static_cast<std::uint32_t>(n));
-    if (!starts_with_solid(bytes))
+    if (!starts_with_solid(text) || bytes.find('\0') != std::string_view::npos)
       throw_io(path, "binary STL of the wrong size (truncated?): the header declares " + std::to_string(n) +
                          " triangles, which need " + std::to_string(84 + 50 * n) + " bytes, but the file has " +
                          std::to_string(bytes.size()));
-  } else if (!starts_with_solid(bytes)) {
+  } else if (!starts_with_solid(text)) {
     throw_io(path, "too short for a binary STL (" + std::to_string(bytes.size()) +
                        " bytes, the header alone has 84) and not ASCII STL either");
   }
-  return parse_stl_ascii(bytes, path);
+  return parse_stl_ascii(text, path);
 }
 
 }  // namespace scm::io_detail

@@ -1,7 +1,7 @@
 // Per-vertex texture coordinates and normals in mesh files: round trips
-// (exact for OBJ, float precision for PLY in ascii and binary), every PLY
-// naming of texture coordinates, what is dropped with a warning (UV seams,
-// corners without values, integer PLY types) and what is an error (a vt / vn
+// (exact for OBJ and PLY in ascii and binary), every PLY naming and type of
+// texture coordinates, what is dropped with a warning (UV seams, corners
+// without values, incomplete PLY sets) and what is an error (a vt / vn
 // index naming no earlier line), and camel_b's per-vertex vt.
 #include "scm/io/mesh_io.h"
 
@@ -181,7 +181,7 @@ TEST_CASE("OBJ with one attribute: faces a/a for texture coordinates, a//a for n
   CHECK(scm::read_raw_mesh(dir.file("plain.obj")).texcoords.empty());
 }
 
-TEST_CASE("binary PLY round trip: double properties written, float precision read", "[io][attributes]") {
+TEST_CASE("binary PLY round trip: double properties written and read back exactly", "[io][attributes]") {
   TempDir dir;
   const AttributedMesh m = attributed_grid();
   const std::string path = dir.file("m.ply");
@@ -195,9 +195,9 @@ TEST_CASE("binary PLY round trip: double properties written, float precision rea
   REQUIRE(back.texcoords.size() == m.mesh.points.size());
   REQUIRE(back.normals.size() == m.mesh.points.size());
   for (std::size_t v = 0; v < m.mesh.points.size(); ++v) {
-    for (int k = 0; k < 3; ++k) CHECK(back.points[v][k] == as_float(m.mesh.points[v][k]));
-    for (int k = 0; k < 2; ++k) CHECK(back.texcoords[v][k] == as_float(m.attributes.texcoords[v][k]));
-    for (int k = 0; k < 3; ++k) CHECK(back.normals[v][k] == as_float(m.attributes.normals[v][k]));
+    for (int k = 0; k < 3; ++k) CHECK(same_bits(back.points[v][k], m.mesh.points[v][k]));
+    for (int k = 0; k < 2; ++k) CHECK(same_bits(back.texcoords[v][k], m.attributes.texcoords[v][k]));
+    for (int k = 0; k < 3; ++k) CHECK(same_bits(back.normals[v][k], m.attributes.normals[v][k]));
   }
 
   // Only one attribute: the other is neither written nor read.
@@ -210,14 +210,14 @@ TEST_CASE("binary PLY round trip: double properties written, float precision rea
   CHECK(n.normals.size() == m.mesh.points.size());
 }
 
-TEST_CASE("PLY texture coordinates under every name, normals, ascii and binary, float and double", "[io][attributes]") {
-  // OpenMesh recognises u/v and s/t; texture_u/texture_v and
-  // texture_s/texture_t are renamed for it. Properties it does not know sit
-  // between them to check that everything stays aligned.
+TEST_CASE("PLY texture coordinates under every name, normals, ascii and binary, of every type", "[io][attributes]") {
+  // Properties the reader does not use sit between them to check that
+  // everything stays aligned. Binary floats come back as floats, ASCII text
+  // (17 digits here) and doubles exactly, integer types as their integers.
   TempDir dir;
   const char* const kPairs[][2] = {{"u", "v"}, {"s", "t"}, {"texture_u", "texture_v"}, {"texture_s", "texture_t"}};
   for (bool ascii : {true, false})
-    for (const char* type : {"float", "double"})
+    for (const char* type : {"float", "double", "short", "uint"})
       for (const auto& pair : kPairs) {
         INFO((ascii ? "ascii" : "binary") << ", " << type << ", " << pair[0] << " " << pair[1]);
         const std::vector<PlyProperty> props = {
@@ -234,17 +234,21 @@ TEST_CASE("PLY texture coordinates under every name, normals, ascii and binary, 
           CHECK(raw.points[v] == kQuad[v]);
           // Component by component: GCC 12.2 at -O2 miscompiles the
           // float rounding of a whole vector (it drops the round trip).
+          const auto stored = [&](double x) {
+            const std::string t = type;
+            return t == "short" || t == "uint" ? std::trunc(x) : t == "float" && !ascii ? as_float(x) : x;
+          };
           const int uv_at[2] = {1, 8}, normal_at[3] = {4, 6, 9};
-          for (int k = 0; k < 2; ++k) CHECK(raw.texcoords[v][k] == as_float(odd_value(v, uv_at[k])));
-          for (int k = 0; k < 3; ++k) CHECK(raw.normals[v][k] == as_float(odd_value(v, normal_at[k])));
+          for (int k = 0; k < 2; ++k) CHECK(same_bits(raw.texcoords[v][k], stored(odd_value(v, uv_at[k]))));
+          for (int k = 0; k < 3; ++k) CHECK(same_bits(raw.normals[v][k], stored(odd_value(v, normal_at[k]))));
         }
         CHECK(raw.faces == std::vector<std::vector<int>>{{0, 1, 2}, {0, 2, 3}});
       }
 }
 
-TEST_CASE("PLY attributes OpenMesh cannot read are dropped with a warning, the geometry kept", "[io][attributes]") {
-  // Integer-typed ones would come back from OpenMesh as zeros; incomplete
-  // ones have nothing to pair with.
+TEST_CASE("incomplete PLY attributes are dropped with a warning, the geometry kept", "[io][attributes]") {
+  // Half a texture pair or two of three normal components have nothing to
+  // pair with.
   TempDir dir;
   struct Case {
     std::vector<PlyProperty> extra;
@@ -252,18 +256,14 @@ TEST_CASE("PLY attributes OpenMesh cannot read are dropped with a warning, the g
     const char* warning;
   };
   const Case cases[] = {
-      {{{"short", "nx"}, {"short", "ny"}, {"short", "nz"}, {"float", "u"}, {"float", "v"}},
-       true,
-       false,
-       "normals dropped: PLY normals of type 'short'"},
       {{{"float", "nx"}, {"float", "ny"}, {"float", "s"}, {"float", "t"}},
        true,
        false,
        "normals dropped: the PLY vertex element lacks one of nx, ny, nz"},
-      {{{"float", "nx"}, {"float", "ny"}, {"float", "nz"}, {"uchar", "s"}, {"uchar", "t"}},
+      {{{"float", "nx"}, {"float", "ny"}, {"float", "nz"}, {"float", "s"}},
        false,
        true,
-       "texture coordinates dropped: PLY texture coordinates 's', 't' of type 'uchar'"},
+       "texture coordinates dropped: the PLY vertex element has only one of 's', 't'"},
       {{{"float", "texture_u"}},
        false,
        false,

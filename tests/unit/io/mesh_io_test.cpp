@@ -12,7 +12,6 @@
 
 #include <catch2/catch.hpp>
 
-#include <OpenMesh/Core/IO/IOManager.hh>
 
 #include <algorithm>
 #include <cmath>
@@ -93,9 +92,7 @@ TEST_CASE("OBJ and OFF round trips keep every double bit for bit", "[io]") {
   }
 }
 
-TEST_CASE("PLY round trip keeps counts and faces; positions come back at float precision", "[io]") {
-  // write_mesh stores doubles, but OpenMesh's PLY reader converts every
-  // coordinate to float: what comes back is exactly the float rounding.
+TEST_CASE("PLY round trip keeps counts, faces and every bit of the positions", "[io]") {
   TempDir dir;
   const TriangleMesh mesh = awkward_mesh();
   const std::string path = dir.file("m.ply");
@@ -104,7 +101,7 @@ TEST_CASE("PLY round trip keeps counts and faces; positions come back at float p
   const RawMesh back = scm::read_raw_mesh(path);
   REQUIRE(back.points.size() == mesh.points.size());
   for (std::size_t v = 0; v < mesh.points.size(); ++v)
-    for (int k = 0; k < 3; ++k) CHECK(back.points[v][k] == static_cast<double>(static_cast<float>(mesh.points[v][k])));
+    for (int k = 0; k < 3; ++k) CHECK(same_bits(back.points[v][k], mesh.points[v][k]));
   CHECK(back.faces == as_faces(mesh));
 }
 
@@ -250,6 +247,62 @@ TEST_CASE("OBJ lines cut off or malformed are Error(Io) naming file and line", "
                                });
 }
 
+TEST_CASE("text files with a byte-order mark, long continued statements and unknown keywords", "[io]") {
+  TempDir dir;
+  const std::string bom = "\xEF\xBB\xBF";
+  // A byte-order mark read as part of the first keyword would drop the
+  // first vertex and shift every index after it.
+  write_bytes(dir.file("bom.obj"), bom + "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const RawMesh obj = scm::read_raw_mesh(dir.file("bom.obj"));
+  CHECK(obj.points.size() == 3);
+  CHECK(obj.faces == std::vector<std::vector<int>>{{0, 1, 2}});
+  CHECK(obj.warnings.empty());
+  write_bytes(dir.file("bom.off"), bom + "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  CHECK(scm::read_raw_mesh(dir.file("bom.off")).faces.size() == 1);
+  write_bytes(dir.file("bom.stl"), bom +
+                                       "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                                       "vertex 0 1 0\nendloop\nendfacet\nendsolid s\n");
+  CHECK(scm::read_raw_mesh(dir.file("bom.stl")).faces.size() == 1);
+
+  // One face of 200,000 corners continued over 200,000 lines (joined in
+  // linear time: quadratic joining took 45 s on 800 KB).
+  const int n = 200000;
+  std::string big = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf";
+  for (int i = 0; i < n; ++i) big += std::string(" ") + std::to_string(1 + i % 3) + " \\\n";
+  big += "\n";
+  write_bytes(dir.file("long.obj"), big);
+  const RawMesh joined = scm::read_raw_mesh(dir.file("long.obj"));
+  REQUIRE(joined.faces.size() == 1);
+  CHECK(joined.faces[0].size() == static_cast<std::size_t>(n));
+  CHECK(joined.faces[0][n - 1] == (n - 1) % 3);
+
+  // A keyword OBJ does not define is skipped with a warning naming it.
+  write_bytes(dir.file("odd.obj"), "v 0 0 0\nv 1 0 0\nvv 0 1 0\nv 0 1 0\nf 1 2 3\nfrobnicate\n");
+  const RawMesh odd = scm::read_raw_mesh(dir.file("odd.obj"));
+  CHECK(odd.points.size() == 3);
+  REQUIRE(odd.warnings.size() == 1);
+  CHECK(odd.warnings[0] == "2 line(s) with a keyword OBJ does not define skipped ('vv' on line 3)");
+}
+
+TEST_CASE("counts that do not match the data are Error(Io): OFF with more faces, binary STL headed 'solid'", "[io]") {
+  TempDir dir;
+  write_bytes(dir.file("more.off"), "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n");
+  CHECK(read_error_message(dir.file("more.off")).find("line 7: more data after the 3 vertices and 1 faces") !=
+        std::string::npos);
+  write_bytes(dir.file("trailing_comment.off"), "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n\n# end\n\n");
+  CHECK(scm::read_raw_mesh(dir.file("trailing_comment.off")).faces.size() == 1);
+
+  // A binary STL whose header begins with "solid", one byte short: the
+  // size is what is wrong, not ASCII syntax.
+  std::string binary = "solid exported by a CAD tool";
+  binary.resize(80, ' ');
+  const std::uint32_t one = 1;
+  binary.append(reinterpret_cast<const char*>(&one), 4);  // little-endian host assumed by this test
+  binary.append(49, '\0');
+  write_bytes(dir.file("short.stl"), binary);
+  CHECK(read_error_message(dir.file("short.stl")).find("binary STL of the wrong size") != std::string::npos);
+}
+
 // ---------------------------------------------------------------------------
 // Truncated files
 
@@ -287,9 +340,7 @@ TEST_CASE("every truncated prefix of a binary PLY file is Error(Io)", "[io]") {
 }
 
 TEST_CASE("every truncated prefix of an ASCII PLY file is Error(Io)", "[io]") {
-  // Written by hand: write_mesh writes binary PLY. OpenMesh's reader returns
-  // success for most of these prefixes; the header counts and the stream
-  // state catch them.
+  // Written by hand: write_mesh writes binary PLY.
   TempDir dir;
   const std::string full =
       "ply\nformat ascii 1.0\ncomment by hand\nelement vertex 4\nproperty float x\nproperty float y\n"
@@ -329,7 +380,7 @@ TEST_CASE("every truncated prefix of an STL file is Error(Io)", "[io]") {
   }
 }
 
-TEST_CASE("a big-endian binary PLY is read through OpenMesh", "[io]") {
+TEST_CASE("a big-endian binary PLY is read", "[io]") {
   TempDir dir;
   std::string bytes =
       "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
@@ -425,11 +476,10 @@ std::string ply_file(const std::string& format, const std::string& extra_type, c
 
 }  // namespace
 
-TEST_CASE("PLY layouts OpenMesh reads correctly come back exactly, in ascii and both byte orders", "[io]") {
-  // Guards the probed behaviour of OpenMesh's PLY reader behind
-  // read_raw_mesh: extra properties of every type are skipped by size, the
-  // face list takes any integer type, and the header's odd spacing does not
-  // shift the binary data.
+TEST_CASE("PLY layouts come back exactly, in ascii and both byte orders", "[io]") {
+  // Extra properties of every type are read past, the face list takes any
+  // integer type for its count and indices, and the header's odd spacing
+  // does not shift the binary data.
   TempDir dir;
   const Vec3 points[4] = {Vec3(0.5, 0, 0), Vec3(1, 0.25, 0), Vec3(1, 1, -2), Vec3(0, 1, 4)};
   const std::vector<std::vector<int>> faces = {{0, 1, 2}, {0, 2, 3}};
@@ -455,32 +505,58 @@ TEST_CASE("PLY layouts OpenMesh reads correctly come back exactly, in ascii and 
   }
 }
 
-TEST_CASE("PLY layouts OpenMesh would misread are refused with Error(Io)", "[io]") {
+TEST_CASE("PLY layouts beyond the usual one are read: lists, integer coordinates, elements in any order", "[io]") {
+  // A face element that lists its vertices after other properties and
+  // comes first, integer coordinates, a list property on the vertices, an
+  // element of edges after the faces.
+  TempDir dir;
+  for (const char* format : kPlyFormats) {
+    INFO(format);
+    std::string out = std::string("ply\nformat ") + format +
+                      " 1.0\nelement face 2\nproperty ushort flags\nproperty list ushort uint vertex_indices\n"
+                      "element vertex 4\nproperty short x\nproperty int y\nproperty list int double weights\n"
+                      "property uchar z\nelement edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+    for (const std::vector<int>& f : {std::vector<int>{0, 1, 2}, std::vector<int>{0, 2, 3}}) {
+      put_ply_value(out, format, "ushort", 7);
+      put_ply_value(out, format, "ushort", 3);
+      for (int v : f) put_ply_value(out, format, "uint", v);
+    }
+    const int xyz[4][3] = {{0, 0, 0}, {-300, 2, 1}, {4, 70000, 255}, {1, 1, 9}};
+    for (int v = 0; v < 4; ++v) {
+      put_ply_value(out, format, "short", xyz[v][0]);
+      put_ply_value(out, format, "int", xyz[v][1]);
+      put_ply_value(out, format, "int", v);  // v weights
+      for (int k = 0; k < v; ++k) put_ply_value(out, format, "double", 0.5);
+      put_ply_value(out, format, "uchar", xyz[v][2]);
+    }
+    put_ply_value(out, format, "int", 0);
+    put_ply_value(out, format, "int", 1);
+    write_bytes(dir.file("m.ply"), out);
+    const RawMesh raw = scm::read_raw_mesh(dir.file("m.ply"));
+    REQUIRE(raw.points.size() == 4);
+    for (int v = 0; v < 4; ++v) CHECK(raw.points[v] == Vec3(xyz[v][0], xyz[v][1], xyz[v][2]));
+    CHECK(raw.faces == std::vector<std::vector<int>>{{0, 1, 2}, {0, 2, 3}});
+  }
+}
+
+TEST_CASE("malformed PLY files are refused with Error(Io) naming the problem", "[io]") {
   TempDir dir;
   const std::string start = "ply\nformat binary_little_endian 1.0\n";
+  const std::string ascii = "ply\nformat ascii 1.0\n";
   const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  const std::string face = "element face 1\nproperty list uchar int vertex_indices\n";
+  const std::string triangle = std::string(36, '\0');  // three vertices at the origin
   struct Case {
     std::string header;
     const char* message_part;
   };
   const Case cases[] = {
-      // OpenMesh crashes on this one and hangs on the next.
+      // OpenMesh's reader crashed on this one and hung on the next.
       {start + "property float x\nelement vertex 1\n" + xyz + "end_header\n", "a property before any element"},
       {start + "element vertex 1\n" + xyz, "no 'end_header'"},
-      {start + "element vertex 1\nproperty short x\nproperty short y\nproperty short z\nend_header\n",
-       "coordinates of type 'short' are not supported"},
-      {start + "element vertex 1\n" + xyz + "property list uchar float texcoord\nend_header\n",
-       "list property 'texcoord'"},
-      {start + "element vertex 1\n" + xyz +
-           "element face 1\nproperty uchar flags\n"
-           "property list uchar int vertex_indices\nend_header\n",
-       "must start with the list property 'vertex_indices'"},
-      {start + "element vertex 1\n" + xyz + "element face 1\nproperty list ushort int vertex_indices\nend_header\n",
-       "count type 'ushort' is not supported"},
-      {start + "element face 1\nproperty list uchar int vertex_indices\nelement vertex 1\n" + xyz + "end_header\n",
-       "comes before the 'vertex' element"},
       {start + "element vertex 1\n" + xyz + "property float x\nend_header\n", "declares 'x' twice"},
-      {start + "element vertex 1\n" + xyz + "element vertex 1\n" + xyz + "end_header\n", "two 'vertex' elements"},
+      {start + "element vertex 1\n" + xyz + "element vertex 1\n" + xyz + "end_header\n",
+       "the element 'vertex' is declared twice"},
       {start + "element vertex 1\n" + xyz + "frobnicate\nend_header\n", "unknown keyword 'frobnicate'"},
       {start + "element vertex 1 2\n" + xyz + "end_header\n", "expected 'element <name> <count>'"},
       {start + "element vertex 99999999999\n" + xyz + "end_header\n", "bad element count"},
@@ -492,11 +568,43 @@ TEST_CASE("PLY layouts OpenMesh would misread are refused with Error(Io)", "[io]
        "triangle strips"},
       {start + "element vertex 3\nproperty float x\nproperty float y\nend_header\n",
        "lacks one of the properties x, y, z"},
+      // Counts the bytes left cannot hold: refused before anything is sized by them.
+      {start + "element vertex 3\n" + xyz + "element face 2000000000\nproperty list uchar int vertex_indices\n" +
+           "end_header\n" + triangle + "\3" + std::string(12, '\0'),
+       "declares 2000000000 'face' items, which need at least 2000000000 bytes, but the data has 13"},
+      {start + "element vertex 3\n" + xyz + "element face 1\nproperty list int int vertex_indices\nend_header\n" +
+           triangle + std::string("\x00\x94\x35\x77", 4) + std::string(12, '\0'),
+       "a list of 2000000000 entries, but only 12 bytes are left"},
+      {start + "element vertex 3\n" + xyz + "element face 1\nproperty list int int vertex_indices\nend_header\n" +
+           triangle + "\xff\xff\xff\xff",
+       "negative list count -1"},
+      {ascii + "element vertex 3\n" + xyz + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n2000000000 0 1 2\n",
+       "PLY line 13: truncated: a list of 2000000000 entries"},
+      {ascii + "element vertex 4294967295\n" + xyz + "end_header\n0 0 0\n", "more than a mesh index can hold"},
+      {ascii + "element vertex 3\n" + xyz + "element points 4000000000\nend_header\n0 0 0\n1 0 0\n0 1 0\n",
+       "declares 4000000000 items but no properties"},
+      // Values and counts that do not match the header.
+      {ascii + "element vertex 3\n" + xyz + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n",
+       "PLY line 14: data after the last element the header declares"},
+      {start + "element vertex 3\n" + xyz + face + "end_header\n" + triangle + "\3" + std::string(12, '\0') + "x",
+       "1 bytes after the last element the header declares"},
+      {ascii + "element vertex 3\n" + xyz + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n",
+       "PLY line 13: bad vertex index '1.5' (the header declares an integer type)"},
+      {ascii + "element vertex 3\n" + xyz + face + "end_header\n0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n",
+       "PLY line 11: bad value 'zero'"},
+      {ascii + "element vertex 3\n" + xyz + "element face 1\nproperty list uchar float vertex_indices\nend_header\n",
+       "face indices are floating point"},
+      {ascii + "element vertex 3\n" + xyz + "element face 1\nproperty list float int vertex_indices\nend_header\n",
+       "floating-point count type"},
+      {ascii + "element vertex 3\n" + xyz + "element face 1\nproperty int flags\nend_header\n",
+       "no list property 'vertex_indices'"},
   };
   for (const Case& c : cases) {
     INFO(c.header);
     write_bytes(dir.file("bad.ply"), c.header);
-    CHECK(read_error_message(dir.file("bad.ply")).find(c.message_part) != std::string::npos);
+    const std::string message = read_error_message(dir.file("bad.ply"));
+    INFO(message);
+    CHECK(message.find(c.message_part) != std::string::npos);
   }
 }
 
@@ -561,13 +669,6 @@ TEST_CASE("file_extension is the lower-case suffix without the dot", "[io]") {
   CHECK(scm::file_extension("dir.d/noext") == "");
   CHECK(scm::file_extension(".hidden") == "");
   CHECK(scm::file_extension("") == "");
-}
-
-TEST_CASE("OpenMesh's reader modules are all registered with the shared OpenMeshCore", "[io]") {
-  // Only relevant for static OpenMesh builds (IOInstances.hh / OM_STATIC_BUILD);
-  // with the shared library the modules register when it is loaded.
-  const std::string filters = OpenMesh::IO::IOManager().qt_read_filters();
-  for (const char* ext : {"*.obj", "*.off", "*.ply", "*.stl"}) CHECK(filters.find(ext) != std::string::npos);
 }
 
 // ---------------------------------------------------------------------------

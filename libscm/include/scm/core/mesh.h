@@ -4,8 +4,7 @@
 //                   no repair): validation runs on this and names what is wrong.
 //  * TriangleMesh - indexed triangles: what passed validation, what every
 //                   stage exchanges, and what a hierarchy level is.
-// Points are OpenMesh's vectors (dot, cross, norm), so the PLY reader's
-// values need no conversion.
+// Points are OpenMesh's vectors: its dot, cross and norm serve every stage.
 #pragma once
 
 #include "scm/core/material.h"

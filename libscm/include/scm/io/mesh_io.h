@@ -1,5 +1,5 @@
-// Plain mesh files in and out (OBJ, PLY, OFF, STL through OpenMesh's readers
-// and writers). Nothing is welded or repaired: a file is read as it is stored,
+// Plain mesh files in and out (OBJ, PLY, OFF, STL; parsers and writers of
+// our own). Nothing is welded or repaired: a file is read as it is stored,
 // because a disk such as a closed surface cut along a seam is a disk only with
 // its duplicated seam vertices kept apart.
 #pragma once
@@ -20,9 +20,8 @@ namespace scm {
 /// is about the other formats). Vertices keep the file's order, faces keep their order,
 /// orientation and corner count (also faces with a repeated or out-of-range
 /// index: validation reports them).
-/// Precision: OBJ, OFF and ASCII STL are parsed as double, exactly; PLY goes
-/// through OpenMesh's reader, which rounds coordinates to float; binary STL
-/// is float by definition.
+/// Precision: OBJ, OFF, ASCII STL and PLY are read as double, exactly (PLY
+/// values of any of its scalar types); binary STL is float by definition.
 /// STL stores no indices: its corners are merged where positions are exactly
 /// equal, in order of first appearance (glTF input is welded the same way).
 /// Per-vertex attributes (RawMesh::texcoords, normals; empty when absent):
@@ -36,14 +35,18 @@ namespace scm {
 ///    an Error(Io) with the line.
 ///  * PLY: vertex properties nx ny nz, and texture coordinates as u v, s t,
 ///    texture_u texture_v or texture_s texture_t (the first complete pair),
-///    float or double in the file, read at float precision like positions;
-///    integer-typed or incomplete ones are dropped with a warning.
+///    of any scalar type, exactly like positions; incomplete ones are
+///    dropped with a warning. Other elements and properties (colours,
+///    edges, lists) are read past; data after the last declared element is
+///    an Error(Io), since the header's counts would then be wrong.
 ///  * OFF, STL: none are read.
 /// Throws Error(Io) if the file is missing, unreadable, of an unknown
 /// extension, or the reader rejects it (truncated where the format can tell:
 /// a line cut short, fewer elements than the header declares, a binary size
-/// that does not match; malformed; a PLY layout OpenMesh would misread); the
-/// message names the file and, for text formats, the line.
+/// that does not match, a count no larger than the bytes left could hold;
+/// malformed); the message names the file and, for text formats, the line.
+/// No count read from a file sizes an allocation before it is checked
+/// against the bytes that remain.
 RawMesh read_raw_mesh(const std::string& path);
 
 /// Writes a triangle mesh; the format follows the extension (.obj .ply .off
