@@ -4,6 +4,7 @@
 #pragma once
 
 #include "scm/core/error.h"
+#include "scm/core/files.h"
 
 #include <CLI/CLI.hpp>
 
@@ -15,6 +16,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -188,6 +190,44 @@ inline std::string why_not_writable(const std::string& path) {
   return "";
 }
 
+/// A file a tool reads or writes, with the option that names it ("INPUT",
+/// "-o", "--stats").
+struct NamedPath {
+  std::string option, path;
+};
+
+/// True when `a` and `b` are one file: the same inode when both exist
+/// (hard links, symbolic links), else the same normalised absolute path.
+inline bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec))
+    return std::filesystem::equivalent(a, b, ec) && !ec;
+  const auto norm = [](const std::string& p) {
+    std::error_code e;
+    const std::filesystem::path w = std::filesystem::weakly_canonical(std::filesystem::absolute(p, e), e);
+    return e ? std::filesystem::absolute(p).lexically_normal() : w;
+  };
+  return norm(a) == norm(b);
+}
+
+/// Throws UsageError when an output would replace an input, or two outputs
+/// would land on one file (the second would silently replace the first).
+/// Empty paths (options not given) are skipped.
+inline void check_distinct_paths(const std::vector<NamedPath>& inputs, const std::vector<NamedPath>& outputs) {
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const NamedPath& out = outputs[i];
+    if (out.path.empty()) continue;
+    for (const NamedPath& in : inputs)
+      if (!in.path.empty() && same_file(in.path, out.path))
+        throw UsageError(out.option + " " + out.path + " is the input " + in.path +
+                         ": writing it would destroy the input; choose another path");
+    for (std::size_t j = 0; j < i; ++j)
+      if (!outputs[j].path.empty() && same_file(outputs[j].path, out.path))
+        throw UsageError(outputs[j].option + " and " + out.option + " both name " + out.path +
+                         ": give each output its own path");
+  }
+}
+
 /// Prints "tool: stage 42%" on stderr at most a few times a second.
 class ProgressPrinter {
  public:
@@ -234,6 +274,7 @@ template <class Settings, class Parse, class Run>
 int tool_main(const char* tool, int argc, char** argv, Parse&& parse, Run&& run) {
   Settings s;
   if (const int code = parse(argc, argv, s); code >= 0) return code;
+  remove_temporary_files_on_signal();  // Ctrl-C while writing leaves no temporary file
   try {
     return run(s);
   } catch (const std::exception& e) {

@@ -83,12 +83,14 @@ int parse(int argc, char** argv, Settings& s) {
       for (const CLI::Option* o : distance_flags)
         if (o->count() > 0)
           throw scm::cli::UsageError("--samples, --seed and --no-vertices have no effect with --quality-only");
+      scm::cli::check_distinct_paths({{"--quality-only", s.quality_only}}, {{"--json", s.json}});
       return;
     }
     if (positional.size() != 2)
       throw scm::cli::UsageError("expected REFERENCE and OTHER, got " + std::to_string(positional.size()) + " file(s)");
     s.reference = positional[0];
     s.other = positional[1];
+    scm::cli::check_distinct_paths({{"REFERENCE", s.reference}, {"OTHER", s.other}}, {{"--json", s.json}});
   });
 }
 

@@ -11,6 +11,7 @@
 #include <process.h>
 #define SCM_GETPID _getpid
 #else
+#include <signal.h>
 #include <unistd.h>
 #define SCM_GETPID getpid
 #endif
@@ -18,6 +19,56 @@
 namespace scm {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+/// The temporary files being written, for the signal handler: fixed slots
+/// of pointers to the writers' own path strings (a handler may neither
+/// allocate nor lock). More writers at once than slots go unregistered.
+constexpr int kTemporarySlots = 64;
+std::atomic<const char*> g_temporary[kTemporarySlots];
+
+/// Holds a slot for the life of one write.
+class TemporaryRegistration {
+ public:
+  explicit TemporaryRegistration(const std::string& path) {
+    for (int i = 0; i < kTemporarySlots; ++i) {
+      const char* expected = nullptr;
+      if (g_temporary[i].compare_exchange_strong(expected, path.c_str())) {
+        slot_ = i;
+        return;
+      }
+    }
+  }
+  ~TemporaryRegistration() {
+    if (slot_ >= 0) g_temporary[slot_].store(nullptr);
+  }
+  TemporaryRegistration(const TemporaryRegistration&) = delete;
+  TemporaryRegistration& operator=(const TemporaryRegistration&) = delete;
+
+ private:
+  int slot_ = -1;
+};
+
+#if !defined(_WIN32)
+extern "C" void remove_temporaries_and_reraise(int signal_number) {
+  for (int i = 0; i < kTemporarySlots; ++i)
+    if (const char* path = g_temporary[i].load()) ::unlink(path);  // async-signal-safe
+  ::signal(signal_number, SIG_DFL);
+  ::raise(signal_number);
+}
+#endif
+
+}  // namespace
+
+void remove_temporary_files_on_signal() {
+#if !defined(_WIN32)
+  struct sigaction action {};
+  action.sa_handler = remove_temporaries_and_reraise;
+  sigemptyset(&action.sa_mask);
+  for (int s : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(s, &action, nullptr);
+#endif
+}
 
 void write_file_atomically(const std::string& path,
                            const std::function<void(const std::string& temporary_path)>& write) {
@@ -30,6 +81,7 @@ void write_file_atomically(const std::string& path,
       target.parent_path() / ("." + target.filename().string() + ".tmp." + std::to_string(SCM_GETPID()) + "." +
                               std::to_string(counter.fetch_add(1)));
   const std::string temporary_path = temporary.string();
+  const TemporaryRegistration registration(temporary_path);
   try {
     write(temporary_path);
   } catch (...) {

@@ -16,6 +16,13 @@ namespace scm {
 void write_file_atomically(const std::string& path,
                            const std::function<void(const std::string& temporary_path)>& write);
 
+/// For programs (the tools call it first): SIGINT, SIGTERM and SIGHUP
+/// remove the temporary files write_file_atomically is writing at that
+/// moment, then end the process as the signal would have. A previous
+/// output at the target path stays intact (it is replaced only by the final
+/// rename). A library never installs signal handlers by itself.
+void remove_temporary_files_on_signal();
+
 /// `bytes` as the whole file at `path`, atomically. Throws Error(Io).
 void write_file_atomically(const std::string& path, const std::vector<std::uint8_t>& bytes);
 

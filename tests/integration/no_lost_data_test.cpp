@@ -1,0 +1,166 @@
+// No run destroys data: an output never replaces an input or another
+// output of the same run, and a signal while writing leaves the previous
+// output intact and no temporary file behind.
+#include "scm/core/files.h"
+#include "support/run_tool.h"
+#include "support/temp_files.h"
+#include "support/test_meshes.h"
+
+#include <catch2/catch.hpp>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+
+namespace fs = std::filesystem;
+using scm::test::TempDir;
+
+namespace {
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+/// The names in `dir` that are temporary files of write_file_atomically.
+std::vector<std::string> temporaries(const fs::path& dir) {
+  std::vector<std::string> found;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) found.push_back(e.path().string());
+  return found;
+}
+
+}  // namespace
+
+TEST_CASE("no tool writes over its input or puts two outputs on one path", "[tools]") {
+  TempDir dir;
+  const std::string square = dir.file("square.obj");
+  fs::copy_file(scm::test::project_corpus_file("tiny_square.obj"), square);
+  fs::create_symlink(square, dir.file("alias.obj"));
+  const std::string original = read_text(square);
+  const std::string remesh = scm::test::tool_path("scm-remesh"), convert = scm::test::tool_path("scm-convert"),
+                    metrics = scm::test::tool_path("scm-metrics"), extract = scm::test::tool_path("scm-extract-lod");
+  const std::string err = dir.file("err.txt");
+  struct Case {
+    std::string tool;
+    std::vector<std::string> arguments;
+    std::string message_part;
+  };
+  const std::string other = dir.file("other.obj");
+  const Case cases[] = {
+      {remesh, {square, "-o", square}, "-o " + square + " is the input"},
+      {remesh, {square, "-o", dir.file("alias.obj")}, "is the input"},  // through a symbolic link
+      {remesh, {square, "-o", dir.file("./sub/../square.obj")}, "is the input"},
+      {remesh, {square, "-o", other, "--base-obj", square}, "--base-obj"},
+      {remesh, {square, "-o", other, "--stats", square}, "--stats"},
+      {remesh, {square, "-o", other, "--param-obj", other}, "-o and --param-obj both name"},
+      {remesh,
+       {square, "-o", other, "--base-obj", dir.file("b.obj"), "--param-obj", dir.file("b.obj")},
+       "--param-obj and --base-obj both name"},
+      {convert, {square, square}, "OUT " + square + " is the input"},
+      {metrics, {square, square, "--json", square}, "--json"},
+      {metrics, {"--quality-only", square, "--json", square}, "--json"},
+      {extract, {dir.file("x.scm"), "-o", dir.file("x_alias.obj")}, "is the input"},
+  };
+  fs::create_directories(dir.file("sub"));
+  fs::copy_file(std::string(SCM_TEST_DATA) + "/scm/heightfield_corners_2pct.scm", dir.file("x.scm"));
+  fs::create_symlink(dir.file("x.scm"), dir.file("x_alias.obj"));
+  for (const Case& c : cases) {
+    std::string shown;
+    for (const std::string& a : c.arguments) shown += " " + a;
+    INFO(fs::path(c.tool).filename().string() << shown);
+    const scm::test::MeasuredRun run = scm::test::run_tool_measured(c.tool, c.arguments, err);
+    const std::string message = read_text(err);
+    INFO(message);
+    CHECK(run.exit_code == 2);
+    CHECK(message.find(c.message_part) != std::string::npos);
+    CHECK(read_text(square) == original);
+    CHECK(!fs::exists(other));
+  }
+}
+
+TEST_CASE("a signal while a file is written leaves the old file and no temporary one", "[io]") {
+  TempDir dir;
+  const std::string target = dir.file("out.bin");
+  std::ofstream(target) << "the previous output";
+  for (int signal_number : {SIGINT, SIGTERM, SIGHUP}) {
+    INFO("signal " << signal_number);
+    const pid_t pid = fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      scm::remove_temporary_files_on_signal();
+      scm::write_file_atomically(target, [&](const std::string& temporary) {
+        std::ofstream(temporary) << std::string(1 << 20, 'x');
+        ::raise(signal_number);  // mid-write
+      });
+      _exit(0);  // not reached: the signal ends the process
+    }
+    int status = 0;
+    REQUIRE(waitpid(pid, &status, 0) == pid);
+    CHECK(WIFSIGNALED(status));
+    CHECK(WTERMSIG(status) == signal_number);
+    CHECK(read_text(target) == "the previous output");
+    CHECK(temporaries(dir.path()).empty());
+  }
+}
+
+TEST_CASE("scm-remesh interrupted at any moment leaves the previous output whole and no temporary file", "[tools]") {
+  // Wherever the signal lands (reading, remeshing, writing), the output is
+  // the previous one or the new one complete; never a temporary beside it.
+  TempDir dir;
+  const std::string input = scm::test::project_corpus_file("hemisphere_cap.obj");
+  const std::string out = dir.file("out.obj");
+  std::ofstream(out) << "the previous output";
+  const std::string tool = scm::test::tool_path("scm-remesh");
+  auto start = [&] {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const int null = ::open("/dev/null", O_WRONLY);
+      ::dup2(null, 1), ::dup2(null, 2);
+      ::execl(tool.c_str(), tool.c_str(), input.c_str(), "-o", out.c_str(), "--levels", "6", "-q",
+              static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    return pid;
+  };
+  // One whole run first: the signals then land at fractions of its time,
+  // the last ones while the output (7 MB) is being written.
+  const auto t0 = std::chrono::steady_clock::now();
+  {
+    const pid_t pid = start();
+    REQUIRE(pid > 0);
+    int status = 0;
+    REQUIRE(waitpid(pid, &status, 0) == pid);
+    REQUIRE(WIFEXITED(status));
+    REQUIRE(WEXITSTATUS(status) == 0);
+  }
+  const double full_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::ofstream(out) << "the previous output";
+  for (double fraction : {0.05, 0.5, 0.8, 0.9, 0.95, 0.98}) {
+    const int delay_ms = static_cast<int>(fraction * full_ms);
+    INFO("SIGINT after " << delay_ms << " ms of a " << full_ms << " ms run");
+    const pid_t pid = start();
+    REQUIRE(pid > 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    ::kill(pid, SIGINT);
+    int status = 0;
+    REQUIRE(waitpid(pid, &status, 0) == pid);
+    CHECK(temporaries(dir.path()).empty());
+    const std::string now = read_text(out);
+    if (now != "the previous output") {
+      // The run finished before the signal: the whole new remesh.
+      CHECK(WIFEXITED(status));
+      CHECK(now.find("\nf ") != std::string::npos);
+      std::ofstream(out) << "the previous output";
+    } else {
+      CHECK(WIFSIGNALED(status));
+    }
+  }
+}
