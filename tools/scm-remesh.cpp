@@ -233,6 +233,8 @@ nlohmann::json stats_json(const Settings& s, const RemeshToScmResult& result, cl
                          {"smoothing_last_max_move", ls.smoothing.last_max_move},
                          {"smoothing_rejected_moves", ls.smoothing.rejected_moves},
                          {"smoothing_clamped_moves", ls.smoothing.clamped_moves},
+                         {"smoothing_untangled_moves", ls.smoothing.untangled_moves},
+                         {"folds", {{"turned_over", r.folds[l].turned_over}, {"zero_area", r.folds[l].zero_area}}},
                          {"seconds", ls.seconds}};
     if (s.metrics) {
       const TriangleMesh level = h.level_mesh(l);

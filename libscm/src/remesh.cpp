@@ -15,6 +15,67 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+/// Per level of h (base first), per red triangle: the chart of the base
+/// triangle it descends from.
+std::vector<std::vector<int>> red_charts(const ScmHierarchy& h, const std::vector<int>& base_chart) {
+  std::vector<std::vector<int>> chart(h.levels.size());
+  chart[0] = base_chart;
+  for (int l = 1; l <= h.finest_level(); ++l) {
+    const std::vector<int> parent = parent_triangles(h, l);
+    chart[l].resize(parent.size());
+    for (std::size_t t = 0; t < parent.size(); ++t) chart[l][t] = chart[l - 1][parent[t]];
+  }
+  return chart;
+}
+
+/// Counts every level's folds into result.folds, in each triangle's own
+/// parameter domain (the disk's, or its chart's), and refuses them when asked.
+void check_folds(RemeshResult& result, const RemeshOptions& options) {
+  const ScmHierarchy& h = result.remesh.hierarchy;
+  result.folds.clear();
+  std::vector<std::vector<int>> chart_of_red;
+  // Atlas: per chart, every merged vertex of it at its place in the chart's domain.
+  std::vector<std::vector<std::pair<int, Vec2>>> chart_uv;
+  if (result.atlas) {
+    chart_of_red = red_charts(h, result.atlas->base_chart);
+    for (const AtlasChart& c : result.atlas->chart) {
+      std::vector<std::pair<int, Vec2>> uv;
+      for (std::size_t v = 0; v < c.atlas_vertex.size(); ++v)
+        uv.emplace_back(c.atlas_vertex[v], c.domain->uv(c.remesh.locations[v]));
+      std::sort(uv.begin(), uv.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      chart_uv.push_back(std::move(uv));
+    }
+  }
+  std::string worst;
+  for (int l = 0; l <= h.finest_level(); ++l) {
+    const TriangleMesh mesh = h.level_mesh(l);
+    FoldCount f;
+    if (!result.atlas) {
+      const ParamDomain& d = *result.domain;
+      f = count_folds(mesh, [&](std::size_t t, int k) { return d.uv(result.remesh.locations[mesh.triangles[t][k]]); });
+    } else {
+      const std::vector<LeafTriangle> leaves = h.leaf_triangles(l);
+      f = count_folds(mesh, [&](std::size_t t, int k) {
+        const std::vector<std::pair<int, Vec2>>& uv = chart_uv[chart_of_red[leaves[t].level][leaves[t].red]];
+        const int v = mesh.triangles[t][k];
+        const auto it = std::lower_bound(uv.begin(), uv.end(), v, [](const auto& x, int w) { return x.first < w; });
+        if (it == uv.end() || it->first != v)
+          throw Error(ErrorCode::NumericalFailure, "the merged remesh has a triangle with a vertex of another chart");
+        return it->second;
+      });
+    }
+    result.folds.push_back(f);
+    if (f.total() > 0 && worst.empty())
+      worst = "level " + std::to_string(l) + " has " + std::to_string(f.turned_over) + " triangle(s) turned over and " +
+              std::to_string(f.zero_area) + " without area";
+  }
+  if (options.refuse_folds && !worst.empty())
+    throw Error(ErrorCode::NumericalFailure,
+                "the remesh folds over: " + worst +
+                    " (the parameter domain has a long thin or sharply pointed part, and refinement squeezes "
+                    "vertices across it; --param harmonic maps the boundary onto a circle, which removes thin parts)");
+}
+
 }  // namespace
 
 BaseMeshOptions base_options_for(const RemeshOptions& options) {
@@ -60,6 +121,7 @@ RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& options) {
   if (!refine_options.progress) refine_options.progress = options.progress;
   result.remesh = refine(*result.domain, result.base, refine_options);
   result.timings.refine = seconds_since(t);
+  check_folds(result, options);
   result.timings.total = seconds_since(start);
   return result;
 }
@@ -90,6 +152,7 @@ RemeshResult remesh_surface(const TriangleMesh& surface, const RemeshOptions& op
   result.timings.parametrize = a.seconds_segment + a.seconds_parametrize;
   result.timings.base_mesh = a.seconds_base;
   result.timings.refine = a.seconds_refine;
+  check_folds(result, options);
   result.timings.total = seconds_since(start);
   return result;
 }

@@ -240,6 +240,16 @@ RemeshToScmResult remesh_disk(const RawMesh& input, const RemeshToScmOptions& op
       out.notes.push_back("the faces use " + std::to_string(used) +
                           " materials: the file keeps the one most of them use (bake to keep them all)");
   }
+  std::string folded;
+  for (std::size_t l = 0; l < out.remesh.folds.size(); ++l)
+    if (out.remesh.folds[l].total() > 0)
+      folded += (folded.empty() ? "" : ", ") + std::string("level ") + std::to_string(l) + ": " +
+                std::to_string(out.remesh.folds[l].turned_over) + " turned over, " +
+                std::to_string(out.remesh.folds[l].zero_area) + " without area";
+  if (!folded.empty())
+    out.notes.push_back("the remesh folds (" + folded +
+                        "): an edge across a notch of the boundary, or a long thin or sharply pointed part of the "
+                        "domain; --param harmonic maps the boundary onto a circle, which removes thin parts");
   out.tangent_shift = effective_tangent_shift(options);
   return out;
 }

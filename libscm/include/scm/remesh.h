@@ -10,6 +10,7 @@
 #include "scm/base/base_mesh.h"
 #include "scm/core/mesh.h"
 #include "scm/core/progress.h"
+#include "scm/metrics/quality.h"
 #include "scm/param/param_domain.h"
 #include "scm/param/parametrize.h"
 #include "scm/refine/refine.h"
@@ -43,6 +44,15 @@ struct RemeshOptions {
   /// base.target_triangles as it is (scm-remesh does so when --base-triangles
   /// is given).
   double budget_base_divisor = 32.0;
+  /// Refuse a remesh with folds (metrics/quality.h: triangles turned over
+  /// in their parameter domain, or without area) on any level: Error(
+  /// NumericalFailure) with the counts. Off: RemeshResult::folds has them,
+  /// and remesh_to_scm says so in a note. Folds come where an edge spans a
+  /// notch of a free boundary or refinement squeezes vertices across a long
+  /// thin or sharply pointed part of the domain; smoothing untangles most
+  /// (SmoothingOptions::untangle_passes), not all: a few of the corpus's
+  /// remeshes keep some, so refusing them is the caller's choice.
+  bool refuse_folds = false;
   ProgressCallback progress;  ///< forwarded to every stage
 };
 
@@ -68,11 +78,14 @@ struct RemeshResult {
   /// holds only the merged base triangles and `param` sums up the charts'
   /// maps (mean_energy: the worst chart's; seconds: all of them).
   std::unique_ptr<AtlasRemesh> atlas;
+  /// Per level, base first: its folds (count_folds against the input).
+  std::vector<FoldCount> folds;
 };
 
 /// Remeshes a validated topological disk (see topology/validate.h:
 /// require_disk). Throws Error(NumericalFailure) when the parametrization is
-/// unusable (e.g. a harmonic map with flipped triangles) and
+/// unusable (e.g. a harmonic map with flipped triangles) or the remesh
+/// folds (RemeshOptions::refuse_folds), and
 /// Error(InvalidArgument) for options out of range.
 RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& options = {});
 

@@ -147,4 +147,20 @@ TriangleQuality triangle_quality(const TriangleMesh& mesh) {
   return out;
 }
 
+FoldCount count_folds(const TriangleMesh& level, const CornerUv& uv) {
+  FoldCount out;
+  for (std::size_t i = 0; i < level.triangles.size(); ++i) {
+    const Triangle& t = level.triangles[i];
+    const Vec3 &a = level.points[t[0]], &b = level.points[t[1]], &c = level.points[t[2]];
+    const double longest = std::max({(b - a).sqrnorm(), (c - b).sqrnorm(), (a - c).sqrnorm()});
+    if (!(cross(b - a, c - a).norm() > 1e-10 * longest)) {
+      ++out.zero_area;
+      continue;
+    }
+    const Vec2 p0 = uv(i, 0), p1 = uv(i, 1), p2 = uv(i, 2);
+    if (!((p1[0] - p0[0]) * (p2[1] - p0[1]) - (p1[1] - p0[1]) * (p2[0] - p0[0]) > 0.0)) ++out.turned_over;
+  }
+  return out;
+}
+
 }  // namespace scm

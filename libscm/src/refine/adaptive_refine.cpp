@@ -555,7 +555,17 @@ SmoothingStats smooth_fine_level(Forest& f, int fine, const SmoothingOptions& op
     if (pieces[p].green || level != fine)
       for (int v : tris[p]) movable[v] = 0;
   }
-  return smooth_density_weighted(*f.domain, tris, f.location, movable, options, scale);
+  // The refined red triangles are the coarser levels' meshes (with their
+  // closures): a move must not fold them either.
+  std::vector<Triangle> coarser;
+  for (const Forest::Red& r : f.red)
+    if (r.first_child >= 0) coarser.push_back(r.v);
+  // No untangling passes here: their moves on a partial level kept
+  // camel_b's refinement at 0.5% from meeting its bound (two triangles
+  // over it at the maximum level).
+  SmoothingOptions no_untangling = options;
+  no_untangling.untangle_passes = 0;
+  return smooth_density_weighted(*f.domain, tris, f.location, movable, no_untangling, scale, coarser);
 }
 
 // How often a part of an input triangle is split 1-to-4 before it blames a

@@ -4,18 +4,30 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace scm {
 
 SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vector<Triangle>& triangles,
                                        std::vector<Location>& locations, const std::vector<char>& movable,
-                                       const SmoothingOptions& options, const std::vector<double>& density_scale) {
+                                       const SmoothingOptions& options, const std::vector<double>& density_scale,
+                                       const std::vector<Triangle>& keep_valid) {
   SmoothingStats stats;
   const std::size_t nv = locations.size();
   // Each vertex's triangles in triangle order, its neighbours in vertex
   // order: the order of the weighted sums below.
   const Csr star = vertex_triangles(nv, triangles);
   const Csr ring = vertex_neighbors(triangles, star);
+  // What a move must keep counter-clockwise: the vertex's triangles, and
+  // those of the coarser levels it belongs to (keep_valid).
+  std::vector<Triangle> checked;
+  if (!keep_valid.empty()) {
+    checked = triangles;
+    checked.insert(checked.end(), keep_valid.begin(), keep_valid.end());
+  }
+  const std::vector<Triangle>& guarded = keep_valid.empty() ? triangles : checked;
+  const Csr guarded_star = keep_valid.empty() ? Csr{} : vertex_triangles(nv, guarded);
+  const Csr& star_checked = keep_valid.empty() ? star : guarded_star;
   std::vector<Vec2> uv(nv);
   std::vector<Vec3> pos(nv);
   for (std::size_t v = 0; v < nv; ++v) {
@@ -31,8 +43,8 @@ SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vec
   // Triangles around v that are not counter-clockwise with v at p.
   auto star_inverted = [&](int v, const Vec2& p) {
     int inverted = 0;
-    for (const int* f = star.row_begin(v); f != star.row_end(v); ++f) {
-      const Triangle& t = triangles[*f];
+    for (const int* f = star_checked.row_begin(v); f != star_checked.row_end(v); ++f) {
+      const Triangle& t = guarded[*f];
       Vec2 q[3];
       for (int k = 0; k < 3; ++k) q[k] = t[k] == v ? p : uv[t[k]];
       if (!(cross2(q[1] - q[0], q[2] - q[0]) > 0.0)) ++inverted;
@@ -98,6 +110,68 @@ SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vec
     stats.iterations = it + 1;
     stats.last_max_move = max_move / mean_edge;
     if (stats.last_max_move < options.tolerance) break;
+  }
+
+  // Untangling: a vertex whose star is still inverted (border adaption
+  // across a notch of the boundary, squeezed thin parts) goes to the point
+  // of a small search that inverts the fewest of its triangles and, among
+  // those, makes the smallest one largest: the umbrella's average alone
+  // need not lie in the star's kernel.
+  auto score = [&](int v, const Vec2& p, int& inverted) {
+    inverted = 0;
+    double worst = std::numeric_limits<double>::infinity();
+    for (const int* f = star_checked.row_begin(v); f != star_checked.row_end(v); ++f) {
+      const Triangle& t = guarded[*f];
+      Vec2 q[3];
+      for (int k = 0; k < 3; ++k) q[k] = t[k] == v ? p : uv[t[k]];
+      const double a = cross2(q[1] - q[0], q[2] - q[0]);
+      if (!(a > 0.0)) ++inverted;
+      worst = std::min(worst, a);
+    }
+    return worst;
+  };
+  for (int pass = 0; pass < options.untangle_passes; ++pass) {
+    bool changed = false;
+    for (std::size_t vi = 0; vi < nv; ++vi) {
+      const int v = static_cast<int>(vi);
+      if (!movable[v] || star_inverted(v, uv[v]) == 0) continue;
+      int best_inverted = 0;
+      double best_area = score(v, uv[v], best_inverted);
+      Vec2 lo = uv[v], hi = uv[v], centroid(0, 0);
+      int n = 0;
+      for (const int* r = ring.row_begin(v); r != ring.row_end(v); ++r, ++n) {
+        const Vec2& q = uv[*r];
+        centroid += q;
+        lo = Vec2(std::min(lo[0], q[0]), std::min(lo[1], q[1]));
+        hi = Vec2(std::max(hi[0], q[0]), std::max(hi[1], q[1]));
+      }
+      if (n == 0) continue;
+      centroid /= static_cast<double>(n);
+      Vec2 best = uv[v];
+      auto consider = [&](const Vec2& p) {
+        int inverted = 0;
+        const double area = score(v, p, inverted);
+        if (inverted < best_inverted || (inverted == best_inverted && area > best_area)) {
+          bool clamped = false;
+          domain.walk(p, locations[v], &clamped);
+          if (clamped) return;
+          best = p, best_inverted = inverted, best_area = area;
+        }
+      };
+      consider(centroid);
+      constexpr int kGrid = 8;
+      for (int i = 0; i <= kGrid; ++i)
+        for (int j = 0; j <= kGrid; ++j)
+          consider(Vec2(lo[0] + (hi[0] - lo[0]) * i / kGrid, lo[1] + (hi[1] - lo[1]) * j / kGrid));
+      if (best == uv[v]) continue;
+      const Location l = domain.walk(best, locations[v]);
+      uv[v] = domain.uv(l);
+      locations[v] = l;
+      pos[v] = domain.lift(l);
+      ++stats.untangled_moves;
+      changed = true;
+    }
+    if (!changed) break;
   }
   return stats;
 }

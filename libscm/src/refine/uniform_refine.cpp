@@ -65,7 +65,11 @@ RefinedRemesh refine_uniform(const ParamDomain& domain, const BaseMesh& base, co
     if (options.smooth) {
       std::vector<char> movable(fine.n_vertices);
       for (std::size_t v = 0; v < fine.n_vertices; ++v) movable[v] = h.on_boundary[v] ? 0 : 1;
-      stats.smoothing = smooth_density_weighted(domain, fine.triangles, out.locations, movable, options.smoothing);
+      std::vector<Triangle> coarser;
+      for (int k = 0; k < level; ++k)
+        coarser.insert(coarser.end(), h.levels[k].triangles.begin(), h.levels[k].triangles.end());
+      stats.smoothing =
+          smooth_density_weighted(domain, fine.triangles, out.locations, movable, options.smoothing, {}, coarser);
     }
     stats.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     out.levels.push_back(stats);

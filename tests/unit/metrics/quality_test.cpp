@@ -197,3 +197,18 @@ TEST_CASE("tiny_square of the project corpus: union-jack valences", "[metrics]")
   CHECK(q.area_cv == 0.0);  // exact quarter coordinates
   CHECK(q.min_angle_deg == Approx(45.0).epsilon(1e-13));
 }
+
+TEST_CASE("count_folds: a triangle turned over in its domain, one without area, the rest fine", "[metrics]") {
+  // Four triangles of a remesh level in 3D, and where their corners lie in
+  // the parameter domain: the second runs clockwise there (a fold; in 3D
+  // it looks as fine as the first), the third has its corners on a line in
+  // 3D.
+  TriangleMesh level;
+  level.points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0), Vec3(0.5, 0.5, 0)};
+  level.triangles = {{0, 1, 2}, {0, 3, 2}, {0, 4, 2}, {0, 2, 3}};
+  const scm::Vec2 uv[5] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.4, 0.6}};
+  const scm::FoldCount f = scm::count_folds(level, [&](std::size_t t, int k) { return uv[level.triangles[t][k]]; });
+  CHECK(f.turned_over == 1);
+  CHECK(f.zero_area == 1);
+  CHECK(f.total() == 2);
+}

@@ -79,3 +79,29 @@ TEST_CASE("Smoothing never inverts a triangle and untangles an inverted one", "[
   for (std::size_t w = 0; w < s.uv.size(); ++w)
     if (!s.movable[w]) CHECK((d.uv(loc[w]) - s.uv[w]).norm() == 0.0);
 }
+
+TEST_CASE("Untangling moves a vertex out of a folded star where the umbrella step does not", "[refine]") {
+  // Interior vertex (2, 2) pushed past two rings, to (4.3, 2.6): without
+  // smoothing sweeps, only the untangling passes can fold it back.
+  PlanarSetup s(6);
+  const ParamDomain d(s.grid, s.uv);
+  std::vector<Location> start;
+  for (std::size_t v = 0; v < s.uv.size(); ++v) start.push_back(d.vertex_location(static_cast<int>(v)));
+  const int v = 2 * 7 + 2;
+  start[v] = d.locate(Vec2(4.3 / 6, 2.6 / 6));
+  REQUIRE(inverted(d, s.grid.triangles, start) > 0);
+  SmoothingOptions none;
+  none.max_iterations = 0;
+  none.untangle_passes = 0;
+  std::vector<Location> loc = start;
+  smooth_density_weighted(d, s.grid.triangles, loc, s.movable, none);
+  CHECK(inverted(d, s.grid.triangles, loc) > 0);
+  SmoothingOptions untangle_only = none;
+  untangle_only.untangle_passes = 8;
+  loc = start;
+  const SmoothingStats stats = smooth_density_weighted(d, s.grid.triangles, loc, s.movable, untangle_only);
+  CHECK(inverted(d, s.grid.triangles, loc) == 0);
+  CHECK(stats.untangled_moves >= 1);
+  for (std::size_t w = 0; w < s.uv.size(); ++w)
+    if (!s.movable[w]) CHECK((d.uv(loc[w]) - s.uv[w]).norm() == 0.0);
+}

@@ -5,6 +5,7 @@
 #include "scm/core/mesh.h"
 
 #include <cstddef>
+#include <functional>
 #include <map>
 
 namespace scm {
@@ -35,6 +36,27 @@ struct TriangleQuality {
 /// clamped to 1e12. All figures are 0 for a mesh without triangles.
 /// Throws Error(InvalidTopology) for a triangle index outside the points.
 TriangleQuality triangle_quality(const TriangleMesh& mesh);
+
+/// Triangles of a remesh that do not lie on their input as a surface should.
+struct FoldCount {
+  /// Turned over in the parameter domain (clockwise or flat there): the map
+  /// folds, and the lifted triangle faces against its neighbours. Judged in
+  /// the domain, not by 3D normals: a coarse triangle across a curved part
+  /// may face any way against the input's normals at its corners.
+  std::size_t turned_over = 0;
+  /// No area in 3D: twice the area at most 1e-10 times the longest edge
+  /// squared (corners on one point or one line).
+  std::size_t zero_area = 0;
+  std::size_t total() const { return turned_over + zero_area; }
+};
+
+/// The parameter position of corner k of triangle t (of the level being
+/// judged), in the domain of the chart the triangle belongs to.
+using CornerUv = std::function<Vec2(std::size_t t, int k)>;
+
+/// Counts the folds of the triangles of `level` (3D positions) whose
+/// corners lie at `uv` in their parameter domain.
+FoldCount count_folds(const TriangleMesh& level, const CornerUv& uv);
 
 /// The smallest angle of the triangle (a, b, c) in degrees, as
 /// triangle_quality measures it (0 for a degenerate one).

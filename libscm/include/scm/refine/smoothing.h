@@ -29,6 +29,11 @@ struct SmoothingOptions {
   /// Stop when no vertex moves by more than this fraction of the mean
   /// parameter edge length in one iteration.
   double tolerance = 1e-3;
+  /// After smoothing, passes over the vertices whose star is still
+  /// inverted, each moved to the best point of a small search over its
+  /// ring (fewest inverted triangles, then the largest smallest one). 0: none.
+  /// Uniform refinement only: on adaptive levels they cost the error bound.
+  int untangle_passes = 8;
 };
 
 struct SmoothingStats {
@@ -36,6 +41,7 @@ struct SmoothingStats {
   double last_max_move = 0.0;      ///< relative to the mean parameter edge length
   std::size_t rejected_moves = 0;  ///< moves shortened or refused to keep triangles unflipped
   std::size_t clamped_moves = 0;   ///< moves shortened or refused because they left the domain
+  std::size_t untangled_moves = 0;  ///< moves of the untangling passes
 };
 
 /// Smooths the interior vertices of `triangles` in place. `locations` holds
@@ -53,9 +59,16 @@ struct SmoothingStats {
 /// corners. Adaptive refinement (Sec. 5.4) uses it to measure densities on a
 /// common level: a triangle k levels coarser than the finest covers 4^k
 /// finest ones, so its area is divided by 4^k.
+///
+/// `keep_valid`, if not empty, holds more triangles on the same vertices
+/// (the coarser levels of a hierarchy): moves keep them as unflipped as
+/// `triangles`, but they count towards no density. A level's vertices are
+/// its coarser levels' too, so a move that is harmless on the fine level
+/// could otherwise fold a coarse triangle over it.
 SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vector<Triangle>& triangles,
                                        std::vector<Location>& locations, const std::vector<char>& movable,
                                        const SmoothingOptions& options = {},
-                                       const std::vector<double>& density_scale = {});
+                                       const std::vector<double>& density_scale = {},
+                                       const std::vector<Triangle>& keep_valid = {});
 
 }  // namespace scm

@@ -1,0 +1,130 @@
+// Hard geometry: long thin domains, sharp wedges, tiny and huge
+// coordinates. Each case remeshes with every vertex on the surface, or is
+// refused with a message naming the problem; folds (triangles turned over
+// in their parameter domain, or without area) are never left unsaid.
+#include "scm/core/error.h"
+#include "scm/remesh_to_scm.h"
+#include "support/test_meshes.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+using namespace scm;
+
+namespace {
+
+RawMesh as_raw(const TriangleMesh& m) {
+  RawMesh raw;
+  raw.points = m.points;
+  for (const Triangle& t : m.triangles) raw.faces.push_back({t[0], t[1], t[2]});
+  return raw;
+}
+
+/// A flat fan of `n` triangles around the origin spanning `degrees`, in
+/// `rings` rings out to radius 1.
+TriangleMesh wedge(double degrees, int n, int rings) {
+  TriangleMesh m;
+  m.points.push_back(Vec3(0, 0, 0));
+  for (int r = 1; r <= rings; ++r)
+    for (int k = 0; k <= n; ++k) {
+      const double a = degrees * M_PI / 180.0 * k / n, radius = static_cast<double>(r) / rings;
+      m.points.push_back(Vec3(radius * std::cos(a), radius * std::sin(a), 0));
+    }
+  auto at = [&](int r, int k) { return r == 0 ? 0 : 1 + (r - 1) * (n + 1) + k; };
+  for (int k = 0; k < n; ++k) m.triangles.push_back({0, at(1, k), at(1, k + 1)});
+  for (int r = 1; r < rings; ++r)
+    for (int k = 0; k < n; ++k) {
+      m.triangles.push_back({at(r, k), at(r + 1, k), at(r + 1, k + 1)});
+      m.triangles.push_back({at(r, k), at(r + 1, k + 1), at(r, k + 1)});
+    }
+  return m;
+}
+
+std::size_t total_folds(const RemeshToScmResult& r) {
+  std::size_t n = 0;
+  for (const FoldCount& f : r.remesh.folds) n += f.total();
+  return n;
+}
+
+bool has_fold_note(const RemeshToScmResult& r) {
+  for (const std::string& note : r.notes)
+    if (note.find("the remesh folds") != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("long thin strips and sharp wedges: folds are counted, said, refused on request or avoided", "[remesh]") {
+  struct Case {
+    const char* name;
+    TriangleMesh mesh;
+  };
+  TriangleMesh strip = test::grid_mesh(20, 20, 1.0, 0.001);
+  const Case cases[] = {{"1000:1 strip", strip}, {"1-degree wedge", wedge(1.0, 2, 20)}};
+  for (const Case& c : cases) {
+    INFO(c.name);
+    RemeshToScmOptions options;
+    options.remesh.refine.levels = 4;
+    const RemeshToScmResult r = remesh_to_scm(as_raw(c.mesh), options);
+    REQUIRE(r.remesh.folds.size() == 5);  // one count per level
+    // Whatever it holds is said: the note appears exactly when there are folds.
+    CHECK(has_fold_note(r) == (total_folds(r) > 0));
+    // The caller may refuse them: the error names the level and the counts.
+    options.remesh.refuse_folds = true;
+    if (total_folds(r) > 0) {
+      try {
+        remesh_to_scm(as_raw(c.mesh), options);
+        FAIL("folds not refused");
+      } catch (const Error& e) {
+        CHECK(e.code() == ErrorCode::NumericalFailure);
+        CHECK(std::string(e.what()).find("turned over") != std::string::npos);
+      }
+    }
+  }
+  // The strip folds with MIPS (its domain is as thin as the strip); a
+  // harmonic map puts its boundary on a circle, and nothing folds.
+  RemeshToScmOptions mips;
+  mips.remesh.refine.levels = 4;
+  CHECK(total_folds(remesh_to_scm(as_raw(strip), mips)) > 0);
+  RemeshToScmOptions harmonic = mips;
+  harmonic.remesh.param.method = ParamMethod::Harmonic;
+  harmonic.remesh.refuse_folds = true;
+  const RemeshToScmResult h = remesh_to_scm(as_raw(strip), harmonic);
+  CHECK(total_folds(h) == 0);
+  CHECK(!has_fold_note(h));
+}
+
+TEST_CASE("the same disk at 1e-8 and 1e8 scale remeshes alike", "[remesh]") {
+  // Nothing in the pipeline may depend on absolute units. Scaled by a power
+  // of two every value scales exactly, so the remesh must be the same bit
+  // for bit; at 1e-8 and 1e8 rounding differs and breaks the grid's ties
+  // otherwise, so the counts and the fit to the input are compared there.
+  const TriangleMesh base = test::grid_mesh(6, 5, 2.0, 1.5);
+  RemeshToScmOptions options;
+  options.remesh.refine.levels = 2;
+  options.remesh.refuse_folds = true;
+  const RemeshToScmResult unit = remesh_to_scm(as_raw(base), options);
+  const ScmHierarchy& a = unit.remesh.remesh.hierarchy;
+  for (double scale : {std::ldexp(1.0, -27), std::ldexp(1.0, 27), 1e-8, 1e8}) {
+    INFO("scale " << scale);
+    TriangleMesh scaled = base;
+    for (Vec3& p : scaled.points) p *= scale;
+    const RemeshToScmResult r = remesh_to_scm(as_raw(scaled), options);
+    const ScmHierarchy& b = r.remesh.remesh.hierarchy;
+    REQUIRE(a.positions.size() == b.positions.size());
+    REQUIRE(a.levels.back().triangles.size() == b.levels.back().triangles.size());
+    int exponent = 0;
+    const bool exact = std::frexp(scale, &exponent) == 0.5;
+    if (exact) {
+      CHECK(a.levels.back().triangles == b.levels.back().triangles);
+      double worst = 0.0;
+      for (std::size_t v = 0; v < a.positions.size(); ++v)
+        worst = std::max(worst, (b.positions[v] / scale - a.positions[v]).norm());
+      CHECK(worst == 0.0);
+    }
+    // Every vertex on the (planar) input, within round-off of its scale.
+    for (const Vec3& p : b.positions) CHECK(std::abs(p[2]) <= 1e-12 * scale);
+  }
+}
