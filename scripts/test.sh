@@ -50,6 +50,7 @@ if [ "$skipped" -gt 0 ]; then
 fi
 [ "$status" -eq 0 ] || exit "$status"
 
-# A short fuzz run of the .scm decoder (libFuzzer, ASan, UBSan): a crash,
-# leak or sanitizer report fails the test command.
-bash scripts/fuzz.sh 60
+# A short fuzz run of every target (the .scm decoder, the mesh readers, the
+# remesher on small meshes; libFuzzer, ASan, UBSan): a crash, leak or
+# sanitizer report fails the test command.
+bash scripts/fuzz.sh 40

@@ -1,9 +1,10 @@
-# The libFuzzer target for the .scm decoder; scripts/fuzz.sh configures,
-# builds and runs it (cmake -DSCM_BUILD_FUZZ=ON with CXX=clang++).
+# The libFuzzer targets: the .scm decoder, the mesh readers (with
+# validation) and the remesher on small meshes. scripts/fuzz.sh configures,
+# builds and runs them (cmake -DSCM_BUILD_FUZZ=ON with CXX=clang++).
 #
 # libscm itself is compiled with the fuzzer's coverage instrumentation and
-# with ASan + UBSan: the decoder is what is fuzzed and checked, not only the
-# harness.
+# with ASan + UBSan: the library is what is fuzzed and checked, not only the
+# harnesses.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SCM_BUILD_FUZZ needs clang (libFuzzer comes with it): "
                       "configure with CXX=clang++, or run scripts/fuzz.sh")
@@ -20,9 +21,12 @@ foreach(library scm_core scm_codec)
   target_link_options(${library} INTERFACE -fsanitize=${SCM_FUZZ_SANITIZERS})
 endforeach()
 
-add_executable(scm_decoder_fuzz scm_decoder_fuzz.cpp)
-# zlib: the harness's mutator inflates and deflates chunks.
-target_link_libraries(scm_decoder_fuzz PRIVATE scm_internal ZLIB::ZLIB)
-target_compile_options(scm_decoder_fuzz PRIVATE -fsanitize=fuzzer,${SCM_FUZZ_SANITIZERS} ${SCM_FUZZ_FLAGS}
-                       -Wall -Wextra -Wpedantic)
-target_link_options(scm_decoder_fuzz PRIVATE -fsanitize=fuzzer,${SCM_FUZZ_SANITIZERS})
+foreach(target scm_decoder_fuzz mesh_reader_fuzz pipeline_fuzz)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE scm_internal)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer,${SCM_FUZZ_SANITIZERS} ${SCM_FUZZ_FLAGS}
+                         -Wall -Wextra -Wpedantic)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer,${SCM_FUZZ_SANITIZERS})
+endforeach()
+# zlib: the decoder harness's mutator inflates and deflates chunks.
+target_link_libraries(scm_decoder_fuzz PRIVATE ZLIB::ZLIB)
