@@ -67,6 +67,13 @@ RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& option
                       ->type_name("N")
                       ->check(integer_in(1, 1 << 26))
                       ->group(refinement);
+  app.add_option("--max-triangles", ro.refine.max_triangles,
+                 "the largest remesh: uniform, refused before refining when the finest level would have more "
+                 "triangles (with an estimate of memory and time: about 300 bytes and 20 us each); adaptive, "
+                 "refused when refinement builds more")
+      ->type_name("N")
+      ->check(integer_in(1, 1 << 30))
+      ->group(refinement);
   h.max_level =
       app.add_option("--max-level", ro.refine.max_level,
                      "adaptive: refine no triangle beyond level L; where that is not enough, a warning says so")

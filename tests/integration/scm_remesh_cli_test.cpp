@@ -138,6 +138,18 @@ TEST_CASE("scm-remesh usage errors exit 2", "[tools]") {
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0.01 --max-level 21") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0.01 --error-check everywhere") == 2);
   CHECK(remesh("'" + square + "' -o /no/such/dir/x.obj -q") == 6);
+  // Over the triangle limit: refused before any work, the estimate said.
+  const std::string err = (fs::temp_directory_path() / ("scm_cli_limit_" + std::to_string(::getpid()))).string();
+  CHECK(test::run_tool(kTool, "'" + square + "' -o /tmp/x.obj --levels 10", err) == 2);
+  CHECK(remesh("'" + square + "' -o /tmp/x.obj --levels 2 --max-triangles 100") == 2);
+  {
+    std::ifstream in(err);
+    const std::string message((std::istreambuf_iterator<char>(in)), {});
+    CHECK(message.find("more than the limit of 1048576") != std::string::npos);
+    CHECK(message.find("MB and") != std::string::npos);
+    CHECK(message.find("--max-triangles") != std::string::npos);
+  }
+  fs::remove(err);
   // An unwritable optional output is found before any work: no main output either.
   const fs::path out = fs::temp_directory_path() / ("scm_cli_early_" + std::to_string(::getpid()) + ".obj");
   CHECK(remesh("'" + square + "' -o '" + out.string() + "' --stats /no/such/dir/s.json -q") == 6);

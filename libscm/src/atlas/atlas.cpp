@@ -549,6 +549,10 @@ Address AtlasBuilder::address(int c, double s) const {
 void AtlasBuilder::refine_uniformly() {
   const auto t = Clock::now();
   const int n = out_.charts.count;
+  // The limit is on the whole surface, not on each chart.
+  std::size_t base_triangles = 0;
+  for (int c = 0; c < n; ++c) base_triangles += out_.chart[c].base.triangles.size();
+  check_uniform_size(base_triangles, refine_);
   report(progress_, "refine charts", 0.0);
   for_each_chart(n, options_.threads, [&](int c) {
     RefineOptions ro = refine_;

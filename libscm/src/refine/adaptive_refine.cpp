@@ -137,8 +137,10 @@ struct Forest {
   // The red split of leaf t, its neighbours on t's level must exist.
   void split_now(int t) {
     if (red.size() + kChildrenPerTriangle > max_triangles)
-      throw Error(ErrorCode::InvalidArgument, "adaptive refinement needs more than " + std::to_string(max_triangles) +
-                                                  " triangles: raise the error bound or lower the maximum level");
+      throw Error(ErrorCode::InvalidArgument,
+                  "adaptive refinement needs more than " + std::to_string(max_triangles) +
+                      " triangles: raise the error bound, lower the maximum level, or raise the limit (scm-remesh "
+                      "--max-triangles)");
     const int ab = make_midpoint(t, 0), bc = make_midpoint(t, 1), ca = make_midpoint(t, 2);
     const auto [a, b, c] = red[t].v;
     const Triangle children[kChildrenPerTriangle] = {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};

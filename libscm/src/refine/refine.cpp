@@ -1,6 +1,9 @@
 #include "scm/refine/refine.h"
 
 #include "scm/core/error.h"
+
+#include <algorithm>
+#include <cstdio>
 #include "scm/refine/adaptive_refine.h"
 #include "scm/refine/uniform_refine.h"
 
@@ -31,10 +34,11 @@ void check_refine_options(const RefineOptions& options, std::size_t base_triangl
     // The guard counts red triangles, leaves and their parents alike: about
     // 4/3 of the leaves, plus the search's tries above the budget.
     if (static_cast<double>(options.target_triangles) > 0.7 * static_cast<double>(options.max_triangles))
-      throw Error(ErrorCode::InvalidArgument,
-                  "a budget of " + std::to_string(options.target_triangles) + " triangles is more than " +
-                      std::to_string(static_cast<std::size_t>(0.7 * static_cast<double>(options.max_triangles))) +
-                      ", 0.7 times the red triangles allowed (RefineOptions::max_triangles)");
+      throw Error(
+          ErrorCode::InvalidArgument,
+          "a budget of " + std::to_string(options.target_triangles) + " triangles is more than " +
+              std::to_string(static_cast<std::size_t>(0.7 * static_cast<double>(options.max_triangles))) +
+              ", 0.7 times the red triangles allowed (RefineOptions::max_triangles; scm-remesh --max-triangles)");
     if (!(options.target_tolerance >= 0.0 && options.target_tolerance < 1.0))
       throw Error(ErrorCode::InvalidArgument, "the budget's tolerance must be in [0, 1)");
     if (options.max_level < 0 || options.max_level > 20)
@@ -53,11 +57,27 @@ void check_refine_options(const RefineOptions& options, std::size_t base_triangl
       throw Error(ErrorCode::InvalidArgument, std::to_string(base_triangles) + " base triangles refined to level " +
                                                   std::to_string(options.levels) +
                                                   " exceed 2^30 triangles: use fewer levels");
+    check_uniform_size(base_triangles, options);
   }
   const SmoothingOptions& s = options.smoothing;
   if (!(s.omega > 0.0 && s.omega <= 1.0) || s.max_iterations < 0 || !(s.tolerance >= 0.0))
     throw Error(ErrorCode::InvalidArgument,
                 "smoothing options: omega in (0, 1], max_iterations >= 0 and tolerance >= 0 are required");
+}
+
+void check_uniform_size(std::size_t base_triangles, const RefineOptions& options) {
+  const std::uint64_t finest = static_cast<std::uint64_t>(base_triangles) << (2 * std::min(options.levels, 15));
+  if (finest <= options.max_triangles) return;
+  // About 300 bytes and 20 us per finest triangle, measured with scm-remesh
+  // writing a .scm (2 base triangles to level 9: 157 MB, 12 s).
+  const double mb = 300.0 * static_cast<double>(finest) / 1e6, seconds = 2e-5 * static_cast<double>(finest);
+  char estimate[96];
+  std::snprintf(estimate, sizeof estimate, "about %.0f MB and %.0f s", mb, seconds);
+  throw Error(ErrorCode::InvalidArgument,
+              "level " + std::to_string(options.levels) + " of " + std::to_string(base_triangles) +
+                  " base triangles has " + std::to_string(finest) + " triangles (" + estimate +
+                  "), more than the limit of " + std::to_string(options.max_triangles) +
+                  ": ask for fewer levels, or raise the limit (scm-remesh --max-triangles)");
 }
 
 RefineOptions budget_run_options(const RefineOptions& options) {

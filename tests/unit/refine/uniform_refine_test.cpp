@@ -94,5 +94,24 @@ TEST_CASE("Refinement options out of range are refused", "[refine]") {
   RefineOptions big;
   big.levels = 12;
   CHECK_THROWS_AS(check_refine_options(big, 1000), Error);  // 4.2e9 triangles: int indices overflow
-  CHECK_NOTHROW(check_refine_options(big, 8));
+  CHECK_THROWS_AS(check_refine_options(big, 8), Error);     // 1.3e8: over the default limit
+  big.max_triangles = std::size_t{1} << 30;
+  CHECK_NOTHROW(check_refine_options(big, 8));  // within int indices and the raised limit
+}
+
+TEST_CASE("Uniform refinement over the triangle limit is refused before it starts, with an estimate", "[refine]") {
+  RefineOptions o;
+  o.levels = 5;
+  o.max_triangles = 32 * 1024;
+  CHECK_NOTHROW(check_uniform_size(32, o));  // exactly at the limit
+  o.levels = 6;
+  try {
+    check_uniform_size(32, o);
+    FAIL("not refused");
+  } catch (const Error& e) {
+    CHECK(e.code() == ErrorCode::InvalidArgument);
+    const std::string what = e.what();
+    CHECK(what.find("level 6 of 32 base triangles has 131072 triangles") != std::string::npos);
+    CHECK(what.find("more than the limit of 32768") != std::string::npos);
+  }
 }

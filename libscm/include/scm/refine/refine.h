@@ -89,9 +89,11 @@ struct RefineOptions {
   /// certifies nothing). max_error is ignored. At most 0.7 max_triangles.
   std::size_t target_triangles = 0;
   double target_tolerance = 0.02;
-  /// Adaptive: refuse to build more red triangles than this (memory guard,
-  /// about 120 bytes each).
-  std::size_t max_triangles = std::size_t{1} << 23;
+  /// The largest remesh: uniform, the finest level's triangles, refused
+  /// before refining (check_uniform_size); adaptive, the red triangles
+  /// built (about 120 bytes each in the refinement), refused when reached.
+  /// A whole run takes about 300 bytes and 20 us per finest triangle.
+  std::size_t max_triangles = std::size_t{1} << 20;
 
   /// Smoothing after every split (and of the base mesh's interior vertices).
   SmoothingOptions smoothing;
@@ -147,6 +149,11 @@ RefineLevelStats level_counts(const ScmHierarchy& h, int level);
 /// target_triangles > 0): adaptive, symmetric, no budget of its own, no
 /// progress, and the error check at most ErrorCheck::Samples.
 RefineOptions budget_run_options(const RefineOptions& options);
+
+/// Throws Error(InvalidArgument), with the triangles and an estimate of the
+/// memory and time they take, when uniform refinement of `base_triangles`
+/// to options.levels would exceed options.max_triangles.
+void check_uniform_size(std::size_t base_triangles, const RefineOptions& options);
 
 /// Throws Error(InvalidArgument) when options are out of range: uniform
 /// levels outside [0, 12] or more than 2^30 triangles on the finest level
