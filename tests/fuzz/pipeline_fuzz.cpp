@@ -53,6 +53,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   scm::RemeshOptions options;
   options.base.target_triangles = 8;
   options.refine.max_triangles = 1u << 14;  // each input at most a few ms
+  // Smoothing's sweeps are most of the time under the fuzzer's comparison
+  // tracing (a 64-triangle input through charts: 0.05 s optimised, 30 s
+  // instrumented with the default 40 sweeps); a few reach the same code.
+  options.refine.smoothing.max_iterations = 4;
   if (mode < 3) {
     options.refine.levels = mode;
   } else {
