@@ -3,13 +3,17 @@
 // refused with a message naming the problem; folds (triangles turned over
 // in their parameter domain, or without area) are never left unsaid.
 #include "scm/core/error.h"
+#include "scm/io/mesh_io.h"
 #include "scm/remesh_to_scm.h"
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <thread>
+#include <vector>
 
 using namespace scm;
 
@@ -126,5 +130,26 @@ TEST_CASE("the same disk at 1e-8 and 1e8 scale remeshes alike", "[remesh]") {
     }
     // Every vertex on the (planar) input, within round-off of its scale.
     for (const Vec3& p : b.positions) CHECK(std::abs(p[2]) <= 1e-12 * scale);
+  }
+}
+
+TEST_CASE("two remeshes in two threads give the results of one after the other", "[remesh]") {
+  // The library keeps no state between calls: a disk and a closed surface
+  // (through charts, which has threads of its own) remeshed at once give
+  // the very bits they give alone.
+  const RawMesh disk = read_raw_mesh(test::project_corpus_file("hemisphere_cap.obj"));
+  const RawMesh closed = read_raw_mesh(test::project_corpus_file("bad/closed_octahedron.obj"));
+  RemeshToScmOptions options;
+  options.remesh.refine.levels = 3;
+  const std::vector<std::uint8_t> alone_disk = remesh_to_scm(disk, options).bytes;
+  const std::vector<std::uint8_t> alone_closed = remesh_to_scm(closed, options).bytes;
+  for (int round = 0; round < 3; ++round) {
+    std::vector<std::uint8_t> a, b;
+    std::thread first([&] { a = remesh_to_scm(disk, options).bytes; });
+    std::thread second([&] { b = remesh_to_scm(closed, options).bytes; });
+    first.join();
+    second.join();
+    CHECK(a == alone_disk);
+    CHECK(b == alone_closed);
   }
 }
