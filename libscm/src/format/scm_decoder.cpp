@@ -70,6 +70,10 @@ ScmHeader decode_header(const std::uint8_t* data, std::size_t size, const ScmLim
   h.base_triangles = r.u32();
   for (int k = 0; k < 3; ++k) h.bbox_min[k] = r.f64();
   for (int k = 0; k < 3; ++k) h.bbox_max[k] = r.f64();
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(h.bbox_min[k]) || !std::isfinite(h.bbox_max[k]) || h.bbox_min[k] > h.bbox_max[k])
+      decode_failure(E::InvalidValue,
+                     "HEAD: the bounding box is not finite with min <= max (axis " + std::to_string(k) + ")");
   h.units = r.u8();
   const std::uint8_t coding = r.u8();
   if (coding != kPositionsLosslessXor && coding != kPositionsQuantizedXyz && coding != kPositionsQuantizedLocalFrame)

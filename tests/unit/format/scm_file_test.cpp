@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -244,6 +245,18 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
     return f;
   };
   refused(with_head_byte(71, 1), ScmDecodeError::BadHeader, "tangent shift");
+  // The bounding box (bytes 20-67): finite, min <= max, in every coding.
+  auto with_head_f64 = [&](std::size_t at, double value) {
+    Bytes changed = head;
+    std::memcpy(changed.data() + at, &value, 8);  // little-endian host assumed by this test
+    Bytes f = magic;
+    const Bytes c = make_chunk("HEAD", changed, static_cast<std::uint32_t>(changed.size()));
+    f.insert(f.end(), c.begin(), c.end());
+    return f;
+  };
+  refused(with_head_f64(20, std::nan("")), ScmDecodeError::InvalidValue, "bounding box");
+  refused(with_head_f64(52, std::numeric_limits<double>::infinity()), ScmDecodeError::InvalidValue, "bounding box");
+  refused(with_head_f64(44, -1e300), ScmDecodeError::InvalidValue, "min <= max");
   // A quantized level's bytes per coefficient: 1 to 4. (Byte 20 of a LEVL
   // payload: after level, error and step.)
   {
