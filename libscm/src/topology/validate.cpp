@@ -561,6 +561,9 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
     const double threshold = options.degenerate_area_relative * r.bbox_diagonal * r.bbox_diagonal;
     long example = -1;
     double example_area = 0.0;
+    // Faces that are small against the box but well shaped against their
+    // own edges: a far vertex has stretched the box, the faces are fine.
+    std::size_t shaped = 0;
     for (std::size_t f = 0; f < n_faces; ++f) {
       if (!usable[f]) continue;
       const std::vector<int>& face = raw.faces[f];
@@ -574,6 +577,10 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
         area2 += OpenMesh::cross(raw.points[face[i]] - o, raw.points[face[i + 1]] - o);
       const double area = 0.5 * area2.norm();
       if (area <= threshold) {
+        double longest = 0.0;
+        for (std::size_t i = 0; i < face.size(); ++i)
+          longest = std::max(longest, (raw.points[face[(i + 1) % face.size()]] - raw.points[face[i]]).sqrnorm());
+        if (area > 1e-6 * longest) ++shaped;
         ++r.n_degenerate_faces;
         if (example < 0) {
           example = static_cast<long>(f);
@@ -581,7 +588,30 @@ Analysis analyze(const RawMesh& raw, const DiskCheckOptions& options) {
         }
       }
     }
-    if (example >= 0) {
+    if (example >= 0 && 2 * shaped > r.n_degenerate_faces) {
+      // Name the vertex farthest from the points' median: the outlier.
+      std::vector<double> axis[3];
+      for (std::size_t v = 0; v < raw.points.size(); ++v)
+        if (referenced[v] && finite[v])
+          for (int k = 0; k < 3; ++k) axis[k].push_back(raw.points[v][k]);
+      Vec3 median(0, 0, 0);
+      for (int k = 0; k < 3; ++k) {
+        std::nth_element(axis[k].begin(), axis[k].begin() + axis[k].size() / 2, axis[k].end());
+        median[k] = axis[k][axis[k].size() / 2];
+      }
+      std::size_t far = 0;
+      double far_distance = -1.0;
+      for (std::size_t v = 0; v < raw.points.size(); ++v)
+        if (referenced[v] && finite[v] && (raw.points[v] - median).norm() > far_distance)
+          far = v, far_distance = (raw.points[v] - median).norm();
+      const std::string m = "vertex " + std::to_string(far) + " lies far from the rest (" + short_number(far_distance) +
+                            " from the points' median, bounding-box diagonal " + short_number(r.bbox_diagonal) +
+                            "): against that box " + plural(r.n_degenerate_faces, "face is", "faces are") +
+                            " too small to be told from degenerate";
+      if (options.reject_degenerate)
+        a.error(ErrorCode::InvalidGeometry, m + ": remove the stray vertex (or the faces that use it)");
+      else a.warning(m);
+    } else if (example >= 0) {
       std::string m = "face " + std::to_string(example) + " is degenerate (" +
                       (example_area == 0.0 ? std::string("zero area")
                                            : "area " + short_number(example_area) + ", at most " +

@@ -367,6 +367,20 @@ TEST_CASE("a zero-area face is degenerate: InvalidGeometry unless only reported"
   CHECK(scm::analyze_mesh(small).n_degenerate_faces == 0);
 }
 
+TEST_CASE("one far vertex is named as the outlier, not the good faces as degenerate", "[topology]") {
+  // A 20 x 20 grid of the unit square with one more triangle out to 1e8:
+  // against that bounding box every face of the grid is tiny, but well
+  // shaped against its own edges.
+  RawMesh m = scm::test::raw_of(scm::test::grid_mesh(20, 20));
+  m.points.push_back(Vec3(1e8, 0, 0));
+  m.faces.push_back({20, static_cast<int>(m.points.size()) - 1, 41});
+  const TopologyReport r = scm::analyze_mesh(m);
+  REQUIRE(r.errors.size() == 1);
+  CHECK(starts_with(r.errors[0], "vertex 441 lies far from the rest (1e+08 from the points' median"));
+  CHECK(r.errors[0].find("remove the stray vertex") != std::string::npos);
+  CHECK(require_disk_error(m) == ErrorCode::InvalidGeometry);
+}
+
 TEST_CASE("a duplicated face is named with the face it repeats", "[topology]") {
   RawMesh m = scm::test::raw_of(scm::test::grid_mesh(2, 2));
   m.faces.push_back({m.faces[2][1], m.faces[2][2], m.faces[2][0]});  // same vertices, rotated
