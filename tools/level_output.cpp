@@ -226,6 +226,15 @@ void report_levels(const char* tool, const std::vector<int>& levels, const Level
   if (choice.lod_chain) std::fprintf(stderr, "%s: wrote %s (MSFT_lod)\n", tool, output.c_str());
 }
 
+std::vector<NamedPath> written_paths(const LevelChoice& choice, const std::string& option, const std::string& output) {
+  if (!choice.all && !choice.lod_files) return {{option, output}};
+  std::vector<NamedPath> out;
+  for (int k = 0; k <= 20; ++k)
+    out.push_back({option + (choice.all ? " (--all)" : " (--lod-files)"),
+                   choice.all ? level_path(output, k) : lod_path(output, k)});
+  return out;
+}
+
 std::string lod_path(const std::string& path, int lod) {
   const std::size_t slash = path.find_last_of('/');
   const std::size_t dot = path.find_last_of('.');

@@ -4,6 +4,7 @@
 // files), shared by scm-extract-lod, scm-convert and scm-remesh.
 #pragma once
 
+#include "cli_common.h"
 #include "scm/core/material.h"
 #include "scm/io/gltf_write.h"
 #include "scm/refine/hierarchy.h"
@@ -93,5 +94,11 @@ void write_mesh_output(const std::string& path, const scm::LodMesh& mesh, const 
 
 /// NAME_LOD<n>.EXT beside `path` (NAME: its stem).
 std::string lod_path(const std::string& path, int lod);
+
+/// Every file a level choice may write from OUTPUT (option "-o" named
+/// `option`): OUTPUT itself, or with --all OUT_level<k>.EXT and with
+/// --lod-files NAME_LOD<n>.EXT for every k, n a file can have (0..20), for
+/// check_distinct_paths.
+std::vector<NamedPath> written_paths(const LevelChoice& choice, const std::string& option, const std::string& output);
 
 }  // namespace scm::cli

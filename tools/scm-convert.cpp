@@ -95,7 +95,7 @@ int parse(int argc, char** argv, Settings& s) {
       throw cli::UsageError("unknown output format '." + out +
                             "': use .scm or a mesh (.obj .ply .off .stl .gltf .glb .drc)");
     if (in == "scm" && out == "scm") throw cli::UsageError("a .scm to a .scm: nothing to convert (copy the file)");
-    cli::check_distinct_paths({{"IN", s.input}}, {{"OUT", s.output}});
+    cli::check_distinct_paths({{"IN", s.input}}, cli::written_paths(s.choice, "OUT", s.output));
     const bool remeshing = out == "scm" || s.remesh;
     if (in == "scm" && s.remesh) throw cli::UsageError("--remesh is for mesh input; a .scm is remeshed already");
     if (in == "scm") {

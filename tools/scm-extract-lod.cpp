@@ -62,7 +62,7 @@ int parse(int argc, char** argv, Settings& s) {
     if (!cli::is_mesh_output_extension(ext))
       throw cli::UsageError("unknown output format '." + ext + "': use .obj, .ply, .off, .stl, .gltf, .glb or .drc");
     cli::check_level_choice(s.choice, s.output_options, ext);
-    cli::check_distinct_paths({{"IN.scm", s.input}}, {{"-o", s.output}});
+    cli::check_distinct_paths({{"IN.scm", s.input}}, cli::written_paths(s.choice, "-o", s.output));
   });
 }
 

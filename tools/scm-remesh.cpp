@@ -126,11 +126,14 @@ int parse(int argc, char** argv, Settings& s) {
           "--fit places the levels it writes)");
     cli::check_remesh_options(handles, s.options, ext == "scm");
     cli::check_mesh_output(s.output_options, ext);
-    cli::check_distinct_paths({{"INPUT", s.input}}, {{"-o", s.output},
-                                                     {"--param-obj", s.param_obj},
-                                                     {"--param-svg", s.param_svg},
-                                                     {"--base-obj", s.base_obj},
-                                                     {"--stats", s.stats}});
+    std::vector<cli::NamedPath> outputs = {{"-o", s.output},
+                                           {"--param-obj", s.param_obj},
+                                           {"--param-svg", s.param_svg},
+                                           {"--base-obj", s.base_obj},
+                                           {"--stats", s.stats}};
+    if (s.all_levels)
+      for (int k = 0; k <= 20; ++k) outputs.push_back({"--all-levels", cli::level_path(s.output, k)});
+    cli::check_distinct_paths({{"INPUT", s.input}}, outputs);
   });
 }
 

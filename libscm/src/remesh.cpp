@@ -92,11 +92,14 @@ RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   // Options first: a typo should not cost a whole parametrization.
   check_base_mesh_options(options.base);
-  // With the base mesh's target size: a uniform request far over the
-  // triangle limit fails here, before the parametrization (the exact count
-  // is checked again on the base mesh built).
-  check_refine_options(options.refine,
-                       static_cast<std::size_t>(std::max(1, base_options_for(options).target_triangles)));
+  check_refine_options(options.refine);
+  // Before the parametrization: a uniform request over the triangle limit
+  // even with half the base mesh's target size fails here (the builder's
+  // count varies around the target; the exact count is checked again on
+  // the base mesh built).
+  if (!options.refine.adaptive && options.refine.target_triangles == 0)
+    check_uniform_size(static_cast<std::size_t>(std::max(1, base_options_for(options).target_triangles / 2)),
+                       options.refine, true);
   if (!(options.budget_base_divisor >= 0.0))
     throw Error(ErrorCode::InvalidArgument, "the budget's base divisor must be >= 0");
   RemeshResult result;

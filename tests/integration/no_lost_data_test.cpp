@@ -68,9 +68,15 @@ TEST_CASE("no tool writes over its input or puts two outputs on one path", "[too
       {metrics, {square, square, "--json", square}, "--json"},
       {metrics, {"--quality-only", square, "--json", square}, "--json"},
       {extract, {dir.file("x.scm"), "-o", dir.file("x_alias.obj")}, "is the input"},
+      // Files named after the output: OUT_level<k>.EXT, NAME_LOD<n>.EXT.
+      {remesh, {dir.file("m_level2.obj"), "-o", dir.file("m.obj"), "--all-levels"}, "--all-levels"},
+      {convert, {dir.file("m_level2.obj"), dir.file("m.obj"), "--remesh", "--all"}, "OUT (--all)"},
+      {extract, {dir.file("x.scm"), "-o", dir.file("x.obj"), "--lod-files", "--levels", "0,1"}, "--lod-files"},
   };
   fs::create_directories(dir.file("sub"));
   fs::copy_file(std::string(SCM_TEST_DATA) + "/scm/heightfield_corners_2pct.scm", dir.file("x.scm"));
+  fs::copy_file(square, dir.file("m_level2.obj"));
+  fs::create_symlink(dir.file("x.scm"), dir.file("x_LOD1.obj"));
   fs::create_symlink(dir.file("x.scm"), dir.file("x_alias.obj"));
   for (const Case& c : cases) {
     std::string shown;

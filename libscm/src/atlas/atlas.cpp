@@ -745,6 +745,7 @@ void AtlasBuilder::merge() {
       s.smoothing.last_max_move = std::max(s.smoothing.last_max_move, cl.smoothing.last_max_move);
       s.smoothing.rejected_moves += cl.smoothing.rejected_moves;
       s.smoothing.clamped_moves += cl.smoothing.clamped_moves;
+      s.smoothing.untangled_moves += cl.smoothing.untangled_moves;
       s.seconds += cl.seconds;
     }
     r.levels.push_back(s);

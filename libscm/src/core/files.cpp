@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cctype>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -23,25 +24,34 @@ namespace fs = std::filesystem;
 namespace {
 
 /// The temporary files being written, for the signal handler: fixed slots
-/// of pointers to the writers' own path strings (a handler may neither
-/// allocate nor lock). More writers at once than slots go unregistered.
+/// holding a copy of each path (a handler may neither allocate nor lock,
+/// and must not read a string another thread may free). A slot is free
+/// (0), being written or cleared (1), or holds a path (2). More writers at
+/// once than slots, or longer paths than a slot, go unregistered.
 constexpr int kTemporarySlots = 64;
-std::atomic<const char*> g_temporary[kTemporarySlots];
+constexpr std::size_t kPathBytes = 4096;
+std::atomic<int> g_state[kTemporarySlots];
+char g_path[kTemporarySlots][kPathBytes];
 
 /// Holds a slot for the life of one write.
 class TemporaryRegistration {
  public:
   explicit TemporaryRegistration(const std::string& path) {
+    if (path.size() >= kPathBytes) return;
     for (int i = 0; i < kTemporarySlots; ++i) {
-      const char* expected = nullptr;
-      if (g_temporary[i].compare_exchange_strong(expected, path.c_str())) {
+      int expected = 0;
+      if (g_state[i].compare_exchange_strong(expected, 1)) {
+        std::memcpy(g_path[i], path.c_str(), path.size() + 1);
+        g_state[i].store(2);
         slot_ = i;
         return;
       }
     }
   }
   ~TemporaryRegistration() {
-    if (slot_ >= 0) g_temporary[slot_].store(nullptr);
+    if (slot_ < 0) return;
+    g_state[slot_].store(1);
+    g_state[slot_].store(0);
   }
   TemporaryRegistration(const TemporaryRegistration&) = delete;
   TemporaryRegistration& operator=(const TemporaryRegistration&) = delete;
@@ -53,7 +63,7 @@ class TemporaryRegistration {
 #if !defined(_WIN32)
 extern "C" void remove_temporaries_and_reraise(int signal_number) {
   for (int i = 0; i < kTemporarySlots; ++i)
-    if (const char* path = g_temporary[i].load()) ::unlink(path);  // async-signal-safe
+    if (g_state[i].load() == 2) ::unlink(g_path[i]);  // async-signal-safe
   ::signal(signal_number, SIG_DFL);
   ::raise(signal_number);
 }
@@ -66,7 +76,13 @@ void remove_temporary_files_on_signal() {
   struct sigaction action {};
   action.sa_handler = remove_temporaries_and_reraise;
   sigemptyset(&action.sa_mask);
-  for (int s : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(s, &action, nullptr);
+  for (int s : {SIGINT, SIGTERM, SIGHUP}) {
+    // A signal the parent set to be ignored (nohup, a background job's
+    // SIGINT) stays ignored.
+    struct sigaction old {};
+    if (::sigaction(s, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    ::sigaction(s, &action, nullptr);
+  }
 #endif
 }
 

@@ -7,7 +7,8 @@
 // face list, and allocates from the header's counts before reading a byte
 // (a face list claiming 2^31 entries peaked at 15 GB). Here every count read
 // from the file is checked against the bytes left before anything is sized
-// by it, so memory stays within a small multiple of the file.
+// by it: memory stays within about 15 times the file (a face of three
+// one-byte indices in 4 bytes becomes a vector of 3 ints, some 56 bytes).
 #include "readers.h"
 
 #include "scm/core/error.h"
@@ -19,6 +20,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 namespace scm::io_detail {
@@ -83,6 +85,8 @@ struct PlyHeader {
 /// Parses the header strictly, line by line, as the PLY format defines it.
 PlyHeader parse_header(std::string_view bytes, const std::string& path) {
   PlyHeader header;
+  // Names seen, for the duplicate checks (hashed: a header may be long).
+  std::unordered_set<std::string> element_names, property_names;
   std::size_t pos = 0, line_no = 0;
   auto fail = [&](const std::string& what) {
     throw_io(path, "PLY header line " + std::to_string(line_no) + ": " + what);
@@ -128,8 +132,8 @@ PlyHeader parse_header(std::string_view bytes, const std::string& path) {
       const auto r = std::from_chars(count.data(), count.data() + count.size(), e.count);
       if (r.ec != std::errc() || r.ptr != count.data() + count.size() || e.count > 0xFFFFFFFFull)
         fail("bad element count '" + std::string(count) + "' (a count from 0 to 4294967295)");
-      for (const PlyElement& other : header.elements)
-        if (other.name == e.name) fail("the element '" + e.name + "' is declared twice");
+      if (!element_names.insert(e.name).second) fail("the element '" + e.name + "' is declared twice");
+      property_names.clear();
       header.elements.push_back(std::move(e));
       continue;
     }
@@ -148,9 +152,8 @@ PlyHeader parse_header(std::string_view bytes, const std::string& path) {
       } else {
         fail("expected 'property <type> <name>' or 'property list <count type> <type> <name>'");
       }
-      for (const PlyProperty& other : header.elements.back().properties)
-        if (other.name == p.name)
-          fail("the element '" + header.elements.back().name + "' declares '" + p.name + "' twice");
+      if (!property_names.insert(p.name).second)
+        fail("the element '" + header.elements.back().name + "' declares '" + p.name + "' twice");
       header.elements.back().properties.push_back(std::move(p));
       continue;
     }
@@ -395,6 +398,11 @@ RawMesh parse_ply(std::string_view bytes, const std::string& path) {
             body.fail("truncated: a list of " + std::to_string(n) + " entries, but only " +
                       std::to_string(body.bytes_left()) + " bytes are left");
           if (is_face && static_cast<int>(k) == face_list) {
+            // As the other readers: a face needs three corners (and so
+            // every face kept takes at least four bytes of the file).
+            if (n < 3)
+              body.fail("face " + std::to_string(mesh.faces.size()) + " has " + std::to_string(n) +
+                        " corners (the file is truncated or malformed)");
             std::vector<int> corners(static_cast<std::size_t>(n));
             for (int& c : corners) c = static_cast<int>(body.read_integer(p.type, "vertex index"));
             mesh.faces.push_back(std::move(corners));

@@ -57,7 +57,7 @@ void check_refine_options(const RefineOptions& options, std::size_t base_triangl
       throw Error(ErrorCode::InvalidArgument, std::to_string(base_triangles) + " base triangles refined to level " +
                                                   std::to_string(options.levels) +
                                                   " exceed 2^30 triangles: use fewer levels");
-    check_uniform_size(base_triangles, options);
+    check_uniform_size(base_triangles, options, base_triangles <= 1);
   }
   const SmoothingOptions& s = options.smoothing;
   if (!(s.omega > 0.0 && s.omega <= 1.0) || s.max_iterations < 0 || !(s.tolerance >= 0.0))
@@ -65,7 +65,7 @@ void check_refine_options(const RefineOptions& options, std::size_t base_triangl
                 "smoothing options: omega in (0, 1], max_iterations >= 0 and tolerance >= 0 are required");
 }
 
-void check_uniform_size(std::size_t base_triangles, const RefineOptions& options) {
+void check_uniform_size(std::size_t base_triangles, const RefineOptions& options, bool estimated) {
   const std::uint64_t finest = static_cast<std::uint64_t>(base_triangles) << (2 * std::min(options.levels, 15));
   if (finest <= options.max_triangles) return;
   // About 300 bytes and 20 us per finest triangle, measured with scm-remesh
@@ -74,9 +74,9 @@ void check_uniform_size(std::size_t base_triangles, const RefineOptions& options
   char estimate[96];
   std::snprintf(estimate, sizeof estimate, "about %.0f MB and %.0f s", mb, seconds);
   throw Error(ErrorCode::InvalidArgument,
-              "level " + std::to_string(options.levels) + " of " + std::to_string(base_triangles) +
-                  " base triangles has " + std::to_string(finest) + " triangles (" + estimate +
-                  "), more than the limit of " + std::to_string(options.max_triangles) +
+              "level " + std::to_string(options.levels) + " of " + (estimated ? "at least about " : "") +
+                  std::to_string(base_triangles) + " base triangles has " + std::to_string(finest) + " triangles (" +
+                  estimate + "), more than the limit of " + std::to_string(options.max_triangles) +
                   ": ask for fewer levels, or raise the limit (scm-remesh --max-triangles)");
 }
 

@@ -598,6 +598,8 @@ TEST_CASE("malformed PLY files are refused with Error(Io) naming the problem", "
        "floating-point count type"},
       {ascii + "element vertex 3\n" + xyz + "element face 1\nproperty int flags\nend_header\n",
        "no list property 'vertex_indices'"},
+      {ascii + "element vertex 3\n" + xyz + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n",
+       "PLY line 13: face 0 has 2 corners"},
   };
   for (const Case& c : cases) {
     INFO(c.header);

@@ -18,7 +18,8 @@ void write_file_atomically(const std::string& path,
 
 /// For programs (the tools call it first): SIGINT, SIGTERM and SIGHUP
 /// remove the temporary files write_file_atomically is writing at that
-/// moment, then end the process as the signal would have. A previous
+/// moment, then end the process as the signal would have. A signal that is
+/// ignored when this is called (nohup) stays ignored. A previous
 /// output at the target path stays intact (it is replaced only by the final
 /// rename). A library never installs signal handlers by itself.
 void remove_temporary_files_on_signal();

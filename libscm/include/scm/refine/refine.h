@@ -152,8 +152,10 @@ RefineOptions budget_run_options(const RefineOptions& options);
 
 /// Throws Error(InvalidArgument), with the triangles and an estimate of the
 /// memory and time they take, when uniform refinement of `base_triangles`
-/// to options.levels would exceed options.max_triangles.
-void check_uniform_size(std::size_t base_triangles, const RefineOptions& options);
+/// to options.levels would exceed options.max_triangles. `estimated`: the
+/// count is a lower estimate made before the base mesh exists (the message
+/// says so).
+void check_uniform_size(std::size_t base_triangles, const RefineOptions& options, bool estimated = false);
 
 /// Throws Error(InvalidArgument) when options are out of range: uniform
 /// levels outside [0, 12] or more than 2^30 triangles on the finest level
