@@ -16,6 +16,15 @@ option(SCM_BUILD_BENCH "Build the benchmarks" ${SCM_IS_TOP_LEVEL})
 option(SCM_BUILD_FUZZ "Build the libFuzzer target (needs clang)" OFF)
 option(SCM_WITH_DRACO "Draco coding of the .scm base mesh (Debian: libdraco-dev)" ON)
 option(SCM_INSTALL "Generate the install rules and the scm CMake package" ${SCM_IS_TOP_LEVEL})
+# AddressSanitizer + UndefinedBehaviorSanitizer on everything built here
+# (libraries, tools, tests, benches): scripts/test_sanitized.sh builds the
+# suite so into build-asan/ and runs it. Every report aborts: a test cannot
+# pass with one.
+option(SCM_SANITIZE "Build with -fsanitize=address,undefined (every report fatal)" OFF)
+if(SCM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 
