@@ -7,8 +7,9 @@
 // face list, and allocates from the header's counts before reading a byte
 // (a face list claiming 2^31 entries peaked at 15 GB). Here every count read
 // from the file is checked against the bytes left before anything is sized
-// by it: memory stays within about 15 times the file (a face of three
-// one-byte indices in 4 bytes becomes a vector of 3 ints, some 56 bytes).
+// by it (a face counts at least its three corners): memory stays within
+// about 15 times the file (a face of three one-byte indices in 4 bytes
+// becomes a vector of 3 ints, some 56 bytes).
 #include "readers.h"
 
 #include "scm/core/error.h"
@@ -374,8 +375,13 @@ RawMesh parse_ply(std::string_view bytes, const std::string& path) {
     const PlyElement& e = header.elements[i];
     // Every item takes at least this much: a header count the bytes left
     // cannot hold is refused before anything is sized by it.
+    // (A face's vertex list holds three entries at least.)
     std::size_t item_bytes = 0;
-    for (const PlyProperty& p : e.properties) item_bytes += body.min_bytes(p.is_list ? p.count_type : p.type);
+    for (std::size_t k = 0; k < e.properties.size(); ++k) {
+      const PlyProperty& p = e.properties[k];
+      item_bytes += body.min_bytes(p.is_list ? p.count_type : p.type);
+      if (static_cast<int>(i) == face_at && static_cast<int>(k) == face_list) item_bytes += 3 * body.min_bytes(p.type);
+    }
     if (!body.can_hold(e.count, item_bytes))
       throw_io(path, "truncated: the header declares " + std::to_string(e.count) + " '" + e.name +
                          "' items, which need at least " + std::to_string(e.count * item_bytes) +

@@ -571,12 +571,12 @@ TEST_CASE("malformed PLY files are refused with Error(Io) naming the problem", "
       // Counts the bytes left cannot hold: refused before anything is sized by them.
       {start + "element vertex 3\n" + xyz + "element face 2000000000\nproperty list uchar int vertex_indices\n" +
            "end_header\n" + triangle + "\3" + std::string(12, '\0'),
-       "declares 2000000000 'face' items, which need at least 2000000000 bytes, but the data has 13"},
+       "declares 2000000000 'face' items, which need at least 26000000000 bytes, but the data has 13"},
       {start + "element vertex 3\n" + xyz + "element face 1\nproperty list int int vertex_indices\nend_header\n" +
            triangle + std::string("\x00\x94\x35\x77", 4) + std::string(12, '\0'),
        "a list of 2000000000 entries, but only 12 bytes are left"},
       {start + "element vertex 3\n" + xyz + "element face 1\nproperty list int int vertex_indices\nend_header\n" +
-           triangle + "\xff\xff\xff\xff",
+           triangle + "\xff\xff\xff\xff" + std::string(12, '\0'),
        "negative list count -1"},
       {ascii + "element vertex 3\n" + xyz + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n2000000000 0 1 2\n",
        "PLY line 13: truncated: a list of 2000000000 entries"},
