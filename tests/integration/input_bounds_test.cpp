@@ -83,6 +83,12 @@ TEST_CASE("headers claiming 2^31 elements are refused at once, in little memory,
       {"positions.gltf", gltf("2147483648", "3"), "2147483648 elements"},
       {"indices.gltf", gltf("3", "2147483648"), "2147483648 elements"},
   };
+  // The tool's own footprint, on a file it refuses at its first byte: the
+  // bound below is over that (a sanitizer build's shadow memory alone is
+  // some 50 MB).
+  const std::string tiny = dir.file("tiny.off"), tiny_err = dir.file("tiny_err.txt");
+  { std::ofstream(tiny, std::ios::binary) << "x"; }
+  const long baseline_kb = scm::test::run_tool_measured(tool, {tiny, "-o", dir.file("out.obj")}, tiny_err).peak_rss_kb;
   for (const Case& c : cases) {
     INFO(c.name);
     const std::string in = dir.file(c.name), err = dir.file("stderr.txt");
@@ -94,7 +100,7 @@ TEST_CASE("headers claiming 2^31 elements are refused at once, in little memory,
     CHECK(message.find(c.message_part) != std::string::npos);
     // The tool itself takes about 7 MB; a read sized by the header would
     // take gigabytes.
-    CHECK(run.peak_rss_kb < 32 * 1024);
+    CHECK(run.peak_rss_kb < baseline_kb + 24 * 1024);
     CHECK(!std::filesystem::exists(dir.file("out.obj")));
   }
 }
