@@ -62,8 +62,7 @@ void write_mesh(const std::string& path, const TriangleMesh& mesh);
 /// the vertices) and faces `f a/a/a`, `a/a` or `a//a`; PLY gets double
 /// vertex properties nx ny nz and s t. OFF and STL cannot represent them
 /// here: geometry only, silently. read_raw_mesh gives back the same values
-/// at every vertex a triangle uses (exactly for OBJ, at float precision for
-/// PLY). Throws as write_mesh, and Error(InvalidArgument) when an
+/// at every vertex a triangle uses (exactly, for OBJ and PLY alike). Throws as write_mesh, and Error(InvalidArgument) when an
 /// attribute has neither 0 nor one value per point.
 void write_mesh(const std::string& path, const TriangleMesh& mesh, const VertexAttributes& attributes);
 
