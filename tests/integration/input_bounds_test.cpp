@@ -30,11 +30,6 @@ std::string floats(std::initializer_list<float> values) {
   return s;
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 }  // namespace
 
 TEST_CASE("headers claiming 2^31 elements are refused at once, in little memory, by every reader", "[io][tools]") {
@@ -94,7 +89,7 @@ TEST_CASE("headers claiming 2^31 elements are refused at once, in little memory,
     const std::string in = dir.file(c.name), err = dir.file("stderr.txt");
     { std::ofstream(in, std::ios::binary) << c.bytes; }
     const scm::test::MeasuredRun run = scm::test::run_tool_measured(tool, {in, "-o", dir.file("out.obj")}, err);
-    const std::string message = read_text(err);
+    const std::string message = scm::test::read_bytes(err);
     INFO(message);
     CHECK(run.exit_code == 3);
     CHECK(message.find(c.message_part) != std::string::npos);

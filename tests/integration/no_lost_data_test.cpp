@@ -24,11 +24,6 @@ using scm::test::TempDir;
 
 namespace {
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 /// The names in `dir` that are temporary files of write_file_atomically.
 std::vector<std::string> temporaries(const fs::path& dir) {
   std::vector<std::string> found;
@@ -44,7 +39,7 @@ TEST_CASE("no tool writes over its input or puts two outputs on one path", "[too
   const std::string square = dir.file("square.obj");
   fs::copy_file(scm::test::project_corpus_file("tiny_square.obj"), square);
   fs::create_symlink(square, dir.file("alias.obj"));
-  const std::string original = read_text(square);
+  const std::string original = scm::test::read_bytes(square);
   const std::string remesh = scm::test::tool_path("scm-remesh"), convert = scm::test::tool_path("scm-convert"),
                     metrics = scm::test::tool_path("scm-metrics"), extract = scm::test::tool_path("scm-extract-lod");
   const std::string err = dir.file("err.txt");
@@ -83,11 +78,11 @@ TEST_CASE("no tool writes over its input or puts two outputs on one path", "[too
     for (const std::string& a : c.arguments) shown += " " + a;
     INFO(fs::path(c.tool).filename().string() << shown);
     const scm::test::MeasuredRun run = scm::test::run_tool_measured(c.tool, c.arguments, err);
-    const std::string message = read_text(err);
+    const std::string message = scm::test::read_bytes(err);
     INFO(message);
     CHECK(run.exit_code == 2);
     CHECK(message.find(c.message_part) != std::string::npos);
-    CHECK(read_text(square) == original);
+    CHECK(scm::test::read_bytes(square) == original);
     CHECK(!fs::exists(other));
   }
 }
@@ -112,7 +107,7 @@ TEST_CASE("a signal while a file is written leaves the old file and no temporary
     REQUIRE(waitpid(pid, &status, 0) == pid);
     CHECK(WIFSIGNALED(status));
     CHECK(WTERMSIG(status) == signal_number);
-    CHECK(read_text(target) == "the previous output");
+    CHECK(scm::test::read_bytes(target) == "the previous output");
     CHECK(temporaries(dir.path()).empty());
   }
 }
@@ -159,7 +154,7 @@ TEST_CASE("scm-remesh interrupted at any moment leaves the previous output whole
     int status = 0;
     REQUIRE(waitpid(pid, &status, 0) == pid);
     CHECK(temporaries(dir.path()).empty());
-    const std::string now = read_text(out);
+    const std::string now = scm::test::read_bytes(out);
     if (now != "the previous output") {
       // The run finished before the signal: the whole new remesh.
       CHECK(WIFEXITED(status));
