@@ -6,7 +6,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 # What several tools share: reading meshes (glTF selection), the remesh
 # options, and writing levels (chains, glTF and Draco forms).
-add_library(scm_tool_support STATIC mesh_input.cpp remesh_options.cpp level_output.cpp)
+add_library(scm_tool_support STATIC mesh_input.cpp remesh_options.cpp level_output.cpp stdout_output.cpp)
 target_link_libraries(scm_tool_support PUBLIC scm_internal CLI11::CLI11)
 target_include_directories(scm_tool_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(scm_tool_support PRIVATE -Wall -Wextra)

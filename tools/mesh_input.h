@@ -13,10 +13,13 @@
 namespace scm::cli {
 
 struct MeshInputOptions {
-  scm::GltfReadOptions gltf;
+  scm::GltfReadOptions gltf;  ///< its limits are `limits`, for every format
+  scm::ReadLimits limits;
 };
 
-/// --mesh, --primitive, --no-transforms, --no-weld (group "glTF and Draco input").
+/// --mesh, --primitive, --no-transforms, --no-weld (group "glTF and Draco
+/// input"); --max-input-bytes, --max-input-vertices, --max-input-triangles
+/// (group "Input limits").
 void add_mesh_input_options(CLI::App& app, MeshInputOptions& options);
 
 /// Whether the tools read this extension as a mesh (case-insensitive).

@@ -2,6 +2,7 @@
 
 #include "cli_common.h"
 
+#include <cstdint>
 #include <initializer_list>
 #include <string>
 #include <utility>
@@ -73,6 +74,19 @@ RemeshOptionHandles add_remesh_options(CLI::App& app, RemeshToScmOptions& option
                  "refused when refinement builds more")
       ->type_name("N")
       ->check(integer_in(1, 1 << 30))
+      ->group(refinement);
+  app.add_option_function<double>(
+         "--max-memory", [&](double mb) { ro.max_memory_bytes = static_cast<std::uint64_t>(mb * 1e6); },
+         "the memory a run may take, in MB (default: this machine's memory): a run's peak is estimated before it "
+         "starts (about 400 bytes per input and 300 per remesh triangle), and a request beyond it is refused")
+      ->type_name("MB")
+      ->check(number_in(1, 1e9))
+      ->group(refinement);
+  app.add_option("--time-limit", ro.time_limit_seconds,
+                 "stop a run that takes longer than S seconds (exit 5, naming the stage); the MIPS solver gets at "
+                 "most half of it and, stopped there, goes on with its map as it is (a note says so)")
+      ->type_name("S")
+      ->check(number_in(0, 1e9, true))
       ->group(refinement);
   h.max_level =
       app.add_option("--max-level", ro.refine.max_level,

@@ -234,6 +234,8 @@ int from_mesh(Settings& s) {
       case RemeshToScmStage::Input: return cli::exit_code_for_input(e);
       case RemeshToScmStage::Attributes: return e.code() == ErrorCode::InvalidArgument ? cli::kUsage : cli::kProcessing;
       case RemeshToScmStage::Encode: return cli::exit_code_for_encode(e);
+      // A request over a limit (--max-triangles, --max-memory) is a usage error, as in scm-remesh.
+      case RemeshToScmStage::Remesh: return e.code() == ErrorCode::InvalidArgument ? cli::kUsage : cli::kProcessing;
       default: return cli::kProcessing;
     }
   }

@@ -2,6 +2,7 @@
 #include "cli_common.h"
 #include "level_output.h"
 #include "scm_decode_exit.h"
+#include "stdout_output.h"
 
 #include "scm/format/scm_file.h"
 #include "scm/io/mesh_io.h"
@@ -35,6 +36,7 @@ version or feature this build does not read.)";
 
 struct Settings {
   std::string input, output;
+  std::string stdout_format = "obj";  ///< -o -: the format sent
   cli::LevelChoice choice;
   cli::MeshOutputOptions output_options;
   bool quiet = false;
@@ -50,6 +52,10 @@ int parse(int argc, char** argv, Settings& s) {
                  "the mesh (OBJ, PLY, OFF, STL, glTF, GLB, DRC), or the stem of the levels with --all or "
                  "--lod-files")
       ->type_name("OUT");
+  app.add_option("--stdout-format", s.stdout_format,
+                 "with -o -: the format sent to standard output (obj: geometry and attributes, no material)")
+      ->check(CLI::IsMember({"obj", "ply", "off", "stl", "glb", "drc"}))
+      ->type_name("FORMAT");
   cli::add_level_choice_options(app, s.choice);
   cli::add_mesh_output_options(app, s.output_options);
   app.add_flag("-q,--quiet", s.quiet, "no report on stderr");
@@ -58,11 +64,16 @@ int parse(int argc, char** argv, Settings& s) {
     if (inputs.size() > 1) throw cli::UsageError("more than one input given");
     s.input = inputs[0];
     if (s.output.empty()) throw cli::UsageError("no output given (-o FILE)");
-    const std::string ext = file_extension(s.output);
+    const bool to_stdout = cli::is_stdout(s.output);
+    if (to_stdout && (s.choice.all || s.choice.lod_files))
+      throw cli::UsageError("-o - sends one file: --all and --lod-files write several");
+    if (to_stdout && s.stdout_format != "obj" && s.stdout_format != "off")  // the PLY written is binary
+      cli::require_stdout_not_a_terminal("a binary " + s.stdout_format);
+    const std::string ext = to_stdout ? s.stdout_format : file_extension(s.output);
     if (!cli::is_mesh_output_extension(ext))
       throw cli::UsageError("unknown output format '." + ext + "': use .obj, .ply, .off, .stl, .gltf, .glb or .drc");
     cli::check_level_choice(s.choice, s.output_options, ext);
-    cli::check_distinct_paths({{"IN.scm", s.input}}, cli::written_paths(s.choice, "-o", s.output));
+    if (!to_stdout) cli::check_distinct_paths({{"IN.scm", s.input}}, cli::written_paths(s.choice, "-o", s.output));
   });
 }
 
@@ -84,7 +95,7 @@ int decode_outcome(const std::string& input, const ScmFile& f) {
 }
 
 int run(const Settings& s) {
-  const std::string why = cli::why_not_writable(s.output);
+  const std::string why = cli::is_stdout(s.output) ? "" : cli::why_not_writable(s.output);
   if (!why.empty()) {
     std::fprintf(stderr, "scm-extract-lod: %s\n", why.c_str());
     return cli::kOutputWrite;
@@ -128,7 +139,21 @@ int run(const Settings& s) {
   const Material* material = f.material ? &f.material->material : nullptr;
   std::vector<std::string> written;
   try {
-    written = cli::write_levels(s.output, h, f.attributes, levels, s.choice, table, material, images, s.output_options);
+    if (cli::is_stdout(s.output)) {
+      // OBJ keeps its material in files beside it: standard output gets the geometry.
+      if (material && s.stdout_format == "obj") {
+        std::fprintf(stderr, "scm-extract-lod: warning: -o - with OBJ sends no material (use --stdout-format glb)\n");
+        material = nullptr;
+        images.clear();
+      }
+      cli::StdoutStaging staging(s.stdout_format);
+      cli::write_levels(staging.path(), h, f.attributes, levels, s.choice, table, material, images, s.output_options);
+      staging.send();
+      written.assign(levels.size(), "standard output");
+    } else {
+      written =
+          cli::write_levels(s.output, h, f.attributes, levels, s.choice, table, material, images, s.output_options);
+    }
   } catch (const Error& e) {
     std::fprintf(stderr, "scm-extract-lod: %s\n", e.what());
     return cli::exit_code_for_output(e);

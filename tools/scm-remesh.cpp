@@ -5,6 +5,7 @@
 #include "level_output.h"
 #include "mesh_input.h"
 #include "remesh_options.h"
+#include "stdout_output.h"
 
 #include "refine/uniform_equivalent.h"
 #include "scm/core/files.h"
@@ -66,6 +67,11 @@ struct Settings {
   cli::MeshOutputOptions output_options;  // glTF and Draco outputs of the finest level
 };
 
+// The format of -o: by its extension; standard output (-) gets the .scm.
+std::string output_extension(const std::string& output) {
+  return cli::is_stdout(output) ? "scm" : file_extension(output);
+}
+
 int parse(int argc, char** argv, Settings& s) {
   CLI::App app{kDescription, "scm-remesh"};
   cli::configure(app);
@@ -75,7 +81,9 @@ int parse(int argc, char** argv, Settings& s) {
       ->type_name("")
       ->default_str("");
   cli::add_mesh_input_options(app, s.input_options);
-  app.add_option("-o,--output", s.output, "the hierarchy (.scm) or the finest level (required)")->type_name("FILE");
+  app.add_option("-o,--output", s.output,
+                 "the hierarchy (.scm) or the finest level (required); - sends the .scm to standard output")
+      ->type_name("FILE");
 
   const cli::RemeshOptionHandles handles = cli::add_remesh_options(app, s.options, &s.output_options.gltf);
   app.add_flag("--all-levels", s.all_levels, "also write every level k as OUTPUT_STEM_level<k>.EXT")
@@ -114,7 +122,8 @@ int parse(int argc, char** argv, Settings& s) {
       throw cli::UsageError("more than one input given: '" + inputs[0] + "' and '" + inputs[1] + "'");
     s.input = inputs[0];
     if (s.output.empty()) throw cli::UsageError("no output given (-o FILE)");
-    const std::string ext = file_extension(s.output);
+    if (cli::is_stdout(s.output)) cli::require_stdout_not_a_terminal("a binary .scm");
+    const std::string ext = output_extension(s.output);
     if (ext != "scm" && !cli::is_mesh_output_extension(ext))
       throw cli::UsageError("unknown output format '." + ext +
                             "': use .scm, .obj, .ply, .off, .stl, .gltf, .glb or .drc");
@@ -126,7 +135,7 @@ int parse(int argc, char** argv, Settings& s) {
           "--fit places the levels it writes)");
     cli::check_remesh_options(handles, s.options, ext == "scm");
     cli::check_mesh_output(s.output_options, ext);
-    std::vector<cli::NamedPath> outputs = {{"-o", s.output},
+    std::vector<cli::NamedPath> outputs = {{"-o", cli::is_stdout(s.output) ? "" : s.output},
                                            {"--param-obj", s.param_obj},
                                            {"--param-svg", s.param_svg},
                                            {"--base-obj", s.base_obj},
@@ -492,7 +501,7 @@ int run(Settings& s) {
   // Every output is checked before the work, so a typo in a path does not
   // cost a remesh (and leave the outputs written before it behind).
   for (const std::string* path : {&s.output, &s.param_obj, &s.param_svg, &s.base_obj, &s.stats}) {
-    if (path->empty()) continue;
+    if (path->empty() || (path == &s.output && cli::is_stdout(s.output))) continue;
     const std::string why = cli::why_not_writable(*path);
     if (!why.empty()) {
       std::fprintf(stderr, "scm-remesh: %s\n", why.c_str());
@@ -523,7 +532,7 @@ int run(Settings& s) {
     return cli::exit_code_for_input(e);
   }
 
-  const bool scm_output = file_extension(s.output) == "scm";
+  const bool scm_output = output_extension(s.output) == "scm";
   RemeshToScmResult result;
   try {
     result = scm_output ? remesh_to_scm(raw, options) : remesh_disk(raw, options);
@@ -539,7 +548,8 @@ int run(Settings& s) {
   try {
     const Material* material = result.material ? &*result.material : nullptr;
     auto lod = [&](int l) { return LodMesh{h.level_mesh(l), level_attributes(l), 0.0, ""}; };
-    if (scm_output) write_file_atomically(s.output, result.bytes);
+    if (cli::is_stdout(s.output)) cli::write_stdout(result.bytes);
+    else if (scm_output) write_file_atomically(s.output, result.bytes);
     else cli::write_mesh_output(s.output, lod(h.finest_level()), material, result.images, s.output_options);
     if (s.all_levels)
       for (int l = 0; l <= h.finest_level(); ++l)

@@ -3,8 +3,14 @@
 #include "scm/core/error.h"
 #include "scm/io/svg.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <string>
 #include <utility>
 
 namespace scm {
@@ -13,6 +19,63 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+std::string decimal(double x, const char* format = "%.3g") {
+  char text[32];
+  std::snprintf(text, sizeof text, format, x);
+  return text;
+}
+
+/// options with their progress callback made to stop the run once it is
+/// past options.time_limit_seconds (counted from `start`), and the MIPS
+/// solver's time limit at most half of it.
+RemeshOptions with_time_limit(const RemeshOptions& options, std::chrono::steady_clock::time_point start) {
+  if (!(options.time_limit_seconds >= 0.0) || !std::isfinite(options.time_limit_seconds))
+    throw Error(ErrorCode::InvalidArgument, "the time limit must be a finite number of seconds >= 0");
+  if (options.time_limit_seconds == 0.0) return options;
+  RemeshOptions limited = options;
+  double& mips = limited.param.mips.time_limit_seconds;
+  if (!(mips > 0.0 && mips <= 0.5 * options.time_limit_seconds)) mips = 0.5 * options.time_limit_seconds;
+  limited.progress = [limit = options.time_limit_seconds, start, forward = options.progress](const std::string& stage,
+                                                                                             double fraction) {
+    if (seconds_since(start) > limit)
+      throw Error(ErrorCode::NumericalFailure, "the remesh took longer than its time limit of " + decimal(limit) +
+                                                   " s (it was at: " + stage +
+                                                   "): raise the limit (scm-remesh --time-limit), or ask for less "
+                                                   "(fewer levels, a larger error bound)");
+    if (forward) forward(stage, fraction);
+  };
+  return limited;
+}
+
+/// What the solvers of a run left unfinished (RemeshResult::notes).
+void note_unconverged(RemeshResult& result, const RemeshOptions& options) {
+  const Parametrization& p = result.param;
+  if (!p.converged && p.method == ParamMethod::Mips) {
+    const MipsOptions& mips = options.param.mips;
+    const bool timed_out = mips.time_limit_seconds > 0.0 && p.seconds >= mips.time_limit_seconds;
+    result.notes.push_back("the MIPS parametrization stopped before converging, " +
+                           (timed_out ? "at its time limit of " + decimal(mips.time_limit_seconds) + " s"
+                                      : "at its sweep cap (" + std::to_string(p.sweeps) + " sweeps)") +
+                           ", with mean energy " + decimal(p.mean_energy, "%.4f") +
+                           ": the map is valid but more distorted than it could be (raise --mips-max-sweeps, "
+                           "--mips-time-limit, or --time-limit, of which MIPS gets half)");
+  }
+  const SmoothingOptions& s = options.refine.smoothing;
+  std::string levels;
+  double worst = 0.0;
+  for (std::size_t l = 0; l < result.remesh.levels.size(); ++l) {
+    const SmoothingStats& st = result.remesh.levels[l].smoothing;
+    if (st.iterations < s.max_iterations || !(st.last_max_move > 10.0 * s.tolerance)) continue;
+    levels += (levels.empty() ? "" : ", ") + std::to_string(l);
+    worst = std::max(worst, st.last_max_move);
+  }
+  if (!levels.empty())
+    result.notes.push_back("smoothing stopped at its cap of " + std::to_string(s.max_iterations) +
+                           " iterations on level(s) " + levels + " with vertices still moving up to " + decimal(worst) +
+                           " of an edge per iteration: the vertices are spread less evenly than they could be "
+                           "(raise --smoothing-iterations)");
 }
 
 /// Per level of h (base first), per red triangle: the chart of the base
@@ -76,6 +139,46 @@ void check_folds(RemeshResult& result, const RemeshOptions& options) {
                     "vertices across it; --param harmonic maps the boundary onto a circle, which removes thin parts)");
 }
 
+
+// A run's peak memory, measured with scm-remesh writing a .scm (face.obj
+// and igea_front.ply to level 1; 2 base triangles to level 9): about 16 MB
+// of its own, 400 bytes per input triangle (parametrization, domain,
+// distance index) and 300 per finest triangle.
+constexpr double kBytesOfItsOwn = 16e6, kBytesPerInputTriangle = 400.0, kBytesPerRemeshTriangle = 300.0;
+
+double physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
+
+std::string megabytes(double bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.0f MB", bytes / 1e6);
+  return text;
+}
+
+// options.refine with max_triangles lowered to what the memory limit leaves
+// after the input's share; an input that alone needs more is refused.
+RefineOptions refine_within_memory(const RemeshOptions& options, std::size_t input_triangles) {
+  RefineOptions refine = options.refine;
+  const bool machine = options.max_memory_bytes == 0;
+  const double limit = machine ? physical_memory_bytes() : static_cast<double>(options.max_memory_bytes);
+  if (!(limit > 0.0)) return refine;  // the machine's memory unknown: no limit
+  const std::string name = "the memory limit of " + megabytes(limit) + (machine ? ", this machine's memory (" : " (") +
+                           "RemeshOptions::max_memory_bytes; scm-remesh --max-memory)";
+  const double input = kBytesOfItsOwn + kBytesPerInputTriangle * static_cast<double>(input_triangles);
+  if (input > limit)
+    throw Error(ErrorCode::InvalidArgument, "the input's " + std::to_string(input_triangles) +
+                                                " triangles need about " + megabytes(input) + ", more than " + name +
+                                                ": simplify the input first, or raise the limit");
+  const double allowed = (limit - input) / kBytesPerRemeshTriangle;
+  if (allowed < static_cast<double>(refine.max_triangles)) {
+    refine.max_triangles = std::max<std::size_t>(1, static_cast<std::size_t>(allowed));
+    refine.limit_name = name;
+  }
+  return refine;
+}
+
 }  // namespace
 
 BaseMeshOptions base_options_for(const RemeshOptions& options) {
@@ -88,18 +191,21 @@ BaseMeshOptions base_options_for(const RemeshOptions& options) {
   return base;
 }
 
-RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& options) {
+RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& requested) {
   const auto start = std::chrono::steady_clock::now();
+  const RemeshOptions options = with_time_limit(requested, start);
   // Options first: a typo should not cost a whole parametrization.
   check_base_mesh_options(options.base);
   check_refine_options(options.refine);
+  RefineOptions refine_options = refine_within_memory(options, disk.triangles.size());
+  check_refine_options(refine_options);  // a budget over what the memory leaves
   // Before the parametrization: a uniform request over the triangle limit
   // even with half the base mesh's target size fails here (the builder's
   // count varies around the target; the exact count is checked again on
   // the base mesh built).
-  if (!options.refine.adaptive && options.refine.target_triangles == 0)
+  if (!refine_options.adaptive && refine_options.target_triangles == 0)
     check_uniform_size(static_cast<std::size_t>(std::max(1, base_options_for(options).target_triangles / 2)),
-                       options.refine, true);
+                       refine_options, true);
   if (!(options.budget_base_divisor >= 0.0))
     throw Error(ErrorCode::InvalidArgument, "the budget's base divisor must be >= 0");
   RemeshResult result;
@@ -124,23 +230,25 @@ RemeshResult remesh(const TriangleMesh& disk, const RemeshOptions& options) {
   report(options.progress, "base mesh", 1.0);
 
   t = std::chrono::steady_clock::now();
-  RefineOptions refine_options = options.refine;
   if (!refine_options.progress) refine_options.progress = options.progress;
   result.remesh = refine(*result.domain, result.base, refine_options);
   result.timings.refine = seconds_since(t);
   check_folds(result, options);
+  note_unconverged(result, options);
   result.timings.total = seconds_since(start);
   return result;
 }
 
-RemeshResult remesh_surface(const TriangleMesh& surface, const RemeshOptions& options) {
+RemeshResult remesh_surface(const TriangleMesh& surface, const RemeshOptions& requested) {
   std::vector<int> all(surface.triangles.size());
   for (std::size_t f = 0; f < all.size(); ++f) all[f] = static_cast<int>(f);
-  if (!all.empty() && is_disk_submesh(surface, all)) return remesh(surface, options);
+  if (!all.empty() && is_disk_submesh(surface, all)) return remesh(surface, requested);
   const auto start = std::chrono::steady_clock::now();
+  const RemeshOptions options = with_time_limit(requested, start);
   RemeshResult result;
+  const RefineOptions refine_options = refine_within_memory(options, surface.triangles.size());
   result.atlas = std::make_unique<AtlasRemesh>(
-      remesh_atlas(surface, options.param, options.base, options.refine, options.atlas, options.progress));
+      remesh_atlas(surface, options.param, options.base, refine_options, options.atlas, options.progress));
   AtlasRemesh& a = *result.atlas;
   // One hierarchy, not two copies of it: RemeshResult::remesh holds it.
   result.remesh = std::move(a.remesh);
@@ -160,6 +268,7 @@ RemeshResult remesh_surface(const TriangleMesh& surface, const RemeshOptions& op
   result.timings.base_mesh = a.seconds_base;
   result.timings.refine = a.seconds_refine;
   check_folds(result, options);
+  note_unconverged(result, options);
   result.timings.total = seconds_since(start);
   return result;
 }

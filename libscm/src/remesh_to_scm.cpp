@@ -240,6 +240,7 @@ RemeshToScmResult remesh_disk(const RawMesh& input, const RemeshToScmOptions& op
       out.notes.push_back("the faces use " + std::to_string(used) +
                           " materials: the file keeps the one most of them use (bake to keep them all)");
   }
+  out.notes.insert(out.notes.end(), out.remesh.notes.begin(), out.remesh.notes.end());
   std::string folded;
   for (std::size_t l = 0; l < out.remesh.folds.size(); ++l)
     if (out.remesh.folds[l].total() > 0)

@@ -2,6 +2,7 @@
 // output of the same run, and a signal while writing leaves the previous
 // output intact and no temporary file behind.
 #include "scm/core/files.h"
+#include "support/robustness_record.h"
 #include "support/run_tool.h"
 #include "support/temp_files.h"
 #include "support/test_meshes.h"
@@ -14,6 +15,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -30,6 +32,16 @@ std::vector<std::string> temporaries(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().filename().string().find(".tmp.") != std::string::npos) found.push_back(e.path().string());
   return found;
+}
+
+// The name of a signal this file sends, for a record.
+const char* signal_name(int signal_number) {
+  switch (signal_number) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+  }
+  return "another signal";
 }
 
 }  // namespace
@@ -73,6 +85,7 @@ TEST_CASE("no tool writes over its input or puts two outputs on one path", "[too
   fs::copy_file(square, dir.file("m_level2.obj"));
   fs::create_symlink(dir.file("x.scm"), dir.file("x_LOD1.obj"));
   fs::create_symlink(dir.file("x.scm"), dir.file("x_alias.obj"));
+  const std::string in_dir = dir.path().string() + "/";
   for (const Case& c : cases) {
     std::string shown;
     for (const std::string& a : c.arguments) shown += " " + a;
@@ -84,6 +97,10 @@ TEST_CASE("no tool writes over its input or puts two outputs on one path", "[too
     CHECK(message.find(c.message_part) != std::string::npos);
     CHECK(scm::test::read_bytes(square) == original);
     CHECK(!fs::exists(other));
+    scm::test::record_robustness("outputs", "an output path naming an input or another output",
+                                 scm::test::record_excerpt(fs::path(c.tool).filename().string() + shown),
+                                 "exit " + std::to_string(run.exit_code) + ", the input unchanged, nothing written: '" +
+                                     scm::test::record_excerpt(message) + "'");
   }
 }
 
@@ -109,6 +126,9 @@ TEST_CASE("a signal while a file is written leaves the old file and no temporary
     CHECK(WTERMSIG(status) == signal_number);
     CHECK(scm::test::read_bytes(target) == "the previous output");
     CHECK(temporaries(dir.path()).empty());
+    scm::test::record_robustness("outputs", "a signal while write_file_atomically writes", signal_name(signal_number),
+                                 std::string("ended by ") + signal_name(WTERMSIG(status)) +
+                                     ": the previous file intact, no temporary file left");
   }
 }
 
@@ -155,13 +175,54 @@ TEST_CASE("scm-remesh interrupted at any moment leaves the previous output whole
     REQUIRE(waitpid(pid, &status, 0) == pid);
     CHECK(temporaries(dir.path()).empty());
     const std::string now = scm::test::read_bytes(out);
+    const std::string case_name = "SIGINT at " + std::to_string(std::lround(100 * fraction)) + "% of a run";
     if (now != "the previous output") {
       // The run finished before the signal: the whole new remesh.
       CHECK(WIFEXITED(status));
       CHECK(now.find("\nf ") != std::string::npos);
       std::ofstream(out) << "the previous output";
+      scm::test::record_robustness(
+          "outputs", "scm-remesh interrupted by SIGINT", case_name,
+          "finished first (exit " + std::to_string(WEXITSTATUS(status)) + "): the new output whole, no temporary file");
     } else {
       CHECK(WIFSIGNALED(status));
+      scm::test::record_robustness(
+          "outputs", "scm-remesh interrupted by SIGINT", case_name,
+          std::string("ended by ") + signal_name(WTERMSIG(status)) + ": the previous output whole, no temporary file");
     }
   }
+}
+
+TEST_CASE("standard output (-o -) gets the .scm, or one level, the same bytes as the file", "[tools]") {
+  TempDir dir;
+  const std::string input = scm::test::project_corpus_file("cone_patch.obj");
+  const std::string remesh = scm::test::tool_path("scm-remesh"), extract = scm::test::tool_path("scm-extract-lod");
+  const std::string file = dir.file("cone.scm"), piped = dir.file("piped.scm"), staging = dir.file("tmp");
+  fs::create_directory(staging);
+  // The tools stage a mesh for standard output in $TMPDIR: this test's own.
+  auto shell = [&](const std::string& command) {
+    const int status = std::system(("TMPDIR='" + staging + "' " + command).c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  REQUIRE(shell("'" + remesh + "' '" + input + "' -q -o '" + file + "'") == 0);
+  REQUIRE(shell("'" + remesh + "' '" + input + "' -q -o - > '" + piped + "'") == 0);
+  CHECK(scm::test::read_bytes(piped) == scm::test::read_bytes(file));
+
+  for (const char* format : {"ply", "glb"}) {
+    INFO(format);
+    const std::string level = dir.file(std::string("level2.") + format), sent = dir.file("sent.bin");
+    REQUIRE(shell("'" + extract + "' '" + file + "' -q --level 2 -o '" + level + "'") == 0);
+    REQUIRE(shell("'" + extract + "' '" + file + "' -q --level 2 -o - --stdout-format " + format + " > '" + sent +
+                  "'") == 0);
+    CHECK(scm::test::read_bytes(sent) == scm::test::read_bytes(level));
+  }
+  // Nothing is left where the levels were staged.
+  CHECK(fs::is_empty(staging));
+  // Several files cannot go to one stream.
+  CHECK(shell("'" + extract + "' '" + file + "' -q --all -o - > /dev/null 2>&1") == 2);
+  // A reader that stops early is a write error (exit 6) if the tool notices,
+  // never a death by SIGPIPE (which bash reports as 141).
+  const int early = shell("bash -c \"'" + remesh + "' '" + input +
+                          "' -q -o - 2>/dev/null | head -c 1 >/dev/null; exit \\${PIPESTATUS[0]}\"");
+  CHECK((early == 0 || early == 6));
 }

@@ -15,6 +15,7 @@
 #include "scm/param/parametrize.h"
 #include "scm/refine/refine.h"
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -53,6 +54,21 @@ struct RemeshOptions {
   /// (SmoothingOptions::untangle_passes), not all: a few of the corpus's
   /// remeshes keep some, so refusing them is the caller's choice.
   bool refuse_folds = false;
+  /// The memory a run may take, in bytes; 0: this machine's physical
+  /// memory. A run's peak is estimated before it starts (about 16 MB, 400
+  /// bytes per input triangle and 300 per finest remesh triangle, measured):
+  /// an input that alone needs more is refused, and refine.max_triangles is
+  /// lowered to what the rest allows (its messages then name this limit;
+  /// through charts, adaptive refinement holds it per chart).
+  std::uint64_t max_memory_bytes = 0;
+  /// The time a run may take, in seconds (0: no limit). The MIPS solver
+  /// gets at most half of it (param.mips.time_limit_seconds, if lower,
+  /// stays): stopped there, its map is valid and RemeshResult::notes says
+  /// so. A run still going when the limit is reached stops at the next
+  /// progress report on the calling thread (through charts: between the
+  /// charts' stages, not within a chart's) with Error(NumericalFailure)
+  /// naming the stage.
+  double time_limit_seconds = 0.0;
   ProgressCallback progress;  ///< forwarded to every stage
 };
 
@@ -80,6 +96,11 @@ struct RemeshResult {
   std::unique_ptr<AtlasRemesh> atlas;
   /// Per level, base first: its folds (count_folds against the input).
   std::vector<FoldCount> folds;
+  /// What a solver left unfinished, for the tools to say: the MIPS map
+  /// stopped at its sweep cap or time limit before converging; smoothing
+  /// stopped at its iteration cap with vertices still moving far (more than
+  /// ten times its tolerance per iteration).
+  std::vector<std::string> notes;
 };
 
 /// Remeshes a validated topological disk (see topology/validate.h:

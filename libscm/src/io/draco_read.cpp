@@ -167,8 +167,8 @@ StoredPrimitive decode_drc(const std::uint8_t*, std::size_t, const std::string& 
 
 namespace scm {
 
-RawMesh read_drc(const std::string& path, bool weld, GltfReadReport* report) {
-  const std::string bytes = io_detail::load_mesh_file(path);
+RawMesh read_drc(const std::string& path, bool weld, GltfReadReport* report, const ReadLimits& limits) {
+  const std::string bytes = io_detail::load_mesh_file(path, limits.max_bytes);
   io_detail::TakenPrimitive part;
   part.geometry = io_detail::decode_drc(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), path);
   RawMesh out;
@@ -183,6 +183,7 @@ RawMesh read_drc(const std::string& path, bool weld, GltfReadReport* report) {
     report->stored_vertices = stored;
     report->welded_vertices = vertices;
   }
+  io_detail::check_mesh_size(out, path, limits);
   return out;
 }
 

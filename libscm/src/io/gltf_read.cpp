@@ -46,8 +46,8 @@ std::uint32_t le32(const std::string& bytes, std::size_t at) {
 
 /// Parses the file with tinygltf (GLB when it starts with the GLB magic,
 /// else JSON); its warnings go to `warnings`.
-tinygltf::Model load_model(const std::string& path, std::vector<std::string>& warnings) {
-  const std::string bytes = io_detail::load_mesh_file(path);
+tinygltf::Model load_model(const std::string& path, const ReadLimits& limits, std::vector<std::string>& warnings) {
+  const std::string bytes = io_detail::load_mesh_file(path, limits.max_bytes);
   const bool binary = bytes.compare(0, 4, "glTF") == 0;
   if (binary) {
     if (bytes.size() < 20)
@@ -67,6 +67,14 @@ tinygltf::Model load_model(const std::string& path, std::vector<std::string>& wa
   loader.SetImageLoader(&gltf::keep_encoded_image, &model);
   std::string err, warn;
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
+  // The buffer and image files it names, each within the byte limit, before tinygltf reads them.
+  // tinygltf looks beside the file (its folder and the name joined as
+  // strings, also for an absolute name) and then in the current folder.
+  for (const std::string& file : gltf::external_files(bytes, binary))
+    for (const std::string& candidate : {base_dir + "/" + file, file}) {
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(candidate, ec)) io_detail::check_file_size(candidate, limits.max_bytes);
+    }
   bool ok = false;
   try {
     const auto* data = reinterpret_cast<const unsigned char*>(prepared.data());
@@ -346,7 +354,7 @@ std::string node_label(const tinygltf::Model& model, int node) {
 
 RawMesh read_gltf(const std::string& path, const GltfReadOptions& options, GltfReadReport* report) {
   RawMesh out;
-  const tinygltf::Model model = load_model(path, out.warnings);
+  const tinygltf::Model model = load_model(path, options.limits, out.warnings);
   check_extensions(model, path, out.warnings);
   const std::vector<Selected> selected = select_primitives(model, options, path, out.warnings);
   gltf::read_materials(model, out);
@@ -358,7 +366,7 @@ RawMesh read_gltf(const std::string& path, const GltfReadOptions& options, GltfR
   std::map<std::pair<int, int>, std::pair<StoredPrimitive, bool>> decoded;
   std::vector<TakenPrimitive> parts;
   std::vector<std::string> taken, refused;
-  std::size_t stored_vertices = 0;
+  std::size_t stored_vertices = 0, placed_vertices = 0, placed_faces = 0;
   for (const Selected& s : selected) {
     const tinygltf::Primitive& primitive = model.meshes[s.mesh].primitives[s.primitive];
     const std::string label = primitive_label(model, s.mesh, s.primitive);
@@ -375,6 +383,16 @@ RawMesh read_gltf(const std::string& path, const GltfReadOptions& options, GltfR
       cached =
           decoded.emplace(std::make_pair(s.mesh, s.primitive), std::make_pair(std::move(geometry), from_draco)).first;
     }
+    // Nodes may place one primitive many times: the limits hold for what is
+    // placed, checked before each copy is made.
+    placed_vertices += cached->second.first.positions.size();
+    placed_faces += cached->second.first.triangles.size();
+    if (placed_vertices > options.limits.max_vertices)
+      throw_io(path, "the primitives placed have more than " + std::to_string(options.limits.max_vertices) +
+                         " vertices, the input limit (ReadLimits::max_vertices; --max-input-vertices)");
+    if (placed_faces > options.limits.max_faces)
+      throw_io(path, "the primitives placed have more than " + std::to_string(options.limits.max_faces) +
+                         " triangles, the input limit (ReadLimits::max_faces; --max-input-triangles)");
     TakenPrimitive part;
     part.geometry = cached->second.first;
     if (options.apply_transforms) gltf::transform_primitive(part.geometry, s.instance.world);
@@ -427,6 +445,7 @@ RawMesh read_gltf(const std::string& path, const GltfReadOptions& options, GltfR
     report->stored_vertices = stored_vertices;
     report->welded_vertices = vertices;
   }
+  io_detail::check_mesh_size(out, path, options.limits);
   return out;
 }
 

@@ -31,19 +31,33 @@ namespace io_detail {
 void throw_io(const std::string& path, const std::string& what) { throw Error(ErrorCode::Io, path + ": " + what); }
 
 namespace {
-/// Files above this are refused before any allocation: indices are int, and
-/// no mesh the remesher can handle comes near it.
-constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t(2) << 30;  // 2 GiB
+// Files are read whole into a string: std::string cannot hold more.
+constexpr std::uint64_t kMaxStringBytes = std::uint64_t{1} << 40;
 }  // namespace
 
-std::string load_mesh_file(const std::string& path) {
+std::uint64_t check_file_size(const std::string& path, std::uint64_t max_bytes) {
   std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw_io(path, "cannot determine the file size: " + ec.message());
+  if (size > max_bytes)
+    throw_io(path, "the file has " + std::to_string(size) + " bytes, more than the input limit of " +
+                       std::to_string(max_bytes) + " (ReadLimits::max_bytes; --max-input-bytes)");
+  return size;
+}
+
+void check_mesh_size(const RawMesh& mesh, const std::string& path, const ReadLimits& limits) {
+  if (mesh.points.size() > limits.max_vertices)
+    throw_io(path, std::to_string(mesh.points.size()) + " vertices, more than the input limit of " +
+                       std::to_string(limits.max_vertices) + " (ReadLimits::max_vertices; --max-input-vertices)");
+  if (mesh.faces.size() > limits.max_faces)
+    throw_io(path, std::to_string(mesh.faces.size()) + " faces, more than the input limit of " +
+                       std::to_string(limits.max_faces) + " (ReadLimits::max_faces; --max-input-triangles)");
+}
+
+std::string load_mesh_file(const std::string& path, std::uint64_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw_io(path, std::string("cannot open the file: ") + std::strerror(errno));
-  std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec) throw_io(path, "cannot determine the file size: " + ec.message());
-  if (size > kMaxFileBytes)
-    throw_io(path, "the file has " + std::to_string(size) + " bytes, more than the 2 GiB limit");
+  const std::uint64_t size = check_file_size(path, std::min<std::uint64_t>(max_bytes, kMaxStringBytes));
   std::string bytes(static_cast<std::size_t>(size), '\0');
   in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   if (static_cast<std::uintmax_t>(in.gcount()) != size)
@@ -296,7 +310,7 @@ void write_stl(const std::string& file, const std::string& shown, const Triangle
 
 // ---------------------------------------------------------------------------
 
-RawMesh read_raw_mesh(const std::string& path) {
+RawMesh read_raw_mesh(const std::string& path, const ReadLimits& limits) {
   const std::string ext = file_extension(path);
   const bool gltf = ext == "gltf" || ext == "glb";
   const bool known = ext == "obj" || ext == "off" || ext == "ply" || ext == "stl" || gltf || ext == "drc";
@@ -305,13 +319,19 @@ RawMesh read_raw_mesh(const std::string& path) {
   if (ec || !fs::exists(status)) throw_io(path, "no such file");
   if (fs::is_directory(status)) throw_io(path, "is a directory, not a mesh file");
   if (!known) throw_unknown_format(path);
-  if (gltf) return read_gltf(path);
-  if (ext == "drc") return read_drc(path);
-  const std::string bytes = io_detail::load_mesh_file(path);
-  if (ext == "obj") return io_detail::parse_obj(bytes, path);
-  if (ext == "off") return io_detail::parse_off(bytes, path);
-  if (ext == "stl") return io_detail::parse_stl(bytes, path);
-  return io_detail::parse_ply(bytes, path);
+  if (gltf) {
+    GltfReadOptions options;
+    options.limits = limits;
+    return read_gltf(path, options);
+  }
+  if (ext == "drc") return read_drc(path, true, nullptr, limits);
+  const std::string bytes = io_detail::load_mesh_file(path, limits.max_bytes);
+  RawMesh mesh = ext == "obj"   ? io_detail::parse_obj(bytes, path)
+                 : ext == "off" ? io_detail::parse_off(bytes, path)
+                 : ext == "stl" ? io_detail::parse_stl(bytes, path)
+                                : io_detail::parse_ply(bytes, path);
+  io_detail::check_mesh_size(mesh, path, limits);
+  return mesh;
 }
 
 void write_mesh(const std::string& path, const TriangleMesh& mesh) { write_mesh(path, mesh, VertexAttributes{}); }

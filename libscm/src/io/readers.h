@@ -13,7 +13,9 @@
 #pragma once
 
 #include "scm/core/mesh.h"
+#include "scm/io/mesh_io.h"
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -31,8 +33,14 @@ RawMesh parse_stl(std::string_view bytes, const std::string& path);
 RawMesh parse_ply(std::string_view bytes, const std::string& path);
 
 /// The whole file, refused (Error(Io) naming it) when it cannot be read,
-/// is empty or is larger than 2 GiB.
-std::string load_mesh_file(const std::string& path);
+/// is empty or has more than max_bytes (ReadLimits::max_bytes).
+std::string load_mesh_file(const std::string& path, std::uint64_t max_bytes);
+
+/// Error(Io) naming the file when it has more than max_bytes; else its size.
+std::uint64_t check_file_size(const std::string& path, std::uint64_t max_bytes);
+
+/// Error(Io) when `mesh` has more vertices or faces than `limits` allow.
+void check_mesh_size(const RawMesh& mesh, const std::string& path, const ReadLimits& limits);
 
 /// True when `text` is one or more ASCII digits (a glTF index or set number).
 inline bool is_decimal(std::string_view text) {

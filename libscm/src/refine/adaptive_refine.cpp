@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <string>
@@ -57,6 +58,7 @@ struct Forest {
 
   const ParamDomain* domain = nullptr;
   std::size_t max_triangles = 0;
+  std::string limit_name;  // triangle_limit_name
   int n_base = 0;  // the base triangles are red triangles 0 .. n_base-1
 
   bool leaf(int t) const { return red[t].first_child < 0; }
@@ -139,8 +141,7 @@ struct Forest {
     if (red.size() + kChildrenPerTriangle > max_triangles)
       throw Error(ErrorCode::InvalidArgument,
                   "adaptive refinement needs more than " + std::to_string(max_triangles) +
-                      " triangles: raise the error bound, lower the maximum level, or raise the limit (scm-remesh "
-                      "--max-triangles)");
+                      " triangles: raise the error bound, lower the maximum level, or raise " + limit_name);
     const int ab = make_midpoint(t, 0), bc = make_midpoint(t, 1), ca = make_midpoint(t, 2);
     const auto [a, b, c] = red[t].v;
     const Triangle children[kChildrenPerTriangle] = {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};
@@ -711,6 +712,42 @@ Certification uncertified_leaves(const Forest& f, const std::vector<char>& which
 
 }  // namespace
 
+// A bound that needs far more triangles than allowed is refused from the
+// errors of an early level, not found out when the limit is hit (1e-9 of
+// face.obj's diagonal took 18 s and 300 MB to get there). From level 2 on a
+// leaf's distance falls about fourfold per split (chords of a smooth part go
+// with h^2, a crease's with h but then only along a line), so a leaf err
+// times the bound still needs about err / bound leaves; the estimate is
+// refused only at four times the limit, since closure, balance and curved
+// parts make it rough (on the corpus' disks at 1e-4 the level-2 estimate
+// is 5 to 12 times below the triangles finally needed: it errs low).
+namespace {
+
+constexpr int kEstimateFromLevel = 2;
+
+void refuse_hopeless_bound(const Forest& f, const std::vector<double>& red_error, const RefineOptions& options,
+                           int level) {
+  if (!(options.max_error > 0.0)) return;
+  double estimate = 0.0;
+  for (int t = 0; t < static_cast<int>(f.red.size()); ++t) {
+    if (!f.leaf(t)) continue;
+    const int levels_left = std::max(0, options.max_level - f.red[t].level);
+    const double most = std::ldexp(1.0, 2 * std::min(levels_left, 30));
+    estimate += std::clamp(red_error[t] / options.max_error, 1.0, most);
+  }
+  const double limit = static_cast<double>(f.max_triangles);
+  if (estimate <= 4.0 * limit) return;
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3g", estimate);
+  throw Error(ErrorCode::InvalidArgument,
+              "the error bound needs about " + std::string(text) +
+                  " triangles (estimated from the distances at level " + std::to_string(level) +
+                  "), more than the limit of " + std::to_string(f.max_triangles) +
+                  ": raise the error bound, lower the maximum level, or raise " + triangle_limit_name(options));
+}
+
+}  // namespace
+
 RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options) {
   return refine_adaptive(domain, base, options, BoundarySplitRule());
 }
@@ -782,6 +819,7 @@ RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base
   Forest f;
   f.domain = &domain;
   f.max_triangles = std::max(options.max_triangles, base.triangles.size());
+  f.limit_name = triangle_limit_name(options);
   f.location = base.location;
   f.boundary_s = base.boundary_s;
   for (double s : base.boundary_s) f.on_boundary.push_back(s >= 0.0 ? 1 : 0);
@@ -809,6 +847,7 @@ RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base
     // points of the leaves that changed.
     for (bool all = true;; all = false) {
       check.update(f, all, options.error_check == ErrorCheck::Crossings, options.symmetric, options.max_error);
+      if (all && level >= kEstimateFromLevel) refuse_hopeless_bound(f, check.red_error, options, level);
       std::vector<int> failing;
       over_bound = 0;
       for (int t = 0; t < static_cast<int>(f.red.size()); ++t) {

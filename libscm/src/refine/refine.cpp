@@ -34,11 +34,10 @@ void check_refine_options(const RefineOptions& options, std::size_t base_triangl
     // The guard counts red triangles, leaves and their parents alike: about
     // 4/3 of the leaves, plus the search's tries above the budget.
     if (static_cast<double>(options.target_triangles) > 0.7 * static_cast<double>(options.max_triangles))
-      throw Error(
-          ErrorCode::InvalidArgument,
-          "a budget of " + std::to_string(options.target_triangles) + " triangles is more than " +
-              std::to_string(static_cast<std::size_t>(0.7 * static_cast<double>(options.max_triangles))) +
-              ", 0.7 times the red triangles allowed (RefineOptions::max_triangles; scm-remesh --max-triangles)");
+      throw Error(ErrorCode::InvalidArgument,
+                  "a budget of " + std::to_string(options.target_triangles) + " triangles is more than " +
+                      std::to_string(static_cast<std::size_t>(0.7 * static_cast<double>(options.max_triangles))) +
+                      ", 0.7 times the red triangles allowed by " + triangle_limit_name(options));
     if (!(options.target_tolerance >= 0.0 && options.target_tolerance < 1.0))
       throw Error(ErrorCode::InvalidArgument, "the budget's tolerance must be in [0, 1)");
     if (options.max_level < 0 || options.max_level > 20)
@@ -65,6 +64,10 @@ void check_refine_options(const RefineOptions& options, std::size_t base_triangl
                 "smoothing options: omega in (0, 1], max_iterations >= 0 and tolerance >= 0 are required");
 }
 
+std::string triangle_limit_name(const RefineOptions& options) {
+  return options.limit_name.empty() ? "the limit (scm-remesh --max-triangles)" : options.limit_name;
+}
+
 void check_uniform_size(std::size_t base_triangles, const RefineOptions& options, bool estimated) {
   const std::uint64_t finest = static_cast<std::uint64_t>(base_triangles) << (2 * std::min(options.levels, 15));
   if (finest <= options.max_triangles) return;
@@ -77,7 +80,7 @@ void check_uniform_size(std::size_t base_triangles, const RefineOptions& options
               "level " + std::to_string(options.levels) + " of " + (estimated ? "at least about " : "") +
                   std::to_string(base_triangles) + " base triangles has " + std::to_string(finest) + " triangles (" +
                   estimate + "), more than the limit of " + std::to_string(options.max_triangles) +
-                  ": ask for fewer levels, or raise the limit (scm-remesh --max-triangles)");
+                  ": ask for fewer levels, or raise " + triangle_limit_name(options));
 }
 
 RefineOptions budget_run_options(const RefineOptions& options) {

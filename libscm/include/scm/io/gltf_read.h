@@ -7,6 +7,7 @@
 #pragma once
 
 #include "scm/core/mesh.h"
+#include "scm/io/mesh_io.h"
 
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ struct GltfReadOptions {
   /// vertex, numbered in order of first appearance. false keeps the vertices
   /// as stored (each primitive apart, also vertices no triangle uses).
   bool weld = true;
+  /// The largest input taken (the .gltf or .glb, each buffer or image
+  /// file it names, and the vertices and faces read).
+  ReadLimits limits;
 };
 
 /// What the reader took, for the tools to say.
@@ -84,7 +88,8 @@ RawMesh read_gltf(const std::string& path, const GltfReadOptions& options = {}, 
 /// materials. Texture coordinates are taken to have OBJ's origin (bottom
 /// left, as draco_encoder keeps it from an OBJ and write_drc writes it) and
 /// turned to glTF's (v -> 1 - v). Throws Error(Io), also in a build without
-/// Draco.
-RawMesh read_drc(const std::string& path, bool weld = true, GltfReadReport* report = nullptr);
+/// Draco, and for a file or mesh over `limits`.
+RawMesh read_drc(const std::string& path, bool weld = true, GltfReadReport* report = nullptr,
+                 const ReadLimits& limits = {});
 
 }  // namespace scm

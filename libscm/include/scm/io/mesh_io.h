@@ -7,11 +7,25 @@
 #include "scm/core/files.h"
 #include "scm/core/mesh.h"
 
+#include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
 namespace scm {
+
+/// The largest input a reader takes. A file over max_bytes is refused
+/// before it is read (a .gltf's buffer and image files each too); a mesh
+/// over max_vertices or max_faces as soon as it is read (its allocations
+/// are bounded by the bytes already). The refusal is an Error(Io) naming
+/// the count and the limit. The defaults keep indices far inside int and
+/// are beyond what fits in the memory of a machine the remesher runs on.
+struct ReadLimits {
+  std::uint64_t max_bytes = std::uint64_t{1} << 31;  ///< 2 GiB
+  std::size_t max_vertices = std::size_t{1} << 26;   ///< 67 million
+  std::size_t max_faces = std::size_t{1} << 27;      ///< 134 million
+};
 
 /// Reads OBJ, PLY (ASCII or binary), OFF or STL, chosen by extension
 /// (case-insensitive); .gltf, .glb and .drc go to read_gltf and read_drc
@@ -46,8 +60,8 @@ namespace scm {
 /// that does not match, a count no larger than the bytes left could hold;
 /// malformed); the message names the file and, for text formats, the line.
 /// No count read from a file sizes an allocation before it is checked
-/// against the bytes that remain.
-RawMesh read_raw_mesh(const std::string& path);
+/// against the bytes that remain; nothing over `limits` is read.
+RawMesh read_raw_mesh(const std::string& path, const ReadLimits& limits = {});
 
 /// Writes a triangle mesh; the format follows the extension (.obj .ply .off
 /// .stl). OBJ and OFF get the shortest decimal that reads back as the same

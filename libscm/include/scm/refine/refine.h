@@ -94,12 +94,20 @@ struct RefineOptions {
   /// built (about 120 bytes each in the refinement), refused when reached.
   /// A whole run takes about 300 bytes and 20 us per finest triangle.
   std::size_t max_triangles = std::size_t{1} << 20;
+  /// How the messages of a request over max_triangles name the limit to
+  /// raise; empty: max_triangles itself. remesh() sets it when its memory
+  /// limit (RemeshOptions::max_memory_bytes) lowered max_triangles.
+  std::string limit_name;
 
   /// Smoothing after every split (and of the base mesh's interior vertices).
   SmoothingOptions smoothing;
   bool smooth = true;
   ProgressCallback progress;
 };
+
+/// The triangle limit as the messages name it: options.limit_name, or
+/// "the limit (scm-remesh --max-triangles)".
+std::string triangle_limit_name(const RefineOptions& options);
 
 struct RefineLevelStats {
   std::size_t n_vertices = 0;
