@@ -25,6 +25,17 @@ if(SCM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# ThreadSanitizer on the library and the reentrancy test only (the test
+# suite is cut to tests/integration/reentrancy_test.cpp): scripts/
+# test_threads.sh builds it into build-tsan/ and runs it.
+option(SCM_SANITIZE_THREAD "Build with -fsanitize=thread and only the reentrancy test" OFF)
+if(SCM_SANITIZE_THREAD)
+  if(SCM_SANITIZE)
+    message(FATAL_ERROR "SCM_SANITIZE and SCM_SANITIZE_THREAD exclude each other (one build each)")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 
 include(GNUInstallDirs)
 
@@ -54,7 +65,7 @@ if(SCM_WITH_DRACO)
                         "cannot be read or written)")
   endif()
 endif()
-if(SCM_BUILD_TESTS AND NOT SCM_BUILD_TOOLS)
+if(SCM_BUILD_TESTS AND NOT SCM_BUILD_TOOLS AND NOT SCM_SANITIZE_THREAD)
   message(FATAL_ERROR "SCM_BUILD_TESTS needs SCM_BUILD_TOOLS: the command-line tests run the tools")
 endif()
 

@@ -11,6 +11,8 @@
 # Exit status: 0 no crash, leak, timeout or sanitizer report (or skipped: no
 # clang or libFuzzer, unless FUZZ_REQUIRED=1); 1 a report, whose reproducer
 # is in build-fuzz/TARGET-artifacts/ and whose log is build-fuzz/TARGET.log.
+# Each target that runs clean adds a line to build/robustness/fuzz.jsonl,
+# the records scripts/robustness_report.py makes docs/robustness.md of.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -46,6 +48,22 @@ configure_and_build() {
 
 # One libFuzzer statistic of a target's log from the final stats (-print_final_stats=1).
 stat() { sed -n "s/^stat::$2: *//p" "$build/$1.log" | tail -n 1; }
+
+# The edges covered at the end of a target's run: the last "cov: N" of its log.
+coverage() { grep -oE 'cov: [0-9]+' "$build/$1.log" | tail -n 1 | grep -oE '[0-9]+' || true; }
+
+# The record of a target that ran clean, for docs/robustness.md (see
+# tests/support/robustness_record.h): one JSON line in build/robustness/.
+record() {
+  local runs edges outcome
+  runs=$(stat "$1" number_of_executed_units || true)
+  edges=$(coverage "$1")
+  runs=${runs//[^0-9]/} edges=${edges//[^0-9]/}  # figures only: the line stays valid JSON
+  outcome="$seconds s: ${runs:-?} executions, coverage ${edges:-?} edges (cov), 0 crashes, leaks or sanitizer reports"
+  mkdir -p build/robustness
+  printf '{"area":"fuzzing","class":"libFuzzer target","case":"%s","outcome":"%s"}\n' "$1" "$outcome" \
+    >>build/robustness/fuzz.jsonl
+}
 
 # The seeds of a target into the folder $2.
 seed() {
@@ -95,5 +113,6 @@ for target in "${targets[@]}"; do
   echo "fuzz: $target: $(stat "$target" number_of_executed_units) executions in ${seconds}s" \
        "($(stat "$target" average_exec_per_sec)/s, ${cov:-cov: ?} edges), peak RSS $(stat "$target" peak_rss_mb) MB:" \
        "no crash, leak, timeout or sanitizer report"
+  record "$target"
 done
 exit $failed

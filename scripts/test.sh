@@ -1,5 +1,8 @@
 #!/usr/bin/env bash
-# Set-up plus the test suite (Catch2 through CTest), then a short fuzz run.
+# Set-up plus the test suite (Catch2 through CTest), then a short fuzz run,
+# then the robustness report (build/robustness.md, from the records the
+# tests and the fuzz run write in build/robustness/; docs/robustness.md is
+# that page).
 # A test that cannot check what it is about (the shared real-mesh corpus,
 # ../shared/corpus, is absent; python3 is missing) is reported by CTest as
 # skipped, never as passed; the summary below counts them.
@@ -19,6 +22,8 @@ jobs=$(nproc 2>/dev/null || echo 2)
 junit=build/ctest-results.xml
 log=build/ctest-output.log
 rm -f "$junit"
+# The tests append their records of the bad inputs they try: this run's only.
+rm -rf build/robustness
 set +e
 ctest --test-dir build --output-on-failure -j "$jobs" --output-junit "$PWD/$junit" 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
@@ -54,3 +59,14 @@ fi
 # remesher on small meshes; libFuzzer, ASan, UBSan): a crash, leak or
 # sanitizer report fails the test command.
 bash scripts/fuzz.sh 40
+
+# Every bad-input class tried, how many cases, what the tool does: from the
+# records above. A report that cannot be written does not fail the tests.
+report=build/robustness.md
+if ! command -v python3 >/dev/null 2>&1; then
+  echo "test: python3 not found: the robustness report ($report) is SKIPPED"
+elif python3 scripts/robustness_report.py --records build/robustness --out "$report"; then
+  echo "test: the robustness report is $report (copied to docs/robustness.md, it is the published page)"
+else
+  echo "test: the robustness report could not be written (see above)"
+fi

@@ -2,6 +2,18 @@ find_package(Catch2 2 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)  # to read the tools' --stats
 include(Catch)
 
+if(SCM_SANITIZE_THREAD)
+  # The ThreadSanitizer build: the reentrancy test alone (scripts/test_threads.sh).
+  include(${CMAKE_CURRENT_SOURCE_DIR}/support/corpus_registry.cmake)
+  add_executable(scm_thread_tests support/main.cpp support/skip.cpp support/test_meshes.cpp
+                                  integration/reentrancy_test.cpp)
+  target_include_directories(scm_thread_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(scm_thread_tests PRIVATE scm_internal scm_corpus_registry Catch2::Catch2)
+  target_compile_definitions(scm_thread_tests PRIVATE SCM_PROJECT_CORPUS="${PROJECT_SOURCE_DIR}/corpus")
+  catch_discover_tests(scm_thread_tests PROPERTIES SKIP_RETURN_CODE 77)
+  return()
+endif()
+
 # One test binary; a test file per library module, mirroring libscm/src/.
 file(GLOB_RECURSE SCM_TEST_SOURCES CONFIGURE_DEPENDS
      "${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp"
@@ -32,7 +44,9 @@ target_compile_definitions(scm_tests PRIVATE
   SCM_PROJECT_CORPUS="${PROJECT_SOURCE_DIR}/corpus"
   SCM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SCM_GLTF_VALIDATOR_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gltf_validator"
-  SCM_TOOLS_DIR="$<TARGET_FILE_DIR:scm_tests>/../tools")
+  SCM_TOOLS_DIR="$<TARGET_FILE_DIR:scm_tests>/../tools"
+  # support/robustness_record.h: the bad inputs tried, for docs/robustness.md.
+  SCM_ROBUSTNESS_DIR="${CMAKE_BINARY_DIR}/robustness")
 # A test case that could not check what it is about (the shared corpus is
 # absent) exits with 77 (support/skip.h): CTest reports it as skipped.
 catch_discover_tests(scm_tests PROPERTIES SKIP_RETURN_CODE 77)

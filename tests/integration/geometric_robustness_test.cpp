@@ -5,14 +5,16 @@
 #include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
 #include "scm/remesh_to_scm.h"
+#include "support/robustness_record.h"
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <string>
-#include <thread>
 #include <vector>
 
 using namespace scm;
@@ -58,6 +60,13 @@ bool has_fold_note(const RemeshToScmResult& r) {
   return false;
 }
 
+// A figure for a record, to two digits.
+std::string figure(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2g", value);
+  return text;
+}
+
 }  // namespace
 
 TEST_CASE("long thin strips and sharp wedges: folds are counted, said, refused on request or avoided", "[remesh]") {
@@ -77,6 +86,7 @@ TEST_CASE("long thin strips and sharp wedges: folds are counted, said, refused o
     CHECK(has_fold_note(r) == (total_folds(r) > 0));
     // The caller may refuse them: the error names the level and the counts.
     options.remesh.refuse_folds = true;
+    std::string refused;
     if (total_folds(r) > 0) {
       try {
         remesh_to_scm(as_raw(c.mesh), options);
@@ -84,8 +94,13 @@ TEST_CASE("long thin strips and sharp wedges: folds are counted, said, refused o
       } catch (const Error& e) {
         CHECK(e.code() == ErrorCode::NumericalFailure);
         CHECK(std::string(e.what()).find("turned over") != std::string::npos);
+        refused = "; with refuse_folds, Error(" + std::string(to_string(e.code())) + "): '" +
+                  scm::test::record_excerpt(e.what()) + "'";
       }
     }
+    test::record_robustness("geometry", "a long thin domain or a sharp wedge", c.name,
+                            "remeshed to level 4: " + std::to_string(total_folds(r)) + " folds, " +
+                                (has_fold_note(r) ? "said in a note" : "no note") + refused);
   }
   // The strip folds with MIPS (its domain is as thin as the strip); a
   // harmonic map puts its boundary on a circle, and nothing folds.
@@ -98,6 +113,9 @@ TEST_CASE("long thin strips and sharp wedges: folds are counted, said, refused o
   const RemeshToScmResult h = remesh_to_scm(as_raw(strip), harmonic);
   CHECK(total_folds(h) == 0);
   CHECK(!has_fold_note(h));
+  test::record_robustness("geometry", "a long thin domain or a sharp wedge", "1000:1 strip, harmonic map",
+                          "remeshed to level 4 with refuse_folds: " + std::to_string(total_folds(h)) + " folds, " +
+                              (has_fold_note(h) ? "a note" : "no note"));
 }
 
 TEST_CASE("the same disk at 1e-8 and 1e8 scale remeshes alike", "[remesh]") {
@@ -121,35 +139,25 @@ TEST_CASE("the same disk at 1e-8 and 1e8 scale remeshes alike", "[remesh]") {
     REQUIRE(a.levels.back().triangles.size() == b.levels.back().triangles.size());
     int exponent = 0;
     const bool exact = std::frexp(scale, &exponent) == 0.5;
+    std::string outcome = "remeshed: " + std::to_string(b.positions.size()) + " vertices, " +
+                          std::to_string(b.levels.back().triangles.size()) + " triangles, as at scale 1";
     if (exact) {
       CHECK(a.levels.back().triangles == b.levels.back().triangles);
       double worst = 0.0;
       for (std::size_t v = 0; v < a.positions.size(); ++v)
         worst = std::max(worst, (b.positions[v] / scale - a.positions[v]).norm());
       CHECK(worst == 0.0);
+      outcome += ", the same bit for bit once scaled back";
     }
     // Every vertex on the (planar) input, within round-off of its scale.
-    for (const Vec3& p : b.positions) CHECK(std::abs(p[2]) <= 1e-12 * scale);
-  }
-}
-
-TEST_CASE("two remeshes in two threads give the results of one after the other", "[remesh]") {
-  // The library keeps no state between calls: a disk and a closed surface
-  // (through charts, which has threads of its own) remeshed at once give
-  // the very bits they give alone.
-  const RawMesh disk = read_raw_mesh(test::project_corpus_file("hemisphere_cap.obj"));
-  const RawMesh closed = read_raw_mesh(test::project_corpus_file("bad/closed_octahedron.obj"));
-  RemeshToScmOptions options;
-  options.remesh.refine.levels = 3;
-  const std::vector<std::uint8_t> alone_disk = remesh_to_scm(disk, options).bytes;
-  const std::vector<std::uint8_t> alone_closed = remesh_to_scm(closed, options).bytes;
-  for (int round = 0; round < 3; ++round) {
-    std::vector<std::uint8_t> a, b;
-    std::thread first([&] { a = remesh_to_scm(disk, options).bytes; });
-    std::thread second([&] { b = remesh_to_scm(closed, options).bytes; });
-    first.join();
-    second.join();
-    CHECK(a == alone_disk);
-    CHECK(b == alone_closed);
+    double off_plane = 0.0;
+    for (const Vec3& p : b.positions) {
+      CHECK(std::abs(p[2]) <= 1e-12 * scale);
+      off_plane = std::max(off_plane, std::abs(p[2]) / scale);
+    }
+    test::record_robustness(
+        "geometry", "tiny and huge coordinates",
+        exact ? "the disk scaled by 2^" + std::to_string(exponent - 1) : "the disk scaled by " + figure(scale),
+        outcome + "; the farthest vertex off the plane by " + figure(off_plane) + " x the scale");
   }
 }

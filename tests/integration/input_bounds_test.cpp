@@ -1,6 +1,7 @@
 // Headers that claim far more than their files hold: every reader refuses
 // them at once, naming the count, without allocating by it. Checked on the
 // tool a pipeline would run (scm-remesh), with its peak memory measured.
+#include "support/robustness_record.h"
 #include "support/run_tool.h"
 #include "support/temp_files.h"
 
@@ -97,5 +98,10 @@ TEST_CASE("headers claiming 2^31 elements are refused at once, in little memory,
     // take gigabytes.
     CHECK(run.peak_rss_kb < baseline_kb + 24 * 1024);
     CHECK(!std::filesystem::exists(dir.file("out.obj")));
+    const long over_mb = (run.peak_rss_kb - baseline_kb) / 1024;
+    scm::test::record_robustness("limits", "a header claiming about 2^31 elements", c.name,
+                                 "exit " + std::to_string(run.exit_code) + ", nothing written: '" +
+                                     scm::test::record_excerpt(message) + "'; peak RSS " + (over_mb >= 0 ? "+" : "") +
+                                     std::to_string(over_mb) + " MB over the tool's baseline");
   }
 }

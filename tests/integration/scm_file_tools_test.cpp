@@ -3,6 +3,7 @@
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
 #include "scm/topology/validate.h"
+#include "support/robustness_record.h"
 #include "support/run_tool.h"
 #include "support/temp_files.h"
 #include "support/test_meshes.h"
@@ -36,6 +37,11 @@ void write_bytes(const fs::path& p, const std::vector<char>& b) {
 }
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// A damaged .scm and what the tools did with it, for the records.
+void record_damaged(const std::string& case_name, const std::string& outcome) {
+  test::record_robustness("decoder", "a damaged .scm through scm-info and scm-extract-lod", case_name, outcome);
+}
 
 }  // namespace
 
@@ -83,18 +89,29 @@ TEST_CASE("scm-remesh writes a .scm that scm-info validates and scm-extract-lod 
   std::vector<char> b = bytes_of(scm);
   const std::size_t cut = f.chunks[2].offset + f.chunks[2].file_bytes + 10;  // inside level 2's chunk
   write_bytes(dir / "cut.scm", std::vector<char>(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(cut)));
-  CHECK(run("scm-info", q(dir / "cut.scm") + " -q") == 7);
+  const int info_cut = run("scm-info", q(dir / "cut.scm") + " -q");
+  CHECK(info_cut == 7);
   REQUIRE(run("scm-extract-lod", q(dir / "cut.scm") + " -o " + q(dir / "cut.obj") + " -q") == 0);
-  CHECK(read_raw_mesh((dir / "cut.obj").string()).faces.size() == h.level_mesh(1).triangles.size());
+  const std::size_t cut_faces = read_raw_mesh((dir / "cut.obj").string()).faces.size();
+  CHECK(cut_faces == h.level_mesh(1).triangles.size());
+  record_damaged("cut inside level 2's chunk", "scm-info exit " + std::to_string(info_cut) +
+                                                   "; scm-extract-lod exit 0, writing level 1 (" +
+                                                   std::to_string(cut_faces) + " triangles)");
   write_bytes(dir / "head.scm",
               std::vector<char>(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(f.chunks[1].offset)));
-  CHECK(run("scm-info", q(dir / "head.scm") + " -q") == 7);
-  CHECK(run("scm-extract-lod", q(dir / "head.scm") + " -o " + q(dir / "head.obj") + " -q") == 7);
+  const int info_head = run("scm-info", q(dir / "head.scm") + " -q");
+  CHECK(info_head == 7);
+  const int extract_head = run("scm-extract-lod", q(dir / "head.scm") + " -o " + q(dir / "head.obj") + " -q");
+  CHECK(extract_head == 7);
+  record_damaged("cut before its base mesh", "scm-info exit " + std::to_string(info_head) + ", scm-extract-lod exit " +
+                                                 std::to_string(extract_head));
   // One byte after END: not a valid file (4), though every level is there.
   std::vector<char> longer = b;
   longer.push_back(0);
   write_bytes(dir / "long.scm", longer);
-  CHECK(run("scm-info", q(dir / "long.scm") + " -q") == 4);
+  const int info_long = run("scm-info", q(dir / "long.scm") + " -q");
+  CHECK(info_long == 4);
+  record_damaged("a byte after END", "scm-info exit " + std::to_string(info_long));
   // Another major version: unsupported (8). HEAD's payload starts at byte
   // 24 (magic, chunk header); its CRC is made right again.
   std::vector<char> v4 = b;
@@ -104,20 +121,38 @@ TEST_CASE("scm-remesh writes a .scm that scm-info validates and scm-extract-lod 
       crc32(0L, reinterpret_cast<const Bytef*>(v4.data() + 8), static_cast<uInt>(head_end - 4 - 8)));
   for (int i = 0; i < 4; ++i) v4[head_end - 4 + i] = static_cast<char>(crc >> (8 * i));
   write_bytes(dir / "v4.scm", v4);
-  CHECK(run("scm-info", q(dir / "v4.scm") + " -q") == 8);
-  CHECK(run("scm-extract-lod", q(dir / "v4.scm") + " -o " + q(dir / "v4.obj") + " -q") == 8);
-  CHECK(read_scm((dir / "v4.scm").string()).error_code == ScmDecodeError::UnsupportedVersion);
+  const int info_v4 = run("scm-info", q(dir / "v4.scm") + " -q");
+  CHECK(info_v4 == 8);
+  const int extract_v4 = run("scm-extract-lod", q(dir / "v4.scm") + " -o " + q(dir / "v4.obj") + " -q");
+  CHECK(extract_v4 == 8);
+  const ScmDecodeError v4_code = read_scm((dir / "v4.scm").string()).error_code;
+  CHECK(v4_code == ScmDecodeError::UnsupportedVersion);
+  record_damaged("major version 4, its CRC made right", "scm-info exit " + std::to_string(info_v4) +
+                                                            ", scm-extract-lod exit " + std::to_string(extract_v4) +
+                                                            "; read_scm: " + to_string(v4_code));
   // A flipped bit: both refuse it.
   b[b.size() / 2] ^= 4;
   write_bytes(dir / "bad.scm", b);
-  CHECK(run("scm-info", q(dir / "bad.scm") + " -q") == 4);
-  CHECK(run("scm-extract-lod", q(dir / "bad.scm") + " -o " + q(dir / "bad.obj") + " -q") == 4);
+  const int info_bad = run("scm-info", q(dir / "bad.scm") + " -q");
+  CHECK(info_bad == 4);
+  const int extract_bad = run("scm-extract-lod", q(dir / "bad.scm") + " -o " + q(dir / "bad.obj") + " -q");
+  CHECK(extract_bad == 4);
   CHECK(!fs::exists(dir / "bad.obj"));
-  CHECK(read_scm((dir / "bad.scm").string()).error_code == ScmDecodeError::CorruptChunk);
+  const ScmDecodeError bad_code = read_scm((dir / "bad.scm").string()).error_code;
+  CHECK(bad_code == ScmDecodeError::CorruptChunk);
+  record_damaged("a flipped bit in the middle", "scm-info exit " + std::to_string(info_bad) +
+                                                    ", scm-extract-lod exit " + std::to_string(extract_bad) +
+                                                    ", nothing written; read_scm: " + to_string(bad_code));
   // Not a .scm at all; missing; usage.
-  CHECK(run("scm-info", "'" + input + "' -q") == 4);
-  CHECK(read_scm(input).error_code == ScmDecodeError::BadMagic);
-  CHECK(run("scm-info", q(dir / "missing.scm")) == 3);
+  const int info_obj = run("scm-info", "'" + input + "' -q");
+  CHECK(info_obj == 4);
+  const ScmDecodeError obj_code = read_scm(input).error_code;
+  CHECK(obj_code == ScmDecodeError::BadMagic);
+  record_damaged("an OBJ file given as a .scm",
+                 "scm-info exit " + std::to_string(info_obj) + "; read_scm: " + to_string(obj_code));
+  const int info_missing = run("scm-info", q(dir / "missing.scm"));
+  CHECK(info_missing == 3);
+  record_damaged("a .scm that is not there", "scm-info exit " + std::to_string(info_missing));
   CHECK(run("scm-info", "") == 2);
   CHECK(run("scm-extract-lod", q(scm) + " -o " + q(dir / "x.obj") + " --level 1 --all") == 2);
   CHECK(run("scm-extract-lod", q(scm) + " -o " + q(dir / "x.xyz")) == 2);

@@ -5,6 +5,7 @@
 #include "scm/io/mesh_io.h"
 #include "scm/metrics/distance.h"
 #include "scm/topology/validate.h"
+#include "support/robustness_record.h"
 #include "support/run_tool.h"
 #include "support/temp_files.h"
 #include "support/test_meshes.h"
@@ -34,6 +35,9 @@ TEST_CASE("scm-remesh refuses bad inputs with the input's exit code and writes n
   const test::TempDir scratch("scm_remesh_cli_bad_");
   const fs::path& dir = scratch.path();
   const fs::path out = dir / "out.obj";
+  // The tool's messages, for the records, apart: nothing may appear in `dir`.
+  const test::TempDir messages("scm_remesh_cli_bad_err_");
+  const std::string err = messages.file("err.txt"), bad = test::project_corpus_file("bad/");
   // Unreadable or malformed files: 3. Read but not a usable surface: 4.
   const std::pair<const char*, int> cases[] = {{"truncated.ply", 3},
                                                {"truncated_binary.ply", 3},
@@ -65,13 +69,27 @@ TEST_CASE("scm-remesh refuses bad inputs with the input's exit code and writes n
                                                {"garbage_after_header.drc", 3}};
   for (const auto& [file, code] : cases) {
     INFO(file);
-    CHECK(remesh("'" + test::project_corpus_file(std::string("bad/") + file) + "' -o '" + out.string() +
-                 "' -q --stats '" + (dir / "s.json").string() + "'") == code);
+    const int exit_code = test::run_tool(kTool,
+                                         "'" + test::project_corpus_file(std::string("bad/") + file) + "' -o '" +
+                                             out.string() + "' -q --stats '" + (dir / "s.json").string() + "'",
+                                         err);
+    CHECK(exit_code == code);
     CHECK(!fs::exists(out));
     CHECK(!fs::exists(dir / "s.json"));
+    const std::string outcome = "exit " + std::to_string(exit_code) + ", nothing written: '" +
+                                scm::test::record_excerpt(test::read_bytes(err)) + "'";
+    if (code == 3)
+      test::record_robustness("readers", "a hand-made bad " + fs::path(file).extension().string() + " (corpus/bad/)",
+                              file, outcome);
+    else test::record_robustness("geometry", "a hand-made invalid surface (corpus/bad/)", file, outcome);
   }
-  CHECK(remesh("'" + (dir / "missing.obj").string() + "' -o '" + out.string() + "'") == 3);
+  const int missing = test::run_tool(kTool, "'" + (dir / "missing.obj").string() + "' -o '" + out.string() + "'", err);
+  CHECK(missing == 3);
   CHECK(fs::is_empty(dir));  // no temporary files either
+  test::record_robustness("readers", "a path that is no mesh file: missing, a directory, empty, of no known format",
+                          "missing.obj, through scm-remesh",
+                          "exit " + std::to_string(missing) + ", nothing written: '" +
+                              scm::test::record_excerpt(test::read_bytes(err)) + "'");
 }
 
 TEST_CASE("scm-remesh takes what is not a disk through charts: closed, holes, genus, components", "[tools][atlas]") {
@@ -107,6 +125,12 @@ TEST_CASE("scm-remesh takes what is not a disk through charts: closed, holes, ge
                  (dir / "p.svg").string() + "'") == 2);
     CHECK_FALSE(fs::exists(dir / "x.obj"));
     CHECK_FALSE(fs::exists(dir / "p.svg"));
+    test::record_robustness("geometry", "not a disk: closed, with holes, in pieces, of genus 1 (corpus/bad/)", file,
+                            "exit 0, remeshed through " + std::to_string(j["charts"]["count"].get<int>()) +
+                                " charts: manifold, " + std::to_string(r.n_misoriented_edges) +
+                                " misoriented edges; genus " + std::to_string(r.genus) + ", " +
+                                std::to_string(r.n_boundary_loops) + " boundary loops and " +
+                                std::to_string(r.n_components) + " components, as the input");
     fs::remove(out);
     fs::remove(stats);
   }
@@ -137,10 +161,14 @@ TEST_CASE("scm-remesh usage errors exit 2", "[tools]") {
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0.01 --max-level 21") == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --max-error 0.01 --error-check everywhere") == 2);
-  CHECK(remesh("'" + square + "' -o /no/such/dir/x.obj -q") == 6);
+  const int unwritable = remesh("'" + square + "' -o /no/such/dir/x.obj -q");
+  CHECK(unwritable == 6);
+  test::record_robustness("outputs", "an output path that cannot be written", "-o into a missing directory",
+                          "exit " + std::to_string(unwritable));
   // Over the triangle limit: refused before any work, the estimate said.
   const std::string err = (fs::temp_directory_path() / ("scm_cli_limit_" + std::to_string(::getpid()))).string();
-  CHECK(test::run_tool(kTool, "'" + square + "' -o /tmp/x.obj --levels 10", err) == 2);
+  const int over_limit = test::run_tool(kTool, "'" + square + "' -o /tmp/x.obj --levels 10", err);
+  CHECK(over_limit == 2);
   CHECK(remesh("'" + square + "' -o /tmp/x.obj --levels 2 --max-triangles 100") == 2);
   {
     std::ifstream in(err);
@@ -148,12 +176,18 @@ TEST_CASE("scm-remesh usage errors exit 2", "[tools]") {
     CHECK(message.find("more than the limit of 1048576") != std::string::npos);
     CHECK(message.find("MB and") != std::string::npos);
     CHECK(message.find("--max-triangles") != std::string::npos);
+    test::record_robustness("limits", "a request beyond the triangle limit", "scm-remesh --levels 10 on 32 triangles",
+                            "exit " + std::to_string(over_limit) + ", the estimate said: '" +
+                                scm::test::record_excerpt(message, "more than the limit") + "'");
   }
   fs::remove(err);
   // An unwritable optional output is found before any work: no main output either.
   const fs::path out = fs::temp_directory_path() / ("scm_cli_early_" + std::to_string(::getpid()) + ".obj");
-  CHECK(remesh("'" + square + "' -o '" + out.string() + "' --stats /no/such/dir/s.json -q") == 6);
+  const int unwritable_stats = remesh("'" + square + "' -o '" + out.string() + "' --stats /no/such/dir/s.json -q");
+  CHECK(unwritable_stats == 6);
   CHECK(!fs::exists(out));
+  test::record_robustness("outputs", "an output path that cannot be written", "--stats into a missing directory",
+                          "exit " + std::to_string(unwritable_stats) + ", the main output not written either");
 }
 
 TEST_CASE("scm-remesh writes the levels, the parametrization and the statistics", "[tools]") {
@@ -250,8 +284,13 @@ TEST_CASE("scm-remesh --fix-orientation turns a flipped face and says so", "[too
   const std::string out = scratch.file("out.obj"), err = scratch.file("err.txt");
   CHECK(remesh("'" + input + "' -o '" + out + "' -q") == 4);
   REQUIRE(test::run_tool(kTool, "'" + input + "' -o '" + out + "' --levels 2 --fix-orientation", err) == 0);
-  CHECK_THAT(test::read_bytes(err), Catch::Contains("turned 1 face to agree"));
-  CHECK(analyze_mesh(read_raw_mesh(out)).n_misoriented_edges == 0);
+  const std::string message = test::read_bytes(err);
+  CHECK_THAT(message, Catch::Contains("turned 1 face to agree"));
+  const std::size_t misoriented = analyze_mesh(read_raw_mesh(out)).n_misoriented_edges;
+  CHECK(misoriented == 0);
+  test::record_robustness("geometry", "a misoriented face, turned on request", "flipped_face.obj --fix-orientation",
+                          "exit 0: '" + scm::test::record_excerpt(message, "turned 1 face") + "'; the output has " +
+                              std::to_string(misoriented) + " misoriented edges");
 }
 
 TEST_CASE("scm-remesh ends with a one-line summary of what it made, which -q silences", "[tools]") {

@@ -52,6 +52,11 @@ std::vector<Entry> with_tags(unsigned all_of) {
   std::vector<Entry> out;
   for (const Entry& e : entries())
     if (e.has(all_of)) out.push_back(e);
+  const char* first = std::getenv("SCM_TEST_CORPUS_FIRST");
+  if (first && *first) {
+    const long n = std::strtol(first, nullptr, 10);
+    if (n > 0 && static_cast<std::size_t>(n) < out.size()) out.resize(static_cast<std::size_t>(n));
+  }
   return out;
 }
 

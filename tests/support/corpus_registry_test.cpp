@@ -80,7 +80,9 @@ TEST_CASE("the corpus registry: unique names and files, disk/ tagged disk, the t
   std::vector<std::string> disks;
   for (const corpus::Entry& e : corpus::with_tags(corpus::kDisk)) disks.push_back(e.file);
   CHECK(disks == scm::test::shared_disk_meshes());
-  CHECK(disks.size() == 9);
+  std::size_t all_disks = 0;  // with_tags may be cut short (SCM_TEST_CORPUS_FIRST); entries() never is
+  for (const corpus::Entry& e : corpus::entries()) all_disks += e.has(corpus::kDisk) ? 1 : 0;
+  CHECK(all_disks == 9);
   // A file the registry does not list is an error, not a skip.
   CHECK_THROWS_AS(scm::test::shared_corpus_file("disk/no_such_mesh.obj"), std::logic_error);
   CHECK_THROWS_AS(scm::test::shared_corpus_file("camel_b"), std::logic_error);  // a name, not a file

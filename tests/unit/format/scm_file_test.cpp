@@ -8,6 +8,7 @@
 #include "scm/metrics/distance.h"
 #include "scm/remesh.h"
 #include "scm/topology/validate.h"
+#include "support/robustness_record.h"
 #include "support/temp_files.h"
 #include "support/test_meshes.h"
 
@@ -19,6 +20,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -99,6 +101,35 @@ ErrorCode error_code_of(F f) {
   return ErrorCode::Io;
 }
 
+// The bad-input classes of the hostile files' records.
+const char* const kHostile = "a hostile .scm (chunks built from the spec)";
+const char* const kOverLimits = "a .scm claiming more than the decoder's limits";
+
+// What a decoder ended with, for a record: its status, and its error if any.
+std::string decoder_outcome(const ScmDecoder& d) {
+  const char* status = d.status() == ScmDecoder::Status::Complete   ? "Complete"
+                       : d.status() == ScmDecoder::Status::NeedMore ? "NeedMore"
+                                                                    : "Failed";
+  if (d.error_code() == ScmDecodeError::None) return status;
+  return std::string(status) + ", " + to_string(d.error_code()) + ": '" + scm::test::record_excerpt(d.error()) + "'";
+}
+
+// The levels a decoder kept, for a record.
+std::string levels_kept(int finest) {
+  if (finest < 0) return "no level kept";
+  return finest == 0 ? "level 0 kept" : "levels 0.." + std::to_string(finest) + " kept";
+}
+
+// Counts like {"CorruptChunk": 9, "BadMagic": 2} as "9 CorruptChunk, 2 BadMagic", most first.
+std::string counts_text(const std::map<std::string, std::size_t>& counts) {
+  std::vector<std::pair<std::size_t, std::string>> sorted;
+  for (const auto& [name, n] : counts) sorted.emplace_back(n, name);
+  std::sort(sorted.rbegin(), sorted.rend());
+  std::string text;
+  for (const auto& [n, name] : sorted) text += (text.empty() ? "" : ", ") + std::to_string(n) + " " + name;
+  return text;
+}
+
 }  // namespace
 
 TEST_CASE("A .scm file reproduces every level exactly, uniform and adaptive", "[format]") {
@@ -149,6 +180,7 @@ TEST_CASE("Every prefix of a file decodes to its last complete level and says it
   const ScmHierarchy h = remesh_of("hemisphere_cap.obj", true);
   const Bytes file = encode_scm(h);
   const std::vector<std::size_t> ends = chunk_ends(file);
+  std::size_t lengths = 0, with_levels = 0;
   for (std::size_t n = 0; n < file.size(); ++n) {
     ScmDecoder d;
     const ScmDecoder::Status s = d.feed(file.data(), n);
@@ -160,7 +192,13 @@ TEST_CASE("Every prefix of a file decodes to its last complete level and says it
       if (ends[c] <= n && c >= 1) complete = static_cast<int>(c) - 1;
     REQUIRE(d.levels_decoded() == std::min(complete, h.finest_level()));
     if (complete >= 0) check_same_levels(h, d.hierarchy(), complete);
+    ++lengths;
+    if (d.levels_decoded() >= 0) ++with_levels;
   }
+  test::record_robustness(
+      "decoder", "a truncated .scm", "every truncation of an adaptive .scm (" + std::to_string(lengths) + " lengths)",
+      "each NeedMore with no error, its last complete level decoded (" + std::to_string(with_levels) + " of " +
+          std::to_string(lengths) + " hold the base or more), the true levels bit for bit; 0 crashes");
 }
 
 TEST_CASE("Every single flipped bit of a file is detected", "[format]") {
@@ -177,9 +215,11 @@ TEST_CASE("Every single flipped bit of a file is detected", "[format]") {
     }
     return false;
   };
-  std::size_t failed = 0, truncated = 0;
+  std::size_t failed = 0, truncated = 0, flips = 0;
+  std::map<std::string, std::size_t> codes;  // of the flips that failed
   for (std::size_t i = 0; i < file.size(); ++i)
     for (int bit = 0; bit < 8; ++bit) {
+      ++flips;
       Bytes bad = file;
       bad[i] ^= static_cast<std::uint8_t>(1u << bit);
       ScmDecoder d;
@@ -189,6 +229,7 @@ TEST_CASE("Every single flipped bit of a file is detected", "[format]") {
       // leaves the decoder waiting for bytes that never come (truncated).
       REQUIRE(s != ScmDecoder::Status::Complete);
       (s == ScmDecoder::Status::Failed ? failed : truncated) += 1;
+      if (s == ScmDecoder::Status::Failed) ++codes[to_string(d.error_code())];
       // A flip in the magic is a bad magic; in a payload or a CRC, a CRC
       // mismatch; in a chunk header (tag, codec, sizes), any refusal or a
       // wait for more bytes, but never no error at all.
@@ -200,6 +241,11 @@ TEST_CASE("Every single flipped bit of a file is detected", "[format]") {
     }
   WARN(file.size() * 8 << " flips: " << failed << " failed with an error, " << truncated << " truncated");
   CHECK(failed > truncated);
+  test::record_robustness("decoder", "a flipped bit in a .scm",
+                          "every single-bit flip of an adaptive .scm (" + std::to_string(flips) + " flips)",
+                          "none accepted as complete: " + counts_text(codes) + "; " + std::to_string(truncated) +
+                              " left waiting for bytes a longer-looking chunk needs; decoded levels always the true "
+                              "ones; 0 crashes");
 }
 
 TEST_CASE("Hostile files are refused before anything large is allocated", "[format]") {
@@ -207,16 +253,21 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   const Bytes file = encode_scm(h);
   const std::vector<std::size_t> ends = chunk_ends(file);
   // Refused with `code`; the message names the chunk or field (`names`).
-  auto refused = [](const Bytes& bytes, ScmDecodeError code, const std::string& names = "",
-                    const ScmLimits& limits = {}) {
+  // Recorded as `case_name`: a count over a limit under limits, the rest
+  // under the decoder.
+  auto refused = [](const std::string& case_name, const Bytes& bytes, ScmDecodeError code,
+                    const std::string& names = "", const ScmLimits& limits = {}) {
     ScmDecoder d(limits);
     const ScmDecoder::Status s = d.feed(bytes.data(), bytes.size());
     INFO("expected " << to_string(code) << ", got " << to_string(d.error_code()) << ": " << d.error());
     CHECK(s == ScmDecoder::Status::Failed);
     CHECK(d.error_code() == code);
     if (!names.empty()) CHECK_THAT(d.error(), Catch::Contains(names));
+    if (code == ScmDecodeError::LimitExceeded)
+      test::record_robustness("limits", kOverLimits, case_name, decoder_outcome(d));
+    else test::record_robustness("decoder", kHostile, case_name, decoder_outcome(d));
   };
-  refused(Bytes{'P', 'L', 'Y', '\n'}, ScmDecodeError::BadMagic);
+  refused("not a .scm: 'PLY\\n'", Bytes{'P', 'L', 'Y', '\n'}, ScmDecodeError::BadMagic);
   // A HEAD announcing a huge base mesh.
   Bytes head(file.begin() + 8 + 16, file.begin() + static_cast<std::ptrdiff_t>(ends[0]) - 4);
   Bytes huge = head;
@@ -225,7 +276,7 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   Bytes f1 = magic;
   const Bytes c1 = make_chunk("HEAD", huge, static_cast<std::uint32_t>(huge.size()));
   f1.insert(f1.end(), c1.begin(), c1.end());
-  refused(f1, ScmDecodeError::LimitExceeded, "HEAD");
+  refused("a HEAD announcing 2.1e9 base vertices", f1, ScmDecodeError::LimitExceeded, "HEAD");
   // Version 4.0: an unknown major version.
   Bytes v2 = head;
   v2[0] = 4;
@@ -233,7 +284,7 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   Bytes f2 = magic;
   const Bytes c2 = make_chunk("HEAD", v2, static_cast<std::uint32_t>(v2.size()));
   f2.insert(f2.end(), c2.begin(), c2.end());
-  refused(f2, ScmDecodeError::UnsupportedVersion, "version 4.0");
+  refused("version 4.0", f2, ScmDecodeError::UnsupportedVersion, "version 4.0");
   // Byte 71, the tangent shift: only with position coding 2, at most 8.
   // (This file is lossless, coding 0.)
   auto with_head_byte = [&](std::size_t at, std::uint8_t value) {
@@ -244,7 +295,7 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
     f.insert(f.end(), c.begin(), c.end());
     return f;
   };
-  refused(with_head_byte(71, 1), ScmDecodeError::BadHeader, "tangent shift");
+  refused("a tangent shift in a lossless file", with_head_byte(71, 1), ScmDecodeError::BadHeader, "tangent shift");
   // The bounding box (bytes 20-67): finite, min <= max, in every coding.
   auto with_head_f64 = [&](std::size_t at, double value) {
     Bytes changed = head;
@@ -254,9 +305,10 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
     f.insert(f.end(), c.begin(), c.end());
     return f;
   };
-  refused(with_head_f64(20, std::nan("")), ScmDecodeError::InvalidValue, "bounding box");
-  refused(with_head_f64(52, std::numeric_limits<double>::infinity()), ScmDecodeError::InvalidValue, "bounding box");
-  refused(with_head_f64(44, -1e300), ScmDecodeError::InvalidValue, "min <= max");
+  refused("a NaN in the bounding box", with_head_f64(20, std::nan("")), ScmDecodeError::InvalidValue, "bounding box");
+  refused("an Inf in the bounding box", with_head_f64(52, std::numeric_limits<double>::infinity()),
+          ScmDecodeError::InvalidValue, "bounding box");
+  refused("a bounding box with min > max", with_head_f64(44, -1e300), ScmDecodeError::InvalidValue, "min <= max");
   // A quantized level's bytes per coefficient: 1 to 4. (Byte 20 of a LEVL
   // payload: after level, error and step.)
   {
@@ -273,7 +325,8 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
       Bytes f(quantized.begin(), quantized.begin() + static_cast<std::ptrdiff_t>(q_ends[1]));
       const Bytes c = make_chunk("LEVL", payload, static_cast<std::uint32_t>(payload.size()));
       f.insert(f.end(), c.begin(), c.end());
-      refused(f, ScmDecodeError::CorruptChunk, "LEVL 1");
+      refused("a quantized level of " + std::to_string(k) + " bytes per coefficient", f, ScmDecodeError::CorruptChunk,
+              "LEVL 1");
     }
   }
   {
@@ -283,24 +336,27 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
     Bytes f = magic;
     const Bytes c = make_chunk("HEAD", coding2, static_cast<std::uint32_t>(coding2.size()));
     f.insert(f.end(), c.begin(), c.end());
-    refused(f, ScmDecodeError::BadHeader, "tangent shift");
+    refused("a tangent shift over the maximum", f, ScmDecodeError::BadHeader, "tangent shift");
   }
   // A decompression bomb: a LEVL claiming 4 GB of raw data.
   Bytes bomb(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[1]));
   const Bytes c3 = make_chunk("LEVL", Bytes(100, 0), 0xffffffffu, 1);
   bomb.insert(bomb.end(), c3.begin(), c3.end());
-  refused(bomb, ScmDecodeError::CorruptChunk, "LEVL");
+  refused("a LEVL claiming 4 GB inflated from 100 bytes", bomb, ScmDecodeError::CorruptChunk, "LEVL");
   // A CRC mismatch.
   Bytes crc = file;
   crc[ends[1] - 1] ^= 0x40;
-  refused(crc, ScmDecodeError::CorruptChunk, "CRC-32");
+  refused("a CRC mismatch", crc, ScmDecodeError::CorruptChunk, "CRC-32");
   // An unknown critical chunk; an unknown ancillary one is skipped.
-  refused(splice(file, ends[1], make_chunk("XTRA", Bytes(5, 1), 5)), ScmDecodeError::Unsupported, "XTRA");
+  refused("an unknown critical chunk", splice(file, ends[1], make_chunk("XTRA", Bytes(5, 1), 5)),
+          ScmDecodeError::Unsupported, "XTRA");
   {
     ScmDecoder d;
     const Bytes with_note = splice(file, ends[1], make_chunk("note", Bytes(5, 1), 5));
     CHECK(d.feed(with_note.data(), with_note.size()) == ScmDecoder::Status::Complete);
     check_same_levels(h, d.hierarchy(), h.finest_level());
+    test::record_robustness("decoder", kHostile, "an unknown ancillary chunk",
+                            decoder_outcome(d) + ": skipped, every level as encoded");
   }
   // Found by the fuzzer: an empty first feed, and a base of two triangles
   // on the same three vertices (each directed edge once, yet refining both
@@ -309,26 +365,33 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
     ScmDecoder d;
     CHECK(d.feed(nullptr, 0) == ScmDecoder::Status::NeedMore);
     CHECK(d.feed(file) == ScmDecoder::Status::Complete);
+    test::record_robustness("decoder", kHostile, "an empty first feed",
+                            "NeedMore, then the whole file " + decoder_outcome(d));
   }
   {
     TriangleMesh pillow;
     pillow.points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
     pillow.triangles = {{0, 1, 2}, {2, 1, 0}};
     CHECK_THROWS_WITH(hierarchy_from_masks(pillow, {}), Catch::Contains("the same three vertices"));
+    test::record_robustness("decoder", kHostile, "a base of two triangles on the same three vertices",
+                            "refused by hierarchy_from_masks, naming 'the same three vertices'");
   }
   // Bytes after END.
   Bytes tail = file;
   tail.push_back(0);
-  refused(tail, ScmDecodeError::TrailingBytes);
+  refused("a byte after END", tail, ScmDecodeError::TrailingBytes);
   // Rules an independent decoder written from the spec asked to be stated:
   // a tag must start with a letter; an ancillary chunk is not inflated (so
   // bad zlib inside it is no error); nothing may follow a zlib stream in
   // its payload; a stated error is NaN or a distance >= 0.
-  refused(splice(file, ends[1], make_chunk(" ote", Bytes(5, 1), 5)), ScmDecodeError::CorruptChunk);
+  refused("a tag not starting with a letter", splice(file, ends[1], make_chunk(" ote", Bytes(5, 1), 5)),
+          ScmDecodeError::CorruptChunk);
   {
     ScmDecoder d;
     const Bytes odd = splice(file, ends[1], make_chunk("note", Bytes(5, 1), 50, 1));
     CHECK(d.feed(odd.data(), odd.size()) == ScmDecoder::Status::Complete);
+    test::record_robustness("decoder", kHostile, "an ancillary chunk claiming zlib over bytes that are not",
+                            decoder_outcome(d) + ": skipped unread");
   }
   {
     // The BASE payload re-deflated with a byte after the stream.
@@ -346,14 +409,14 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
     Bytes trailing(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[0]));
     const Bytes c = make_chunk("BASE", z, static_cast<std::uint32_t>(raw.size()), 1);
     trailing.insert(trailing.end(), c.begin(), c.end());
-    refused(trailing, ScmDecodeError::CorruptChunk, "BASE");
+    refused("a byte after the zlib stream of BASE", trailing, ScmDecodeError::CorruptChunk, "BASE");
     // The same payload with a negative error bound (its first 8 bytes).
     const double minus_one = -1.0;
     std::memcpy(raw.data(), &minus_one, 8);
     Bytes negative(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[0]));
     const Bytes c5 = make_chunk("BASE", raw, static_cast<std::uint32_t>(raw.size()));
     negative.insert(negative.end(), c5.begin(), c5.end());
-    refused(negative, ScmDecodeError::InvalidValue, "BASE");
+    refused("a negative error bound", negative, ScmDecodeError::InvalidValue, "BASE");
   }
   // An inconsistent mask: level 1 of a base mesh with one refined triangle
   // is fine, but refining two neighbours of an unrefined one is not. Level
@@ -378,31 +441,35 @@ TEST_CASE("Hostile files are refused before anything large is allocated", "[form
   // lacks its coefficients.
   CHECK((d.error_code() == ScmDecodeError::MalformedHierarchy || d.error_code() == ScmDecodeError::CorruptChunk));
   CHECK(d.levels_decoded() == 0);  // the base is still there
+  test::record_robustness("decoder", kHostile, "a level 1 mask refining every other base triangle",
+                          decoder_outcome(d) + "; " + levels_kept(d.levels_decoded()));
 
   // Counts beyond the limits: in HEAD, and a level that refines more than
   // a reader allows (which keeps the levels before it).
-  refused(with_head_byte(8, 22), ScmDecodeError::LimitExceeded, "22 levels");
-  refused(with_head_byte(8, 0), ScmDecodeError::BadHeader, "0 levels");
+  refused("a HEAD announcing 22 levels", with_head_byte(8, 22), ScmDecodeError::LimitExceeded, "22 levels");
+  refused("a HEAD announcing 0 levels", with_head_byte(8, 0), ScmDecodeError::BadHeader, "0 levels");
   {
     ScmLimits few;
     few.max_base_triangles = 4;
-    refused(file, ScmDecodeError::LimitExceeded, "HEAD", few);
+    refused("more base triangles than max_base_triangles (4)", file, ScmDecodeError::LimitExceeded, "HEAD", few);
     ScmLimits small;
     small.max_triangles_per_level = 4 * h.levels[0].triangles.size() - 1;
     ScmDecoder limited(small);
     CHECK(limited.feed(file) == ScmDecoder::Status::Failed);
     CHECK(limited.error_code() == ScmDecodeError::LimitExceeded);
     CHECK(limited.levels_decoded() == 0);
+    test::record_robustness("limits", kOverLimits, "level 1 over max_triangles_per_level",
+                            decoder_outcome(limited) + "; " + levels_kept(limited.levels_decoded()));
   }
   // Chunks out of order: a second BASE, END too early.
   {
     const Bytes base(file.begin() + static_cast<std::ptrdiff_t>(ends[0]),
                      file.begin() + static_cast<std::ptrdiff_t>(ends[1]));
-    refused(splice(file, ends[1], base), ScmDecodeError::MalformedHierarchy, "BASE");
+    refused("a second BASE", splice(file, ends[1], base), ScmDecodeError::MalformedHierarchy, "BASE");
     Bytes early(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[1]));
     const Bytes end = make_chunk("END ", {}, 0);
     early.insert(early.end(), end.begin(), end.end());
-    refused(early, ScmDecodeError::MalformedHierarchy, "END");
+    refused("END before the levels", early, ScmDecodeError::MalformedHierarchy, "END");
   }
 }
 
@@ -426,29 +493,49 @@ TEST_CASE("read_scm reports each class of fault in its code", "[format]") {
   const ScmFile empty = read_bytes(Bytes{});
   CHECK(empty.status == ScmDecoder::Status::Failed);
   CHECK(empty.error_code == ScmDecodeError::BadMagic);
+  // What read_scm said of a damaged file, and the levels it kept.
+  const char* const damaged = "a damaged .scm read with read_scm";
+  auto said = [](const ScmFile& f) {
+    return std::string(to_string(f.error_code)) +
+           (f.error.empty() ? "" : ": '" + scm::test::record_excerpt(f.error) + "'") + "; " +
+           levels_kept(f.hierarchy.finest_level());
+  };
+  test::record_robustness("decoder", damaged, "an empty file", said(empty));
   // Every other prefix: Truncated, with the levels it holds.
+  std::size_t lengths = 0, truncated = 0;
   for (std::size_t n = 1; n < file.size(); n += 7) {
     INFO("prefix of " << n << " bytes");
     const ScmFile f = read_bytes(Bytes(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(n)));
     CHECK(f.status == ScmDecoder::Status::NeedMore);
     CHECK(f.error_code == ScmDecodeError::Truncated);
+    ++lengths;
+    if (f.error_code == ScmDecodeError::Truncated) ++truncated;
   }
+  test::record_robustness("decoder", damaged,
+                          "every 7th truncation of an adaptive .scm (" + std::to_string(lengths) + " lengths)",
+                          std::to_string(truncated) + " of " + std::to_string(lengths) +
+                              " reported as Truncated with the levels they hold; 0 crashes");
   const ScmFile cut = read_bytes(Bytes(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(ends[2])));
   CHECK(cut.error_code == ScmDecodeError::Truncated);
   CHECK(cut.hierarchy.finest_level() == 1);
+  test::record_robustness("decoder", damaged, "cut after LEVL 1", said(cut));
   Bytes extra = file;
   extra.push_back(0);
   const ScmFile trailing = read_bytes(extra);
   CHECK(trailing.status == ScmDecoder::Status::Failed);
   CHECK(trailing.error_code == ScmDecodeError::TrailingBytes);
   CHECK(trailing.hierarchy.finest_level() == h.finest_level());  // every level is still there
+  test::record_robustness("decoder", damaged, "a byte after END", said(trailing));
   Bytes flipped = file;
   flipped[ends[3] - 9] ^= 1;  // in the payload of LEVL 2
   const ScmFile corrupt = read_bytes(flipped);
   CHECK(corrupt.error_code == ScmDecodeError::CorruptChunk);
   CHECK(corrupt.hierarchy.finest_level() == 1);
   CHECK_THAT(corrupt.error, Catch::Contains("LEVL"));
-  CHECK(read_bytes(Bytes{'P', 'L', 'Y'}).error_code == ScmDecodeError::BadMagic);
+  test::record_robustness("decoder", damaged, "a flipped bit in the payload of LEVL 2", said(corrupt));
+  const ScmFile ply = read_bytes(Bytes{'P', 'L', 'Y'});
+  CHECK(ply.error_code == ScmDecodeError::BadMagic);
+  test::record_robustness("decoder", damaged, "not a .scm: 'PLY'", said(ply));
 }
 
 TEST_CASE("The reference files in tests/data decode to their expected meshes", "[format]") {
@@ -794,14 +881,19 @@ TEST_CASE("Every single flipped bit of a file with attributes is detected", "[fo
   const Bytes file = encode_scm(h, o, attributes_of(h));
   ScmDecoder whole;
   REQUIRE(decode(file, whole) == ScmDecoder::Status::Complete);
-  std::size_t complete = 0;
+  std::size_t complete = 0, flips = 0;
   for (std::size_t bit = 0; bit < 8 * file.size(); ++bit) {
+    ++flips;
     Bytes flipped = file;
     flipped[bit / 8] ^= static_cast<std::uint8_t>(1u << (bit % 8));
     ScmDecoder d;
     if (decode(flipped, d) == ScmDecoder::Status::Complete) ++complete;
   }
   CHECK(complete == 0);
+  test::record_robustness(
+      "decoder", "a flipped bit in a .scm",
+      "every single-bit flip of a quantized .scm with attributes (" + std::to_string(flips) + " flips)",
+      std::to_string(complete) + " decoded as complete; 0 crashes");
 }
 
 TEST_CASE("A Draco-coded base mesh decodes to the same hierarchy as the plain one", "[format]") {
@@ -841,16 +933,27 @@ TEST_CASE("A Draco-coded base mesh decodes to the same hierarchy as the plain on
     CHECK(b.size() - chunk_ends(b)[1] == a.size() - chunk_ends(a)[1]);
     // Every flipped bit of the Draco chunk is caught.
     const std::vector<std::size_t> ends = chunk_ends(b);
-    std::size_t complete = 0;
+    std::size_t complete = 0, flips = 0, past_header = 0, corrupt = 0;
     for (std::size_t bit = 8 * ends[0]; bit < 8 * ends[1]; ++bit) {
+      ++flips;
       Bytes flipped = b;
       flipped[bit / 8] ^= static_cast<std::uint8_t>(1u << (bit % 8));
       ScmDecoder d;
       if (decode(flipped, d) != ScmDecoder::Status::Failed) ++complete;
       // Past the chunk header, only the CRC-32 can tell.
-      if (bit >= 8 * (ends[0] + 16)) CHECK(d.error_code() == ScmDecodeError::CorruptChunk);
+      if (bit >= 8 * (ends[0] + 16)) {
+        CHECK(d.error_code() == ScmDecodeError::CorruptChunk);
+        ++past_header;
+        if (d.error_code() == ScmDecodeError::CorruptChunk) ++corrupt;
+      }
     }
     CHECK(complete == 0);
+    test::record_robustness("decoder", "a flipped bit in a .scm",
+                            std::string("every single-bit flip of the Draco BASE chunk of ") + name + " (" +
+                                std::to_string(flips) + " flips)",
+                            std::to_string(flips - complete) + " of " + std::to_string(flips) +
+                                " Failed; past the chunk header " + std::to_string(corrupt) + " of " +
+                                std::to_string(past_header) + " CorruptChunk (the CRC-32); 0 crashes");
   }
   ScmEncodeOptions lossless;
   lossless.base_coding = ScmBaseCoding::Draco;

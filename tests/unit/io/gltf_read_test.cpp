@@ -7,6 +7,7 @@
 #include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
 #include "scm/topology/validate.h"
+#include "support/robustness_record.h"
 #include "support/temp_files.h"
 #include "support/test_meshes.h"
 
@@ -166,6 +167,26 @@ std::string read_error(const std::string& path, const GltfReadOptions& options =
 }
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+/// Records a file the glTF and Draco readers refused with `message`.
+void record_refused(const std::string& bad_input_class, const std::string& case_name, const std::string& message,
+                    const TempDir& dir, const std::string& area = "readers") {
+  scm::test::record_robustness(area, bad_input_class, case_name,
+                               "Error(Io): '" + scm::test::record_excerpt(message) + "'");
+}
+
+/// The first of a mesh's warnings that holds `part` ("" if none does).
+std::string warning_with(const RawMesh& m, const std::string& part) {
+  for (const std::string& w : m.warnings)
+    if (contains(w, part)) return w;
+  return "";
+}
+
+/// The bad-input classes of this file's records.
+const char* const kNotGltf = "a file that is missing or no glTF";
+const char* const kInconsistent = "a glTF accessor, bufferView or node that cannot be";
+const char* const kNotTriangles = "glTF points or lines, not triangles";
+const char* const kBadDraco = "a Draco stream that does not fit or decode";
 
 }  // namespace
 
@@ -521,7 +542,9 @@ TEST_CASE("gltf_read: a cycle in the node hierarchy is refused", "[io][gltf][err
   b.model.nodes[a].children = {c};
   b.scene({a});
   b.write(dir.file("cycle.gltf"));
-  CHECK(contains(read_error(dir.file("cycle.gltf")), "cycle"));
+  const std::string message = read_error(dir.file("cycle.gltf"));
+  CHECK(contains(message, "cycle"));
+  record_refused(kInconsistent, "a cycle in the node hierarchy", message, dir);
 }
 
 // ---------------------------------------------------------------------------
@@ -605,6 +628,7 @@ TEST_CASE("gltf_read: points and lines are refused by name", "[io][gltf][errors]
   b.write(dir.file("lines.glb"));
   const std::string message = read_error(dir.file("lines.glb"));
   CHECK(message == dir.file("lines.glb") + ": primitive 0 of mesh 0 'x' is LINES: only triangles can be remeshed");
+  record_refused(kNotTriangles, "a LINES primitive alone", message, dir);
 
   // Beside a triangle primitive, merged: left out with a warning.
   ModelBuilder mixed;
@@ -618,10 +642,16 @@ TEST_CASE("gltf_read: points and lines are refused by name", "[io][gltf][errors]
   CHECK(std::any_of(m.warnings.begin(), m.warnings.end(), [](const std::string& w) {
     return contains(w, "primitive 0 of mesh 0 'mixed' is POINTS: only triangles can be remeshed");
   }));
+  scm::test::record_robustness("readers", kNotTriangles, "a POINTS primitive beside a triangle one",
+                               "the triangles read (" + std::to_string(m.faces.size()) + " faces), the points left " +
+                                   "out with a warning: '" + scm::test::record_excerpt(warning_with(m, "is POINTS")) +
+                                   "'");
   // Selected by itself, the points primitive is refused.
   GltfReadOptions points;
   points.primitive = 0;
-  CHECK(contains(read_error(dir.file("mixed.glb"), points), "is POINTS: only triangles can be remeshed"));
+  const std::string points_only = read_error(dir.file("mixed.glb"), points);
+  CHECK(contains(points_only, "is POINTS: only triangles can be remeshed"));
+  record_refused(kNotTriangles, "a POINTS primitive selected alone", points_only, dir);
 }
 
 // ---------------------------------------------------------------------------
@@ -772,13 +802,18 @@ TEST_CASE("gltf_read: an unsupported optional extension is a warning, an unsuppo
   CHECK(std::any_of(mesh.warnings.begin(), mesh.warnings.end(), [](const std::string& w) {
     return contains(w, "KHR_texture_transform is not supported: ignored");
   }));
+  scm::test::record_robustness("readers", "an unsupported glTF extension", "KHR_texture_transform, optional",
+                               "read (" + std::to_string(mesh.faces.size()) + " faces) with a warning: '" +
+                                   scm::test::record_excerpt(warning_with(mesh, "KHR_texture_transform")) + "'");
 
   b.model.extensionsUsed = {"KHR_texture_transform", "EXT_unknown_thing"};
   b.model.extensionsRequired = {"KHR_texture_transform", "EXT_unknown_thing"};
   b.write(dir.file("required.glb"));
-  CHECK(read_error(dir.file("required.glb")) ==
-        dir.file("required.glb") +
-            ": requires extensions this reader does not support: KHR_texture_transform, EXT_unknown_thing");
+  const std::string required = read_error(dir.file("required.glb"));
+  CHECK(required == dir.file("required.glb") +
+                        ": requires extensions this reader does not support: KHR_texture_transform, EXT_unknown_thing");
+  record_refused("an unsupported glTF extension", "EXT_unknown_thing and KHR_texture_transform, required", required,
+                 dir);
 }
 
 // ---------------------------------------------------------------------------
@@ -788,14 +823,18 @@ TEST_CASE("gltf_read: missing, foreign, truncated and inconsistent files give Er
           "[io][gltf][errors]") {
   TempDir dir;
   const std::string missing = dir.file("missing.glb");
-  CHECK(contains(read_error(missing), missing + ": "));
+  const std::string not_there = read_error(missing);
+  CHECK(contains(not_there, missing + ": "));
+  record_refused(kNotGltf, "missing.glb", not_there, dir);
 
   scm::test::write_bytes(dir.file("text.gltf"), "solid cube\nfacet normal 0 0 1\n");
-  CHECK(read_error(dir.file("text.gltf")) ==
-        dir.file("text.gltf") + ": not a glTF file: neither binary glTF (no 'glTF' magic) nor JSON");
+  const std::string text = read_error(dir.file("text.gltf"));
+  CHECK(text == dir.file("text.gltf") + ": not a glTF file: neither binary glTF (no 'glTF' magic) nor JSON");
+  record_refused(kNotGltf, "an ASCII STL named .gltf", text, dir);
   scm::test::write_bytes(dir.file("object.gltf"), "{\"hello\": 1}");
   const std::string no_asset = read_error(dir.file("object.gltf"));
   CHECK(contains(no_asset, dir.file("object.gltf") + ": not a valid glTF file: tinygltf says: "));
+  record_refused(kNotGltf, "a JSON object without 'asset'", no_asset, dir);
 
   ModelBuilder b;
   b.mesh({b.primitive(b.vec3(kSquare), b.indices16(kSquareTriangles))});
@@ -803,15 +842,17 @@ TEST_CASE("gltf_read: missing, foreign, truncated and inconsistent files give Er
   b.write(dir.file("good.glb"));
   const std::string glb = scm::test::read_bytes(dir.file("good.glb"));
   scm::test::write_bytes(dir.file("cut.glb"), glb.substr(0, glb.size() - 10));
-  CHECK(contains(read_error(dir.file("cut.glb")), dir.file("cut.glb") + ": truncated GLB: its header declares " +
-                                                      std::to_string(glb.size()) + " bytes, the file has " +
-                                                      std::to_string(glb.size() - 10)));
+  const std::string cut = read_error(dir.file("cut.glb"));
+  CHECK(contains(cut, dir.file("cut.glb") + ": truncated GLB: its header declares " + std::to_string(glb.size()) +
+                          " bytes, the file has " + std::to_string(glb.size() - 10)));
+  record_refused("a truncated GLB", "10 bytes short", cut, dir);
 
   b.write(dir.file("split.gltf"));
   std::filesystem::remove(dir.file("split.bin"));
   const std::string no_bin = read_error(dir.file("split.gltf"));
   CHECK(contains(no_bin, dir.file("split.gltf") + ": not a valid glTF file: tinygltf says: "));
   CHECK(contains(no_bin, "split.bin"));
+  record_refused(kNotGltf, "a .gltf whose .bin is missing", no_bin, dir);
 
   // An accessor reaching past its bufferView.
   ModelBuilder overrun;
@@ -820,21 +861,28 @@ TEST_CASE("gltf_read: missing, foreign, truncated and inconsistent files give Er
   overrun.mesh({overrun.primitive(position)});
   overrun.scene_of_all_meshes();
   overrun.write(dir.file("overrun.glb"));
-  CHECK(contains(read_error(dir.file("overrun.glb")),
+  const std::string past_view = read_error(dir.file("overrun.glb"));
+  CHECK(contains(past_view,
                  dir.file("overrun.glb") + ": accessor 0 (POSITION of primitive 0 of mesh 0): needs bytes 0 .. 60"));
+  record_refused(kInconsistent, "an accessor reaching past its bufferView", past_view, dir);
   // A huge count is refused before anything is allocated.
   overrun.model.accessors[position].count = std::size_t(1) << 40;
   overrun.write(dir.file("huge.glb"));
-  CHECK(contains(read_error(dir.file("huge.glb")),
+  const std::string huge = read_error(dir.file("huge.glb"));
+  CHECK(contains(huge,
                  "accessor 0 (POSITION of primitive 0 of mesh 0): 1099511627776 "
                  "elements, more than the limit"));
+  record_refused("a glTF accessor count beyond the limit", "2^40 positions", huge, dir, "limits");
   // No bufferView: zeros, which no data in the file bounds; a tighter limit.
   ModelBuilder empty;
   const int zeros = empty.accessor(-1, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, std::size_t(1) << 21);
   empty.mesh({empty.primitive(zeros, empty.indices16({0, 1, 2}))});  // (a GLB's BIN chunk may not be empty)
   empty.scene_of_all_meshes();
   empty.write(dir.file("zeros.glb"));
-  CHECK(contains(read_error(dir.file("zeros.glb")), "2097152 elements and no bufferView: more than the limit"));
+  const std::string zeros_error = read_error(dir.file("zeros.glb"));
+  CHECK(contains(zeros_error, "2097152 elements and no bufferView: more than the limit"));
+  record_refused("a glTF accessor count beyond the limit", "2^21 positions without a bufferView", zeros_error, dir,
+                 "limits");
   // An attribute with another count than POSITION.
   ModelBuilder counts;
   tinygltf::Primitive p = counts.primitive(counts.vec3(kSquare), counts.indices16(kSquareTriangles));
@@ -842,26 +890,34 @@ TEST_CASE("gltf_read: missing, foreign, truncated and inconsistent files give Er
   counts.mesh({p});
   counts.scene_of_all_meshes();
   counts.write(dir.file("counts.glb"));
-  CHECK(contains(read_error(dir.file("counts.glb")),
+  const std::string other_count = read_error(dir.file("counts.glb"));
+  CHECK(contains(other_count,
                  "accessor 2 (NORMAL of primitive 0 of mesh 0) has 3 elements, but the primitive has 4 vertices"));
+  record_refused(kInconsistent, "NORMAL with another count than POSITION", other_count, dir);
   // An index naming no vertex, and an accessor that does not exist.
   ModelBuilder bad_index;
   bad_index.mesh({bad_index.primitive(bad_index.vec3(kSquare), bad_index.indices16({0, 1, 4}))});
   bad_index.scene_of_all_meshes();
   bad_index.write(dir.file("index.glb"));
-  CHECK(contains(read_error(dir.file("index.glb")), "holds index 4, but the primitive has 4 vertices"));
+  const std::string index = read_error(dir.file("index.glb"));
+  CHECK(contains(index, "holds index 4, but the primitive has 4 vertices"));
+  record_refused(kInconsistent, "an index naming no vertex", index, dir);
   bad_index.model.meshes[0].primitives[0].attributes["NORMAL"] = 17;
   bad_index.write(dir.file("accessor.glb"));
-  CHECK(contains(read_error(dir.file("accessor.glb")),
+  const std::string no_accessor = read_error(dir.file("accessor.glb"));
+  CHECK(contains(no_accessor,
                  "accessor 17 (NORMAL of primitive 0 of mesh 0): there is no "
                  "such accessor"));
+  record_refused(kInconsistent, "an accessor that does not exist", no_accessor, dir);
   // A bufferView reaching past its buffer.
   ModelBuilder view;
   view.mesh({view.primitive(view.vec3(kSquare))});
   view.scene_of_all_meshes();
   view.model.bufferViews[0].byteOffset = 40;
   view.write(dir.file("view.glb"));
-  CHECK(contains(read_error(dir.file("view.glb")), "reaches past the end of buffer 0"));
+  const std::string past_buffer = read_error(dir.file("view.glb"));
+  CHECK(contains(past_buffer, "reaches past the end of buffer 0"));
+  record_refused(kInconsistent, "a bufferView reaching past its buffer", past_buffer, dir);
 }
 
 TEST_CASE("gltf_read: every prefix and many corruptions of a GLB are refused or read, never a crash",
@@ -883,8 +939,9 @@ TEST_CASE("gltf_read: every prefix and many corruptions of a GLB are refused or 
   b.write(dir.file("good.glb"));
   const std::string glb = scm::test::read_bytes(dir.file("good.glb"));
   const std::string path = dir.file("bad.glb");
-  std::size_t refused = 0;
+  std::size_t lengths = 0, refused = 0;
   for (std::size_t n = 0; n < glb.size(); ++n) {
+    ++lengths;
     scm::test::write_bytes(path, glb.substr(0, n));
     try {
       scm::read_gltf(path);
@@ -894,8 +951,13 @@ TEST_CASE("gltf_read: every prefix and many corruptions of a GLB are refused or 
     }
   }
   CHECK(refused == glb.size());  // a GLB without its end is never complete
+  scm::test::record_robustness(
+      "readers", "a truncated GLB", "every truncation of a textured GLB (" + std::to_string(lengths) + " lengths)",
+      std::to_string(refused) + " of " + std::to_string(lengths) + " refused with an Error naming the file; 0 crashes");
   std::mt19937 random(7);
+  std::size_t trials = 0, read = 0, refused_io = 0;
   for (int trial = 0; trial < 300; ++trial) {
+    ++trials;
     std::string bytes = glb;
     for (int k = 0; k < 3; ++k) bytes[random() % bytes.size()] = static_cast<char>(random());
     scm::test::write_bytes(path, bytes);
@@ -903,10 +965,16 @@ TEST_CASE("gltf_read: every prefix and many corruptions of a GLB are refused or 
       const RawMesh mesh = scm::read_gltf(path);
       for (const auto& f : mesh.faces)
         for (int v : f) REQUIRE((v >= 0 && static_cast<std::size_t>(v) < mesh.points.size()));
+      ++read;
     } catch (const scm::Error& e) {
       REQUIRE(e.code() == scm::ErrorCode::Io);
+      ++refused_io;
     }
   }
+  scm::test::record_robustness("readers", "a corrupted GLB",
+                               "3 random bytes changed in a textured GLB (" + std::to_string(trials) + " copies)",
+                               std::to_string(read) + " read with every index in range, " + std::to_string(refused_io) +
+                                   " refused with Error(Io); 0 crashes");
 }
 
 TEST_CASE("gltf_read: Duck_front_draco.glb decodes to the surface of Duck_front.glb within Draco's quantization",
@@ -1178,13 +1246,17 @@ TEST_CASE("gltf_read: a KHR_draco_mesh_compression primitive takes its attribute
   extension["attributes"] = tinygltf::Value(ids);
   b.model.meshes[0].primitives[0].extensions["KHR_draco_mesh_compression"] = tinygltf::Value(extension);
   b.write(dir.file("bad_id.glb"));
-  CHECK(contains(read_error(dir.file("bad_id.glb")),
+  const std::string bad_id = read_error(dir.file("bad_id.glb"));
+  CHECK(contains(bad_id,
                  "TEXCOORD_0 is Draco attribute 17, which the Draco stream does "
                  "not have"));
+  record_refused(kBadDraco, "a glTF attribute id the Draco stream does not have", bad_id, dir);
   // Bytes that are not Draco.
   b.model.buffers[0].data.assign(b.model.buffers[0].data.size(), 0x5a);
   b.write(dir.file("garbage.glb"));
-  CHECK(contains(read_error(dir.file("garbage.glb")), "not a Draco bit-stream"));
+  const std::string garbage = read_error(dir.file("garbage.glb"));
+  CHECK(contains(garbage, "not a Draco bit-stream"));
+  record_refused(kBadDraco, "a required Draco extension over bytes that are not Draco", garbage, dir);
 }
 
 TEST_CASE("gltf_read: read_drc reads a Draco mesh welded or as stored, and refuses a point cloud by name",
@@ -1223,9 +1295,11 @@ TEST_CASE("gltf_read: read_drc reads a Draco mesh welded or as stored, and refus
     CHECK(e.code() == scm::ErrorCode::Io);
     CHECK(std::string(e.what()) ==
           dir.file("cloud.drc") + ": a Draco point cloud, not a triangle mesh: only triangle meshes can be remeshed");
+    record_refused(kBadDraco, "a .drc point cloud", e.what(), dir);
   }
   scm::test::write_bytes(dir.file("text.drc"), "DRACO? no.");
   CHECK_THROWS_AS(scm::read_drc(dir.file("text.drc")), scm::Error);
+  scm::test::record_robustness("readers", kBadDraco, "a .drc of 10 bytes of text", "scm::Error thrown");
 }
 #endif
 
@@ -1309,6 +1383,14 @@ TEST_CASE("gltf_read: a 16-bit PNG becomes RGBA8; a missing or broken image leav
   };
   CHECK(warned("image 1 (missing.png) could not be loaded: the textures using it are left out"));
   CHECK(warned("image 2: not a PNG or JPEG image"));
+  auto record_left_out = [&](const std::string& case_name, const std::string& part) {
+    scm::test::record_robustness("readers", "a glTF texture image that cannot be had", case_name,
+                                 "the mesh read (" + std::to_string(mesh.faces.size()) +
+                                     " faces), the texture left out with a warning: '" +
+                                     scm::test::record_excerpt(warning_with(mesh, part)) + "'");
+  };
+  record_left_out("an image file that is missing", "image 1");
+  record_left_out("an embedded image that is no PNG or JPEG", "image 2");
 }
 
 TEST_CASE("gltf_read: an optional Draco extension that does not decode falls back to the uncompressed accessors",
@@ -1333,6 +1415,9 @@ TEST_CASE("gltf_read: an optional Draco extension that does not decode falls bac
   REQUIRE(m.warnings.size() == 1);
   CHECK(contains(m.warnings[0], SCM_WITH_DRACO ? "not a Draco bit-stream" : "no Draco decoder"));
   CHECK(contains(m.warnings[0], "uncompressed fallback is read"));
+  scm::test::record_robustness("readers", kBadDraco, "an optional Draco extension over bytes that are not Draco",
+                               "the uncompressed fallback read (" + std::to_string(m.faces.size()) +
+                                   " faces) with a warning: '" + scm::test::record_excerpt(m.warnings[0]) + "'");
 }
 
 TEST_CASE("gltf_read: a byteStride shorter than an element, and a mesh the scene does not place",
@@ -1344,9 +1429,11 @@ TEST_CASE("gltf_read: a byteStride shorter than an element, and a mesh the scene
   b.mesh({b.primitive(position)});
   b.scene_of_all_meshes();
   b.write(dir.file("stride.glb"));
-  CHECK(contains(read_error(dir.file("stride.glb")),
+  const std::string stride = read_error(dir.file("stride.glb"));
+  CHECK(contains(stride,
                  "accessor 0 (POSITION of primitive 0 of mesh 0): byteStride 8 of bufferView 0 is smaller than an "
                  "element (12 bytes)"));
+  record_refused(kInconsistent, "a byteStride shorter than an element", stride, dir);
 
   // Mesh 1 is in no node: selected by name it is taken in its own space.
   ModelBuilder unplaced;

@@ -7,6 +7,7 @@
 #include "scm/core/error.h"
 #include "scm/topology/validate.h"
 #include "support/read_errors.h"
+#include "support/robustness_record.h"
 #include "support/temp_files.h"
 #include "support/test_meshes.h"
 
@@ -48,6 +49,28 @@ ErrorCode read_error(const std::string& path) {
 }
 
 using scm::test::read_error_message;
+using scm::test::record_robustness;
+
+/// The first line of a message without `dir`'s path (a record reads the
+/// same from run to run), cut for a record.
+std::string excerpt(std::string message, const TempDir& dir) {
+  const std::string prefix = dir.path().string() + "/";
+  for (std::size_t at; (at = message.find(prefix)) != std::string::npos;) message.erase(at, prefix.size());
+  message = message.substr(0, message.find('\n'));
+  return message.size() > 100 ? message.substr(0, 100) + "..." : message;
+}
+
+/// Records a bad file of the readers' that read_raw_mesh refused with `message`.
+void record_refused(const std::string& bad_input_class, const std::string& case_name, const std::string& message,
+                    const TempDir& dir) {
+  record_robustness("readers", bad_input_class, case_name, "Error(Io): '" + excerpt(message, dir) + "'");
+}
+
+/// Records a family of truncated files: `refused` of `lengths` prefixes were Error(Io).
+void record_truncations(const std::string& case_name, std::size_t lengths, std::size_t refused) {
+  record_robustness("readers", "a truncated file", case_name,
+                    std::to_string(refused) + " of " + std::to_string(lengths) + " refused with Error(Io); 0 crashes");
+}
 
 /// A grid whose coordinates need all 17 digits: a large offset, thirds,
 /// sevenths, a subnormal and a negative zero.
@@ -200,6 +223,8 @@ TEST_CASE("a NaN coordinate survives OBJ writing and reading so validation can n
   const scm::TopologyReport report = scm::analyze_mesh(back);
   REQUIRE(!report.errors.empty());
   CHECK(report.errors[0] == "vertex 2 has NaN coordinates: fix or remove them before remeshing");
+  record_robustness("readers", "a NaN coordinate", "nan.obj, written and read back",
+                    "read as NaN, for validation to name: '" + excerpt(report.errors[0], dir) + "'");
 }
 
 // ---------------------------------------------------------------------------
@@ -230,21 +255,29 @@ TEST_CASE("OBJ reader keeps every face as written and resolves all index forms",
   CHECK(report.n_repeated_index_faces == 1);
   CHECK(report.n_bad_indices == 1);
   CHECK(report.n_non_triangles == 1);
+  record_robustness(
+      "readers", "OBJ faces that only validation can judge", "a repeated, an out-of-range and a quad face",
+      "kept as written (" + std::to_string(raw.faces.size()) + " faces); validation counts " +
+          std::to_string(report.n_repeated_index_faces) + " repeated-index, " + std::to_string(report.n_bad_indices) +
+          " bad-index, " + std::to_string(report.n_non_triangles) + " non-triangle");
 }
 
 TEST_CASE("OBJ lines cut off or malformed are Error(Io) naming file and line", "[io]") {
   TempDir dir;
   const std::string good = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-  scm::test::check_read_errors(dir, "cut.obj", good,
-                               {
-                                   {"v 0.5 1", "line 4: vertex 3 has only 2 coordinates"},
-                                   {"v 0.5 1 abc", "line 4: cannot parse 'abc' as a coordinate"},
-                                   {"f 1 2", "line 4: face 0 has only 2 corners"},
-                                   {"f 1 2 ", "line 4: face 0 has only 2 corners"},
-                                   {"f 1 2 x", "line 4: cannot parse face corner 'x'"},
-                                   {"f 0 1 2", "vertex index 0 (OBJ indices start at 1)"},
-                                   {"f 1 2 99999999999", "out of the supported index range"},
-                               });
+  const std::vector<scm::test::BadFileCase> cases = {
+      {"v 0.5 1", "line 4: vertex 3 has only 2 coordinates"},
+      {"v 0.5 1 abc", "line 4: cannot parse 'abc' as a coordinate"},
+      {"f 1 2", "line 4: face 0 has only 2 corners"},
+      {"f 1 2 ", "line 4: face 0 has only 2 corners"},
+      {"f 1 2 x", "line 4: cannot parse face corner 'x'"},
+      {"f 0 1 2", "vertex index 0 (OBJ indices start at 1)"},
+      {"f 1 2 99999999999", "out of the supported index range"},
+  };
+  scm::test::check_read_errors(dir, "cut.obj", good, cases);
+  for (const scm::test::BadFileCase& c : cases)
+    record_robustness("readers", "an OBJ line cut off or malformed", std::string("'") + c.tail + "' as line 4",
+                      std::string("Error(Io) naming the file, with '") + c.message_part + "'");
 }
 
 TEST_CASE("text files with a byte-order mark, long continued statements and unknown keywords", "[io]") {
@@ -257,12 +290,22 @@ TEST_CASE("text files with a byte-order mark, long continued statements and unkn
   CHECK(obj.points.size() == 3);
   CHECK(obj.faces == std::vector<std::vector<int>>{{0, 1, 2}});
   CHECK(obj.warnings.empty());
+  record_robustness("readers", "a byte-order mark", "bom.obj",
+                    "read as without it: " + std::to_string(obj.points.size()) + " vertices, " +
+                        std::to_string(obj.faces.size()) + " face, " + std::to_string(obj.warnings.size()) +
+                        " warnings");
   write_bytes(dir.file("bom.off"), bom + "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
-  CHECK(scm::read_raw_mesh(dir.file("bom.off")).faces.size() == 1);
+  const std::size_t off_faces = scm::read_raw_mesh(dir.file("bom.off")).faces.size();
+  CHECK(off_faces == 1);
+  record_robustness("readers", "a byte-order mark", "bom.off",
+                    "read as without it: " + std::to_string(off_faces) + " face");
   write_bytes(dir.file("bom.stl"), bom +
                                        "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
                                        "vertex 0 1 0\nendloop\nendfacet\nendsolid s\n");
-  CHECK(scm::read_raw_mesh(dir.file("bom.stl")).faces.size() == 1);
+  const std::size_t stl_faces = scm::read_raw_mesh(dir.file("bom.stl")).faces.size();
+  CHECK(stl_faces == 1);
+  record_robustness("readers", "a byte-order mark", "bom.stl (ASCII)",
+                    "read as without it: " + std::to_string(stl_faces) + " face");
 
   // One face of 200,000 corners continued over 200,000 lines (joined in
   // linear time: quadratic joining took 45 s on 800 KB).
@@ -275,6 +318,8 @@ TEST_CASE("text files with a byte-order mark, long continued statements and unkn
   REQUIRE(joined.faces.size() == 1);
   CHECK(joined.faces[0].size() == static_cast<std::size_t>(n));
   CHECK(joined.faces[0][n - 1] == (n - 1) % 3);
+  record_robustness("readers", "an OBJ statement continued over many lines", "one face over 200000 lines",
+                    "read as one face of " + std::to_string(joined.faces[0].size()) + " corners");
 
   // A keyword OBJ does not define is skipped with a warning naming it.
   write_bytes(dir.file("odd.obj"), "v 0 0 0\nv 1 0 0\nvv 0 1 0\nv 0 1 0\nf 1 2 3\nfrobnicate\n");
@@ -282,13 +327,16 @@ TEST_CASE("text files with a byte-order mark, long continued statements and unkn
   CHECK(odd.points.size() == 3);
   REQUIRE(odd.warnings.size() == 1);
   CHECK(odd.warnings[0] == "2 line(s) with a keyword OBJ does not define skipped ('vv' on line 3)");
+  record_robustness("readers", "an unknown OBJ keyword", "'vv' and 'frobnicate'",
+                    "skipped with a warning: '" + excerpt(odd.warnings[0], dir) + "'");
 }
 
 TEST_CASE("counts that do not match the data are Error(Io): OFF with more faces, binary STL headed 'solid'", "[io]") {
   TempDir dir;
   write_bytes(dir.file("more.off"), "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n");
-  CHECK(read_error_message(dir.file("more.off")).find("line 7: more data after the 3 vertices and 1 faces") !=
-        std::string::npos);
+  const std::string more = read_error_message(dir.file("more.off"));
+  CHECK(more.find("line 7: more data after the 3 vertices and 1 faces") != std::string::npos);
+  record_refused("counts that do not match the data", "OFF declaring 1 face, holding 2", more, dir);
   write_bytes(dir.file("trailing_comment.off"), "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n\n# end\n\n");
   CHECK(scm::read_raw_mesh(dir.file("trailing_comment.off")).faces.size() == 1);
 
@@ -300,7 +348,9 @@ TEST_CASE("counts that do not match the data are Error(Io): OFF with more faces,
   binary.append(reinterpret_cast<const char*>(&one), 4);  // little-endian host assumed by this test
   binary.append(49, '\0');
   write_bytes(dir.file("short.stl"), binary);
-  CHECK(read_error_message(dir.file("short.stl")).find("binary STL of the wrong size") != std::string::npos);
+  const std::string short_stl = read_error_message(dir.file("short.stl"));
+  CHECK(short_stl.find("binary STL of the wrong size") != std::string::npos);
+  record_refused("counts that do not match the data", "binary STL headed 'solid', one byte short", short_stl, dir);
 }
 
 // ---------------------------------------------------------------------------
@@ -316,14 +366,21 @@ TEST_CASE("every truncated prefix of an OFF file is Error(Io)", "[io]") {
   scm::write_mesh(full_path, scm::test::grid_mesh(2, 2));
   const std::string full = read_bytes(full_path);
   REQUIRE(full.back() == '\n');
+  std::size_t lengths = 0, refused = 0;
   for (std::size_t n = 0; n + 1 < full.size(); ++n) {
     INFO("prefix of " << n << " bytes");
     const std::string path = dir.file("cut.off");
     write_bytes(path, full.substr(0, n));
-    CHECK(read_error(path) == ErrorCode::Io);
+    const ErrorCode code = read_error(path);
+    CHECK(code == ErrorCode::Io);
+    ++lengths;
+    if (code == ErrorCode::Io) ++refused;
   }
   write_bytes(dir.file("no_newline.off"), full.substr(0, full.size() - 1));
   CHECK(scm::read_raw_mesh(dir.file("no_newline.off")).faces.size() == 8);
+  record_truncations(
+      "every truncation of an OFF file short of its last newline (" + std::to_string(lengths) + " lengths)", lengths,
+      refused);
 }
 
 TEST_CASE("every truncated prefix of a binary PLY file is Error(Io)", "[io]") {
@@ -331,12 +388,18 @@ TEST_CASE("every truncated prefix of a binary PLY file is Error(Io)", "[io]") {
   const std::string full_path = dir.file("full.ply");
   scm::write_mesh(full_path, scm::test::grid_mesh(2, 2));
   const std::string full = read_bytes(full_path);
+  std::size_t lengths = 0, refused = 0;
   for (std::size_t n = 0; n < full.size(); ++n) {
     INFO("prefix of " << n << " bytes");
     const std::string path = dir.file("cut.ply");
     write_bytes(path, full.substr(0, n));
-    CHECK(read_error(path) == ErrorCode::Io);
+    const ErrorCode code = read_error(path);
+    CHECK(code == ErrorCode::Io);
+    ++lengths;
+    if (code == ErrorCode::Io) ++refused;
   }
+  record_truncations("every truncation of a binary PLY file (" + std::to_string(lengths) + " lengths)", lengths,
+                     refused);
 }
 
 TEST_CASE("every truncated prefix of an ASCII PLY file is Error(Io)", "[io]") {
@@ -350,12 +413,19 @@ TEST_CASE("every truncated prefix of an ASCII PLY file is Error(Io)", "[io]") {
   const RawMesh raw = scm::read_raw_mesh(dir.file("full.ply"));
   CHECK(raw.points.size() == 4);
   CHECK(raw.faces == std::vector<std::vector<int>>{{0, 1, 2}, {0, 2, 3}});
+  std::size_t lengths = 0, refused = 0;
   for (std::size_t n = 0; n + 1 < full.size(); ++n) {
     INFO("prefix of " << n << " bytes");
     const std::string path = dir.file("cut.ply");
     write_bytes(path, full.substr(0, n));
-    CHECK(read_error(path) == ErrorCode::Io);
+    const ErrorCode code = read_error(path);
+    CHECK(code == ErrorCode::Io);
+    ++lengths;
+    if (code == ErrorCode::Io) ++refused;
   }
+  record_truncations(
+      "every truncation of an ASCII PLY file short of its last newline (" + std::to_string(lengths) + " lengths)",
+      lengths, refused);
 }
 
 TEST_CASE("every truncated prefix of an STL file is Error(Io)", "[io]") {
@@ -363,21 +433,34 @@ TEST_CASE("every truncated prefix of an STL file is Error(Io)", "[io]") {
   const TriangleMesh mesh = scm::test::grid_mesh(1, 1);
   scm::write_mesh(dir.file("full.stl"), mesh);
   const std::string binary = read_bytes(dir.file("full.stl"));
+  std::size_t lengths = 0, refused = 0;
   for (std::size_t n = 0; n < binary.size(); ++n) {
     INFO("binary prefix of " << n << " bytes");
     write_bytes(dir.file("cut.stl"), binary.substr(0, n));
-    CHECK(read_error(dir.file("cut.stl")) == ErrorCode::Io);
+    const ErrorCode code = read_error(dir.file("cut.stl"));
+    CHECK(code == ErrorCode::Io);
+    ++lengths;
+    if (code == ErrorCode::Io) ++refused;
   }
+  record_truncations("every truncation of a binary STL file (" + std::to_string(lengths) + " lengths)", lengths,
+                     refused);
   const std::string ascii =
       "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n"
       "endsolid s\n";
   write_bytes(dir.file("full_ascii.stl"), ascii);
   CHECK(scm::read_raw_mesh(dir.file("full_ascii.stl")).faces.size() == 1);
+  lengths = refused = 0;
   for (std::size_t n = 0; n < ascii.find("endsolid") + 3; ++n) {
     INFO("ASCII prefix of " << n << " bytes");
     write_bytes(dir.file("cut.stl"), ascii.substr(0, n));
-    CHECK(read_error(dir.file("cut.stl")) == ErrorCode::Io);
+    const ErrorCode code = read_error(dir.file("cut.stl"));
+    CHECK(code == ErrorCode::Io);
+    ++lengths;
+    if (code == ErrorCode::Io) ++refused;
   }
+  record_truncations(
+      "every truncation of an ASCII STL file short of its 'endsolid' (" + std::to_string(lengths) + " lengths)",
+      lengths, refused);
 }
 
 TEST_CASE("a big-endian binary PLY is read", "[io]") {
@@ -607,6 +690,7 @@ TEST_CASE("malformed PLY files are refused with Error(Io) naming the problem", "
     const std::string message = read_error_message(dir.file("bad.ply"));
     INFO(message);
     CHECK(message.find(c.message_part) != std::string::npos);
+    record_refused("a malformed PLY file", c.message_part, message, dir);
   }
 }
 
@@ -623,13 +707,21 @@ TEST_CASE("OFF variants: header on one line, comments, colours, CRLF; binary and
   CHECK(raw.faces == std::vector<std::vector<int>>{{0, 1, 2}});
 
   write_bytes(dir.file("b.off"), "OFF BINARY\n");
-  CHECK(read_error_message(dir.file("b.off")).find("binary OFF is not supported") != std::string::npos);
+  const std::string binary = read_error_message(dir.file("b.off"));
+  CHECK(binary.find("binary OFF is not supported") != std::string::npos);
   write_bytes(dir.file("4.off"), "4OFF\n1 0 0\n0 0 0 0\n");
-  CHECK(read_error_message(dir.file("4.off")).find("only 3D OFF") != std::string::npos);
+  const std::string four_d = read_error_message(dir.file("4.off"));
+  CHECK(four_d.find("only 3D OFF") != std::string::npos);
   write_bytes(dir.file("x.off"), "OFX\n1 0 0\n0 0 0\n");
-  CHECK(read_error_message(dir.file("x.off")).find("not an OFF file") != std::string::npos);
+  const std::string not_off = read_error_message(dir.file("x.off"));
+  CHECK(not_off.find("not an OFF file") != std::string::npos);
   write_bytes(dir.file("f.off"), "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n");
-  CHECK(read_error_message(dir.file("f.off")).find("face 0 has 2 corners") != std::string::npos);
+  const std::string two_corners = read_error_message(dir.file("f.off"));
+  CHECK(two_corners.find("face 0 has 2 corners") != std::string::npos);
+  record_refused("an unsupported or malformed OFF file", "binary OFF", binary, dir);
+  record_refused("an unsupported or malformed OFF file", "4D OFF", four_d, dir);
+  record_refused("an unsupported or malformed OFF file", "header 'OFX'", not_off, dir);
+  record_refused("an unsupported or malformed OFF file", "a face of 2 corners", two_corners, dir);
 }
 
 // ---------------------------------------------------------------------------
@@ -641,26 +733,42 @@ TEST_CASE("missing files, directories, empty files and unknown extensions are Er
   const std::string message = read_error_message(missing);
   CHECK(message == missing + ": no such file");
 
-  CHECK(read_error_message(dir.file("")).find("is a directory") != std::string::npos);
+  const std::string directory = read_error_message(dir.file(""));
+  CHECK(directory.find("is a directory") != std::string::npos);
 
   write_bytes(dir.file("empty.ply"), "");
-  CHECK(read_error_message(dir.file("empty.ply")) == dir.file("empty.ply") + ": the file is empty (0 bytes)");
+  const std::string empty = read_error_message(dir.file("empty.ply"));
+  CHECK(empty == dir.file("empty.ply") + ": the file is empty (0 bytes)");
 
   write_bytes(dir.file("mesh.xyz"), "v 0 0 0\n");
-  CHECK(read_error_message(dir.file("mesh.xyz")) ==
+  const std::string unknown = read_error_message(dir.file("mesh.xyz"));
+  CHECK(unknown ==
         dir.file("mesh.xyz") + ": unknown mesh format '.xyz': use .obj, .ply, .off, .stl, .gltf, .glb or .drc");
   write_bytes(dir.file("noext"), "v 0 0 0\n");
-  CHECK(read_error_message(dir.file("noext")).find("no file extension") != std::string::npos);
+  const std::string no_extension = read_error_message(dir.file("noext"));
+  CHECK(no_extension.find("no file extension") != std::string::npos);
+  const std::string not_a_mesh = "a path that is no mesh file: missing, a directory, empty, of no known format";
+  record_refused(not_a_mesh, "missing.obj", message, dir);
+  // Its message names only the directory, whose path changes from run to run: what follows the path.
+  record_robustness("readers", not_a_mesh, "a directory",
+                    "Error(Io): '" + directory.substr(directory.rfind(": ") + 2) + "'");
+  record_refused(not_a_mesh, "empty.ply (0 bytes)", empty, dir);
+  record_refused(not_a_mesh, "mesh.xyz", unknown, dir);
+  record_refused(not_a_mesh, "noext", no_extension, dir);
 
+  std::string refused_output;
   try {
     scm::write_mesh(dir.file("out.xyz"), scm::test::grid_mesh(1, 1));
     FAIL("write_mesh accepted .xyz");
   } catch (const scm::Error& e) {
     CHECK(e.code() == ErrorCode::Io);
+    refused_output = e.what();
   }
   std::vector<std::string> names = dir.entries();
   std::sort(names.begin(), names.end());
   CHECK(names == std::vector<std::string>{"empty.ply", "mesh.xyz", "noext"});  // nothing for out.xyz
+  record_robustness("outputs", "an output of no known format", "write_mesh to out.xyz",
+                    "Error(Io), nothing written: '" + excerpt(refused_output, dir) + "'");
 }
 
 TEST_CASE("file_extension is the lower-case suffix without the dot", "[io]") {
@@ -692,18 +800,22 @@ TEST_CASE("a failed write leaves no target and no temporary file", "[io]") {
   TempDir dir;
   SECTION("into a directory that does not exist") {
     const std::string target = dir.file("no/such/dir/m.obj");
+    std::string message;
     try {
       scm::write_mesh(target, scm::test::grid_mesh(1, 1));
       FAIL("no error");
     } catch (const scm::Error& e) {
       CHECK(e.code() == ErrorCode::Io);
       CHECK(std::string(e.what()).find(target) == 0);  // names the target, not the temporary
+      message = e.what();
     }
     CHECK(dir.entries().empty());
+    record_robustness("outputs", "a write that fails", "into a directory that does not exist",
+                      "Error(Io) naming the target, nothing left behind: '" + excerpt(message, dir) + "'");
   }
   SECTION("a writer that throws after writing part of the file") {
     write_bytes(dir.file("keep.obj"), "old content");
-    std::string seen_temporary;
+    std::string seen_temporary, message;
     try {
       scm::write_file_atomically(dir.file("keep.obj"), [&](const std::string& temporary) {
         seen_temporary = temporary;
@@ -713,22 +825,30 @@ TEST_CASE("a failed write leaves no target and no temporary file", "[io]") {
       FAIL("no error");
     } catch (const std::runtime_error& e) {
       CHECK(std::string(e.what()) == "disk full");  // rethrown as it was
+      message = e.what();
     }
     CHECK(fs::path(seen_temporary).parent_path() == fs::path(dir.file("keep.obj")).parent_path());
     CHECK(!fs::exists(seen_temporary));
     CHECK(read_bytes(dir.file("keep.obj")) == "old content");  // the old file is untouched
     CHECK(dir.entries() == std::vector<std::string>{"keep.obj"});
+    record_robustness(
+        "outputs", "a write that fails", "a writer that throws after writing part of the file",
+        "its exception passed on as it was ('" + message + "'); the old file untouched, the temporary removed");
   }
   SECTION("a mesh with an index out of range is refused before anything is written") {
     TriangleMesh bad = scm::test::grid_mesh(1, 1);
     bad.triangles[1][2] = 7;
+    std::string message;
     try {
       scm::write_mesh(dir.file("bad.ply"), bad);
       FAIL("no error");
     } catch (const scm::Error& e) {
       CHECK(e.code() == ErrorCode::InvalidArgument);
       CHECK(std::string(e.what()) == "write_mesh: triangle 1 references vertex 7, but the mesh has 4 vertices");
+      message = e.what();
     }
     CHECK(dir.entries().empty());
+    record_robustness("outputs", "a write that fails", "a mesh with an index out of range",
+                      "Error(InvalidArgument) before anything is written: '" + excerpt(message, dir) + "'");
   }
 }

@@ -5,6 +5,7 @@
 
 #include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
+#include "support/robustness_record.h"
 #include "support/test_meshes.h"
 
 #include <catch2/catch.hpp>
@@ -110,6 +111,19 @@ ErrorCode require_disk_error(const RawMesh& raw, std::string* message = nullptr,
 
 bool starts_with(const std::string& s, const std::string& prefix) { return s.compare(0, prefix.size(), prefix) == 0; }
 
+/// What validation said of a bad input, for a record: its first error and,
+/// when the test asked, the code require_disk refused it with.
+std::string named(const TopologyReport& r, std::optional<ErrorCode> refused = std::nullopt) {
+  std::string said = r.errors.empty() ? "no error named" : "named: '" + scm::test::record_excerpt(r.errors[0]) + "'";
+  if (refused) said += std::string("; require_disk refuses it (") + scm::to_string(*refused) + ")";
+  return said;
+}
+
+/// Records what validation did with a bad input.
+void record_defect(const std::string& bad_input_class, const std::string& case_name, const std::string& did) {
+  scm::test::record_robustness("geometry", bad_input_class, case_name, did);
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------
@@ -162,7 +176,9 @@ TEST_CASE("closed surfaces are refused: tetrahedron, octahedron (genus 0), torus
     REQUIRE(r.errors.size() == 1);
     CHECK(r.errors[0] ==
           "closed surface (no boundary): cut it open into a disk first (genus " + std::to_string(c.genus) + ")");
-    CHECK(require_disk_error(c.mesh) == ErrorCode::InvalidTopology);
+    const ErrorCode code = require_disk_error(c.mesh);
+    CHECK(code == ErrorCode::InvalidTopology);
+    record_defect("a closed surface", std::to_string(c.f) + " faces, genus " + std::to_string(c.genus), named(r, code));
   }
 }
 
@@ -181,6 +197,7 @@ TEST_CASE("an annulus has two boundary loops: holes are refused", "[topology]") 
         "2 boundary loops: holes are not supported yet (fill them or cut the mesh into a disk); "
         "loop lengths in edges: 8 (at vertex 0), 8 (at vertex 8)");
   CHECK(scm::summary(r) == "16 vertices, 16 faces, 2 boundary loops, chi 0, genus 0");
+  record_defect("holes: more than one boundary loop", "an annulus of 16 triangles", named(r));
 }
 
 TEST_CASE("a Moebius strip is not orientable", "[topology]") {
@@ -195,6 +212,7 @@ TEST_CASE("a Moebius strip is not orientable", "[topology]") {
   CHECK(r.n_misoriented_edges >= 1);
   REQUIRE(!r.errors.empty());
   CHECK(r.errors[0] == "not orientable (like a Moebius strip): no consistent orientation of the faces exists");
+  record_defect("a surface that is not orientable", "a Moebius strip of 10 triangles", named(r));
 }
 
 // ---------------------------------------------------------------------------
@@ -216,8 +234,10 @@ TEST_CASE("three triangles on one edge: non-manifold edge", "[topology]") {
         "non-manifold edge between vertices 0 and 1 (used by 3 faces: 0, 1 and 2; 1 such edge): "
         "every edge must be in one or two faces");
   std::string message;
-  CHECK(require_disk_error(m, &message) == ErrorCode::InvalidTopology);
+  const ErrorCode code = require_disk_error(m, &message);
+  CHECK(code == ErrorCode::InvalidTopology);
   CHECK(message == r.errors[0]);
+  record_defect("a non-manifold edge", "three triangles on one edge", named(r, code));
 }
 
 TEST_CASE("two triangles touching at one vertex: a bowtie, non-manifold vertex", "[topology]") {
@@ -234,6 +254,7 @@ TEST_CASE("two triangles touching at one vertex: a bowtie, non-manifold vertex",
   CHECK(r.errors[0] ==
         "non-manifold vertex 0: its faces form 2 separate fans (parts of the surface touch at a single vertex; "
         "1 such vertex): split the vertex or delete the faces of all but one fan");
+  record_defect("a non-manifold vertex", "a bowtie: two triangles touching at a vertex", named(r));
 }
 
 TEST_CASE("two disks whose boundaries touch at a vertex: pinched boundary", "[topology]") {
@@ -256,6 +277,7 @@ TEST_CASE("two disks whose boundaries touch at a vertex: pinched boundary", "[to
   CHECK(r.n_boundary_loops == 2);
   REQUIRE(!r.errors.empty());
   CHECK(starts_with(r.errors[0], "non-manifold vertex 8: its faces form 2 separate fans"));
+  record_defect("a non-manifold vertex", "two disks whose boundaries touch at a vertex", named(r));
 }
 
 TEST_CASE("a flipped face: misoriented edges, and the face to reverse is named", "[topology]") {
@@ -271,7 +293,9 @@ TEST_CASE("a flipped face: misoriented edges, and the face to reverse is named",
   CHECK(starts_with(r.errors[0], "not consistently oriented: edge "));
   CHECK(r.errors[0].find(" is used twice in the same direction (faces ") != std::string::npos);
   CHECK(r.errors[0].find("; 3 such edges): reverse the corner order of face 3") != std::string::npos);
-  CHECK(require_disk_error(m) == ErrorCode::InvalidTopology);
+  const ErrorCode code = require_disk_error(m);
+  CHECK(code == ErrorCode::InvalidTopology);
+  record_defect("a misoriented face", "an interior face of a grid flipped", named(r, code));
 }
 
 TEST_CASE("two separate triangles: two components", "[topology]") {
@@ -288,6 +312,7 @@ TEST_CASE("two separate triangles: two components", "[topology]") {
         "2 connected components: the remesher takes one (the largest has 1 of 2 faces; split the file or "
         "delete the other parts)");
   CHECK(scm::summary(r) == "6 vertices, 2 faces, 2 boundary loops, chi 2, genus 0, 2 components");
+  record_defect("more than one component", "two separate triangles", named(r));
 }
 
 TEST_CASE("NaN and Inf coordinates are InvalidGeometry and come first", "[topology]") {
@@ -306,12 +331,16 @@ TEST_CASE("NaN and Inf coordinates are InvalidGeometry and come first", "[topolo
         "face 8 references vertex 99, but there are only 9 vertices (indices are 0-based; 1 bad corner in total)");
   CHECK(r.bbox_diagonal == Approx(std::sqrt(2.0)));  // over the finite vertices only
   std::string message;
-  CHECK(require_disk_error(m, &message) == ErrorCode::InvalidGeometry);
+  const ErrorCode code = require_disk_error(m, &message);
+  CHECK(code == ErrorCode::InvalidGeometry);
   CHECK(message == r.errors[0]);
+  record_defect("NaN or Inf coordinates", "a NaN, an Inf and a bad index in one grid", named(r, code));
 
   RawMesh inf = scm::test::raw_of(scm::test::grid_mesh(1, 1));
   inf.points[3][2] = -std::numeric_limits<double>::infinity();
-  CHECK(starts_with(scm::analyze_mesh(inf).errors.at(0), "vertex 3 has infinite coordinates"));
+  const TopologyReport inf_report = scm::analyze_mesh(inf);
+  CHECK(starts_with(inf_report.errors.at(0), "vertex 3 has infinite coordinates"));
+  record_defect("NaN or Inf coordinates", "a -Inf coordinate", named(inf_report));
 }
 
 TEST_CASE("a NaN on an unreferenced vertex is only a warning and the vertex is dropped", "[topology]") {
@@ -326,6 +355,9 @@ TEST_CASE("a NaN on an unreferenced vertex is only a warning and the vertex is d
   CHECK(r.warnings.size() == 2);
   CHECK(out.points == scm::test::grid_mesh(1, 1).points);
   CHECK(out.triangles == scm::test::grid_mesh(1, 1).triangles);
+  record_defect("NaN or Inf coordinates", "a NaN on a vertex no face uses",
+                "accepted, the vertex dropped, with " + std::to_string(r.warnings.size()) + " warnings: '" +
+                    scm::test::record_excerpt(r.warnings.at(0)) + "'");
 }
 
 TEST_CASE("a quad face: only triangle meshes are supported", "[topology]") {
@@ -341,7 +373,9 @@ TEST_CASE("a quad face: only triangle meshes are supported", "[topology]") {
   REQUIRE(r.errors.size() == 1);
   CHECK(r.errors[0] ==
         "face 0 has 4 corners: only triangle meshes are supported (1 such face; triangulate the mesh first)");
-  CHECK(require_disk_error(m) == ErrorCode::InvalidTopology);
+  const ErrorCode code = require_disk_error(m);
+  CHECK(code == ErrorCode::InvalidTopology);
+  record_defect("a polygon face", "a quad", named(r, code));
 }
 
 TEST_CASE("a zero-area face is degenerate: InvalidGeometry unless only reported", "[topology]") {
@@ -352,7 +386,9 @@ TEST_CASE("a zero-area face is degenerate: InvalidGeometry unless only reported"
   CHECK(r.n_boundary_loops == 1);
   REQUIRE(r.errors.size() == 1);
   CHECK(r.errors[0] == "face 0 is degenerate (zero area; 1 degenerate face): collapse or delete them");
-  CHECK(require_disk_error(m) == ErrorCode::InvalidGeometry);
+  const ErrorCode code = require_disk_error(m);
+  CHECK(code == ErrorCode::InvalidGeometry);
+  record_defect("a zero-area face", "a grid vertex moved onto its neighbours' segment", named(r, code));
 
   scm::DiskCheckOptions report_only;
   report_only.reject_degenerate = false;
@@ -361,10 +397,16 @@ TEST_CASE("a zero-area face is degenerate: InvalidGeometry unless only reported"
   CHECK(r.errors.empty());
   REQUIRE(r.warnings.size() == 1);
   CHECK(starts_with(r.warnings[0], "face 0 is degenerate (zero area"));
+  record_defect("a zero-area face", "the same, with reject_degenerate off",
+                "accepted (" + std::to_string(out.triangles.size()) + " triangles) with a warning: '" +
+                    scm::test::record_excerpt(r.warnings[0]) + "'");
 
   // Relative to the bounding box: a tiny but proper triangle on a tiny mesh is fine.
   RawMesh small = scm::test::raw_of(scm::test::grid_mesh(2, 2, 1e-9, 1e-9));
-  CHECK(scm::analyze_mesh(small).n_degenerate_faces == 0);
+  const std::size_t tiny_degenerate = scm::analyze_mesh(small).n_degenerate_faces;
+  CHECK(tiny_degenerate == 0);
+  record_defect("a zero-area face", "a proper grid 1e-9 across",
+                "not taken for degenerate: " + std::to_string(tiny_degenerate) + " degenerate faces");
 }
 
 TEST_CASE("one far vertex is named as the outlier, not the good faces as degenerate", "[topology]") {
@@ -378,7 +420,9 @@ TEST_CASE("one far vertex is named as the outlier, not the good faces as degener
   REQUIRE(r.errors.size() == 1);
   CHECK(starts_with(r.errors[0], "vertex 441 lies far from the rest (1e+08 from the points' median"));
   CHECK(r.errors[0].find("remove the stray vertex") != std::string::npos);
-  CHECK(require_disk_error(m) == ErrorCode::InvalidGeometry);
+  const ErrorCode code = require_disk_error(m);
+  CHECK(code == ErrorCode::InvalidGeometry);
+  record_defect("a vertex far from the rest", "one triangle out to 1e8 beside a unit grid", named(r, code));
 }
 
 TEST_CASE("a duplicated face is named with the face it repeats", "[topology]") {
@@ -388,6 +432,7 @@ TEST_CASE("a duplicated face is named with the face it repeats", "[topology]") {
   CHECK(r.n_duplicate_faces == 1);
   REQUIRE(!r.errors.empty());
   CHECK(r.errors[0] == "face 8 repeats the vertices of face 2 (1 duplicate face; delete the copies)");
+  record_defect("a duplicate face", "a grid face repeated, rotated", named(r));
 }
 
 TEST_CASE("a face naming a vertex twice is counted and left out of the topology", "[topology]") {
@@ -399,6 +444,7 @@ TEST_CASE("a face naming a vertex twice is counted and left out of the topology"
   CHECK(r.n_boundary_loops == 1);
   REQUIRE(r.errors.size() == 1);
   CHECK(r.errors[0] == "face 2 names vertex 3 twice (1 such face; delete these collapsed faces)");
+  record_defect("a face naming a vertex twice", "(0, 3, 3) added to a grid", named(r));
 }
 
 TEST_CASE("a disk slit open from its boundary: duplicate positions are a warning, still a disk", "[topology]") {
@@ -419,6 +465,8 @@ TEST_CASE("a disk slit open from its boundary: duplicate positions are a warning
   CHECK(r.warnings[0] ==
         "1 vertex has the position of an earlier vertex (e.g. vertices 1 and 9); they are kept apart, not welded "
         "(a cut seam looks like this)");
+  record_defect("vertices at the same position", "a disk slit open from its boundary",
+                "accepted as a disk, kept apart, with a warning: '" + scm::test::record_excerpt(r.warnings[0]) + "'");
 }
 
 namespace {
@@ -456,6 +504,9 @@ TEST_CASE("unreferenced vertices are dropped with the order of the others kept",
   REQUIRE(r.warnings.size() == 1);
   CHECK(r.warnings[0] == "2 vertices are not used by any face (e.g. vertex 0); require_disk drops them");
   CHECK(scm::summary(r) == "6 vertices, 4 faces, 1 boundary loop, chi 1, genus 0");
+  record_defect("vertices no face uses", "two, before and among a grid's vertices",
+                "accepted, dropped with the order of the others kept, with a warning: '" +
+                    scm::test::record_excerpt(r.warnings[0]) + "'");
 }
 
 TEST_CASE("disk_attributes drops the attributes of unreferenced vertices like require_disk drops them", "[topology]") {
@@ -501,13 +552,18 @@ TEST_CASE("errors come in order of how fundamental they are", "[topology]") {
   CHECK(starts_with(r.errors[0], "face 4 repeats the vertices of face 0"));
   CHECK(starts_with(r.errors[1], "non-manifold edge between vertices 0 and 1 (used by 3 faces: 0, 1 and 4"));
   CHECK(starts_with(r.errors[2], "2 connected components"));
+  record_defect("several defects at once", "a duplicated face, a non-manifold edge and a second closed part",
+                std::to_string(r.errors.size()) + " errors, the most fundamental first: '" +
+                    scm::test::record_excerpt(r.errors[0]) + "'");
 }
 
 TEST_CASE("an empty soup has no faces to remesh", "[topology]") {
   const TopologyReport r = scm::analyze_mesh(RawMesh{});
   REQUIRE(r.errors.size() == 1);
   CHECK(r.errors[0] == "no faces: there is no surface to remesh (a point cloud?)");
-  CHECK(require_disk_error(RawMesh{}) == ErrorCode::InvalidTopology);
+  const ErrorCode code = require_disk_error(RawMesh{});
+  CHECK(code == ErrorCode::InvalidTopology);
+  record_defect("no faces", "an empty soup", named(r, code));
 }
 
 TEST_CASE("a 180k-triangle grid is analysed with exact counts", "[topology]") {
@@ -649,16 +705,19 @@ void check_other(const OtherRow& row) {
   INFO(relative);
   const RawMesh raw = scm::read_raw_mesh(*path);
   TopologyReport r;
+  std::optional<ErrorCode> code;
   try {
     scm::require_disk(raw, {}, &r);
     FAIL("accepted as a disk");
   } catch (const scm::Error& e) {
     CHECK(e.code() == ErrorCode::InvalidTopology);
     CHECK(std::string(e.what()) == r.errors.at(0));
+    code = e.code();
   }
   REQUIRE(!r.errors.empty());
   CHECK(starts_with(r.errors[0], row.first_error));
   check_against_stats(relative, r);
+  record_defect("a real mesh that is no disk (shared corpus other/)", relative, named(r, code));
 }
 
 }  // namespace
