@@ -14,7 +14,7 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FL
   -DSCM_SANITIZE=ON -DSCM_BUILD_BENCH=OFF ${corpus:+-DSCM_SHARED_CORPUS="$corpus"} >/dev/null
 cmake --build "$build" -j "$(nproc 2>/dev/null || echo 2)"
 # Every test case runs, the loops over the shared corpus on its first meshes
-# (the smallest disks): sanitized code runs about seven times slower.
+# (the smallest disks): sanitized code runs seven to ten times slower.
 export SCM_TEST_CORPUS_FIRST=${SCM_TEST_CORPUS_FIRST-2}
 echo "test_sanitized: running the suite under ASan + UBSan ($build/; corpus loops on the first $SCM_TEST_CORPUS_FIRST meshes)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \

@@ -482,7 +482,8 @@ TEST_CASE("read_scm reports each class of fault in its code", "[format]") {
   auto read_bytes = [&](const Bytes& bytes) {
     std::FILE* out = std::fopen(path.c_str(), "wb");
     REQUIRE(out);
-    REQUIRE(std::fwrite(bytes.data(), 1, bytes.size(), out) == bytes.size());
+    // fwrite of no bytes from an empty vector's null data() is undefined (UBSan says so).
+    REQUIRE((bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), out) == bytes.size()));
     std::fclose(out);
     return read_scm(path);
   };
