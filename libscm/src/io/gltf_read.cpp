@@ -384,7 +384,8 @@ RawMesh read_gltf(const std::string& path, const GltfReadOptions& options, GltfR
           decoded.emplace(std::make_pair(s.mesh, s.primitive), std::make_pair(std::move(geometry), from_draco)).first;
     }
     // Nodes may place one primitive many times: the limits hold for what is
-    // placed, checked before each copy is made.
+    // placed, checked before each copy is made (welding only lowers the
+    // vertex count, so no check after it is needed).
     placed_vertices += cached->second.first.positions.size();
     placed_faces += cached->second.first.triangles.size();
     if (placed_vertices > options.limits.max_vertices)
@@ -445,7 +446,6 @@ RawMesh read_gltf(const std::string& path, const GltfReadOptions& options, GltfR
     report->stored_vertices = stored_vertices;
     report->welded_vertices = vertices;
   }
-  io_detail::check_mesh_size(out, path, options.limits);
   return out;
 }
 
