@@ -6,6 +6,7 @@
 #include "scm/texture/bake.h"
 #include "scm/topology/orientation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -39,6 +40,20 @@ std::string percent_of(double distance, double diagonal) {
   return text;
 }
 
+// The note on the levels that fold, or "" when none does.
+std::string fold_note(const std::vector<FoldCount>& folds) {
+  std::string folded;
+  for (std::size_t l = 0; l < folds.size(); ++l)
+    if (folds[l].total() > 0)
+      folded += (folded.empty() ? "" : ", ") + std::string("level ") + std::to_string(l) + ": " +
+                std::to_string(folds[l].turned_over) + " turned over, " + std::to_string(folds[l].zero_area) +
+                " without area";
+  if (folded.empty()) return folded;
+  return "the remesh folds (" + folded +
+         "): an edge across a notch of the boundary, or a long thin or sharply pointed part of the domain; --param "
+         "harmonic maps the boundary onto a circle, which removes thin parts";
+}
+
 // The result as if the remesh had ended at level `last`: what the file
 // holds, and the rest of the result agreeing with it.
 void truncate_to_level(RemeshToScmResult& out, int last) {
@@ -55,6 +70,16 @@ void truncate_to_level(RemeshToScmResult& out, int last) {
   r.over_bound_at_max_level = 0;
   if (!out.decoded.levels.empty()) out.decoded = coarsest_levels(out.decoded, last);
   if (out.normal_lift.size() > static_cast<std::size_t>(last)) out.normal_lift.resize(last);
+  // The fold note names only the levels the file keeps.
+  std::vector<FoldCount>& folds = out.remesh.folds;
+  if (folds.size() > static_cast<std::size_t>(last) + 1) {
+    const std::string before = fold_note(folds);
+    folds.resize(last + 1);
+    const std::string after = fold_note(folds);
+    const auto note = std::find(out.notes.begin(), out.notes.end(), before);
+    if (note != out.notes.end() && after.empty()) out.notes.erase(note);
+    else if (note != out.notes.end()) *note = after;
+  }
 }
 
 int effective_tangent_shift(const RemeshToScmOptions& o) {
@@ -241,16 +266,7 @@ RemeshToScmResult remesh_disk(const RawMesh& input, const RemeshToScmOptions& op
                           " materials: the file keeps the one most of them use (bake to keep them all)");
   }
   out.notes.insert(out.notes.end(), out.remesh.notes.begin(), out.remesh.notes.end());
-  std::string folded;
-  for (std::size_t l = 0; l < out.remesh.folds.size(); ++l)
-    if (out.remesh.folds[l].total() > 0)
-      folded += (folded.empty() ? "" : ", ") + std::string("level ") + std::to_string(l) + ": " +
-                std::to_string(out.remesh.folds[l].turned_over) + " turned over, " +
-                std::to_string(out.remesh.folds[l].zero_area) + " without area";
-  if (!folded.empty())
-    out.notes.push_back("the remesh folds (" + folded +
-                        "): an edge across a notch of the boundary, or a long thin or sharply pointed part of the "
-                        "domain; --param harmonic maps the boundary onto a circle, which removes thin parts");
+  if (std::string note = fold_note(out.remesh.folds); !note.empty()) out.notes.push_back(std::move(note));
   out.tangent_shift = effective_tangent_shift(options);
   return out;
 }

@@ -76,11 +76,13 @@ TEST_CASE("long thin strips and sharp wedges: folds are counted, said, refused o
   };
   TriangleMesh strip = test::grid_mesh(20, 20, 1.0, 0.001);
   const Case cases[] = {{"1000:1 strip", strip}, {"1-degree wedge", wedge(1.0, 2, 20)}};
+  RemeshToScmOptions mips;
+  mips.remesh.refine.levels = 4;
+  std::vector<RemeshToScmResult> results;
   for (const Case& c : cases) {
     INFO(c.name);
-    RemeshToScmOptions options;
-    options.remesh.refine.levels = 4;
-    const RemeshToScmResult r = remesh_to_scm(as_raw(c.mesh), options);
+    RemeshToScmOptions options = mips;
+    const RemeshToScmResult& r = results.emplace_back(remesh_to_scm(as_raw(c.mesh), options));
     REQUIRE(r.remesh.folds.size() == 5);  // one count per level
     // Whatever it holds is said: the note appears exactly when there are folds.
     CHECK(has_fold_note(r) == (total_folds(r) > 0));
@@ -104,9 +106,17 @@ TEST_CASE("long thin strips and sharp wedges: folds are counted, said, refused o
   }
   // The strip folds with MIPS (its domain is as thin as the strip); a
   // harmonic map puts its boundary on a circle, and nothing folds.
-  RemeshToScmOptions mips;
-  mips.remesh.refine.levels = 4;
-  CHECK(total_folds(remesh_to_scm(as_raw(strip), mips)) > 0);
+  const RemeshToScmResult& folded = results[0];
+  CHECK(total_folds(folded) > 0);
+  // A file cut short (here at the base, the first level within a target
+  // error of the whole diagonal) counts and notes only the levels it keeps.
+  RemeshToScmOptions cut = mips;
+  cut.target_error_relative = 1.0;
+  const RemeshToScmResult base_only = remesh_to_scm(as_raw(strip), cut);
+  REQUIRE(base_only.remesh.remesh.hierarchy.finest_level() == 0);
+  REQUIRE(base_only.remesh.folds.size() == 1);
+  CHECK(base_only.remesh.folds[0].total() == folded.remesh.folds[0].total());
+  CHECK(has_fold_note(base_only) == (total_folds(base_only) > 0));
   RemeshToScmOptions harmonic = mips;
   harmonic.remesh.param.method = ParamMethod::Harmonic;
   harmonic.remesh.refuse_folds = true;
