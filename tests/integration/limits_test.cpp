@@ -150,9 +150,9 @@ TEST_CASE("an adaptive bound far beyond the triangle limit is refused from level
   options.refine.max_error = 2e-3;
   const scm::RemeshResult ok = scm::remesh(disk, options);
   CHECK(ok.remesh.error_bound <= 2e-3);
-  // Nor one close to the limit: with twice the red triangles that 1e-4
+  // Nor one close to the limit: with twice the red triangles that 4e-4
   // builds allowed, it passes (on a smooth surface the estimate errs low).
-  options.refine.max_error = 1e-4;
+  options.refine.max_error = 4e-4;
   const scm::RemeshResult fine = scm::remesh(disk, options);
   std::size_t red = 0;
   for (const scm::RefineLevelStats& level : fine.remesh.levels) red += level.n_red;

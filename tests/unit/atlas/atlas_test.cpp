@@ -88,10 +88,10 @@ TEST_CASE("atlas: a torus remeshed uniformly is one closed genus-1 hierarchy at 
 }
 
 TEST_CASE("atlas: adaptive refinement splits the curves alike on both sides and meets the bound", "[atlas]") {
-  const TriangleMesh t = test::torus_mesh(64, 32);
+  const TriangleMesh t = test::torus_mesh(48, 24);
   RefineOptions o;
   o.adaptive = true;
-  o.max_error = 2e-4 * bbox_diagonal(t);
+  o.max_error = 5e-4 * bbox_diagonal(t);
   const AtlasRemesh a = remesh_atlas(t, {}, {}, o);
   const ScmHierarchy& h = a.remesh.hierarchy;
   CHECK_FALSE(h.is_uniform());

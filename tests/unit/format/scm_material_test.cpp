@@ -184,7 +184,8 @@ TEST_CASE("A damaged material chunk is refused by class, with the CRC made to ma
   std::memcpy(&json_bytes, &file[payload], 4);
   const std::string text(file.begin() + payload + 4, file.begin() + payload + 4 + json_bytes);
 
-  auto refused = [&](Bytes bytes, ScmDecodeError code, const char* says) {
+  // Plain copies: a lambda may not capture structured bindings before C++20.
+  auto refused = [&, at = at, end = end](Bytes bytes, ScmDecodeError code, const char* says) {
     fix_crc(bytes, at, end);
     ScmDecoder d;
     d.feed(bytes);
