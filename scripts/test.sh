@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Set-up plus the test suite (Catch2 through CTest), then a short fuzz run,
-# then the robustness report (build/robustness.md, from the records the
-# tests and the fuzz run write in build/robustness/; docs/robustness.md is
-# that page).
+# then the suite under sanitizers, then the robustness report
+# (build/robustness.md, from the records the tests and the fuzz run write in
+# build/robustness/; docs/robustness.md is that page).
 # A test that cannot check what it is about (the shared real-mesh corpus,
 # ../shared/corpus, is absent; python3 is missing) is reported by CTest as
 # skipped, never as passed; the summary below counts them.
@@ -59,6 +59,11 @@ fi
 # remesher on small meshes; libFuzzer, ASan, UBSan): a crash, leak or
 # sanitizer report fails the test command.
 bash scripts/fuzz.sh 40
+
+# The whole suite again, built with clang under ASan and UBSan into
+# build-asan/ (every test case; the corpus loops on their first mesh): any
+# sanitizer report, leak or failure fails the test command.
+bash scripts/test_sanitized.sh
 
 # Every bad-input class tried, how many cases, what the tool does: from the
 # records above. A report that cannot be written does not fail the tests.

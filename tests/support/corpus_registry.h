@@ -51,7 +51,7 @@ const std::vector<Entry>& entries();
 /// The entries having every tag of `all_of`, in registry order. With the
 /// environment variable SCM_TEST_CORPUS_FIRST=N, only the first N of them
 /// (the smallest disks first): scripts/test_sanitized.sh runs every test
-/// case under the sanitizers, seven to ten times slower, on a few meshes each.
+/// case under the sanitizers, eight to ten times slower, on one mesh each.
 std::vector<Entry> with_tags(unsigned all_of);
 
 /// The entry whose file (relative path) or short name is `file_or_name`, or
