@@ -8,6 +8,7 @@
 #include "scm/refine/uniform_refine.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -570,15 +571,40 @@ void AtlasBuilder::refine_adaptively(const RefineOptions& refine) {
   const int n = out_.charts.count;
   std::set<Address> required;
   std::vector<char> todo(n, 1);
+  // The triangle limit is on the whole surface: a chart refines within what
+  // the charts already refined leave. Charts refined at the same time may
+  // together go past it, which the check after the round refuses.
+  const std::size_t limit = refine.max_triangles;
+  auto red_triangles = [](const RefinedRemesh& r) {
+    std::size_t red = 0;
+    for (const RefineLevelStats& level : r.levels) red += level.n_red;
+    return red;
+  };
+  auto refuse_total = [&](std::size_t total) {
+    throw Error(ErrorCode::InvalidArgument, "adaptive refinement needs more than " + std::to_string(limit) +
+                                                " triangles over the " + std::to_string(n) + " charts (" +
+                                                std::to_string(total) +
+                                                " so far): raise the error bound, lower the maximum level, or raise " +
+                                                triangle_limit_name(refine));
+  };
   for (int round = 1;; ++round) {
     out_.consistency_rounds = round;
     report(progress_, "refine charts (round " + std::to_string(round) + ")", 0.0);
+    std::atomic<std::size_t> used{0};
+    for (int c = 0; c < n; ++c)
+      if (!todo[c]) used += red_triangles(out_.chart[c].remesh);
     for_each_chart(n, options_.threads, [&](int c) {
       if (!todo[c]) return;
       AtlasChart& ch = out_.chart[c];
       ChartWork& w = work_[c];
       RefineOptions ro = refine;
       ro.progress = {};
+      const std::size_t taken = used.load();
+      if (taken >= limit) refuse_total(taken);
+      ro.max_triangles = limit - taken;
+      if (taken > 0)
+        ro.limit_name = triangle_limit_name(refine) + " (" + std::to_string(limit) +
+                        " triangles for all charts, of which the others use " + std::to_string(taken) + ")";
       // The error samples are shared among the charts by area.
       ro.error_samples = static_cast<std::size_t>(
           std::ceil(static_cast<double>(refine.error_samples) * out_.charts.charts[c].area / area_));
@@ -589,10 +615,12 @@ void AtlasBuilder::refine_adaptively(const RefineOptions& refine) {
         return required.count(address(c, mid)) > 0;
       };
       ch.remesh = refine_adaptive(*ch.domain, ch.base, ro, rule);
+      used += red_triangles(ch.remesh);
       w.produced.clear();
       for (std::size_t v = ch.base.uv.size(); v < ch.remesh.boundary_s.size(); ++v)
         if (ch.remesh.boundary_s[v] >= 0.0) w.produced.insert(address(c, ch.remesh.boundary_s[v]));
     });
+    if (used.load() > limit) refuse_total(used.load());
     for (int c = 0; c < n; ++c) required.insert(work_[c].produced.begin(), work_[c].produced.end());
     bool any = false;
     for (int c = 0; c < n; ++c) {
@@ -631,7 +659,7 @@ void AtlasBuilder::refine_to_budget() {
         try {
           refine_adaptively(ro);
         } catch (const Error& e) {
-          // A bound that needs more than max_triangles in a chart: over budget.
+          // A bound that needs more than max_triangles (all charts together): over budget.
           if (e.code() != ErrorCode::InvalidArgument) throw;
           last = -1.0;  // the charts' remeshes are not this bound's
           return 4.0 * static_cast<double>(refine_.max_triangles);

@@ -101,6 +101,31 @@ TEST_CASE("atlas: adaptive refinement splits the curves alike on both sides and 
   CHECK(one_sided_distance(t, h.level_mesh(h.finest_level())).max <= o.max_error * (1 + 1e-9));
 }
 
+TEST_CASE("atlas: the triangle limit holds for all charts together, not for each", "[atlas][limits]") {
+  const TriangleMesh t = test::torus_mesh(32, 16);
+  RefineOptions o;
+  o.adaptive = true;
+  o.max_error = 1e-3 * bbox_diagonal(t);
+  const AtlasRemesh a = remesh_atlas(t, {}, {}, o);
+  REQUIRE(a.charts.count >= 2);
+  std::size_t total = 0;
+  for (const RefineLevelStats& level : a.remesh.levels) total += level.n_red;
+  INFO(total << " red triangles over " << a.charts.count << " charts");
+  // Exactly the triangles the remesh needs: allowed.
+  o.max_triangles = total;
+  CHECK(remesh_atlas(t, {}, {}, o).remesh.levels.back().n_triangles == a.remesh.levels.back().n_triangles);
+  // One fewer: refused, although every chart alone is far below it.
+  o.max_triangles = total - 1;
+  try {
+    (void)remesh_atlas(t, {}, {}, o);
+    FAIL("a limit one below the remesh's triangles was not refused");
+  } catch (const Error& e) {
+    INFO(e.what());
+    CHECK(e.code() == ErrorCode::InvalidArgument);
+    CHECK(std::string(e.what()).find("charts") != std::string::npos);
+  }
+}
+
 TEST_CASE("atlas: the merged hierarchy goes through a .scm file unchanged", "[atlas][format]") {
   const TriangleMesh t = test::torus_mesh(32, 16);
   const AtlasRemesh a = remesh_atlas(t, {}, {}, uniform(2));
