@@ -14,11 +14,21 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build-asan
-if ! command -v clang++ >/dev/null 2>&1; then
-  echo "test_sanitized: clang++ not found (scripts/setup.sh installs it): the sanitized suite is SKIPPED"
+skip() {
+  echo "test_sanitized: $1 (scripts/setup.sh installs it): the sanitized suite is SKIPPED"
   [ "${SANITIZE_REQUIRED:-0}" = 1 ] && { echo "test_sanitized: SANITIZE_REQUIRED=1: failing"; exit 1; }
   exit 0
+}
+command -v clang++ >/dev/null 2>&1 || skip "clang++ not found"
+# The sanitizer runtimes are a package of their own (libclang-rt-dev): only
+# linking a program shows that they are there.
+probe=$(mktemp -d)
+echo 'int main() { return 0; }' >"$probe/probe.cpp"
+if ! clang++ -fsanitize=address,undefined "$probe/probe.cpp" -o "$probe/probe" >/dev/null 2>&1; then
+  rm -rf "$probe"
+  skip "clang++ cannot link with -fsanitize=address,undefined (the runtimes are missing)"
 fi
+rm -rf "$probe"
 # A tree configured with another compiler cannot be switched in place.
 if [ -f "$build/CMakeCache.txt" ] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++' "$build/CMakeCache.txt"; then
   rm -rf "$build"

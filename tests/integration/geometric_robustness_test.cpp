@@ -108,6 +108,7 @@ TEST_CASE("long thin strips and sharp wedges: folds are counted, said, refused o
   // harmonic map puts its boundary on a circle, and nothing folds.
   const RemeshToScmResult& folded = results[0];
   CHECK(total_folds(folded) > 0);
+  CHECK(folded.remesh.folds[0].total() == 0);  // the base does not fold
   // A file cut short (here at the base, the first level within a target
   // error of the whole diagonal) counts and notes only the levels it keeps.
   RemeshToScmOptions cut = mips;
@@ -117,6 +118,16 @@ TEST_CASE("long thin strips and sharp wedges: folds are counted, said, refused o
   REQUIRE(base_only.remesh.folds.size() == 1);
   CHECK(base_only.remesh.folds[0].total() == folded.remesh.folds[0].total());
   CHECK(has_fold_note(base_only) == (total_folds(base_only) > 0));
+  // Cut where a kept level folds (the strip's base does not, its finer
+  // levels do): the note stays and names no level the file lacks.
+  cut.target_error_relative = folded.level_error[3] / folded.report.bbox_diagonal * (1.0 + 1e-9);
+  const RemeshToScmResult upto3 = remesh_to_scm(as_raw(strip), cut);
+  const int last = upto3.remesh.remesh.hierarchy.finest_level();
+  REQUIRE(last < 4);
+  REQUIRE(upto3.remesh.folds.size() == static_cast<std::size_t>(last) + 1);
+  REQUIRE(total_folds(upto3) > 0);
+  CHECK(has_fold_note(upto3));
+  for (const std::string& note : upto3.notes) CHECK(note.find("level 4") == std::string::npos);
   RemeshToScmOptions harmonic = mips;
   harmonic.remesh.param.method = ParamMethod::Harmonic;
   harmonic.remesh.refuse_folds = true;

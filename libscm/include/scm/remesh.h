@@ -59,7 +59,7 @@ struct RemeshOptions {
   /// bytes per input triangle and 300 per finest remesh triangle, measured):
   /// an input that alone needs more is refused, and refine.max_triangles is
   /// lowered to what the rest allows (its messages then name this limit;
-  /// through charts, adaptive refinement holds it per chart).
+  /// through charts, it is the limit of all charts together).
   std::uint64_t max_memory_bytes = 0;
   /// The time a run may take, in seconds (0: no limit). The MIPS solver
   /// gets at most half of it (param.mips.time_limit_seconds, if lower,

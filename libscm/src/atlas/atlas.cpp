@@ -8,7 +8,6 @@
 #include "scm/refine/uniform_refine.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -58,8 +57,8 @@ struct ChartWork {
 
 double forward(double a, double b, double L) { return b >= a ? b - a : b + L - a; }
 
-// f(c) for every chart c on the atlas' threads: the charts are independent
-// in every step that runs this.
+// f(c) for every chart c on the atlas' threads: in every step that runs
+// this, a chart reads only its own data and what was fixed before the step.
 template <class F>
 void for_each_chart(int n, int threads, F&& f) {
   parallel_for(static_cast<std::size_t>(n), threads, [&](std::size_t c) { f(static_cast<int>(c)); });
@@ -571,10 +570,16 @@ void AtlasBuilder::refine_adaptively(const RefineOptions& refine) {
   const int n = out_.charts.count;
   std::set<Address> required;
   std::vector<char> todo(n, 1);
-  // The triangle limit is on the whole surface: a chart refines within what
-  // the charts already refined leave. Charts refined at the same time may
-  // together go past it, which the check after the round refuses.
-  const std::size_t limit = refine.max_triangles;
+  // The triangle limit is on the whole surface. Each chart refined in a
+  // round gets the limit less what the others hold at least (the kept
+  // charts' remeshes, the other refined charts' base triangles): a share
+  // fixed before the round, so the result does not depend on which thread
+  // finishes first. Charts refined at the same time may together go past
+  // the limit, which the check after the round refuses. As on a disk, the
+  // base mesh itself is always allowed.
+  std::size_t bases = 0;
+  for (int c = 0; c < n; ++c) bases += out_.chart[c].base.triangles.size();
+  const std::size_t limit = std::max(refine.max_triangles, bases);
   auto red_triangles = [](const RefinedRemesh& r) {
     std::size_t red = 0;
     for (const RefineLevelStats& level : r.levels) red += level.n_red;
@@ -590,21 +595,21 @@ void AtlasBuilder::refine_adaptively(const RefineOptions& refine) {
   for (int round = 1;; ++round) {
     out_.consistency_rounds = round;
     report(progress_, "refine charts (round " + std::to_string(round) + ")", 0.0);
-    std::atomic<std::size_t> used{0};
+    std::size_t held = 0;  // what the charts hold at least during this round
     for (int c = 0; c < n; ++c)
-      if (!todo[c]) used += red_triangles(out_.chart[c].remesh);
+      held += todo[c] ? out_.chart[c].base.triangles.size() : red_triangles(out_.chart[c].remesh);
+    if (held > limit) refuse_total(held);
     for_each_chart(n, options_.threads, [&](int c) {
       if (!todo[c]) return;
       AtlasChart& ch = out_.chart[c];
       ChartWork& w = work_[c];
       RefineOptions ro = refine;
       ro.progress = {};
-      const std::size_t taken = used.load();
-      if (taken >= limit) refuse_total(taken);
-      ro.max_triangles = limit - taken;
-      if (taken > 0)
+      const std::size_t others = held - ch.base.triangles.size();
+      ro.max_triangles = limit - others;
+      if (others > 0)
         ro.limit_name = triangle_limit_name(refine) + " (" + std::to_string(limit) +
-                        " triangles for all charts, of which the others use " + std::to_string(taken) + ")";
+                        " triangles for all charts, of which the others hold at least " + std::to_string(others) + ")";
       // The error samples are shared among the charts by area.
       ro.error_samples = static_cast<std::size_t>(
           std::ceil(static_cast<double>(refine.error_samples) * out_.charts.charts[c].area / area_));
@@ -615,12 +620,13 @@ void AtlasBuilder::refine_adaptively(const RefineOptions& refine) {
         return required.count(address(c, mid)) > 0;
       };
       ch.remesh = refine_adaptive(*ch.domain, ch.base, ro, rule);
-      used += red_triangles(ch.remesh);
       w.produced.clear();
       for (std::size_t v = ch.base.uv.size(); v < ch.remesh.boundary_s.size(); ++v)
         if (ch.remesh.boundary_s[v] >= 0.0) w.produced.insert(address(c, ch.remesh.boundary_s[v]));
     });
-    if (used.load() > limit) refuse_total(used.load());
+    std::size_t total = 0;
+    for (int c = 0; c < n; ++c) total += red_triangles(out_.chart[c].remesh);
+    if (total > limit) refuse_total(total);
     for (int c = 0; c < n; ++c) required.insert(work_[c].produced.begin(), work_[c].produced.end());
     bool any = false;
     for (int c = 0; c < n; ++c) {

@@ -95,7 +95,7 @@ TEST_CASE("atlas: adaptive refinement splits the curves alike on both sides and 
   const AtlasRemesh a = remesh_atlas(t, {}, {}, o);
   const ScmHierarchy& h = a.remesh.hierarchy;
   CHECK_FALSE(h.is_uniform());
-  CHECK(a.consistency_rounds >= 1);
+  CHECK(a.consistency_rounds >= 2);
   check_watertight(h, t);
   CHECK(a.remesh.over_bound_at_max_level == 0);
   CHECK(one_sided_distance(t, h.level_mesh(h.finest_level())).max <= o.max_error * (1 + 1e-9));
@@ -108,6 +108,7 @@ TEST_CASE("atlas: the triangle limit holds for all charts together, not for each
   o.max_error = 1e-3 * bbox_diagonal(t);
   const AtlasRemesh a = remesh_atlas(t, {}, {}, o);
   REQUIRE(a.charts.count >= 2);
+  REQUIRE(a.consistency_rounds >= 2);  // the kept charts count in later rounds
   std::size_t total = 0;
   for (const RefineLevelStats& level : a.remesh.levels) total += level.n_red;
   INFO(total << " red triangles over " << a.charts.count << " charts");
