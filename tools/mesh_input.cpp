@@ -30,21 +30,21 @@ void add_mesh_input_options(CLI::App& app, MeshInputOptions& options) {
          "positions")
       ->group(group);
   const char* limits = "Input limits";
-  app.add_option("--max-input-bytes", options.limits.max_bytes,
+  app.add_option("--max-input-bytes", options.gltf.limits.max_bytes,
                  "refuse an input file (or a buffer or image file of a .gltf) larger than B bytes, before reading it")
       ->type_name("B")
       ->check(integer_in(1, (1ll << 32) - 1))  // tinygltf takes sizes as unsigned int
-      ->default_str(std::to_string(options.limits.max_bytes))
+      ->default_str(std::to_string(options.gltf.limits.max_bytes))
       ->group(limits);
-  app.add_option("--max-input-vertices", options.limits.max_vertices, "refuse an input of more than N vertices")
+  app.add_option("--max-input-vertices", options.gltf.limits.max_vertices, "refuse an input of more than N vertices")
       ->type_name("N")
       ->check(integer_in(1, (1ll << 31) - 1))  // indices are int
-      ->default_str(std::to_string(options.limits.max_vertices))
+      ->default_str(std::to_string(options.gltf.limits.max_vertices))
       ->group(limits);
-  app.add_option("--max-input-triangles", options.limits.max_faces, "refuse an input of more than N faces")
+  app.add_option("--max-input-triangles", options.gltf.limits.max_faces, "refuse an input of more than N faces")
       ->type_name("N")
       ->check(integer_in(1, (1ll << 31) - 1))  // indices are int
-      ->default_str(std::to_string(options.limits.max_faces))
+      ->default_str(std::to_string(options.gltf.limits.max_faces))
       ->group(limits);
 }
 
@@ -59,11 +59,9 @@ scm::RawMesh read_mesh_input(const std::string& path, const MeshInputOptions& op
   scm::GltfReadReport report;
   scm::RawMesh raw;
   const bool gltf = ext == "gltf" || ext == "glb";
-  scm::GltfReadOptions gltf_options = options.gltf;
-  gltf_options.limits = options.limits;
-  if (gltf) raw = scm::read_gltf(path, gltf_options, &report);
-  else if (ext == "drc") raw = scm::read_drc(path, options.gltf.weld, &report, options.limits);
-  else raw = scm::read_raw_mesh(path, options.limits);
+  if (gltf) raw = scm::read_gltf(path, options.gltf, &report);
+  else if (ext == "drc") raw = scm::read_drc(path, options.gltf.weld, &report, options.gltf.limits);
+  else raw = scm::read_raw_mesh(path, options.gltf.limits);
   if (!quiet && (gltf || ext == "drc")) {
     for (const std::string& line : report.taken) std::fprintf(stderr, "%s: took %s\n", tool, line.c_str());
     if (options.gltf.weld)

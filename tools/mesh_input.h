@@ -13,8 +13,7 @@
 namespace scm::cli {
 
 struct MeshInputOptions {
-  scm::GltfReadOptions gltf;  ///< its limits are `limits`, for every format
-  scm::ReadLimits limits;
+  scm::GltfReadOptions gltf;  ///< gltf.limits hold for every format
 };
 
 /// --mesh, --primitive, --no-transforms, --no-weld (group "glTF and Draco
