@@ -167,6 +167,14 @@ class BaseMeshBuilder {
   double triangle_energy(int a, int b, int c, double covered) const;
   void bin_samples(const std::vector<int>& ids, const std::vector<int>& candidates, std::vector<double>* area,
                    std::vector<int>* base) const;
+  /// The samples of one vertex's ring, copied out for bin_ring_samples.
+  struct RingSamples {
+    std::vector<Vec2> uv;
+    std::vector<double> weight;
+    std::vector<int> slot;  ///< position in the ring of the triangle it is in, -1 if none
+  };
+  void bin_ring_samples(const RingSamples& rs, const std::vector<int>& ring, std::vector<double>* area,
+                        std::vector<int>* slot) const;
   void verify() const;
 
   // ---- helpers ----
@@ -209,6 +217,7 @@ class BaseMeshBuilder {
   // triangle over a floor: the optimisation's cost grows with the samples
   // per ring, and an atlas builds tens of base meshes.
   std::size_t sample_budget_ = 20000;
+  mutable std::vector<Vec2> corners_uv_;  // bin_ring_samples' scratch
   double mean_area_ = 1.0;  // mean input area per base triangle
 
   std::vector<Vec2> uv_;
@@ -839,6 +848,38 @@ void BaseMeshBuilder::bin_samples(const std::vector<int>& ids, const std::vector
   }
 }
 
+/// bin_samples for the samples of a ring among the ring's triangles, on the
+/// copies in `rs`: the same tests in the same order, so the same bins;
+/// `slot` receives ring positions.
+void BaseMeshBuilder::bin_ring_samples(const RingSamples& rs, const std::vector<int>& ring, std::vector<double>* area,
+                                       std::vector<int>* slot) const {
+  const std::size_t n = ring.size();
+  corners_uv_.resize(3 * n);
+  for (std::size_t r = 0; r < n; ++r)
+    for (int k = 0; k < 3; ++k) corners_uv_[3 * r + k] = uv_[tris_[ring[r]][k]];
+  const auto in = [&](std::size_t r, const Vec2& p, bool strictly) {
+    const Vec2* c = &corners_uv_[3 * r];
+    const auto inside = [strictly](double o) { return strictly ? o > 0.0 : o >= 0.0; };
+    return inside(orient2d(c[0], c[1], p)) && inside(orient2d(c[1], c[2], p)) && inside(orient2d(c[2], c[0], p));
+  };
+  area->assign(n, 0.0);
+  slot->assign(rs.uv.size(), -1);
+  for (std::size_t q = 0; q < rs.uv.size(); ++q) {
+    const int was = rs.slot[q];
+    if (was >= 0 && in(static_cast<std::size_t>(was), rs.uv[q], true)) {
+      (*slot)[q] = was;
+      (*area)[was] += rs.weight[q];
+      continue;
+    }
+    for (std::size_t r = 0; r < n; ++r)
+      if (in(r, rs.uv[q], false)) {
+        (*slot)[q] = static_cast<int>(r);
+        (*area)[r] += rs.weight[q];
+        break;
+      }
+  }
+}
+
 // Step 5c: the Steiner points and the interior edges are optimised for the
 // two goals of Sec. 5.1 at once: triangles close to equilateral and
 // about equal input area. Per triangle
@@ -884,6 +925,19 @@ void BaseMeshBuilder::optimize() {
         energy += energy_of(t);
         ring_samples.insert(ring_samples.end(), tri_samples[t].begin(), tri_samples[t].end());
       }
+      // The ring's samples side by side, with the ring position of the
+      // triangle each is in: the trials below bin them hundreds of times,
+      // and gathering them from the whole sample array each time was most
+      // of the base mesh's cost.
+      RingSamples rs;
+      rs.uv.reserve(ring_samples.size());
+      for (int id : ring_samples) {
+        const Sample& sample = samples_[id];
+        rs.uv.push_back(sample.uv);
+        rs.weight.push_back(sample.weight);
+        const auto at = std::find(ring.begin(), ring.end(), sample.base);
+        rs.slot.push_back(at == ring.end() ? -1 : static_cast<int>(at - ring.begin()));
+      }
       const double floor_uv = std::min(min_uv_angle, 1.0 * kDegree);
       const double floor_shape = std::min(min_shape_angle, kAngleFloor);
       double radius = 0.0;
@@ -898,7 +952,7 @@ void BaseMeshBuilder::optimize() {
         Location loc;
         Vec3 pos;
         std::vector<double> area;
-        std::vector<int> base;
+        std::vector<int> slot;
       };
       auto evaluate = [&](const Vec2& p, Trial* out) {
         out->energy = std::numeric_limits<double>::infinity();
@@ -921,7 +975,7 @@ void BaseMeshBuilder::optimize() {
         }
         if (ok) {
           // The ring's outline does not change: its samples stay in the ring.
-          bin_samples(ring_samples, ring, &out->area, &out->base);
+          bin_ring_samples(rs, ring, &out->area, &out->slot);
           double e = 0.0;
           for (std::size_t r = 0; r < ring.size(); ++r)
             e += triangle_energy(tris_[ring[r]][0], tris_[ring[r]][1], tris_[ring[r]][2], out->area[r]);
@@ -962,8 +1016,10 @@ void BaseMeshBuilder::optimize() {
           for (int t : ring) tri_samples[t].clear();
           for (std::size_t r = 0; r < ring.size(); ++r) area[ring[r]] = best.area[r];
           for (std::size_t q = 0; q < ring_samples.size(); ++q) {
-            samples_[ring_samples[q]].base = best.base[q];
-            if (best.base[q] >= 0) tri_samples[best.base[q]].push_back(ring_samples[q]);
+            const int slot = best.slot[q];
+            rs.slot[q] = slot;
+            samples_[ring_samples[q]].base = slot >= 0 ? ring[slot] : -1;
+            if (slot >= 0) tri_samples[ring[slot]].push_back(ring_samples[q]);
           }
           energy = best.energy;
           improved = true;

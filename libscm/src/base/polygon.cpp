@@ -10,10 +10,6 @@
 
 namespace scm {
 
-double orient2d(const Vec2& a, const Vec2& b, const Vec2& c) {
-  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-}
-
 double polygon_signed_area(const std::vector<Vec2>& poly) {
   double a2 = 0.0;
   const std::size_t n = poly.size();

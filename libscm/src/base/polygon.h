@@ -13,7 +13,10 @@
 namespace scm {
 
 /// Twice the signed area of the triangle (a, b, c): > 0 when counter-clockwise.
-double orient2d(const Vec2& a, const Vec2& b, const Vec2& c);
+/// Inline: the base mesh's sample binning calls it millions of times.
+inline double orient2d(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
 
 /// Signed area of a polygon (> 0 when counter-clockwise).
 double polygon_signed_area(const std::vector<Vec2>& poly);
