@@ -1,6 +1,7 @@
 // zlib streams of .scm chunks: written with zlib (or libdeflate), read with libdeflate.
 #include "format/deflate.h"
 
+#include "core/parallel.h"
 #include "scm/core/error.h"
 
 #include <libdeflate.h>
@@ -11,47 +12,71 @@
 
 namespace scm {
 
-std::vector<std::uint8_t> smallest_deflate(const std::vector<std::uint8_t>& raw, int zlib_level,
-                                           const std::vector<std::size_t>& block_starts) {
-  std::vector<std::uint8_t> best;
-  if (zlib_level >= 9) {
+namespace {
+
+/// One variant of the search: libdeflate's level 12, or zlib at the given
+/// level with one strategy, with or without blocks ended at block_starts.
+struct DeflateVariant {
+  bool libdeflate = false;
+  int strategy = Z_DEFAULT_STRATEGY;
+  bool split = false;
+};
+
+std::vector<std::uint8_t> deflate_variant(const std::vector<std::uint8_t>& raw, int zlib_level,
+                                          const std::vector<std::size_t>& block_starts, const DeflateVariant& v) {
+  if (v.libdeflate) {
     const std::unique_ptr<libdeflate_compressor, void (*)(libdeflate_compressor*)> deflater(
         libdeflate_alloc_compressor(12), libdeflate_free_compressor);
     if (!deflater) throw Error(ErrorCode::NumericalFailure, "libdeflate could not start compressing a chunk");
-    best.resize(libdeflate_zlib_compress_bound(deflater.get(), raw.size()));
-    best.resize(libdeflate_zlib_compress(deflater.get(), raw.data(), raw.size(), best.data(), best.size()));
-    if (best.empty()) throw Error(ErrorCode::NumericalFailure, "libdeflate could not compress a chunk");
+    std::vector<std::uint8_t> out(libdeflate_zlib_compress_bound(deflater.get(), raw.size()));
+    out.resize(libdeflate_zlib_compress(deflater.get(), raw.data(), raw.size(), out.data(), out.size()));
+    if (out.empty()) throw Error(ErrorCode::NumericalFailure, "libdeflate could not compress a chunk");
+    return out;
   }
+  z_stream z{};
+  if (deflateInit2(&z, zlib_level, Z_DEFLATED, 15, 9, v.strategy) != Z_OK)
+    throw Error(ErrorCode::NumericalFailure, "zlib could not start compressing a chunk");
+  std::vector<std::uint8_t> out(deflateBound(&z, static_cast<uLong>(raw.size())) + 16 * block_starts.size());
+  z.next_out = out.data();
+  z.avail_out = static_cast<uInt>(out.size());
+  std::size_t at = 0;
+  int done = Z_OK;
+  std::vector<std::size_t> ends;
+  if (v.split)
+    for (const std::size_t b : block_starts)
+      if (b > 0 && b < raw.size()) ends.push_back(b);
+  ends.push_back(raw.size());
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    if (ends[i] <= at && i + 1 < ends.size()) continue;
+    z.next_in = const_cast<Bytef*>(raw.data() + at);
+    z.avail_in = static_cast<uInt>(ends[i] - at);
+    done = deflate(&z, i + 1 < ends.size() ? Z_BLOCK : Z_FINISH);
+    at = ends[i];
+    if (done == Z_STREAM_ERROR || (i + 1 < ends.size() && z.avail_in != 0)) break;
+  }
+  out.resize(z.total_out);
+  deflateEnd(&z);
+  if (done != Z_STREAM_END) throw Error(ErrorCode::NumericalFailure, "zlib could not compress a chunk");
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> smallest_deflate(const std::vector<std::uint8_t>& raw, int zlib_level,
+                                           const std::vector<std::size_t>& block_starts, int threads) {
+  std::vector<DeflateVariant> variants;
+  if (zlib_level >= 9) variants.push_back({true, Z_DEFAULT_STRATEGY, false});
   for (const int strategy : {Z_DEFAULT_STRATEGY, Z_FILTERED, Z_HUFFMAN_ONLY, Z_RLE})
-    for (const bool split : {false, true}) {
-      if (split && block_starts.empty()) continue;
-      z_stream z{};
-      if (deflateInit2(&z, zlib_level, Z_DEFLATED, 15, 9, strategy) != Z_OK)
-        throw Error(ErrorCode::NumericalFailure, "zlib could not start compressing a chunk");
-      std::vector<std::uint8_t> out(deflateBound(&z, static_cast<uLong>(raw.size())) + 16 * block_starts.size());
-      z.next_out = out.data();
-      z.avail_out = static_cast<uInt>(out.size());
-      std::size_t at = 0;
-      int done = Z_OK;
-      std::vector<std::size_t> ends;
-      if (split)
-        for (const std::size_t b : block_starts)
-          if (b > 0 && b < raw.size()) ends.push_back(b);
-      ends.push_back(raw.size());
-      for (std::size_t i = 0; i < ends.size(); ++i) {
-        if (ends[i] <= at && i + 1 < ends.size()) continue;
-        z.next_in = const_cast<Bytef*>(raw.data() + at);
-        z.avail_in = static_cast<uInt>(ends[i] - at);
-        done = deflate(&z, i + 1 < ends.size() ? Z_BLOCK : Z_FINISH);
-        at = ends[i];
-        if (done == Z_STREAM_ERROR || (i + 1 < ends.size() && z.avail_in != 0)) break;
-      }
-      out.resize(z.total_out);
-      deflateEnd(&z);
-      if (done != Z_STREAM_END) throw Error(ErrorCode::NumericalFailure, "zlib could not compress a chunk");
-      if (best.empty() || out.size() < best.size()) best = std::move(out);
-    }
-  return best;
+    for (const bool split : {false, true})
+      if (!split || !block_starts.empty()) variants.push_back({false, strategy, split});
+  std::vector<std::vector<std::uint8_t>> out(variants.size());
+  parallel_for(variants.size(), threads,
+               [&](std::size_t i) { out[i] = deflate_variant(raw, zlib_level, block_starts, variants[i]); });
+  // The first of the smallest, as a search one variant at a time would keep.
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < out.size(); ++i)
+    if (out[i].size() < out[best].size()) best = i;
+  return std::move(out[best]);
 }
 
 InflateResult inflate_zlib(const std::uint8_t* stored, std::size_t stored_size, std::uint8_t* out, std::size_t raw_size,

@@ -17,10 +17,11 @@ namespace scm {
 // tangential ones) for some 60 bytes of table. At zlib level 9, also
 // libdeflate's level 12, whose optimal parsing and own block splitting win
 // up to 4% on the smaller levels of smooth meshes. Every variant inflates
-// with the same call: the choice is the encoder's alone. Throws
+// with the same call: the choice is the encoder's alone. The variants run
+// on `threads` threads; the stream chosen does not depend on it. Throws
 // Error(NumericalFailure) if zlib or libdeflate fails.
 std::vector<std::uint8_t> smallest_deflate(const std::vector<std::uint8_t>& raw, int zlib_level,
-                                           const std::vector<std::size_t>& block_starts);
+                                           const std::vector<std::size_t>& block_starts, int threads);
 
 enum class InflateResult {
   Ok,          // exactly raw_size bytes, the stream ending at the last stored byte

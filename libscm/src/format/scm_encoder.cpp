@@ -27,11 +27,11 @@ constexpr double kUnknownError = std::numeric_limits<double>::quiet_NaN();
 // smallest_deflate) unless zlib_level is 0, the payload is empty or
 // deflating does not make it smaller.
 void append_chunk(std::vector<std::uint8_t>& file, const char tag[4], const std::vector<std::uint8_t>& raw,
-                  int zlib_level, const std::vector<std::size_t>& block_starts = {}) {
+                  int zlib_level, int threads, const std::vector<std::size_t>& block_starts = {}) {
   std::vector<std::uint8_t> stored;
   std::uint8_t codec = kCodecStored;
   if (zlib_level > 0 && !raw.empty()) {
-    stored = smallest_deflate(raw, zlib_level, block_starts);
+    stored = smallest_deflate(raw, zlib_level, block_starts, threads);
     codec = kCodecZlib;
     if (stored.size() >= raw.size()) stored = raw, codec = kCodecStored;  // incompressible: keep it plain
   } else {
@@ -110,6 +110,9 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
 
   std::vector<std::uint8_t> file(std::begin(kMagic), std::end(kMagic));
   const int zl = std::clamp(options.zlib_level, 0, 9);
+  if (options.threads < 1 || options.threads > 64)
+    throw Error(ErrorCode::InvalidArgument, "ScmEncodeOptions::threads must be in [1, 64]");
+  const int threads = options.threads;
 
   Writer head;
   head.u16(kScmVersionMajor);
@@ -207,14 +210,14 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     if (options.base_coding == ScmBaseCoding::Draco && !fits)
       throw Error(ErrorCode::InvalidArgument, "the Draco stream of the base mesh is too long for a .scm reader");
     draco_base = fits && (options.base_coding == ScmBaseCoding::Draco ||
-                          smallest_deflate(draco.bytes, std::max(zl, 1), {}).size() <
-                              smallest_deflate(plain.bytes, std::max(zl, 1), {}).size());
+                          smallest_deflate(draco.bytes, std::max(zl, 1), {}, threads).size() <
+                              smallest_deflate(plain.bytes, std::max(zl, 1), {}, threads).size());
   }
 #endif  // without Draco, Smallest is Plain
   const std::vector<std::uint8_t>& mesh_bytes = draco_base ? draco.bytes : plain.bytes;
   b.bytes.insert(b.bytes.end(), mesh_bytes.begin(), mesh_bytes.end());
   if (draco_base) head.bytes[4] |= static_cast<std::uint8_t>(ScmHeader::kDracoBase);  // flags, little-endian
-  append_chunk(file, "HEAD", head.bytes, 0);
+  append_chunk(file, "HEAD", head.bytes, 0, threads);
   // Attributes on grids of their own: texture coordinates 2^bits - 1 steps
   // over their largest extent, unit normals' components over [-1, 1].
   if (options.quantization_bits > 0 &&
@@ -236,9 +239,9 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
   if (has_normals)
     write_attribute_base(b, attributes.normals, decoded_attributes.normals, base.n_vertices, normal_step);
   if (has_colors) write_attribute_base(b, attributes.colors, decoded_attributes.colors, base.n_vertices, color_step);
-  append_chunk(file, "BASE", b.bytes, zl);
+  append_chunk(file, "BASE", b.bytes, zl, threads);
   // Stored: PNG and JPEG are compressed already.
-  if (material) append_chunk(file, "mtrl", encode_material_chunk(*material), 0);
+  if (material) append_chunk(file, "mtrl", encode_material_chunk(*material), 0, threads);
 
   for (int l = 1; l <= h.finest_level(); ++l) {
     step = step_of(l);
@@ -323,9 +326,9 @@ std::vector<std::uint8_t> encode_scm(const ScmHierarchy& h, const ScmEncodeOptio
     if (has_texcoords) write_attribute_level(w, attributes.texcoords, decoded_attributes.texcoords, L, uv_step, planes);
     if (has_normals) write_attribute_level(w, attributes.normals, decoded_attributes.normals, L, normal_step, planes);
     if (has_colors) write_attribute_level(w, attributes.colors, decoded_attributes.colors, L, color_step, planes);
-    append_chunk(file, "LEVL", w.bytes, zl, planes);
+    append_chunk(file, "LEVL", w.bytes, zl, threads, planes);
   }
-  append_chunk(file, "END ", {}, 0);
+  append_chunk(file, "END ", {}, 0, threads);
   return file;
 }
 

@@ -66,6 +66,9 @@ using ScmVertexPlacement = std::function<void(const ScmNewVertices& level, std::
 struct ScmEncodeOptions {
   /// zlib level of every compressed chunk (0-9).
   int zlib_level = 9;
+  /// Threads that try the deflate variants of a chunk at once (1 .. 64);
+  /// the file does not depend on it.
+  int threads = 2;
   /// Per level (base first): the largest distance of the input from that
   /// level's mesh, absolute; NaN or missing entries are written as unknown.
   std::vector<double> level_error;
