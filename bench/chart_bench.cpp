@@ -3,7 +3,9 @@
 //
 //   build/bench/chart_bench [--ply DIR] [--target N] [--max-mips E] [--crease DEG]
 //                           [--compactness W] [--lloyd N]
-//                           [--no-merge] [MESH ...]
+//                           [--no-merge] [--retry-merges] [--atlas] [MESH ...]
+// --atlas segments as the atlas does (a disk component seeded like the rest,
+// the mesh read and oriented as atlas_bench reads it).
 //
 // Without meshes: every file of other/ (lionstatue with its two flipped
 // faces turned back, as the corpus README names them), then the disks.
@@ -13,6 +15,8 @@
 #include "scm/chart/charts.h"
 #include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
+#include "scm/topology/orientation.h"
+#include "scm/topology/validate.h"
 
 #include <chrono>
 #include <cmath>
@@ -64,6 +68,7 @@ void write_chart_ply(const std::string& path, const scm::TriangleMesh& m, const 
 int main(int argc, char** argv) {
   std::string ply_dir;
   scm::ChartOptions options;
+  bool atlas = false;
   std::vector<std::string> meshes;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -73,6 +78,8 @@ int main(int argc, char** argv) {
     else if (a == "--crease" && i + 1 < argc) options.crease_angle_degrees = std::atof(argv[++i]);
     else if (a == "--compactness" && i + 1 < argc) options.compactness = std::atof(argv[++i]);
     else if (a == "--no-merge") options.merge_checked_charts = false;
+    else if (a == "--retry-merges") options.retry_failed_merges = true;
+    else if (a == "--atlas") options.keep_disks_whole = false, atlas = true;
     else if (a == "--lloyd" && i + 1 < argc) options.lloyd_iterations = std::atoi(argv[++i]);
     else meshes.push_back(a);
   }
@@ -91,12 +98,19 @@ int main(int argc, char** argv) {
     const std::string name = std::filesystem::path(path).stem().string();
     scm::TriangleMesh m;
     try {
-      m = referenced_triangles(scm::read_raw_mesh(path));
+      if (atlas) {
+        // Read as atlas_bench and the tools read it: the charts the atlas gets.
+        scm::RawMesh raw = scm::read_raw_mesh(path);
+        scm::fix_orientation(raw);
+        m = scm::require_manifold(raw);
+      } else {
+        m = referenced_triangles(scm::read_raw_mesh(path));
+      }
     } catch (const scm::Error& e) {
       std::printf("| %s | cannot read: %s |\n", name.c_str(), e.what());
       continue;
     }
-    if (name == "lionstatue")
+    if (name == "lionstatue" && !atlas)
       for (int f : {63303, 63304}) std::swap(m.triangles[f][1], m.triangles[f][2]);
     const auto t0 = std::chrono::steady_clock::now();
     try {

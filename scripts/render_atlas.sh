@@ -20,7 +20,7 @@ trap 'rm -rf "$work"' EXIT
 mkdir -p "$out"
 
 "$root/build/bench/atlas_bench" --obj "$work" "${meshes[@]}" > "$work/table.txt"
-"$root/build/bench/chart_bench" --ply "$work" "${meshes[@]}" > /dev/null
+"$root/build/bench/chart_bench" --atlas --ply "$work" "${meshes[@]}" > /dev/null
 for m in "${meshes[@]}"; do
   name=$(basename "${m%.*}")
   # f3d frames each file on its own bounds; all four share the surface's.

@@ -118,6 +118,16 @@ void AtlasBuilder::segment() {
   report(progress_, "charts", 1.0);
 }
 
+/// Whether the segmentation's check and the charts' own maps are the same
+/// solve (the same options, no clock in them): then the map the check judged
+/// is the chart's map, and is not solved again.
+bool same_map(const ParametrizeOptions& a, const ParametrizeOptions& b) {
+  const MipsOptions &x = a.mips, &y = b.mips;
+  return a.method == b.method && a.multilevel == b.multilevel && x.relative_tolerance == y.relative_tolerance &&
+         x.max_sweeps == y.max_sweeps && x.newton_steps == y.newton_steps && x.free_boundary == y.free_boundary &&
+         x.seed == y.seed && x.time_limit_seconds == 0.0 && y.time_limit_seconds == 0.0;
+}
+
 void AtlasBuilder::parametrize_charts() {
   const auto t = Clock::now();
   const int n = out_.charts.count;
@@ -127,9 +137,14 @@ void AtlasBuilder::parametrize_charts() {
   for_each_chart(n, options_.threads, [&](int c) {
     AtlasChart& ch = out_.chart[c];
     ch.mesh = extract_chart(surface_, out_.charts, c);
-    ParametrizeOptions po = param_;
-    po.mips.progress = {};
-    ch.param = parametrize(ch.mesh.mesh, po);
+    Chart& checked = out_.charts.charts[c];
+    if (!checked.map.uv.empty() && same_map(param_, options_.charts.check_param)) {
+      ch.param = std::move(checked.map);
+    } else {
+      ParametrizeOptions po = param_;
+      po.mips.progress = {};
+      ch.param = parametrize(ch.mesh.mesh, po);
+    }
     if (ch.param.flipped_triangles > 0)
       throw Error(ErrorCode::NumericalFailure,
                   std::string("the ") + to_string(ch.param.method) + " parametrization of " + chart_name(c) +

@@ -479,6 +479,10 @@ struct MipsCheck {
   double area_distortion = 0;
   double energy = 0;
   bool ok = true;
+  /// The map embeds (no flipped triangle, no boundary crossing), however
+  /// distorted: a base mesh can follow it.
+  bool valid = true;
+  Parametrization map;  ///< the chart's map when valid, else empty
 };
 
 /// The check stops at the second finest MIPS level when the map there has
@@ -520,18 +524,20 @@ MipsCheck check_chart_mips(const TriangleMesh& mesh, const Charts& charts, int c
     // fail the segmentation: the halves are smaller and better shaped.
     if (e.code() != ErrorCode::NumericalFailure) throw;
     c.energy = c.area_distortion = std::numeric_limits<double>::infinity();
-    c.ok = false;
+    c.ok = c.valid = false;
     return c;
   }
   if (p.stopped) {
     c.energy = c.area_distortion = std::numeric_limits<double>::infinity();
-    c.ok = false;
+    c.ok = c.valid = false;
     return c;
   }
   c.area_distortion = area_distortion(cm.mesh, p.uv);
   c.energy = p.mean_energy;
-  c.ok = std::isfinite(p.mean_energy) && p.mean_energy <= options.max_mips_energy && p.flipped_triangles == 0 &&
-         p.boundary_crossings == 0 && (!cut || c.area_distortion <= options.max_area_distortion);
+  c.valid = std::isfinite(p.mean_energy) && p.flipped_triangles == 0 && p.boundary_crossings == 0;
+  c.ok =
+      c.valid && p.mean_energy <= options.max_mips_energy && (!cut || c.area_distortion <= options.max_area_distortion);
+  if (c.valid) c.map = std::move(p);
   return c;
 }
 
@@ -539,13 +545,18 @@ MipsCheck check_chart_mips(const TriangleMesh& mesh, const Charts& charts, int c
 /// the union is a disk whose MIPS map passes the same check and their
 /// common boundary is mostly not a crease: seeds and
 /// bisections make more charts than the check needs. Every merge lowers the
-/// count, and a pair that failed is not tried again until one of its charts
-/// changes. Returns the number of merges.
+/// count. A pair that failed is not tried again when one of its charts grows
+/// by a merge, unless ChartOptions::retry_failed_merges. Returns the number
+/// of merges.
 int merge_checked_charts(const TriangleMesh& mesh, const SurfaceAdjacency& adj, const ChartOptions& options,
                          std::vector<int>& label, std::map<int, MipsCheck>& check_of) {
   int merges = 0;
+  // Pairs tried in turn that failed: not tried again. Verdicts found ahead
+  // of their turn (the rest of a batch) wait in `ahead`, valid while neither
+  // chart changes: what counts as tried is what one thread would have
+  // tried, so the charts do not depend on the thread count.
   std::set<std::pair<int, int>> failed;
-  std::map<std::pair<int, int>, MipsCheck> passed;
+  std::map<std::pair<int, int>, MipsCheck> ahead;
   const double crease_cos = std::cos(options.crease_angle_degrees * kPi / 180.0);
   for (;;) {
     // Shared edges per pair, and how many of them are creases: a boundary
@@ -566,9 +577,7 @@ int merge_checked_charts(const TriangleMesh& mesh, const SurfaceAdjacency& adj, 
     std::sort(order.begin(), order.end());
     bool merged = false;
     // Candidates are checked a batch at a time, one per thread, in order;
-    // the first that passes is merged. The others' verdicts stay valid while
-    // neither of their charts changes (kept in `failed` and `passed`), so
-    // the merges are those of one candidate at a time.
+    // the first that passes is merged, the verdicts after it wait in `ahead`.
     const std::size_t batch = static_cast<std::size_t>(std::max(1, options.threads));
     for (std::size_t first = 0; first < order.size() && !merged; first += batch) {
       const std::size_t last = std::min(order.size(), first + batch);
@@ -577,8 +586,9 @@ int merge_checked_charts(const TriangleMesh& mesh, const SurfaceAdjacency& adj, 
       std::vector<char> evaluate(last - first, 0);
       for (std::size_t i = first; i < last; ++i) {
         const int a = order[i].second.first, b = order[i].second.second;
-        if (passed.count(order[i].second)) {
-          result[i - first] = passed[order[i].second];
+        if (const auto it = ahead.find(order[i].second); it != ahead.end()) {
+          result[i - first] = std::move(it->second);
+          ahead.erase(it);
           continue;
         }
         for (std::size_t f = 0; f < label.size(); ++f)
@@ -604,27 +614,32 @@ int merge_checked_charts(const TriangleMesh& mesh, const SurfaceAdjacency& adj, 
         const MipsCheck& c = result[i - first];
         if (!c.ok) {
           failed.insert(pair);
-          passed.erase(pair);
           continue;
         }
         const int a = pair.first, b = pair.second;
-        // The later ones of the batch keep their verdict for the next pass.
-        for (std::size_t j = i + 1; j < last; ++j) {
-          if (result[j - first].ok) passed[order[j].second] = result[j - first];
-          else failed.insert(order[j].second);
-        }
+        for (std::size_t j = i + 1; j < last; ++j) ahead[order[j].second] = std::move(result[j - first]);
         if (both[i - first].empty())
           for (std::size_t f = 0; f < label.size(); ++f)
             if (label[f] == a || label[f] == b) both[i - first].push_back(static_cast<int>(f));
         for (int f : both[i - first]) label[f] = a;
-        check_of[a] = c;
+        check_of[a] = std::move(result[i - first]);
         check_of.erase(b);
         // Pairs with a or b are new charts now.
         const auto touches = [&](const std::pair<int, int>& p) {
           return p.first == a || p.second == a || p.first == b || p.second == b;
         };
+        // A chart that failed with a or b fails with their union too, unless
+        // asked to try again.
+        std::vector<int> still_failing;
+        if (!options.retry_failed_merges)
+          for (const std::pair<int, int>& p : failed) {
+            if (p.first == a || p.first == b) still_failing.push_back(p.second);
+            if (p.second == a || p.second == b) still_failing.push_back(p.first);
+          }
         for (auto it = failed.begin(); it != failed.end();) it = touches(*it) ? failed.erase(it) : std::next(it);
-        for (auto it = passed.begin(); it != passed.end();) it = touches(it->first) ? passed.erase(it) : std::next(it);
+        for (int other : still_failing)
+          if (other != a && other != b) failed.insert({std::min(a, other), std::max(a, other)});
+        for (auto it = ahead.begin(); it != ahead.end();) it = touches(it->first) ? ahead.erase(it) : std::next(it);
         ++merges;
         merged = true;
       }
@@ -684,8 +699,12 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
   std::vector<char> whole_disk;  // per initial chart id: a disk component kept whole
   for (const std::vector<int>& comp : edge_components(adj, n_faces)) {
     // A component that is a disk already starts as one chart (the MIPS check
-    // below splits it if it must).
-    if (is_disk(mesh, adj, comp, [](int) { return true; })) {
+    // below splits it if it must); as a part of a larger surface it is
+    // seeded like the others, since bisections cut worse than Lloyd's charts
+    // (human_neutral's body: 54 bisections and 38 merges to 21 charts from
+    // one chart, 31 and 24 to 18 from its share of the seeds, in half the
+    // time).
+    if (options.keep_disks_whole && is_disk(mesh, adj, comp, [](int) { return true; })) {
       for (int f : comp) label[f] = next_id;
       ++next_id;
       whole_disk.resize(next_id, 0);
@@ -743,7 +762,7 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
     parallel_for(wave.size(), options.threads, examine);
     for (std::size_t i = 0; i < wave.size(); ++i) {
       const int c = wave[i];
-      const Examined& e = examined[i];
+      Examined& e = examined[i];
       if (!e.disk) {
         ++charts.disk_repairs;
         for (int f : e.region) work_label[f] = -1;
@@ -753,8 +772,12 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
         continue;
       }
       if (!options.check_mips) continue;
-      if (e.check.ok || e.region.size() <= options.min_split_faces) {
-        check_of[c] = e.check;
+      // A chart too small to split for its distortion is kept, but not one
+      // whose map overlaps itself (a 16-face strip of human_neutral did):
+      // no base mesh can follow that map, and halves down to one triangle
+      // always embed.
+      if (e.check.ok || (e.region.size() <= options.min_split_faces && e.check.valid)) {
+        check_of[c] = std::move(e.check);
         continue;
       }
       ++charts.mips_splits;
@@ -770,9 +793,10 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
   // finish_charts numbers charts by first face: carry the energies over.
   if (options.check_mips)
     for (int c = 0; c < charts.count; ++c) {
-      const MipsCheck& check = check_of[work_label[charts.charts[c].faces.front()]];
+      MipsCheck& check = check_of[work_label[charts.charts[c].faces.front()]];
       charts.charts[c].mips_energy = check.energy;
       charts.charts[c].area_distortion = check.area_distortion;
+      charts.charts[c].map = std::move(check.map);
     }
   for (int c = 0; c < charts.count; ++c) {
     const ChartMesh cm = extract_chart(mesh, charts, c);

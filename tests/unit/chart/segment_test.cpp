@@ -4,6 +4,8 @@
 #include "scm/chart/charts.h"
 #include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
+#include "scm/param/mips.h"
+#include "scm/param/parametrize.h"
 #include "scm/topology/validate.h"
 #include "support/test_meshes.h"
 
@@ -89,6 +91,15 @@ void check_charts(const TriangleMesh& mesh, const Charts& charts) {
     CHECK(report.errors.empty());
     CHECK(scm::is_disk_submesh(mesh, charts.charts[c].faces));
     CHECK(charts.charts[c].boundary.size() >= 3);
+    // The map the check judged, which the atlas takes as the chart's map:
+    // one position per chart vertex, and an embedding (counted again here).
+    const scm::Parametrization& map = charts.charts[c].map;
+    CHECK(map.uv.empty() == (charts.charts[c].mips_energy == 0.0));
+    if (!map.uv.empty()) {
+      REQUIRE(map.uv.size() == cm.mesh.points.size());
+      CHECK(scm::count_flipped_triangles(cm.mesh, map.uv) == 0);
+      CHECK(scm::count_boundary_crossings(cm.mesh, map.uv) == 0);
+    }
   }
 
   // Chart boundary edges: mesh boundary, or faces of different charts.
@@ -223,6 +234,60 @@ TEST_CASE("charts: every chart of the corpus' other topologies is a disk the rem
     CHECK(charts.count >= 2);
     CHECK(charts.count <= 40);
     for (const scm::Chart& chart : charts.charts) CHECK(chart.mips_energy <= ChartOptions().max_mips_energy);
+    // The carried map is the chart's own map, solved again: the same bits.
+    if (relative == std::string("other/spot.obj"))
+      for (int c = 0; c < charts.count; ++c) {
+        const scm::ChartMesh cm = scm::extract_chart(mesh, charts, c);
+        const scm::Parametrization again = scm::parametrize(cm.mesh, options.check_param);
+        CHECK(again.uv == charts.charts[c].map.uv);
+      }
+  }
+}
+
+TEST_CASE("charts: the same charts on one thread as on three", "[chart][corpus]") {
+  // The merge checks one candidate pair per thread ahead of its turn; a
+  // verdict found ahead must count only when the pair's turn comes, since
+  // a failed pair is not tried again once one of its charts grows.
+  // rocker-arm gave 5 charts on three threads and 4 on one or two when it
+  // counted at once.
+  const std::string relative = "other/rocker-arm.obj";
+  const auto path = scm::test::shared_corpus_file(relative);
+  SKIP_WITHOUT_SHARED_CORPUS(path, relative);
+  const TriangleMesh mesh = read_referenced(*path);
+  ChartOptions one, three;
+  one.threads = 1;
+  three.threads = 3;
+  const Charts a = scm::segment_into_disks(mesh, one), b = scm::segment_into_disks(mesh, three);
+  CHECK(a.checked_merges > 0);
+  CHECK(a.count == b.count);
+  CHECK(a.checked_merges == b.checked_merges);
+  CHECK(a.chart_of_face == b.chart_of_face);
+}
+
+TEST_CASE("charts: inside an atlas a disk component is seeded like the rest, and every chart's map embeds",
+          "[chart][corpus]") {
+  // human_neutral: a body (a disk, open at the neck) and two eyes. As one
+  // chart the body maps with an area distortion of 2.4e7; bisected from
+  // there, a 16-face strip too small to split kept a map that crossed its
+  // own boundary, which no base mesh can follow.
+  const std::string relative = "other/human_neutral.obj";
+  const auto path = scm::test::shared_corpus_file(relative);
+  SKIP_WITHOUT_SHARED_CORPUS(path, relative);
+  const TriangleMesh mesh = read_referenced(*path);
+  ChartOptions options;
+  options.keep_disks_whole = false;
+  const Charts charts = scm::segment_into_disks(mesh, options);
+  check_charts(mesh, charts);  // every map an embedding
+  CHECK(charts.count >= 3);
+  CHECK(charts.count <= 40);
+  for (const scm::Chart& chart : charts.charts) {
+    REQUIRE_FALSE(chart.map.uv.empty());
+    CHECK(chart.map.flipped_triangles == 0);
+    CHECK(chart.map.boundary_crossings == 0);
+    if (chart.faces.size() > options.min_split_faces) {
+      CHECK(chart.mips_energy <= options.max_mips_energy);
+      CHECK(chart.area_distortion <= options.max_area_distortion);
+    }
   }
 }
 
@@ -276,5 +341,8 @@ TEST_CASE("charts: without the MIPS check the charts are still disks, with no en
   const Charts charts = scm::segment_into_disks(torus, options);
   check_charts(torus, charts);
   CHECK(charts.mips_splits == 0);
-  for (const scm::Chart& chart : charts.charts) CHECK(chart.mips_energy == 0.0);
+  for (const scm::Chart& chart : charts.charts) {
+    CHECK(chart.mips_energy == 0.0);
+    CHECK(chart.map.uv.empty());
+  }
 }

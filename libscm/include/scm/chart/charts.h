@@ -38,16 +38,23 @@ struct ChartOptions {
   /// A component that is a disk already is exempt (keep_disks_whole): it is
   /// the remesher's input class as it is (corpus disks measure 1.1 .. 425).
   double max_area_distortion = 4.0;
-  /// Exempt components that are disks from max_area_distortion. The atlas
-  /// (atlas/atlas.h) turns this off: there a disk component is one part of a
-  /// larger surface, and a map that blows its area up by 10^7 (a body with
-  /// its fingers) leaves whole parts unresolved at every level.
+  /// Start a component that is a disk as one chart, exempt from
+  /// max_area_distortion. The atlas (atlas/atlas.h) turns this off: there a
+  /// disk component is one part of a larger surface, seeded like the others,
+  /// and a map that blows its area up by 10^7 (a body with its fingers)
+  /// leaves whole parts unresolved at every level.
   bool keep_disks_whole = true;
   /// After the check, merge neighbouring charts whose union is a disk that
   /// passes it too and whose common boundary is mostly not a crease (41
   /// charts instead of 88 on seven corpus meshes, four times the time: a
   /// parametrization per pair tried).
   bool merge_checked_charts = true;
+  /// Try a pair whose union failed the check again after one of its charts
+  /// grew by a merge. Off: a union that failed mostly fails larger too, and
+  /// the retries took a quarter to a third of the segmentation's time
+  /// (lionstatue 12.3 -> 8.6 s for 16 instead of 12 charts, bun_zipper 8.2
+  /// -> 6.1 s for the same 6; docs/design/charts.md).
+  bool retry_failed_merges = false;
   /// Set false to skip the MIPS check (segmentation only, no parametrization).
   bool check_mips = true;
   /// The parametrization the check runs on every chart and on every pair the
@@ -104,6 +111,10 @@ struct Chart {
   double mips_energy = 0.0;      ///< mean eq. (1) of its free-boundary MIPS map (0 if not checked)
   double area_distortion = 0.0;  ///< of that map, as ChartOptions::max_area_distortion measures it
   double area = 0.0;
+  /// The map the MIPS check judged (ChartOptions::check_param), on the
+  /// vertices of extract_chart(): the atlas takes it instead of solving the
+  /// same map again. Empty if the chart was not checked.
+  Parametrization map;
 };
 
 struct Charts {
