@@ -141,6 +141,7 @@ void AtlasBuilder::parametrize_charts() {
     if (!checked.map.uv.empty() && same_map(param_, options_.charts.check_param)) {
       ch.param = std::move(checked.map);
     } else {
+      checked.map = {};
       ParametrizeOptions po = param_;
       po.mips.progress = {};
       ch.param = parametrize(ch.mesh.mesh, po);

@@ -708,7 +708,7 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
       for (int f : comp) label[f] = next_id;
       ++next_id;
       whole_disk.resize(next_id, 0);
-      whole_disk.back() = options.keep_disks_whole ? 1 : 0;
+      whole_disk.back() = 1;
       continue;
     }
     double area = 0;
@@ -775,8 +775,9 @@ Charts segment_into_disks(const TriangleMesh& mesh, const ChartOptions& options)
       // A chart too small to split for its distortion is kept, but not one
       // whose map overlaps itself (a 16-face strip of human_neutral did):
       // no base mesh can follow that map, and halves down to one triangle
-      // always embed.
-      if (e.check.ok || (e.region.size() <= options.min_split_faces && e.check.valid)) {
+      // always embed (a single triangle cannot be split: kept whatever its
+      // check says, so the splitting ends).
+      if (e.check.ok || (e.region.size() <= options.min_split_faces && e.check.valid) || e.region.size() == 1) {
         check_of[c] = std::move(e.check);
         continue;
       }

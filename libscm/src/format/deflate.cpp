@@ -31,6 +31,7 @@ std::vector<std::uint8_t> deflate_variant(const std::vector<std::uint8_t>& raw, 
     std::vector<std::uint8_t> out(libdeflate_zlib_compress_bound(deflater.get(), raw.size()));
     out.resize(libdeflate_zlib_compress(deflater.get(), raw.data(), raw.size(), out.data(), out.size()));
     if (out.empty()) throw Error(ErrorCode::NumericalFailure, "libdeflate could not compress a chunk");
+    out.shrink_to_fit();  // nine variants are held at once: not at their bound's size
     return out;
   }
   z_stream z{};
@@ -55,6 +56,7 @@ std::vector<std::uint8_t> deflate_variant(const std::vector<std::uint8_t>& raw, 
     if (done == Z_STREAM_ERROR || (i + 1 < ends.size() && z.avail_in != 0)) break;
   }
   out.resize(z.total_out);
+  out.shrink_to_fit();
   deflateEnd(&z);
   if (done != Z_STREAM_END) throw Error(ErrorCode::NumericalFailure, "zlib could not compress a chunk");
   return out;

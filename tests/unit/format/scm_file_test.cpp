@@ -154,6 +154,20 @@ TEST_CASE("A .scm file reproduces every level exactly, uniform and adaptive", "[
       }
 }
 
+TEST_CASE("The encoder's threads change no byte of the file, and out of range they are refused", "[format]") {
+  const ScmHierarchy h = remesh_of("hemisphere_cap.obj", true);
+  ScmEncodeOptions one, three;
+  one.threads = 1;
+  three.threads = 3;
+  CHECK(encode_scm(h, one) == encode_scm(h, three));
+  CHECK(encode_scm(h, three) == encode_scm(h));
+  for (int threads : {0, 65}) {
+    ScmEncodeOptions bad;
+    bad.threads = threads;
+    CHECK(error_code_of([&] { encode_scm(h, bad); }) == ErrorCode::InvalidArgument);
+  }
+}
+
 TEST_CASE("Fed byte by byte, the decoder shows each level as soon as its chunk is in", "[format]") {
   const ScmHierarchy h = remesh_of("heightfield_corners.obj", true);
   const Bytes file = encode_scm(h);

@@ -112,8 +112,9 @@ struct Chart {
   double area_distortion = 0.0;  ///< of that map, as ChartOptions::max_area_distortion measures it
   double area = 0.0;
   /// The map the MIPS check judged (ChartOptions::check_param), on the
-  /// vertices of extract_chart(): the atlas takes it instead of solving the
-  /// same map again. Empty if the chart was not checked.
+  /// vertices of extract_chart(); empty if the chart was not checked. The
+  /// atlas moves it into AtlasChart::param instead of solving the same map
+  /// again (or drops it when its own options differ).
   Parametrization map;
 };
 
