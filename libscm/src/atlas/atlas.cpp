@@ -445,6 +445,7 @@ void AtlasBuilder::build_base_meshes() {
   for_each_chart(n, options_.threads, [&](int c) {
     BaseMeshOptions bo = base_;
     bo.target_triangles = work_[c].target_triangles;
+    bo.farthest_points_on_surface = bo.farthest_points_on_surface || options_.farthest_points_on_surface;
     try {
       out_.chart[c].base = build_base_mesh_with_boundary(*out_.chart[c].domain, work_[c].s, bo);
     } catch (const Error& e) {
@@ -621,6 +622,7 @@ void AtlasBuilder::refine_adaptively(const RefineOptions& refine) {
       ChartWork& w = work_[c];
       RefineOptions ro = refine;
       ro.progress = {};
+      ro.smoothing.surface_candidate = ro.smoothing.surface_candidate || options_.surface_candidate;
       const std::size_t others = held - ch.base.triangles.size();
       ro.max_triangles = limit - others;
       if (others > 0)

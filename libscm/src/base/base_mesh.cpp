@@ -554,16 +554,22 @@ std::vector<std::pair<Vec2, Location>> BaseMeshBuilder::place_steiner_points() c
   std::vector<Vec2> gen(poly_.begin(), poly_.end());
   const std::size_t nfixed = gen.size();
 
-  // Farthest-point initialisation.
+  // Farthest-point initialisation, in the domain or, on the surface near
+  // each sample, parameter distance squared times rho
+  // (BaseMeshOptions::farthest_points_on_surface).
   std::vector<double> d2(ns, std::numeric_limits<double>::infinity());
+  std::vector<double> rho(ns, 1.0);
+  if (options_.farthest_points_on_surface)
+    for (std::size_t i = 0; i < ns; ++i)
+      if (samples_[i].weight > 0.0) rho[i] = samples_[i].cvt_weight / samples_[i].weight;
   for (std::size_t i = 0; i < ns; ++i)
-    for (const Vec2& g : gen) d2[i] = std::min(d2[i], (samples_[i].uv - g).sqrnorm());
+    for (const Vec2& g : gen) d2[i] = std::min(d2[i], (samples_[i].uv - g).sqrnorm() * rho[i]);
   for (int q = 0; q < ni_; ++q) {
     const std::size_t far = static_cast<std::size_t>(std::max_element(d2.begin(), d2.end()) - d2.begin());
     if (!(d2[far] > 0.0)) break;
     const Vec2 g = samples_[far].uv;
     gen.push_back(g);
-    for (std::size_t i = 0; i < ns; ++i) d2[i] = std::min(d2[i], (samples_[i].uv - g).sqrnorm());
+    for (std::size_t i = 0; i < ns; ++i) d2[i] = std::min(d2[i], (samples_[i].uv - g).sqrnorm() * rho[i]);
   }
 
   // Lloyd iterations.

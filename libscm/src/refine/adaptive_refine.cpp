@@ -764,7 +764,24 @@ RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base
 
 RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options,
                               const BoundarySplitRule& must_split) {
-  if (options.target_triangles == 0) return refine_adaptive_to(domain, base, options, must_split, 0);
+  if (options.target_triangles == 0) {
+    RefinedRemesh out = refine_adaptive_to(domain, base, options, must_split, 0);
+    // The smoothing's surface candidate can leave a part the refinement
+    // cannot resolve down to max_level (smoothing.h): then the remesh is
+    // made again with its cautious variant, then with eq. (2) alone, and the
+    // first that meets the bound (else the one with the fewest leaves over
+    // it) is kept.
+    RefineOptions fallback = options;
+    for (int step = 0; out.over_bound_at_max_level > 0 && options.smooth && fallback.smoothing.surface_candidate;
+         ++step) {
+      if (step == 0 && !fallback.smoothing.surface_candidate_must_approach)
+        fallback.smoothing.surface_candidate_must_approach = true;
+      else fallback.smoothing.surface_candidate = false;
+      RefinedRemesh again = refine_adaptive_to(domain, base, fallback, must_split, 0);
+      if (again.over_bound_at_max_level < out.over_bound_at_max_level) out = std::move(again);
+    }
+    return out;
+  }
   check_refine_options(options, base.triangles.size());
   // A budget: search the bound (budget_search.h), keeping the best remesh
   // at or below the budget; if none is within tolerance, go the rest of the
@@ -838,6 +855,19 @@ RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base
   // few suffice on the corpus, the cap keeps a pathological input finite.
   constexpr int kMaxCertifyRounds = 16;
   int certify_rounds = 0;
+  // On a chart of an atlas (must_split given) an input triangle at the
+  // chart's boundary is partly nearer the neighbouring chart's remesh than
+  // this one's, so only the inner ones are certified; at the seams the
+  // checked points stand. A seam triangle certified against one side alone
+  // refines without end where both sides are just inside the bound.
+  std::vector<char> at_chart_boundary(domain.surface().triangles.size(), 0);
+  if (must_split) {
+    std::vector<char> on_loop(domain.surface().points.size(), 0);
+    for (int v : domain.boundary_loop()) on_loop[v] = 1;
+    for (std::size_t t = 0; t < at_chart_boundary.size(); ++t)
+      for (int v : domain.surface().triangles[t]) at_chart_boundary[t] |= on_loop[v];
+  }
+  std::vector<char> to_certify;
   double certified_worst = 0.0;
   for (int level = 0;; ++level) {
     const auto level_start = Clock::now();
@@ -876,9 +906,11 @@ RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base
       // refine where that fails; the next level checks the new leaves (or
       // this one again, on the last level).
       bool refined = false;
-      if (options.error_check == ErrorCheck::Crossings && options.max_error > 0.0 && !must_split) {
+      if (options.error_check == ErrorCheck::Crossings && options.max_error > 0.0) {
         ++certify_rounds;
-        const Certification c = uncertified_leaves(f, check.uncovered, options.max_error, options.max_level);
+        to_certify = check.uncovered;
+        for (std::size_t t = 0; t < to_certify.size(); ++t) to_certify[t] &= !at_chart_boundary[t];
+        const Certification c = uncertified_leaves(f, to_certify, options.max_error, options.max_level);
         over_bound += c.at_max_level;
         certified_worst = c.worst_found;
         // The last round allowed only reports what is left.

@@ -8,6 +8,55 @@
 
 namespace scm {
 
+namespace {
+
+// The parameter step of v whose image is nearest to the plain average of
+// its neighbours on the surface, through the linear map J (uv -> 3D) fitted
+// to its ring by least squares; false where the ring is degenerate.
+bool surface_average_step(int v, const Csr& ring, const std::vector<Vec2>& uv, const std::vector<Vec3>& pos, Vec2& step,
+                          Vec3& average_out) {
+  Vec3 average(0, 0, 0), b0(0, 0, 0), b1(0, 0, 0);
+  double a00 = 0.0, a01 = 0.0, a11 = 0.0;
+  const int* begin = ring.row_begin(v);
+  const int* end = ring.row_end(v);
+  if (begin == end) return false;
+  for (const int* n = begin; n != end; ++n) {
+    const Vec2 du = uv[*n] - uv[v];
+    const Vec3 dp = pos[*n] - pos[v];
+    average += pos[*n];
+    a00 += du[0] * du[0], a01 += du[0] * du[1], a11 += du[1] * du[1];
+    b0 += dp * du[0], b1 += dp * du[1];
+  }
+  average /= static_cast<double>(end - begin);
+  average_out = average;
+  // J = [b0 b1] A^-1, A = sum du du^T; then the least-squares step
+  // (J^T J)^-1 J^T (average - p_v), which drops the normal component.
+  const double det = a00 * a11 - a01 * a01;
+  if (!(det > 0.0)) return false;
+  const Vec3 j0 = (b0 * a11 - b1 * a01) / det, j1 = (b1 * a00 - b0 * a01) / det;
+  const double g00 = dot(j0, j0), g01 = dot(j0, j1), g11 = dot(j1, j1);
+  const double g = g00 * g11 - g01 * g01;
+  if (!(g > 0.0)) return false;
+  const Vec3 d = average - pos[v];
+  const double r0 = dot(j0, d), r1 = dot(j1, d);
+  step = Vec2((g11 * r0 - g01 * r1) / g, (g00 * r1 - g01 * r0) / g);
+  return std::isfinite(step[0]) && std::isfinite(step[1]);
+}
+
+// The squared sine of the triangle's smallest angle (which is opposite its
+// shortest edge and at most 60 degrees, so this orders triangles as the
+// angle does): |cross|^2 over the product of the two longer edges squared.
+double smallest_angle_sine2(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, bc = c - b, ca = a - c;
+  const double l[3] = {ab.sqrnorm(), bc.sqrnorm(), ca.sqrnorm()};
+  const double shortest = std::min({l[0], l[1], l[2]});
+  const double longer = l[0] * l[1] * l[2] / shortest;
+  const double area4 = cross(ab, ca).sqrnorm();
+  return longer > 0.0 && std::isfinite(longer) ? area4 / longer : 0.0;
+}
+
+}  // namespace
+
 SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vector<Triangle>& triangles,
                                        std::vector<Location>& locations, const std::vector<char>& movable,
                                        const SmoothingOptions& options, const std::vector<double>& density_scale,
@@ -74,28 +123,53 @@ SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vec
       }
       if (!(wsum > 0.0)) continue;
       target /= wsum;
-      Vec2 step = (target - uv[v]) * options.omega;
-      // Shorten the move until it inverts no more incident triangles than
+      // Shorten a move until it inverts no more incident triangles than
       // there are now (none, where the star is valid; fewer, where border
       // adaption on a concave boundary left it tangled) and the target stays
       // inside the domain: an interior vertex pushed onto the boundary would
       // make slivers there.
       const int inverted_now = star_inverted(static_cast<int>(v), uv[v]);
+      bool shortened_for_flips = false, shortened_for_domain = false;
+      auto try_move = [&](Vec2 step, Location& l) {
+        for (int tries = 0; tries < 4; ++tries, step *= 0.5) {
+          const int inverted = star_inverted(static_cast<int>(v), uv[v] + step);
+          if (inverted > 0 && inverted >= inverted_now) {
+            shortened_for_flips = true;
+            continue;
+          }
+          bool clamped = false;
+          l = domain.walk(uv[v] + step, locations[v], &clamped);
+          // A tangled star may slide along the boundary if that untangles it.
+          if (clamped && !(inverted_now > 0 && star_inverted(static_cast<int>(v), domain.uv(l)) < inverted_now)) {
+            shortened_for_domain = true;
+            continue;
+          }
+          return true;
+        }
+        return false;
+      };
       Location l;
-      bool ok = false, shortened_for_flips = false, shortened_for_domain = false;
-      for (int tries = 0; tries < 4 && !ok; ++tries, step *= 0.5) {
-        const int inverted = star_inverted(static_cast<int>(v), uv[v] + step);
-        if (inverted > 0 && inverted >= inverted_now) {
-          shortened_for_flips = true;
-          continue;
-        }
-        bool clamped = false;
-        l = domain.walk(uv[v] + step, locations[v], &clamped);
-        // A tangled star may slide along the boundary if that untangles it.
-        if (clamped && !(inverted_now > 0 && star_inverted(static_cast<int>(v), domain.uv(l)) < inverted_now)) {
-          shortened_for_domain = true;
-          continue;
-        }
+      bool ok = try_move((target - uv[v]) * options.omega, l);
+      Vec2 surface_step;
+      Vec3 average;
+      Location ls;
+      if (options.surface_candidate &&
+          surface_average_step(static_cast<int>(v), ring, uv, pos, surface_step, average) &&
+          try_move(surface_step * options.omega, ls) &&
+          (!options.surface_candidate_must_approach ||
+           (domain.lift(ls) - average).sqrnorm() < (pos[v] - average).sqrnorm())) {
+        // The smallest 3D angle of v's star with v at q (as its sine squared).
+        auto star_angle = [&](const Vec3& q) {
+          double worst = 1.0;
+          for (const int* f = star.row_begin(v); f != star.row_end(v); ++f) {
+            const Triangle& t = triangles[*f];
+            Vec3 x[3];
+            for (int k = 0; k < 3; ++k) x[k] = t[k] == static_cast<int>(v) ? q : pos[t[k]];
+            worst = std::min(worst, smallest_angle_sine2(x[0], x[1], x[2]));
+          }
+          return worst;
+        };
+        if (!ok || star_angle(domain.lift(ls)) > star_angle(domain.lift(l))) l = ls;
         ok = true;
       }
       stats.rejected_moves += shortened_for_flips ? 1 : 0;

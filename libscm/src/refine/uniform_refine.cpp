@@ -68,8 +68,9 @@ RefinedRemesh refine_uniform(const ParamDomain& domain, const BaseMesh& base, co
       std::vector<Triangle> coarser;
       for (int k = 0; k < level; ++k)
         coarser.insert(coarser.end(), h.levels[k].triangles.begin(), h.levels[k].triangles.end());
-      stats.smoothing =
-          smooth_density_weighted(domain, fine.triangles, out.locations, movable, options.smoothing, {}, coarser);
+      SmoothingOptions eq2_only = options.smoothing;
+      eq2_only.surface_candidate = false;  // adaptive levels only (smoothing.h)
+      stats.smoothing = smooth_density_weighted(domain, fine.triangles, out.locations, movable, eq2_only, {}, coarser);
     }
     stats.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     out.levels.push_back(stats);

@@ -91,7 +91,9 @@ TEST_CASE("atlas: adaptive refinement splits the curves alike on both sides and 
   const TriangleMesh t = test::torus_mesh(48, 24);
   RefineOptions o;
   o.adaptive = true;
-  o.max_error = 5e-4 * bbox_diagonal(t);
+  // 1e-3: at 5e-4 the certification of the charts' insides takes 15 s on
+  // this coarse, faceted torus (docs/design/adaptive_error_bound.md).
+  o.max_error = 1e-3 * bbox_diagonal(t);
   const AtlasRemesh a = remesh_atlas(t, {}, {}, o);
   const ScmHierarchy& h = a.remesh.hierarchy;
   CHECK_FALSE(h.is_uniform());
@@ -239,6 +241,31 @@ TEST_CASE("remesh_to_scm: closed surfaces and holes are remeshed, non-manifold i
     CHECK(e.stage() == RemeshToScmStage::Input);
     CHECK(e.code() == ErrorCode::InvalidTopology);
     CHECK_THAT(std::string(e.what()), Catch::Contains("non-manifold vertex"));
+  }
+}
+
+TEST_CASE("atlas: adaptive remeshes through charts keep their shape and the bound at every sample", "[atlas][corpus]") {
+  // spot's thin triangles came from coarse shapes its deep patches kept (the
+  // smoothing's surface candidate), human_neutral's from a base mesh with no
+  // vertex on its feet (farthest points on the surface): p05 10.3 and 6.2
+  // degrees before, and human_neutral had a sample 0.1026% from its 0.1%
+  // remesh before the charts' insides were certified.
+  for (const char* relative : {"other/spot.obj", "other/human_neutral.obj"}) {
+    const auto path = test::shared_corpus_file(relative);
+    SKIP_WITHOUT_SHARED_CORPUS(path, relative);
+    INFO(relative);
+    const TriangleMesh input = require_manifold(read_raw_mesh(*path));
+    RemeshOptions o;
+    o.refine.adaptive = true;
+    o.refine.max_error = 1e-3 * bbox_diagonal(input);
+    const RemeshResult r = remesh_surface(input, o);
+    REQUIRE(r.atlas);
+    const ScmHierarchy& h = r.remesh.hierarchy;
+    CHECK_FALSE(h.is_uniform());
+    const TriangleMesh finest = h.level_mesh(h.finest_level());
+    CHECK(triangle_quality(finest).min_angle_p05_deg >= 15.0);
+    CHECK(one_sided_distance(input, finest).max <= o.refine.max_error);
+    check_watertight(h, input);
   }
 }
 

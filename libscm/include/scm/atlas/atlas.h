@@ -39,6 +39,17 @@ namespace scm {
 
 struct AtlasOptions {
   ChartOptions charts;
+  /// The charts' base meshes start their Steiner points from farthest points
+  /// on the surface (BaseMeshOptions::farthest_points_on_surface): a chart's
+  /// map can shrink a limb a hundredfold, and a domain start left
+  /// human_neutral's feet without a base vertex. Uniform level 4 of the
+  /// eight surfaces of other/ gains in angle and Hausdorff distance with it.
+  bool farthest_points_on_surface = true;
+  /// Adaptive charts smooth with SmoothingOptions::surface_candidate as
+  /// well (set either to use it): the 5th-percentile smallest angle of the
+  /// adaptive remeshes of other/ at 0.1% is 16.0 to 22.7 degrees with both
+  /// options, 6.2 to 17.8 without.
+  bool surface_candidate = true;
   /// Base triangles planned per chart on average: the base edge length is
   /// the one of equilateral triangles of this count times the number of
   /// charts covering the surface, and every curve is sampled at it. 16

@@ -65,6 +65,16 @@ struct BaseMeshOptions {
   /// is no better there and pushes camel_b.obj past 30 base triangles).
   /// Range [1e-3, 1e3].
   double max_chord_outside_deviation = 0.15;
+  /// Start the Steiner points' Lloyd iterations from farthest points on the
+  /// surface (parameter distance scaled by the map's local area ratio), not
+  /// in the domain. Lloyd moves points only locally, and where a map shrinks
+  /// a part a hundredfold (the feet at the end of a chart's legs) the domain
+  /// distance gives it no point and a fan of slivers. The charts of an atlas
+  /// use it (AtlasOptions::farthest_points_on_surface). A disk does not: its
+  /// uniform level 5 of hand_lowres falls from 16.3 to 13.7 degrees with it,
+  /// and adaptive camel_b at 1% keeps leaves over the bound at level 16
+  /// (docs/design/adaptive_angles.md).
+  bool farthest_points_on_surface = false;
 };
 
 struct BaseMesh {

@@ -38,14 +38,16 @@ enum class ErrorCheck {
   /// parametrization that is not an isometry shifts a lifted triangle
   /// sideways against the input under it, even on a plane) and pass against
   /// a neighbouring triangle instead. On a disk, the input triangles they
-  /// lie in are then certified in 3D once every point passes: a branch and
+  /// lie in are then certified in 3D once every point passes (on a chart of
+  /// an atlas, those not touching the chart's boundary: the rest is partly
+  /// nearer the neighbouring chart's remesh): a branch and
   /// bound over parts of each triangle (convexity against one remesh
   /// triangle, the 1-Lipschitz distance otherwise) refines the leaves where
   /// a part cannot be shown within the bound, so the bound holds at every
   /// point of the input, except for the parts RefinedRemesh::
   /// uncertified_parts counts (a work budget per round, a cap on rounds,
   /// and bounds below about 1/2000 of the input's edge length, where parts
-  /// stay larger than the bound). The charts of an atlas are not certified.
+  /// stay larger than the bound).
   Crossings,
 };
 

@@ -8,7 +8,9 @@
 // p_i towards neighbours whose triangles are large in 3D shrinks those
 // triangles, so the iteration equalises triangle sizes on the surface, which
 // a scale-invariant parametrization such as MIPS leaves unequal. Densities
-// are recomputed after every iteration; boundary vertices do not move.
+// are recomputed after every iteration; boundary vertices do not move. On
+// adaptive levels a second target can compete with eq. (2), the neighbours'
+// plain average on the surface (SmoothingOptions::surface_candidate).
 #pragma once
 
 #include "scm/core/mesh.h"
@@ -34,6 +36,29 @@ struct SmoothingOptions {
   /// ring (fewest inverted triangles, then the largest smallest one). 0: none.
   /// Uniform refinement only: on adaptive levels they cost the error bound.
   int untangle_passes = 8;
+  /// Adaptive refinement only: every move also tries the plain average of
+  /// the neighbours on the surface (their 3D positions, mapped back through
+  /// the star's least-squares linear map) and keeps whichever of the two
+  /// gives the vertex's star the larger smallest 3D angle. Eq. (2) evens out
+  /// areas, not shapes, and a deep patch of an adaptive remesh inherits the
+  /// shapes its coarse triangles got from the map. The charts of an atlas
+  /// use it (AtlasOptions::surface_candidate): at 0.1% the 5th-percentile
+  /// smallest angle of spot, rocker-arm and human_neutral rises from 10.3,
+  /// 11.3 and 6.2 to 21.0, 21.2 and 16.0 degrees. Off by default on a disk,
+  /// where it helps eight of the nine shared disks but leaves camelhead at
+  /// anything from 5.9 to 19.2 degrees as the bound moves by 5%
+  /// (docs/design/adaptive_angles.md).
+  bool surface_candidate = false;
+  /// The cautious variant: a surface move is a candidate only where its
+  /// point ends nearer the neighbours' average than the vertex was (the
+  /// star's linear map can be far off where the map shrinks a part by
+  /// orders of magnitude). refine_adaptive falls back to it, and then to
+  /// eq. (2) alone, when a remesh leaves leaves over the bound at the
+  /// maximum level (with the candidate on disks, hand_lowres at 0.1% had
+  /// 22 of them, 0.25% from the input; cautious, it met the bound at 14.6
+  /// degrees instead of 21.4, eq. (2) alone 6.4; camel_b at 0.5% needed
+  /// eq. (2) alone).
+  bool surface_candidate_must_approach = false;
 };
 
 struct SmoothingStats {
