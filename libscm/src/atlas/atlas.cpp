@@ -807,6 +807,8 @@ void AtlasBuilder::merge() {
     r.error_samples += ch.remesh.error_samples;
     r.error_crossings += ch.remesh.error_crossings;
     r.over_bound_at_max_level += ch.remesh.over_bound_at_max_level;
+    r.certify_rounds = std::max(r.certify_rounds, ch.remesh.certify_rounds);
+    r.uncertified_parts += ch.remesh.uncertified_parts;
   }
   r.budget_bound = out_.budget_bound;
   r.budget_searches = out_.budget_searches;

@@ -777,8 +777,13 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
       if (step == 0 && !fallback.smoothing.surface_candidate_must_approach)
         fallback.smoothing.surface_candidate_must_approach = true;
       else fallback.smoothing.surface_candidate = false;
-      RefinedRemesh again = refine_adaptive_to(domain, base, fallback, must_split, 0);
-      if (again.over_bound_at_max_level < out.over_bound_at_max_level) out = std::move(again);
+      try {
+        RefinedRemesh again = refine_adaptive_to(domain, base, fallback, must_split, 0);
+        if (again.over_bound_at_max_level < out.over_bound_at_max_level) out = std::move(again);
+      } catch (const Error& e) {
+        // A fallback over the triangle limit: the first remesh stands.
+        if (e.code() != ErrorCode::InvalidArgument) throw;
+      }
     }
     return out;
   }
@@ -859,7 +864,9 @@ RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base
   // chart's boundary is partly nearer the neighbouring chart's remesh than
   // this one's, so only the inner ones are certified; at the seams the
   // checked points stand. A seam triangle certified against one side alone
-  // refines without end where both sides are just inside the bound.
+  // refines without end where both sides are just inside the bound. The
+  // chart does not know which of its boundary is the surface's own, so
+  // that stretch stands on its points too.
   std::vector<char> at_chart_boundary(domain.surface().triangles.size(), 0);
   if (must_split) {
     std::vector<char> on_loop(domain.surface().points.size(), 0);

@@ -150,6 +150,7 @@ SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vec
       };
       Location l;
       bool ok = try_move((target - uv[v]) * options.omega, l);
+      const bool eq2_flips = shortened_for_flips, eq2_domain = shortened_for_domain;
       Vec2 surface_step;
       Vec3 average;
       Location ls;
@@ -169,8 +170,14 @@ SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vec
           }
           return worst;
         };
-        if (!ok || star_angle(domain.lift(ls)) > star_angle(domain.lift(l))) l = ls;
+        if (!ok || star_angle(domain.lift(ls)) > star_angle(domain.lift(l))) {
+          l = ls;
+        } else {
+          shortened_for_flips = eq2_flips, shortened_for_domain = eq2_domain;
+        }
         ok = true;
+      } else {
+        shortened_for_flips = eq2_flips, shortened_for_domain = eq2_domain;
       }
       stats.rejected_moves += shortened_for_flips ? 1 : 0;
       stats.clamped_moves += shortened_for_domain ? 1 : 0;

@@ -66,7 +66,8 @@ struct BaseMeshOptions {
   /// Range [1e-3, 1e3].
   double max_chord_outside_deviation = 0.15;
   /// Start the Steiner points' Lloyd iterations from farthest points on the
-  /// surface (parameter distance scaled by the map's local area ratio), not
+  /// surface (squared parameter distance times the map's local area ratio,
+  /// 3D area per parameter area), not
   /// in the domain. Lloyd moves points only locally, and where a map shrinks
   /// a part a hundredfold (the feet at the end of a chart's legs) the domain
   /// distance gives it no point and a fan of slivers. The charts of an atlas

@@ -139,10 +139,12 @@ struct RefinedRemesh {
   std::size_t error_crossings = 0;  ///< edge crossings checked (ErrorCheck::Crossings) on the final mesh
   /// Red triangles left above the bound because they reached max_level.
   std::size_t over_bound_at_max_level = 0;
-  /// ErrorCheck::Crossings on a disk: rounds of certification (each refines
-  /// what it could not certify) and the parts of input triangles the last
-  /// round left unproven (work budget, round cap, or a bound below the
-  /// parts' size; 0: the bound holds everywhere).
+  /// ErrorCheck::Crossings: rounds of certification (each refines what it
+  /// could not certify; through charts the most any chart took) and the
+  /// parts of input triangles the last round left unproven (work budget,
+  /// round cap, or a bound below the parts' size; summed over the charts).
+  /// 0 on a disk: the bound holds everywhere; through charts the input
+  /// triangles at a chart's boundary stand on their checked points only.
   int certify_rounds = 0;
   std::size_t uncertified_parts = 0;
   /// RefineOptions::target_triangles: the bound the search settled on, and

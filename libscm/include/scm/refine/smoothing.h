@@ -42,22 +42,23 @@ struct SmoothingOptions {
   /// gives the vertex's star the larger smallest 3D angle. Eq. (2) evens out
   /// areas, not shapes, and a deep patch of an adaptive remesh inherits the
   /// shapes its coarse triangles got from the map. The charts of an atlas
-  /// use it (AtlasOptions::surface_candidate): at 0.1% the 5th-percentile
-  /// smallest angle of spot, rocker-arm and human_neutral rises from 10.3,
-  /// 11.3 and 6.2 to 21.0, 21.2 and 16.0 degrees. Off by default on a disk,
-  /// where it helps eight of the nine shared disks but leaves camelhead at
-  /// anything from 5.9 to 19.2 degrees as the bound moves by 5%
+  /// use it (AtlasOptions::surface_candidate): at 0.1%, with the base
+  /// meshes' farthest_points_on_surface, the 5th-percentile smallest angle
+  /// of spot, rocker-arm and human_neutral rises from 10.3, 11.3 and 6.2 to
+  /// 21.0, 21.2 and 16.0 degrees. Off by default on a disk: alone it helps
+  /// eight of the nine shared disks but leaves camelhead anywhere from 5.9
+  /// to 19.2 degrees for bounds from 0.095% to 0.11%
   /// (docs/design/adaptive_angles.md).
   bool surface_candidate = false;
   /// The cautious variant: a surface move is a candidate only where its
   /// point ends nearer the neighbours' average than the vertex was (the
   /// star's linear map can be far off where the map shrinks a part by
-  /// orders of magnitude). refine_adaptive falls back to it, and then to
-  /// eq. (2) alone, when a remesh leaves leaves over the bound at the
-  /// maximum level (with the candidate on disks, hand_lowres at 0.1% had
-  /// 22 of them, 0.25% from the input; cautious, it met the bound at 14.6
-  /// degrees instead of 21.4, eq. (2) alone 6.4; camel_b at 0.5% needed
-  /// eq. (2) alone).
+  /// orders of magnitude). refine_adaptive with an error bound (not a
+  /// triangle budget of its own) falls back to it, and then to eq. (2)
+  /// alone, when a remesh leaves leaves over the bound at the maximum level
+  /// (with the candidate on disks, hand_lowres at 0.1% had 22 of them,
+  /// 0.25% from the input; cautious, it met the bound at 14.6 degrees, eq.
+  /// (2) alone 6.4; camel_b at 0.5% needed eq. (2) alone).
   bool surface_candidate_must_approach = false;
 };
 
