@@ -771,12 +771,12 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
     // made again with its cautious variant, then with eq. (2) alone, and the
     // first that meets the bound (else the one with the fewest leaves over
     // it) is kept.
-    RefineOptions fallback = options;
-    for (int step = 0; out.over_bound_at_max_level > 0 && options.smooth && fallback.smoothing.surface_candidate;
-         ++step) {
-      if (step == 0 && !fallback.smoothing.surface_candidate_must_approach)
-        fallback.smoothing.surface_candidate_must_approach = true;
-      else fallback.smoothing.surface_candidate = false;
+    for (const bool cautious : {true, false}) {
+      if (out.over_bound_at_max_level == 0 || !options.smooth || !options.smoothing.surface_candidate) break;
+      if (cautious && options.smoothing.surface_candidate_must_approach) continue;
+      RefineOptions fallback = options;
+      fallback.smoothing.surface_candidate = cautious;  // the last try: eq. (2) alone
+      fallback.smoothing.surface_candidate_must_approach = cautious;
       try {
         RefinedRemesh again = refine_adaptive_to(domain, base, fallback, must_split, 0);
         if (again.over_bound_at_max_level < out.over_bound_at_max_level) out = std::move(again);

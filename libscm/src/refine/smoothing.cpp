@@ -46,6 +46,8 @@ bool surface_average_step(int v, const Csr& ring, const std::vector<Vec2>& uv, c
 // The squared sine of the triangle's smallest angle (which is opposite its
 // shortest edge and at most 60 degrees, so this orders triangles as the
 // angle does): |cross|^2 over the product of the two longer edges squared.
+// Not quality.h's smallest_angle_deg: this runs twice per star per move, and
+// only the order matters, so no atan2.
 double smallest_angle_sine2(const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, bc = c - b, ca = a - c;
   const double l[3] = {ab.sqrnorm(), bc.sqrnorm(), ca.sqrnorm()};
@@ -129,64 +131,65 @@ SmoothingStats smooth_density_weighted(const ParamDomain& domain, const std::vec
       // inside the domain: an interior vertex pushed onto the boundary would
       // make slivers there.
       const int inverted_now = star_inverted(static_cast<int>(v), uv[v]);
-      bool shortened_for_flips = false, shortened_for_domain = false;
-      auto try_move = [&](Vec2 step, Location& l) {
+      // One candidate move: where it lands, its lifted point, and whether
+      // it was shortened for flips or for the domain.
+      struct Move {
+        Location at;
+        Vec3 lifted;
+        bool ok = false, shortened_for_flips = false, shortened_for_domain = false;
+      };
+      auto try_move = [&](Vec2 step) {
+        Move m;
         for (int tries = 0; tries < 4; ++tries, step *= 0.5) {
           const int inverted = star_inverted(static_cast<int>(v), uv[v] + step);
           if (inverted > 0 && inverted >= inverted_now) {
-            shortened_for_flips = true;
+            m.shortened_for_flips = true;
             continue;
           }
           bool clamped = false;
-          l = domain.walk(uv[v] + step, locations[v], &clamped);
+          m.at = domain.walk(uv[v] + step, locations[v], &clamped);
           // A tangled star may slide along the boundary if that untangles it.
-          if (clamped && !(inverted_now > 0 && star_inverted(static_cast<int>(v), domain.uv(l)) < inverted_now)) {
-            shortened_for_domain = true;
+          if (clamped && !(inverted_now > 0 && star_inverted(static_cast<int>(v), domain.uv(m.at)) < inverted_now)) {
+            m.shortened_for_domain = true;
             continue;
           }
-          return true;
+          m.ok = true;
+          m.lifted = domain.lift(m.at);
+          break;
         }
-        return false;
+        return m;
       };
-      Location l;
-      bool ok = try_move((target - uv[v]) * options.omega, l);
-      const bool eq2_flips = shortened_for_flips, eq2_domain = shortened_for_domain;
+      // The smallest 3D angle of v's star with v at q (as its sine squared).
+      auto star_angle = [&](const Vec3& q) {
+        double worst = 1.0;
+        for (const int* f = star.row_begin(v); f != star.row_end(v); ++f) {
+          const Triangle& t = triangles[*f];
+          Vec3 x[3];
+          for (int k = 0; k < 3; ++k) x[k] = t[k] == static_cast<int>(v) ? q : pos[t[k]];
+          worst = std::min(worst, smallest_angle_sine2(x[0], x[1], x[2]));
+        }
+        return worst;
+      };
+      Move chosen = try_move((target - uv[v]) * options.omega);
       Vec2 surface_step;
       Vec3 average;
-      Location ls;
       if (options.surface_candidate &&
-          surface_average_step(static_cast<int>(v), ring, uv, pos, surface_step, average) &&
-          try_move(surface_step * options.omega, ls) &&
-          (!options.surface_candidate_must_approach ||
-           (domain.lift(ls) - average).sqrnorm() < (pos[v] - average).sqrnorm())) {
-        // The smallest 3D angle of v's star with v at q (as its sine squared).
-        auto star_angle = [&](const Vec3& q) {
-          double worst = 1.0;
-          for (const int* f = star.row_begin(v); f != star.row_end(v); ++f) {
-            const Triangle& t = triangles[*f];
-            Vec3 x[3];
-            for (int k = 0; k < 3; ++k) x[k] = t[k] == static_cast<int>(v) ? q : pos[t[k]];
-            worst = std::min(worst, smallest_angle_sine2(x[0], x[1], x[2]));
-          }
-          return worst;
-        };
-        if (!ok || star_angle(domain.lift(ls)) > star_angle(domain.lift(l))) {
-          l = ls;
-        } else {
-          shortened_for_flips = eq2_flips, shortened_for_domain = eq2_domain;
-        }
-        ok = true;
-      } else {
-        shortened_for_flips = eq2_flips, shortened_for_domain = eq2_domain;
+          surface_average_step(static_cast<int>(v), ring, uv, pos, surface_step, average)) {
+        const Move surface = try_move(surface_step * options.omega);
+        if (surface.ok &&
+            (!options.surface_candidate_must_approach ||
+             (surface.lifted - average).sqrnorm() < (pos[v] - average).sqrnorm()) &&
+            (!chosen.ok || star_angle(surface.lifted) > star_angle(chosen.lifted)))
+          chosen = surface;
       }
-      stats.rejected_moves += shortened_for_flips ? 1 : 0;
-      stats.clamped_moves += shortened_for_domain ? 1 : 0;
-      if (!ok) continue;
-      const Vec2 p = domain.uv(l);
+      stats.rejected_moves += chosen.shortened_for_flips ? 1 : 0;
+      stats.clamped_moves += chosen.shortened_for_domain ? 1 : 0;
+      if (!chosen.ok) continue;
+      const Vec2 p = domain.uv(chosen.at);
       max_move = std::max(max_move, (p - uv[v]).norm());
       uv[v] = p;
-      locations[v] = l;
-      pos[v] = domain.lift(l);
+      locations[v] = chosen.at;
+      pos[v] = chosen.lifted;
     }
     stats.iterations = it + 1;
     stats.last_max_move = max_move / mean_edge;
