@@ -161,7 +161,9 @@ class BaseMeshBuilder {
   };
   std::vector<FlippableEdge> flippable_edges() const;
   int flip_edges(bool in_plane);
-  void optimize();
+  /// Moves the interior vertices (only those marked in `movable`, if given)
+  /// and flips the edges next to them while the energy falls.
+  void optimize(const std::vector<char>* movable = nullptr);
   void refine_bad_triangles();
   double worst_angle(int* worst) const;
   double triangle_energy(int a, int b, int c, double covered) const;
@@ -900,7 +902,7 @@ void BaseMeshBuilder::bin_ring_samples(const RingSamples& rs, const std::vector<
 // creates no parameter sliver below 1 degree, no angle (as judged) below
 // kAngleFloor that was not there before, and stays in the domain (the walk
 // from the old location is not clamped). The energy only decreases.
-void BaseMeshBuilder::optimize() {
+void BaseMeshBuilder::optimize(const std::vector<char>* movable) {
   const int nv = static_cast<int>(uv_.size());
   if (tris_.empty() || samples_.empty()) return;
   std::vector<double> area = covered_areas();
@@ -920,6 +922,7 @@ void BaseMeshBuilder::optimize() {
     const Csr one_ring = vertex_neighbors(tris_, star);
 
     for (int v = nb_; v < nv; ++v) {
+      if (movable && !(*movable)[v]) continue;
       const std::vector<int> ring(star.row_begin(v), star.row_end(v));
       const std::vector<int> nbrs(one_ring.row_begin(v), one_ring.row_end(v));
       std::vector<int> ring_samples;
@@ -1039,6 +1042,7 @@ void BaseMeshBuilder::optimize() {
     std::vector<char> touched(tris_.size(), 0);
     for (const auto& [t1, t2, a, b, c, d] : flippable_edges()) {
       if (touched[t1] || touched[t2]) continue;
+      if (movable && !(*movable)[a] && !(*movable)[b] && !(*movable)[c] && !(*movable)[d]) continue;
       const double old_uv = std::min(min_angle_2d(uv_[a], uv_[b], uv_[c]), min_angle_2d(uv_[b], uv_[a], uv_[d]));
       const double new_uv = std::min(min_angle_2d(uv_[a], uv_[d], uv_[c]), min_angle_2d(uv_[d], uv_[b], uv_[c]));
       if (new_uv < std::min(old_uv, 1.0 * kDegree)) continue;
@@ -1096,7 +1100,10 @@ double BaseMeshBuilder::worst_angle(int* worst) const {
 // times, the triangle with the smallest angle (if below kBadAngle) gets a
 // Steiner point at the centroid of the input area it covers; the result is
 // flipped and optimised again and kept only if the smallest angle of the
-// whole base mesh improved.
+// whole base mesh improved by a degree. A split is first tried with only
+// the new vertex's two rings optimised: on a chart of 770 base triangles,
+// the whole-mesh optimisation of every trial took 2.9 s for splits none of
+// which was kept.
 void BaseMeshBuilder::refine_bad_triangles() {
   const int budget = std::max(2, options_.target_triangles / 4);
   std::vector<Triangle> tried;  // triangles whose split did not help
@@ -1144,33 +1151,65 @@ void BaseMeshBuilder::refine_bad_triangles() {
     }
     if (!inside) continue;
 
-    const auto saved_uv = uv_;
-    const auto saved_loc = loc_;
-    const auto saved_pos = pos_;
-    const auto saved_s = s_;
-    const auto saved_corner = corner_;
-    const auto saved_tris = tris_;
-    const auto saved_samples = samples_;
-    const double saved_mean = mean_area_;
-    const int v = add_vertex(q, loc, -1.0, false);
-    tris_[worst] = {tri[0], tri[1], v};
-    tris_.push_back({tri[1], tri[2], v});
-    tris_.push_back({tri[2], tri[0], v});
-    flip_edges(false);
-    optimize();
-    if (worst_angle(&dummy) > global_before + 1.0 * kDegree) {
+    struct State {
+      std::vector<Vec2> uv;
+      std::vector<Location> loc;
+      std::vector<Vec3> pos;
+      std::vector<double> s;
+      std::vector<char> corner;
+      std::vector<Triangle> tris;
+      std::vector<Sample> samples;
+      double mean_area;
+    };
+    const State saved{uv_, loc_, pos_, s_, corner_, tris_, samples_, mean_area_};
+    const auto restore = [&] {
+      uv_ = saved.uv;
+      loc_ = saved.loc;
+      pos_ = saved.pos;
+      s_ = saved.s;
+      corner_ = saved.corner;
+      tris_ = saved.tris;
+      samples_ = saved.samples;
+      mean_area_ = saved.mean_area;
+    };
+    // The split, optimised around the new vertex (its two rings) or
+    // everywhere; kept if the smallest angle of the whole base mesh rose.
+    const auto split_improves = [&](bool local) {
+      const int v = add_vertex(q, loc, -1.0, false);
+      tris_[worst] = {tri[0], tri[1], v};
+      tris_.push_back({tri[1], tri[2], v});
+      tris_.push_back({tri[2], tri[0], v});
+      flip_edges(false);
+      if (local) {
+        const Csr one_ring = vertex_neighbors(tris_, vertex_triangles(uv_.size(), tris_));
+        std::vector<char> near(uv_.size(), 0);
+        near[v] = 1;
+        for (int ring = 0; ring < 2; ++ring) {
+          const std::vector<char> inner = near;
+          for (std::size_t u = 0; u < inner.size(); ++u)
+            if (inner[u])
+              for (const int* w = one_ring.row_begin(static_cast<int>(u)); w != one_ring.row_end(static_cast<int>(u));
+                   ++w)
+                near[*w] = 1;
+        }
+        optimize(&near);
+      } else {
+        optimize();
+      }
+      return worst_angle(&dummy) > global_before + 1.0 * kDegree;
+    };
+    // Most splits do not help (a thin triangle at the fixed boundary of a
+    // chart stays thin): the cheap local trial screens them, and only a
+    // split that passes it is made again with the whole mesh optimised,
+    // which on a large chart costs as much as hundreds of local trials.
+    const bool promising = split_improves(true);
+    restore();
+    if (promising && split_improves(false)) {
       ++inserted;
       tried.clear();
       continue;
     }
-    uv_ = saved_uv;
-    loc_ = saved_loc;
-    pos_ = saved_pos;
-    s_ = saved_s;
-    corner_ = saved_corner;
-    tris_ = saved_tris;
-    samples_ = saved_samples;
-    mean_area_ = saved_mean;
+    restore();
   }
 }
 
