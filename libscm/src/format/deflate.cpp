@@ -62,15 +62,28 @@ std::vector<std::uint8_t> deflate_variant(const std::vector<std::uint8_t>& raw, 
   return out;
 }
 
+/// From this size on, zlib's string matching (the default and filtered
+/// strategies) is left out when libdeflate's level 12 runs: its optimal
+/// parsing does better, and of the 180 chunks of the corpus's default files
+/// (lossless and 12 bits), the 39 of 64 KiB or more never got their
+/// smallest stream from zlib's matching, which took three quarters of the
+/// search's time (a 15.8 MB level: 3.8 of 5.0 CPU seconds). Below it, it
+/// wins a few bytes now and then.
+constexpr std::size_t kLibdeflateParsesBetter = std::size_t{64} << 10;
+
 }  // namespace
 
 std::vector<std::uint8_t> smallest_deflate(const std::vector<std::uint8_t>& raw, int zlib_level,
                                            const std::vector<std::size_t>& block_starts, int threads) {
   std::vector<DeflateVariant> variants;
-  if (zlib_level >= 9) variants.push_back({true, Z_DEFAULT_STRATEGY, false});
-  for (const int strategy : {Z_DEFAULT_STRATEGY, Z_FILTERED, Z_HUFFMAN_ONLY, Z_RLE})
+  const bool libdeflate = zlib_level >= 9;
+  if (libdeflate) variants.push_back({true, Z_DEFAULT_STRATEGY, false});
+  for (const int strategy : {Z_DEFAULT_STRATEGY, Z_FILTERED, Z_HUFFMAN_ONLY, Z_RLE}) {
+    const bool string_matching = strategy == Z_DEFAULT_STRATEGY || strategy == Z_FILTERED;
+    if (string_matching && libdeflate && raw.size() >= kLibdeflateParsesBetter) continue;
     for (const bool split : {false, true})
       if (!split || !block_starts.empty()) variants.push_back({false, strategy, split});
+  }
   std::vector<std::vector<std::uint8_t>> out(variants.size());
   parallel_for(variants.size(), threads,
                [&](std::size_t i) { out[i] = deflate_variant(raw, zlib_level, block_starts, variants[i]); });

@@ -16,7 +16,8 @@ namespace scm {
 // table fitted to it (the normal component is spread wider than the
 // tangential ones) for some 60 bytes of table. At zlib level 9, also
 // libdeflate's level 12, whose optimal parsing and own block splitting win
-// up to 4% on the smaller levels of smooth meshes. Every variant inflates
+// up to 4% on the smaller levels of smooth meshes; then a chunk of 64 KiB or
+// more skips zlib's string matching, which never won there (deflate.cpp). Every variant inflates
 // with the same call: the choice is the encoder's alone. The variants run
 // on `threads` threads; the stream chosen does not depend on it. Throws
 // Error(NumericalFailure) if zlib or libdeflate fails.
