@@ -73,6 +73,9 @@ class AtlasBuilder {
   AtlasRemesh run();
 
  private:
+  /// Per vertex of chart c: on a seam (its boundary where another chart
+  /// meets it), as refine_adaptive's certification wants it.
+  std::vector<char> seam_vertices(int c) const;
   void segment();
   void parametrize_charts();
   void split_curves_at_sharp_turns();
@@ -579,6 +582,19 @@ void AtlasBuilder::refine_uniformly() {
   out_.seconds_refine = seconds_since(t);
 }
 
+std::vector<char> AtlasBuilder::seam_vertices(int c) const {
+  const ChartMesh& cm = out_.chart[c].mesh;
+  // A loop vertex is on a seam when a triangle of another chart has it; on
+  // the surface's own boundary, all its triangles are this chart's.
+  std::vector<char> other(surface_.points.size(), 0);
+  for (std::size_t t = 0; t < surface_.triangles.size(); ++t)
+    if (out_.charts.chart_of_face[t] != c)
+      for (int v : surface_.triangles[t]) other[v] = 1;
+  std::vector<char> seam(cm.mesh.points.size(), 0);
+  for (int v : out_.chart[c].domain->boundary_loop()) seam[v] = other[cm.input_vertices[v]];
+  return seam;
+}
+
 // Rounds of adaptive refinement until both charts beside every curve split
 // it alike: each round, a chart that lacks a split its neighbour made is
 // refined again with that split required. Splits only grow, so this ends.
@@ -637,7 +653,7 @@ void AtlasBuilder::refine_adaptively(const RefineOptions& refine) {
         if (mid >= L) mid -= L;
         return required.count(address(c, mid)) > 0;
       };
-      ch.remesh = refine_adaptive(*ch.domain, ch.base, ro, rule);
+      ch.remesh = refine_adaptive(*ch.domain, ch.base, ro, rule, seam_vertices(c));
       w.produced.clear();
       for (std::size_t v = ch.base.uv.size(); v < ch.remesh.boundary_s.size(); ++v)
         if (ch.remesh.boundary_s[v] >= 0.0) w.produced.insert(address(c, ch.remesh.boundary_s[v]));

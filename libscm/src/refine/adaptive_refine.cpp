@@ -758,14 +758,15 @@ namespace {
 // worst first (by their last measured error) until the level mesh has about
 // `top_up` triangles.
 RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options,
-                                 const BoundarySplitRule& must_split, std::size_t top_up);
+                                 const BoundarySplitRule& must_split, const std::vector<char>& seam_vertices,
+                                 std::size_t top_up);
 
 }  // namespace
 
 RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options,
-                              const BoundarySplitRule& must_split) {
+                              const BoundarySplitRule& must_split, const std::vector<char>& seam_vertices) {
   if (options.target_triangles == 0) {
-    RefinedRemesh out = refine_adaptive_to(domain, base, options, must_split, 0);
+    RefinedRemesh out = refine_adaptive_to(domain, base, options, must_split, seam_vertices, 0);
     // The smoothing's surface candidate can leave a part the refinement
     // cannot resolve down to max_level (smoothing.h): then the remesh is
     // made again with its cautious variant, then with eq. (2) alone, and the
@@ -778,7 +779,7 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
       fallback.smoothing.surface_candidate = cautious;  // the last try: eq. (2) alone
       fallback.smoothing.surface_candidate_must_approach = cautious;
       try {
-        RefinedRemesh again = refine_adaptive_to(domain, base, fallback, must_split, 0);
+        RefinedRemesh again = refine_adaptive_to(domain, base, fallback, must_split, seam_vertices, 0);
         if (again.over_bound_at_max_level < out.over_bound_at_max_level) out = std::move(again);
       } catch (const Error& e) {
         // A fallback over the triangle limit: the first remesh stands.
@@ -805,7 +806,7 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
                std::min(0.95, tried++ / 8.0));
         RefinedRemesh r;
         try {
-          r = refine_adaptive_to(domain, base, o, must_split, 0);
+          r = refine_adaptive_to(domain, base, o, must_split, seam_vertices, 0);
         } catch (const Error& e) {
           // A bound that needs more than max_triangles: over budget.
           if (e.code() != ErrorCode::InvalidArgument) throw;
@@ -822,7 +823,7 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
     out = std::move(best);
   } else {
     ++runs;
-    out = refine_adaptive_to(domain, base, o, must_split, options.target_triangles);
+    out = refine_adaptive_to(domain, base, o, must_split, seam_vertices, options.target_triangles);
   }
   out.budget_bound = o.max_error;
   out.budget_searches = runs;
@@ -832,7 +833,8 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
 namespace {
 
 RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options,
-                                 const BoundarySplitRule& must_split, std::size_t top_up) {
+                                 const BoundarySplitRule& must_split, const std::vector<char>& seam_vertices,
+                                 std::size_t top_up) {
   RefineOptions checked = options;
   checked.adaptive = true;
   check_refine_options(checked, base.triangles.size());
@@ -865,14 +867,24 @@ RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base
   // this one's, so only the inner ones are certified; at the seams the
   // checked points stand. A seam triangle certified against one side alone
   // refines without end where both sides are just inside the bound. The
-  // chart does not know which of its boundary is the surface's own, so
-  // that stretch stands on its points too.
+  // surface's own boundary has one side, and its triangles are certified
+  // whatever their checked points say: a point between a boundary chord and
+  // the boundary curve is in no piece, and the random points can miss that
+  // sliver (bun_zipper had a point 0.11% from its 0.1% remesh there).
   std::vector<char> at_chart_boundary(domain.surface().triangles.size(), 0);
+  std::vector<char> at_surface_boundary(domain.surface().triangles.size(), 0);
   if (must_split) {
-    std::vector<char> on_loop(domain.surface().points.size(), 0);
-    for (int v : domain.boundary_loop()) on_loop[v] = 1;
+    std::vector<char> seam(domain.surface().points.size(), 0), own(domain.surface().points.size(), 0);
+    if (seam_vertices.size() == seam.size()) seam = seam_vertices;
+    for (int v : domain.boundary_loop()) {
+      if (seam_vertices.size() != seam.size()) seam[v] = 1;
+      own[v] = !seam[v];
+    }
     for (std::size_t t = 0; t < at_chart_boundary.size(); ++t)
-      for (int v : domain.surface().triangles[t]) at_chart_boundary[t] |= on_loop[v];
+      for (int v : domain.surface().triangles[t]) {
+        at_chart_boundary[t] |= seam[v];
+        at_surface_boundary[t] |= own[v];
+      }
   }
   std::vector<char> to_certify;
   double certified_worst = 0.0;
@@ -916,7 +928,8 @@ RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base
       if (options.error_check == ErrorCheck::Crossings && options.max_error > 0.0) {
         ++certify_rounds;
         to_certify = check.uncovered;
-        for (std::size_t t = 0; t < to_certify.size(); ++t) to_certify[t] &= !at_chart_boundary[t];
+        for (std::size_t t = 0; t < to_certify.size(); ++t)
+          to_certify[t] = (to_certify[t] || at_surface_boundary[t]) && !at_chart_boundary[t];
         const Certification c = uncertified_leaves(f, to_certify, options.max_error, options.max_level);
         over_bound += c.at_max_level;
         certified_worst = c.worst_found;

@@ -249,8 +249,10 @@ TEST_CASE("atlas: adaptive remeshes through charts keep their shape and the boun
   // smoothing's surface candidate), human_neutral's from a base mesh with no
   // vertex on its feet (farthest points on the surface): p05 10.3 and 6.2
   // degrees before, and human_neutral had a sample 0.1026% from its 0.1%
-  // remesh before the charts' insides were certified.
-  for (const char* relative : {"other/spot.obj", "other/human_neutral.obj"}) {
+  // remesh before the charts' insides were certified; bun_zipper one 0.11%
+  // from it beside a hole, before the triangles at the surface's own
+  // boundary were certified too.
+  for (const char* relative : {"other/spot.obj", "other/human_neutral.obj", "other/bun_zipper.ply"}) {
     const auto path = test::shared_corpus_file(relative);
     SKIP_WITHOUT_SHARED_CORPUS(path, relative);
     INFO(relative);

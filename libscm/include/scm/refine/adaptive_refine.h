@@ -57,8 +57,13 @@ RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, c
 using BoundarySplitRule = std::function<bool(double s_from, double s_to)>;
 
 /// refine_adaptive that also splits every boundary edge `must_split` names
-/// (below max_level), with the balance and closure that follow.
+/// (below max_level), with the balance and closure that follow. On a chart,
+/// an input triangle at a seam (a boundary shared with another chart) is
+/// partly nearer the neighbour's remesh, so the certification of the bound
+/// (ErrorCheck::Crossings) leaves out the input triangles with a vertex
+/// marked in `seam_vertices` (per vertex of domain.surface(); empty: every
+/// boundary vertex), and their checked points stand.
 RefinedRemesh refine_adaptive(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options,
-                              const BoundarySplitRule& must_split);
+                              const BoundarySplitRule& must_split, const std::vector<char>& seam_vertices = {});
 
 }  // namespace scm
