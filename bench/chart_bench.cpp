@@ -5,13 +5,15 @@
 //                           [--compactness W] [--lloyd N]
 //                           [--no-merge] [--retry-merges] [--atlas] [MESH ...]
 // --atlas segments as the atlas does (a disk component seeded like the rest,
-// the mesh read and oriented as atlas_bench reads it).
+// the checks' maps from the conformal start, the mesh read and oriented as
+// atlas_bench reads it).
 //
 // Without meshes: every file of other/ (lionstatue with its two flipped
 // faces turned back, as the corpus README names them), then the disks.
 // --ply DIR writes DIR/<name>_charts.ply with a colour per chart on split
 // vertices (every face its own three vertices), for f3d.
 #include "bench_common.h"
+#include "scm/atlas/atlas.h"
 #include "scm/chart/charts.h"
 #include "scm/core/error.h"
 #include "scm/io/mesh_io.h"
@@ -79,8 +81,10 @@ int main(int argc, char** argv) {
     else if (a == "--compactness" && i + 1 < argc) options.compactness = std::atof(argv[++i]);
     else if (a == "--no-merge") options.merge_checked_charts = false;
     else if (a == "--retry-merges") options.retry_failed_merges = true;
-    else if (a == "--atlas") options.keep_disks_whole = false, atlas = true;
-    else if (a == "--lloyd" && i + 1 < argc) options.lloyd_iterations = std::atoi(argv[++i]);
+    else if (a == "--atlas") {
+      options.keep_disks_whole = false, atlas = true;
+      options.check_param.conformal_start = options.check_param.conformal_start || scm::AtlasOptions{}.conformal_start;
+    } else if (a == "--lloyd" && i + 1 < argc) options.lloyd_iterations = std::atoi(argv[++i]);
     else meshes.push_back(a);
   }
   if (meshes.empty()) {

@@ -73,6 +73,11 @@ class AtlasBuilder {
   AtlasRemesh run();
 
  private:
+  /// A chart's map options: `p` with AtlasOptions::conformal_start.
+  ParametrizeOptions with_atlas_start(ParametrizeOptions p) const {
+    p.conformal_start = p.conformal_start || options_.conformal_start;
+    return p;
+  }
   /// Per vertex of chart c: on a seam (its boundary where another chart
   /// meets it), as refine_adaptive's certification wants it.
   std::vector<char> seam_vertices(int c) const;
@@ -114,6 +119,7 @@ void AtlasBuilder::segment() {
   const auto t = Clock::now();
   report(progress_, "charts", 0.0);
   ChartOptions co = options_.charts;
+  co.check_param = with_atlas_start(co.check_param);
   co.keep_disks_whole = false;
   co.threads = options_.threads;
   out_.charts = segment_into_disks(surface_, co);
@@ -126,9 +132,10 @@ void AtlasBuilder::segment() {
 /// is the chart's map, and is not solved again.
 bool same_map(const ParametrizeOptions& a, const ParametrizeOptions& b) {
   const MipsOptions &x = a.mips, &y = b.mips;
-  return a.method == b.method && a.multilevel == b.multilevel && x.relative_tolerance == y.relative_tolerance &&
-         x.max_sweeps == y.max_sweeps && x.newton_steps == y.newton_steps && x.free_boundary == y.free_boundary &&
-         x.seed == y.seed && x.time_limit_seconds == 0.0 && y.time_limit_seconds == 0.0;
+  return a.method == b.method && a.multilevel == b.multilevel && a.conformal_start == b.conformal_start &&
+         x.relative_tolerance == y.relative_tolerance && x.max_sweeps == y.max_sweeps &&
+         x.newton_steps == y.newton_steps && x.free_boundary == y.free_boundary && x.seed == y.seed &&
+         x.time_limit_seconds == 0.0 && y.time_limit_seconds == 0.0;
 }
 
 void AtlasBuilder::parametrize_charts() {
@@ -141,11 +148,11 @@ void AtlasBuilder::parametrize_charts() {
     AtlasChart& ch = out_.chart[c];
     ch.mesh = extract_chart(surface_, out_.charts, c);
     Chart& checked = out_.charts.charts[c];
-    if (!checked.map.uv.empty() && same_map(param_, options_.charts.check_param)) {
+    if (!checked.map.uv.empty() && same_map(with_atlas_start(param_), with_atlas_start(options_.charts.check_param))) {
       ch.param = std::move(checked.map);
     } else {
       checked.map = {};
-      ParametrizeOptions po = param_;
+      ParametrizeOptions po = with_atlas_start(param_);
       po.mips.progress = {};
       ch.param = parametrize(ch.mesh.mesh, po);
     }

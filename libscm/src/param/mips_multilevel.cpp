@@ -2,6 +2,7 @@
 #include "scm/core/geometry.h"
 
 #include "scm/core/error.h"
+#include "scm/param/conformal.h"
 #include "scm/param/fixed_boundary.h"
 
 #include <algorithm>
@@ -205,9 +206,16 @@ CompactLevel compact(const TriangleMesh& disk, const std::vector<Triangle>& tria
   return c;
 }
 
-/// A valid start for a level from scratch (Floater's mean-value embedding,
-/// Tutte's if round-off flipped a needle).
-std::vector<Vec2> embed_from_scratch(const TriangleMesh& mesh) {
+/// A valid start for a level from scratch: the least-squares conformal map
+/// if asked for and it embeds with its boundary too (MIPS keeps a boundary
+/// crossing it starts with: on human_neutral's charts none of 44 went away,
+/// where from the circle 39 of 66 solves ended without one), else Floater's
+/// mean-value embedding (Tutte's if round-off flipped a needle).
+std::vector<Vec2> embed_from_scratch(const TriangleMesh& mesh, bool conformal) {
+  if (conformal) {
+    std::vector<Vec2> uv = least_squares_conformal_map(mesh);
+    if (!uv.empty() && count_flipped_triangles(mesh, uv) == 0 && count_boundary_crossings(mesh, uv) == 0) return uv;
+  }
   std::vector<Vec2> uv = fixed_boundary_embedding(mesh, EmbeddingWeights::MeanValue);
   if (count_flipped_triangles(mesh, uv) > 0) uv = fixed_boundary_embedding(mesh, EmbeddingWeights::Uniform);
   if (count_flipped_triangles(mesh, uv) > 0)
@@ -402,7 +410,8 @@ MipsResult mips_optimize_multilevel(const TriangleMesh& disk, std::vector<Vec2>&
         placed = count_flipped_triangles(c.mesh, local) == 0;
       }
     }
-    if (!placed) local = embed_from_scratch(c.mesh);  // the coarsest level, or a failed prolongation
+    if (!placed)
+      local = embed_from_scratch(c.mesh, options.conformal_start);  // the coarsest level, or a failed prolongation
 
     MipsOptions o = level_options;
     if (k == 0) {

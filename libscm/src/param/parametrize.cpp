@@ -66,6 +66,7 @@ Parametrization parametrize(const TriangleMesh& disk, const ParametrizeOptions& 
       if (options.multilevel) {
         MipsMultilevelOptions ml;
         ml.finest = options.mips;
+        ml.conformal_start = options.conformal_start;
         ml.keep_going = keep_going;
         const MipsResult mips = mips_optimize_multilevel(disk, result.uv, ml);
         if (mips.stopped) {

@@ -50,6 +50,15 @@ struct AtlasOptions {
   /// adaptive remeshes of other/ at 0.1% is 16.0 to 22.7 degrees with both
   /// options, 6.2 to 17.8 without.
   bool surface_candidate = true;
+  /// The charts' MIPS maps, those the segmentation checks included, start
+  /// their coarsest level from the least-squares conformal map
+  /// (ParametrizeOptions::conformal_start; set either to use it). From the
+  /// circle, the coarsest level took three quarters of the segmentation's
+  /// time on lionstatue and bun_zipper, and its slower boundary failed
+  /// merges that pass from the conformal start (lionstatue: 10 charts
+  /// instead of 16). Disks keep the circle: from the conformal start their
+  /// adaptive remeshes are no better (demosthenes p05 12.2 -> 10.2 degrees).
+  bool conformal_start = true;
   /// Base triangles planned per chart on average: the base edge length is
   /// the one of equilateral triangles of this count times the number of
   /// charts covering the surface, and every curve is sampled at it. 16

@@ -16,8 +16,9 @@
 //     Because the set is independent, every triangle of a level holds at most
 //     one removed vertex: the star of each removed vertex consists of coarse
 //     vertices only.
-//  2. The coarsest mesh gets a mean-value embedding (fixed_boundary.h) and
-//     MIPS to convergence.
+//  2. The coarsest mesh gets a mean-value embedding (fixed_boundary.h), or
+//     optionally the least-squares conformal map (conformal.h), and MIPS to
+//     convergence.
 //  3. Prolongation, level by level: each removed vertex v is put inside the
 //     kernel of its star polygon (first guesses: v's 3D point in barycentric
 //     coordinates of the coarse triangle around u it projects to best, the
@@ -64,6 +65,13 @@ struct MipsMultilevelOptions {
   /// unfolds from the circle here): converge it.
   double coarsest_relative_tolerance = 1e-6;
   int coarsest_max_sweeps = 5000;
+  /// Start the coarsest level from the least-squares conformal map
+  /// (conformal.h) instead of the mean-value embedding on a circle, when it
+  /// has no flipped triangle and no boundary crossing: its boundary has about
+  /// the final shape already, where from the circle the sweeps must carry it
+  /// there (1,700-3,000 of them on the coarsest level of a lionstatue chart,
+  /// 30-100 from the conformal map).
+  bool conformal_start = false;
   /// Stop coarsening when at most max(this, number of boundary vertices)
   /// interior vertices are left...
   int coarsest_interior_vertices = 200;

@@ -32,6 +32,8 @@ struct ParametrizeOptions {
   /// from a mean-value embedding of the coarsest level instead of the input.
   /// false = the paper's single-level sweeps from a mean-value embedding.
   bool multilevel = true;
+  /// Multilevel MIPS only: MipsMultilevelOptions::conformal_start.
+  bool conformal_start = false;
 };
 
 struct Parametrization {
