@@ -163,6 +163,8 @@ TEST_CASE("scm-remesh interrupted at any moment leaves the previous output whole
     REQUIRE(WEXITSTATUS(status) == 0);
   }
   const double full_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const std::string whole = scm::test::read_bytes(out);
+  REQUIRE(whole.find("\nf ") != std::string::npos);
   std::ofstream(out) << "the previous output";
   for (double fraction : {0.05, 0.5, 0.8, 0.9, 0.95, 0.98}) {
     const int delay_ms = static_cast<int>(fraction * full_ms);
@@ -177,13 +179,19 @@ TEST_CASE("scm-remesh interrupted at any moment leaves the previous output whole
     const std::string now = scm::test::read_bytes(out);
     const std::string case_name = "SIGINT at " + std::to_string(std::lround(100 * fraction)) + "% of a run";
     if (now != "the previous output") {
-      // The run finished before the signal: the whole new remesh.
-      CHECK(WIFEXITED(status));
-      CHECK(now.find("\nf ") != std::string::npos);
+      // The output was in place before the signal: the whole new remesh,
+      // and the tool either finished or was ended by the signal after it
+      // renamed the file into place (a race the last fractions can lose).
+      CHECK(now == whole);
+      if (WIFEXITED(status)) CHECK(WEXITSTATUS(status) == 0);
+      else CHECK((WIFSIGNALED(status) && WTERMSIG(status) == SIGINT));
       std::ofstream(out) << "the previous output";
-      scm::test::record_robustness(
-          "outputs", "scm-remesh interrupted by SIGINT", case_name,
-          "finished first (exit " + std::to_string(WEXITSTATUS(status)) + "): the new output whole, no temporary file");
+      scm::test::record_robustness("outputs", "scm-remesh interrupted by SIGINT", case_name,
+                                   WIFEXITED(status)
+                                       ? "finished first (exit " + std::to_string(WEXITSTATUS(status)) +
+                                             "): the new output whole, no temporary file"
+                                       : std::string("ended by SIGINT after the new output was in place: whole, "
+                                                     "no temporary file"));
     } else {
       CHECK(WIFSIGNALED(status));
       scm::test::record_robustness(
