@@ -31,7 +31,7 @@ std::vector<std::uint8_t> deflate_variant(const std::vector<std::uint8_t>& raw, 
     std::vector<std::uint8_t> out(libdeflate_zlib_compress_bound(deflater.get(), raw.size()));
     out.resize(libdeflate_zlib_compress(deflater.get(), raw.data(), raw.size(), out.data(), out.size()));
     if (out.empty()) throw Error(ErrorCode::NumericalFailure, "libdeflate could not compress a chunk");
-    out.shrink_to_fit();  // nine variants are held at once: not at their bound's size
+    out.shrink_to_fit();  // up to nine variants are held at once: not at their bound's size
     return out;
   }
   z_stream z{};

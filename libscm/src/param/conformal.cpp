@@ -7,6 +7,7 @@
 #include <Eigen/SparseCholesky>
 
 #include <array>
+#include <cmath>
 
 namespace scm {
 

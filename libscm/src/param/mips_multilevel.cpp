@@ -410,8 +410,9 @@ MipsResult mips_optimize_multilevel(const TriangleMesh& disk, std::vector<Vec2>&
         placed = count_flipped_triangles(c.mesh, local) == 0;
       }
     }
-    if (!placed)
-      local = embed_from_scratch(c.mesh, options.conformal_start);  // the coarsest level, or a failed prolongation
+    // The coarsest level, or a failed prolongation (rare; from the circle, as
+    // conformal_start promises the conformal map to the coarsest level only).
+    if (!placed) local = embed_from_scratch(c.mesh, options.conformal_start && k == n_levels - 1);
 
     MipsOptions o = level_options;
     if (k == 0) {

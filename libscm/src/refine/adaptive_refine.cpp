@@ -291,6 +291,7 @@ class BoundCheck {
  public:
   BoundCheck(const ParamDomain& domain, std::size_t samples, std::uint64_t seed)
       : uncovered(domain.surface().triangles.size(), 0),
+        beside_own_chord(domain.surface().triangles.size(), 0),
         points_(check_points(domain, samples, seed)),
         red_(points_.uv.size(), -1),
         distance_(points_.uv.size(), 0.0),
@@ -314,6 +315,13 @@ class BoundCheck {
   /// every piece, where the convexity argument does not reach
   /// (uncertified_leaves certifies those).
   std::vector<char> uncovered;
+  /// Given (a chart's refinement): whether the remesh boundary edge from
+  /// vertex a to b lies on the surface's own boundary, not on a seam...
+  std::function<bool(int a, int b)> own_boundary_chord;
+  /// ...and per input triangle, over all updates: crossed by such an edge.
+  /// Between that chord and the boundary curve lies input that no piece
+  /// covers, which the random points can miss.
+  std::vector<char> beside_own_chord;
 
  private:
   // The point's input triangle, or every triangle around it if it is an
@@ -528,8 +536,13 @@ void BoundCheck::update(Forest& f, bool all, bool with_crossings, bool symmetric
       const auto twin = piece_with_edge.find(directed_edge_key(b, a));
       if (twin != piece_with_edge.end() && a > b) continue;  // each shared edge once
       const int other = twin == piece_with_edge.end() ? -1 : twin->second;
+      const bool own_chord = other < 0 && own_boundary_chord && own_boundary_chord(a, b);
       for_each_input_edge_crossing(domain, f.location[a], uv[b], [&](const Vec3& x, int t0, int t1) {
         ++crossings;
+        if (own_chord) {
+          beside_own_chord[t0] = 1;
+          if (t1 >= 0) beside_own_chord[t1] = 1;
+        }
         bool sideways = false, other_sideways = false;
         blame(pieces[p].red, near_distance(static_cast<int>(p), x, sideways));
         if (other >= 0) blame(pieces[other].red, near_distance(other, x, other_sideways));
@@ -870,14 +883,20 @@ RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base
   // surface's own boundary has one side, and its triangles are certified
   // whatever their checked points say: a point between a boundary chord and
   // the boundary curve is in no piece, and the random points can miss that
-  // sliver (bun_zipper had a point 0.11% from its 0.1% remesh there).
+  // sliver (bun_zipper had a point 0.11% from its 0.1% remesh there): the
+  // triangles at that boundary and those its chords cross.
   std::vector<char> at_chart_boundary(domain.surface().triangles.size(), 0);
   std::vector<char> at_surface_boundary(domain.surface().triangles.size(), 0);
   if (must_split) {
-    std::vector<char> seam(domain.surface().points.size(), 0), own(domain.surface().points.size(), 0);
-    if (seam_vertices.size() == seam.size()) seam = seam_vertices;
-    for (int v : domain.boundary_loop()) {
-      if (seam_vertices.size() != seam.size()) seam[v] = 1;
+    const std::size_t n_points = domain.surface().points.size();
+    if (!seam_vertices.empty() && seam_vertices.size() != n_points)
+      throw Error(ErrorCode::InvalidArgument, "refine_adaptive: seam_vertices has " +
+                                                  std::to_string(seam_vertices.size()) + " entries for " +
+                                                  std::to_string(n_points) + " vertices");
+    const std::vector<int>& loop = domain.boundary_loop();
+    std::vector<char> seam(n_points, 0), own(n_points, 0);
+    for (int v : loop) {
+      seam[v] = seam_vertices.empty() ? 1 : seam_vertices[v];
       own[v] = !seam[v];
     }
     for (std::size_t t = 0; t < at_chart_boundary.size(); ++t)
@@ -885,6 +904,29 @@ RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base
         at_chart_boundary[t] |= seam[v];
         at_surface_boundary[t] |= own[v];
       }
+    // A remesh boundary edge is on the surface's own boundary when every
+    // loop vertex from the start of the loop edge it starts on to the end of
+    // the one it ends on is (a seam's corner makes it a seam's).
+    const double L = domain.boundary_length();
+    const std::size_t n = loop.size();
+    check.own_boundary_chord = [&f, &domain, &loop, seam, L, n](int a, int b) {
+      const auto loop_edge_at = [&](double s) {
+        std::size_t lo = 0, hi = n;  // the last i with arclength(i) <= s
+        while (hi - lo > 1) {
+          const std::size_t mid = (lo + hi) / 2;
+          (domain.boundary_arclength(mid) <= s ? lo : hi) = mid;
+        }
+        return lo;
+      };
+      const double sa = f.boundary_s[a], sb = f.boundary_s[b];
+      if (!(sa >= 0.0 && sa < L && sb >= 0.0 && sb < L)) return false;
+      const std::size_t first = loop_edge_at(sa), last = (loop_edge_at(sb) + 1) % n;
+      for (std::size_t i = first, steps = 0; steps <= n; i = (i + 1) % n, ++steps) {
+        if (seam[loop[i]]) return false;
+        if (i == last) return true;
+      }
+      return false;
+    };
   }
   std::vector<char> to_certify;
   double certified_worst = 0.0;
@@ -929,7 +971,8 @@ RefinedRemesh refine_adaptive_to(const ParamDomain& domain, const BaseMesh& base
         ++certify_rounds;
         to_certify = check.uncovered;
         for (std::size_t t = 0; t < to_certify.size(); ++t)
-          to_certify[t] = (to_certify[t] || at_surface_boundary[t]) && !at_chart_boundary[t];
+          to_certify[t] =
+              (to_certify[t] || at_surface_boundary[t] || check.beside_own_chord[t]) && !at_chart_boundary[t];
         const Certification c = uncertified_leaves(f, to_certify, options.max_error, options.max_level);
         over_bound += c.at_max_level;
         certified_worst = c.worst_found;

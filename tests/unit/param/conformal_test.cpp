@@ -69,7 +69,10 @@ TEST_CASE("Multilevel MIPS from the conformal start reaches the energy of the me
     const MipsResult rb = mips_optimize_multilevel(disk, b, from_conformal);
     CHECK(count_flipped_triangles(disk, b) == 0);
     CHECK(rb.converged);
-    // The same minimum up to the stopping tolerance (relative 1e-6 per sweep).
+    // The same minimum up to the stopping tolerance (relative 1e-6 per sweep)...
     CHECK(rb.mean_energy == Approx(ra.mean_energy).epsilon(1e-3));
+    // ...and the conformal start was taken: its boundary needs no carrying.
+    REQUIRE(ra.levels > 1);
+    CHECK(rb.level_sweeps.back() < ra.level_sweeps.back());
   }
 }
