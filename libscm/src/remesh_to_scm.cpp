@@ -1,5 +1,7 @@
 #include "scm/remesh_to_scm.h"
 
+#include "core/parallel.h"
+
 #include "scm/core/geometry.h"
 #include "scm/lift/attributes.h"
 #include "scm/metrics/distance.h"
@@ -340,11 +342,16 @@ RemeshToScmResult remesh_to_scm(const RawMesh& input, const RemeshToScmOptions& 
     // Every level's error, as the metrics module measures it (input to
     // level, on the refinement's samples), so that a reader can stop at the
     // level that is accurate enough.
+    // The levels are independent: on the encoder's threads, the finest
+    // (most of the work: human_neutral's level 4, 0.8 of 1.2 s) first.
     const ScmHierarchy& measured = so.quantization_bits > 0 ? out.decoded : h;
-    for (int l = 0; l <= h.finest_level(); ++l) {
-      report(progress, "level errors", static_cast<double>(l) / (h.finest_level() + 1));
-      out.level_error.push_back(one_sided_distance(out.input, measured.level_mesh(l)).max);
-    }
+    report(progress, "level errors", 0.0);
+    const int finest = h.finest_level();
+    out.level_error.assign(finest + 1, 0.0);
+    parallel_for(static_cast<std::size_t>(finest + 1), so.threads, [&](std::size_t i) {
+      const int l = finest - static_cast<int>(i);
+      out.level_error[l] = one_sided_distance(out.input, measured.level_mesh(l)).max;
+    });
     so.level_error = out.level_error;
     std::optional<ScmMaterial> material;
     if (out.material) material = make_scm_material(*out.material, out.images);
