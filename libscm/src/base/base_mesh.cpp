@@ -68,19 +68,34 @@ double angle_at(const Vec3& o, const Vec3& u, const Vec3& v) {
   return std::atan2(cross(e, f).norm(), dot(e, f));
 }
 
-double min_angle_3d(const Vec3& a, const Vec3& b, const Vec3& c) {
-  return std::min({angle_at(a, b, c), angle_at(b, c, a), angle_at(c, a, b)});
-}
-
 double angle_at_2d(const Vec2& o, const Vec2& u, const Vec2& v) {
   const Vec2 e = u - o, f = v - o;
   if (!(e.sqrnorm() > 0.0) || !(f.sqrnorm() > 0.0)) return 0.0;
   return std::atan2(std::abs(e[0] * f[1] - e[1] * f[0]), dot(e, f));
 }
 
-double min_angle_2d(const Vec2& a, const Vec2& b, const Vec2& c) {
-  return std::min({angle_at_2d(a, b, c), angle_at_2d(b, c, a), angle_at_2d(c, a, b)});
+/// The smallest angle of triangle (a, b, c): the one opposite its shortest
+/// edge (law of sines), so only corners whose opposite edge is within 0.1%
+/// of the shortest are evaluated. The optimisation of base meshes judges
+/// shapes millions of times, and the three atan2 calls per triangle were
+/// two thirds of its time.
+template <class V, class AngleAt>
+double smallest_angle(const V& a, const V& b, const V& c, AngleAt angle_at_corner) {
+  const double opposite_a = (b - c).sqrnorm(), opposite_b = (c - a).sqrnorm(), opposite_c = (a - b).sqrnorm();
+  const double shortest = std::min({opposite_a, opposite_b, opposite_c});
+  if (!std::isfinite(opposite_a + opposite_b + opposite_c))
+    return std::min({angle_at_corner(a, b, c), angle_at_corner(b, c, a), angle_at_corner(c, a, b)});
+  const double tie = shortest * (1.0 + 1e-3);
+  double best = std::numeric_limits<double>::infinity();
+  if (opposite_a <= tie) best = std::min(best, angle_at_corner(a, b, c));
+  if (opposite_b <= tie) best = std::min(best, angle_at_corner(b, c, a));
+  if (opposite_c <= tie) best = std::min(best, angle_at_corner(c, a, b));
+  return best;
 }
+
+double min_angle_3d(const Vec3& a, const Vec3& b, const Vec3& c) { return smallest_angle(a, b, c, angle_at); }
+
+double min_angle_2d(const Vec2& a, const Vec2& b, const Vec2& c) { return smallest_angle(a, b, c, angle_at_2d); }
 
 /// > 0 when d lies inside the circumcircle of the counter-clockwise triangle
 /// (a, b, c), by more than round-off relative to the points' spread.
