@@ -57,6 +57,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // tracing (a 64-triangle input through charts: 0.05 s optimised, 30 s
   // instrumented with the default 40 sweeps); a few reach the same code.
   options.refine.smoothing.max_iterations = 4;
+  // Through charts, a base mesh of 16 triangles per chart on an 8-face
+  // octahedron is 352 triangles in 7 charts, whose optimisation takes 6 s
+  // instrumented (0.08 s optimised); 4 per chart reach the same code.
+  options.atlas.base_triangles_per_chart = 4.0;
   if (mode < 3) {
     options.refine.levels = mode;
   } else {
