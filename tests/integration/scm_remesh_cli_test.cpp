@@ -220,6 +220,25 @@ TEST_CASE("scm-remesh writes the levels, the parametrization and the statistics"
     CHECK(stats.str().find(key) != std::string::npos);
 }
 
+TEST_CASE("scm-remesh --stats of an adaptive remesh whose uniform equivalent is over the triangle limit says so",
+          "[tools][adaptive]") {
+  // The adaptive remesh of heightfield_corners at 0.5% has 662 triangles;
+  // the uniform one as close has 2,048, over a limit of 1,000. The
+  // comparison stops short instead of failing the run (it did, exit 5).
+  REQUIRE(fs::exists(kTool));
+  const test::TempDir scratch("scm_remesh_cli_uniform_cap_");
+  const fs::path out = scratch.path() / "remesh.obj", stats = scratch.path() / "stats.json";
+  const std::string input = test::project_corpus_file("heightfield_corners.obj");
+  REQUIRE(remesh("'" + input + "' -o '" + out.string() + "' --max-error 0.005 --max-triangles 1000 -q --stats '" +
+                 stats.string() + "'") == 0);
+  const nlohmann::json r = nlohmann::json::parse(std::ifstream(stats)).at("refinement");
+  CHECK(r.at("triangles").get<std::size_t>() <= 1000);
+  const nlohmann::json& u = r.at("uniform_equivalent");
+  CHECK(u.at("reached") == false);
+  CHECK(u.at("triangles").get<std::size_t>() <= 1000);
+  CHECK(u.at("last_level_tried").get<int>() == 2);
+}
+
 TEST_CASE("scm-remesh --max-error refines adaptively and reports the bound it reached", "[tools][adaptive]") {
   REQUIRE(fs::exists(kTool));
   const test::TempDir scratch("scm_remesh_cli_adaptive_");

@@ -2,6 +2,8 @@
 
 #include "scm/refine/uniform_refine.h"
 
+#include <algorithm>
+
 namespace scm {
 
 UniformEquivalent uniform_equivalent(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options,
@@ -13,8 +15,12 @@ UniformEquivalent uniform_equivalent(const ParamDomain& domain, const BaseMesh& 
   // Each level is its own uniform remesh: smoothing on level m also moves
   // the vertices of coarser levels, so level k of a deeper remesh is not
   // the uniform remesh of level k.
+  // Within the caller's cap and the remesh's own limit: refine_uniform
+  // refuses a level over options.max_triangles, and the comparison then
+  // stops short (reached false) instead of failing the run.
+  const std::size_t cap = std::min(max_triangles, options.max_triangles);
   for (int level = 0; level <= max_level; ++level) {
-    if ((base.triangles.size() << (2 * level)) > max_triangles) break;
+    if ((base.triangles.size() << (2 * level)) > cap) break;
     uniform.levels = level;
     const RefinedRemesh r = refine_uniform(domain, base, uniform);
     const TriangleMesh mesh = r.hierarchy.level_mesh(level);

@@ -22,7 +22,7 @@ struct UniformEquivalent {
 /// options.levels are ignored) to level 0, 1, 2, ... until the one-sided
 /// distance from the domain's surface to the remesh, measured with
 /// `distance`, is at most `target`; gives up after `max_level`, or before a
-/// level that would exceed `max_triangles`.
+/// level that would exceed `max_triangles` or options.max_triangles.
 UniformEquivalent uniform_equivalent(const ParamDomain& domain, const BaseMesh& base, const RefineOptions& options,
                                      double target, const DistanceOptions& distance, int max_level,
                                      std::size_t max_triangles = std::size_t{1} << 22);
