@@ -78,9 +78,9 @@ class AtlasBuilder {
     p.conformal_start = p.conformal_start || options_.conformal_start;
     return p;
   }
-  /// Per vertex of chart c: on a seam (its boundary where another chart
-  /// meets it), as refine_adaptive's certification wants it.
-  std::vector<char> seam_vertices(int c) const;
+  /// Per chart, per chart vertex: on a seam (its boundary where another
+  /// chart meets it), as refine_adaptive's certification wants it.
+  std::vector<std::vector<char>> seam_vertices() const;
   void segment();
   void parametrize_charts();
   void split_curves_at_sharp_turns();
@@ -589,16 +589,23 @@ void AtlasBuilder::refine_uniformly() {
   out_.seconds_refine = seconds_since(t);
 }
 
-std::vector<char> AtlasBuilder::seam_vertices(int c) const {
-  const ChartMesh& cm = out_.chart[c].mesh;
-  // A loop vertex is on a seam when a triangle of another chart has it; on
-  // the surface's own boundary, all its triangles are this chart's.
-  std::vector<char> other(surface_.points.size(), 0);
+std::vector<std::vector<char>> AtlasBuilder::seam_vertices() const {
+  // An input vertex is on a seam when triangles of two charts have it; on
+  // the surface's own boundary, all its triangles are one chart's.
+  const std::vector<int>& chart_of = out_.charts.chart_of_face;
+  std::vector<int> first_chart(surface_.points.size(), -1);
+  std::vector<char> on_seam(surface_.points.size(), 0);
   for (std::size_t t = 0; t < surface_.triangles.size(); ++t)
-    if (out_.charts.chart_of_face[t] != c)
-      for (int v : surface_.triangles[t]) other[v] = 1;
-  std::vector<char> seam(cm.mesh.points.size(), 0);
-  for (int v : out_.chart[c].domain->boundary_loop()) seam[v] = other[cm.input_vertices[v]];
+    for (int v : surface_.triangles[t]) {
+      if (first_chart[v] < 0) first_chart[v] = chart_of[t];
+      else if (first_chart[v] != chart_of[t]) on_seam[v] = 1;
+    }
+  std::vector<std::vector<char>> seam(out_.charts.count);
+  for (int c = 0; c < out_.charts.count; ++c) {
+    const ChartMesh& cm = out_.chart[c].mesh;
+    seam[c].assign(cm.mesh.points.size(), 0);
+    for (int v : out_.chart[c].domain->boundary_loop()) seam[c][v] = on_seam[cm.input_vertices[v]];
+  }
   return seam;
 }
 
@@ -632,6 +639,7 @@ void AtlasBuilder::refine_adaptively(const RefineOptions& refine) {
                                                 " so far): raise the error bound, lower the maximum level, or raise " +
                                                 triangle_limit_name(refine));
   };
+  const std::vector<std::vector<char>> seams = seam_vertices();
   for (int round = 1;; ++round) {
     out_.consistency_rounds = round;
     report(progress_, "refine charts (round " + std::to_string(round) + ")", 0.0);
@@ -660,7 +668,7 @@ void AtlasBuilder::refine_adaptively(const RefineOptions& refine) {
         if (mid >= L) mid -= L;
         return required.count(address(c, mid)) > 0;
       };
-      ch.remesh = refine_adaptive(*ch.domain, ch.base, ro, rule, seam_vertices(c));
+      ch.remesh = refine_adaptive(*ch.domain, ch.base, ro, rule, seams[c]);
       w.produced.clear();
       for (std::size_t v = ch.base.uv.size(); v < ch.remesh.boundary_s.size(); ++v)
         if (ch.remesh.boundary_s[v] >= 0.0) w.produced.insert(address(c, ch.remesh.boundary_s[v]));
